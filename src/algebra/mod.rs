@@ -9,6 +9,7 @@
 mod atom;
 mod compact;
 mod display;
+mod flat;
 mod parse;
 mod poly;
 mod rational;
@@ -23,7 +24,7 @@ pub use display::{
     write_atom, write_factor, write_terms,
 };
 pub use parse::{ParseError, parse_poly};
-pub use poly::{Poly, SinCos, Term};
+pub use poly::{Poly, SinCos, Term, Terms};
 pub use rational::{Overflow, Rational};
 
 /// Why an exact operation could not be carried out.

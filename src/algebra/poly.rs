@@ -1,141 +1,52 @@
-//! Sparse polynomials with rational coefficients, canonical by construction, stored flat.
+//! Sparse polynomials with rational coefficients, canonical by construction, front-coded.
 //!
-//! All monomials of a polynomial live in one arena of packed factors; a term is a
-//! coefficient and the end of its factor run. Terms are sorted in lexicographic order
-//! with higher exponents first (over the packed atom order), which is a monomial order:
-//! multiplying by a monomial keeps a polynomial sorted, so the recursions never sort.
+//! Terms are sorted in lexicographic order with higher exponents first (over the packed
+//! atom order), which is a monomial order: multiplying by a monomial keeps a polynomial
+//! sorted, so the recursions never sort. Neighbours in this order share long leading
+//! runs of factors, so each term stores only how many factors it shares with the term
+//! before and the factors after them: about a fifth of the factors of a flat layout on
+//! the recursion's results. The recursion's merge works on this form directly; other
+//! operations decode into a [`Flat`] and encode the result.
 
 use std::cmp::Ordering;
 
 use super::AlgebraError;
-use super::atom::{Angle, Atom, Factor, MAX_POW, Trig};
-use super::rational::{Overflow, Rational};
-
-/// The print and storage order of two monomials (sorted factor runs): at the first
-/// difference the smaller atom, or the higher power of the same atom, comes first;
-/// a monomial that extends another comes before it.
-fn cmp_monomials(a: &[Factor], b: &[Factor]) -> Ordering {
-    let n = a.len().min(b.len());
-    match a[..n].iter().zip(&b[..n]).position(|(x, y)| x.0 != y.0) {
-        Some(i) => {
-            let (x, y) = (a[i], b[i]);
-            match x.atom_key().cmp(&y.atom_key()) {
-                Ordering::Equal => y.pow().cmp(&x.pow()),
-                other => other,
-            }
-        }
-        None => b.len().cmp(&a.len()),
-    }
-}
-
-/// Appends the product of two monomials (a merge of sorted factor runs) to `out`.
-fn push_product(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> Result<(), AlgebraError> {
-    if b.len() == 1 {
-        // One factor: find its place and copy the two halves around it.
-        let key = b[0].atom_key();
-        let at = a.partition_point(|f| f.atom_key() < key);
-        out.extend_from_slice(&a[..at]);
-        match a.get(at) {
-            Some(f) if f.atom_key() == key => {
-                let pow = f.pow() + b[0].pow();
-                if pow > MAX_POW {
-                    return Err(AlgebraError::PowerOverflow);
-                }
-                out.push(Factor(key | pow));
-                out.extend_from_slice(&a[at + 1..]);
-            }
-            _ => {
-                out.push(b[0]);
-                out.extend_from_slice(&a[at..]);
-            }
-        }
-        return Ok(());
-    }
-    let (mut i, mut j) = (0, 0);
-    while i < a.len() && j < b.len() {
-        match a[i].atom_key().cmp(&b[j].atom_key()) {
-            Ordering::Less => {
-                out.push(a[i]);
-                i += 1;
-            }
-            Ordering::Greater => {
-                out.push(b[j]);
-                j += 1;
-            }
-            Ordering::Equal => {
-                let pow = a[i].pow() + b[j].pow();
-                if pow > MAX_POW {
-                    return Err(AlgebraError::PowerOverflow);
-                }
-                out.push(Factor(a[i].atom_key() | pow));
-                i += 1;
-                j += 1;
-            }
-        }
-    }
-    out.extend_from_slice(&a[i..]);
-    out.extend_from_slice(&b[j..]);
-    Ok(())
-}
-
-/// A sorted factor run from `(atom, pow)` pairs in any order; zero powers vanish.
-fn factors_of(pairs: &[(Atom, u32)]) -> Result<Vec<Factor>, AlgebraError> {
-    let mut factors = Vec::with_capacity(pairs.len());
-    for &(atom, pow) in pairs {
-        if pow == 0 {
-            continue;
-        }
-        let key = atom.key().ok_or(AlgebraError::IndexOutOfRange)?;
-        if pow > MAX_POW {
-            return Err(AlgebraError::PowerOverflow);
-        }
-        factors.push(Factor(key | pow));
-    }
-    factors.sort_unstable();
-    let mut merged: Vec<Factor> = Vec::with_capacity(factors.len());
-    for f in factors {
-        match merged.last_mut() {
-            Some(last) if last.atom_key() == f.atom_key() => {
-                let pow = last.pow() + f.pow();
-                if pow > MAX_POW {
-                    return Err(AlgebraError::PowerOverflow);
-                }
-                *last = Factor(f.atom_key() | pow);
-            }
-            _ => merged.push(f),
-        }
-    }
-    Ok(merged)
-}
+use super::atom::{Angle, Atom, Factor, Trig};
+use super::flat::{Builder, Flat, cmp_from, cmp_monomials, common_prefix, factors_of};
+use super::rational::Rational;
 
 /// A polynomial over the atoms with exact rational coefficients.
 ///
 /// Invariant (kept by every constructor and operation): terms are sorted strictly by
-/// [`cmp_monomials`], every factor run is sorted by atom with positive powers, and no
-/// coefficient is zero. Hence the derived `==` is equality of polynomials and
-/// iteration order is print order.
+/// [`cmp_monomials`], every factor run is sorted by atom with positive powers, no
+/// coefficient is zero, and `shared[k]` is exactly the length of the common prefix of
+/// term k's run and term k−1's (0 for the first term). The encoding is therefore unique,
+/// so the derived `==` is equality of polynomials, and iteration order is print order.
 #[derive(Clone, PartialEq, Eq, Hash, Default)]
 pub struct Poly {
     coefs: Vec<Rational>,
-    /// `ends[k]`: the end of term k's factor run in `factors` (it starts at `ends[k-1]`).
+    /// `shared[k]`: how many leading factors term k's run has in common with term k−1's.
+    shared: Vec<u32>,
+    /// `ends[k]`: the end, in `factors`, of the factors term k's run has after the shared
+    /// ones (they start at `ends[k-1]`).
     ends: Vec<u32>,
     factors: Vec<Factor>,
 }
 
-/// One term of a [`Poly`], borrowed.
-#[derive(Clone, Copy)]
-pub struct Term<'a> {
-    factors: &'a [Factor],
+/// One term of a [`Poly`], decoded.
+#[derive(Clone, Debug)]
+pub struct Term {
+    factors: Vec<Factor>,
     coef: Rational,
 }
 
-impl<'a> Term<'a> {
+impl Term {
     pub fn coef(&self) -> Rational {
         self.coef
     }
 
     /// The factors `(atom, power)` in print order.
-    pub fn factors(&self) -> impl ExactSizeIterator<Item = (Atom, u32)> + 'a {
+    pub fn factors(&self) -> impl ExactSizeIterator<Item = (Atom, u32)> + '_ {
         self.factors.iter().map(|f| (f.atom(), f.pow()))
     }
 
@@ -144,41 +55,107 @@ impl<'a> Term<'a> {
     }
 }
 
-/// Builds a polynomial term by term, in order.
-struct Builder {
+/// Decodes the terms of a [`Poly`] in order, one run at a time.
+struct Cursor<'a> {
+    poly: &'a Poly,
+    next: usize,
+    run: Vec<Factor>,
+}
+
+impl<'a> Cursor<'a> {
+    fn new(poly: &'a Poly) -> Cursor<'a> {
+        Cursor {
+            poly,
+            next: 0,
+            run: Vec::new(),
+        }
+    }
+
+    /// Moves to the next term: its coefficient, with its run in `self.run`.
+    fn advance(&mut self) -> Option<Rational> {
+        let k = self.next;
+        let coef = *self.poly.coefs.get(k)?;
+        self.run.truncate(self.poly.shared[k] as usize);
+        self.run.extend_from_slice(self.poly.suffix(k));
+        self.next += 1;
+        Some(coef)
+    }
+}
+
+/// The terms of a [`Poly`] in print order.
+pub struct Terms<'a> {
+    cursor: Cursor<'a>,
+}
+
+impl Iterator for Terms<'_> {
+    type Item = Term;
+
+    fn next(&mut self) -> Option<Term> {
+        let coef = self.cursor.advance()?;
+        Some(Term {
+            factors: self.cursor.run.clone(),
+            coef,
+        })
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let left = self.cursor.poly.len() - self.cursor.next;
+        (left, Some(left))
+    }
+}
+
+impl ExactSizeIterator for Terms<'_> {}
+
+/// Writes a [`Poly`] term by term, in order, each run given after its shared prefix.
+struct Encoder {
     poly: Poly,
 }
 
-impl Builder {
-    fn with_capacity(terms: usize, factors: usize) -> Builder {
-        let poly = Poly {
-            coefs: Vec::with_capacity(terms),
-            ends: Vec::with_capacity(terms),
-            factors: Vec::with_capacity(factors),
-        };
-        Builder { poly }
+impl Encoder {
+    fn with_capacity(terms: usize, factors: usize) -> Encoder {
+        Encoder {
+            poly: Poly {
+                coefs: Vec::with_capacity(terms),
+                shared: Vec::with_capacity(terms),
+                ends: Vec::with_capacity(terms),
+                factors: Vec::with_capacity(factors),
+            },
+        }
     }
 
-    /// Ends the term whose factors were just pushed onto `factors()`.
-    fn close(&mut self, coef: Rational) -> Result<(), AlgebraError> {
-        let end = u32::try_from(self.poly.factors.len()).map_err(|_| AlgebraError::TooLarge)?;
+    /// Ends a term whose run shares `shared` factors with the previous term's and goes
+    /// on with the factors just pushed onto `self.poly.factors`.
+    fn close(&mut self, shared: usize, coef: Rational) -> Result<(), AlgebraError> {
+        let too_large = |_| AlgebraError::TooLarge;
+        let end = u32::try_from(self.poly.factors.len()).map_err(too_large)?;
+        self.poly
+            .shared
+            .push(u32::try_from(shared).map_err(too_large)?);
         self.poly.coefs.push(coef);
         self.poly.ends.push(end);
         Ok(())
     }
 
-    fn factors(&mut self) -> &mut Vec<Factor> {
-        &mut self.poly.factors
-    }
-
-    fn push(&mut self, factors: &[Factor], coef: Rational) -> Result<(), AlgebraError> {
-        self.poly.factors.extend_from_slice(factors);
-        self.close(coef)
-    }
-
-    fn finish(self) -> Poly {
+    fn finish(mut self) -> Poly {
+        self.poly.factors.shrink_to_fit();
         self.poly
     }
+}
+
+/// One stream of the appended merge: the terms of `poly` times a multiplier whose atoms
+/// all come after the poly's, so each product is the term's run followed by `mult`.
+struct Head<'a> {
+    poly: &'a Poly,
+    mult: &'a [Factor],
+    coef: Rational,
+    /// The current term and its decoded run.
+    k: usize,
+    run: Vec<Factor>,
+    /// The common prefix of `run` and the run of the last product taken.
+    common: usize,
+    /// The common prefix of `run` and the run of the product being taken now.
+    rel: usize,
+    taken: bool,
 }
 
 impl Poly {
@@ -192,6 +169,7 @@ impl Poly {
         } else {
             Poly {
                 coefs: vec![c],
+                shared: vec![0],
                 ends: vec![0],
                 factors: Vec::new(),
             }
@@ -215,6 +193,7 @@ impl Poly {
         let end = u32::try_from(factors.len()).map_err(|_| AlgebraError::TooLarge)?;
         Ok(Poly {
             coefs: vec![coef],
+            shared: vec![0],
             ends: vec![end],
             factors,
         })
@@ -229,36 +208,38 @@ impl Poly {
             let run = factors_of(factors)?;
             raw.push(&run, coef)?;
         }
-        raw.finish().canonical()
+        Poly::encode(&raw.finish().canonical()?)
     }
 
-    fn range(&self, k: usize) -> std::ops::Range<usize> {
+    /// The factors of term k after the ones it shares with term k − 1.
+    fn suffix(&self, k: usize) -> &[Factor] {
         let start = if k == 0 { 0 } else { self.ends[k - 1] as usize };
-        start..self.ends[k] as usize
+        &self.factors[start..self.ends[k] as usize]
     }
 
-    fn run(&self, k: usize) -> &[Factor] {
-        &self.factors[self.range(k)]
+    /// Front-codes a canonical flat term list.
+    fn encode(flat: &Flat) -> Result<Poly, AlgebraError> {
+        let mut out = Encoder::with_capacity(flat.len(), flat.factors.len());
+        let mut prev: &[Factor] = &[];
+        for k in 0..flat.len() {
+            let run = flat.run(k);
+            let shared = common_prefix(prev, run);
+            out.poly.factors.extend_from_slice(&run[shared..]);
+            out.close(shared, flat.coefs[k])?;
+            prev = run;
+        }
+        Ok(out.finish())
     }
 
-    /// Sorts and combines terms that may be out of order or repeated.
-    fn canonical(self) -> Result<Poly, AlgebraError> {
-        let mut order: Vec<usize> = (0..self.coefs.len()).collect();
-        order.sort_by(|&a, &b| cmp_monomials(self.run(a), self.run(b)));
-        let mut out = Builder::with_capacity(self.coefs.len(), self.factors.len());
-        let mut k = 0;
-        while k < order.len() {
-            let run = self.run(order[k]);
-            let mut coef = self.coefs[order[k]];
-            let mut next = k + 1;
-            while next < order.len() && self.run(order[next]) == run {
-                coef = coef.checked_add(self.coefs[order[next]])?;
-                next += 1;
-            }
-            if !coef.is_zero() {
-                out.push(run, coef)?;
-            }
-            k = next;
+    /// Every run written out whole.
+    fn decode(&self) -> Result<Flat, AlgebraError> {
+        let total: usize = (0..self.len())
+            .map(|k| self.shared[k] as usize + self.suffix(k).len())
+            .sum();
+        let mut out = Builder::with_capacity(self.len(), total);
+        let mut cursor = Cursor::new(self);
+        while let Some(coef) = cursor.advance() {
+            out.push(&cursor.run, coef)?;
         }
         Ok(out.finish())
     }
@@ -286,15 +267,15 @@ impl Poly {
     }
 
     /// Terms in print order.
-    pub fn terms(&self) -> impl ExactSizeIterator<Item = Term<'_>> {
-        (0..self.coefs.len()).map(move |k| Term {
-            factors: self.run(k),
-            coef: self.coefs[k],
-        })
+    pub fn terms(&self) -> Terms<'_> {
+        Terms {
+            cursor: Cursor::new(self),
+        }
     }
 
     /// Every distinct atom that occurs, in atom order.
     pub fn atoms(&self) -> Vec<Atom> {
+        // Every factor of every run is stored once in some term's own factors.
         let mut keys: Vec<u32> = self.factors.iter().map(|f| f.atom_key()).collect();
         keys.sort_unstable();
         keys.dedup();
@@ -309,42 +290,18 @@ impl Poly {
         self.merge(other, true)
     }
 
-    /// `self ± other` as a linear merge of two sorted term lists.
     fn merge(&self, other: &Poly, negate_other: bool) -> Result<Poly, AlgebraError> {
-        let sign = |c: Rational| -> Result<Rational, Overflow> {
-            if negate_other { c.checked_neg() } else { Ok(c) }
-        };
-        let (n, m) = (self.len(), other.len());
-        let mut out = Builder::with_capacity(n + m, self.factors.len() + other.factors.len());
-        let (mut i, mut j) = (0, 0);
-        while i < n && j < m {
-            let (a, b) = (self.run(i), other.run(j));
-            match cmp_monomials(a, b) {
-                Ordering::Less => {
-                    out.push(a, self.coefs[i])?;
-                    i += 1;
-                }
-                Ordering::Greater => {
-                    out.push(b, sign(other.coefs[j])?)?;
-                    j += 1;
-                }
-                Ordering::Equal => {
-                    let c = self.coefs[i].checked_add(sign(other.coefs[j])?)?;
-                    if !c.is_zero() {
-                        out.push(a, c)?;
-                    }
-                    i += 1;
-                    j += 1;
-                }
-            }
+        if other.is_zero() {
+            return Ok(self.clone());
         }
-        for k in i..n {
-            out.push(self.run(k), self.coefs[k])?;
+        if self.is_zero() {
+            return if negate_other {
+                other.neg()
+            } else {
+                Ok(other.clone())
+            };
         }
-        for k in j..m {
-            out.push(other.run(k), sign(other.coefs[k])?)?;
-        }
-        Ok(out.finish())
+        Poly::encode(&self.decode()?.merge(&other.decode()?, negate_other)?)
     }
 
     pub fn neg(&self) -> Result<Poly, AlgebraError> {
@@ -359,9 +316,10 @@ impl Poly {
             .coefs
             .iter()
             .map(|c| c.checked_mul(k))
-            .collect::<Result<_, Overflow>>()?;
+            .collect::<Result<_, _>>()?;
         Ok(Poly {
             coefs,
+            shared: self.shared.clone(),
             ends: self.ends.clone(),
             factors: self.factors.clone(),
         })
@@ -371,39 +329,17 @@ impl Poly {
         if self.is_zero() || other.is_zero() {
             return Ok(Poly::zero());
         }
-        let (big, small) = if other.len() <= self.len() {
-            (self, other)
-        } else {
-            (other, self)
-        };
-        if small.len() == 1 {
-            // The order is a monomial order: a product with one monomial stays sorted
-            // and distinct, so this is one pass with no sort.
-            let (run, c) = (small.run(0), small.coefs[0]);
-            let mut out =
-                Builder::with_capacity(big.len(), big.factors.len() + big.len() * run.len());
-            for k in 0..big.len() {
-                push_product(big.run(k), run, out.factors())?;
-                out.close(big.coefs[k].checked_mul(c)?)?;
-            }
-            return Ok(out.finish());
+        if let Some(c) = other.as_constant() {
+            return self.scale(c);
         }
-        let mut raw = Builder::with_capacity(
-            big.len() * small.len(),
-            big.factors.len() * small.len() + small.factors.len() * big.len(),
-        );
-        for i in 0..self.len() {
-            for j in 0..other.len() {
-                push_product(self.run(i), other.run(j), raw.factors())?;
-                raw.close(self.coefs[i].checked_mul(other.coefs[j])?)?;
-            }
+        if let Some(c) = self.as_constant() {
+            return other.scale(c);
         }
-        raw.finish().canonical()
+        Poly::encode(&self.decode()?.mul(&other.decode()?)?)
     }
 
-    /// `Σ_r p_r · m_r` for polynomials `p_r` and single-term `m_r`, in one merge: each
-    /// product stays sorted (a monomial order), so the streams are merged without being
-    /// built. Pairs whose `m_r` has several terms fall back to multiplying.
+    /// `Σ_r p_r · m_r`. Pairs whose `m_r` is one term are merged as streams without
+    /// building the products; the others are multiplied and added.
     pub fn sum_of_products(pairs: &[(&Poly, &Poly)]) -> Result<Poly, AlgebraError> {
         let mut streams: Vec<(&Poly, &[Factor], Rational)> = Vec::with_capacity(pairs.len());
         let mut rest = Poly::zero();
@@ -412,156 +348,164 @@ impl Poly {
                 continue;
             }
             if m.len() == 1 {
-                streams.push((p, m.run(0), m.coefs[0]));
+                streams.push((p, m.suffix(0), m.coefs[0]));
             } else {
                 rest = rest.add(&p.mul(m)?)?;
             }
         }
-        let terms: usize = streams.iter().map(|s| s.0.len()).sum();
-        let factors: usize = streams
-            .iter()
-            .map(|s| s.0.factors.len() + s.0.len() * s.1.len())
-            .sum();
-        let mut out = Builder::with_capacity(terms, factors);
         // When every multiplier's atoms come after every atom of every stream (the new
         // row's sines and cosines in the recursion), a product is its run followed by the
-        // multiplier, and products compare as (run, multiplier): no product is built
-        // until it is written out.
+        // multiplier: the merge runs on the front-coded form.
         let last_atom = streams.iter().filter_map(|s| s.0.max_atom_key()).max();
         let appends = streams.iter().all(|s| match (s.1.first(), last_atom) {
             (Some(first), Some(last)) => first.atom_key() > last,
             _ => true,
         });
-        if appends {
-            let mut pos = vec![0usize; streams.len()];
-            loop {
-                let mut best: Option<usize> = None;
-                for r in 0..streams.len() {
-                    if pos[r] >= streams[r].0.len() {
-                        continue;
-                    }
-                    best = match best {
-                        Some(b)
-                            if Self::cmp_appended(&streams, &pos, b, r) != Ordering::Greater =>
-                        {
-                            Some(b)
-                        }
-                        _ => Some(r),
-                    };
-                }
-                let Some(b) = best else { break };
-                let mut coef = Rational::ZERO;
-                let mut equal = [false; 4];
-                for r in 0..streams.len() {
-                    equal[r.min(3)] = pos[r] < streams[r].0.len()
-                        && (r == b || Self::cmp_appended(&streams, &pos, b, r) == Ordering::Equal);
-                }
-                out.poly.factors.extend_from_slice(streams[b].0.run(pos[b]));
-                out.poly.factors.extend_from_slice(streams[b].1);
-                for r in 0..streams.len() {
-                    if equal[r.min(3)] {
-                        let (p, _, c) = streams[r];
-                        coef = coef.checked_add(p.coefs[pos[r]].checked_mul(c)?)?;
-                        pos[r] += 1;
-                    }
-                }
-                if coef.is_zero() {
-                    let start = out.poly.ends.last().map_or(0, |e| *e as usize);
-                    out.poly.factors.truncate(start);
-                } else {
-                    out.close(coef)?;
-                }
-            }
-            let merged = out.finish();
-            return if rest.is_zero() {
-                Ok(merged)
-            } else {
-                merged.add(&rest)
-            };
-        }
-        let mut pos = vec![0usize; streams.len()];
-        let mut heads: Vec<Vec<Factor>> = vec![Vec::new(); streams.len()];
-        let fill =
-            |r: usize, pos: &[usize], heads: &mut [Vec<Factor>]| -> Result<bool, AlgebraError> {
-                let (p, run, _) = streams[r];
-                heads[r].clear();
-                if pos[r] >= p.len() {
-                    return Ok(false);
-                }
-                push_product(p.run(pos[r]), run, &mut heads[r])?;
-                Ok(true)
-            };
-        let mut live = (0..streams.len())
-            .map(|r| fill(r, &pos, &mut heads))
-            .collect::<Result<Vec<bool>, _>>()?;
-        loop {
-            let mut best: Option<usize> = None;
-            for r in 0..streams.len() {
-                if live[r] {
-                    best = match best {
-                        Some(b) if cmp_monomials(&heads[b], &heads[r]) != Ordering::Greater => {
-                            Some(b)
-                        }
-                        _ => Some(r),
-                    };
-                }
-            }
-            let Some(b) = best else { break };
-            // Copy the winner into the output first, then fold in every equal head.
-            let mark = out.poly.factors.len();
-            out.poly.factors.extend_from_slice(&heads[b]);
-            let mut coef = Rational::ZERO;
-            for r in 0..streams.len() {
-                if live[r] && (r == b || heads[r] == out.poly.factors[mark..]) {
-                    let (p, _, c) = streams[r];
-                    coef = coef.checked_add(p.coefs[pos[r]].checked_mul(c)?)?;
-                    pos[r] += 1;
-                    live[r] = fill(r, &pos, &mut heads)?;
-                }
-            }
-            if coef.is_zero() {
-                out.poly.factors.truncate(mark);
-            } else {
-                out.close(coef)?;
-            }
-        }
-        let merged = out.finish();
-        if rest.is_zero() {
-            Ok(merged)
+        let merged = if appends {
+            Poly::merge_appended(&streams)?
         } else {
-            merged.add(&rest)
-        }
+            let flats = streams
+                .iter()
+                .map(|s| s.0.decode())
+                .collect::<Result<Vec<Flat>, _>>()?;
+            let flat_streams: Vec<(&Flat, &[Factor], Rational)> = flats
+                .iter()
+                .zip(&streams)
+                .map(|(f, s)| (f, s.1, s.2))
+                .collect();
+            Poly::encode(&Flat::sum_of_monomial_products(&flat_streams)?)?
+        };
+        merged.add(&rest)
     }
 
-    /// Compares the heads of streams `a` and `b` whose products are run ++ multiplier.
-    fn cmp_appended(
-        streams: &[(&Poly, &[Factor], Rational)],
-        pos: &[usize],
-        a: usize,
-        b: usize,
-    ) -> Ordering {
-        let (pa, ma, _) = streams[a];
-        let (pb, mb, _) = streams[b];
-        match cmp_monomials(pa.run(pos[a]), pb.run(pos[b])) {
-            Ordering::Equal => cmp_monomials(ma, mb),
-            other => other,
+    /// The appended case of [`Poly::sum_of_products`]; products compare as (run, multiplier).
+    ///
+    /// For every stream the merge knows the common prefix of its head run with the run of
+    /// the last product taken. A longer one means a smaller head, so only heads tied for
+    /// the longest are compared, from where they may first differ, and the front coding
+    /// of the output comes from the same numbers; each product costs about its own
+    /// stored factors, not its whole run.
+    fn merge_appended(streams: &[(&Poly, &[Factor], Rational)]) -> Result<Poly, AlgebraError> {
+        let terms: usize = streams.iter().map(|s| s.0.len()).sum();
+        let factors: usize = streams
+            .iter()
+            .map(|s| s.0.factors.len() + s.0.len() * (s.1.len() + 1))
+            .sum();
+        let mut out = Encoder::with_capacity(terms, factors);
+        let mut heads: Vec<Head> = streams
+            .iter()
+            .map(|&(poly, mult, coef)| Head {
+                poly,
+                mult,
+                coef,
+                k: 0,
+                run: poly.suffix(0).to_vec(),
+                common: 0,
+                rel: 0,
+                taken: false,
+            })
+            .collect();
+        let mut live: Vec<usize> = (0..heads.len()).collect();
+        let mut tied: Vec<usize> = Vec::with_capacity(heads.len());
+        // The run length and multiplier of the last product taken.
+        let mut prev: Option<(usize, &[Factor])> = None;
+        // The common prefix of the last product written with the last one taken, when
+        // the products between them cancelled.
+        let mut pending = usize::MAX;
+        while let Some(top) = live.iter().map(|&r| heads[r].common).max() {
+            // The smallest product among the heads tied at `top`; the others are larger.
+            tied.clear();
+            let mut best = usize::MAX;
+            for &r in &live {
+                heads[r].taken = false;
+                if heads[r].common != top {
+                    heads[r].rel = heads[r].common;
+                    continue;
+                }
+                if best == usize::MAX {
+                    best = r;
+                    heads[r].taken = true;
+                    heads[r].rel = usize::MAX;
+                    tied.push(r);
+                    continue;
+                }
+                let (b, h) = (&heads[best], &heads[r]);
+                let (order, l) = cmp_from(&b.run, &h.run, top);
+                let order = order.then_with(|| cmp_monomials(b.mult, h.mult));
+                match order {
+                    Ordering::Less => heads[r].rel = l,
+                    Ordering::Equal => {
+                        heads[r].rel = l;
+                        heads[r].taken = true;
+                    }
+                    Ordering::Greater => {
+                        // Every head compared so far is at least the old best, which is
+                        // larger than this one, so their common prefix with it is at most l.
+                        for &q in &tied {
+                            heads[q].rel = heads[q].rel.min(l);
+                            heads[q].taken = false;
+                        }
+                        best = r;
+                        heads[r].taken = true;
+                        heads[r].rel = usize::MAX;
+                    }
+                }
+                tied.push(r);
+            }
+            let mut coef = Rational::ZERO;
+            for &r in &live {
+                if heads[r].taken {
+                    let h = &heads[r];
+                    coef = coef.checked_add(h.poly.coefs[h.k].checked_mul(h.coef)?)?;
+                }
+            }
+            let (run_len, mult) = (heads[best].run.len(), heads[best].mult);
+            let common = match prev {
+                None => 0,
+                Some((prev_len, prev_mult)) if top == run_len && top == prev_len => {
+                    run_len + common_prefix(prev_mult, mult)
+                }
+                Some(_) => top,
+            };
+            let shared = common.min(pending);
+            if coef.is_zero() {
+                pending = shared;
+            } else {
+                let h = &heads[best];
+                if shared < run_len {
+                    out.poly.factors.extend_from_slice(&h.run[shared..]);
+                    out.poly.factors.extend_from_slice(mult);
+                } else {
+                    out.poly
+                        .factors
+                        .extend_from_slice(&mult[shared - run_len..]);
+                }
+                out.close(shared, coef)?;
+                pending = usize::MAX;
+            }
+            prev = Some((run_len, mult));
+            for &r in &live {
+                let h = &mut heads[r];
+                if h.taken {
+                    h.k += 1;
+                    if let Some(&s) = h.poly.shared.get(h.k) {
+                        h.run.truncate(s as usize);
+                        h.run.extend_from_slice(h.poly.suffix(h.k));
+                        h.common = s as usize;
+                    }
+                } else {
+                    h.common = h.rel;
+                }
+            }
+            live.retain(|&r| heads[r].k < heads[r].poly.len());
         }
+        Ok(out.finish())
     }
 
     /// The largest atom key in any term, if any term has a factor.
     fn max_atom_key(&self) -> Option<u32> {
-        // Runs are sorted: the largest atom of a term is its last factor.
-        let mut best: Option<u32> = None;
-        let mut start = 0usize;
-        for &end in &self.ends {
-            let end = end as usize;
-            if end > start {
-                let key = self.factors[end - 1].atom_key();
-                best = Some(best.map_or(key, |b| b.max(key)));
-            }
-            start = end;
-        }
-        best
+        // Every factor of every run is stored once in some term's own factors.
+        self.factors.iter().map(|f| f.atom_key()).max()
     }
 
     pub fn pow(&self, n: u32) -> Result<Poly, AlgebraError> {
@@ -654,7 +598,7 @@ impl Poly {
                 raw.push(&factors_of(&pairs)?, coef)?;
             }
         }
-        raw.finish().canonical()
+        Poly::encode(&raw.finish().canonical()?)
     }
 
     /// `true` when `self` and `other` are the same trigonometric polynomial.
@@ -664,13 +608,14 @@ impl Poly {
 
     /// The value at a point given by `value(atom)`.
     pub fn eval(&self, mut value: impl FnMut(Atom) -> f64) -> f64 {
-        self.terms()
-            .map(|t| {
-                t.factors.iter().fold(t.coef.to_f64(), |acc, f| {
-                    acc * value(f.atom()).powi(f.pow() as i32)
-                })
-            })
-            .sum()
+        let mut cursor = Cursor::new(self);
+        let mut sum = 0.0;
+        while let Some(coef) = cursor.advance() {
+            sum += cursor.run.iter().fold(coef.to_f64(), |acc, f| {
+                acc * value(f.atom()).powi(f.pow() as i32)
+            });
+        }
+        sum
     }
 }
 
@@ -745,5 +690,99 @@ mod tests {
         .unwrap();
         // Re-sorting the product changes nothing: it was already canonical.
         assert_eq!(b, c);
+    }
+
+    /// A small deterministic generator, so the cases are the same on every run.
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn below(&mut self, n: u64) -> u64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 33) % n
+        }
+    }
+
+    /// A random polynomial over rates 1..=3 and the sines and cosines of θ_1..θ_`rows`.
+    fn random_poly(rng: &mut Lcg, rows: u32, terms: u64) -> Poly {
+        let mut list: Vec<(Rational, Vec<(Atom, u32)>)> = Vec::new();
+        for _ in 0..rng.below(terms) + 1 {
+            let mut factors = vec![(Atom::Rate(1 + rng.below(3) as u32), 1)];
+            for row in 1..=rows {
+                match rng.below(4) {
+                    0 => factors.push((Atom::sin(Angle::Theta(row)), 1 + rng.below(2) as u32)),
+                    1 => factors.push((Atom::cos(Angle::Theta(row)), 1)),
+                    _ => {}
+                }
+            }
+            if rng.below(5) == 0 {
+                factors.clear();
+            }
+            list.push((Rational::int(rng.below(5) as i64 - 2), factors));
+        }
+        Poly::from_terms(list.iter().map(|(c, f)| (*c, f.as_slice()))).unwrap()
+    }
+
+    #[test]
+    fn front_coding_round_trips_and_is_unique() {
+        let mut rng = Lcg(7);
+        for _ in 0..300 {
+            let a = random_poly(&mut rng, 4, 30);
+            let flat = a.decode().unwrap();
+            assert_eq!(Poly::encode(&flat).unwrap(), a);
+            // Rebuilding term by term gives the same encoding, so `==` is equality.
+            let terms: Vec<Term> = a.terms().collect();
+            let rebuilt = Poly::from_terms(
+                terms
+                    .iter()
+                    .map(|t| (t.coef(), t.factors().collect::<Vec<_>>()))
+                    .collect::<Vec<_>>()
+                    .iter()
+                    .map(|(c, f)| (*c, f.as_slice())),
+            )
+            .unwrap();
+            assert_eq!(rebuilt, a);
+            for k in 1..a.len() {
+                assert_eq!(
+                    a.shared[k] as usize,
+                    common_prefix(&terms[k - 1].factors, &terms[k].factors)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_front_coded_merge_equals_multiplying_and_adding() {
+        let mut rng = Lcg(11);
+        // Multipliers over rows after the streams' rows, constants included, some repeated
+        // or negated so that products coincide and cancel.
+        let multipliers = [
+            p("c₅"),
+            p("s₅"),
+            p("-s₅"),
+            p("2 s₅ cα₅"),
+            p("-1"),
+            p("1/2"),
+            p("s₅ s₆"),
+            p("s₅² c₆"),
+        ];
+        for case in 0..400 {
+            let pool: Vec<Poly> = (0..3).map(|_| random_poly(&mut rng, 3, 40)).collect();
+            let streams = 1 + rng.below(5) as usize;
+            let pairs: Vec<(&Poly, &Poly)> = (0..streams)
+                .map(|_| {
+                    let m = &multipliers[rng.below(multipliers.len() as u64) as usize];
+                    (&pool[rng.below(3) as usize], m)
+                })
+                .collect();
+            let merged = Poly::sum_of_products(&pairs).unwrap();
+            let mut expected = Poly::zero();
+            for (a, m) in &pairs {
+                expected = expected.add(&a.mul(m).unwrap()).unwrap();
+            }
+            assert_eq!(merged, expected, "case {case}");
+        }
     }
 }
