@@ -55,6 +55,13 @@ impl Term {
     }
 }
 
+/// `dst.extend_from_slice(src)` for the few factors a term stores: element by element,
+/// which beats a call to `memmove` at these lengths.
+#[inline]
+fn append(dst: &mut Vec<Factor>, src: &[Factor]) {
+    dst.extend(src.iter().copied());
+}
+
 /// Decodes the terms of a [`Poly`] in order, one run at a time.
 struct Cursor<'a> {
     poly: &'a Poly,
@@ -76,7 +83,7 @@ impl<'a> Cursor<'a> {
         let k = self.next;
         let coef = *self.poly.coefs.get(k)?;
         self.run.truncate(self.poly.shared[k] as usize);
-        self.run.extend_from_slice(self.poly.suffix(k));
+        append(&mut self.run, self.poly.suffix(k));
         self.next += 1;
         Some(coef)
     }
@@ -148,14 +155,36 @@ struct Head<'a> {
     poly: &'a Poly,
     mult: &'a [Factor],
     coef: Rational,
-    /// The current term and its decoded run.
+    /// The current term, and its run decoded.
     k: usize,
     run: Vec<Factor>,
-    /// The common prefix of `run` and the run of the last product taken.
+    /// The common prefix of `run` with the run of the last product taken.
     common: usize,
-    /// The common prefix of `run` and the run of the product being taken now.
+    /// The same with the run of the product being chosen now.
     rel: usize,
+    /// Whether the product being chosen now includes this head's.
     taken: bool,
+}
+
+impl Head<'_> {
+    fn live(&self) -> bool {
+        self.k < self.poly.coefs.len()
+    }
+
+    /// Moves to the next term, whose run shares `common` factors with the current one;
+    /// `false` when there is none.
+    fn advance(&mut self) -> bool {
+        self.k += 1;
+        match self.poly.shared.get(self.k) {
+            Some(&s) => {
+                self.run.truncate(s as usize);
+                append(&mut self.run, self.poly.suffix(self.k));
+                self.common = s as usize;
+                true
+            }
+            None => false,
+        }
+    }
 }
 
 impl Poly {
@@ -375,7 +404,11 @@ impl Poly {
                 .collect();
             Poly::encode(&Flat::sum_of_monomial_products(&flat_streams)?)?
         };
-        merged.add(&rest)
+        if rest.is_zero() {
+            Ok(merged)
+        } else {
+            merged.add(&rest)
+        }
     }
 
     /// The appended case of [`Poly::sum_of_products`]; products compare as (run, multiplier).
@@ -405,57 +438,63 @@ impl Poly {
                 taken: false,
             })
             .collect();
-        let mut live: Vec<usize> = (0..heads.len()).collect();
-        let mut tied: Vec<usize> = Vec::with_capacity(heads.len());
+        let mut live = heads.iter().filter(|h| h.live()).count();
         // The run length and multiplier of the last product taken.
         let mut prev: Option<(usize, &[Factor])> = None;
         // The common prefix of the last product written with the last one taken, when
         // the products between them cancelled.
         let mut pending = usize::MAX;
-        while let Some(top) = live.iter().map(|&r| heads[r].common).max() {
-            // The smallest product among the heads tied at `top`; the others are larger.
-            tied.clear();
+        while live > 0 {
+            // One pass. A head with a longer common prefix with the last product is
+            // smaller; heads tied with the best so far are compared from there.
             let mut best = usize::MAX;
-            for &r in &live {
-                heads[r].taken = false;
-                if heads[r].common != top {
-                    heads[r].rel = heads[r].common;
+            let mut top = 0;
+            for r in 0..heads.len() {
+                if !heads[r].live() {
                     continue;
                 }
-                if best == usize::MAX {
-                    best = r;
+                let common = heads[r].common;
+                heads[r].rel = common;
+                if best == usize::MAX || common > top {
+                    // Every head seen so far is larger and keeps its own prefix.
+                    for h in &mut heads[..r] {
+                        h.rel = h.common;
+                        h.taken = false;
+                    }
+                    (best, top) = (r, common);
                     heads[r].taken = true;
                     heads[r].rel = usize::MAX;
-                    tied.push(r);
+                    continue;
+                }
+                if common < top {
                     continue;
                 }
                 let (b, h) = (&heads[best], &heads[r]);
                 let (order, l) = cmp_from(&b.run, &h.run, top);
-                let order = order.then_with(|| cmp_monomials(b.mult, h.mult));
-                match order {
+                match order.then_with(|| cmp_monomials(b.mult, h.mult)) {
                     Ordering::Less => heads[r].rel = l,
                     Ordering::Equal => {
                         heads[r].rel = l;
                         heads[r].taken = true;
                     }
                     Ordering::Greater => {
-                        // Every head compared so far is at least the old best, which is
-                        // larger than this one, so their common prefix with it is at most l.
-                        for &q in &tied {
-                            heads[q].rel = heads[q].rel.min(l);
-                            heads[q].taken = false;
+                        // The heads tied so far are at least the old best, which is
+                        // larger than this one: their prefix with it is at most l.
+                        for h in &mut heads[..r] {
+                            if h.live() && h.common == top {
+                                h.rel = h.rel.min(l);
+                                h.taken = false;
+                            }
                         }
                         best = r;
                         heads[r].taken = true;
                         heads[r].rel = usize::MAX;
                     }
                 }
-                tied.push(r);
             }
             let mut coef = Rational::ZERO;
-            for &r in &live {
-                if heads[r].taken {
-                    let h = &heads[r];
+            for h in &heads {
+                if h.taken {
                     coef = coef.checked_add(h.poly.coefs[h.k].checked_mul(h.coef)?)?;
                 }
             }
@@ -471,33 +510,26 @@ impl Poly {
             if coef.is_zero() {
                 pending = shared;
             } else {
-                let h = &heads[best];
                 if shared < run_len {
-                    out.poly.factors.extend_from_slice(&h.run[shared..]);
-                    out.poly.factors.extend_from_slice(mult);
+                    append(&mut out.poly.factors, &heads[best].run[shared..]);
+                    append(&mut out.poly.factors, mult);
                 } else {
-                    out.poly
-                        .factors
-                        .extend_from_slice(&mult[shared - run_len..]);
+                    append(&mut out.poly.factors, &mult[shared - run_len..]);
                 }
                 out.close(shared, coef)?;
                 pending = usize::MAX;
             }
             prev = Some((run_len, mult));
-            for &r in &live {
-                let h = &mut heads[r];
+            for h in &mut heads {
                 if h.taken {
-                    h.k += 1;
-                    if let Some(&s) = h.poly.shared.get(h.k) {
-                        h.run.truncate(s as usize);
-                        h.run.extend_from_slice(h.poly.suffix(h.k));
-                        h.common = s as usize;
+                    h.taken = false;
+                    if !h.advance() {
+                        live -= 1;
                     }
                 } else {
                     h.common = h.rel;
                 }
             }
-            live.retain(|&r| heads[r].k < heads[r].poly.len());
         }
         Ok(out.finish())
     }
@@ -505,7 +537,9 @@ impl Poly {
     /// The largest atom key in any term, if any term has a factor.
     fn max_atom_key(&self) -> Option<u32> {
         // Every factor of every run is stored once in some term's own factors.
-        self.factors.iter().map(|f| f.atom_key()).max()
+        // The largest packed factor has the largest atom (the atom is in the high bits).
+        let max = self.factors.iter().map(|f| f.0).max()?;
+        Some(Factor(max).atom_key())
     }
 
     pub fn pow(&self, n: u32) -> Result<Poly, AlgebraError> {
