@@ -7,6 +7,7 @@
 //! normal forms is equality of trigonometric functions.
 
 mod atom;
+mod coefs;
 mod compact;
 mod display;
 mod flat;

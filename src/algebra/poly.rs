@@ -12,6 +12,7 @@ use std::cmp::Ordering;
 
 use super::AlgebraError;
 use super::atom::{Angle, Atom, Factor, Trig};
+use super::coefs::Coefs;
 use super::flat::{Builder, Flat, cmp_from, cmp_monomials, common_prefix, factors_of};
 use super::rational::Rational;
 
@@ -19,18 +20,23 @@ use super::rational::Rational;
 ///
 /// Invariant (kept by every constructor and operation): terms are sorted strictly by
 /// [`cmp_monomials`], every factor run is sorted by atom with positive powers, no
-/// coefficient is zero, and `shared[k]` is exactly the length of the common prefix of
+/// coefficient is zero, and `spans[k].shared` is exactly the length of the common prefix of
 /// term k's run and term k−1's (0 for the first term). The encoding is therefore unique,
 /// so the derived `==` is equality of polynomials, and iteration order is print order.
 #[derive(Clone, PartialEq, Eq, Hash, Default)]
 pub struct Poly {
-    coefs: Vec<Rational>,
-    /// `shared[k]`: how many leading factors term k's run has in common with term k−1's.
-    shared: Vec<u32>,
-    /// `ends[k]`: the end, in `factors`, of the factors term k's run has after the shared
-    /// ones (they start at `ends[k-1]`).
-    ends: Vec<u32>,
+    coefs: Coefs,
+    /// Where each term's run is: see [`Span`].
+    spans: Vec<Span>,
     factors: Vec<Factor>,
+}
+
+/// Where a term's run is stored: its first `shared` factors are those of the previous
+/// term's run, and the rest are `factors[previous end..end]`.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Default)]
+struct Span {
+    shared: u32,
+    end: u32,
 }
 
 /// One term of a [`Poly`], decoded.
@@ -81,8 +87,8 @@ impl<'a> Cursor<'a> {
     /// Moves to the next term: its coefficient, with its run in `self.run`.
     fn advance(&mut self) -> Option<Rational> {
         let k = self.next;
-        let coef = *self.poly.coefs.get(k)?;
-        self.run.truncate(self.poly.shared[k] as usize);
+        let coef = self.poly.coefs.get(k)?;
+        self.run.truncate(self.poly.spans[k].shared as usize);
         append(&mut self.run, self.poly.suffix(k));
         self.next += 1;
         Some(coef)
@@ -122,9 +128,8 @@ impl Encoder {
     fn with_capacity(terms: usize, factors: usize) -> Encoder {
         Encoder {
             poly: Poly {
-                coefs: Vec::with_capacity(terms),
-                shared: Vec::with_capacity(terms),
-                ends: Vec::with_capacity(terms),
+                coefs: Coefs::with_capacity(terms),
+                spans: Vec::with_capacity(terms),
                 factors: Vec::with_capacity(factors),
             },
         }
@@ -132,14 +137,13 @@ impl Encoder {
 
     /// Ends a term whose run shares `shared` factors with the previous term's and goes
     /// on with the factors just pushed onto `self.poly.factors`.
+    #[inline]
     fn close(&mut self, shared: usize, coef: Rational) -> Result<(), AlgebraError> {
         let too_large = |_| AlgebraError::TooLarge;
         let end = u32::try_from(self.poly.factors.len()).map_err(too_large)?;
-        self.poly
-            .shared
-            .push(u32::try_from(shared).map_err(too_large)?);
+        let shared = u32::try_from(shared).map_err(too_large)?;
+        self.poly.spans.push(Span { shared, end });
         self.poly.coefs.push(coef);
-        self.poly.ends.push(end);
         Ok(())
     }
 
@@ -175,8 +179,8 @@ impl Head<'_> {
     /// `false` when there is none.
     fn advance(&mut self) -> bool {
         self.k += 1;
-        match self.poly.shared.get(self.k) {
-            Some(&s) => {
+        match self.poly.spans.get(self.k) {
+            Some(&Span { shared: s, .. }) => {
                 self.run.truncate(s as usize);
                 append(&mut self.run, self.poly.suffix(self.k));
                 self.common = s as usize;
@@ -197,9 +201,8 @@ impl Poly {
             Poly::zero()
         } else {
             Poly {
-                coefs: vec![c],
-                shared: vec![0],
-                ends: vec![0],
+                coefs: Coefs::from_single(c),
+                spans: vec![Span { shared: 0, end: 0 }],
                 factors: Vec::new(),
             }
         }
@@ -221,9 +224,8 @@ impl Poly {
         let factors = factors_of(factors)?;
         let end = u32::try_from(factors.len()).map_err(|_| AlgebraError::TooLarge)?;
         Ok(Poly {
-            coefs: vec![coef],
-            shared: vec![0],
-            ends: vec![end],
+            coefs: Coefs::from_single(coef),
+            spans: vec![Span { shared: 0, end }],
             factors,
         })
     }
@@ -242,8 +244,12 @@ impl Poly {
 
     /// The factors of term k after the ones it shares with term k − 1.
     fn suffix(&self, k: usize) -> &[Factor] {
-        let start = if k == 0 { 0 } else { self.ends[k - 1] as usize };
-        &self.factors[start..self.ends[k] as usize]
+        let start = if k == 0 {
+            0
+        } else {
+            self.spans[k - 1].end as usize
+        };
+        &self.factors[start..self.spans[k].end as usize]
     }
 
     /// Front-codes a canonical flat term list.
@@ -263,7 +269,7 @@ impl Poly {
     /// Every run written out whole.
     fn decode(&self) -> Result<Flat, AlgebraError> {
         let total: usize = (0..self.len())
-            .map(|k| self.shared[k] as usize + self.suffix(k).len())
+            .map(|k| self.spans[k].shared as usize + self.suffix(k).len())
             .sum();
         let mut out = Builder::with_capacity(self.len(), total);
         let mut cursor = Cursor::new(self);
@@ -288,11 +294,20 @@ impl Poly {
 
     /// `Some(c)` when the polynomial is the constant `c` (zero included).
     pub fn as_constant(&self) -> Option<Rational> {
-        match self.coefs.as_slice() {
-            [] => Some(Rational::ZERO),
-            [c] if self.factors.is_empty() => Some(*c),
+        match self.coefs.len() {
+            0 => Some(Rational::ZERO),
+            1 if self.factors.is_empty() => Some(self.first_coef()),
             _ => None,
         }
+    }
+
+    /// The coefficient of term k.
+    fn coef(&self, k: usize) -> Rational {
+        self.coefs.get(k).unwrap_or(Rational::ZERO)
+    }
+
+    fn first_coef(&self) -> Rational {
+        self.coef(0)
     }
 
     /// Terms in print order.
@@ -341,15 +356,13 @@ impl Poly {
         if k.is_zero() {
             return Ok(Poly::zero());
         }
-        let coefs = self
-            .coefs
-            .iter()
-            .map(|c| c.checked_mul(k))
-            .collect::<Result<_, _>>()?;
+        let mut coefs = Coefs::with_capacity(self.len());
+        for c in self.coefs.iter() {
+            coefs.push(c.checked_mul(k)?);
+        }
         Ok(Poly {
             coefs,
-            shared: self.shared.clone(),
-            ends: self.ends.clone(),
+            spans: self.spans.clone(),
             factors: self.factors.clone(),
         })
     }
@@ -377,7 +390,7 @@ impl Poly {
                 continue;
             }
             if m.len() == 1 {
-                streams.push((p, m.suffix(0), m.coefs[0]));
+                streams.push((p, m.suffix(0), m.first_coef()));
             } else {
                 rest = rest.add(&p.mul(m)?)?;
             }
@@ -495,7 +508,7 @@ impl Poly {
             let mut coef = Rational::ZERO;
             for h in &heads {
                 if h.taken {
-                    coef = coef.checked_add(h.poly.coefs[h.k].checked_mul(h.coef)?)?;
+                    coef = coef.checked_add(h.poly.coef(h.k).checked_mul(h.coef)?)?;
                 }
             }
             let (run_len, mult) = (heads[best].run.len(), heads[best].mult);
@@ -538,7 +551,10 @@ impl Poly {
     fn max_atom_key(&self) -> Option<u32> {
         // Every factor of every run is stored once in some term's own factors.
         // The largest packed factor has the largest atom (the atom is in the high bits).
-        let max = self.factors.iter().map(|f| f.0).max()?;
+        if self.factors.is_empty() {
+            return None;
+        }
+        let max = self.factors.iter().fold(0, |m, f| m.max(f.0));
         Some(Factor(max).atom_key())
     }
 
@@ -780,7 +796,7 @@ mod tests {
             assert_eq!(rebuilt, a);
             for k in 1..a.len() {
                 assert_eq!(
-                    a.shared[k] as usize,
+                    a.spans[k].shared as usize,
                     common_prefix(&terms[k - 1].factors, &terms[k].factors)
                 );
             }
