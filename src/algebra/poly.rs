@@ -301,6 +301,16 @@ impl Poly {
         }
     }
 
+    /// `Some(atom)` when the polynomial is that one atom (coefficient 1, power 1).
+    pub fn as_atom(&self) -> Option<Atom> {
+        match self.factors.as_slice() {
+            [f] if self.len() == 1 && f.pow() == 1 && self.first_coef() == Rational::ONE => {
+                Some(f.atom())
+            }
+            _ => None,
+        }
+    }
+
     /// The coefficient of term k.
     fn coef(&self, k: usize) -> Rational {
         self.coefs.get(k).unwrap_or(Rational::ZERO)

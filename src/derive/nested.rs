@@ -80,12 +80,9 @@ fn entry(p: &Poly) -> Result<Entry, AlgebraError> {
             return Err(AlgebraError::CoefficientOverflow);
         });
     }
-    match p.terms().next().map(|t| t.factors().collect::<Vec<_>>()) {
-        Some(f) if p.len() == 1 && f.len() == 1 && f[0].1 == 1 => match f[0].0 {
-            Atom::Trig(t, angle) => Ok(Entry::Op(Operand::Trig(t, angle))),
-            Atom::Rate(j) => Ok(Entry::Op(Operand::Rate(j))),
-            Atom::Accel(_) | Atom::Inertia(..) => Err(AlgebraError::CoefficientOverflow),
-        },
+    match p.as_atom() {
+        Some(Atom::Trig(t, angle)) => Ok(Entry::Op(Operand::Trig(t, angle))),
+        Some(Atom::Rate(j)) => Ok(Entry::Op(Operand::Rate(j))),
         _ => Err(AlgebraError::CoefficientOverflow),
     }
 }
