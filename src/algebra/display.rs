@@ -12,6 +12,31 @@ const SUPERSCRIPTS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', 
 /// The Unicode minus sign used in text output (the parser also takes `-`).
 pub const MINUS: char = '−';
 
+/// Writes `n` in decimal, each digit spelled by `digit` (plain or subscript), with no
+/// allocation: the text of a long chain has tens of millions of indices.
+fn write_digits(out: &mut impl Write, n: u32, digit: impl Fn(u8) -> char) -> fmt::Result {
+    let mut buf = [0u8; 10];
+    let mut at = buf.len();
+    let mut n = n;
+    loop {
+        at -= 1;
+        buf[at] = (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    buf[at..].iter().try_for_each(|&d| out.write_char(digit(d)))
+}
+
+fn write_plain(out: &mut impl Write, n: u32) -> fmt::Result {
+    write_digits(out, n, |d| char::from(b'0' + d))
+}
+
+fn write_subscript(out: &mut impl Write, n: u32) -> fmt::Result {
+    write_digits(out, n, |d| SUBSCRIPTS[usize::from(d)])
+}
+
 pub fn subscript(n: u32) -> String {
     n.to_string()
         .bytes()
@@ -155,9 +180,13 @@ pub fn write_factor(
     };
     match (factor, notation.syntax()) {
         (FactorView::Atom(Atom::Rate(j)), Syntax::Unicode) => {
-            write!(out, "{}{}", if q { "q̇" } else { "Θ̇" }, subscript(j))
+            out.write_str(if q { "q̇" } else { "Θ̇" })?;
+            write_subscript(out, j)
         }
-        (FactorView::Atom(Atom::Rate(j)), Syntax::Ascii) => write!(out, "dtheta{j}"),
+        (FactorView::Atom(Atom::Rate(j)), Syntax::Ascii) => {
+            out.write_str("dtheta")?;
+            write_plain(out, j)
+        }
         (FactorView::Atom(Atom::Accel(j)), Syntax::Unicode) => {
             write!(out, "{}{}", if q { "q̈" } else { "Θ̈" }, subscript(j))
         }
@@ -184,8 +213,14 @@ pub fn write_factor(
             )
         }
         (FactorView::Atom(Atom::Trig(t, angle)), syntax) => match (angle, syntax) {
-            (Angle::Theta(j), Syntax::Unicode) => write!(out, "{}{}", letter(t), subscript(j)),
-            (Angle::Theta(j), Syntax::Ascii) => write!(out, "{}{j}", letter(t)),
+            (Angle::Theta(j), Syntax::Unicode) => {
+                out.write_char(letter(t))?;
+                write_subscript(out, j)
+            }
+            (Angle::Theta(j), Syntax::Ascii) => {
+                out.write_char(letter(t))?;
+                write_plain(out, j)
+            }
             (Angle::Theta(j), Syntax::Latex) => write!(out, "{}_{{{j}}}", letter(t)),
             (Angle::Alpha(j), Syntax::Unicode) => write!(out, "{}α{}", letter(t), subscript(j)),
             (Angle::Alpha(j), Syntax::Ascii) => write!(out, "{}alpha{j}", letter(t)),
@@ -234,12 +269,16 @@ pub fn write_atom(
 }
 
 /// Writes a sum of terms `coef · Π factor^pow` in `notation`; `0` when there are none.
-pub fn write_terms<'f>(
+pub fn write_terms<'f, F>(
     f: &mut impl Write,
-    terms: impl Iterator<Item = (Rational, Vec<(FactorView<'f>, u32)>)>,
+    terms: impl Iterator<Item = (Rational, F)>,
     notation: Notation,
     symbols: &Symbols,
-) -> fmt::Result {
+) -> fmt::Result
+where
+    F: IntoIterator<Item = (FactorView<'f>, u32)>,
+    F::IntoIter: ExactSizeIterator,
+{
     let syntax = notation.syntax();
     let minus = if syntax == Syntax::Unicode {
         MINUS
@@ -256,9 +295,10 @@ pub fn write_terms<'f>(
             (_, true) => write!(f, " {minus} ")?,
             (_, false) => f.write_str(" + ")?,
         }
+        let factors = factors.into_iter();
         let magnitude = (coef.numer().unsigned_abs(), coef.denom());
         let mut first = true;
-        if magnitude != (1, 1) || factors.is_empty() {
+        if magnitude != (1, 1) || factors.len() == 0 {
             match (magnitude.1, syntax) {
                 (1, _) => write!(f, "{}", magnitude.0)?,
                 (d, Syntax::Latex) => write!(f, "\\frac{{{}}}{{{d}}}", magnitude.0)?,
@@ -294,7 +334,7 @@ impl fmt::Display for Display<'_> {
             self.poly.terms().map(|t| {
                 (
                     t.coef(),
-                    t.factors().map(|(a, p)| (FactorView::Atom(a), p)).collect(),
+                    t.into_factors().map(|(a, p)| (FactorView::Atom(a), p)),
                 )
             }),
             self.notation,

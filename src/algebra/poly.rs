@@ -56,6 +56,11 @@ impl Term {
         self.factors.iter().map(|f| (f.atom(), f.pow()))
     }
 
+    /// The factors `(atom, power)` in print order, owned.
+    pub fn into_factors(self) -> impl ExactSizeIterator<Item = (Atom, u32)> {
+        self.factors.into_iter().map(|f| (f.atom(), f.pow()))
+    }
+
     pub fn is_constant(&self) -> bool {
         self.factors.is_empty()
     }

@@ -1,7 +1,7 @@
 //! The `json` renderer: a stable schema (see README), the only place that knows serde's output types.
 
 use serde::Serialize;
-use serde::ser::SerializeMap;
+use serde::ser::{SerializeMap, SerializeSeq, SerializeStruct};
 
 use super::{Report, Shown};
 use crate::algebra::{Angle, Atom, FactorView, Notation, Poly, Trig};
@@ -20,10 +20,10 @@ struct Document<'a> {
     symbols: Vec<&'a str>,
     compact: bool,
     #[serde(skip_serializing_if = "Option::is_none")]
-    omega: Option<Vec<LinkOmega>>,
+    omega: Option<Vec<LinkOmega<'a>>>,
     /// With `--acceleration`: ε = dω/dt, in the same shape as `omega`.
     #[serde(skip_serializing_if = "Option::is_none")]
-    epsilon: Option<Vec<LinkOmega>>,
+    epsilon: Option<Vec<LinkOmega<'a>>>,
 }
 
 #[derive(Serialize)]
@@ -56,25 +56,58 @@ impl Serialize for Ordered {
     }
 }
 
-#[derive(Serialize, Clone)]
-struct LinkOmega {
+#[derive(Serialize)]
+struct LinkOmega<'a> {
     link: usize,
-    components: Vec<Expr>,
+    components: Vec<Expr<'a>>,
 }
 
-#[derive(Serialize, Clone)]
-struct Expr {
-    text: String,
-    terms: Vec<TermJson>,
+/// EXPR of the schema: the Unicode text and the terms of one component. The terms are
+/// serialized as they are read, so a long chain's expansion is never held twice.
+struct Expr<'a> {
+    shown: Shown<'a>,
+    mech: &'a Mechanism,
 }
 
-#[derive(Serialize, Clone)]
+impl Serialize for Expr<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut expr = s.serialize_struct("Expr", 2)?;
+        expr.serialize_field(
+            "text",
+            &self.shown.text(Notation::Unicode, self.mech.symbols()),
+        )?;
+        expr.serialize_field("terms", &TermsJson(self))?;
+        expr.end()
+    }
+}
+
+/// The `terms` array of an [`Expr`].
+struct TermsJson<'e, 'a>(&'e Expr<'a>);
+
+impl Serialize for TermsJson<'_, '_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let Expr { shown, mech } = self.0;
+        let mut terms = s.serialize_seq(Some(shown.len()))?;
+        for (coef, factors) in shown.iter_terms() {
+            terms.serialize_element(&TermJson {
+                coef: coef.to_string(),
+                factors: factors
+                    .into_iter()
+                    .map(|(factor, pow)| factor_json(factor, pow, mech))
+                    .collect(),
+            })?;
+        }
+        terms.end()
+    }
+}
+
+#[derive(Serialize)]
 struct TermJson {
     coef: String,
     factors: Vec<FactorJson>,
 }
 
-#[derive(Serialize, Clone)]
+#[derive(Serialize)]
 #[serde(untagged)]
 enum FactorJson {
     Rate {
@@ -111,46 +144,38 @@ fn arg_name(factor: &FactorView<'_>, mech: &Mechanism) -> String {
     }
 }
 
-fn expr(shown: &Shown<'_>, mech: &Mechanism) -> Expr {
+fn factor_json(factor: FactorView<'_>, pow: u32, mech: &Mechanism) -> FactorJson {
+    match factor {
+        FactorView::Atom(Atom::Rate(j)) => FactorJson::Rate {
+            func: "rate",
+            joint: j,
+            pow,
+        },
+        FactorView::Atom(Atom::Accel(j)) => FactorJson::Rate {
+            func: "accel",
+            joint: j,
+            pow,
+        },
+        FactorView::Atom(Atom::Inertia(j, c)) => FactorJson::Trig {
+            func: "inertia",
+            arg: format!("I{}{j}", c.axes()),
+            pow,
+        },
+        FactorView::Atom(Atom::Trig(t, _)) | FactorView::ThetaSum(t, _) => FactorJson::Trig {
+            func: match t {
+                Trig::Sin => "sin",
+                Trig::Cos => "cos",
+            },
+            arg: arg_name(&factor, mech),
+            pow,
+        },
+    }
+}
+
+fn expr<'a>(p: &'a Poly, compact: bool, mech: &'a Mechanism) -> Expr<'a> {
     Expr {
-        text: shown.text(Notation::Unicode, mech.symbols()),
-        terms: shown
-            .terms()
-            .into_iter()
-            .map(|(coef, factors)| TermJson {
-                coef: coef.to_string(),
-                factors: factors
-                    .into_iter()
-                    .map(|(factor, pow)| match factor {
-                        FactorView::Atom(Atom::Rate(j)) => FactorJson::Rate {
-                            func: "rate",
-                            joint: j,
-                            pow,
-                        },
-                        FactorView::Atom(Atom::Accel(j)) => FactorJson::Rate {
-                            func: "accel",
-                            joint: j,
-                            pow,
-                        },
-                        FactorView::Atom(Atom::Inertia(j, c)) => FactorJson::Trig {
-                            func: "inertia",
-                            arg: format!("I{}{j}", c.axes()),
-                            pow,
-                        },
-                        FactorView::Atom(Atom::Trig(t, _)) | FactorView::ThetaSum(t, _) => {
-                            FactorJson::Trig {
-                                func: match t {
-                                    Trig::Sin => "sin",
-                                    Trig::Cos => "cos",
-                                },
-                                arg: arg_name(&factor, mech),
-                                pow,
-                            }
-                        }
-                    })
-                    .collect(),
-            })
-            .collect(),
+        shown: Shown::of(p, compact),
+        mech,
     }
 }
 
@@ -174,12 +199,20 @@ pub fn render(report: &Report<'_>) -> String {
         .collect();
     let vectors: Vec<LinkOmega> = report
         .shown()
-        .iter()
-        .map(|(i, omega)| LinkOmega {
-            link: *i,
-            components: omega.iter().map(|c| expr(c, mech)).collect(),
+        .into_iter()
+        .map(|(link, omega)| LinkOmega {
+            link,
+            components: omega
+                .into_iter()
+                .map(|shown| Expr { shown, mech })
+                .collect(),
         })
         .collect();
+    let (omega, epsilon) = if report.acceleration {
+        (None, Some(vectors))
+    } else {
+        (Some(vectors), None)
+    };
     let doc = Document {
         dhomega: SCHEMA_VERSION,
         mechanism: MechanismInfo::of(mech),
@@ -188,8 +221,8 @@ pub fn render(report: &Report<'_>) -> String {
         constants: Ordered(constants),
         symbols: mech.symbols().iter().collect(),
         compact: report.style.compact,
-        omega: (!report.acceleration).then(|| vectors.clone()),
-        epsilon: report.acceleration.then_some(vectors),
+        omega,
+        epsilon,
     };
     let mut out = serde_json::to_string_pretty(&doc)
         .expect("the document holds only strings, numbers and arrays");
@@ -274,9 +307,9 @@ pub fn ops_json(report: &super::OpsReport<'_>) -> String {
 }
 
 #[derive(Serialize)]
-struct JacobianJson {
+struct JacobianJson<'a> {
     link: usize,
-    rows: Vec<Vec<Expr>>,
+    rows: Vec<Vec<Expr<'a>>>,
 }
 
 #[derive(Serialize)]
@@ -286,7 +319,7 @@ struct JacobianDocument<'a> {
     frame: &'static str,
     method: &'static str,
     compact: bool,
-    jacobian: Vec<JacobianJson>,
+    jacobian: Vec<JacobianJson<'a>>,
 }
 
 /// `derive --jacobian --format json`: rows of EXPR, one entry per joint.
@@ -306,7 +339,7 @@ pub fn jacobian(report: &Report<'_>, jacobians: &super::Jacobians) -> String {
                     .iter()
                     .map(|row| {
                         row.iter()
-                            .map(|p| expr(&Shown::of(p, report.style.compact), mech))
+                            .map(|p| expr(p, report.style.compact, mech))
                             .collect()
                     })
                     .collect(),
@@ -320,10 +353,10 @@ pub fn jacobian(report: &Report<'_>, jacobians: &super::Jacobians) -> String {
 }
 
 #[derive(Serialize)]
-struct MassEntry {
+struct MassEntry<'a> {
     row: usize,
     col: usize,
-    expr: Expr,
+    expr: Expr<'a>,
 }
 
 #[derive(Serialize)]
@@ -332,7 +365,7 @@ struct EnergyDocument<'a> {
     mechanism: MechanismInfo<'a>,
     compact: bool,
     /// T_rot = ½ Σ_jk M_jk Θ̇_j Θ̇_k; the entries j ≤ k of the symmetric M, zeros left out.
-    mass_matrix: Vec<MassEntry>,
+    mass_matrix: Vec<MassEntry<'a>>,
 }
 
 /// `derive --energy --format json`.
@@ -345,7 +378,7 @@ pub fn energy(report: &Report<'_>, m: &[Vec<Poly>]) -> String {
                 entries.push(MassEntry {
                     row: j + 1,
                     col: k + 1,
-                    expr: expr(&Shown::of(p, report.style.compact), mech),
+                    expr: expr(p, report.style.compact, mech),
                 });
             }
         }

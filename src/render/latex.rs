@@ -16,8 +16,7 @@ const ROW_FORM_TERMS: usize = 6;
 /// Each term of a component as (negative, LaTeX of its magnitude).
 fn term_strings(shown: &Shown<'_>, notation: Notation, symbols: &Symbols) -> Vec<(bool, String)> {
     shown
-        .terms()
-        .into_iter()
+        .iter_terms()
         .map(|(coef, factors)| {
             let mut s = String::new();
             let magnitude = coef.abs().unwrap_or(coef);

@@ -9,6 +9,7 @@ mod ops;
 mod steps;
 mod text;
 
+use std::fmt;
 use std::ops::RangeInclusive;
 
 use crate::algebra::{
@@ -80,6 +81,9 @@ impl Default for Style {
     }
 }
 
+/// A printed term: its coefficient, and its factors with powers.
+pub type ShownTerm<'a> = (Rational, Vec<(FactorView<'a>, u32)>);
+
 /// One component as printed: the polynomial itself, or its compact form.
 pub enum Shown<'a> {
     Plain(&'a Poly),
@@ -110,26 +114,69 @@ impl<'a> Shown<'a> {
         self.len() == 0
     }
 
-    /// The terms as (coefficient, factors with powers), in print order.
-    pub fn terms(&self) -> Vec<(Rational, Vec<(FactorView<'_>, u32)>)> {
+    /// The terms as (coefficient, factors with powers), in print order, one at a time.
+    pub fn iter_terms(&self) -> Box<dyn Iterator<Item = ShownTerm<'_>> + '_> {
         match self {
-            Shown::Plain(p) => p
-                .terms()
-                .map(|t| {
-                    (
-                        t.coef(),
-                        t.factors().map(|(a, k)| (FactorView::Atom(a), k)).collect(),
-                    )
+            Shown::Plain(p) => Box::new(p.terms().map(|t| {
+                let coef = t.coef();
+                (
+                    coef,
+                    t.into_factors()
+                        .map(|(a, k)| (FactorView::Atom(a), k))
+                        .collect(),
+                )
+            })),
+            Shown::Compact(c) => Box::new(c.terms().iter().map(|t| (t.coef, t.factors()))),
+        }
+    }
+
+    /// The joints of the first angle sum the compact form printed, if any.
+    pub fn first_angle_sum(&self) -> Option<Vec<(u32, i8)>> {
+        match self {
+            // A plain polynomial holds atoms only.
+            Shown::Plain(_) => None,
+            Shown::Compact(c) => c.terms().iter().find_map(|t| {
+                t.factors().into_iter().find_map(|(f, _)| match f {
+                    FactorView::ThetaSum(_, parts) => Some(parts.to_vec()),
+                    FactorView::Atom(_) => None,
                 })
-                .collect(),
-            Shown::Compact(c) => c.terms().iter().map(|t| (t.coef, t.factors())).collect(),
+            }),
         }
     }
 
     pub fn text(&self, notation: Notation, symbols: &Symbols) -> String {
         let mut out = String::new();
-        let _ = write_terms(&mut out, self.terms().into_iter(), notation, symbols);
+        let _ = self.write(&mut out, notation, symbols);
         out
+    }
+
+    /// Writes the terms in `notation`, one at a time.
+    pub fn write(
+        &self,
+        out: &mut impl fmt::Write,
+        notation: Notation,
+        symbols: &Symbols,
+    ) -> fmt::Result {
+        match self {
+            Shown::Plain(p) => write_terms(
+                out,
+                p.terms().map(|t| {
+                    let coef = t.coef();
+                    (
+                        coef,
+                        t.into_factors().map(|(a, k)| (FactorView::Atom(a), k)),
+                    )
+                }),
+                notation,
+                symbols,
+            ),
+            Shown::Compact(c) => write_terms(
+                out,
+                c.terms().iter().map(|t| (t.coef, t.factors())),
+                notation,
+                symbols,
+            ),
+        }
     }
 }
 
@@ -201,21 +248,6 @@ impl Report<'_> {
                 (
                     i,
                     omega.each_ref().map(|p| Shown::of(p, self.style.compact)),
-                )
-            })
-            .collect()
-    }
-
-    /// The printed components of every selected link in `notation`.
-    pub fn components(&self, notation: Notation) -> Vec<(usize, Vec<String>)> {
-        self.shown()
-            .into_iter()
-            .map(|(i, w)| {
-                (
-                    i,
-                    w.iter()
-                        .map(|c| c.text(notation, self.mechanism.symbols()))
-                        .collect(),
                 )
             })
             .collect()

@@ -2,7 +2,7 @@
 
 use std::fmt::Write;
 
-use super::{Frame, Report};
+use super::{Frame, Report, Shown};
 use crate::algebra::{MINUS, Notation, Syntax, greek_name, latex_name, subscript};
 use crate::derive::Method;
 use crate::mechanism::{AngleUnit, AngleValue, Convention, JointKind, Mechanism, Written};
@@ -321,14 +321,10 @@ pub fn report_legend(report: &Report<'_>, notation: Notation) -> Vec<String> {
         );
     }
     let shown = report.shown();
-    let example = shown.iter().flat_map(|(_, w)| w.iter()).find_map(|c| {
-        c.terms().into_iter().find_map(|(_, factors)| {
-            factors.into_iter().find_map(|(f, _)| match f {
-                crate::algebra::FactorView::ThetaSum(_, parts) => Some(parts.to_vec()),
-                _ => None,
-            })
-        })
-    });
+    let example = shown
+        .iter()
+        .flat_map(|(_, w)| w.iter())
+        .find_map(Shown::first_angle_sum);
     if let Some(parts) = example.filter(|_| notation.syntax() != Syntax::Ascii) {
         let symbols = report.mechanism.symbols();
         let show = |t: crate::algebra::Trig| {
@@ -420,13 +416,17 @@ pub fn render(report: &Report<'_>, notation: Notation) -> String {
         derivation(report, notation.syntax())
     );
     out.push('\n');
-    for (i, components) in report.components(notation) {
-        let _ = writeln!(
-            out,
-            "{} = [{}]",
-            report.label(i, notation),
-            components.join(", ")
-        );
+    // Each component is written straight into the output: no string per component.
+    let symbols = mech.symbols();
+    for (i, components) in report.shown() {
+        let _ = write!(out, "{} = [", report.label(i, notation));
+        for (n, c) in components.iter().enumerate() {
+            if n > 0 {
+                out.push_str(", ");
+            }
+            let _ = c.write(&mut out, notation, symbols);
+        }
+        out.push_str("]\n");
     }
     out.push('\n');
     for (n, line) in report_legend(report, notation).iter().enumerate() {
