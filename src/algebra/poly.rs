@@ -819,6 +819,36 @@ mod tests {
     }
 
     #[test]
+    fn equal_polynomials_are_equal_whatever_their_coefficients_went_through() {
+        let mut rng = Lcg(3);
+        let big = Rational::int(i64::from(i32::MAX) + 1);
+        let half = Rational::new(1, 2).unwrap();
+        for _ in 0..200 {
+            let a = random_poly(&mut rng, 3, 20);
+            // Through rational and wide coefficients and back: the same encoding.
+            assert_eq!(a.scale(half).unwrap().scale(Rational::int(2)).unwrap(), a);
+            let wide = a.scale(big).unwrap();
+            assert_eq!(
+                wide.scale(Rational::new(1, i64::from(i32::MAX) + 1).unwrap())
+                    .unwrap(),
+                a
+            );
+            assert_eq!(wide.sub(&wide).unwrap(), Poly::zero());
+            // A sum that passes through a wide coefficient and comes back.
+            let back = a.add(&wide).unwrap().sub(&wide).unwrap();
+            assert_eq!(back, a);
+            if !a.is_zero() {
+                assert_ne!(wide, a);
+                let first = wide.terms().next().map(|t| t.coef());
+                assert_eq!(
+                    first,
+                    a.terms().next().map(|t| t.coef().checked_mul(big).unwrap())
+                );
+            }
+        }
+    }
+
+    #[test]
     fn the_front_coded_merge_equals_multiplying_and_adding() {
         let mut rng = Lcg(11);
         // Multipliers over rows after the streams' rows, constants included, some repeated
