@@ -595,7 +595,8 @@ impl Poly {
         {
             return Ok(self.clone());
         }
-        let mut acc = Poly::zero();
+        // Every term's expansion goes into one raw list, sorted and combined once.
+        let mut raw = Builder::with_capacity(self.len(), self.factors.len());
         for t in self.terms() {
             let mut kept = Vec::with_capacity(t.factors.len());
             let mut expansions = Vec::new();
@@ -617,9 +618,12 @@ impl Poly {
                     Poly::one().sub(&Poly::monomial(Rational::ONE, &[(Atom::sin(angle), 2)])?)?;
                 term = term.mul(&one_minus_sin2.pow(k)?)?;
             }
-            acc = acc.add(&term)?;
+            let mut cursor = Cursor::new(&term);
+            while let Some(coef) = cursor.advance() {
+                raw.push(&cursor.run, coef)?;
+            }
         }
-        Ok(acc)
+        Poly::encode(&raw.finish().canonical()?)
     }
 
     /// d/dt by the chain rule: d Θ̇_j/dt = Θ̈_j, d sin θ/dt = cos θ · θ̇ and d cos θ/dt =
@@ -673,12 +677,17 @@ impl Poly {
 
     /// The value at a point given by `value(atom)`.
     pub fn eval(&self, mut value: impl FnMut(Atom) -> f64) -> f64 {
-        let mut cursor = Cursor::new(self);
+        // prefix[i]: the product of the first i factors of the current run, so a term
+        // costs only the factors it does not share with the term before.
+        let mut prefix: Vec<f64> = vec![1.0];
         let mut sum = 0.0;
-        while let Some(coef) = cursor.advance() {
-            sum += cursor.run.iter().fold(coef.to_f64(), |acc, f| {
-                acc * value(f.atom()).powi(f.pow() as i32)
-            });
+        for k in 0..self.len() {
+            prefix.truncate(self.spans[k].shared as usize + 1);
+            for f in self.suffix(k) {
+                let last = prefix.last().copied().unwrap_or(1.0);
+                prefix.push(last * value(f.atom()).powi(f.pow() as i32));
+            }
+            sum += self.coef(k).to_f64() * prefix.last().copied().unwrap_or(1.0);
         }
         sum
     }
