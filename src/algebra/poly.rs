@@ -19,8 +19,8 @@ use super::rational::Rational;
 /// A polynomial over the atoms with exact rational coefficients.
 ///
 /// Invariant (kept by every constructor and operation): terms are sorted strictly by
-/// [`cmp_monomials`], every factor run is sorted by atom with positive powers, no
-/// coefficient is zero, and `spans[k].shared` is exactly the length of the common prefix of
+/// the monomial order (`cmp_monomials`), every factor run is sorted by atom with positive
+/// powers, no coefficient is zero, and `spans[k].shared` is exactly the length of the common prefix of
 /// term k's run and term k−1's (0 for the first term). The encoding is therefore unique,
 /// so the derived `==` is equality of polynomials, and iteration order is print order.
 #[derive(Clone, PartialEq, Eq, Hash, Default)]

@@ -67,7 +67,7 @@ pub enum AngleErrorKind {
     OutOfRange,
     /// `pi`, `deg` and `rad` cannot name a symbol.
     ReservedWord(String),
-    /// A symbol name longer than [`MAX_SYMBOL_LEN`] characters.
+    /// A symbol name longer than `MAX_SYMBOL_LEN` (64) characters.
     NameTooLong(usize),
 }
 
