@@ -20,9 +20,10 @@ use super::rational::Rational;
 ///
 /// Invariant (kept by every constructor and operation): terms are sorted strictly by
 /// the monomial order (`cmp_monomials`), every factor run is sorted by atom with positive
-/// powers, no coefficient is zero, and `spans[k].shared` is exactly the length of the common prefix of
-/// term k's run and term k−1's (0 for the first term). The encoding is therefore unique,
-/// so the derived `==` is equality of polynomials, and iteration order is print order.
+/// powers, no coefficient is zero, `spans[k].shared` is exactly the length of the common
+/// prefix of term k's run and term k−1's (0 for the first term), and the coefficients
+/// are 32-bit exactly when all of them fit. The encoding is therefore unique, so the
+/// derived `==` is equality of polynomials, and iteration order is print order.
 #[derive(Clone, PartialEq, Eq, Hash, Default)]
 pub struct Poly {
     coefs: Coefs,
@@ -66,8 +67,8 @@ impl Term {
     }
 }
 
-/// `dst.extend_from_slice(src)` for the few factors a term stores: element by element,
-/// which beats a call to `memmove` at these lengths.
+/// `dst.extend_from_slice(src)` for the few factors a term stores, as an iterator extend
+/// that the compiler inlines: at these lengths a call to `memmove` costs more than the copy.
 #[inline]
 fn append(dst: &mut Vec<Factor>, src: &[Factor]) {
     dst.extend(src.iter().copied());
