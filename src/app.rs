@@ -334,6 +334,65 @@ impl Default for DeriveOptions {
 
 /// Runs `derive` on a loaded mechanism and returns the whole output.
 pub fn derive(mech: &Mechanism, options: &DeriveOptions) -> Result<String, Error> {
+    derive_output(mech, options).map(Output::into_string)
+}
+
+/// What `derive` prints. A closed form stays polynomials until it is written, and is
+/// printed straight into the writer: a long chain's expansion is never held as text.
+pub enum Output<'m> {
+    Text(String),
+    Closed(ClosedForm<'m>),
+}
+
+/// The derived vectors of a closed-form `derive`, with what it takes to print them.
+pub struct ClosedForm<'m> {
+    mechanism: &'m Mechanism,
+    omegas: Vec<derive::Vec3>,
+    links: RangeInclusive<usize>,
+    frame: Frame,
+    method: Method,
+    style: Style,
+    acceleration: bool,
+    format: Format,
+}
+
+impl ClosedForm<'_> {
+    fn report(&self) -> Report<'_> {
+        Report {
+            mechanism: self.mechanism,
+            omegas: &self.omegas,
+            links: self.links.clone(),
+            frame: self.frame,
+            method: self.method,
+            style: self.style,
+            acceleration: self.acceleration,
+        }
+    }
+}
+
+impl Output<'_> {
+    /// Writes the whole output to `out`.
+    pub fn write_to(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        match self {
+            Output::Text(text) => out.write_all(text.as_bytes()),
+            Output::Closed(closed) => render::render_to(closed.format, &closed.report(), out),
+        }
+    }
+
+    pub fn into_string(self) -> String {
+        match self {
+            Output::Text(text) => text,
+            Output::Closed(closed) => render::render(closed.format, &closed.report()),
+        }
+    }
+}
+
+/// `dhomega derive`: everything is derived before anything is printed, so an error
+/// never leaves half an answer behind.
+pub fn derive_output<'m>(
+    mech: &'m Mechanism,
+    options: &DeriveOptions,
+) -> Result<Output<'m>, Error> {
     let links = match &options.links {
         Some(spec) => parse_links(spec, mech.len()).map_err(Error::Links)?,
         None => 1..=mech.len(),
@@ -356,6 +415,7 @@ pub fn derive(mech: &Mechanism, options: &DeriveOptions) -> Result<String, Error
             .filter(|s| links.contains(&s.link))
             .collect();
         return render::render_steps(options.format, mech, &shown, options.style)
+            .map(Output::Text)
             .ok_or(Error::Conflict("--steps has no form in this format"));
     }
     if options.nested {
@@ -375,9 +435,11 @@ pub fn derive(mech: &Mechanism, options: &DeriveOptions) -> Result<String, Error
             style: options.style,
             acceleration: false,
         };
-        return render::render_nested(options.format, &report, &program).ok_or(Error::Conflict(
-            "--form nested is printed as text, ascii, latex or markdown",
-        ));
+        return render::render_nested(options.format, &report, &program)
+            .map(Output::Text)
+            .ok_or(Error::Conflict(
+                "--form nested is printed as text, ascii, latex or markdown",
+            ));
     }
     let started = std::time::Instant::now();
     let omegas = match options.frame {
@@ -434,16 +496,33 @@ pub fn derive(mech: &Mechanism, options: &DeriveOptions) -> Result<String, Error
             style: options.style,
             acceleration: false,
         };
-        return Ok(render::render_energy(options.format, &report, &m));
+        return Ok(Output::Text(render::render_energy(
+            options.format,
+            &report,
+            &m,
+        )));
     }
     if options.jacobian {
         let jacobians = links
             .map(|i| Ok((i, derive::jacobian(&omegas[i - 1], mech.len())?)))
             .collect::<Result<Vec<_>, DeriveError>>()
             .map_err(Error::Derive)?;
-        return Ok(render::render_jacobian(options.format, &report, &jacobians));
+        return Ok(Output::Text(render::render_jacobian(
+            options.format,
+            &report,
+            &jacobians,
+        )));
     }
-    Ok(render::render(options.format, &report))
+    Ok(Output::Closed(ClosedForm {
+        mechanism: mech,
+        omegas,
+        links,
+        frame: options.frame,
+        method: options.method,
+        style: options.style,
+        acceleration: options.acceleration,
+        format: options.format,
+    }))
 }
 
 /// Options of `dhomega eval`: comma-separated joint values and rates, and symbol values.
@@ -703,6 +782,14 @@ pub fn verify(mech: &Mechanism, options: VerifyOptions) -> Result<(String, bool)
 /// Writes `contents` to `path` atomically: a temporary file beside it, then a rename,
 /// so that a failure leaves any existing file untouched and no partial file behind.
 pub fn write_atomically(path: &str, contents: &str) -> Result<(), Error> {
+    write_atomically_with(path, |w| w.write_all(contents.as_bytes()))
+}
+
+/// [`write_atomically`] of whatever `write` writes, through a buffer.
+pub fn write_atomically_with(
+    path: &str,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), Error> {
     let write_error = |error| Error::Write {
         path: path.to_owned(),
         error,
@@ -722,7 +809,11 @@ pub fn write_atomically(path: &str, contents: &str) -> Result<(), Error> {
         return std::fs::OpenOptions::new()
             .write(true)
             .open(&target)
-            .and_then(|mut f| f.write_all(contents.as_bytes()))
+            .and_then(|f| {
+                let mut out = std::io::BufWriter::new(f);
+                write(&mut out)?;
+                out.flush()
+            })
             .map_err(write_error);
     }
     let dir = match target.parent() {
@@ -741,8 +832,9 @@ pub fn write_atomically(path: &str, contents: &str) -> Result<(), Error> {
         .into_owned();
     let temp = dir.join(format!(".{file_name}.dhomega-{}.tmp", std::process::id()));
     let result = (|| {
-        let mut file = std::fs::File::create(&temp)?;
-        file.write_all(contents.as_bytes())?;
+        let mut out = std::io::BufWriter::new(std::fs::File::create(&temp)?);
+        write(&mut out)?;
+        let file = out.into_inner().map_err(|e| e.into_error())?;
         file.sync_all()?;
         std::fs::rename(&temp, &target)
     })();

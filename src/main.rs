@@ -295,7 +295,7 @@ fn run(cli: Cli) -> Result<ExitCode, app::Error> {
                 ));
             }
             let mech = app::load_mechanism(&file)?;
-            let text = app::derive(
+            let derived = app::derive_output(
                 &mech,
                 &DeriveOptions {
                     format: format.into(),
@@ -323,7 +323,7 @@ fn run(cli: Cli) -> Result<ExitCode, app::Error> {
                     },
                 },
             )?;
-            emit(&text, output.as_deref())
+            emit_output(&derived, output.as_deref())
         }
         Command::Codegen {
             file,
@@ -416,6 +416,24 @@ fn emit(text: &str, output: Option<&str>) -> Result<ExitCode, app::Error> {
     match output {
         Some(path) => app::write_atomically(path, text),
         None => print(text),
+    }
+    .map(|()| ExitCode::SUCCESS)
+}
+
+/// [`emit`] of a derived output, written as it is printed.
+fn emit_output(derived: &app::Output<'_>, output: Option<&str>) -> Result<ExitCode, app::Error> {
+    match output {
+        Some(path) => app::write_atomically_with(path, |w| derived.write_to(w)),
+        None => {
+            let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
+            derived
+                .write_to(&mut stdout)
+                .and_then(|()| stdout.flush())
+                .map_err(|error| app::Error::Write {
+                    path: "standard output".into(),
+                    error,
+                })
+        }
     }
     .map(|()| ExitCode::SUCCESS)
 }

@@ -363,3 +363,73 @@ fn a_file_of_a_million_links_is_refused_at_once() {
     assert!(elapsed < std::time::Duration::from_secs(5), "{elapsed:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_closed_form_is_printed_as_the_library_renders_it_on_stdout_and_into_a_file() {
+    use dhomega::app::{self, DeriveOptions};
+    use dhomega::render::{Format, Style};
+    // The binary writes a closed form straight into its output; the library renders a
+    // String. They must agree byte for byte, in every format, compact or not.
+    let dir = std::env::temp_dir().join(format!("dhomega-stream-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let target = dir.join("out");
+    let target_s = target.to_str().unwrap();
+    let formats = [
+        (Format::Text, "text"),
+        (Format::Ascii, "ascii"),
+        (Format::Json, "json"),
+        (Format::Latex, "latex"),
+        (Format::Markdown, "markdown"),
+    ];
+    for path in common::shipped() {
+        let mech = common::load_path(&path);
+        let file = path.to_str().unwrap();
+        for (format, name) in formats {
+            for compact in [true, false] {
+                let expected = app::derive(
+                    &mech,
+                    &DeriveOptions {
+                        format,
+                        style: Style {
+                            compact,
+                            ..Style::default()
+                        },
+                        ..DeriveOptions::default()
+                    },
+                )
+                .unwrap();
+                let mut args = vec!["derive", file, "--format", name];
+                if !compact {
+                    args.push("--no-compact");
+                }
+                let out = dhomega(&args);
+                assert_eq!(out.status.code(), Some(0), "{args:?}");
+                assert_eq!(text(&out.stdout), expected, "{args:?}");
+                args.extend(["-o", target_s]);
+                let out = dhomega(&args);
+                assert_eq!(out.stdout, b"", "{args:?}");
+                assert_eq!(
+                    std::fs::read_to_string(&target).unwrap(),
+                    expected,
+                    "{args:?}"
+                );
+            }
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_write_error_while_printing_is_an_io_error() {
+    // Linux's /dev/full refuses every write with ENOSPC.
+    for format in ["text", "json"] {
+        let out = dhomega(&["derive", FIG1, "--format", format, "-o", "/dev/full"]);
+        assert_eq!(out.status.code(), Some(1));
+        assert_eq!(out.stdout, b"");
+        assert_eq!(
+            text(&out.stderr),
+            "error: cannot write /dev/full: no space left on device\n"
+        );
+    }
+}

@@ -180,6 +180,13 @@ fn expr<'a>(p: &'a Poly, compact: bool, mech: &'a Mechanism) -> Expr<'a> {
 }
 
 pub fn render(report: &Report<'_>) -> String {
+    let mut out = Vec::new();
+    write(report, &mut out).expect("writing into memory does not fail");
+    String::from_utf8(out).expect("serde_json writes UTF-8")
+}
+
+/// [`render`] into `out`, term by term.
+pub fn write(report: &Report<'_>, out: &mut dyn std::io::Write) -> std::io::Result<()> {
     let mech = report.mechanism;
     let mut used: Vec<Angle> = report
         .selected()
@@ -224,10 +231,8 @@ pub fn render(report: &Report<'_>) -> String {
         omega,
         epsilon,
     };
-    let mut out = serde_json::to_string_pretty(&doc)
-        .expect("the document holds only strings, numbers and arrays");
-    out.push('\n');
-    out
+    serde_json::to_writer_pretty(&mut *out, &doc)?;
+    out.write_all(b"\n")
 }
 
 #[derive(Serialize)]

@@ -10,6 +10,7 @@ mod steps;
 mod text;
 
 use std::fmt;
+use std::io;
 use std::ops::RangeInclusive;
 
 use crate::algebra::{
@@ -251,6 +252,55 @@ impl Report<'_> {
                 )
             })
             .collect()
+    }
+}
+
+/// [`render`] straight into `out`. Text and JSON are written as they are printed, so a
+/// long chain's expansion is never held whole as text.
+pub fn render_to(format: Format, report: &Report<'_>, out: &mut dyn io::Write) -> io::Result<()> {
+    let notation = report.style.notation(format);
+    match format {
+        Format::Text | Format::Ascii => {
+            let mut sink = IoSink {
+                out,
+                buffer: String::with_capacity(IoSink::CHUNK),
+                error: None,
+            };
+            let formatted = text::render_into(report, notation, &mut sink);
+            match (formatted, sink.error.take()) {
+                (_, Some(error)) => Err(error),
+                (Err(fmt::Error), None) => Err(io::Error::other("the text could not be formatted")),
+                (Ok(()), None) => sink.out.write_all(sink.buffer.as_bytes()),
+            }
+        }
+        Format::Json => json::write(report, out),
+        Format::Latex | Format::Markdown => out.write_all(render(format, report).as_bytes()),
+    }
+}
+
+/// A `fmt::Write` over an `io::Write`: the many small pieces of a formula are gathered
+/// into chunks, and the first I/O error is kept.
+struct IoSink<'w> {
+    out: &'w mut dyn io::Write,
+    buffer: String,
+    error: Option<io::Error>,
+}
+
+impl IoSink<'_> {
+    const CHUNK: usize = 1 << 16;
+}
+
+impl fmt::Write for IoSink<'_> {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        self.buffer.push_str(s);
+        if self.buffer.len() >= Self::CHUNK {
+            if let Err(e) = self.out.write_all(self.buffer.as_bytes()) {
+                self.error = Some(e);
+                return Err(fmt::Error);
+            }
+            self.buffer.clear();
+        }
+        Ok(())
     }
 }
 

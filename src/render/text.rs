@@ -1,6 +1,6 @@
 //! The `text` (Unicode, the paper's notation) and `ascii` renderers, and the legend all formats share.
 
-use std::fmt::Write;
+use std::fmt::{self, Write};
 
 use super::{Frame, Report, Shown};
 use crate::algebra::{MINUS, Notation, Syntax, greek_name, latex_name, subscript};
@@ -387,8 +387,14 @@ pub fn derivation(report: &Report<'_>, syntax: Syntax) -> &'static str {
 }
 
 pub fn render(report: &Report<'_>, notation: Notation) -> String {
-    let mech = report.mechanism;
     let mut out = String::new();
+    let _ = render_into(report, notation, &mut out);
+    out
+}
+
+/// [`render`] into any writer; it fails only when the writer does.
+pub fn render_into(report: &Report<'_>, notation: Notation, out: &mut impl Write) -> fmt::Result {
+    let mech = report.mechanism;
     let name = mech.name().unwrap_or("mechanism");
     let links = mech.len();
     let plural = if links == 1 { "link" } else { "links" };
@@ -409,29 +415,29 @@ pub fn render(report: &Report<'_>, notation: Notation) -> String {
             "angular accelerations epsilon0_i = d(omega_i)/dt in the base frame"
         }
     };
-    let _ = writeln!(
+    writeln!(
         out,
         "{name}: {what} ({} DH, {links} {plural}, {})",
         mech.convention().name(),
         derivation(report, notation.syntax())
-    );
-    out.push('\n');
+    )?;
+    out.write_char('\n')?;
     // Each component is written straight into the output: no string per component.
     let symbols = mech.symbols();
     for (i, components) in report.shown() {
-        let _ = write!(out, "{} = [", report.label(i, notation));
+        write!(out, "{} = [", report.label(i, notation))?;
         for (n, c) in components.iter().enumerate() {
             if n > 0 {
-                out.push_str(", ");
+                out.write_str(", ")?;
             }
-            let _ = c.write(&mut out, notation, symbols);
+            c.write(out, notation, symbols)?;
         }
-        out.push_str("]\n");
+        out.write_str("]\n")?;
     }
-    out.push('\n');
+    out.write_char('\n')?;
     for (n, line) in report_legend(report, notation).iter().enumerate() {
         let lead = if n == 0 { "where " } else { "      " };
-        let _ = writeln!(out, "{lead}{line}");
+        writeln!(out, "{lead}{line}")?;
     }
-    out
+    Ok(())
 }
