@@ -450,9 +450,10 @@ fn print(text: &str) -> Result<(), app::Error> {
 }
 
 /// Large closed forms allocate and free many big buffers. glibc serves each one above its
-/// mmap threshold (128 KiB) with a fresh mmap and returns it with munmap, so every link's
-/// polynomials are paid for again in page faults: a third of the derivation time on long
-/// chains. Keeping big blocks in the heap lets freed ones be reused.
+/// mmap threshold (128 KiB) with a fresh mmap and returns it with munmap, so freed memory is
+/// paid for again in page faults. Keeping big blocks in the heap lets freed ones be reused.
+/// That was a third of the derivation time with flat polynomials; front-coded ones allocate
+/// far less, and it saves a few percent on long chains.
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn tune_allocator() {
     // SAFETY: mallopt only changes glibc's allocation thresholds; it is called before any
