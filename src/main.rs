@@ -426,13 +426,8 @@ fn emit_output(derived: &app::Output<'_>, output: Option<&str>) -> Result<ExitCo
         Some(path) => app::write_atomically_with(path, |w| derived.write_to(w)),
         None => {
             let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
-            derived
-                .write_to(&mut stdout)
-                .and_then(|()| stdout.flush())
-                .map_err(|error| app::Error::Write {
-                    path: "standard output".into(),
-                    error,
-                })
+            let written = derived.write_to(&mut stdout).and_then(|()| stdout.flush());
+            stdout_result(written)
         }
     }
     .map(|()| ExitCode::SUCCESS)
@@ -440,13 +435,24 @@ fn emit_output(derived: &app::Output<'_>, output: Option<&str>) -> Result<ExitCo
 
 fn print(text: &str) -> Result<(), app::Error> {
     let mut stdout = std::io::stdout().lock();
-    stdout
-        .write_all(text.as_bytes())
-        .and_then(|()| stdout.flush())
-        .map_err(|error| app::Error::Write {
+    stdout_result(
+        stdout
+            .write_all(text.as_bytes())
+            .and_then(|()| stdout.flush()),
+    )
+}
+
+/// A write to standard output as the command's result. A reader that stops early
+/// (`dhomega derive … | head`) closes the pipe: that ends the output quietly, as in
+/// other command-line tools, and is not an error.
+fn stdout_result(written: std::io::Result<()>) -> Result<(), app::Error> {
+    match written {
+        Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other.map_err(|error| app::Error::Write {
             path: "standard output".into(),
             error,
-        })
+        }),
+    }
 }
 
 /// Large closed forms allocate and free many big buffers. glibc serves each one above its

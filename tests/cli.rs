@@ -433,3 +433,31 @@ fn a_write_error_while_printing_is_an_io_error() {
         );
     }
 }
+
+#[test]
+fn a_reader_that_stops_early_ends_the_output_quietly() {
+    use std::io::Read;
+    // Far more than a pipe holds, so the binary is still writing when the reader leaves.
+    let chain = dhomega(&["chain", "18"]);
+    assert_eq!(chain.status.code(), Some(0));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_dhomega"))
+        .args(["derive", "-", "--no-compact", "--format", "ascii"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(&chain.stdout)
+        .unwrap();
+    let mut head = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut head).unwrap();
+    // The read end is dropped here.
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(&head[..6], b"chain ");
+    assert_eq!(text(&out.stderr), "");
+    assert_eq!(out.status.code(), Some(0));
+}
