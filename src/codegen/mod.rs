@@ -1,9 +1,10 @@
 //! Code generation: a function that returns every ω_ii, in C, Python, Rust or MATLAB/Octave,
 //! from the closed or the nested form, with constants inlined and each sin/cos evaluated once.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
 use std::ops::RangeInclusive;
+use std::rc::Rc;
 
 use crate::algebra::{Angle, Atom, Poly, Trig};
 use crate::derive::{self, DeriveError, Operand, Program, Role, Value};
@@ -52,7 +53,8 @@ pub enum Form {
 #[derive(Clone, Debug, PartialEq)]
 enum Ref {
     Rate(u32),
-    Local(String),
+    /// A local or parameter, shared by every factor that names it.
+    Local(Rc<str>),
     Literal(f64),
 }
 
@@ -215,22 +217,33 @@ impl Builder<'_> {
                 arg,
             });
         }
-        Ref::Local(name)
+        Ref::Local(name.into())
     }
 
     fn poly(&mut self, p: &Poly) -> Expr {
         let mut terms = Vec::with_capacity(p.len());
+        // Each sine or cosine is resolved once per polynomial, not once per factor.
+        let mut trigs: BTreeMap<(bool, Angle), Ref> = BTreeMap::new();
         for t in p.terms() {
             let mut refs = Vec::new();
             let mut coef = t.coef().to_f64();
             for (atom, pow) in t.factors() {
                 let r = match atom {
                     Atom::Rate(j) => Ref::Rate(j),
-                    Atom::Inertia(j, c) => Ref::Local(self.param(&format!("I{}{j}", c.axes()))),
+                    Atom::Inertia(j, c) => {
+                        Ref::Local(self.param(&format!("I{}{j}", c.axes())).into())
+                    }
                     Atom::Accel(_) => {
                         unreachable!("angular velocities hold no joint accelerations")
                     }
-                    Atom::Trig(tr, angle) => self.trig(tr, angle),
+                    Atom::Trig(tr, angle) => match trigs.get(&(tr == Trig::Cos, angle)) {
+                        Some(r) => r.clone(),
+                        None => {
+                            let r = self.trig(tr, angle);
+                            trigs.insert((tr == Trig::Cos, angle), r.clone());
+                            r
+                        }
+                    },
                 };
                 for _ in 0..pow {
                     match &r {
@@ -295,7 +308,7 @@ fn build(
             let operand = |b: &mut Builder<'_>, op: Operand| match op {
                 Operand::Rate(j) => Ref::Rate(j),
                 Operand::Trig(t, a) => b.trig(t, a),
-                Operand::Var(k) => Ref::Local(statement_local(&program, k, mech)),
+                Operand::Var(k) => Ref::Local(statement_local(&program, k, mech).into()),
             };
             for (k, s) in program.statements.iter().enumerate() {
                 let mut terms = Vec::new();
@@ -424,7 +437,7 @@ impl Syntax {
     fn reference(&self, r: &Ref) -> String {
         match r {
             Ref::Rate(j) => self.qd(*j),
-            Ref::Local(name) => name.clone(),
+            Ref::Local(name) => name.to_string(),
             Ref::Literal(x) => literal(*x),
         }
     }
@@ -443,12 +456,21 @@ impl Syntax {
                 (_, true) => out += " - ",
                 (_, false) => out += " + ",
             }
-            let mut factors: Vec<String> = Vec::new();
+            let mut first = true;
             if magnitude != 1.0 || refs.is_empty() {
-                factors.push(literal(magnitude));
+                out += &literal(magnitude);
+                first = false;
             }
-            factors.extend(refs.iter().map(|r| self.reference(r)));
-            out += &factors.join("*");
+            for r in refs {
+                if !first {
+                    out.push('*');
+                }
+                first = false;
+                match r {
+                    Ref::Local(name) => out += name,
+                    other => out += &self.reference(other),
+                }
+            }
         }
         out
     }
