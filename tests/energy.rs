@@ -125,3 +125,35 @@ fn inertia_numbers_are_exact_and_bad_ones_are_located_errors() {
         assert!(rendered.contains("--> arm.toml:"), "{rendered}");
     }
 }
+
+#[test]
+fn the_array_layout_takes_one_inertia_table_per_link() {
+    let rows = common::load_str(
+        "alpha = [-90, 90, 0]\n\
+         inertia = [\n\
+         { ixx = 0.35, iyy = \"J2\", izz = 0.15 },\n\
+         { ixx = 1, iyy = 2, izz = 3, ixy = 0.5 },\n\
+         { ixx = 1, iyy = 1, izz = 1 },\n\
+         ]\n",
+    );
+    let tables = common::load_str(
+        "[[link]]\nalpha = -90\n[link.inertia]\nixx = 0.35\niyy = \"J2\"\nizz = 0.15\n\
+         [[link]]\nalpha = 90\n[link.inertia]\nixx = 1\niyy = 2\nizz = 3\nixy = 0.5\n\
+         [[link]]\nalpha = 0\n[link.inertia]\nixx = 1\niyy = 1\nizz = 1\n",
+    );
+    let energy = |mech: &Mechanism| {
+        let all = derive::omegas(mech, mech.len(), DEFAULT_MAX_TERMS).unwrap();
+        derive::mass_matrix(mech, &all).unwrap()
+    };
+    let m = energy(&rows);
+    assert_eq!(m, energy(&tables));
+    // Link 2's ixy = 1/2 and link 3's numbers are inlined; link 1's iyy stays a symbol.
+    assert!(
+        m[0][0]
+            .atoms()
+            .contains(&Atom::Inertia(1, dhomega::algebra::InertiaComponent::Iyy))
+    );
+    assert_eq!(m[2][2], Poly::constant(Rational::ONE));
+    let mut rng = Rng(7);
+    check(&rows, &mut rng, "array layout");
+}

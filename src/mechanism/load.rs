@@ -26,6 +26,7 @@ const TOP_KEYS: &[&str] = &[
     "d",
     "lambda",
     "theta",
+    "inertia",
 ];
 const LINK_KEYS: &[&str] = &[
     "joint", "alpha", "a", "l", "d", "lambda", "theta", "inertia",
@@ -303,14 +304,20 @@ impl<'s> Loader<'s> {
         }
     }
 
-    /// `[link.inertia]`: ixx, iyy, izz required, products of inertia 0 by default.
+    /// `[link.inertia]`, or one entry of the array layout's `inertia`: ixx, iyy, izz
+    /// required, products of inertia 0 by default.
     fn inertia(&self, place: Place, value: &Value<'_>) -> Result<Inertia, LoadError> {
         let DeValue::Table(table) = value.get_ref() else {
             return Err(LoadError::new(
                 LoadErrorKind::WrongType {
                     key: "inertia".into(),
                     place,
-                    expected: "a table ([link.inertia] with ixx, iyy, izz, ixy, ixz, iyz)",
+                    expected: match place {
+                        Place::Row(_) => {
+                            "a table per link, such as { ixx = 1, iyy = 1, izz = 1 } (ixy, ixz, iyz are 0 unless given)"
+                        }
+                        _ => "a table ([link.inertia] with ixx, iyy, izz, ixy, ixz, iyz)",
+                    },
                     found: type_name(value.get_ref()),
                 },
                 value.span(),
