@@ -30,6 +30,13 @@ fn angle_sums_and_differences_fold_as_robotics_texts_write_them() {
     );
     // sin² + cos² = 1 where it shortens.
     assert_eq!(compact_text("Θ̇₁ s₂² + Θ̇₁ c₂²"), "Θ̇₁");
+    // 1 − sin² = cos², which the normal form writes out: the mass matrix's entries.
+    assert_eq!(compact_text("Θ̇₁ − Θ̇₁ s₂²"), "Θ̇₁ c₂²");
+    assert_eq!(compact_text("−Θ̇₁ c₃² + Θ̇₁"), "Θ̇₁ s₃²");
+    assert_eq!(compact_text("Θ̇₂ s₂² + Θ̇₁ − Θ̇₁ s₂²"), "Θ̇₁ c₂² + Θ̇₂ s₂²");
+    // Unequal coefficients or another factor: not a complement.
+    assert_eq!(compact_text("Θ̇₁ − 2 Θ̇₁ s₂²"), "Θ̇₁ − 2 Θ̇₁ s₂²");
+    assert_eq!(compact_text("Θ̇₁ − Θ̇₁ s₂² s₃"), "Θ̇₁ − Θ̇₁ s₂² s₃");
     // Nothing to fold: unchanged.
     assert_eq!(compact_text("Θ̇₁ s₂ c₃ + Θ̇₂ c₂ s₃"), "Θ̇₁ s₂ c₃ + Θ̇₂ c₂ s₃");
     assert_eq!(compact_text("0"), "0");
@@ -114,4 +121,39 @@ fn parallel_axes_of_puma_and_ur5_print_as_angle_sums() {
     )
     .unwrap();
     assert!(!expanded.contains("s₂₃"), "{expanded}");
+}
+
+#[test]
+fn compact_mass_matrix_entries_equal_the_expanded_ones() {
+    // The mass matrix is where squares appear (ω itself is linear in each sine and cosine).
+    let mut rng = Rng(29);
+    // Up to six links: the entries of longer arms grow into thousands of terms, which the
+    // compact form leaves expanded anyway.
+    let mut files: Vec<(String, Mechanism)> = common::shipped()
+        .iter()
+        .map(|p| (p.display().to_string(), common::load_path(p)))
+        .filter(|(_, m)| m.len() <= 6)
+        .collect();
+    for case in 0..60 {
+        let file = common::random_file(&mut rng);
+        let mech = common::load_str(&file);
+        if mech.len() <= 4 {
+            files.push((format!("case {case}:\n{file}"), mech));
+        }
+    }
+    let mut folded = 0;
+    for (label, mech) in &files {
+        let omegas = derive::omegas(mech, mech.len(), DEFAULT_MAX_TERMS).unwrap();
+        let m = derive::mass_matrix(mech, &omegas).unwrap();
+        for p in m.iter().flatten() {
+            let c = Compact::new(p).unwrap();
+            assert!(
+                c.expand().unwrap().trig_eq(p).unwrap(),
+                "{label}: {c:?} does not expand to {p:?}"
+            );
+            folded += p.len() - c.terms().len();
+        }
+    }
+    // The folds do happen (sums and complements), so this test is not vacuous.
+    assert!(folded > 100, "only {folded} terms folded");
 }

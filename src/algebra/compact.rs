@@ -1,5 +1,6 @@
 //! The compact trigonometric notation: exact folds of angle sums (s₂c₃ + c₂s₃ → s₂₃) and of
-//! sin² + cos² = 1, as robotics texts write them; and the expansion back, to prove them exact.
+//! sin² + cos² = 1 (either way: s² + c² → 1, 1 − s² → c²), as robotics texts write them; and the
+//! expansion back, to prove them exact.
 
 use std::cmp::Ordering;
 
@@ -206,6 +207,57 @@ fn fold_pythagoras(a: &CompactTerm, b: &CompactTerm) -> Option<CompactTerm> {
     })
 }
 
+/// R − R·sin²x = R·cos²x (and R − R·cos²x = R·sin²x), for a joint angle or twist x: the
+/// normal form writes every cos² as 1 − sin², and this folds it back.
+fn fold_complement(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTerm>, AlgebraError> {
+    // `short` is R, `long` is R·f²x with the opposite coefficient, in either order.
+    let (short, long) = if a.rest.len() + 1 == b.rest.len() {
+        (a, b)
+    } else if b.rest.len() + 1 == a.rest.len() {
+        (b, a)
+    } else {
+        return Ok(None);
+    };
+    if short.trig != long.trig || long.coef != short.coef.checked_neg()? {
+        return Ok(None);
+    }
+    let extra: Vec<&(Atom, u32)> = long
+        .rest
+        .iter()
+        .filter(|f| !short.rest.contains(f))
+        .collect();
+    let [(Atom::Trig(t, angle), 2)] = extra.as_slice() else {
+        return Ok(None);
+    };
+    // Every factor of R must be in R·f²x as it is, so that only f²x differs.
+    if short.rest.iter().any(|f| !long.rest.contains(f)) {
+        return Ok(None);
+    }
+    let partner = match t {
+        Trig::Sin => Atom::cos(*angle),
+        Trig::Cos => Atom::sin(*angle),
+    };
+    if short.rest.iter().any(|(a, _)| *a == partner) {
+        return Ok(None);
+    }
+    let rest: Vec<(Atom, u32)> = long
+        .rest
+        .iter()
+        .map(|&(a, p)| {
+            if a == Atom::Trig(*t, *angle) {
+                (partner, 2)
+            } else {
+                (a, p)
+            }
+        })
+        .collect();
+    Ok(Some(CompactTerm {
+        coef: short.coef,
+        rest,
+        trig: short.trig.clone(),
+    }))
+}
+
 impl Compact {
     /// The compact form of `poly`: exact folds only, applied until none applies.
     /// Components with more than [`MAX_COMPACT_TERMS`] terms are left expanded.
@@ -236,7 +288,10 @@ impl Compact {
                     for j in i + 1..terms.len() {
                         let merged = match fold(&terms[i], &terms[j])? {
                             Some(m) => Some(m),
-                            None => fold_pythagoras(&terms[i], &terms[j]),
+                            None => match fold_pythagoras(&terms[i], &terms[j]) {
+                                Some(m) => Some(m),
+                                None => fold_complement(&terms[i], &terms[j])?,
+                            },
                         };
                         if let Some(m) = merged {
                             terms.remove(j);
