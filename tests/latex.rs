@@ -91,3 +91,53 @@ fn a_symbolic_and_odd_mechanism_compiles_too() {
     pdflatex(&dir, "odd", &source);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn standalone_jacobian_energy_and_nested_documents_compile() {
+    let dir = std::env::temp_dir().join(format!("dhomega-latex-more-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for path in common::shipped() {
+        let mech = common::load_path(&path);
+        let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
+        for (what, options) in [
+            (
+                "jacobian",
+                DeriveOptions {
+                    jacobian: true,
+                    ..DeriveOptions::default()
+                },
+            ),
+            (
+                "energy",
+                DeriveOptions {
+                    energy: true,
+                    ..DeriveOptions::default()
+                },
+            ),
+            (
+                "nested",
+                DeriveOptions {
+                    nested: true,
+                    ..DeriveOptions::default()
+                },
+            ),
+        ] {
+            let source = app::derive(
+                &mech,
+                &DeriveOptions {
+                    format: Format::Latex,
+                    style: Style {
+                        standalone: true,
+                        ..Style::default()
+                    },
+                    ..options
+                },
+            )
+            .unwrap();
+            assert!(source.starts_with("\\documentclass"), "{stem} {what}");
+            assert!(source.ends_with("\\end{document}\n"), "{stem} {what}");
+            pdflatex(&dir, &format!("{stem}-{what}"), &source);
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -2,6 +2,7 @@
 
 use std::fmt::Write;
 
+use super::latex::broken_terms;
 use super::steps::matrix_rows;
 use super::text::{derivation, report_legend};
 use super::{Format, Frame, Report, Shown};
@@ -76,7 +77,13 @@ pub fn render(format: Format, report: &Report<'_>, jacobians: &Jacobians) -> Opt
                 for (r, row) in rows.iter().enumerate() {
                     for (c, entry) in row.iter().enumerate() {
                         if !entry.is_zero() {
-                            lines.push(format!("({j})_{{{},{}}} &= {}", r + 1, c + 1, text(entry)));
+                            // Three terms a line, as the other LaTeX outputs break them.
+                            lines.extend(broken_terms(
+                                &format!("({j})_{{{},{}}}", r + 1, c + 1),
+                                &Shown::of(entry, compact),
+                                notation,
+                                symbols,
+                            ));
                         }
                     }
                 }
@@ -97,7 +104,25 @@ pub fn render(format: Format, report: &Report<'_>, jacobians: &Jacobians) -> Opt
                     let _ = writeln!(out, "- {line}");
                 }
             } else {
-                let _ = writeln!(out, "\\begin{{align*}}\n{body}\n\\end{{align*}}");
+                let block = format!("\\begin{{align*}}\n{body}\n\\end{{align*}}\n");
+                if report.style.standalone {
+                    let what = match report.frame {
+                        Frame::Link => {
+                            "The non-zero entries of the angular Jacobians $J_i$, $\\omega_{i,i} = J_i \\dot{\\Theta}$"
+                        }
+                        Frame::Base => {
+                            "The non-zero entries of the angular Jacobians $J^{0}_i$, $\\omega_i = J^{0}_i \\dot{\\Theta}$"
+                        }
+                    };
+                    out += &super::latex::standalone(
+                        report,
+                        what,
+                        report_legend(report, notation),
+                        &block,
+                    );
+                } else {
+                    out += &block;
+                }
             }
         }
         Format::Json => return None,

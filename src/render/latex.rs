@@ -249,6 +249,24 @@ fn document(mech: &Mechanism, legend: Vec<String>, intro: &str, body: &str) -> S
     out
 }
 
+/// `--standalone` for the other LaTeX outputs (Jacobian, energy, nested form): `block` in a
+/// whole document, introduced by `what`, with `legend` after it.
+pub(super) fn standalone(
+    report: &Report<'_>,
+    what: &str,
+    legend: Vec<String>,
+    block: &str,
+) -> String {
+    let mech = report.mechanism;
+    let intro = format!(
+        "{what}, {} Denavit--Hartenberg convention, {} links, derived exactly by dhomega {}.",
+        mech.convention().name(),
+        mech.len(),
+        env!("CARGO_PKG_VERSION")
+    );
+    document(mech, legend, &intro, block)
+}
+
 /// `--format latex`: the equations, or with `standalone` a whole document.
 pub fn render(report: &Report<'_>, notation: Notation, standalone: bool) -> String {
     let body = equations(report, notation);
