@@ -458,8 +458,8 @@ fn stdout_result(written: std::io::Result<()>) -> Result<(), app::Error> {
 /// Large closed forms allocate and free many big buffers. glibc serves each one above its
 /// mmap threshold (128 KiB) with a fresh mmap and returns it with munmap, so freed memory is
 /// paid for again in page faults. Keeping big blocks in the heap lets freed ones be reused.
-/// That was a third of the derivation time with flat polynomials; front-coded ones allocate
-/// far less, and it saves a few percent on long chains.
+/// That was a third of the derivation time with flat polynomials. Front-coded ones allocate
+/// far less: it saves a few percent on a first derivation, and half of a repeated one.
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn tune_allocator() {
     // SAFETY: mallopt only changes glibc's allocation thresholds; it is called before any
