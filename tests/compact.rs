@@ -34,6 +34,24 @@ fn angle_sums_and_differences_fold_as_robotics_texts_write_them() {
     assert_eq!(compact_text("Θ̇₁ − Θ̇₁ s₂²"), "Θ̇₁ c₂²");
     assert_eq!(compact_text("−Θ̇₁ c₃² + Θ̇₁"), "Θ̇₁ s₃²");
     assert_eq!(compact_text("Θ̇₂ s₂² + Θ̇₁ − Θ̇₁ s₂²"), "Θ̇₁ c₂² + Θ̇₂ s₂²");
+    // Squares of angle sums, from their four (or five) normal-form terms.
+    assert_eq!(
+        compact_text("Θ̇₁ s₂² + Θ̇₁ s₃² − 2 Θ̇₁ s₂² s₃² + 2 Θ̇₁ s₂ c₂ s₃ c₃"),
+        "Θ̇₁ s₂₃²"
+    );
+    assert_eq!(
+        compact_text("3 s₂² + 3 s₃² − 6 s₂² s₃² − 6 s₂ c₂ s₃ c₃"),
+        "3 s₂₋₃²"
+    );
+    assert_eq!(
+        compact_text("Θ̇₁ − Θ̇₁ s₂² − Θ̇₁ s₃² + 2 Θ̇₁ s₂² s₃² − 2 Θ̇₁ s₂ c₂ s₃ c₃"),
+        "Θ̇₁ c₂₃²"
+    );
+    // One term short of a square: left alone.
+    assert_eq!(
+        compact_text("Θ̇₁ s₂² + Θ̇₁ s₃² + 2 Θ̇₁ s₂ c₂ s₃ c₃"),
+        "2 Θ̇₁ s₂ c₂ s₃ c₃ + Θ̇₁ s₂² + Θ̇₁ s₃²"
+    );
     // Unequal coefficients or another factor: not a complement.
     assert_eq!(compact_text("Θ̇₁ − 2 Θ̇₁ s₂²"), "Θ̇₁ − 2 Θ̇₁ s₂²");
     assert_eq!(compact_text("Θ̇₁ − Θ̇₁ s₂² s₃"), "Θ̇₁ − Θ̇₁ s₂² s₃");

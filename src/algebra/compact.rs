@@ -1,6 +1,7 @@
 //! The compact trigonometric notation: exact folds of angle sums (s₂c₃ + c₂s₃ → s₂₃) and of
-//! sin² + cos² = 1 (either way: s² + c² → 1, 1 − s² → c²), as robotics texts write them; and the
-//! expansion back, to prove them exact.
+//! sin² + cos² = 1 (either way: s² + c² → 1, 1 − s² → c²) and of squares of two-joint sums
+//! (s₂² + s₃² − 2 s₂² s₃² + 2 s₂c₂s₃c₃ → s₂₃²), as robotics texts write them; and the expansion
+//! back, to prove them exact.
 
 use std::cmp::Ordering;
 
@@ -76,7 +77,15 @@ impl CompactTerm {
             out.push((f, 1));
         }
         out.sort_by(|a, b| factor_key(&a.0).cmp(&factor_key(&b.0)).then(a.1.cmp(&b.1)));
-        out
+        // A sine or cosine of a sum held twice is its square.
+        let mut merged: Vec<(FactorView<'_>, u32)> = Vec::with_capacity(out.len());
+        for (f, p) in out {
+            match merged.last_mut() {
+                Some((g, q)) if *g == f && matches!(f, FactorView::ThetaSum(..)) => *q += p,
+                _ => merged.push((f, p)),
+            }
+        }
+        merged
     }
 
     fn key(&self) -> Vec<(FactorKey, u32)> {
@@ -107,7 +116,7 @@ fn plus(a: &Combo, b: &Combo, sign: i8) -> Combo {
 
 /// Tries to fold `a + b` into one term; `None` when no identity applies.
 fn fold(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTerm>, AlgebraError> {
-    if a.rest != b.rest || a.trig.len() != b.trig.len() {
+    if a.rest != b.rest || a.trig.len() != b.trig.len() || has_square(a) || has_square(b) {
         return Ok(None);
     }
     // sin²x · R + cos²x · R = R (in `rest`, with equal coefficients).
@@ -258,6 +267,177 @@ fn fold_complement(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTer
     }))
 }
 
+/// Whether a term holds some sine or cosine of a sum twice (a square).
+fn has_square(t: &CompactTerm) -> bool {
+    t.trig
+        .iter()
+        .enumerate()
+        .any(|(k, f)| t.trig[k + 1..].contains(f))
+}
+
+fn sorted<T: Clone + Ord>(v: &[T]) -> Vec<T> {
+    let mut v = v.to_vec();
+    v.sort();
+    v
+}
+
+/// A term's factors in a comparable form: rest by packed key, trig sorted.
+type Signature = (Vec<(u32, u32)>, Vec<(Trig, Combo)>);
+
+fn sorted_rest(v: &[(Atom, u32)]) -> Vec<(u32, u32)> {
+    let mut keys: Vec<(u32, u32)> = v
+        .iter()
+        .map(|(a, p)| (a.key().unwrap_or(u32::MAX), *p))
+        .collect();
+    keys.sort_unstable();
+    keys
+}
+
+fn mentions(t: &CompactTerm, j: u32) -> bool {
+    t.rest
+        .iter()
+        .any(|(a, _)| matches!(a, Atom::Trig(_, Angle::Theta(k)) if *k == j))
+        || t.trig.iter().any(|(_, c)| c.iter().any(|(k, _)| *k == j))
+}
+
+/// sin²(a ± b) from its four normal-form terms, for joints a < b:
+/// k·R·(s_a² + s_b² − 2 s_a² s_b² ± 2 s_a c_a s_b c_b) = k·R·s_{a±b}².
+/// Returns the indices of the four terms and the folded one.
+fn find_square(terms: &[CompactTerm]) -> Result<Option<([usize; 4], CompactTerm)>, AlgebraError> {
+    let single = |t: &CompactTerm, f: Trig, j: u32| t.trig.contains(&(f, vec![(j, 1)]));
+    for (x, cross) in terms.iter().enumerate() {
+        let joints: Vec<u32> = cross
+            .trig
+            .iter()
+            .filter_map(|(f, c)| match (f, c.as_slice()) {
+                (Trig::Sin, [(j, 1)]) if single(cross, Trig::Cos, *j) => Some(*j),
+                _ => None,
+            })
+            .collect();
+        for (n, &a) in joints.iter().enumerate() {
+            for &b in &joints[n + 1..] {
+                // R: the cross term without s_a c_a s_b c_b; it may not mention a or b again.
+                let removed = [
+                    (Trig::Sin, vec![(a, 1)]),
+                    (Trig::Cos, vec![(a, 1)]),
+                    (Trig::Sin, vec![(b, 1)]),
+                    (Trig::Cos, vec![(b, 1)]),
+                ];
+                let base_trig: Vec<(Trig, Combo)> = cross
+                    .trig
+                    .iter()
+                    .filter(|f| !removed.contains(f))
+                    .cloned()
+                    .collect();
+                let base = CompactTerm {
+                    coef: cross.coef,
+                    rest: cross.rest.clone(),
+                    trig: base_trig,
+                };
+                if base.trig.len() + 4 != cross.trig.len()
+                    || mentions(&base, a)
+                    || mentions(&base, b)
+                {
+                    continue;
+                }
+                let with = |squares: &[u32]| -> Signature {
+                    let mut rest = base.rest.clone();
+                    rest.extend(squares.iter().map(|j| (Atom::sin(Angle::Theta(*j)), 2)));
+                    (sorted_rest(&rest), sorted(&base.trig))
+                };
+                let find = |want: Signature, coef: Rational| {
+                    terms.iter().position(|t| {
+                        t.coef == coef
+                            && sorted_rest(&t.rest) == want.0
+                            && sorted(&t.trig) == want.1
+                    })
+                };
+                // The partners fix k: k·s_a², k·s_b², −2k·s_a² s_b², and the cross term ±2k.
+                for (y, t) in terms.iter().enumerate() {
+                    if (sorted_rest(&t.rest), sorted(&t.trig)) != with(&[a]) {
+                        continue;
+                    }
+                    let k = t.coef;
+                    let two_k = k.checked_add(k)?;
+                    let sign: i8 = if cross.coef == two_k {
+                        1
+                    } else if cross.coef == two_k.checked_neg()? {
+                        -1
+                    } else {
+                        continue;
+                    };
+                    let Some(z) = find(with(&[b]), k) else {
+                        continue;
+                    };
+                    let Some(w) = find(with(&[a, b]), two_k.checked_neg()?) else {
+                        continue;
+                    };
+                    let combo = vec![(a, 1), (b, sign)];
+                    let mut trig = base.trig.clone();
+                    trig.push((Trig::Sin, combo.clone()));
+                    trig.push((Trig::Sin, combo));
+                    trig.sort_by(|p, q| first_joint(&p.1).cmp(&first_joint(&q.1)).then(p.cmp(q)));
+                    let folded = CompactTerm {
+                        coef: k,
+                        rest: base.rest.clone(),
+                        trig,
+                    };
+                    return Ok(Some(([x, y, z, w], folded)));
+                }
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// R − R·sin²(sum) = R·cos²(sum), and the other way: [`fold_complement`] for sums.
+fn fold_complement_sum(
+    a: &CompactTerm,
+    b: &CompactTerm,
+) -> Result<Option<CompactTerm>, AlgebraError> {
+    let (short, long) = if a.trig.len() + 2 == b.trig.len() {
+        (a, b)
+    } else if b.trig.len() + 2 == a.trig.len() {
+        (b, a)
+    } else {
+        return Ok(None);
+    };
+    if short.rest != long.rest || long.coef != short.coef.checked_neg()? {
+        return Ok(None);
+    }
+    let mut extra = long.trig.clone();
+    for f in &short.trig {
+        match extra.iter().position(|g| g == f) {
+            Some(k) => {
+                extra.remove(k);
+            }
+            None => return Ok(None),
+        }
+    }
+    let [(t, c), (u, d)] = extra.as_slice() else {
+        return Ok(None);
+    };
+    if t != u || c != d || c.len() < 2 {
+        return Ok(None);
+    }
+    let partner = match t {
+        Trig::Sin => Trig::Cos,
+        Trig::Cos => Trig::Sin,
+    };
+    if short.trig.iter().any(|(f, e)| e == c && *f == partner) {
+        return Ok(None);
+    }
+    let mut trig = short.trig.clone();
+    trig.push((partner, c.clone()));
+    trig.push((partner, c.clone()));
+    trig.sort_by(|p, q| first_joint(&p.1).cmp(&first_joint(&q.1)).then(p.cmp(q)));
+    Ok(Some(CompactTerm {
+        coef: short.coef,
+        rest: short.rest.clone(),
+        trig,
+    }))
+}
+
 impl Compact {
     /// The compact form of `poly`: exact folds only, applied until none applies.
     /// Components with more than [`MAX_COMPACT_TERMS`] terms are left expanded.
@@ -283,6 +463,15 @@ impl Compact {
             })
             .collect();
         if terms.len() <= MAX_COMPACT_TERMS {
+            // Squares of angle sums first: their four terms are what the other folds would
+            // otherwise pair up.
+            while let Some((mut used, folded)) = find_square(&terms)? {
+                used.sort_unstable();
+                for k in used.iter().rev() {
+                    terms.remove(*k);
+                }
+                terms.push(folded);
+            }
             'outer: loop {
                 for i in 0..terms.len() {
                     for j in i + 1..terms.len() {
@@ -290,7 +479,10 @@ impl Compact {
                             Some(m) => Some(m),
                             None => match fold_pythagoras(&terms[i], &terms[j]) {
                                 Some(m) => Some(m),
-                                None => fold_complement(&terms[i], &terms[j])?,
+                                None => match fold_complement(&terms[i], &terms[j])? {
+                                    Some(m) => Some(m),
+                                    None => fold_complement_sum(&terms[i], &terms[j])?,
+                                },
                             },
                         };
                         if let Some(m) = merged {
