@@ -47,6 +47,15 @@ fn angle_sums_and_differences_fold_as_robotics_texts_write_them() {
         compact_text("Θ̇₁ − Θ̇₁ s₂² − Θ̇₁ s₃² + 2 Θ̇₁ s₂² s₃² − 2 Θ̇₁ s₂ c₂ s₃ c₃"),
         "Θ̇₁ c₂₃²"
     );
+    // sin(a ± b) cos(a ± b), from its four normal-form terms.
+    assert_eq!(
+        compact_text("2 s₂ c₂ − 4 s₂ c₂ s₃² − 4 s₂² s₃ c₃ + 2 s₃ c₃"),
+        "2 s₂₃ c₂₃"
+    );
+    assert_eq!(
+        compact_text("Θ̇₁ s₂ c₂ − 2 Θ̇₁ s₂ c₂ s₃² + 2 Θ̇₁ s₂² s₃ c₃ − Θ̇₁ s₃ c₃"),
+        "Θ̇₁ s₂₋₃ c₂₋₃"
+    );
     // One term short of a square: left alone.
     assert_eq!(
         compact_text("Θ̇₁ s₂² + Θ̇₁ s₃² + 2 Θ̇₁ s₂ c₂ s₃ c₃"),

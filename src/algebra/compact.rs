@@ -1,9 +1,10 @@
 //! The compact trigonometric notation: exact folds of angle sums (s₂c₃ + c₂s₃ → s₂₃) and of
-//! sin² + cos² = 1 (either way: s² + c² → 1, 1 − s² → c²) and of squares of two-joint sums
-//! (s₂² + s₃² − 2 s₂² s₃² + 2 s₂c₂s₃c₃ → s₂₃²), as robotics texts write them; and the expansion
-//! back, to prove them exact.
+//! sin² + cos² = 1 (either way: s² + c² → 1, 1 − s² → c²) and of squares and products of
+//! two-joint sums (s₂² + s₃² − 2 s₂² s₃² + 2 s₂c₂s₃c₃ → s₂₃², and likewise s₂₃ c₂₃), as robotics
+//! texts write them; and the expansion back, to prove them exact.
 
 use std::cmp::Ordering;
+use std::collections::BTreeMap;
 
 use super::AlgebraError;
 use super::atom::{Angle, Atom, Trig};
@@ -293,96 +294,160 @@ fn sorted_rest(v: &[(Atom, u32)]) -> Vec<(u32, u32)> {
     keys
 }
 
-fn mentions(t: &CompactTerm, j: u32) -> bool {
-    t.rest
-        .iter()
-        .any(|(a, _)| matches!(a, Atom::Trig(_, Angle::Theta(k)) if *k == j))
-        || t.trig.iter().any(|(_, c)| c.iter().any(|(k, _)| *k == j))
+/// Powers of s_a, c_a, s_b, c_b in a term.
+type Powers = [u32; 4];
+
+/// An identity over two joints a < b and a sign σ: `k · Σ coef_i · (factors_i)` equals
+/// `k · result`, where each factors_i is a monomial in s_a, c_a, s_b, c_b (its [`Powers`]).
+struct Identity {
+    terms: &'static [(i64, i64, Powers)],
+    /// The result, a product of two factors of a ± b: sin·sin or sin·cos.
+    result: [Trig; 2],
 }
 
-/// sin²(a ± b) from its four normal-form terms, for joints a < b:
-/// k·R·(s_a² + s_b² − 2 s_a² s_b² ± 2 s_a c_a s_b c_b) = k·R·s_{a±b}².
-/// Returns the indices of the four terms and the folded one.
-fn find_square(terms: &[CompactTerm]) -> Result<Option<([usize; 4], CompactTerm)>, AlgebraError> {
-    let single = |t: &CompactTerm, f: Trig, j: u32| t.trig.contains(&(f, vec![(j, 1)]));
-    for (x, cross) in terms.iter().enumerate() {
-        let joints: Vec<u32> = cross
-            .trig
-            .iter()
-            .filter_map(|(f, c)| match (f, c.as_slice()) {
-                (Trig::Sin, [(j, 1)]) if single(cross, Trig::Cos, *j) => Some(*j),
-                _ => None,
-            })
-            .collect();
-        for (n, &a) in joints.iter().enumerate() {
-            for &b in &joints[n + 1..] {
-                // R: the cross term without s_a c_a s_b c_b; it may not mention a or b again.
-                let removed = [
-                    (Trig::Sin, vec![(a, 1)]),
-                    (Trig::Cos, vec![(a, 1)]),
-                    (Trig::Sin, vec![(b, 1)]),
-                    (Trig::Cos, vec![(b, 1)]),
-                ];
-                let base_trig: Vec<(Trig, Combo)> = cross
-                    .trig
-                    .iter()
-                    .filter(|f| !removed.contains(f))
-                    .cloned()
-                    .collect();
-                let base = CompactTerm {
-                    coef: cross.coef,
-                    rest: cross.rest.clone(),
-                    trig: base_trig,
-                };
-                if base.trig.len() + 4 != cross.trig.len()
-                    || mentions(&base, a)
-                    || mentions(&base, b)
-                {
-                    continue;
+/// The normal form spreads these over several terms; robotics texts write the right side.
+/// Each entry: (coefficient, coefficient when σ = −1, powers of s_a c_a s_b c_b).
+const IDENTITIES: [Identity; 2] = [
+    // sin²(a ± b) = s_a² + s_b² − 2 s_a² s_b² ± 2 s_a c_a s_b c_b
+    Identity {
+        terms: &[
+            (1, 1, [2, 0, 0, 0]),
+            (1, 1, [0, 0, 2, 0]),
+            (-2, -2, [2, 0, 2, 0]),
+            (2, -2, [1, 1, 1, 1]),
+        ],
+        result: [Trig::Sin, Trig::Sin],
+    },
+    // sin(a ± b) cos(a ± b) = s_a c_a ± s_b c_b − 2 s_a c_a s_b² ∓ 2 s_a² s_b c_b
+    Identity {
+        terms: &[
+            (1, 1, [1, 1, 0, 0]),
+            (1, -1, [0, 0, 1, 1]),
+            (-2, -2, [1, 1, 2, 0]),
+            (-2, 2, [2, 0, 1, 1]),
+        ],
+        result: [Trig::Sin, Trig::Cos],
+    },
+];
+
+/// A term split at joints a and b: the powers of their sines and cosines, and the rest.
+struct Split {
+    powers: Powers,
+    rest: Vec<(Atom, u32)>,
+    trig: Vec<(Trig, Combo)>,
+    signature: Signature,
+}
+
+/// `None` when a sum of angles mentions a or b (it cannot be taken apart).
+fn split(t: &CompactTerm, a: u32, b: u32) -> Option<Split> {
+    let slot = |f: Trig, j: u32| usize::from(f == Trig::Cos) + if j == a { 0 } else { 2 };
+    let mut powers = [0u32; 4];
+    let mut rest = Vec::new();
+    for &(atom, p) in &t.rest {
+        match atom {
+            Atom::Trig(f, Angle::Theta(j)) if j == a || j == b => powers[slot(f, j)] += p,
+            _ => rest.push((atom, p)),
+        }
+    }
+    let mut trig = Vec::new();
+    for (f, c) in &t.trig {
+        match c.as_slice() {
+            [(j, 1)] if *j == a || *j == b => powers[slot(*f, *j)] += 1,
+            _ if c.iter().any(|(j, _)| *j == a || *j == b) => return None,
+            _ => trig.push((*f, c.clone())),
+        }
+    }
+    let signature = (sorted_rest(&rest), sorted(&trig));
+    Some(Split {
+        powers,
+        rest,
+        trig,
+        signature,
+    })
+}
+
+/// The joints whose own sine or cosine a term holds.
+fn joints_of(t: &CompactTerm) -> Vec<u32> {
+    let mut joints: Vec<u32> = t
+        .rest
+        .iter()
+        .filter_map(|(a, _)| match a {
+            Atom::Trig(_, Angle::Theta(j)) => Some(*j),
+            _ => None,
+        })
+        .chain(t.trig.iter().filter_map(|(_, c)| match c.as_slice() {
+            [(j, 1)] => Some(*j),
+            _ => None,
+        }))
+        .collect();
+    joints.sort_unstable();
+    joints.dedup();
+    joints
+}
+
+/// One application of an [`IDENTITIES`] entry: the indices of the terms it replaces and
+/// the folded term.
+fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTerm)>, AlgebraError> {
+    let mut joints: Vec<u32> = terms.iter().flat_map(joints_of).collect();
+    joints.sort_unstable();
+    joints.dedup();
+    for (n, &a) in joints.iter().enumerate() {
+        for &b in &joints[n + 1..] {
+            let splits: Vec<Option<Split>> = terms.iter().map(|t| split(t, a, b)).collect();
+            // Terms by (powers, the rest), for finding partners.
+            let mut by_shape: BTreeMap<(Powers, &Signature), Vec<usize>> = BTreeMap::new();
+            for (k, s) in splits.iter().enumerate() {
+                if let Some(s) = s {
+                    by_shape
+                        .entry((s.powers, &s.signature))
+                        .or_default()
+                        .push(k);
                 }
-                let with = |squares: &[u32]| -> Signature {
-                    let mut rest = base.rest.clone();
-                    rest.extend(squares.iter().map(|j| (Atom::sin(Angle::Theta(*j)), 2)));
-                    (sorted_rest(&rest), sorted(&base.trig))
-                };
-                let find = |want: Signature, coef: Rational| {
-                    terms.iter().position(|t| {
-                        t.coef == coef
-                            && sorted_rest(&t.rest) == want.0
-                            && sorted(&t.trig) == want.1
-                    })
-                };
-                // The partners fix k: k·s_a², k·s_b², −2k·s_a² s_b², and the cross term ±2k.
-                for (y, t) in terms.iter().enumerate() {
-                    if (sorted_rest(&t.rest), sorted(&t.trig)) != with(&[a]) {
-                        continue;
+            }
+            for identity in &IDENTITIES {
+                for sign in [1i8, -1] {
+                    let coef_of = |entry: &(i64, i64, Powers)| {
+                        Rational::int(if sign > 0 { entry.0 } else { entry.1 })
+                    };
+                    // The first entry fixes k: k = coefficient of the term / its multiple.
+                    let first = &identity.terms[0];
+                    for (x, s) in splits.iter().enumerate() {
+                        let Some(s) = s else { continue };
+                        if s.powers != first.2 {
+                            continue;
+                        }
+                        let k = terms[x].coef.checked_div(coef_of(first))?;
+                        let mut used = vec![x];
+                        for entry in &identity.terms[1..] {
+                            let want = k.checked_mul(coef_of(entry))?;
+                            let found = by_shape.get(&(entry.2, &s.signature)).and_then(|ks| {
+                                ks.iter()
+                                    .copied()
+                                    .find(|&y| !used.contains(&y) && terms[y].coef == want)
+                            });
+                            match found {
+                                Some(y) => used.push(y),
+                                None => break,
+                            }
+                        }
+                        if used.len() != identity.terms.len() {
+                            continue;
+                        }
+                        let combo = vec![(a, 1), (b, sign)];
+                        let mut trig = s.trig.clone();
+                        for f in identity.result {
+                            trig.push((f, combo.clone()));
+                        }
+                        trig.sort_by(|p, q| {
+                            first_joint(&p.1).cmp(&first_joint(&q.1)).then(p.cmp(q))
+                        });
+                        let folded = CompactTerm {
+                            coef: k,
+                            rest: s.rest.clone(),
+                            trig,
+                        };
+                        return Ok(Some((used, folded)));
                     }
-                    let k = t.coef;
-                    let two_k = k.checked_add(k)?;
-                    let sign: i8 = if cross.coef == two_k {
-                        1
-                    } else if cross.coef == two_k.checked_neg()? {
-                        -1
-                    } else {
-                        continue;
-                    };
-                    let Some(z) = find(with(&[b]), k) else {
-                        continue;
-                    };
-                    let Some(w) = find(with(&[a, b]), two_k.checked_neg()?) else {
-                        continue;
-                    };
-                    let combo = vec![(a, 1), (b, sign)];
-                    let mut trig = base.trig.clone();
-                    trig.push((Trig::Sin, combo.clone()));
-                    trig.push((Trig::Sin, combo));
-                    trig.sort_by(|p, q| first_joint(&p.1).cmp(&first_joint(&q.1)).then(p.cmp(q)));
-                    let folded = CompactTerm {
-                        coef: k,
-                        rest: base.rest.clone(),
-                        trig,
-                    };
-                    return Ok(Some(([x, y, z, w], folded)));
                 }
             }
         }
@@ -465,7 +530,7 @@ impl Compact {
         if terms.len() <= MAX_COMPACT_TERMS {
             // Squares of angle sums first: their four terms are what the other folds would
             // otherwise pair up.
-            while let Some((mut used, folded)) = find_square(&terms)? {
+            while let Some((mut used, folded)) = find_identity(&terms)? {
                 used.sort_unstable();
                 for k in used.iter().rev() {
                     terms.remove(*k);
