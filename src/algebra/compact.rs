@@ -33,6 +33,11 @@ pub struct Compact {
 /// Above this many terms a component is printed expanded: folding is quadratic in the terms.
 pub const MAX_COMPACT_TERMS: usize = 400;
 
+/// Trig factors in the order a term keeps them: by first joint, then as written.
+fn sort_trig(trig: &mut [(Trig, Combo)]) {
+    trig.sort_by(|p, q| first_joint(&p.1).cmp(&first_joint(&q.1)).then(p.cmp(q)));
+}
+
 fn first_joint(c: &Combo) -> u32 {
     c.first().map_or(0, |(j, _)| *j)
 }
@@ -173,7 +178,7 @@ fn fold(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTerm>, Algebra
         .cloned()
         .collect();
     trig.push((result_trig, combo));
-    trig.sort_by(|p, q| first_joint(&p.1).cmp(&first_joint(&q.1)).then(p.cmp(q)));
+    sort_trig(&mut trig);
     Ok(Some(CompactTerm {
         coef,
         rest: a.rest.clone(),
@@ -438,9 +443,7 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
                         for f in identity.result {
                             trig.push((f, combo.clone()));
                         }
-                        trig.sort_by(|p, q| {
-                            first_joint(&p.1).cmp(&first_joint(&q.1)).then(p.cmp(q))
-                        });
+                        sort_trig(&mut trig);
                         let folded = CompactTerm {
                             coef: k,
                             rest: s.rest.clone(),
@@ -495,7 +498,7 @@ fn fold_complement_sum(
     let mut trig = short.trig.clone();
     trig.push((partner, c.clone()));
     trig.push((partner, c.clone()));
-    trig.sort_by(|p, q| first_joint(&p.1).cmp(&first_joint(&q.1)).then(p.cmp(q)));
+    sort_trig(&mut trig);
     Ok(Some(CompactTerm {
         coef: short.coef,
         rest: short.rest.clone(),

@@ -181,8 +181,8 @@ impl Head<'_> {
         self.k < self.poly.coefs.len()
     }
 
-    /// Moves to the next term, whose run shares `common` factors with the current one;
-    /// `false` when there is none.
+    /// Moves to the next term; its shared-prefix length becomes `common`, since the run
+    /// before it is the one just taken. `false` when there is none.
     fn advance(&mut self) -> bool {
         self.k += 1;
         match self.poly.spans.get(self.k) {

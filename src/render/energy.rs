@@ -129,17 +129,12 @@ pub fn render(format: Format, report: &Report<'_>, m: &[Vec<Poly>]) -> String {
                     let _ = writeln!(out, "- {line}");
                 }
             } else {
-                let block = format!("\\begin{{align*}}\n{body}\n\\end{{align*}}\n");
-                if report.style.standalone {
-                    out += &super::latex::standalone(
-                        report,
-                        "The rotational kinetic energy $T_{\\mathrm{rot}} = \\tfrac{1}{2} \\sum_i \\omega_{i,i}^{T} I_i \\omega_{i,i}$ as the rotational mass matrix $M$ (entries $j \\le k$ of the symmetric $M$)",
-                        legend_lines,
-                        &block,
-                    );
-                } else {
-                    out += &block;
-                }
+                out += &super::latex::align(
+                    report,
+                    &body,
+                    "The rotational kinetic energy $T_{\\mathrm{rot}} = \\tfrac{1}{2} \\sum_i \\omega_{i,i}^{T} I_i \\omega_{i,i}$ as the rotational mass matrix $M$ (entries $j \\le k$ of the symmetric $M$)",
+                    || legend_lines,
+                );
             }
         }
         Format::Json => return super::json::energy(report, m),

@@ -104,25 +104,16 @@ pub fn render(format: Format, report: &Report<'_>, jacobians: &Jacobians) -> Opt
                     let _ = writeln!(out, "- {line}");
                 }
             } else {
-                let block = format!("\\begin{{align*}}\n{body}\n\\end{{align*}}\n");
-                if report.style.standalone {
-                    let what = match report.frame {
-                        Frame::Link => {
-                            "The non-zero entries of the angular Jacobians $J_i$, $\\omega_{i,i} = J_i \\dot{\\Theta}$"
-                        }
-                        Frame::Base => {
-                            "The non-zero entries of the angular Jacobians $J^{0}_i$, $\\omega_i = J^{0}_i \\dot{\\Theta}$"
-                        }
-                    };
-                    out += &super::latex::standalone(
-                        report,
-                        what,
-                        report_legend(report, notation),
-                        &block,
-                    );
-                } else {
-                    out += &block;
-                }
+                let what = match report.frame {
+                    Frame::Link => {
+                        "The non-zero entries of the angular Jacobians $J_i$, $\\omega_{i,i} = J_i \\dot{\\Theta}$"
+                    }
+                    Frame::Base => {
+                        "The non-zero entries of the angular Jacobians $J^{0}_i$, $\\omega_i = J^{0}_i \\dot{\\Theta}$"
+                    }
+                };
+                out +=
+                    &super::latex::align(report, &body, what, || report_legend(report, notation));
             }
         }
         Format::Json => return None,

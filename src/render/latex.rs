@@ -249,14 +249,18 @@ fn document(mech: &Mechanism, legend: Vec<String>, intro: &str, body: &str) -> S
     out
 }
 
-/// `--standalone` for the other LaTeX outputs (Jacobian, energy, nested form): `block` in a
-/// whole document, introduced by `what`, with `legend` after it.
-pub(super) fn standalone(
+/// The LaTeX of the Jacobian, energy and nested forms: `lines` (already joined) in an
+/// `align*`; with `--standalone`, in a whole document introduced by `what`, with the legend after.
+pub(super) fn align(
     report: &Report<'_>,
+    lines: &str,
     what: &str,
-    legend: Vec<String>,
-    block: &str,
+    legend: impl FnOnce() -> Vec<String>,
 ) -> String {
+    let block = format!("\\begin{{align*}}\n{lines}\n\\end{{align*}}\n");
+    if !report.style.standalone {
+        return block;
+    }
     let mech = report.mechanism;
     let intro = format!(
         "{what}, {} Denavit--Hartenberg convention, {} links, derived exactly by dhomega {}.",
@@ -264,7 +268,7 @@ pub(super) fn standalone(
         mech.len(),
         env!("CARGO_PKG_VERSION")
     );
-    document(mech, legend, &intro, block)
+    document(mech, legend(), &intro, &block)
 }
 
 /// `--format latex`: the equations, or with `standalone` a whole document.

@@ -170,15 +170,10 @@ pub fn render(
                     let _ = writeln!(out, "- {line}");
                 }
             } else {
-                let block = format!("\\begin{{align*}}\n{body}\n\\end{{align*}}\n");
-                if report.style.standalone {
-                    let what = format!(
-                        "The nested form of $\\omega_{{i,i}}$, the angular velocity of link $i$ in its own frame: {muls} multiplications, {adds} additions"
-                    );
-                    out += &super::latex::standalone(report, &what, legend(mech, notation), &block);
-                } else {
-                    out += &block;
-                }
+                let what = format!(
+                    "The nested form of $\\omega_{{i,i}}$, the angular velocity of link $i$ in its own frame: {muls} multiplications, {adds} additions"
+                );
+                out += &super::latex::align(report, &body, &what, || legend(mech, notation));
             }
         }
         _ => {
