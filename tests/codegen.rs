@@ -150,6 +150,13 @@ fn source(case: &Case, lang: Lang) -> String {
 
 #[test]
 fn generated_c_compiles_without_warnings_and_returns_the_librarys_numbers() {
+    if !common::consumer(
+        "gcc",
+        "gcc and libc6-dev",
+        "generated_c_compiles_without_warnings_and_returns_the_librarys_numbers",
+    ) {
+        return;
+    }
     let d = dir("c");
     for case in cases() {
         let code = source(&case, Lang::C);
@@ -189,6 +196,13 @@ fn generated_c_compiles_without_warnings_and_returns_the_librarys_numbers() {
 
 #[test]
 fn generated_python_runs_under_w_error_and_returns_the_librarys_numbers() {
+    if !common::consumer(
+        "python3",
+        "python3",
+        "generated_python_runs_under_w_error_and_returns_the_librarys_numbers",
+    ) {
+        return;
+    }
     let d = dir("python");
     for case in cases() {
         let module = format!("omega_{}", case.label.replace('-', "_"));
@@ -262,6 +276,13 @@ fn octave_name(case: &Case) -> String {
 
 #[test]
 fn generated_matlab_runs_in_octave_and_returns_the_librarys_numbers() {
+    if !common::consumer(
+        "octave",
+        "octave",
+        "generated_matlab_runs_in_octave_and_returns_the_librarys_numbers",
+    ) {
+        return;
+    }
     let d = dir("octave");
     let cases = cases();
     let mut script = String::new();
@@ -330,6 +351,20 @@ fn the_header_names_the_mechanism_version_and_counts() {
 
 #[test]
 fn generated_energy_compiles_and_returns_the_librarys_number() {
+    if !common::consumer(
+        "gcc",
+        "gcc and libc6-dev",
+        "generated_energy_compiles_and_returns_the_librarys_number",
+    ) {
+        return;
+    }
+    if !common::consumer(
+        "python3",
+        "python3",
+        "generated_energy_compiles_and_returns_the_librarys_number",
+    ) {
+        return;
+    }
     let d = dir("energy");
     let mut rng = Rng(77);
     for name in ["stepniewski-2001-fig1", "puma560", "scara"] {

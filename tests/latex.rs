@@ -34,6 +34,13 @@ fn pdflatex(dir: &std::path::Path, name: &str, source: &str) {
 
 #[test]
 fn standalone_latex_of_every_shipped_mechanism_compiles() {
+    if !common::consumer(
+        "pdflatex",
+        "texlive-latex-base",
+        "standalone_latex_of_every_shipped_mechanism_compiles",
+    ) {
+        return;
+    }
     let dir = std::env::temp_dir().join(format!("dhomega-latex-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for path in common::shipped() {
@@ -71,6 +78,13 @@ fn standalone_latex_of_every_shipped_mechanism_compiles() {
 
 #[test]
 fn a_symbolic_and_odd_mechanism_compiles_too() {
+    if !common::consumer(
+        "pdflatex",
+        "texlive-latex-base",
+        "a_symbolic_and_odd_mechanism_compiles_too",
+    ) {
+        return;
+    }
     let dir = std::env::temp_dir().join(format!("dhomega-latex-odd-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mech = common::load_str(
@@ -94,6 +108,13 @@ fn a_symbolic_and_odd_mechanism_compiles_too() {
 
 #[test]
 fn standalone_jacobian_energy_and_nested_documents_compile() {
+    if !common::consumer(
+        "pdflatex",
+        "texlive-latex-base",
+        "standalone_jacobian_energy_and_nested_documents_compile",
+    ) {
+        return;
+    }
     let dir = std::env::temp_dir().join(format!("dhomega-latex-more-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for path in common::shipped() {

@@ -115,3 +115,32 @@ pub fn random_file(rng: &mut Rng) -> String {
     }
     text
 }
+
+/// Whether an outside consumer of dhomega's output (pdflatex, gcc, python3, octave) is on the
+/// PATH for the check `check`. A missing one is not a silent pass: the check says so on the
+/// real standard error (past the test harness's capture), and with DHOMEGA_REQUIRE_CONSUMERS=1
+/// (as `.ci/run` sets) it fails instead.
+pub fn consumer(program: &str, package: &str, check: &str) -> bool {
+    use std::io::Write;
+    let found = std::process::Command::new(program)
+        .arg("--version")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if found {
+        return true;
+    }
+    if std::env::var_os("DHOMEGA_REQUIRE_CONSUMERS").is_some_and(|v| v == "1") {
+        panic!(
+            "{check}: `{program}` is not on the PATH and DHOMEGA_REQUIRE_CONSUMERS=1 requires it \
+             (install {package}, as .ci/run does)"
+        );
+    }
+    let _ = writeln!(
+        std::io::stderr().lock(),
+        "\n*** NOT RUN: {check}: `{program}` is not on the PATH, so this check did not run. \
+         Install {package} (as .ci/run does) to run it. ***"
+    );
+    false
+}
