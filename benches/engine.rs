@@ -1,7 +1,7 @@
 //! `cargo bench`: the engine on the performance workload (a chain of revolute links in
 //! standard DH, twists cycling −90°, 90°, 90°, 0°, or every twist symbolic).
 
-use dhomega::app::{self, DeriveOptions};
+use dhomega::command::{self, DeriveOptions};
 use dhomega::derive;
 use dhomega::mechanism::{self, Mechanism};
 use dhomega::render::{Format, Style};
@@ -11,7 +11,7 @@ fn main() {
 }
 
 fn chain(n: usize, symbolic: bool) -> Mechanism {
-    let text = dhomega::app::chain_toml(
+    let text = command::chain_toml(
         n,
         if symbolic {
             None
@@ -27,25 +27,25 @@ fn monomials(omegas: &[derive::Vec3]) -> usize {
 }
 
 #[divan::bench(args = [6, 10, 20, 25], sample_count = 10)]
-fn closed_form_special(bencher: divan::Bencher, n: usize) {
+fn closed_form_special(bencher: divan::Bencher<'_, '_>, n: usize) {
     let mech = chain(n, false);
     bencher.bench(|| monomials(&derive::omegas(&mech, n, usize::MAX).unwrap()));
 }
 
 #[divan::bench(args = [6, 8, 10, 12], sample_count = 10)]
-fn closed_form_symbolic(bencher: divan::Bencher, n: usize) {
+fn closed_form_symbolic(bencher: divan::Bencher<'_, '_>, n: usize) {
     let mech = chain(n, true);
     bencher.bench(|| monomials(&derive::omegas(&mech, n, usize::MAX).unwrap()));
 }
 
 #[divan::bench(args = [10, 1_000, 100_000], sample_count = 10)]
-fn nested_form(bencher: divan::Bencher, n: usize) {
+fn nested_form(bencher: divan::Bencher<'_, '_>, n: usize) {
     let mech = chain(n, false);
     bencher.bench(|| derive::nested(&mech, n).unwrap().statements.len());
 }
 
 #[divan::bench(args = [Format::Text, Format::Json], sample_count = 10)]
-fn render_n20(bencher: divan::Bencher, format: Format) {
+fn render_n20(bencher: divan::Bencher<'_, '_>, format: Format) {
     let mech = chain(20, false);
     let options = DeriveOptions {
         format,
@@ -55,5 +55,5 @@ fn render_n20(bencher: divan::Bencher, format: Format) {
         },
         ..DeriveOptions::default()
     };
-    bencher.bench(|| app::derive(&mech, &options).unwrap().len());
+    bencher.bench(|| command::derive(&mech, &options).unwrap().len());
 }

@@ -6,7 +6,7 @@
 
 use std::time::Instant;
 
-use dhomega::{app, derive, mechanism};
+use dhomega::{command, derive, mechanism};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -21,7 +21,7 @@ fn main() {
         .and_then(|k| args.get(k + 1))
         .and_then(|k| k.parse::<usize>().ok())
         .unwrap_or(1);
-    let text = app::chain_toml(
+    let text = command::chain_toml(
         n,
         if symbolic {
             None

@@ -1,7 +1,7 @@
 //! Entry points shared by the fuzz targets (`fuzz/`) and the fuzz smoke test: each takes
 //! arbitrary input and must return without panicking, whatever it is given.
 
-use crate::app::{self, DeriveOptions};
+use crate::command::{self, DeriveOptions, Form};
 use crate::mechanism;
 use crate::render::{Format, Style};
 
@@ -40,12 +40,12 @@ pub fn derive_bytes(data: &[u8]) {
                 },
                 ..DeriveOptions::default()
             };
-            let _ = app::derive(&mech, &options);
+            let _ = command::derive(&mech, &options);
         }
     }
     let nested = DeriveOptions {
-        nested: true,
+        form: Form::Nested,
         ..DeriveOptions::default()
     };
-    let _ = app::derive(&mech, &nested);
+    let _ = command::derive(&mech, &nested);
 }

@@ -1,8 +1,10 @@
 //! dhomega: exact closed-form angular velocities of serial mechanisms from Denavit-Hartenberg tables.
 
+#![forbid(unsafe_code)]
+
 pub mod algebra;
-pub mod app;
 pub mod codegen;
+pub mod command;
 pub mod convert;
 pub mod derive;
 pub mod fuzzing;

@@ -1,12 +1,15 @@
-//! The `dhomega` command line: a thin clap shell over [`dhomega::app`].
+//! The `dhomega` command line: the clap definitions, and dispatch to [`dhomega::command`].
 
-use std::io::Write;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand, ValueEnum};
-use dhomega::app::{self, DeriveOptions};
+use clap::{ArgGroup, Parser, Subcommand, ValueEnum};
 use dhomega::codegen::{Form as CodeForm, Lang};
+use dhomega::command::{
+    self, CodegenOptions, CodegenQuantity, DeriveOptions, Error, EvalOptions, Form, Quantity,
+    output,
+};
 use dhomega::derive::{DEFAULT_MAX_TERMS, Method};
+use dhomega::mechanism::Convention;
 use dhomega::render::{Format, Frame, Style};
 use dhomega::verify::VerifyOptions;
 
@@ -28,12 +31,13 @@ enum Command {
     /// Derive ω_ii of every link of a mechanism file.
     ///
     /// Example: dhomega derive mechanisms/stepniewski-2001-fig1.toml
+    #[command(group(ArgGroup::new("quantity").args(["acceleration", "jacobian", "energy"])))]
     Derive {
         /// The mechanism file (TOML), a shipped mechanism's name (see `dhomega mechanisms`), or - for standard input.
         file: String,
         /// Output format.
-        #[arg(short, long, value_enum, default_value_t = FormatArg::Text)]
-        format: FormatArg,
+        #[arg(short, long, value_enum, default_value_t = Format::Text)]
+        format: Format,
         /// Links to print: 3, 2..3, 2.. or ..3 (inclusive, 1-based).
         #[arg(long, value_name = "RANGE")]
         links: Option<String>,
@@ -44,11 +48,11 @@ enum Command {
         #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_TERMS)]
         max_terms: usize,
         /// The dependence that derives ω_ii (all give the same result in normal form).
-        #[arg(short, long, value_enum, default_value_t = MethodArg::Twenty)]
-        method: MethodArg,
+        #[arg(short, long, value_enum, default_value_t = Method::Dependence20)]
+        method: Method,
         /// The frame: ω_ii in link frame i, or ω_i in the immobile base frame (dependence (6)).
-        #[arg(long, value_enum, default_value_t = FrameArg::Link)]
-        frame: FrameArg,
+        #[arg(long, value_enum, default_value_t = Frame::Link)]
+        frame: Frame,
         /// Symbols: the paper's Θ̇_i, s_i, c_i, or the robotics style q̇_i, S_i, C_i.
         #[arg(long, value_enum, default_value_t = NotationArg::Paper)]
         notation: NotationArg,
@@ -58,10 +62,10 @@ enum Command {
         /// Print every component fully expanded: no angle sums such as s₂₃ = sin(θ₂ + θ₃).
         #[arg(long)]
         no_compact: bool,
-        /// The closed form (every component fully expanded), or the nested form: the recursion
-        /// as named intermediate quantities, linear in the number of links.
-        #[arg(long, value_enum, default_value_t = FormArg::Closed)]
-        form: FormArg,
+        /// The closed form (every component fully expanded), the nested form (the recursion
+        /// as named intermediate quantities, linear in the number of links), or the steps.
+        #[arg(long, value_enum, default_value_t = Form::Closed)]
+        form: Form,
         /// Report the derivation's time and monomial count on standard error.
         #[arg(long)]
         stats: bool,
@@ -76,8 +80,8 @@ enum Command {
         #[arg(long)]
         jacobian: bool,
         /// Show the recursion step by step, as the paper's Section 4 does: B_i, the row
-        /// vector (ω_{i−1,i−1} + ω_{i,i−1})ᵀ, the product and the result.
-        #[arg(long)]
+        /// vector (ω_{i−1,i−1} + ω_{i,i−1})ᵀ, the product and the result (= --form steps).
+        #[arg(long, conflicts_with = "form")]
         steps: bool,
     },
     /// Prove the routes (20), (13) and (1)+(2) equal and check ω against the full 4×4 transforms.
@@ -103,10 +107,10 @@ enum Command {
         file: String,
         /// Target language.
         #[arg(short, long, value_enum)]
-        lang: LangArg,
+        lang: Lang,
         /// Evaluate the closed form, or the nested form (linear in the number of links).
-        #[arg(long, value_enum, default_value_t = FormArg::Closed)]
-        form: FormArg,
+        #[arg(long, value_enum, default_value_t = CodeForm::Closed)]
+        form: CodeForm,
         /// Links to return: 3, 2..3, 2.. or ..3 (inclusive, 1-based).
         #[arg(long, value_name = "RANGE")]
         links: Option<String>,
@@ -128,7 +132,7 @@ enum Command {
         file: String,
         /// The target convention.
         #[arg(long, value_enum)]
-        to: ConventionArg,
+        to: Convention,
         /// Write to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -188,68 +192,6 @@ enum OpsFormat {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum MethodArg {
-    /// Dependence (20): ω_ii^T = (ω_{i−1,i−1} + ω_{i,i−1})^T B_i, the paper's recursion
-    #[value(name = "20")]
-    Twenty,
-    /// Dependence (13): ω_ii^T = Σ_k ω_{k,k−1}^T T_{k,i}
-    #[value(name = "13")]
-    Thirteen,
-    /// Dependences (1) and (2): base-frame ω_i, then T_{1,i}^{-1} ω_i (adjugate over determinant)
-    Classic,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum FrameArg {
-    /// ω_ii, in link frame i
-    Link,
-    /// ω_i, in the immobile base frame
-    Base,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum FormatArg {
-    /// The paper's notation in Unicode: ω₃₃ = [−Θ̇₁ s₂ c₃ + Θ̇₂ s₃, …]
-    Text,
-    /// The same with plain names: -dtheta1*s2*c3 + dtheta2*s3
-    Ascii,
-    /// A stable JSON schema for tools (see README)
-    Json,
-    /// amsmath equations for papers (add --standalone for a whole document)
-    Latex,
-    /// The DH table and every ω_ii with $…$ math, for GitHub and Jupyter
-    Markdown,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum ConventionArg {
-    /// The paper's (distal) DH: A_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i)
-    Standard,
-    /// Craig's DH: row i holds α_{i−1}, a_{i−1}, θ_i, d_i
-    Modified,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum LangArg {
-    /// C99: void omega(const double q[n], const double qd[n], …, double out[3k])
-    C,
-    /// Python 3: def omega(q, qd, …) returning a list of [x, y, z]
-    Python,
-    /// Rust: pub fn omega(q: &[f64; n], qd: &[f64; n], …) -> [[f64; 3]; k]
-    Rust,
-    /// MATLAB / GNU Octave: function w = omega(q, qd, …), w is 3-by-k
-    Matlab,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum FormArg {
-    /// Every component of every ω_ii as one expanded polynomial
-    Closed,
-    /// Named intermediate quantities link by link (sizes grow linearly)
-    Nested,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
 enum NotationArg {
     /// Θ̇_i, s_i, c_i, as in the paper
     Paper,
@@ -257,19 +199,7 @@ enum NotationArg {
     Q,
 }
 
-impl From<FormatArg> for Format {
-    fn from(f: FormatArg) -> Format {
-        match f {
-            FormatArg::Text => Format::Text,
-            FormatArg::Ascii => Format::Ascii,
-            FormatArg::Json => Format::Json,
-            FormatArg::Latex => Format::Latex,
-            FormatArg::Markdown => Format::Markdown,
-        }
-    }
-}
-
-fn run(cli: Cli) -> Result<ExitCode, app::Error> {
+fn run(cli: Cli) -> Result<ExitCode, Error> {
     match cli.command {
         Command::Derive {
             file,
@@ -289,41 +219,33 @@ fn run(cli: Cli) -> Result<ExitCode, app::Error> {
             acceleration,
             energy,
         } => {
-            if standalone && !matches!(format, FormatArg::Latex) {
-                return Err(app::Error::Conflict(
-                    "--standalone goes with --format latex",
-                ));
-            }
-            let mech = app::load_mechanism(&file)?;
-            let derived = app::derive_output(
-                &mech,
-                &DeriveOptions {
-                    format: format.into(),
-                    links,
-                    max_terms,
-                    method: match method {
-                        MethodArg::Twenty => Method::Dependence20,
-                        MethodArg::Thirteen => Method::Dependence13,
-                        MethodArg::Classic => Method::Classic,
-                    },
-                    frame: match frame {
-                        FrameArg::Link => Frame::Link,
-                        FrameArg::Base => Frame::Base,
-                    },
-                    steps,
-                    nested: matches!(form, FormArg::Nested),
-                    stats,
-                    jacobian,
-                    acceleration,
-                    energy,
-                    style: Style {
-                        q: matches!(notation, NotationArg::Q),
-                        standalone,
-                        compact: !no_compact,
-                    },
+            let quantity = match (acceleration, jacobian, energy) {
+                (true, _, _) => Quantity::AngularAcceleration,
+                (_, true, _) => Quantity::Jacobian,
+                (_, _, true) => Quantity::MassMatrix,
+                _ => Quantity::AngularVelocity,
+            };
+            let options = DeriveOptions {
+                quantity,
+                form: if steps { Form::Steps } else { form },
+                format,
+                links,
+                max_terms,
+                method,
+                frame,
+                style: Style {
+                    q: matches!(notation, NotationArg::Q),
+                    standalone,
+                    compact: !no_compact,
                 },
-            )?;
-            emit_output(&derived, output.as_deref())
+            };
+            options.check().map_err(Error::Conflict)?;
+            let mech = command::load_mechanism(&file)?;
+            let derived = command::derive_output(&mech, &options)?;
+            if stats {
+                eprint!("{}", derived.stats().line());
+            }
+            output::emit(output.as_deref(), Some(&file), |w| derived.write_to(w))?;
         }
         Command::Codegen {
             file,
@@ -334,50 +256,41 @@ fn run(cli: Cli) -> Result<ExitCode, app::Error> {
             max_terms,
             energy,
         } => {
-            let mech = app::load_mechanism(&file)?;
-            let text = app::codegen(
-                &mech,
-                &app::CodegenOptions {
-                    lang: match lang {
-                        LangArg::C => Lang::C,
-                        LangArg::Python => Lang::Python,
-                        LangArg::Rust => Lang::Rust,
-                        LangArg::Matlab => Lang::Matlab,
-                    },
-                    form: match form {
-                        FormArg::Closed => CodeForm::Closed,
-                        FormArg::Nested => CodeForm::Nested,
-                    },
-                    links,
-                    max_terms,
-                    energy,
+            let options = CodegenOptions {
+                lang,
+                quantity: if energy {
+                    CodegenQuantity::Energy
+                } else {
+                    CodegenQuantity::AngularVelocity
                 },
-            )?;
-            emit(&text, output.as_deref())
+                form,
+                links,
+                max_terms,
+            };
+            options.check().map_err(Error::Conflict)?;
+            let mech = command::load_mechanism(&file)?;
+            let text = command::codegen(&mech, &options)?;
+            output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
         Command::Convert { file, to, output } => {
-            let mech = app::load_mechanism(&file)?;
-            let to = match to {
-                ConventionArg::Standard => dhomega::mechanism::Convention::Standard,
-                ConventionArg::Modified => dhomega::mechanism::Convention::Modified,
-            };
-            let text = app::convert(&mech, to)?;
-            emit(&text, output.as_deref())
+            let mech = command::load_mechanism(&file)?;
+            let text = command::convert(&mech, to)?;
+            output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
-        Command::Mechanisms => print(&app::list_mechanisms()?).map(|()| ExitCode::SUCCESS),
+        Command::Mechanisms => output::emit_text(None, None, &command::list_mechanisms()?)?,
         Command::Chain {
             n,
             twists,
             symbolic,
-        } => print(&app::chain(n, twists.as_deref(), symbolic)?).map(|()| ExitCode::SUCCESS),
+        } => output::emit_text(None, None, &command::chain(n, twists.as_deref(), symbolic)?)?,
         Command::Ops {
             file,
             links,
             format,
         } => {
-            let mech = file.as_deref().map(app::load_mechanism).transpose()?;
-            let text = app::ops(mech.as_ref(), links, matches!(format, OpsFormat::Json))?;
-            print(&text).map(|()| ExitCode::SUCCESS)
+            let mech = file.as_deref().map(command::load_mechanism).transpose()?;
+            let text = command::ops(mech.as_ref(), links, matches!(format, OpsFormat::Json))?;
+            output::emit_text(None, None, &text)?;
         }
         Command::Eval {
             file,
@@ -385,74 +298,29 @@ fn run(cli: Cli) -> Result<ExitCode, app::Error> {
             rate,
             set,
         } => {
-            let mech = app::load_mechanism(&file)?;
-            let text = app::eval(&mech, &app::EvalOptions { theta, rate, set })?;
-            print(&text).map(|()| ExitCode::SUCCESS)
+            let mech = command::load_mechanism(&file)?;
+            let text = command::eval(&mech, &EvalOptions { theta, rate, set })?;
+            output::emit_text(None, None, &text)?;
         }
         Command::Verify {
             file,
             samples,
             seed,
         } => {
-            let mech = app::load_mechanism(&file)?;
+            let mech = command::load_mechanism(&file)?;
             let options = VerifyOptions {
                 samples,
                 seed,
                 ..VerifyOptions::default()
             };
-            let (text, passed) = app::verify(&mech, options)?;
-            print(&text)?;
-            Ok(if passed {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(1)
-            })
+            let (text, passed) = command::verify(&mech, options)?;
+            output::emit_text(None, None, &text)?;
+            if !passed {
+                return Ok(ExitCode::from(1));
+            }
         }
     }
-}
-
-/// Writes a command's whole output to `-o FILE` (atomically) or standard output.
-fn emit(text: &str, output: Option<&str>) -> Result<ExitCode, app::Error> {
-    match output {
-        Some(path) => app::write_atomically(path, text),
-        None => print(text),
-    }
-    .map(|()| ExitCode::SUCCESS)
-}
-
-/// [`emit`] of a derived output, written as it is printed.
-fn emit_output(derived: &app::Output<'_>, output: Option<&str>) -> Result<ExitCode, app::Error> {
-    match output {
-        Some(path) => app::write_atomically_with(path, |w| derived.write_to(w)),
-        None => {
-            let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
-            let written = derived.write_to(&mut stdout).and_then(|()| stdout.flush());
-            stdout_result(written)
-        }
-    }
-    .map(|()| ExitCode::SUCCESS)
-}
-
-fn print(text: &str) -> Result<(), app::Error> {
-    let mut stdout = std::io::stdout().lock();
-    stdout_result(
-        stdout
-            .write_all(text.as_bytes())
-            .and_then(|()| stdout.flush()),
-    )
-}
-
-/// A write to standard output as the command's result. A reader that stops early
-/// (`dhomega derive … | head`) closes the pipe: that ends the output quietly, as in
-/// other command-line tools, and is not an error.
-fn stdout_result(written: std::io::Result<()>) -> Result<(), app::Error> {
-    match written {
-        Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        other => other.map_err(|error| app::Error::Write {
-            path: "standard output".into(),
-            error,
-        }),
-    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Large closed forms allocate and free many big buffers. glibc serves each one above its

@@ -82,10 +82,10 @@ fn epsilon_matches_finite_differences_along_a_trajectory() {
 #[test]
 fn acceleration_prints_with_epsilon_labels() {
     let mech = common::load_path(&common::root().join("mechanisms/stepniewski-2001-fig1.toml"));
-    let text = dhomega::app::derive(
+    let text = dhomega::command::derive(
         &mech,
-        &dhomega::app::DeriveOptions {
-            acceleration: true,
+        &dhomega::command::DeriveOptions {
+            quantity: dhomega::command::Quantity::AngularAcceleration,
             ..Default::default()
         },
     )
@@ -97,10 +97,10 @@ fn acceleration_prints_with_epsilon_labels() {
     );
     assert!(text.contains("Θ̈ⱼ = d²θⱼ/dt²"), "{text}");
     let json: serde_json::Value = serde_json::from_str(
-        &dhomega::app::derive(
+        &dhomega::command::derive(
             &mech,
-            &dhomega::app::DeriveOptions {
-                acceleration: true,
+            &dhomega::command::DeriveOptions {
+                quantity: dhomega::command::Quantity::AngularAcceleration,
                 format: dhomega::render::Format::Json,
                 ..Default::default()
             },

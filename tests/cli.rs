@@ -300,15 +300,107 @@ fn ops_prints_table_2_and_refuses_bad_row_counts() {
     );
 }
 
+/// One line of `tests/golden/combinations.txt`: the flags, then what they gave.
+fn outcome(flags: &[&str]) -> String {
+    let mut args = vec!["derive", "puma560"];
+    args.extend(flags);
+    let out = dhomega(&args);
+    let code = out.status.code().unwrap();
+    let result = if code == 0 {
+        let stdout = text(&out.stdout);
+        let stderr = text(&out.stderr);
+        // --stats reports on stderr; its time is cut off, the rest is pinned.
+        let stats = match stderr.split_once(", derived in ") {
+            Some((stats, _)) => format!(" [{stats}]"),
+            None => {
+                assert!(stderr.is_empty(), "{flags:?}: {stderr}");
+                String::new()
+            }
+        };
+        format!(
+            "ok, {} lines{stats}: {}",
+            stdout.lines().count(),
+            stdout.lines().next().unwrap_or("")
+        )
+    } else {
+        assert_eq!(out.stdout, b"", "{flags:?} refused but printed");
+        let stderr = text(&out.stderr);
+        format!("exit {code}: {}", stderr.lines().next().unwrap_or(""))
+    };
+    format!("{} => {result}\n", flags.join(" "))
+}
+
 #[test]
-fn steps_refuse_formats_they_do_not_print() {
-    let out = dhomega(&["derive", FIG1, "--steps", "--format", "json"]);
+fn every_combination_of_quantity_form_format_frame_and_method_is_pinned() {
+    // Each line is a combination of derive's flags and either the first line of its output
+    // or its refusal (exit 2, both flags named).
+    let mut pinned = String::new();
+    for quantity in ["", "--acceleration", "--jacobian", "--energy"] {
+        for form in ["", "--form nested", "--steps"] {
+            for format in ["text", "ascii", "json", "latex", "markdown"] {
+                for frame in ["", "--frame base"] {
+                    for method in ["", "--method 13"] {
+                        for standalone in ["", "--standalone"] {
+                            let flags: Vec<&str> = [quantity, form, frame, method, standalone]
+                                .iter()
+                                .flat_map(|f| f.split_whitespace())
+                                .chain(["--format", format])
+                                .collect();
+                            pinned += &outcome(&flags);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    for quantity in ["", "--acceleration", "--jacobian", "--energy"] {
+        for form in ["", "--form nested", "--steps"] {
+            for extra in ["--links 2..3", "--no-compact", "--stats"] {
+                let flags: Vec<&str> = [quantity, form, extra]
+                    .iter()
+                    .flat_map(|f| f.split_whitespace())
+                    .collect();
+                let line = outcome(&flags);
+                pinned += &line;
+            }
+        }
+    }
+    for flags in [
+        "--steps --form closed",
+        "--acceleration --jacobian",
+        "--jacobian --energy",
+        "--method classic --frame base",
+    ] {
+        pinned += &outcome(&flags.split_whitespace().collect::<Vec<_>>());
+    }
+    common::golden(
+        &common::root().join("tests/golden/combinations.txt"),
+        &pinned,
+    );
+}
+
+#[test]
+fn a_refused_combination_is_refused_before_the_file_is_read() {
+    let out = dhomega(&["derive", "no-such-file.toml", "--steps", "--jacobian"]);
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(out.stdout, b"");
     assert_eq!(
         text(&out.stderr),
-        "error: --steps is printed with --format text, latex or markdown\n"
+        "error: --steps cannot be used with --jacobian: it is the recursion of ω_ii itself; drop one of them\n"
     );
+}
+
+#[test]
+fn energy_with_links_prints_the_rows_and_columns_of_those_joints() {
+    let out = dhomega(&["derive", "puma560", "--energy", "--links", "2..3"]);
+    assert_eq!(out.status.code(), Some(0));
+    let stdout = text(&out.stdout);
+    let entries: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.starts_with('M'))
+        .map(|l| l.split(" = ").next().unwrap())
+        .collect();
+    assert_eq!(entries, ["M₂₂", "M₂₃", "M₃₃"], "{stdout}");
 }
 
 #[test]
@@ -342,6 +434,125 @@ fn output_to_a_special_file_writes_into_it_instead_of_replacing_it() {
     );
 }
 
+/// The names in `dir`, sorted: a leftover temporary file shows up here.
+fn names_in(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn output_through_a_symbolic_link_writes_the_target_and_keeps_the_link() {
+    use std::os::unix::fs::symlink;
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("target.txt");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.path().join("link.txt");
+    symlink("target.txt", &link).unwrap();
+    let out = dhomega(&["derive", FIG1, "-o", link.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(
+        std::fs::read_to_string(&target)
+            .unwrap()
+            .contains("ω₃₃ = [")
+    );
+    // A dangling link is written through too, as the shell's `>` does.
+    let dangling = dir.path().join("dangling.txt");
+    symlink("new.txt", &dangling).unwrap();
+    let out = dhomega(&["derive", FIG1, "-o", dangling.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        std::fs::symlink_metadata(&dangling)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(
+        std::fs::read_to_string(dir.path().join("new.txt"))
+            .unwrap()
+            .contains("ω₃₃")
+    );
+    assert_eq!(
+        names_in(dir.path()),
+        ["dangling.txt", "link.txt", "new.txt", "target.txt"]
+    );
+}
+
+#[test]
+fn output_keeps_an_existing_files_permissions_and_gives_a_new_one_the_usual() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let private = dir.path().join("private.txt");
+    std::fs::write(&private, "old").unwrap();
+    std::fs::set_permissions(&private, std::fs::Permissions::from_mode(0o600)).unwrap();
+    let out = dhomega(&["derive", FIG1, "-o", private.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let mode = |p: &std::path::Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode(&private), 0o600);
+    // A new file: what any program's new file gets here (0666 less the umask), not 0600.
+    let fresh = dir.path().join("fresh.txt");
+    let usual = dir.path().join("usual.txt");
+    std::fs::write(&usual, "").unwrap();
+    let out = dhomega(&["derive", FIG1, "-o", fresh.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(mode(&fresh), mode(&usual));
+    assert_eq!(
+        names_in(dir.path()),
+        ["fresh.txt", "private.txt", "usual.txt"]
+    );
+}
+
+#[test]
+fn output_onto_the_mechanism_file_itself_or_no_name_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let arm = dir.path().join("arm.toml");
+    let original = std::fs::read(common::root().join(FIG1)).unwrap();
+    std::fs::write(&arm, &original).unwrap();
+    let arm = arm.to_str().unwrap();
+    let out = dhomega(&["derive", arm, "-o", arm]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.stdout, b"");
+    assert_eq!(
+        text(&out.stderr),
+        format!(
+            "error: cannot write {arm}: it is the mechanism file being read; choose another output file\n"
+        )
+    );
+    assert_eq!(std::fs::read(arm).unwrap(), original);
+    let out = dhomega(&["derive", FIG1, "-o", ""]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(text(&out.stderr), "error: -o needs a file name\n");
+    assert_eq!(names_in(dir.path()), ["arm.toml"]);
+}
+
+#[test]
+fn a_failed_write_leaves_no_temporary_file_and_the_old_file_untouched() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_file = dir.path().join("out.txt");
+    std::fs::write(&out_file, "old").unwrap();
+    // The derivation fails after -o was named: nothing may be written.
+    let out = dhomega(&[
+        "derive",
+        "puma560",
+        "--max-terms",
+        "3",
+        "-o",
+        out_file.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(std::fs::read_to_string(&out_file).unwrap(), "old");
+    assert_eq!(names_in(dir.path()), ["out.txt"]);
+}
+
 #[test]
 fn a_file_of_a_million_links_is_refused_at_once() {
     let dir = std::env::temp_dir().join(format!("dhomega-big-{}", std::process::id()));
@@ -366,7 +577,7 @@ fn a_file_of_a_million_links_is_refused_at_once() {
 
 #[test]
 fn a_closed_form_is_printed_as_the_library_renders_it_on_stdout_and_into_a_file() {
-    use dhomega::app::{self, DeriveOptions};
+    use dhomega::command::{self, DeriveOptions};
     use dhomega::render::{Format, Style};
     // The binary writes a closed form straight into its output; the library renders a
     // String. They must agree byte for byte, in every format, compact or not.
@@ -386,7 +597,7 @@ fn a_closed_form_is_printed_as_the_library_renders_it_on_stdout_and_into_a_file(
         let file = path.to_str().unwrap();
         for (format, name) in formats {
             for compact in [true, false] {
-                let expected = app::derive(
+                let expected = command::derive(
                     &mech,
                     &DeriveOptions {
                         format,

@@ -121,7 +121,7 @@ fn compact_forms_equal_the_expanded_ones_on_shipped_and_random_mechanisms() {
 #[test]
 fn parallel_axes_of_puma_and_ur5_print_as_angle_sums() {
     let puma = common::load_path(&common::root().join("mechanisms/puma560.toml"));
-    let text = dhomega::app::derive(&puma, &Default::default()).unwrap();
+    let text = dhomega::command::derive(&puma, &Default::default()).unwrap();
     assert!(
         text.contains("ω₃₃ = [Θ̇₁ s₂₃, −Θ̇₂ − Θ̇₃, Θ̇₁ c₂₃]\n"),
         "{text}"
@@ -131,14 +131,14 @@ fn parallel_axes_of_puma_and_ur5_print_as_angle_sums() {
         "{text}"
     );
     let ur5 = common::load_path(&common::root().join("mechanisms/ur5.toml"));
-    let text = dhomega::app::derive(&ur5, &Default::default()).unwrap();
+    let text = dhomega::command::derive(&ur5, &Default::default()).unwrap();
     assert!(
         text.contains("ω₄₄ = [Θ̇₁ s₂₃₄, Θ̇₂ + Θ̇₃ + Θ̇₄, −Θ̇₁ c₂₃₄]\n"),
         "{text}"
     );
-    let expanded = dhomega::app::derive(
+    let expanded = dhomega::command::derive(
         &ur5,
-        &dhomega::app::DeriveOptions {
+        &dhomega::command::DeriveOptions {
             style: dhomega::render::Style {
                 compact: false,
                 ..Default::default()

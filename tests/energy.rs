@@ -89,10 +89,10 @@ fn mass_matrix_equals_the_direct_sum_and_the_numbers() {
 #[test]
 fn inertia_numbers_are_exact_and_bad_ones_are_located_errors() {
     let mech = with_inertia(ARM);
-    let text = dhomega::app::derive(
+    let text = dhomega::command::derive(
         &mech,
-        &dhomega::app::DeriveOptions {
-            energy: true,
+        &dhomega::command::DeriveOptions {
+            quantity: dhomega::command::Quantity::MassMatrix,
             ..Default::default()
         },
     )

@@ -4,7 +4,7 @@
 mod common;
 
 use dhomega::algebra::{Angle, Atom, Poly, Rational, Trig, expand_trig};
-use dhomega::app::{self, DeriveOptions};
+use dhomega::command::{self, DeriveOptions};
 use dhomega::derive::{self, DEFAULT_MAX_TERMS};
 use dhomega::mechanism::Mechanism;
 use dhomega::render::Format;
@@ -12,7 +12,7 @@ use pretty_assertions::assert_eq;
 use serde_json::Value;
 
 fn output(mech: &Mechanism, format: Format) -> String {
-    app::derive(
+    command::derive(
         mech,
         &DeriveOptions {
             format,
@@ -202,7 +202,7 @@ fn golden_derive(suffix: &str, options: DeriveOptions) {
     for path in common::shipped() {
         let mech = common::load_path(&path);
         let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
-        let out = app::derive(&mech, &options).unwrap();
+        let out = command::derive(&mech, &options).unwrap();
         common::golden(
             &common::root().join(format!("tests/golden/{stem}.{suffix}")),
             &out,
@@ -215,7 +215,7 @@ fn every_shipped_mechanism_matches_its_golden_steps() {
     golden_derive(
         "steps.txt",
         DeriveOptions {
-            steps: true,
+            form: command::Form::Steps,
             ..DeriveOptions::default()
         },
     );
@@ -233,7 +233,7 @@ fn every_shipped_mechanism_matches_its_golden_base_frame_and_ops() {
     for path in common::shipped() {
         let mech = common::load_path(&path);
         let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
-        let ops = app::ops(Some(&mech), mech.len(), false).unwrap();
+        let ops = command::ops(Some(&mech), mech.len(), false).unwrap();
         common::golden(
             &common::root().join(format!("tests/golden/{stem}.ops.txt")),
             &ops,
@@ -248,7 +248,7 @@ fn every_shipped_mechanism_matches_its_golden_nested_form() {
             &format!("nested.{ext}"),
             DeriveOptions {
                 format,
-                nested: true,
+                form: command::Form::Nested,
                 ..DeriveOptions::default()
             },
         );
@@ -289,7 +289,7 @@ fn every_shipped_mechanism_matches_its_golden_conversion() {
             dhomega::mechanism::Convention::Standard => dhomega::mechanism::Convention::Modified,
             dhomega::mechanism::Convention::Modified => dhomega::mechanism::Convention::Standard,
         };
-        let out = app::convert(&mech, to).unwrap();
+        let out = command::convert(&mech, to).unwrap();
         common::golden(
             &common::root().join(format!("tests/golden/{stem}.{}.toml", to.name())),
             &out,

@@ -53,11 +53,11 @@ fn omega_equals_j_times_theta_dot_on_shipped_and_random_mechanisms() {
 fn jacobian_prints_in_every_format() {
     let mech = common::load_path(&common::root().join("mechanisms/stepniewski-2001-fig1.toml"));
     let run = |format| {
-        dhomega::app::derive(
+        dhomega::command::derive(
             &mech,
-            &dhomega::app::DeriveOptions {
+            &dhomega::command::DeriveOptions {
                 format,
-                jacobian: true,
+                quantity: dhomega::command::Quantity::Jacobian,
                 ..Default::default()
             },
         )

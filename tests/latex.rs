@@ -5,7 +5,7 @@ mod common;
 
 use std::process::Command;
 
-use dhomega::app::{self, DeriveOptions};
+use dhomega::command::{self, DeriveOptions, Form, Quantity};
 use dhomega::render::{Format, Style};
 
 fn pdflatex(dir: &std::path::Path, name: &str, source: &str) {
@@ -53,12 +53,12 @@ fn standalone_latex_of_every_shipped_mechanism_compiles() {
                 compact: !q,
             };
             for steps in [false, true] {
-                let source = app::derive(
+                let source = command::derive(
                     &mech,
                     &DeriveOptions {
                         format: Format::Latex,
                         style,
-                        steps,
+                        form: if steps { Form::Steps } else { Form::Closed },
                         ..DeriveOptions::default()
                     },
                 )
@@ -90,7 +90,7 @@ fn a_symbolic_and_odd_mechanism_compiles_too() {
     let mech = common::load_str(
         "name = \"odd_arm & co: 100% ~Greek β\"\nconvention = \"modified\"\n[[link]]\nalpha = 30\ntheta = 90\n[[link]]\nalpha = \"alpha2\"\ntheta = \"-pi/2\"\n[[link]]\njoint = \"prismatic\"\ntheta = \"phi\"\nalpha = \"beta\"\nd = \"L_3\"\n[[link]]\nalpha = \"foo_bar\"\ntheta = \"off4\"\n",
     );
-    let source = app::derive(
+    let source = command::derive(
         &mech,
         &DeriveOptions {
             format: Format::Latex,
@@ -124,26 +124,26 @@ fn standalone_jacobian_energy_and_nested_documents_compile() {
             (
                 "jacobian",
                 DeriveOptions {
-                    jacobian: true,
+                    quantity: Quantity::Jacobian,
                     ..DeriveOptions::default()
                 },
             ),
             (
                 "energy",
                 DeriveOptions {
-                    energy: true,
+                    quantity: Quantity::MassMatrix,
                     ..DeriveOptions::default()
                 },
             ),
             (
                 "nested",
                 DeriveOptions {
-                    nested: true,
+                    form: Form::Nested,
                     ..DeriveOptions::default()
                 },
             ),
         ] {
-            let source = app::derive(
+            let source = command::derive(
                 &mech,
                 &DeriveOptions {
                     format: Format::Latex,

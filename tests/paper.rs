@@ -97,7 +97,7 @@ fn table3_layout_and_link_tables_give_the_same_model() {
 
 #[test]
 fn table2_is_reproduced_exactly_by_ops() {
-    let json = dhomega::app::ops(None, 10, true).unwrap();
+    let json = dhomega::command::ops(None, 10, true).unwrap();
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     let rows = doc["paper_table2"].as_array().unwrap();
     let pick = |r: &serde_json::Value, route: &str| {
@@ -122,10 +122,10 @@ fn table2_is_reproduced_exactly_by_ops() {
 
 #[test]
 fn section4_steps_show_b_matrices_and_flag_both_misprints() {
-    let fig1 = dhomega::app::derive(
+    let fig1 = dhomega::command::derive(
         &fig1(),
-        &dhomega::app::DeriveOptions {
-            steps: true,
+        &dhomega::command::DeriveOptions {
+            form: dhomega::command::Form::Steps,
             ..Default::default()
         },
     )
@@ -141,10 +141,10 @@ fn section4_steps_show_b_matrices_and_flag_both_misprints() {
     );
     assert!(fig1.contains("  B₃ = ⎢ s₃   c₃  0 ⎥\n"), "{fig1}");
     let table3 = common::load_path(&common::root().join("mechanisms/stepniewski-2001-table3.toml"));
-    let steps = dhomega::app::derive(
+    let steps = dhomega::command::derive(
         &table3,
-        &dhomega::app::DeriveOptions {
-            steps: true,
+        &dhomega::command::DeriveOptions {
+            form: dhomega::command::Form::Steps,
             ..Default::default()
         },
     )

@@ -3,7 +3,7 @@
 
 mod common;
 
-use dhomega::app::{self, DeriveOptions};
+use dhomega::command::{self, DeriveOptions};
 use dhomega::derive::{self, DEFAULT_MAX_TERMS, Method};
 use dhomega::mechanism::{self, Mechanism};
 use dhomega::numeric;
@@ -135,8 +135,8 @@ proptest! {
         let mech = mechanism(&links, modified);
         for format in Format::ALL {
             let options = DeriveOptions { format, style: Style::default(), ..DeriveOptions::default() };
-            let first = app::derive(&mech, &options).unwrap();
-            let again = app::derive(&mechanism(&links, modified), &options).unwrap();
+            let first = command::derive(&mech, &options).unwrap();
+            let again = command::derive(&mechanism(&links, modified), &options).unwrap();
             prop_assert_eq!(&first, &again);
             if format == Format::Json {
                 let doc: serde_json::Value = serde_json::from_str(&first).unwrap();

@@ -454,7 +454,7 @@ impl Poly {
             .map(|s| s.0.factors.len() + s.0.len() * (s.1.len() + 1))
             .sum();
         let mut out = Encoder::with_capacity(terms, factors);
-        let mut heads: Vec<Head> = streams
+        let mut heads: Vec<Head<'_>> = streams
             .iter()
             .map(|&(poly, mult, coef)| Head {
                 poly,

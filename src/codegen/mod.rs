@@ -12,10 +12,15 @@ use crate::mechanism::{AngleValue, Convention, JointKind, Mechanism};
 
 /// A target language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Lang {
+    /// C99: void omega(const double q[n], const double qd[n], …, double out[3k])
     C,
+    /// Python 3: def omega(q, qd, …) returning a list of [x, y, z]
     Python,
+    /// Rust: pub fn omega(q: &[f64; n], qd: &[f64; n], …) -> [[f64; 3]; k]
     Rust,
+    /// MATLAB / GNU Octave: function w = omega(q, qd, …), w is 3-by-k
     Matlab,
 }
 
@@ -44,8 +49,11 @@ impl Lang {
 
 /// Which form the function evaluates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Form {
+    /// Every component of every ω_ii as one expanded polynomial
     Closed,
+    /// Named intermediate quantities link by link (sizes grow linearly)
     Nested,
 }
 

@@ -7,13 +7,15 @@ use super::{DeriveError, Mat3, Vec3, rotation_block};
 
 /// Which dependence derives ω_ii.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Method {
-    /// ω_ii^T = (ω_{i-1,i-1} + ω_{i,i-1})^T B_i: the paper's recursion.
+    /// Dependence (20): ω_ii^T = (ω_{i−1,i−1} + ω_{i,i−1})^T B_i, the paper's recursion
+    #[cfg_attr(feature = "cli", value(name = "20"))]
     Dependence20,
-    /// ω_ii^T = Σ_k ω_{k,k-1}^T T_{k,i}: products of blocks, no inverses.
+    /// Dependence (13): ω_ii^T = Σ_k ω_{k,k−1}^T T_{k,i}, products of blocks, no inverses
+    #[cfg_attr(feature = "cli", value(name = "13"))]
     Dependence13,
-    /// Dependences (1) and (2): base-frame ω_i, then ω_ii = T_{1,i}^{-1} ω_i
-    /// with the inverse computed as adjugate over determinant.
+    /// Dependences (1) and (2): base-frame ω_i, then T_{1,i}^{-1} ω_i (adjugate over determinant)
     Classic,
 }
 

@@ -61,6 +61,25 @@ fn inertia_legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
     lines
 }
 
+/// The entries M_jk with j ≤ k that are printed, 1-based: the nonzero ones whose joints j and k
+/// are both among the report's links (`--links` picks rows and columns).
+pub(super) fn entries<'m>(
+    report: &Report<'_>,
+    m: &'m [Vec<Poly>],
+) -> impl Iterator<Item = (usize, usize, &'m Poly)> {
+    let links = report.links.clone();
+    m.iter().enumerate().flat_map(move |(j, row)| {
+        let links = links.clone();
+        row.iter()
+            .enumerate()
+            .skip(j)
+            .filter(move |(k, entry)| {
+                links.contains(&(j + 1)) && links.contains(&(k + 1)) && !entry.is_zero()
+            })
+            .map(move |(k, entry)| (j + 1, k + 1, entry))
+    })
+}
+
 pub fn render(format: Format, report: &Report<'_>, m: &[Vec<Poly>]) -> String {
     let mech = report.mechanism;
     let notation = report.style.notation(format);
@@ -87,17 +106,13 @@ pub fn render(format: Format, report: &Report<'_>, m: &[Vec<Poly>]) -> String {
                 mech.convention().name(),
                 mech.len()
             );
-            for (j, row) in m.iter().enumerate() {
-                for (k, entry) in row.iter().enumerate().skip(j) {
-                    if !entry.is_zero() {
-                        let _ = writeln!(
-                            out,
-                            "{} = {}",
-                            entry_label(j + 1, k + 1, syntax),
-                            shown(entry, compact).text(notation, symbols)
-                        );
-                    }
-                }
+            for (j, k, entry) in entries(report, m) {
+                let _ = writeln!(
+                    out,
+                    "{} = {}",
+                    entry_label(j, k, syntax),
+                    shown(entry, compact).text(notation, symbols)
+                );
             }
             out.push('\n');
             for (n, line) in legend_lines.iter().enumerate() {
@@ -107,17 +122,13 @@ pub fn render(format: Format, report: &Report<'_>, m: &[Vec<Poly>]) -> String {
         }
         Format::Latex | Format::Markdown => {
             let mut lines = vec!["T_{\\mathrm{rot}} &= \\tfrac{1}{2} \\sum_{j,k} M_{j,k} \\dot{\\Theta}_j \\dot{\\Theta}_k".to_owned()];
-            for (j, row) in m.iter().enumerate() {
-                for (k, entry) in row.iter().enumerate().skip(j) {
-                    if !entry.is_zero() {
-                        lines.extend(broken_terms(
-                            &entry_label(j + 1, k + 1, Syntax::Latex),
-                            &shown(entry, compact),
-                            notation,
-                            symbols,
-                        ));
-                    }
-                }
+            for (j, k, entry) in entries(report, m) {
+                lines.extend(broken_terms(
+                    &entry_label(j, k, Syntax::Latex),
+                    &shown(entry, compact),
+                    notation,
+                    symbols,
+                ));
             }
             let body = lines.join(" \\\\\n");
             if format == Format::Markdown {

@@ -204,7 +204,7 @@ pub fn write(report: &Report<'_>, out: &mut dyn std::io::Write) -> std::io::Resu
         .into_iter()
         .filter(|(name, _)| used_names.contains(name))
         .collect();
-    let vectors: Vec<LinkOmega> = report
+    let vectors: Vec<LinkOmega<'_>> = report
         .shown()
         .into_iter()
         .map(|(link, omega)| LinkOmega {
@@ -215,7 +215,7 @@ pub fn write(report: &Report<'_>, out: &mut dyn std::io::Write) -> std::io::Resu
                 .collect(),
         })
         .collect();
-    let (omega, epsilon) = if report.acceleration {
+    let (omega, epsilon) = if report.vector == super::Vector::AngularAcceleration {
         (None, Some(vectors))
     } else {
         (Some(vectors), None)
@@ -377,16 +377,12 @@ struct EnergyDocument<'a> {
 pub fn energy(report: &Report<'_>, m: &[Vec<Poly>]) -> String {
     let mech = report.mechanism;
     let mut entries = Vec::new();
-    for (j, row) in m.iter().enumerate() {
-        for (k, p) in row.iter().enumerate().skip(j) {
-            if !p.is_zero() {
-                entries.push(MassEntry {
-                    row: j + 1,
-                    col: k + 1,
-                    expr: expr(p, report.style.compact, mech),
-                });
-            }
-        }
+    for (row, col, p) in super::energy::entries(report, m) {
+        entries.push(MassEntry {
+            row,
+            col,
+            expr: expr(p, report.style.compact, mech),
+        });
     }
     let doc = EnergyDocument {
         dhomega: SCHEMA_VERSION,

@@ -27,11 +27,17 @@ pub use text::{legend, omega_label, symbol_name, written_angle};
 
 /// An output format of `derive`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Format {
+    /// The paper's notation in Unicode: ω₃₃ = [−Θ̇₁ s₂ c₃ + Θ̇₂ s₃, …]
     Text,
+    /// The same with plain names: -dtheta1*s2*c3 + dtheta2*s3
     Ascii,
+    /// A stable JSON schema for tools (see README)
     Json,
+    /// amsmath equations for papers (add --standalone for a whole document)
     Latex,
+    /// The DH table and every ω_ii with $…$ math, for GitHub and Jupyter
     Markdown,
 }
 
@@ -55,8 +61,8 @@ impl Format {
     }
 }
 
-impl std::fmt::Display for Format {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl fmt::Display for Format {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
     }
 }
@@ -196,10 +202,11 @@ impl Style {
 
 /// The frame the printed vectors are expressed in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Frame {
-    /// ω_ii: link i's angular velocity in its own frame.
+    /// ω_ii, in link frame i
     Link,
-    /// ω_i: link i's angular velocity in the immobile base frame.
+    /// ω_i, in the immobile base frame
     Base,
 }
 
@@ -212,30 +219,29 @@ impl Frame {
     }
 }
 
+/// Which rotational vector a report holds: ω_ii, or its time derivative ε_ii.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Vector {
+    AngularVelocity,
+    AngularAcceleration,
+}
+
 /// What to print: the mechanism, its derived vectors (index i − 1), which links,
 /// the frame they are in, and the dependence that derived them.
 pub struct Report<'a> {
     pub mechanism: &'a Mechanism,
-    pub omegas: &'a [Vec3],
+    pub omegas: Vec<Vec3>,
     pub links: RangeInclusive<usize>,
     pub frame: Frame,
     pub method: Method,
     pub style: Style,
-    /// The vectors are angular accelerations ε = dω/dt rather than velocities.
-    pub acceleration: bool,
+    pub vector: Vector,
 }
 
 impl Report<'_> {
     /// The symbol of link i's vector: ω₃₃ or ε₃₃ (ω₃, ε₃ in the base frame).
     pub fn label(&self, i: usize, notation: Notation) -> String {
-        let label = omega_label(i, self.frame, notation);
-        if !self.acceleration {
-            return label;
-        }
-        label
-            .replacen("\\omega", "\\varepsilon", 1)
-            .replacen("omega", "epsilon", 1)
-            .replacen('ω', "ε", 1)
+        text::vector_label(self.vector, i, self.frame, notation)
     }
 
     fn selected(&self) -> impl Iterator<Item = (usize, &Vec3)> {

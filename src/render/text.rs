@@ -2,7 +2,7 @@
 
 use std::fmt::{self, Write};
 
-use super::{Frame, Report, Shown};
+use super::{Frame, Report, Shown, Vector};
 use crate::algebra::{MINUS, Notation, Syntax, greek_name, latex_name, subscript};
 use crate::derive::Method;
 use crate::mechanism::{AngleUnit, AngleValue, Convention, JointKind, Mechanism, Written};
@@ -10,15 +10,24 @@ use crate::mechanism::{AngleUnit, AngleValue, Convention, JointKind, Mechanism, 
 /// The symbol for ω_ii: `ω₃₃`, `ω₁₂,₁₂`; ASCII `omega_3`; LaTeX `\omega_{3,3}`.
 /// In the base frame ω_i: `ω₃`, `omega0_3`, `\omega_{3}`.
 pub fn omega_label(i: usize, frame: Frame, notation: Notation) -> String {
+    vector_label(Vector::AngularVelocity, i, frame, notation)
+}
+
+/// [`omega_label`] of either vector: `ε₃₃`, `epsilon_3`, `\varepsilon_{3,3}` for accelerations.
+pub fn vector_label(vector: Vector, i: usize, frame: Frame, notation: Notation) -> String {
     let sub = subscript(i as u32);
+    let (unicode, ascii, latex) = match vector {
+        Vector::AngularVelocity => ("ω", "omega", "\\omega"),
+        Vector::AngularAcceleration => ("ε", "epsilon", "\\varepsilon"),
+    };
     match (frame, notation.syntax()) {
-        (Frame::Link, Syntax::Ascii) => format!("omega_{i}"),
-        (Frame::Link, Syntax::Unicode) if i < 10 => format!("ω{sub}{sub}"),
-        (Frame::Link, Syntax::Unicode) => format!("ω{sub},{sub}"),
-        (Frame::Link, Syntax::Latex) => format!("\\omega_{{{i},{i}}}"),
-        (Frame::Base, Syntax::Ascii) => format!("omega0_{i}"),
-        (Frame::Base, Syntax::Unicode) => format!("ω{sub}"),
-        (Frame::Base, Syntax::Latex) => format!("\\omega_{{{i}}}"),
+        (Frame::Link, Syntax::Ascii) => format!("{ascii}_{i}"),
+        (Frame::Link, Syntax::Unicode) if i < 10 => format!("{unicode}{sub}{sub}"),
+        (Frame::Link, Syntax::Unicode) => format!("{unicode}{sub},{sub}"),
+        (Frame::Link, Syntax::Latex) => format!("{latex}_{{{i},{i}}}"),
+        (Frame::Base, Syntax::Ascii) => format!("{ascii}0_{i}"),
+        (Frame::Base, Syntax::Unicode) => format!("{unicode}{sub}"),
+        (Frame::Base, Syntax::Latex) => format!("{latex}_{{{i}}}"),
     }
 }
 
@@ -302,7 +311,7 @@ pub fn legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
 /// compact notation printed any (with the first one as the example).
 pub fn report_legend(report: &Report<'_>, notation: Notation) -> Vec<String> {
     let mut lines = legend(report.mechanism, notation);
-    if report.acceleration {
+    if report.vector == Vector::AngularAcceleration {
         lines.insert(
             1,
             match (notation.syntax(), notation.is_q()) {
@@ -399,7 +408,11 @@ pub fn render_into(report: &Report<'_>, notation: Notation, out: &mut impl Write
     let links = mech.len();
     let plural = if links == 1 { "link" } else { "links" };
     let ascii = notation.syntax() == Syntax::Ascii;
-    let what = match (report.frame, ascii, report.acceleration) {
+    let what = match (
+        report.frame,
+        ascii,
+        report.vector == Vector::AngularAcceleration,
+    ) {
         (Frame::Link, false, false) => "ω_ii of link i in its own frame",
         (Frame::Link, true, false) => "omega_i = omega_ii of link i in its own frame",
         (Frame::Base, false, false) => "ω_i of link i in the base frame",

@@ -1,0 +1,61 @@
+//! `dhomega codegen`: the source of one function, in C, Python, Rust or MATLAB/Octave.
+
+use super::{Conflict, Error, selected_links};
+use crate::codegen::{Form, Lang};
+use crate::mechanism::Mechanism;
+
+/// What the generated function returns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CodegenQuantity {
+    /// `omega(q, qd, …)`: every selected ω_ii.
+    AngularVelocity,
+    /// `energy(q, qd, …)`: the rotational kinetic energy of the whole chain.
+    Energy,
+}
+
+/// Options of `dhomega codegen`.
+pub struct CodegenOptions {
+    pub lang: Lang,
+    pub quantity: CodegenQuantity,
+    pub form: Form,
+    pub links: Option<String>,
+    pub max_terms: usize,
+}
+
+impl CodegenOptions {
+    /// Refuses combinations that make no sense, before any work.
+    pub fn check(&self) -> Result<(), Conflict> {
+        if self.quantity == CodegenQuantity::Energy {
+            if self.form == Form::Nested {
+                return Err(Conflict {
+                    option: "--energy",
+                    with: "--form nested",
+                    why: "the energy is generated from its closed form only",
+                });
+            }
+            if self.links.is_some() {
+                return Err(Conflict {
+                    option: "--energy",
+                    with: "--links",
+                    why: "the energy is one number for the whole chain",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Runs `codegen`: the source of one function returning ω_ii of the chosen links (or the energy).
+pub fn codegen(mech: &Mechanism, options: &CodegenOptions) -> Result<String, Error> {
+    options.check().map_err(Error::Conflict)?;
+    let links = selected_links(options.links.as_deref(), mech)?;
+    match options.quantity {
+        CodegenQuantity::Energy => {
+            crate::codegen::generate_energy(mech, options.lang, options.max_terms)
+        }
+        CodegenQuantity::AngularVelocity => {
+            crate::codegen::generate(mech, options.lang, options.form, links, options.max_terms)
+        }
+    }
+    .map_err(Error::Derive)
+}

@@ -1,0 +1,25 @@
+//! `dhomega convert`: a table in the other DH convention, checked before it is returned.
+
+use super::{Error, LoadFailure};
+use crate::mechanism::{self, Convention, Mechanism};
+
+/// Runs `convert`: the table in convention `to`, checked before it is returned: every
+/// link's base-frame ω must be the same function in both files.
+pub fn convert(mech: &Mechanism, to: Convention) -> Result<String, Error> {
+    let converted = crate::convert::convert(mech, to);
+    let reloaded = mechanism::load(converted.toml.as_bytes()).map_err(|error| {
+        Error::Load(Box::new(LoadFailure {
+            path: "the converted table".to_owned(),
+            source: converted.toml.as_bytes().to_vec(),
+            error,
+        }))
+    })?;
+    let same = crate::convert::same_base_omegas(mech, &reloaded, converted.base_twist.as_ref())
+        .map_err(Error::Derive)?;
+    if !same {
+        return Err(Error::Internal(
+            "convert: the converted table does not reproduce the base-frame angular velocities",
+        ));
+    }
+    Ok(converted.toml)
+}

@@ -1,0 +1,365 @@
+//! `dhomega derive`: which quantity, in which form and format; refused combinations; the output.
+
+use std::io::Write;
+use std::ops::RangeInclusive;
+use std::time::Instant;
+
+use super::{Conflict, Error, selected_links};
+use crate::derive::{self, DeriveError, Method, Vec3};
+use crate::mechanism::Mechanism;
+use crate::render::{self, Format, Frame, Report, Style, Vector};
+
+/// What `derive` derives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Quantity {
+    /// ω_ii (or ω_i with `--frame base`).
+    #[default]
+    AngularVelocity,
+    /// ε_ii = dω_ii/dt, with the joint accelerations as atoms (`--acceleration`).
+    AngularAcceleration,
+    /// The angular Jacobians J_i with ω_ii = J_i Θ̇ (`--jacobian`).
+    Jacobian,
+    /// The rotational kinetic energy as the mass matrix M (`--energy`).
+    MassMatrix,
+}
+
+impl Quantity {
+    pub const ALL: [Quantity; 4] = [
+        Quantity::AngularVelocity,
+        Quantity::AngularAcceleration,
+        Quantity::Jacobian,
+        Quantity::MassMatrix,
+    ];
+
+    /// The flag that asks for it, as conflict messages name it.
+    pub fn flag(self) -> &'static str {
+        match self {
+            Quantity::AngularVelocity => "the angular velocity",
+            Quantity::AngularAcceleration => "--acceleration",
+            Quantity::Jacobian => "--jacobian",
+            Quantity::MassMatrix => "--energy",
+        }
+    }
+}
+
+/// How the quantity is shown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+pub enum Form {
+    /// Every component as one expanded polynomial (compact notation unless --no-compact)
+    #[default]
+    Closed,
+    /// Named intermediate quantities link by link (sizes grow linearly)
+    Nested,
+    /// The recursion link by link as the paper's Section 4 shows it (the same as --steps)
+    Steps,
+}
+
+impl Form {
+    pub const ALL: [Form; 3] = [Form::Closed, Form::Nested, Form::Steps];
+
+    fn flag(self) -> &'static str {
+        match self {
+            Form::Closed => "--form closed",
+            Form::Nested => "--form nested",
+            Form::Steps => "--steps",
+        }
+    }
+}
+
+/// Options of `dhomega derive`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DeriveOptions {
+    pub quantity: Quantity,
+    pub form: Form,
+    pub format: Format,
+    pub links: Option<String>,
+    pub max_terms: usize,
+    pub method: Method,
+    pub frame: Frame,
+    pub style: Style,
+}
+
+impl Default for DeriveOptions {
+    fn default() -> Self {
+        DeriveOptions {
+            quantity: Quantity::default(),
+            form: Form::default(),
+            format: Format::Text,
+            links: None,
+            max_terms: derive::DEFAULT_MAX_TERMS,
+            method: Method::Dependence20,
+            frame: Frame::Link,
+            style: Style::default(),
+        }
+    }
+}
+
+fn method_flag(method: Method) -> &'static str {
+    match method {
+        Method::Dependence20 => "--method 20",
+        Method::Dependence13 => "--method 13",
+        Method::Classic => "--method classic",
+    }
+}
+
+fn format_flag(format: Format) -> &'static str {
+    match format {
+        Format::Text => "--format text",
+        Format::Ascii => "--format ascii",
+        Format::Json => "--format json",
+        Format::Latex => "--format latex",
+        Format::Markdown => "--format markdown",
+    }
+}
+
+impl DeriveOptions {
+    /// Refuses a combination of options that makes no sense, before any work, naming both.
+    pub fn check(&self) -> Result<(), Conflict> {
+        let conflict = |option, with, why| Err(Conflict { option, with, why });
+        if self.style.standalone && self.format != Format::Latex {
+            return conflict(
+                "--standalone",
+                format_flag(self.format),
+                "a standalone document is LaTeX: add --format latex",
+            );
+        }
+        if self.frame == Frame::Base && self.method != Method::Dependence20 {
+            return conflict(
+                method_flag(self.method),
+                "--frame base",
+                "base-frame vectors are derived by dependence (6) alone",
+            );
+        }
+        match self.form {
+            Form::Closed => {}
+            Form::Nested | Form::Steps => {
+                let form = self.form.flag();
+                if self.quantity != Quantity::AngularVelocity {
+                    return conflict(
+                        form,
+                        self.quantity.flag(),
+                        "it is the recursion of ω_ii itself; drop one of them",
+                    );
+                }
+                if self.method != Method::Dependence20 {
+                    return conflict(
+                        form,
+                        method_flag(self.method),
+                        "it is the recursion of dependence (20)",
+                    );
+                }
+                if self.frame == Frame::Base {
+                    return conflict(form, "--frame base", "it works in link frames");
+                }
+                if self.form == Form::Nested && !self.style.compact {
+                    return conflict(
+                        "--no-compact",
+                        form,
+                        "the nested form has no angle sums to fold",
+                    );
+                }
+                match (self.form, self.format) {
+                    (Form::Nested, Format::Json) => {
+                        return conflict(
+                            form,
+                            "--format json",
+                            "the nested form is printed as text, ascii, latex or markdown",
+                        );
+                    }
+                    (Form::Steps, Format::Json | Format::Ascii) => {
+                        return conflict(
+                            form,
+                            format_flag(self.format),
+                            "the steps are printed as text, latex or markdown",
+                        );
+                    }
+                    _ => {}
+                }
+            }
+        }
+        if self.quantity == Quantity::MassMatrix && self.frame == Frame::Base {
+            return conflict(
+                "--energy",
+                "--frame base",
+                "the energy is ½ Σ ω_iiᵀ I_i ω_ii, from link-frame vectors",
+            );
+        }
+        Ok(())
+    }
+}
+
+/// What the derivation cost: `--stats` prints it on standard error.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stats {
+    pub links: usize,
+    pub size: Size,
+    pub seconds: f64,
+}
+
+/// The size of what was derived.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Size {
+    Monomials(usize),
+    Statements(usize),
+}
+
+impl Stats {
+    /// The line `--stats` prints; `benches/compare/compare.py` reads it.
+    pub fn line(&self) -> String {
+        let size = match self.size {
+            Size::Monomials(n) => format!("{n} monomials"),
+            Size::Statements(n) => format!("{n} statements"),
+        };
+        format!(
+            "stats: {} links, {size} in all, derived in {:.6} s\n",
+            self.links, self.seconds
+        )
+    }
+}
+
+/// What `derive` prints. A closed form stays polynomials until it is written, and is
+/// printed straight into the writer: a long chain's expansion is never held as text.
+pub struct Output<'m> {
+    body: Body<'m>,
+    stats: Stats,
+}
+
+enum Body<'m> {
+    Text(String),
+    Closed(Report<'m>, Format),
+}
+
+impl Output<'_> {
+    /// Writes the whole output to `out`.
+    pub fn write_to(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        match &self.body {
+            Body::Text(text) => out.write_all(text.as_bytes()),
+            Body::Closed(report, format) => render::render_to(*format, report, out),
+        }
+    }
+
+    pub fn into_string(self) -> String {
+        match self.body {
+            Body::Text(text) => text,
+            Body::Closed(report, format) => render::render(format, &report),
+        }
+    }
+
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+}
+
+/// Runs `derive` on a loaded mechanism and returns the whole output.
+pub fn derive(mech: &Mechanism, options: &DeriveOptions) -> Result<String, Error> {
+    derive_output(mech, options).map(Output::into_string)
+}
+
+fn monomials(vectors: &[Vec3]) -> usize {
+    vectors.iter().flat_map(|w| w.iter().map(|p| p.len())).sum()
+}
+
+/// ω of links 1..=`upto` by `options`' method, in its frame.
+fn omegas(mech: &Mechanism, upto: usize, options: &DeriveOptions) -> Result<Vec<Vec3>, Error> {
+    match options.frame {
+        Frame::Link => derive::omegas_by(options.method, mech, upto, options.max_terms),
+        Frame::Base => derive::omegas_base(mech, upto),
+    }
+    .map_err(Error::Derive)
+}
+
+/// `dhomega derive`: the options are checked, then everything is derived before anything is
+/// printed, so an error never leaves half an answer behind.
+pub fn derive_output<'m>(
+    mech: &'m Mechanism,
+    options: &DeriveOptions,
+) -> Result<Output<'m>, Error> {
+    options.check().map_err(Error::Conflict)?;
+    let links = selected_links(options.links.as_deref(), mech)?;
+    let started = Instant::now();
+    let report = |omegas, links: RangeInclusive<usize>, vector| Report {
+        mechanism: mech,
+        omegas,
+        links,
+        frame: options.frame,
+        method: options.method,
+        style: options.style,
+        vector,
+    };
+    let upto = *links.end();
+    let (body, size) = match options.form {
+        Form::Steps => {
+            let steps = derive::steps(mech, upto, options.max_terms).map_err(Error::Derive)?;
+            let shown: Vec<_> = steps
+                .into_iter()
+                .filter(|s| links.contains(&s.link))
+                .collect();
+            let size = shown
+                .iter()
+                .flat_map(|s| s.omega.iter().map(|p| p.len()))
+                .sum();
+            let text = render::render_steps(options.format, mech, &shown, options.style)
+                .ok_or(Error::Internal("--steps has no form in this format"))?;
+            (Body::Text(text), Size::Monomials(size))
+        }
+        Form::Nested => {
+            let program = derive::nested(mech, upto).map_err(|e| Error::Derive(e.into()))?;
+            let size = Size::Statements(program.statements.len());
+            let text = render::render_nested(
+                options.format,
+                &report(Vec::new(), links, Vector::AngularVelocity),
+                &program,
+            )
+            .ok_or(Error::Internal("--form nested has no form in this format"))?;
+            (Body::Text(text), size)
+        }
+        Form::Closed => match options.quantity {
+            Quantity::AngularVelocity => {
+                let omegas = omegas(mech, upto, options)?;
+                let size = Size::Monomials(monomials(&omegas));
+                let report = report(omegas, links, Vector::AngularVelocity);
+                (Body::Closed(report, options.format), size)
+            }
+            Quantity::AngularAcceleration => {
+                let omegas = omegas(mech, upto, options)?;
+                let epsilons = derive::accelerations(mech, &omegas).map_err(Error::Derive)?;
+                let size = Size::Monomials(monomials(&epsilons));
+                let report = report(epsilons, links, Vector::AngularAcceleration);
+                (Body::Closed(report, options.format), size)
+            }
+            Quantity::Jacobian => {
+                let omegas = omegas(mech, upto, options)?;
+                let jacobians = links
+                    .clone()
+                    .map(|i| Ok((i, derive::jacobian(&omegas[i - 1], mech.len())?)))
+                    .collect::<Result<Vec<_>, DeriveError>>()
+                    .map_err(Error::Derive)?;
+                let size = jacobians
+                    .iter()
+                    .flat_map(|(_, j)| j.iter().flatten().map(|p| p.len()))
+                    .sum();
+                let report = report(omegas, links, Vector::AngularVelocity);
+                let text = render::render_jacobian(options.format, &report, &jacobians);
+                (Body::Text(text), Size::Monomials(size))
+            }
+            Quantity::MassMatrix => {
+                // M needs every link's ω, whichever rows and columns are printed.
+                let all = omegas(mech, mech.len(), options)?;
+                let m = derive::mass_matrix(mech, &all).map_err(Error::Derive)?;
+                let size = m.iter().flatten().map(|p| p.len()).sum();
+                let report = report(all, links, Vector::AngularVelocity);
+                let text = render::render_energy(options.format, &report, &m);
+                (Body::Text(text), Size::Monomials(size))
+            }
+        },
+    };
+    Ok(Output {
+        body,
+        stats: Stats {
+            links: upto,
+            size,
+            seconds: started.elapsed().as_secs_f64(),
+        },
+    })
+}

@@ -1,0 +1,254 @@
+//! Every way a command can fail, with its message and its exit code, in one place.
+
+use std::fmt;
+
+use crate::derive::DeriveError;
+use crate::mechanism::LoadError;
+
+/// Everything a command can fail with; [`Error::exit_code`] maps it to the process status.
+#[derive(Debug)]
+pub enum Error {
+    /// The mechanism file is malformed; rendered with its source line.
+    Load(Box<LoadFailure>),
+    /// Reading the input failed.
+    Read {
+        path: String,
+        error: std::io::Error,
+    },
+    /// Writing the output failed.
+    Write {
+        path: String,
+        error: std::io::Error,
+    },
+    /// `--links` does not name links of the mechanism.
+    Links(LinksError),
+    Derive(DeriveError),
+    /// `eval` got values it cannot use.
+    Eval(EvalError),
+    /// Options that do not go together.
+    Conflict(Conflict),
+    /// An argument of `chain` out of its range.
+    Chain(&'static str),
+    /// Neither a file nor a shipped mechanism's name.
+    UnknownName(String),
+    /// `-o` names no file, or the input itself.
+    Output {
+        path: String,
+        why: &'static str,
+    },
+    /// A check that should never fail did (a bug to report).
+    Internal(&'static str),
+}
+
+/// Two options of `derive` or `codegen` that do not go together, named as the user typed them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Conflict {
+    /// The option that asks for something.
+    pub option: &'static str,
+    /// The option it cannot be combined with.
+    pub with: &'static str,
+    /// Why, or what works instead.
+    pub why: &'static str,
+}
+
+impl fmt::Display for Conflict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} cannot be used with {}: {}",
+            self.option, self.with, self.why
+        )
+    }
+}
+
+/// Why `eval`'s values were refused.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum EvalError {
+    /// `--theta` or `--rate` has the wrong number of entries.
+    Count {
+        option: &'static str,
+        given: usize,
+        links: usize,
+    },
+    /// An entry is not a number (or, for angles, not a numeric angle).
+    Value {
+        option: &'static str,
+        index: usize,
+        text: String,
+    },
+    /// A symbol of the file has no `--set NAME=VALUE`.
+    MissingSymbol(String),
+    /// `--set` names a symbol the file does not use, or is not `NAME=VALUE`.
+    BadSet(String),
+}
+
+impl fmt::Display for EvalError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EvalError::Count {
+                option,
+                given,
+                links,
+            } => write!(
+                f,
+                "{option} has {given} values but the mechanism has {links} joints: give one per joint, comma-separated"
+            ),
+            EvalError::Value {
+                option,
+                index,
+                text,
+            } => write!(
+                f,
+                "{option} value {index} \"{text}\" is not a number{}",
+                if *option == "--theta" {
+                    " or a numeric angle such as 90, \"pi/2\" or \"0.5rad\""
+                } else {
+                    ""
+                }
+            ),
+            EvalError::MissingSymbol(name) => write!(
+                f,
+                "the file's symbol `{name}` has no value: add --set {name}=VALUE"
+            ),
+            EvalError::BadSet(text) => write!(
+                f,
+                "invalid --set \"{text}\": expected NAME=VALUE for a symbol of the file"
+            ),
+        }
+    }
+}
+
+/// A malformed file, with what it takes to show the error in place.
+#[derive(Debug)]
+pub struct LoadFailure {
+    pub path: String,
+    pub source: Vec<u8>,
+    pub error: LoadError,
+}
+
+/// Why a `--links` argument was refused.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum LinksError {
+    Syntax(String),
+    Empty {
+        first: usize,
+        last: usize,
+    },
+    OutOfRange {
+        requested: usize,
+        links: usize,
+    },
+    /// `ops --links N` outside 1..=MAX_OPS_LINKS.
+    OpsRows {
+        requested: usize,
+        max: usize,
+    },
+}
+
+impl fmt::Display for LinksError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LinksError::Syntax(s) => write!(
+                f,
+                "invalid --links \"{s}\": expected a link number or a range such as 2..3, 2.. or ..3"
+            ),
+            LinksError::Empty { first, last } => {
+                write!(f, "invalid --links {first}..{last}: the range is empty")
+            }
+            LinksError::OpsRows { requested, max } => write!(
+                f,
+                "invalid --links {requested}: ops prints tables for 1 to {max} links"
+            ),
+            LinksError::OutOfRange { requested, links } => write!(
+                f,
+                "invalid --links: link {requested} does not exist, the mechanism has links 1..{links}"
+            ),
+        }
+    }
+}
+
+impl Error {
+    /// 2 for bad input (file or arguments), 1 for I/O and derivation failures.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Load(_)
+            | Error::Links(_)
+            | Error::Eval(_)
+            | Error::Conflict(_)
+            | Error::Chain(_)
+            | Error::Output { .. } => 2,
+            Error::Read { .. }
+            | Error::Write { .. }
+            | Error::Derive(_)
+            | Error::UnknownName(_)
+            | Error::Internal(_) => 1,
+        }
+    }
+
+    /// The message for stderr, ending with a newline.
+    pub fn render(&self) -> String {
+        match self {
+            Error::Load(f) => f.error.render(&f.path, &f.source),
+            Error::Derive(e @ DeriveError::TooManyTerms { .. }) => format!(
+                "error: {e}\n  = help: use --form nested, whose size grows only linearly with the links, or raise --max-terms\n"
+            ),
+            Error::UnknownName(name) => {
+                let names: Vec<&str> = crate::library::SHIPPED.iter().map(|s| s.name).collect();
+                let close = names
+                    .iter()
+                    .map(|n| (strsim::osa_distance(name, n), *n))
+                    .filter(|(d, n)| *d <= 2.max(n.len() / 3))
+                    .min_by_key(|(d, _)| *d)
+                    .map(|(_, n)| n)
+                    .or_else(|| {
+                        names
+                            .iter()
+                            .find(|n| n.starts_with(name.as_str()) || name.starts_with(*n))
+                            .copied()
+                    })
+                    .map(|n| format!("did you mean `{n}`? "))
+                    .unwrap_or_default();
+                format!(
+                    "error: {self}\n  = help: {close}shipped mechanisms: {}\n",
+                    names.join(", ")
+                )
+            }
+            other => format!("error: {other}\n"),
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Load(failure) => write!(f, "{}: {}", failure.path, failure.error),
+            Error::Read { path, error } => write!(f, "cannot read {path}: {}", lower(error)),
+            Error::Write { path, error } => write!(f, "cannot write {path}: {}", lower(error)),
+            Error::Links(e) => e.fmt(f),
+            Error::Derive(e) => e.fmt(f),
+            Error::Eval(e) => e.fmt(f),
+            Error::Conflict(c) => c.fmt(f),
+            Error::Chain(why) => write!(f, "chain: {why}"),
+            Error::UnknownName(name) => write!(
+                f,
+                "cannot read {name}: no such file, and no shipped mechanism has that name"
+            ),
+            Error::Output { path, why } if path.is_empty() => f.write_str(why),
+            Error::Output { path, why } => write!(f, "cannot write {path}: {why}"),
+            Error::Internal(why) => write!(f, "{why} (please report this)"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// The OS message, without its `(os error N)` tail, starting lowercase.
+fn lower(e: &std::io::Error) -> String {
+    let text = e.to_string();
+    let text = text.split(" (os error").next().unwrap_or(&text).to_owned();
+    let mut chars = text.chars();
+    match chars.next() {
+        Some(c) => c.to_lowercase().chain(chars).collect(),
+        None => text,
+    }
+}

@@ -1,0 +1,38 @@
+//! `dhomega ops`: the paper's Tables 1 and 2, measured counts, and a file's nested-form counts.
+
+use super::{Error, LinksError};
+use crate::mechanism::Mechanism;
+use crate::render;
+
+/// The most rows `ops --links` prints (the measured (13) route costs O(N³) to count).
+pub const MAX_OPS_LINKS: usize = 100;
+
+/// Runs `ops`: Tables 1 and 2, the measured counts for links 1..=`links`, and the
+/// nested form's counts of `mech` if given. `json` selects the format.
+pub fn ops(mech: Option<&Mechanism>, links: usize, json: bool) -> Result<String, Error> {
+    if links == 0 || links > MAX_OPS_LINKS {
+        return Err(Error::Links(LinksError::OpsRows {
+            requested: links,
+            max: MAX_OPS_LINKS,
+        }));
+    }
+    let nested = match mech {
+        Some(m) => Some((
+            m.name().unwrap_or("the mechanism"),
+            crate::ops::nested_counts(m).map_err(|e| Error::Derive(e.into()))?,
+            crate::ops::trig_calls(m),
+        )),
+        None => None,
+    };
+    let report = render::OpsReport {
+        paper: (1..=links as u64).map(crate::ops::paper_table1).collect(),
+        table2: [5, 10].map(crate::ops::paper_table1).to_vec(),
+        measured: (1..=links).map(crate::ops::measured).collect(),
+        nested,
+    };
+    Ok(if json {
+        render::ops_json(&report)
+    } else {
+        render::ops_text(&report)
+    })
+}

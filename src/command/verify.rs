@@ -1,0 +1,11 @@
+//! `dhomega verify`: the routes proven equal and the numeric check, as a report and a verdict.
+
+use super::Error;
+use crate::mechanism::Mechanism;
+use crate::verify::VerifyOptions;
+
+/// Runs `verify`: the report, and whether every link agreed.
+pub fn verify(mech: &Mechanism, options: VerifyOptions) -> Result<(String, bool), Error> {
+    let v = crate::verify::verify(mech, options).map_err(Error::Derive)?;
+    Ok((crate::verify::render(mech, &v), v.passed()))
+}
