@@ -293,29 +293,16 @@ impl fmt::Display for LoadError {
 
 impl std::error::Error for LoadError {}
 
-/// The valid key closest to `key` by edit distance, if close enough to be a typo.
+/// The valid key closest to `key` by edit distance (a transposition counts as one edit), if
+/// close enough to be a typo.
 pub(crate) fn suggest(key: &str, valid: &'static [&'static str]) -> Option<&'static str> {
     let key = key.to_ascii_lowercase();
     valid
         .iter()
-        .map(|v| (edit_distance(&key, v), *v))
+        .map(|v| (strsim::osa_distance(&key, v), *v))
         .filter(|(d, v)| *d <= 2.max(v.len() / 3) && *d < v.len())
         .min_by_key(|(d, _)| *d)
         .map(|(_, v)| v)
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let cost = usize::from(ca != *cb);
-            cur[j + 1] = (prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 #[cfg(test)]
