@@ -47,6 +47,7 @@ fn cases() -> Vec<Case> {
         ),
     ));
     let mut rng = Rng(1955);
+    mechs.extend(adversarial(&mut rng));
     let mut out = Vec::new();
     for (name, mech) in mechs {
         for form in [Form::Closed, Form::Nested] {
@@ -60,7 +61,7 @@ fn cases() -> Vec<Case> {
             let params: Vec<f64> = codegen::parameters(&mech, form, links.clone())
                 .unwrap()
                 .iter()
-                .map(|p| point.symbols[codegen::parameter_symbol(p)])
+                .map(|p| point.symbols[&p.symbol])
                 .collect();
             let omegas = derive::omegas(&mech, n, DEFAULT_MAX_TERMS).unwrap();
             let expected = links
@@ -91,6 +92,90 @@ fn cases() -> Vec<Case> {
         }
     }
     out
+}
+
+/// Symbol names chosen to collide: with the generated locals (`s1`, `c_a2`, `x1`, `u2`), with
+/// each other once mangled (`q` and `q_2`, `_x` and `p_x`), with the unnamed inertia parameters
+/// (`Ixx1`), and with keywords and built-ins of the four languages; and one of 64 characters.
+const ADVERSARIAL: &[&str] = &[
+    "q",
+    "q_2",
+    "q_sym",
+    "s_q",
+    "s_q_2",
+    "qd",
+    "s1",
+    "c1",
+    "sa1",
+    "ca2",
+    "s_a1",
+    "x1",
+    "y2",
+    "z1",
+    "v1",
+    "v2",
+    "u1",
+    "p1",
+    "_x",
+    "p_x",
+    "_",
+    "__x",
+    "Ixx1",
+    "out",
+    "w",
+    "t",
+    "math",
+    "sin",
+    "cos",
+    "NAN",
+    "M_PI",
+    "end",
+    "fn",
+    "None",
+    "self",
+    "Self",
+    "i",
+    "j",
+    "e",
+    "omega",
+    "zeros",
+    "double",
+    "return",
+    "lambda",
+    "function",
+    "let",
+    "f64",
+    "printf",
+    "a123456789b123456789c123456789d123456789e123456789f123456789g123",
+];
+
+/// Seeded random mechanisms whose every symbol comes from [`ADVERSARIAL`].
+fn adversarial(rng: &mut Rng) -> Vec<(String, Mechanism)> {
+    let pick = |rng: &mut Rng| ADVERSARIAL[rng.below(ADVERSARIAL.len() as u64) as usize];
+    (0..12)
+        .map(|m| {
+            // A name that would end a C comment, open a MATLAB block comment, a Python string
+            // or a Rust block comment, were it not escaped.
+            let mut text = String::from("name = 'x */ int evil; /* %{ \"\"\" /* // \\\\ end'\n");
+            let n = 2 + rng.below(4) as usize;
+            for _ in 0..n {
+                text += "[[link]]\n";
+                let prismatic = rng.below(4) == 0;
+                if prismatic {
+                    text += "joint = \"prismatic\"\n";
+                }
+                match rng.below(3) {
+                    0 => text += &format!("alpha = \"{}\"\n", pick(rng)),
+                    1 => text += "alpha = 30\n",
+                    _ => text += "alpha = -90\n",
+                }
+                if prismatic || rng.below(2) == 0 {
+                    text += &format!("theta = \"{}\"\n", pick(rng));
+                }
+            }
+            (format!("adversarial{m}"), common::load_str(&text))
+        })
+        .collect()
 }
 
 fn dir(lang: &str) -> PathBuf {
@@ -367,31 +452,33 @@ fn generated_energy_compiles_and_returns_the_librarys_number() {
     }
     let d = dir("energy");
     let mut rng = Rng(77);
-    for name in ["stepniewski-2001-fig1", "puma560", "scara"] {
-        let mech = common::load_path(&common::root().join(format!("mechanisms/{name}.toml")));
-        let mut point = common::random_point(&mech, &mut rng);
-        let omegas = derive::omegas(&mech, mech.len(), DEFAULT_MAX_TERMS).unwrap();
-        let energy = derive::rotational_energy(&mech, &omegas).unwrap();
-        let c_code = codegen::generate_energy(&mech, Lang::C, DEFAULT_MAX_TERMS).unwrap();
-        let header = c_code
-            .lines()
-            .find(|l| l.contains("Parameters after qd:"))
-            .unwrap()
-            .to_owned();
-        let params: Vec<String> = header
-            .split("qd: ")
-            .nth(1)
-            .unwrap()
-            .trim_end_matches('.')
-            .split(", ")
-            .filter(|p| *p != "none")
-            .map(str::to_owned)
-            .collect();
+    let mut mechs: Vec<(String, Mechanism)> = ["stepniewski-2001-fig1", "puma560", "scara"]
+        .iter()
+        .map(|name| {
+            let path = common::root().join(format!("mechanisms/{name}.toml"));
+            ((*name).to_owned(), common::load_path(&path))
+        })
+        .collect();
+    // Inertia symbols that collide with the unnamed components' parameters (Ixx2), with
+    // locals (s1) and with an angle symbol of the same name (Ixx1 is both).
+    mechs.push((
+        "adversarial".into(),
+        common::load_str(
+            "[[link]]\nalpha = \"Ixx1\"\n[link.inertia]\nixx = \"Ixx2\"\niyy = \"s1\"\nizz = \"Ixx1\"\n[[link]]\nalpha = 90\ntheta = \"q\"\n[[link]]\nalpha = \"_x\"\n",
+        ),
+    ));
+    for (name, mech) in &mechs {
+        let (name, mech) = (name.as_str(), mech);
+        let mut point = common::random_point(mech, &mut rng);
+        let omegas = derive::omegas(mech, mech.len(), DEFAULT_MAX_TERMS).unwrap();
+        let energy = derive::rotational_energy(mech, &omegas).unwrap();
+        let c_code = codegen::generate_energy(mech, Lang::C, DEFAULT_MAX_TERMS).unwrap();
+        let params = codegen::energy_parameters(mech, DEFAULT_MAX_TERMS).unwrap();
         let values: Vec<f64> = params.iter().map(|_| rng.uniform(0.1, 2.0)).collect();
         for (p, v) in params.iter().zip(&values) {
-            point.symbols.insert(p.clone(), *v);
+            point.symbols.insert(p.symbol.clone(), *v);
         }
-        let expected = energy.eval(|a| point.atom(&mech, a));
+        let expected = energy.eval(|a| point.atom(mech, a));
         let args: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
         // C
         let mut call = vec!["q".to_owned(), "qd".to_owned()];
@@ -418,7 +505,7 @@ fn generated_energy_compiles_and_returns_the_librarys_number() {
         let module = format!("energy_{}", name.replace('-', "_"));
         std::fs::write(
             d.join(format!("{module}.py")),
-            codegen::generate_energy(&mech, Lang::Python, DEFAULT_MAX_TERMS).unwrap(),
+            codegen::generate_energy(mech, Lang::Python, DEFAULT_MAX_TERMS).unwrap(),
         )
         .unwrap();
         let mut py_args = vec![list(&point.q, "[", "]"), list(&point.rates, "[", "]")];

@@ -1,14 +1,15 @@
 //! Code generation: a function that returns every ω_ii, in C, Python, Rust or MATLAB/Octave,
 //! from the closed or the nested form, with constants inlined and each sin/cos evaluated once.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::ops::RangeInclusive;
-use std::rc::Rc;
 
 use crate::algebra::{Angle, Atom, Poly, Trig};
 use crate::derive::{self, DeriveError, Operand, Program, Role, Value};
 use crate::mechanism::{AngleValue, Convention, JointKind, Mechanism};
+
+mod names;
 
 /// A target language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,12 +58,17 @@ pub enum Form {
     Nested,
 }
 
-/// A value the generated code reads.
-#[derive(Clone, Debug, PartialEq)]
+/// A value the generated code reads. Names are given only when the function is printed
+/// ([`names`]), so no two of them can meet.
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Ref {
     Rate(u32),
-    /// A local or parameter, shared by every factor that names it.
-    Local(Rc<str>),
+    /// Parameter k of the function.
+    Param(usize),
+    /// The k-th sin/cos local.
+    Trig(usize),
+    /// The k-th intermediate quantity of the nested form.
+    Let(usize),
     Literal(f64),
 }
 
@@ -77,27 +83,56 @@ struct Expr {
 enum TrigArg {
     /// q_j plus an optional offset: a number of radians or a parameter.
     Joint { index: usize, offset: Offset },
-    /// A parameter of the function.
-    Param(String),
+    /// Parameter k of the function.
+    Param(usize),
 }
 
 #[derive(Clone, Debug, PartialEq)]
 enum Offset {
     None,
     Radians(f64),
-    Param(String),
+    Param(usize),
 }
 
 struct TrigLocal {
-    name: String,
+    /// The name it would like: `s2`, `c_a3`, `s_beta`.
+    want: String,
     trig: Trig,
     arg: TrigArg,
+}
+
+/// What a parameter stands for.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum ParamKey {
+    /// A symbol of the file: an angle, or an inertia component the file names.
+    Symbol(String),
+    /// An inertia component the file does not give: `Ixx3`.
+    Inertia(u32, crate::algebra::InertiaComponent),
+}
+
+impl ParamKey {
+    /// The symbol a parameter's value is given by: its own name, or `Ixx3`.
+    fn symbol(&self) -> String {
+        match self {
+            ParamKey::Symbol(name) => name.clone(),
+            ParamKey::Inertia(j, c) => format!("I{}{j}", c.axes()),
+        }
+    }
+}
+
+/// A parameter of a generated function after q and qd.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Parameter {
+    /// Its identifier in the generated code.
+    pub ident: String,
+    /// The symbol of the file whose value it takes (`Ixx3` for an unnamed inertia component).
+    pub symbol: String,
 }
 
 /// The language-neutral function.
 struct Function {
     joints: usize,
-    params: Vec<String>,
+    params: Vec<ParamKey>,
     trig: Vec<TrigLocal>,
     lets: Vec<(String, Expr)>,
     outputs: Vec<(usize, [Expr; 3])>,
@@ -105,54 +140,83 @@ struct Function {
     adds: u64,
 }
 
-const RESERVED: &[&str] = &[
-    "q", "qd", "out", "w", "math", "omega", "sin", "cos", "double", "const", "void", "return",
-    "def", "fn", "let", "pub", "end", "function", "if", "else", "for", "while", "in", "is", "and",
-    "or", "not", "self", "type", "struct", "mod", "use", "match", "lambda", "pass", "None", "True",
-    "False", "int", "float", "char", "static", "auto", "break", "case", "continue", "default",
-    "do", "enum", "extern", "goto", "long", "register", "short", "signed", "sizeof", "switch",
-    "typedef", "union", "unsigned", "volatile", "as", "async", "await", "crate", "dyn", "impl",
-    "loop", "move", "mut", "ref", "super", "trait", "unsafe", "where", "yield", "from", "global",
-    "import", "nonlocal", "raise", "try", "with", "assert", "class", "del", "elif", "except",
-    "finally", "i", "j", "pi", "inline", "restrict",
-];
+/// The identifiers of a function's parameters, sin/cos locals and intermediate quantities.
+struct Idents {
+    params: Vec<String>,
+    trig: Vec<String>,
+    lets: Vec<String>,
+}
 
-/// The parameter name of a symbol: its own name, unless that would clash with generated code.
-fn param_ident(name: &str) -> String {
-    let local_like = {
-        let head: String = name
-            .chars()
-            .take_while(|c| c.is_ascii_alphabetic())
+impl Idents {
+    fn of(params: &[ParamKey], trig: &[TrigLocal], lets: &[(String, Expr)]) -> Idents {
+        let mut names = names::Names::new();
+        Idents {
+            params: params
+                .iter()
+                .map(|p| names.parameter(&p.symbol()))
+                .collect(),
+            trig: trig.iter().map(|t| names.fresh(&t.want)).collect(),
+            lets: lets.iter().map(|(want, _)| names.fresh(want)).collect(),
+        }
+    }
+
+    fn parameters(&self, keys: &[ParamKey]) -> Vec<Parameter> {
+        self.params
+            .iter()
+            .zip(keys)
+            .map(|(ident, key)| Parameter {
+                ident: ident.clone(),
+                symbol: key.symbol(),
+            })
+            .collect()
+    }
+
+    /// `Symbols of the file, as parameters: beta, q_2 (for q).`
+    fn parameter_doc(&self, keys: &[ParamKey]) -> String {
+        let list: Vec<String> = self
+            .parameters(keys)
+            .into_iter()
+            .map(|p| {
+                if p.ident == p.symbol {
+                    p.ident
+                } else {
+                    format!("{} (for {})", p.ident, p.symbol)
+                }
+            })
             .collect();
-        let tail = &name[head.len()..];
-        matches!(
-            head.as_str(),
-            "s" | "c" | "sa" | "ca" | "st" | "ct" | "x" | "y" | "z" | "u" | "v" | "p"
-        ) && !tail.is_empty()
-            && tail.bytes().all(|b| b.is_ascii_digit() || b == b'_')
-    };
-    let prefixed = ["s_", "c_"].iter().any(|p| name.starts_with(p));
-    if RESERVED.contains(&name) || local_like || prefixed {
-        format!("{name}_sym")
-    } else {
-        name.to_owned()
+        list.join(", ")
     }
 }
 
 struct Builder<'m> {
     mech: &'m Mechanism,
-    params: Vec<String>,
+    params: Vec<ParamKey>,
     trig: Vec<TrigLocal>,
-    seen: BTreeSet<(u8, Angle)>,
+    seen: BTreeMap<(u8, Angle), usize>,
 }
 
-impl Builder<'_> {
-    fn param(&mut self, name: &str) -> String {
-        let ident = param_ident(name);
-        if !self.params.contains(&ident) {
-            self.params.push(ident.clone());
+impl<'m> Builder<'m> {
+    fn new(mech: &'m Mechanism) -> Builder<'m> {
+        Builder {
+            mech,
+            params: Vec::new(),
+            trig: Vec::new(),
+            seen: BTreeMap::new(),
         }
-        ident
+    }
+
+    fn param(&mut self, key: ParamKey) -> usize {
+        match self.params.iter().position(|p| *p == key) {
+            Some(k) => k,
+            None => {
+                self.params.push(key);
+                self.params.len() - 1
+            }
+        }
+    }
+
+    fn symbol(&mut self, name: &str) -> usize {
+        self.param(ParamKey::Symbol(name.to_owned()))
     }
 
     /// The reference that stands for sin or cos of `angle`: a literal for numeric
@@ -165,7 +229,7 @@ impl Builder<'_> {
                 match link.joint {
                     JointKind::Revolute => {
                         let offset = match &link.theta.value {
-                            AngleValue::Symbol(s) => Offset::Param(s.clone()),
+                            AngleValue::Symbol(s) => Offset::Param(self.symbol(s)),
                             v if v.is_zero() => Offset::None,
                             v => Offset::Radians(value(v).unwrap_or(0.0)),
                         };
@@ -180,22 +244,24 @@ impl Builder<'_> {
                     }
                     JointKind::Prismatic => match &link.theta.value {
                         AngleValue::Symbol(s) => {
-                            (None, Some(TrigArg::Param(s.clone())), format!("{j}"))
+                            (None, Some(TrigArg::Param(self.symbol(s))), format!("{j}"))
                         }
                         v => (value(v), None, format!("{j}")),
                     },
                 }
             }
             Angle::Alpha(j) => match &self.mech.link(j as usize).alpha.value {
-                AngleValue::Symbol(s) => (None, Some(TrigArg::Param(s.clone())), format!("a{j}")),
+                AngleValue::Symbol(s) => {
+                    (None, Some(TrigArg::Param(self.symbol(s))), format!("a{j}"))
+                }
                 v => (value(v), None, format!("a{j}")),
             },
             Angle::Symbol(k) => {
-                let name = self.mech.symbols().name(k).unwrap_or("?").to_owned();
+                let name = self.mech.symbols().name(k).unwrap_or("x").to_owned();
                 (
                     None,
-                    Some(TrigArg::Param(name.clone())),
-                    format!("_{}", param_ident(&name)),
+                    Some(TrigArg::Param(self.symbol(&name))),
+                    format!("_{name}"),
                 )
             }
         };
@@ -205,27 +271,33 @@ impl Builder<'_> {
                 Trig::Cos => x.cos(),
             });
         }
-        let name = format!("{}{local}", if t == Trig::Sin { "s" } else { "c" });
         let key = (u8::from(t == Trig::Cos), angle);
-        if self.seen.insert(key) {
-            let arg = match arg.expect("non-constant angles have an argument") {
-                TrigArg::Param(p) => TrigArg::Param(self.param(&p)),
-                TrigArg::Joint {
-                    index,
-                    offset: Offset::Param(p),
-                } => TrigArg::Joint {
-                    index,
-                    offset: Offset::Param(self.param(&p)),
-                },
-                other => other,
-            };
-            self.trig.push(TrigLocal {
-                name: name.clone(),
-                trig: t,
-                arg,
-            });
+        if let Some(&k) = self.seen.get(&key) {
+            return Ref::Trig(k);
         }
-        Ref::Local(name.into())
+        let want = format!("{}{local}", if t == Trig::Sin { "s" } else { "c" });
+        self.trig.push(TrigLocal {
+            want,
+            trig: t,
+            arg: arg.expect("non-constant angles have an argument"),
+        });
+        self.seen.insert(key, self.trig.len() - 1);
+        Ref::Trig(self.trig.len() - 1)
+    }
+
+    /// The parameter of inertia component `c` of link `j`: the file's symbol, or `Ixx3`.
+    fn inertia(&mut self, j: u32, c: crate::algebra::InertiaComponent) -> Ref {
+        use crate::mechanism::InertiaValue;
+        let named = self.mech.link(j as usize).inertia.as_ref().and_then(|i| {
+            match &i.entries[c as usize].value {
+                InertiaValue::Symbol(name) => Some(name.clone()),
+                InertiaValue::Exact(_) => None,
+            }
+        });
+        Ref::Param(match named {
+            Some(name) => self.symbol(&name),
+            None => self.param(ParamKey::Inertia(j, c)),
+        })
     }
 
     fn poly(&mut self, p: &Poly) -> Expr {
@@ -238,25 +310,23 @@ impl Builder<'_> {
             for (atom, pow) in t.factors() {
                 let r = match atom {
                     Atom::Rate(j) => Ref::Rate(j),
-                    Atom::Inertia(j, c) => {
-                        Ref::Local(self.param(&format!("I{}{j}", c.axes())).into())
-                    }
+                    Atom::Inertia(j, c) => self.inertia(j, c),
                     Atom::Accel(_) => {
                         unreachable!("angular velocities hold no joint accelerations")
                     }
                     Atom::Trig(tr, angle) => match trigs.get(&(tr == Trig::Cos, angle)) {
-                        Some(r) => r.clone(),
+                        Some(r) => *r,
                         None => {
                             let r = self.trig(tr, angle);
-                            trigs.insert((tr == Trig::Cos, angle), r.clone());
+                            trigs.insert((tr == Trig::Cos, angle), r);
                             r
                         }
                     },
                 };
                 for _ in 0..pow {
-                    match &r {
+                    match r {
                         Ref::Literal(x) => coef *= x,
-                        other => refs.push(other.clone()),
+                        other => refs.push(other),
                     }
                 }
             }
@@ -294,12 +364,7 @@ fn build(
     links: &RangeInclusive<usize>,
     max_terms: usize,
 ) -> Result<Function, DeriveError> {
-    let mut b = Builder {
-        mech,
-        params: Vec::new(),
-        trig: Vec::new(),
-        seen: BTreeSet::new(),
-    };
+    let mut b = Builder::new(mech);
     let upto = *links.end();
     let mut lets = Vec::new();
     let mut outputs = Vec::new();
@@ -316,7 +381,7 @@ fn build(
             let operand = |b: &mut Builder<'_>, op: Operand| match op {
                 Operand::Rate(j) => Ref::Rate(j),
                 Operand::Trig(t, a) => b.trig(t, a),
-                Operand::Var(k) => Ref::Local(statement_local(&program, k, mech).into()),
+                Operand::Var(k) => Ref::Let(k),
             };
             for (k, s) in program.statements.iter().enumerate() {
                 let mut terms = Vec::new();
@@ -402,11 +467,12 @@ fn literal(x: f64) -> String {
     }
 }
 
-struct Syntax {
+struct Syntax<'a> {
     lang: Lang,
+    idents: &'a Idents,
 }
 
-impl Syntax {
+impl Syntax<'_> {
     fn q(&self, j: usize) -> String {
         match self.lang {
             Lang::Matlab => format!("q({j})"),
@@ -445,8 +511,20 @@ impl Syntax {
     fn reference(&self, r: &Ref) -> String {
         match r {
             Ref::Rate(j) => self.qd(*j),
-            Ref::Local(name) => name.to_string(),
+            Ref::Param(k) => self.idents.params[*k].clone(),
+            Ref::Trig(k) => self.idents.trig[*k].clone(),
+            Ref::Let(k) => self.idents.lets[*k].clone(),
             Ref::Literal(x) => literal(*x),
+        }
+    }
+
+    /// The identifier of a parameter, local or intermediate quantity.
+    fn ident(&self, r: &Ref) -> Option<&str> {
+        match r {
+            Ref::Param(k) => Some(&self.idents.params[*k]),
+            Ref::Trig(k) => Some(&self.idents.trig[*k]),
+            Ref::Let(k) => Some(&self.idents.lets[*k]),
+            Ref::Rate(_) | Ref::Literal(_) => None,
         }
     }
 
@@ -474,9 +552,9 @@ impl Syntax {
                     out.push('*');
                 }
                 first = false;
-                match r {
-                    Ref::Local(name) => out += name,
-                    other => out += &self.reference(other),
+                match self.ident(r) {
+                    Some(name) => out += name,
+                    None => out += &self.reference(r),
                 }
             }
         }
@@ -496,7 +574,8 @@ impl Syntax {
     /// The lines binding every sin/cos local, each evaluated once.
     fn trig_locals(&self, trig: &[TrigLocal]) -> String {
         trig.iter()
-            .map(|t| self.local(&t.name, &self.call(t.trig, &self.trig_arg(&t.arg))))
+            .zip(&self.idents.trig)
+            .map(|(t, name)| self.local(name, &self.call(t.trig, &self.trig_arg(&t.arg))))
             .collect()
     }
 
@@ -514,21 +593,21 @@ impl Syntax {
             String::new()
         };
         for l in lines {
-            out += &format!("{lead}{l}\n");
+            out += &format!("{lead}{}\n", crate::escape::comment(l));
         }
         out
     }
 
     fn trig_arg(&self, arg: &TrigArg) -> String {
         match arg {
-            TrigArg::Param(p) => p.clone(),
+            TrigArg::Param(k) => self.idents.params[*k].clone(),
             TrigArg::Joint { index, offset } => {
                 let q = self.q(*index);
                 match offset {
                     Offset::None => q,
                     Offset::Radians(r) if *r < 0.0 => format!("{q} - {}", literal(-r)),
                     Offset::Radians(r) => format!("{q} + {}", literal(*r)),
-                    Offset::Param(p) => format!("{q} + {p}"),
+                    Offset::Param(k) => format!("{q} + {}", self.idents.params[*k]),
                 }
             }
         }
@@ -545,7 +624,11 @@ pub fn generate(
     max_terms: usize,
 ) -> Result<String, DeriveError> {
     let f = build(mech, form, &links, max_terms)?;
-    let sx = Syntax { lang };
+    let idents = Idents::of(&f.params, &f.trig, &f.lets);
+    let sx = Syntax {
+        lang,
+        idents: &idents,
+    };
     let n = f.joints;
     let k = f.outputs.len();
     let trig_calls = f.trig.len();
@@ -574,7 +657,7 @@ pub fn generate(
     } else {
         Some(format!(
             "Symbols of the file, as parameters: {}.",
-            f.params.join(", ")
+            idents.parameter_doc(&f.params)
         ))
     };
     let mut out = String::new();
@@ -592,15 +675,15 @@ pub fn generate(
                 format!("const double q[{n}]"),
                 format!("const double qd[{n}]"),
             ];
-            params.extend(f.params.iter().map(|p| format!("double {p}")));
+            params.extend(idents.params.iter().map(|p| format!("double {p}")));
             params.push(format!("double out[{}]", 3 * k));
             let _ = writeln!(out, "void omega({})\n{{", params.join(", "));
             out += "    (void)q;\n    (void)qd;\n";
-            for p in &f.params {
+            for p in &idents.params {
                 let _ = writeln!(out, "    (void){p};");
             }
             out += &sx.trig_locals(&f.trig);
-            for (name, e) in &f.lets {
+            for (name, (_, e)) in idents.lets.iter().zip(&f.lets) {
                 let _ = writeln!(out, "    const double {name} = {};", sx.expr(e));
             }
             for (slot, (_, w)) in f.outputs.iter().enumerate() {
@@ -615,10 +698,10 @@ pub fn generate(
             out +=
                 "# Returns a list of [x, y, z] lists, one per returned link.\n\nimport math\n\n\n";
             let mut params = vec!["q".to_owned(), "qd".to_owned()];
-            params.extend(f.params.iter().cloned());
+            params.extend(idents.params.iter().cloned());
             let _ = writeln!(out, "def omega({}):", params.join(", "));
             out += &sx.trig_locals(&f.trig);
-            for (name, e) in &f.lets {
+            for (name, (_, e)) in idents.lets.iter().zip(&f.lets) {
                 let _ = writeln!(out, "    {name} = {}", sx.expr(e));
             }
             out += "    return [\n";
@@ -641,7 +724,7 @@ pub fn generate(
             let q = if uses("q[") { "q" } else { "_q" };
             let qd = if uses("qd[") { "qd" } else { "_qd" };
             let mut params = vec![format!("{q}: &[f64; {n}]"), format!("{qd}: &[f64; {n}]")];
-            params.extend(f.params.iter().map(|p| format!("{p}: f64")));
+            params.extend(idents.params.iter().map(|p| format!("{p}: f64")));
             out += "#[allow(clippy::all, non_snake_case)]\n";
             let _ = writeln!(
                 out,
@@ -649,7 +732,7 @@ pub fn generate(
                 params.join(", ")
             );
             out += &sx.trig_locals(&f.trig);
-            for (name, e) in &f.lets {
+            for (name, (_, e)) in idents.lets.iter().zip(&f.lets) {
                 let _ = writeln!(out, "    let {name} = {};", sx.expr(e));
             }
             out += "    [\n";
@@ -661,7 +744,7 @@ pub fn generate(
         }
         Lang::Matlab => {
             let mut params = vec!["q".to_owned(), "qd".to_owned()];
-            params.extend(f.params.iter().cloned());
+            params.extend(idents.params.iter().cloned());
             let _ = writeln!(out, "function w = omega({})", params.join(", "));
             out += &sx.comments(&lines);
             let _ = writeln!(
@@ -669,7 +752,7 @@ pub fn generate(
                 "% w(:, k) is omega of the k-th returned link (3-by-{k})."
             );
             out += &sx.trig_locals(&f.trig);
-            for (name, e) in &f.lets {
+            for (name, (_, e)) in idents.lets.iter().zip(&f.lets) {
                 let _ = writeln!(out, "  {name} = {};", sx.expr(e));
             }
             let _ = writeln!(out, "  w = zeros(3, {k});");
@@ -693,15 +776,14 @@ pub fn generate_energy(
 ) -> Result<String, DeriveError> {
     let omegas = derive::omegas(mech, mech.len(), max_terms)?;
     let energy = derive::rotational_energy(mech, &omegas)?;
-    let mut b = Builder {
-        mech,
-        params: Vec::new(),
-        trig: Vec::new(),
-        seen: BTreeSet::new(),
-    };
+    let mut b = Builder::new(mech);
     let e = b.poly(&energy);
     let (muls, adds) = count(&e);
-    let sx = Syntax { lang };
+    let idents = Idents::of(&b.params, &b.trig, &[]);
+    let sx = Syntax {
+        lang,
+        idents: &idents,
+    };
     let n = mech.len();
     let name = mech.name().unwrap_or("mechanism");
     let about = [
@@ -709,7 +791,7 @@ pub fn generate_energy(
         format!("Generated by dhomega {} (closed form).", env!("CARGO_PKG_VERSION")),
         format!("Operations: {muls} multiplications, {adds} additions, {} sin/cos calls.", b.trig.len()),
         "q: joint variables (radians for revolute joints; a prismatic joint's entry is unused); qd: joint rates.".to_owned(),
-        format!("Parameters after qd: {}.", if b.params.is_empty() { "none".to_owned() } else { b.params.join(", ") }),
+        format!("Parameters after qd: {}.", if b.params.is_empty() { "none".to_owned() } else { idents.parameter_doc(&b.params) }),
     ];
     let body = sx.expr(&e);
     let mut out = String::new();
@@ -721,7 +803,7 @@ pub fn generate_energy(
                 format!("const double q[{n}]"),
                 format!("const double qd[{n}]"),
             ];
-            params.extend(b.params.iter().map(|p| format!("double {p}")));
+            params.extend(idents.params.iter().map(|p| format!("double {p}")));
             let _ = writeln!(
                 out,
                 "double energy({})\n{{\n    (void)q;\n    (void)qd;",
@@ -734,7 +816,7 @@ pub fn generate_energy(
             out += &sx.comments(&about.iter().collect::<Vec<_>>());
             out += "\nimport math\n\n\n";
             let mut params = vec!["q".to_owned(), "qd".to_owned()];
-            params.extend(b.params.iter().cloned());
+            params.extend(idents.params.iter().cloned());
             let _ = writeln!(out, "def energy({}):", params.join(", "));
             out += &sx.trig_locals(&b.trig);
             let _ = writeln!(out, "    return {body}");
@@ -750,7 +832,7 @@ pub fn generate_energy(
             };
             let qd = if body.contains("qd[") { "qd" } else { "_qd" };
             let mut params = vec![format!("{q}: &[f64; {n}]"), format!("{qd}: &[f64; {n}]")];
-            params.extend(b.params.iter().map(|p| format!("{p}: f64")));
+            params.extend(idents.params.iter().map(|p| format!("{p}: f64")));
             let _ = writeln!(
                 out,
                 "#[allow(clippy::all, non_snake_case)]\npub fn energy({}) -> f64 {{",
@@ -761,7 +843,7 @@ pub fn generate_energy(
         }
         Lang::Matlab => {
             let mut params = vec!["q".to_owned(), "qd".to_owned()];
-            params.extend(b.params.iter().cloned());
+            params.extend(idents.params.iter().cloned());
             let _ = writeln!(out, "function t = energy({})", params.join(", "));
             out += &sx.comments(&about.iter().collect::<Vec<_>>());
             out += &sx.trig_locals(&b.trig);
@@ -771,16 +853,25 @@ pub fn generate_energy(
     Ok(out)
 }
 
-/// The parameter names the generated function takes after q and qd, in order.
+/// The parameters the generated function takes after q and qd, in order, with the symbol
+/// each one takes its value from.
 pub fn parameters(
     mech: &Mechanism,
     form: Form,
     links: RangeInclusive<usize>,
-) -> Result<Vec<String>, DeriveError> {
-    Ok(build(mech, form, &links, usize::MAX)?.params)
+) -> Result<Vec<Parameter>, DeriveError> {
+    let f = build(mech, form, &links, usize::MAX)?;
+    Ok(Idents::of(&f.params, &f.trig, &f.lets).parameters(&f.params))
 }
 
-/// The symbol a parameter stands for (undoing the clash suffix).
-pub fn parameter_symbol(param: &str) -> &str {
-    param.strip_suffix("_sym").unwrap_or(param)
+/// The parameters of [`generate_energy`]'s function, in order.
+pub fn energy_parameters(
+    mech: &Mechanism,
+    max_terms: usize,
+) -> Result<Vec<Parameter>, DeriveError> {
+    let omegas = derive::omegas(mech, mech.len(), max_terms)?;
+    let energy = derive::rotational_energy(mech, &omegas)?;
+    let mut b = Builder::new(mech);
+    b.poly(&energy);
+    Ok(Idents::of(&b.params, &b.trig, &[]).parameters(&b.params))
 }

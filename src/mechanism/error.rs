@@ -96,6 +96,14 @@ pub enum LoadErrorKind {
         name: String,
         other: String,
     },
+    /// The mechanism's `name` holds a control, zero-width or bidirectional character.
+    InvisibleInName {
+        ch: char,
+    },
+    /// The mechanism's `name` is longer than [`MAX_NAME_LEN`](super::MAX_NAME_LEN) characters.
+    NameTooLong {
+        len: usize,
+    },
 }
 
 /// An error with the byte range of the file it concerns.
@@ -148,6 +156,11 @@ impl LoadError {
             MixedLayouts => Some("use either [[link]] tables or top-level arrays".into()),
             SameParameterTwice { alias, .. } => Some(format!("remove `{alias}`")),
             ReservedName { .. } | AmbiguousSymbol { .. } => Some("rename the symbol".into()),
+            InvisibleInName { .. } => Some(
+                "a name is one line of visible text: it is printed in titles, documents and code comments"
+                    .into(),
+            ),
+            NameTooLong { .. } => Some("a name is a title: shorten it".into()),
             TooManyLinks { .. } => Some(format!(
                 "dhomega reads at most {} links",
                 super::model::MAX_LINKS
@@ -157,8 +170,13 @@ impl LoadError {
     }
 
     /// The full diagnostic: message, `path:line:col`, the source line, a caret and a hint.
+    ///
+    /// Whatever of the file it shows is shown as text, never obeyed: invisible characters are
+    /// written as `\u{1b}`, a tab as four spaces (the caret stays under its column), and a long
+    /// line is cut to a window around the error, so a 2 MB line prints a few hundred bytes.
     pub fn render(&self, path: &str, source: &[u8]) -> String {
-        let mut out = format!("error: {self}\n");
+        let message = clip(&crate::escape::visible(&self.to_string()), MAX_MESSAGE);
+        let mut out = format!("error: {message}\n");
         let excerpt = self.span.is_some() && !source.is_empty();
         let span = self.span.clone().unwrap_or(0..0);
         let start = span.start.min(source.len());
@@ -170,37 +188,57 @@ impl LoadError {
             .iter()
             .position(|&b| b == b'\n')
             .map_or(source.len(), |p| start + p);
+        let span_end = span.end.clamp(start, line_end);
         let line_no = source[..start].iter().filter(|&&b| b == b'\n').count() + 1;
-        let line = String::from_utf8_lossy(&source[line_start..line_end]);
-        let line = line.trim_end_matches('\r');
         let col = String::from_utf8_lossy(&source[line_start..start])
             .chars()
             .count()
             + 1;
-        let width = if span.end > start {
-            String::from_utf8_lossy(&source[start..span.end.min(line_end)])
-                .chars()
-                .count()
-                .max(1)
-        } else {
-            1
-        };
         let gutter = " ".repeat(line_no.to_string().len());
         let _ = writeln!(out, "{gutter}--> {path}:{line_no}:{col}");
         if excerpt {
+            let before = shown(&source[line_start..start]);
+            let before = match before.chars().count() {
+                n if n > CONTEXT => {
+                    let tail: String = before.chars().skip(n - CONTEXT).collect();
+                    format!("…{tail}")
+                }
+                _ => before,
+            };
+            let spanned = clip(&shown(&source[start..span_end]), CONTEXT);
+            let rest = String::from_utf8_lossy(&source[span_end..line_end]);
+            let after = clip(&shown(rest.trim_end_matches('\r').as_bytes()), CONTEXT);
             let _ = writeln!(out, "{gutter} |");
-            let _ = writeln!(out, "{line_no} | {line}");
+            let _ = writeln!(out, "{line_no} | {before}{spanned}{after}");
             let _ = writeln!(
                 out,
                 "{gutter} | {}{}",
-                " ".repeat(col - 1),
-                "^".repeat(width)
+                " ".repeat(before.chars().count()),
+                "^".repeat(spanned.chars().count().max(1))
             );
         }
         if let Some(help) = self.help() {
             let _ = writeln!(out, "{gutter} = help: {help}");
         }
         out
+    }
+}
+
+/// The most characters of the message, and of the source on each side of the error, shown.
+const MAX_MESSAGE: usize = 300;
+const CONTEXT: usize = 80;
+
+/// Source bytes as they are shown in an excerpt (see [`LoadError::render`]).
+fn shown(bytes: &[u8]) -> String {
+    let text = String::from_utf8_lossy(bytes);
+    crate::escape::visible(&text.replace('\t', "    ")).into_owned()
+}
+
+/// `text` cut to `max` characters, with `…` where it was cut.
+fn clip(text: &str, max: usize) -> String {
+    match text.char_indices().nth(max) {
+        Some((at, _)) => format!("{}…", &text[..at]),
+        None => text.to_owned(),
     }
 }
 
@@ -287,6 +325,16 @@ impl fmt::Display for LoadError {
             AmbiguousSymbol { name, other } => {
                 write!(f, "the symbols `{name}` and `{other}` would print alike")
             }
+            InvisibleInName { ch } => write!(
+                f,
+                "the name holds the invisible character U+{:04X}",
+                u32::from(*ch)
+            ),
+            NameTooLong { len } => write!(
+                f,
+                "the name has {len} characters, expected at most {}",
+                super::MAX_NAME_LEN
+            ),
         }
     }
 }

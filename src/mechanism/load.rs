@@ -552,7 +552,22 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
         let loader = Loader { source, unit };
         match k {
             "name" => match value.get_ref() {
-                DeValue::String(s) => name = Some(s.to_string()),
+                DeValue::String(s) => {
+                    if let Some(ch) = s.chars().find(|c| crate::escape::is_invisible(*c)) {
+                        return Err(LoadError::new(
+                            LoadErrorKind::InvisibleInName { ch },
+                            value.span(),
+                        ));
+                    }
+                    let len = s.chars().count();
+                    if len > super::MAX_NAME_LEN {
+                        return Err(LoadError::new(
+                            LoadErrorKind::NameTooLong { len },
+                            value.span(),
+                        ));
+                    }
+                    name = Some(s.to_string());
+                }
                 other => {
                     return Err(LoadError::new(
                         LoadErrorKind::WrongType {

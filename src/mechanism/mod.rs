@@ -12,6 +12,6 @@ pub use angle::{
 pub use error::{LoadError, LoadErrorKind, Place};
 pub use load::load;
 pub use model::{
-    Convention, Inertia, InertiaValue, JointKind, Length, Link, MAX_LINKS, Mechanism, NameError,
-    Slot, Written,
+    Convention, Inertia, InertiaValue, JointKind, Length, Link, MAX_LINKS, MAX_NAME_LEN, Mechanism,
+    NameError, Slot, Written,
 };

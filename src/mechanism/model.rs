@@ -9,6 +9,9 @@ pub use super::angle::{AngleUnit, AngleValue};
 /// The largest number of links a file may hold.
 pub const MAX_LINKS: usize = 100_000;
 
+/// The longest mechanism `name` accepted, in characters: a title, not a document.
+pub const MAX_NAME_LEN: usize = 200;
+
 /// Which Denavit-Hartenberg convention the rows follow.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]

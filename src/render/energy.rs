@@ -134,7 +134,8 @@ pub fn render(format: Format, report: &Report<'_>, m: &[Vec<Poly>]) -> String {
             if format == Format::Markdown {
                 let _ = writeln!(
                     out,
-                    "# {name}: rotational kinetic energy\n\n$$\n\\begin{{aligned}}\n{body}\n\\end{{aligned}}\n$$\n\nwhere\n"
+                    "# {}: rotational kinetic energy\n\n$$\n\\begin{{aligned}}\n{body}\n\\end{{aligned}}\n$$\n\nwhere\n",
+                    crate::escape::markdown(name)
                 );
                 for line in legend_lines {
                     let _ = writeln!(out, "- {line}");

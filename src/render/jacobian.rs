@@ -93,7 +93,7 @@ pub fn render(format: Format, report: &Report<'_>, jacobians: &Jacobians) -> Opt
                 let _ = writeln!(
                     out,
                     "# {}\n\nAngular Jacobians, non-zero entries ({}):\n\n$$\n\\begin{{aligned}}\n{body}\n\\end{{aligned}}\n$$\n\nwhere\n",
-                    mech.name().unwrap_or("mechanism"),
+                    crate::escape::markdown(mech.name().unwrap_or("mechanism")),
                     if report.frame == Frame::Link {
                         "$\\omega_{i,i} = J_i \\dot{\\Theta}$"
                     } else {

@@ -414,7 +414,10 @@ pub fn steps(
         }
     );
     if markdown {
-        let mut out = format!("# {}: step by step\n\n{intro}\n\n", title(mech));
+        let mut out = format!(
+            "# {}: step by step\n\n{intro}\n\n",
+            crate::escape::markdown(&title(mech))
+        );
         out += &body;
         return out;
     }
@@ -428,7 +431,11 @@ pub fn steps(
 /// `--format markdown`: the DH table and every ω_ii with `$…$` math, for GitHub and Jupyter.
 pub fn markdown(report: &Report<'_>, notation: Notation) -> String {
     let mech = report.mechanism;
-    let mut out = format!("# {}\n\n{}\n\n", title(mech), intro(report));
+    let mut out = format!(
+        "# {}\n\n{}\n\n",
+        crate::escape::markdown(&title(mech)),
+        intro(report)
+    );
     let (head, rows) = dh_cells(mech, Notation::Latex);
     let cell = |k: usize, c: &str| {
         if k == 1 {

@@ -160,7 +160,8 @@ pub fn render(
             if markdown {
                 let _ = writeln!(
                     out,
-                    "# {name}\n\nNested form of $\\omega_{{i,i}}$: {muls} multiplications, {adds} additions.\n"
+                    "# {}\n\nNested form of $\\omega_{{i,i}}$: {muls} multiplications, {adds} additions.\n",
+                    crate::escape::markdown(name)
                 );
                 let _ = writeln!(
                     out,

@@ -1,0 +1,83 @@
+//! Text from a mechanism file made safe for the place it is shown: a terminal, Markdown, or a
+//! comment in generated code. (LaTeX has its own, `render::latex::escape`.)
+
+use std::borrow::Cow;
+
+/// Characters that change what a reader sees without being seen: C0 and C1 controls (ESC
+/// starts terminal escape sequences), line and paragraph separators, zero-width characters,
+/// bidirectional overrides and isolates ("Trojan Source"), and the byte-order mark.
+pub fn is_invisible(c: char) -> bool {
+    matches!(c,
+        '\u{0}'..='\u{1f}'
+        | '\u{7f}'..='\u{9f}'
+        | '\u{ad}'
+        | '\u{61c}'
+        | '\u{180e}'
+        | '\u{200b}'..='\u{200f}'
+        | '\u{2028}'..='\u{202e}'
+        | '\u{2060}'..='\u{2064}'
+        | '\u{2066}'..='\u{206f}'
+        | '\u{feff}'
+        | '\u{fff9}'..='\u{fffb}')
+}
+
+/// `text` with every invisible character written as `\u{1b}`, so it shows as what it is.
+pub fn visible(text: &str) -> Cow<'_, str> {
+    if !text.chars().any(is_invisible) {
+        return Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if is_invisible(c) {
+            out += &format!("\\u{{{:x}}}", u32::from(c));
+        } else {
+            out.push(c);
+        }
+    }
+    Cow::Owned(out)
+}
+
+/// `text` as literal Markdown inline text (never at the start of a line): every character
+/// that can open markup there (emphasis, code, links, tables, math, a heading's closing `#`)
+/// is escaped, and `<` `>` `&` become entities, so a name such as `<img src=x onerror=…>` or
+/// `[x](javascript:…)` is shown, never run or linked.
+pub fn markdown(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in visible(text).chars() {
+        match c {
+            '<' => out += "&lt;",
+            '>' => out += "&gt;",
+            '&' => out += "&amp;",
+            '\\' | '`' | '*' | '_' | '[' | ']' | '#' | '|' | '~' | '$' => {
+                out.push('\\');
+                out.push(c);
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// `text` for a comment line of generated code: visible, on one line, and unable to open or
+/// close a C block comment (`*/` is written `* /`, `/*` as `/ *`).
+pub fn comment(text: &str) -> String {
+    visible(text).replace("*/", "* /").replace("/*", "/ *")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hostile_names_are_shown_not_obeyed() {
+        assert_eq!(visible("arm\u{1b}[31m"), "arm\\u{1b}[31m");
+        assert_eq!(visible("x\nimport os"), "x\\u{a}import os");
+        assert_eq!(visible("a\u{202e}b"), "a\\u{202e}b");
+        assert_eq!(visible("PUMA 560 (Corke)"), "PUMA 560 (Corke)");
+        assert_eq!(comment("x */ int evil; /*"), "x * / int evil; / *");
+        assert_eq!(
+            markdown("<img src=x onerror=alert(1)> [a](javascript:x) *b*"),
+            "&lt;img src=x onerror=alert(1)&gt; \\[a\\](javascript:x) \\*b\\*"
+        );
+    }
+}
