@@ -22,6 +22,38 @@ pub struct Converted {
     pub toml: String,
     /// Modified → standard: Rx(α_0), which turns the new base frame into the old one.
     pub base_twist: Option<Written<AngleValue>>,
+    /// Twists named after their row (`alpha1`) that moved to another row and took its name
+    /// (`alpha2`): the file says so in comments, and `convert` on standard error.
+    pub renamed: Vec<Renamed>,
+}
+
+impl Converted {
+    /// One line for standard error naming the renamed symbols (the first five), if any.
+    pub fn rename_note(&self) -> Option<String> {
+        if self.renamed.is_empty() {
+            return None;
+        }
+        let mut list: Vec<String> = self
+            .renamed
+            .iter()
+            .take(5)
+            .map(|r| format!("`{}` is now `{}`", r.from, r.to))
+            .collect();
+        if self.renamed.len() > 5 {
+            list.push(format!("and {} more", self.renamed.len() - 5));
+        }
+        Some(format!(
+            "note: {}: a twist named after its row takes its new row's name",
+            list.join(", ")
+        ))
+    }
+}
+
+/// A symbol the converted file writes under another name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Renamed {
+    pub from: String,
+    pub to: String,
 }
 
 fn toml_string(s: &str) -> String {
@@ -49,14 +81,28 @@ fn value_text(text: &str) -> String {
     }
 }
 
-fn angle_text(angle: &Written<AngleValue>, from_row: usize, to_row: usize) -> String {
-    // A twist named after its own row (`alpha2`) follows it to its new row.
+/// The twist's text in its new row, and the rename if it had to take the new row's name.
+fn angle_text(
+    angle: &Written<AngleValue>,
+    from_row: usize,
+    to_row: usize,
+) -> (String, Option<Renamed>) {
+    // A twist named after its own row (`alpha2`) is the loader's atom of that row, so it
+    // follows the twist to its new row and takes that row's name.
     if let AngleValue::Symbol(name) = &angle.value
         && *name == format!("alpha{from_row}")
+        && from_row != to_row
     {
-        return toml_string(&format!("alpha{to_row}"));
+        let to = format!("alpha{to_row}");
+        return (
+            toml_string(&to),
+            Some(Renamed {
+                from: name.clone(),
+                to,
+            }),
+        );
     }
-    value_text(&angle.text)
+    (value_text(&angle.text), None)
 }
 
 fn length_text(length: &Written<Length>) -> String {
@@ -79,8 +125,9 @@ fn describe(angle: &Written<AngleValue>, unit: AngleUnit) -> String {
     }
 }
 
-/// An output row: the link (joint, θ, d), and the length and twist text it takes.
-type Row<'a> = (&'a Link, Written<Length>, String);
+/// An output row: the link (joint, θ, d), the length and twist text it takes, and the
+/// twist's rename, if any.
+type Row<'a> = (&'a Link, Written<Length>, (String, Option<Renamed>));
 
 /// Rewrites `mech` in convention `to`; `to` equal to the file's convention is a copy.
 pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
@@ -109,7 +156,7 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
             let rows = (0..n)
                 .map(|i| {
                     if i == 0 {
-                        (&links[0], zero_length.clone(), "0".to_owned())
+                        (&links[0], zero_length.clone(), ("0".to_owned(), None))
                     } else {
                         let prev = &links[i - 1];
                         (&links[i], prev.a.clone(), angle_text(&prev.alpha, i, i + 1))
@@ -139,7 +186,7 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
                             angle_text(&next.alpha, i + 2, i + 1),
                         )
                     } else {
-                        (&links[i], zero_length.clone(), "0".to_owned())
+                        (&links[i], zero_length.clone(), ("0".to_owned(), None))
                     }
                 })
                 .collect();
@@ -171,6 +218,18 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
         to.name()
     );
     out += &note;
+    let renamed: Vec<Renamed> = rows.iter().filter_map(|(_, _, (_, r))| r.clone()).collect();
+    if !renamed.is_empty() {
+        let list: Vec<String> = renamed
+            .iter()
+            .map(|r| format!("{} is now {}", r.from, r.to))
+            .collect();
+        let _ = writeln!(
+            out,
+            "# Renamed: a twist named after its row moves with the twist to its new row and takes\n# that row's name: {}. Give the values by the new names.",
+            list.join(", ")
+        );
+    }
     if let Some(name) = mech.name() {
         let suffix = if mech.convention() == to {
             String::new()
@@ -188,12 +247,19 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
             AngleUnit::Radian => "radian",
         }
     );
-    for (link, a, alpha) in &rows {
+    for (link, a, (alpha, rename)) in &rows {
         out += "\n[[link]]\n";
         if link.joint == JointKind::Prismatic {
             out += "joint = \"prismatic\"\n";
         }
-        let _ = writeln!(out, "alpha = {alpha}");
+        match rename {
+            Some(r) => {
+                let _ = writeln!(out, "alpha = {alpha}  # {} in the original table", r.from);
+            }
+            None => {
+                let _ = writeln!(out, "alpha = {alpha}");
+            }
+        }
         if !is_zero_length(a) {
             let _ = writeln!(out, "a = {}", length_text(a));
         }
@@ -222,6 +288,7 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
     Converted {
         toml: out,
         base_twist,
+        renamed,
     }
 }
 
@@ -245,13 +312,14 @@ pub fn same_base_omegas(
     original: &Mechanism,
     converted: &Mechanism,
     base_twist: Option<&Written<AngleValue>>,
+    max_terms: usize,
 ) -> Result<bool, DeriveError> {
     let n = original.len();
     if converted.len() != n {
         return Ok(false);
     }
-    let a = derive::omegas_base(original, n)?;
-    let b = derive::omegas_base(converted, n)?;
+    let a = derive::omegas_base(original, n, max_terms)?;
+    let b = derive::omegas_base(converted, n, max_terms)?;
     let turn = match base_twist {
         Some(t) => Some(rx(original, t)?),
         None => None,

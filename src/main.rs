@@ -66,6 +66,9 @@ enum Command {
         /// as named intermediate quantities, linear in the number of links), or the steps.
         #[arg(long, value_enum, default_value_t = Form::Closed)]
         form: Form,
+        /// Stop when a closed form would print more than this many bytes (estimated first).
+        #[arg(long, value_name = "N", default_value_t = command::DEFAULT_MAX_BYTES)]
+        max_bytes: u64,
         /// Report the derivation's time and monomial count on standard error.
         #[arg(long)]
         stats: bool,
@@ -90,12 +93,16 @@ enum Command {
     Verify {
         /// The mechanism file (TOML), a shipped mechanism's name (see `dhomega mechanisms`), or - for standard input.
         file: String,
-        /// Random configurations for the numeric check.
-        #[arg(short = 'k', long, value_name = "K", default_value_t = 100)]
-        samples: usize,
+        /// Random configurations for the numeric check (1 to 100000).
+        #[arg(short = 'k', long, value_name = "K", default_value_t = 100,
+              value_parser = clap::value_parser!(u32).range(1..=100_000))]
+        samples: u32,
         /// Seed of the random configurations.
         #[arg(long, default_value_t = 2001)]
         seed: u64,
+        /// Stop when a route's closed form exceeds this many terms in all.
+        #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_TERMS)]
+        max_terms: usize,
     },
     /// Generate a function that returns every ω_ii, in C, Python, Rust or MATLAB/Octave.
     ///
@@ -136,6 +143,9 @@ enum Command {
         /// Write to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
+        /// Stop the check (both tables' base-frame ω) past this many terms in all.
+        #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_TERMS)]
+        max_terms: usize,
     },
     /// List the shipped mechanisms; a name works wherever a FILE does (a path wins).
     ///
@@ -214,6 +224,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             standalone,
             no_compact,
             form,
+            max_bytes,
             stats,
             jacobian,
             acceleration,
@@ -238,6 +249,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                     standalone,
                     compact: !no_compact,
                 },
+                max_bytes,
             };
             options.check().map_err(Error::Conflict)?;
             let mech = command::load_mechanism(&file)?;
@@ -272,10 +284,18 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             let text = command::codegen(&mech, &options)?;
             output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
-        Command::Convert { file, to, output } => {
+        Command::Convert {
+            file,
+            to,
+            output,
+            max_terms,
+        } => {
             let mech = command::load_mechanism(&file)?;
-            let text = command::convert(&mech, to)?;
-            output::emit_text(output.as_deref(), Some(&file), &text)?;
+            let converted = command::convert(&mech, to, max_terms)?;
+            output::emit_text(output.as_deref(), Some(&file), &converted.toml)?;
+            if let Some(note) = converted.rename_note() {
+                eprintln!("{note}");
+            }
         }
         Command::Mechanisms => output::emit_text(None, None, &command::list_mechanisms()?)?,
         Command::Chain {
@@ -306,11 +326,13 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             file,
             samples,
             seed,
+            max_terms,
         } => {
             let mech = command::load_mechanism(&file)?;
             let options = VerifyOptions {
-                samples,
+                samples: samples as usize,
                 seed,
+                max_terms,
                 ..VerifyOptions::default()
             };
             let (text, passed) = command::verify(&mech, options)?;

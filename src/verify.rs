@@ -58,8 +58,9 @@ pub struct Verification {
 }
 
 impl Verification {
+    /// Every link agreed, and the numeric check looked at one configuration at least.
     pub fn passed(&self) -> bool {
-        self.links.iter().all(|l| l.passed(self.options.tolerance))
+        self.options.samples > 0 && self.links.iter().all(|l| l.passed(self.options.tolerance))
     }
 }
 
@@ -86,7 +87,7 @@ pub fn verify(mech: &Mechanism, options: VerifyOptions) -> Result<Verification, 
     let by20 = normal(&derive::omegas(mech, n, options.max_terms)?)?;
     let by13 = derive::omegas_by(derive::Method::Dependence13, mech, n, options.max_terms)?;
     let classic = derive::omegas_by(derive::Method::Classic, mech, n, options.max_terms)?;
-    let base = derive::omegas_base(mech, n)?;
+    let base = derive::omegas_base(mech, n, options.max_terms)?;
     let mut links = Vec::with_capacity(n);
     let blocks = (1..=n)
         .map(|row| derive::rotation_block(mech, row))
@@ -196,6 +197,12 @@ pub fn render(mech: &Mechanism, v: &Verification) -> String {
     }
     out.push('\n');
     match v.links.iter().find(|l| !l.passed(o.tolerance)) {
+        None if o.samples == 0 => {
+            let _ = writeln!(
+                out,
+                "verdict: FAILED, no random configuration was checked numerically (0 samples)"
+            );
+        }
         None => {
             let _ = writeln!(
                 out,
@@ -240,5 +247,19 @@ mod tests {
             text.ends_with("verdict: FAILED, first disagreement at link 1\n"),
             "{text}"
         );
+    }
+
+    #[test]
+    fn a_verification_of_no_sample_is_no_verdict_of_agreement() {
+        let mech = crate::mechanism::load(b"[[link]]\nalpha = 90\n").unwrap();
+        let options = VerifyOptions {
+            samples: 0,
+            ..VerifyOptions::default()
+        };
+        let v = verify(&mech, options).unwrap();
+        assert!(!v.passed());
+        assert!(render(&mech, &v).ends_with(
+            "verdict: FAILED, no random configuration was checked numerically (0 samples)\n"
+        ));
     }
 }

@@ -11,7 +11,7 @@ use dhomega::numeric::{self, Point};
 fn check_symbolic(mech: &Mechanism, label: &str) {
     let n = mech.len();
     let omegas = derive::omegas(mech, n, DEFAULT_MAX_TERMS).unwrap();
-    let by_derivative = derive::accelerations(mech, &omegas).unwrap();
+    let by_derivative = derive::accelerations(mech, &omegas, usize::MAX).unwrap();
     let by_recursion = derive::accelerations_recursive(mech, n).unwrap();
     for (i, (a, b)) in by_derivative.iter().zip(&by_recursion).enumerate() {
         for c in 0..3 {
@@ -45,9 +45,12 @@ fn epsilon_matches_finite_differences_along_a_trajectory() {
     for path in common::shipped() {
         let mech = common::load_path(&path);
         let n = mech.len();
-        let eps =
-            derive::accelerations(&mech, &derive::omegas(&mech, n, DEFAULT_MAX_TERMS).unwrap())
-                .unwrap();
+        let eps = derive::accelerations(
+            &mech,
+            &derive::omegas(&mech, n, DEFAULT_MAX_TERMS).unwrap(),
+            usize::MAX,
+        )
+        .unwrap();
         for _ in 0..5 {
             let mut p0 = common::random_point(&mech, &mut rng);
             p0.accels = (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect();

@@ -672,3 +672,99 @@ fn a_reader_that_stops_early_ends_the_output_quietly() {
     assert_eq!(text(&out.stderr), "");
     assert_eq!(out.status.code(), Some(0));
 }
+
+#[test]
+fn convert_says_which_symbols_it_renamed() {
+    // Row 1's own twist alpha1 moves to row 2 of the modified table, whose own twist is alpha2.
+    let file = "[[link]]\nalpha = \"alpha1\"\n[[link]]\nalpha = \"beta\"\n";
+    let out = dhomega_stdin(&["convert", "-", "--to", "modified"], file.as_bytes());
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(
+        text(&out.stderr),
+        "note: `alpha1` is now `alpha2`: a twist named after its row takes its new row's name\n"
+    );
+    let toml = text(&out.stdout);
+    assert!(
+        toml.contains(
+            "# that row's name: alpha1 is now alpha2. Give the values by the new names.\n"
+        ),
+        "{toml}"
+    );
+    assert!(
+        toml.contains("alpha = \"alpha2\"  # alpha1 in the original table\n"),
+        "{toml}"
+    );
+    // A symbol of the user's own choosing keeps its name.
+    assert!(!toml.contains("beta is now"), "{toml}");
+}
+
+/// Hostile and careless command lines (issue 12's catalogue): each must be refused with its
+/// exit code and message, print nothing on standard output, and leave an `-o` file as it was.
+/// `tests/golden/refusals.txt` pins them; a case's input file, if any, is given on stdin.
+#[test]
+fn hostile_and_careless_command_lines_are_refused_as_pinned() {
+    let planar = |n| dhomega::command::chain_toml(n, Some(&[0]));
+    let spatial = |n| dhomega::command::chain_toml(n, Some(&[-90, 90, 90, 0]));
+    let symbolic = |n| dhomega::command::chain_toml(n, None);
+    let cases: Vec<(&str, String)> = vec![
+        ("verify puma560 -k 0", String::new()),
+        ("verify puma560 -k 1000000", String::new()),
+        ("derive /dev/zero", String::new()),
+        // The bounds at work: the default --max-terms and --max-bytes are lowered so that
+        // the debug build meets them quickly; README's resource table gives the defaults.
+        ("derive - --frame base --max-terms 20000", planar(30)),
+        ("derive - --energy --max-terms 20000", planar(400)),
+        (
+            "derive - --energy --format json --max-terms 20000",
+            symbolic(8),
+        ),
+        (
+            "derive - --no-compact --format json --max-bytes 1000000",
+            spatial(12),
+        ),
+        (
+            "derive - --no-compact --acceleration --max-terms 20000",
+            spatial(26),
+        ),
+        ("convert - --to modified --max-terms 20000", symbolic(16)),
+        ("codegen - --lang c --max-terms 20000", spatial(26)),
+        ("codegen - --lang c --energy --max-terms 20000", symbolic(8)),
+        ("verify - --max-terms 20000", symbolic(12)),
+    ];
+    let mut pinned = String::new();
+    let dir = tempfile::tempdir().unwrap();
+    let kept = dir.path().join("kept.txt");
+    for (args, stdin) in &cases {
+        let argv: Vec<&str> = args.split_whitespace().collect();
+        let out = if stdin.is_empty() {
+            dhomega(&argv)
+        } else {
+            dhomega_stdin(&argv, stdin.as_bytes())
+        };
+        assert_eq!(out.stdout, b"", "{args}: printed on stdout");
+        pinned += &format!(
+            "$ dhomega {args}{}\nexit {}\n{}\n",
+            if stdin.is_empty() { "" } else { " < input" },
+            out.status.code().unwrap(),
+            text(&out.stderr)
+        );
+        // The same with -o: an existing file stays as it was (the command writes nothing).
+        if argv[0] != "chain" && argv[0] != "ops" && argv[0] != "eval" && argv[0] != "verify" {
+            std::fs::write(&kept, "previous\n").unwrap();
+            let mut with_o = argv.clone();
+            with_o.extend(["-o", kept.to_str().unwrap()]);
+            let again = if stdin.is_empty() {
+                dhomega(&with_o)
+            } else {
+                dhomega_stdin(&with_o, stdin.as_bytes())
+            };
+            assert_ne!(again.status.code(), Some(0), "{args} -o succeeded");
+            assert_eq!(
+                std::fs::read_to_string(&kept).unwrap(),
+                "previous\n",
+                "{args}"
+            );
+        }
+    }
+    common::golden(&common::root().join("tests/golden/refusals.txt"), &pinned);
+}

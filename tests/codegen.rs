@@ -46,6 +46,11 @@ fn cases() -> Vec<Case> {
             "convention = \"modified\"\n[[link]]\nalpha = \"gamma\"\n[[link]]\nalpha = 90\ntheta = 0.3\n[[link]]\njoint = \"prismatic\"\ntheta = 0\nalpha = -90\n[[link]]\nalpha = 10\n",
         ),
     ));
+    // Components of more than 64 terms, which the code accumulates over several statements.
+    mechs.push((
+        "symbolic-chain-7".into(),
+        common::load_str(&dhomega::command::chain_toml(7, None)),
+    ));
     let mut rng = Rng(1955);
     mechs.extend(adversarial(&mut rng));
     let mut out = Vec::new();
@@ -231,6 +236,25 @@ fn source(case: &Case, lang: Lang) -> String {
         DEFAULT_MAX_TERMS,
     )
     .unwrap()
+}
+
+#[test]
+fn long_sums_are_accumulated_over_statements_of_at_most_64_terms() {
+    let mech = common::load_str(&dhomega::command::chain_toml(7, None));
+    for lang in Lang::ALL {
+        let code = codegen::generate(&mech, lang, Form::Closed, 7..=7, DEFAULT_MAX_TERMS).unwrap();
+        let accumulated = match lang {
+            Lang::Matlab => code.contains(" = w7_x + "),
+            _ => code.contains(" += "),
+        };
+        assert!(accumulated, "{lang:?} does not accumulate:\n{code}");
+        for line in code.lines() {
+            let terms = line.matches(" + ").count() + line.matches(" - ").count() + 1;
+            assert!(terms <= 64 + 1, "{lang:?}: a statement of {terms} terms");
+        }
+    }
+    let energy = codegen::generate_energy(&mech, Lang::Python, DEFAULT_MAX_TERMS).unwrap();
+    assert!(energy.contains("    total += "), "{energy}");
 }
 
 #[test]
@@ -461,6 +485,11 @@ fn generated_energy_compiles_and_returns_the_librarys_number() {
         .collect();
     // Inertia symbols that collide with the unnamed components' parameters (Ixx2), with
     // locals (s1) and with an angle symbol of the same name (Ixx1 is both).
+    // An energy of more than 64 terms, accumulated over several statements.
+    mechs.push((
+        "symbolic-chain-4".into(),
+        common::load_str(&dhomega::command::chain_toml(4, None)),
+    ));
     mechs.push((
         "adversarial".into(),
         common::load_str(
@@ -471,7 +500,7 @@ fn generated_energy_compiles_and_returns_the_librarys_number() {
         let (name, mech) = (name.as_str(), mech);
         let mut point = common::random_point(mech, &mut rng);
         let omegas = derive::omegas(mech, mech.len(), DEFAULT_MAX_TERMS).unwrap();
-        let energy = derive::rotational_energy(mech, &omegas).unwrap();
+        let energy = derive::rotational_energy(mech, &omegas, usize::MAX).unwrap();
         let c_code = codegen::generate_energy(mech, Lang::C, DEFAULT_MAX_TERMS).unwrap();
         let params = codegen::energy_parameters(mech, DEFAULT_MAX_TERMS).unwrap();
         let values: Vec<f64> = params.iter().map(|_| rng.uniform(0.1, 2.0)).collect();

@@ -171,7 +171,7 @@ fn compact_mass_matrix_entries_equal_the_expanded_ones() {
     let mut folded = 0;
     for (label, mech) in &files {
         let omegas = derive::omegas(mech, mech.len(), DEFAULT_MAX_TERMS).unwrap();
-        let m = derive::mass_matrix(mech, &omegas).unwrap();
+        let m = derive::mass_matrix(mech, &omegas, usize::MAX).unwrap();
         for p in m.iter().flatten() {
             let c = Compact::new(p).unwrap();
             assert!(

@@ -25,7 +25,7 @@ fn round_trip(mech: &mechanism::Mechanism, label: &str) {
     });
     assert_eq!(converted.convention(), to);
     assert!(
-        same_base_omegas(mech, &converted, once.base_twist.as_ref()).unwrap(),
+        same_base_omegas(mech, &converted, once.base_twist.as_ref(), usize::MAX).unwrap(),
         "{label}: base-frame ω changed:\n{}",
         once.toml
     );
@@ -33,11 +33,11 @@ fn round_trip(mech: &mechanism::Mechanism, label: &str) {
     let back = mechanism::load(twice.toml.as_bytes()).unwrap();
     assert_eq!(back.convention(), mech.convention());
     assert!(
-        same_base_omegas(&converted, &back, twice.base_twist.as_ref()).unwrap(),
+        same_base_omegas(&converted, &back, twice.base_twist.as_ref(), usize::MAX).unwrap(),
         "{label}: back conversion"
     );
     assert!(
-        same_base_omegas(mech, &back, once.base_twist.as_ref()).unwrap(),
+        same_base_omegas(mech, &back, once.base_twist.as_ref(), usize::MAX).unwrap(),
         "{label}: round trip"
     );
 }
@@ -66,7 +66,7 @@ fn the_check_can_fail() {
         .unwrap()
         .replace("convention = \"standard\"", "convention = \"modified\"");
     let wrong = mechanism::load(wrong.as_bytes()).unwrap();
-    assert!(!same_base_omegas(&puma, &wrong, None).unwrap());
+    assert!(!same_base_omegas(&puma, &wrong, None, usize::MAX).unwrap());
 }
 
 #[test]

@@ -19,8 +19,8 @@ const ARM: &str = "[[link]]\nalpha = -90\n[link.inertia]\nixx = 0.35\niyy = \"J1
 fn check(mech: &Mechanism, rng: &mut Rng, label: &str) {
     let n = mech.len();
     let omegas = derive::omegas(mech, n, DEFAULT_MAX_TERMS).unwrap();
-    let m = derive::mass_matrix(mech, &omegas).unwrap();
-    let direct = derive::rotational_energy(mech, &omegas).unwrap();
+    let m = derive::mass_matrix(mech, &omegas, usize::MAX).unwrap();
+    let direct = derive::rotational_energy(mech, &omegas, usize::MAX).unwrap();
     let mut from_m = Poly::zero();
     let half = Rational::new(1, 2).unwrap();
     for j in 0..n {
@@ -143,7 +143,7 @@ fn the_array_layout_takes_one_inertia_table_per_link() {
     );
     let energy = |mech: &Mechanism| {
         let all = derive::omegas(mech, mech.len(), DEFAULT_MAX_TERMS).unwrap();
-        derive::mass_matrix(mech, &all).unwrap()
+        derive::mass_matrix(mech, &all, usize::MAX).unwrap()
     };
     let m = energy(&rows);
     assert_eq!(m, energy(&tables));

@@ -289,7 +289,7 @@ fn every_shipped_mechanism_matches_its_golden_conversion() {
             dhomega::mechanism::Convention::Standard => dhomega::mechanism::Convention::Modified,
             dhomega::mechanism::Convention::Modified => dhomega::mechanism::Convention::Standard,
         };
-        let out = command::convert(&mech, to).unwrap();
+        let out = command::convert(&mech, to, DEFAULT_MAX_TERMS).unwrap().toml;
         common::golden(
             &common::root().join(format!("tests/golden/{stem}.{}.toml", to.name())),
             &out,

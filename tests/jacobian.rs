@@ -9,7 +9,7 @@ fn check(mech: &dhomega::mechanism::Mechanism, label: &str) {
     let n = mech.len();
     for omegas in [
         derive::omegas(mech, n, DEFAULT_MAX_TERMS).unwrap(),
-        derive::omegas_base(mech, n).unwrap(),
+        derive::omegas_base(mech, n, usize::MAX).unwrap(),
     ] {
         for (i, w) in omegas.iter().enumerate() {
             let j = derive::jacobian(w, n).unwrap();

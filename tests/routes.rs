@@ -57,7 +57,7 @@ fn base_frame_omega_by_dependence_6_is_t1i_times_omega_ii() {
         let mech = common::load_path(&path);
         let n = mech.len();
         let local = derive::omegas(&mech, n, DEFAULT_MAX_TERMS).unwrap();
-        let base = derive::omegas_base(&mech, n).unwrap();
+        let base = derive::omegas_base(&mech, n, usize::MAX).unwrap();
         let mut t = derive::identity();
         for i in 1..=n {
             t = derive::mat_mul(&t, &derive::rotation_block(&mech, i).unwrap()).unwrap();

@@ -140,15 +140,27 @@ struct Function {
     adds: u64,
 }
 
-/// The identifiers of a function's parameters, sin/cos locals and intermediate quantities.
+/// The identifiers of a function's parameters, sin/cos locals, intermediate quantities, and
+/// the accumulators of sums too long for one expression.
 struct Idents {
     params: Vec<String>,
     trig: Vec<String>,
     lets: Vec<String>,
+    sums: Vec<String>,
 }
 
+/// The most terms one generated statement holds. A longer sum is accumulated over several
+/// statements: CPython's compiler recurses once per `+` and fails on a few thousand
+/// (`RecursionError`), and C and Rust compilers slow down on huge expressions too.
+const CHUNK: usize = 64;
+
 impl Idents {
-    fn of(params: &[ParamKey], trig: &[TrigLocal], lets: &[(String, Expr)]) -> Idents {
+    fn of(
+        params: &[ParamKey],
+        trig: &[TrigLocal],
+        lets: &[(String, Expr)],
+        sums: &[String],
+    ) -> Idents {
         let mut names = names::Names::new();
         Idents {
             params: params
@@ -157,6 +169,7 @@ impl Idents {
                 .collect(),
             trig: trig.iter().map(|t| names.fresh(&t.want)).collect(),
             lets: lets.iter().map(|(want, _)| names.fresh(want)).collect(),
+            sums: sums.iter().map(|want| names.fresh(want)).collect(),
         }
     }
 
@@ -561,6 +574,39 @@ impl Syntax<'_> {
         out
     }
 
+    /// The statements that accumulate `e` into `target`, [`CHUNK`] terms each; `declare`
+    /// makes `target` a new local (else it is an existing place such as `out[3]`).
+    fn accumulate(&self, target: &str, e: &Expr, declare: bool) -> String {
+        let indent = if self.lang == Lang::Matlab {
+            "  "
+        } else {
+            "    "
+        };
+        let mut out = String::new();
+        // An empty sum is one statement too: the zero.
+        let chunks: Vec<&[(f64, Vec<Ref>)]> = if e.terms.is_empty() {
+            vec![&[]]
+        } else {
+            e.terms.chunks(CHUNK).collect()
+        };
+        for (n, chunk) in chunks.into_iter().enumerate() {
+            let part = self.expr(&Expr {
+                terms: chunk.to_vec(),
+            });
+            let line = match (n, self.lang, declare) {
+                (0, Lang::C, true) => format!("double {target} = {part};"),
+                (0, Lang::Rust, true) => format!("let mut {target} = {part};"),
+                (0, Lang::Python, _) => format!("{target} = {part}"),
+                (0, _, _) => format!("{target} = {part};"),
+                (_, Lang::Python, _) => format!("{target} += {part}"),
+                (_, Lang::Matlab, _) => format!("{target} = {target} + {part};"),
+                (_, _, _) => format!("{target} += {part};"),
+            };
+            let _ = writeln!(out, "{indent}{line}");
+        }
+        out
+    }
+
     /// One line binding a local: `    const double s2 = sin(q[1]);` and the like.
     fn local(&self, name: &str, value: &str) -> String {
         match self.lang {
@@ -624,7 +670,23 @@ pub fn generate(
     max_terms: usize,
 ) -> Result<String, DeriveError> {
     let f = build(mech, form, &links, max_terms)?;
-    let idents = Idents::of(&f.params, &f.trig, &f.lets);
+    // Components too long for one statement, accumulated in locals first.
+    let long: Vec<(usize, usize)> = f
+        .outputs
+        .iter()
+        .enumerate()
+        .flat_map(|(slot, (_, w))| {
+            w.iter()
+                .enumerate()
+                .filter(|(_, e)| e.terms.len() > CHUNK)
+                .map(move |(c, _)| (slot, c))
+        })
+        .collect();
+    let wants: Vec<String> = long
+        .iter()
+        .map(|(slot, c)| format!("w{}_{}", f.outputs[*slot].0, ["x", "y", "z"][*c]))
+        .collect();
+    let idents = Idents::of(&f.params, &f.trig, &f.lets, &wants);
     let sx = Syntax {
         lang,
         idents: &idents,
@@ -662,6 +724,17 @@ pub fn generate(
     };
     let mut out = String::new();
     let lines: Vec<&String> = about.iter().chain(params_doc.iter()).collect();
+    // A component as the return value reads it: its accumulator, or the expression itself.
+    let component =
+        |slot: usize, c: usize, e: &Expr| match long.iter().position(|l| *l == (slot, c)) {
+            Some(k) => idents.sums[k].clone(),
+            None => sx.expr(e),
+        };
+    let sums: String = long
+        .iter()
+        .zip(&idents.sums)
+        .map(|((slot, c), name)| sx.accumulate(name, &f.outputs[*slot].1[*c], true))
+        .collect();
     match lang {
         Lang::C => {
             out += &sx.comments(&lines);
@@ -688,7 +761,7 @@ pub fn generate(
             }
             for (slot, (_, w)) in f.outputs.iter().enumerate() {
                 for (c, e) in w.iter().enumerate() {
-                    let _ = writeln!(out, "    out[{}] = {};", 3 * slot + c, sx.expr(e));
+                    out += &sx.accumulate(&format!("out[{}]", 3 * slot + c), e, false);
                 }
             }
             out += "}\n";
@@ -704,9 +777,10 @@ pub fn generate(
             for (name, (_, e)) in idents.lets.iter().zip(&f.lets) {
                 let _ = writeln!(out, "    {name} = {}", sx.expr(e));
             }
+            out += &sums;
             out += "    return [\n";
-            for (_, w) in &f.outputs {
-                let comps: Vec<String> = w.iter().map(|e| sx.expr(e)).collect();
+            for (slot, (_, w)) in f.outputs.iter().enumerate() {
+                let comps: Vec<String> = (0..3).map(|c| component(slot, c, &w[c])).collect();
                 let _ = writeln!(out, "        [{}],", comps.join(", "));
             }
             out += "    ]\n";
@@ -735,9 +809,10 @@ pub fn generate(
             for (name, (_, e)) in idents.lets.iter().zip(&f.lets) {
                 let _ = writeln!(out, "    let {name} = {};", sx.expr(e));
             }
+            out += &sums;
             out += "    [\n";
-            for (_, w) in &f.outputs {
-                let comps: Vec<String> = w.iter().map(|e| sx.expr(e)).collect();
+            for (slot, (_, w)) in f.outputs.iter().enumerate() {
+                let comps: Vec<String> = (0..3).map(|c| component(slot, c, &w[c])).collect();
                 let _ = writeln!(out, "        [{}],", comps.join(", "));
             }
             out += "    ]\n}\n";
@@ -755,9 +830,10 @@ pub fn generate(
             for (name, (_, e)) in idents.lets.iter().zip(&f.lets) {
                 let _ = writeln!(out, "  {name} = {};", sx.expr(e));
             }
+            out += &sums;
             let _ = writeln!(out, "  w = zeros(3, {k});");
             for (slot, (_, w)) in f.outputs.iter().enumerate() {
-                let comps: Vec<String> = w.iter().map(|e| sx.expr(e)).collect();
+                let comps: Vec<String> = (0..3).map(|c| component(slot, c, &w[c])).collect();
                 let _ = writeln!(out, "  w(:, {}) = [{}];", slot + 1, comps.join("; "));
             }
             out += "end\n";
@@ -775,15 +851,17 @@ pub fn generate_energy(
     max_terms: usize,
 ) -> Result<String, DeriveError> {
     let omegas = derive::omegas(mech, mech.len(), max_terms)?;
-    let energy = derive::rotational_energy(mech, &omegas)?;
+    let energy = derive::rotational_energy(mech, &omegas, max_terms)?;
     let mut b = Builder::new(mech);
     let e = b.poly(&energy);
     let (muls, adds) = count(&e);
-    let idents = Idents::of(&b.params, &b.trig, &[]);
+    let idents = Idents::of(&b.params, &b.trig, &[], &["total".to_owned()]);
     let sx = Syntax {
         lang,
         idents: &idents,
     };
+    let total = &idents.sums[0];
+    let long = e.terms.len() > CHUNK;
     let n = mech.len();
     let name = mech.name().unwrap_or("mechanism");
     let about = [
@@ -810,7 +888,12 @@ pub fn generate_energy(
                 params.join(", ")
             );
             out += &sx.trig_locals(&b.trig);
-            let _ = writeln!(out, "    return {body};\n}}");
+            if long {
+                out += &sx.accumulate(total, &e, true);
+                let _ = writeln!(out, "    return {total};\n}}");
+            } else {
+                let _ = writeln!(out, "    return {body};\n}}");
+            }
         }
         Lang::Python => {
             out += &sx.comments(&about.iter().collect::<Vec<_>>());
@@ -819,7 +902,12 @@ pub fn generate_energy(
             params.extend(idents.params.iter().cloned());
             let _ = writeln!(out, "def energy({}):", params.join(", "));
             out += &sx.trig_locals(&b.trig);
-            let _ = writeln!(out, "    return {body}");
+            if long {
+                out += &sx.accumulate(total, &e, true);
+                let _ = writeln!(out, "    return {total}");
+            } else {
+                let _ = writeln!(out, "    return {body}");
+            }
         }
         Lang::Rust => {
             out += &sx.comments(&about.iter().collect::<Vec<_>>());
@@ -839,7 +927,12 @@ pub fn generate_energy(
                 params.join(", ")
             );
             out += &sx.trig_locals(&b.trig);
-            let _ = writeln!(out, "    {body}\n}}");
+            if long {
+                out += &sx.accumulate(total, &e, true);
+                let _ = writeln!(out, "    {total}\n}}");
+            } else {
+                let _ = writeln!(out, "    {body}\n}}");
+            }
         }
         Lang::Matlab => {
             let mut params = vec!["q".to_owned(), "qd".to_owned()];
@@ -847,7 +940,12 @@ pub fn generate_energy(
             let _ = writeln!(out, "function t = energy({})", params.join(", "));
             out += &sx.comments(&about.iter().collect::<Vec<_>>());
             out += &sx.trig_locals(&b.trig);
-            let _ = writeln!(out, "  t = {body};\nend");
+            if long {
+                out += &sx.accumulate("t", &e, true);
+                out += "end\n";
+            } else {
+                let _ = writeln!(out, "  t = {body};\nend");
+            }
         }
     }
     Ok(out)
@@ -861,7 +959,7 @@ pub fn parameters(
     links: RangeInclusive<usize>,
 ) -> Result<Vec<Parameter>, DeriveError> {
     let f = build(mech, form, &links, usize::MAX)?;
-    Ok(Idents::of(&f.params, &f.trig, &f.lets).parameters(&f.params))
+    Ok(Idents::of(&f.params, &f.trig, &f.lets, &[]).parameters(&f.params))
 }
 
 /// The parameters of [`generate_energy`]'s function, in order.
@@ -870,8 +968,8 @@ pub fn energy_parameters(
     max_terms: usize,
 ) -> Result<Vec<Parameter>, DeriveError> {
     let omegas = derive::omegas(mech, mech.len(), max_terms)?;
-    let energy = derive::rotational_energy(mech, &omegas)?;
+    let energy = derive::rotational_energy(mech, &omegas, max_terms)?;
     let mut b = Builder::new(mech);
     b.poly(&energy);
-    Ok(Idents::of(&b.params, &b.trig, &[]).parameters(&b.params))
+    Ok(Idents::of(&b.params, &b.trig, &[], &[]).parameters(&b.params))
 }

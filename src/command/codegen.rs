@@ -1,6 +1,6 @@
 //! `dhomega codegen`: the source of one function, in C, Python, Rust or MATLAB/Octave.
 
-use super::{Conflict, Error, selected_links};
+use super::{Conflict, Error, NESTED_OR_MORE, budget, selected_links};
 use crate::codegen::{Form, Lang};
 use crate::mechanism::Mechanism;
 
@@ -51,11 +51,13 @@ pub fn codegen(mech: &Mechanism, options: &CodegenOptions) -> Result<String, Err
     let links = selected_links(options.links.as_deref(), mech)?;
     match options.quantity {
         CodegenQuantity::Energy => {
-            crate::codegen::generate_energy(mech, options.lang, options.max_terms)
+            crate::codegen::generate_energy(mech, options.lang, options.max_terms).map_err(budget(
+                "raise --max-terms; the energy has no nested form yet",
+            ))
         }
         CodegenQuantity::AngularVelocity => {
             crate::codegen::generate(mech, options.lang, options.form, links, options.max_terms)
+                .map_err(budget(NESTED_OR_MORE))
         }
     }
-    .map_err(Error::Derive)
 }

@@ -1,11 +1,15 @@
 //! `dhomega convert`: a table in the other DH convention, checked before it is returned.
 
 use super::{Error, LoadFailure};
+use crate::convert::Converted;
 use crate::mechanism::{self, Convention, Mechanism};
 
 /// Runs `convert`: the table in convention `to`, checked before it is returned: every
 /// link's base-frame ω must be the same function in both files.
-pub fn convert(mech: &Mechanism, to: Convention) -> Result<String, Error> {
+///
+/// The check derives both files' base-frame ω, whose products grow with the chain; it stops
+/// with an error past `max_terms` terms, before memory runs out.
+pub fn convert(mech: &Mechanism, to: Convention, max_terms: usize) -> Result<Converted, Error> {
     let converted = crate::convert::convert(mech, to);
     let reloaded = mechanism::load(converted.toml.as_bytes()).map_err(|error| {
         Error::Load(Box::new(LoadFailure {
@@ -14,12 +18,19 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Result<String, Error> {
             error,
         }))
     })?;
-    let same = crate::convert::same_base_omegas(mech, &reloaded, converted.base_twist.as_ref())
-        .map_err(Error::Derive)?;
+    let same = crate::convert::same_base_omegas(
+        mech,
+        &reloaded,
+        converted.base_twist.as_ref(),
+        max_terms,
+    )
+    .map_err(super::budget(
+        "raise --max-terms: the check derives both tables' base-frame ω, whose products grow fast",
+    ))?;
     if !same {
         return Err(Error::Internal(
             "convert: the converted table does not reproduce the base-frame angular velocities",
         ));
     }
-    Ok(converted.toml)
+    Ok(converted)
 }

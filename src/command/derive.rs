@@ -4,7 +4,8 @@ use std::io::Write;
 use std::ops::RangeInclusive;
 use std::time::Instant;
 
-use super::{Conflict, Error, selected_links};
+use super::{Conflict, Error, NESTED_OR_MORE, budget, selected_links};
+use crate::algebra::Poly;
 use crate::derive::{self, DeriveError, Method, Vec3};
 use crate::mechanism::Mechanism;
 use crate::render::{self, Format, Frame, Report, Style, Vector};
@@ -78,7 +79,13 @@ pub struct DeriveOptions {
     pub method: Method,
     pub frame: Frame,
     pub style: Style,
+    /// The most bytes a closed form may print ([`render::estimated_bytes`], checked before
+    /// anything is printed).
+    pub max_bytes: u64,
 }
+
+/// The default of `--max-bytes`: 1 GiB.
+pub const DEFAULT_MAX_BYTES: u64 = 1 << 30;
 
 impl Default for DeriveOptions {
     fn default() -> Self {
@@ -91,6 +98,7 @@ impl Default for DeriveOptions {
             method: Method::Dependence20,
             frame: Frame::Link,
             style: Style::default(),
+            max_bytes: DEFAULT_MAX_BYTES,
         }
     }
 }
@@ -256,6 +264,11 @@ pub fn derive(mech: &Mechanism, options: &DeriveOptions) -> Result<String, Error
     derive_output(mech, options).map(Output::into_string)
 }
 
+/// The components of the selected links' vectors.
+fn selected<'v>(vectors: &'v [Vec3], links: &RangeInclusive<usize>) -> Vec<&'v Poly> {
+    links.clone().flat_map(|i| vectors[i - 1].iter()).collect()
+}
+
 fn monomials(vectors: &[Vec3]) -> usize {
     vectors.iter().flat_map(|w| w.iter().map(|p| p.len())).sum()
 }
@@ -263,10 +276,17 @@ fn monomials(vectors: &[Vec3]) -> usize {
 /// ω of links 1..=`upto` by `options`' method, in its frame.
 fn omegas(mech: &Mechanism, upto: usize, options: &DeriveOptions) -> Result<Vec<Vec3>, Error> {
     match options.frame {
-        Frame::Link => derive::omegas_by(options.method, mech, upto, options.max_terms),
-        Frame::Base => derive::omegas_base(mech, upto),
+        Frame::Link => derive::omegas_by(options.method, mech, upto, options.max_terms).map_err(
+            budget(match options.quantity {
+                Quantity::AngularVelocity => NESTED_OR_MORE,
+                Quantity::MassMatrix => "raise --max-terms; the mass matrix has no nested form yet",
+                _ => "raise --max-terms; the nested form, linear in the links, is for ω_ii itself",
+            }),
+        ),
+        Frame::Base => derive::omegas_base(mech, upto, options.max_terms).map_err(budget(
+            "raise --max-terms: base-frame vectors are products of whole blocks and have no nested form; ω_ii in link frames (the default) grows far slower",
+        )),
     }
-    .map_err(Error::Derive)
 }
 
 /// `dhomega derive`: the options are checked, then everything is derived before anything is
@@ -288,9 +308,29 @@ pub fn derive_output<'m>(
         vector,
     };
     let upto = *links.end();
+    let fits = |polys: Vec<&Poly>| {
+        let estimate = render::estimated_bytes(options.format, polys);
+        if estimate > options.max_bytes {
+            return Err(Error::TooMuchOutput {
+                estimate,
+                limit: options.max_bytes,
+                help: match options.format {
+                    Format::Json => {
+                        "JSON spells every factor as an object: --format text or ascii prints the same in a twentieth of the bytes; or raise --max-bytes"
+                    }
+                    _ => {
+                        "print fewer links (--links), use --form nested for ω_ii, or raise --max-bytes"
+                    }
+                },
+            });
+        }
+        Ok(())
+    };
     let (body, size) = match options.form {
         Form::Steps => {
-            let steps = derive::steps(mech, upto, options.max_terms).map_err(Error::Derive)?;
+            let steps = derive::steps(mech, upto, options.max_terms).map_err(budget(
+                "raise --max-terms, or show fewer links (--links); --form nested grows linearly",
+            ))?;
             let shown: Vec<_> = steps
                 .into_iter()
                 .filter(|s| links.contains(&s.link))
@@ -318,13 +358,18 @@ pub fn derive_output<'m>(
             Quantity::AngularVelocity => {
                 let omegas = omegas(mech, upto, options)?;
                 let size = Size::Monomials(monomials(&omegas));
+                fits(selected(&omegas, &links))?;
                 let report = report(omegas, links, Vector::AngularVelocity);
                 (Body::Closed(report, options.format), size)
             }
             Quantity::AngularAcceleration => {
                 let omegas = omegas(mech, upto, options)?;
-                let epsilons = derive::accelerations(mech, &omegas).map_err(Error::Derive)?;
+                let epsilons = derive::accelerations(mech, &omegas, options.max_terms)
+                    .map_err(budget(
+                        "raise --max-terms; the nested form, linear in the links, is for ω_ii itself",
+                    ))?;
                 let size = Size::Monomials(monomials(&epsilons));
+                fits(selected(&epsilons, &links))?;
                 let report = report(epsilons, links, Vector::AngularAcceleration);
                 (Body::Closed(report, options.format), size)
             }
@@ -339,6 +384,12 @@ pub fn derive_output<'m>(
                     .iter()
                     .flat_map(|(_, j)| j.iter().flatten().map(|p| p.len()))
                     .sum();
+                fits(
+                    jacobians
+                        .iter()
+                        .flat_map(|(_, j)| j.iter().flatten())
+                        .collect(),
+                )?;
                 let report = report(omegas, links, Vector::AngularVelocity);
                 let text = render::render_jacobian(options.format, &report, &jacobians);
                 (Body::Text(text), Size::Monomials(size))
@@ -346,8 +397,23 @@ pub fn derive_output<'m>(
             Quantity::MassMatrix => {
                 // M needs every link's ω, whichever rows and columns are printed.
                 let all = omegas(mech, mech.len(), options)?;
-                let m = derive::mass_matrix(mech, &all).map_err(Error::Derive)?;
+                let m = derive::mass_matrix(mech, &all, options.max_terms).map_err(budget(
+                    "raise --max-terms; the mass matrix has no nested form yet",
+                ))?;
                 let size = m.iter().flatten().map(|p| p.len()).sum();
+                fits(
+                    m.iter()
+                        .enumerate()
+                        .filter(|(j, _)| links.contains(&(j + 1)))
+                        .flat_map(|(j, row)| {
+                            row.iter()
+                                .enumerate()
+                                .skip(j)
+                                .filter(|(k, _)| links.contains(&(k + 1)))
+                                .map(|(_, p)| p)
+                        })
+                        .collect(),
+                )?;
                 let report = report(all, links, Vector::AngularVelocity);
                 let text = render::render_energy(options.format, &report, &m);
                 (Body::Text(text), Size::Monomials(size))

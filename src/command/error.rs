@@ -23,6 +23,11 @@ pub enum Error {
     /// `--links` does not name links of the mechanism.
     Links(LinksError),
     Derive(DeriveError),
+    /// The closed form would pass `--max-terms`; `help` says what this command offers instead.
+    Budget {
+        error: DeriveError,
+        help: &'static str,
+    },
     /// `eval` got values it cannot use.
     Eval(EvalError),
     /// Options that do not go together.
@@ -31,6 +36,16 @@ pub enum Error {
     Chain(&'static str),
     /// Neither a file nor a shipped mechanism's name.
     UnknownName(String),
+    /// A closed form would print more than `--max-bytes`.
+    TooMuchOutput {
+        estimate: u64,
+        limit: u64,
+        help: &'static str,
+    },
+    /// The input is larger than any mechanism file (`/dev/zero`, an endless pipe).
+    TooLarge {
+        path: String,
+    },
     /// `-o` names no file, or the input itself.
     Output {
         path: String,
@@ -176,10 +191,13 @@ impl Error {
             | Error::Eval(_)
             | Error::Conflict(_)
             | Error::Chain(_)
-            | Error::Output { .. } => 2,
+            | Error::Output { .. }
+            | Error::TooLarge { .. } => 2,
             Error::Read { .. }
             | Error::Write { .. }
             | Error::Derive(_)
+            | Error::Budget { .. }
+            | Error::TooMuchOutput { .. }
             | Error::UnknownName(_)
             | Error::Internal(_) => 1,
         }
@@ -189,9 +207,8 @@ impl Error {
     pub fn render(&self) -> String {
         match self {
             Error::Load(f) => f.error.render(&f.path, &f.source),
-            Error::Derive(e @ DeriveError::TooManyTerms { .. }) => format!(
-                "error: {e}\n  = help: use --form nested, whose size grows only linearly with the links, or raise --max-terms\n"
-            ),
+            Error::Budget { error, help } => format!("error: {error}\n  = help: {help}\n"),
+            Error::TooMuchOutput { help, .. } => format!("error: {self}\n  = help: {help}\n"),
             Error::UnknownName(name) => {
                 let names: Vec<&str> = crate::library::SHIPPED.iter().map(|s| s.name).collect();
                 let close = names
@@ -225,13 +242,26 @@ impl fmt::Display for Error {
             Error::Read { path, error } => write!(f, "cannot read {path}: {}", lower(error)),
             Error::Write { path, error } => write!(f, "cannot write {path}: {}", lower(error)),
             Error::Links(e) => e.fmt(f),
-            Error::Derive(e) => e.fmt(f),
+            Error::Derive(e) | Error::Budget { error: e, .. } => e.fmt(f),
             Error::Eval(e) => e.fmt(f),
             Error::Conflict(c) => c.fmt(f),
             Error::Chain(why) => write!(f, "chain: {why}"),
             Error::UnknownName(name) => write!(
                 f,
                 "cannot read {name}: no such file, and no shipped mechanism has that name"
+            ),
+            Error::TooMuchOutput {
+                estimate, limit, ..
+            } => write!(
+                f,
+                "the output would be about {}, past --max-bytes {limit} ({})",
+                human(*estimate),
+                human(*limit)
+            ),
+            Error::TooLarge { path } => write!(
+                f,
+                "cannot read {path}: it is larger than {} MiB, far more than any mechanism file",
+                super::MAX_INPUT_BYTES >> 20
             ),
             Error::Output { path, why } if path.is_empty() => f.write_str(why),
             Error::Output { path, why } => write!(f, "cannot write {path}: {why}"),
@@ -241,6 +271,22 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {}
+
+/// A byte count for reading: `977 KiB`, `3.8 GiB`.
+fn human(bytes: u64) -> String {
+    let units = ["bytes", "KiB", "MiB", "GiB", "TiB"];
+    let mut value = bytes as f64;
+    let mut unit = 0;
+    while value >= 1024.0 && unit + 1 < units.len() {
+        value /= 1024.0;
+        unit += 1;
+    }
+    match unit {
+        0 => format!("{bytes} bytes"),
+        _ if value >= 100.0 => format!("{value:.0} {}", units[unit]),
+        _ => format!("{value:.1} {}", units[unit]),
+    }
+}
 
 /// The OS message, without its `(os error N)` tail, starting lowercase.
 fn lower(e: &std::io::Error) -> String {

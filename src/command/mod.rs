@@ -25,33 +25,50 @@ use crate::mechanism::{self, Mechanism};
 pub use chain::{chain, chain_toml};
 pub use codegen::{CodegenOptions, CodegenQuantity, codegen};
 pub use convert::convert;
-pub use derive::{DeriveOptions, Form, Output, Quantity, derive, derive_output};
+pub use derive::{
+    DEFAULT_MAX_BYTES, DeriveOptions, Form, Output, Quantity, Size, Stats, derive, derive_output,
+};
 pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure};
 pub use eval::{EvalOptions, eval};
 pub use mechanisms::list_mechanisms;
 pub use ops::{MAX_OPS_LINKS, ops};
 pub use verify::verify;
 
-/// The bytes of `path`, or of standard input for `-`.
+/// The largest mechanism file read, in bytes: a 100 000-link table with every key fits in a
+/// fraction of it, and `/dev/zero` or an endless pipe stops here instead of filling memory.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// The bytes of `path`, or of standard input for `-`, at most [`MAX_INPUT_BYTES`].
 pub fn read_input(path: &str) -> Result<Vec<u8>, Error> {
     let read_error = |error| Error::Read {
         path: path.to_owned(),
         error,
     };
+    let mut bytes = Vec::new();
+    let limit = MAX_INPUT_BYTES + 1;
     if path == "-" {
-        let mut bytes = Vec::new();
         std::io::stdin()
+            .lock()
+            .take(limit)
             .read_to_end(&mut bytes)
             .map_err(read_error)?;
-        return Ok(bytes);
+    } else {
+        if Path::new(path).is_dir() {
+            return Err(read_error(std::io::Error::new(
+                std::io::ErrorKind::IsADirectory,
+                "it is a directory, expected a mechanism file",
+            )));
+        }
+        std::fs::File::open(path)
+            .and_then(|f| f.take(limit).read_to_end(&mut bytes))
+            .map_err(read_error)?;
     }
-    if Path::new(path).is_dir() {
-        return Err(read_error(std::io::Error::new(
-            std::io::ErrorKind::IsADirectory,
-            "it is a directory, expected a mechanism file",
-        )));
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(Error::TooLarge {
+            path: if path == "-" { "<stdin>" } else { path }.to_owned(),
+        });
     }
-    std::fs::read(path).map_err(read_error)
+    Ok(bytes)
 }
 
 /// Loads `text` as the mechanism shown as `shown` in error messages.
@@ -115,6 +132,18 @@ pub fn parse_links(spec: &str, links: usize) -> Result<RangeInclusive<usize>, Li
     }
     Ok(first..=last)
 }
+
+/// A derivation's error; when it is the term budget, with `help`: what this command offers.
+fn budget(help: &'static str) -> impl Fn(crate::derive::DeriveError) -> Error {
+    move |error| match error {
+        e @ crate::derive::DeriveError::TooManyTerms { .. } => Error::Budget { error: e, help },
+        other => Error::Derive(other),
+    }
+}
+
+/// What to do about a closed form of ω_ii past the budget.
+const NESTED_OR_MORE: &str =
+    "use --form nested, whose size grows only linearly with the links, or raise --max-terms";
 
 /// The links `--links` selects, or all of them.
 fn selected_links(spec: Option<&str>, mech: &Mechanism) -> Result<RangeInclusive<usize>, Error> {

@@ -6,6 +6,8 @@ use crate::verify::VerifyOptions;
 
 /// Runs `verify`: the report, and whether every link agreed.
 pub fn verify(mech: &Mechanism, options: VerifyOptions) -> Result<(String, bool), Error> {
-    let v = crate::verify::verify(mech, options).map_err(Error::Derive)?;
+    let v = crate::verify::verify(mech, options).map_err(super::budget(
+        "verify compares closed forms: raise --max-terms, or check a shorter chain",
+    ))?;
     Ok((crate::verify::render(mech, &v), v.passed()))
 }

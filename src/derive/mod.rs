@@ -269,8 +269,32 @@ pub fn omegas_by(
 
 /// ε = dω/dt of every vector by symbolic time differentiation: joint accelerations Θ̈_j
 /// appear as atoms, and only the angles of revolute joints change with time.
-pub fn accelerations(mech: &Mechanism, omegas: &[Vec3]) -> Result<Vec<Vec3>, DeriveError> {
+///
+/// A term with f factors differentiates into at most f + 1 terms (one per factor, and Θ̇_j
+/// becomes Θ̈_j), so that bound is checked against `max_terms` before anything is derived.
+pub fn accelerations(
+    mech: &Mechanism,
+    omegas: &[Vec3],
+    max_terms: usize,
+) -> Result<Vec<Vec3>, DeriveError> {
     use crate::algebra::Angle;
+    let mut bound = 0usize;
+    for (i, w) in omegas.iter().enumerate() {
+        let before = bound;
+        for p in w {
+            for t in p.terms() {
+                bound = bound.saturating_add(t.factors().len() + 1);
+            }
+        }
+        if bound > max_terms {
+            return Err(DeriveError::TooManyTerms {
+                link: i + 1,
+                so_far: before,
+                needed: bound - before,
+                limit: max_terms,
+            });
+        }
+    }
     let rate_of = |angle: Angle| match angle {
         Angle::Theta(j) => mech.rate(j as usize),
         _ => None,
@@ -380,12 +404,48 @@ pub fn inertia_tensor(mech: &Mechanism, row: usize) -> Result<Mat3, DeriveError>
 
 /// The rotational part of the mass matrix, M = Σ_i J_iᵀ I_i J_i over links 1..=`upto`,
 /// so that T_rot = ½ Σ_jk M_jk Θ̇_j Θ̇_k. `omegas` are ω_ii in link frames.
-pub fn mass_matrix(mech: &Mechanism, omegas: &[Vec3]) -> Result<Vec<Vec<Poly>>, DeriveError> {
+///
+/// Before any product, the terms every entry j ≤ k could hold are bounded from the sizes of
+/// J_i and I_i alone (in O(n²) for n links, by prefix sums over j), and a bound past
+/// `max_terms` stops with [`DeriveError::TooManyTerms`]: the expansion of a long chain's M
+/// grows as n³ terms, and is refused at once instead of after minutes.
+pub fn mass_matrix(
+    mech: &Mechanism,
+    omegas: &[Vec3],
+    max_terms: usize,
+) -> Result<Vec<Vec<Poly>>, DeriveError> {
     let n = mech.len();
+    let jacobians = omegas
+        .iter()
+        .map(|omega| jacobian(omega, n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let tensors = (1..=omegas.len())
+        .map(|i| inertia_tensor(mech, i))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut bound = 0usize;
+    for (i, (jac, tensor)) in jacobians.iter().zip(&tensors).enumerate() {
+        let before = bound;
+        for (r, tensor_row) in tensor.iter().enumerate() {
+            let mut prefix = 0usize;
+            for (k, entry) in jac[r].iter().enumerate() {
+                prefix = prefix.saturating_add(entry.len());
+                let ij: usize = (0..3)
+                    .map(|c| tensor_row[c].len().saturating_mul(jac[c][k].len()))
+                    .fold(0, usize::saturating_add);
+                bound = bound.saturating_add(prefix.saturating_mul(ij));
+            }
+        }
+        if bound > max_terms {
+            return Err(DeriveError::TooManyTerms {
+                link: i + 1,
+                so_far: before,
+                needed: bound - before,
+                limit: max_terms,
+            });
+        }
+    }
     let mut m = vec![vec![Poly::zero(); n]; n];
-    for (i, omega) in omegas.iter().enumerate() {
-        let jac = jacobian(omega, n)?;
-        let tensor = inertia_tensor(mech, i + 1)?;
+    for (jac, tensor) in jacobians.iter().zip(&tensors) {
         // I·J, column by column.
         let mut ij: [Vec<Poly>; 3] = Default::default();
         for (r, row) in ij.iter_mut().enumerate() {
@@ -425,12 +485,35 @@ pub fn mass_matrix(mech: &Mechanism, omegas: &[Vec3]) -> Result<Vec<Vec<Poly>>, 
     Ok(m)
 }
 
-/// T_rot = ½ Σ_i ω_iiᵀ I_i ω_ii, directly (the cross-check of [`mass_matrix`]).
-pub fn rotational_energy(mech: &Mechanism, omegas: &[Vec3]) -> Result<Poly, DeriveError> {
+/// T_rot = ½ Σ_i ω_iiᵀ I_i ω_ii, directly (the cross-check of [`mass_matrix`]). The terms
+/// each link's products could hold are checked against `max_terms` before they are formed.
+pub fn rotational_energy(
+    mech: &Mechanism,
+    omegas: &[Vec3],
+    max_terms: usize,
+) -> Result<Poly, DeriveError> {
     use crate::algebra::Rational;
     let mut total = Poly::zero();
+    let mut bound = 0usize;
     for (i, omega) in omegas.iter().enumerate() {
         let tensor = inertia_tensor(mech, i + 1)?;
+        let before = bound;
+        for (row, w) in tensor.iter().zip(omega) {
+            let iw: usize = row
+                .iter()
+                .zip(omega)
+                .map(|(t, v)| t.len().saturating_mul(v.len()))
+                .fold(0, usize::saturating_add);
+            bound = bound.saturating_add(w.len().saturating_mul(iw));
+        }
+        if bound > max_terms {
+            return Err(DeriveError::TooManyTerms {
+                link: i + 1,
+                so_far: before,
+                needed: bound - before,
+                limit: max_terms,
+            });
+        }
         let iw = mat_vec(&tensor, omega)?;
         for c in 0..3 {
             total = total.add(&omega[c].mul(&iw[c])?)?;

@@ -156,14 +156,50 @@ pub fn omegas_13(mech: &Mechanism, upto: usize) -> Result<Vec<Vec3>, DeriveError
     Ok(out)
 }
 
+/// The most terms the product `a · b` can hold before like terms merge.
+fn product_bound(a: &Mat3, b: &Mat3) -> usize {
+    let mut bound = 0usize;
+    for row in a {
+        for (entry, b_row) in row.iter().zip(b) {
+            for b_entry in b_row {
+                bound = bound.saturating_add(entry.len().saturating_mul(b_entry.len()));
+            }
+        }
+    }
+    bound
+}
+
+fn terms<'p>(polys: impl IntoIterator<Item = &'p Poly>) -> usize {
+    polys.into_iter().map(Poly::len).sum()
+}
+
 /// ω_i in the base frame by dependence (6): ω_i = Σ_{k≤i} T_{1,k-1} ω_{k,k-1}
 /// (T_{1,k} in the modified convention, whose joint k turns about z_k).
-pub fn omegas_base(mech: &Mechanism, upto: usize) -> Result<Vec<Vec3>, DeriveError> {
-    let mut out = Vec::with_capacity(upto);
+///
+/// The products T_{1,k} are expanded in full (a planar chain's entries are cos and sin of
+/// angle sums, 2^(k−1) terms each), so before each product the terms it could hold, with
+/// those already held, are checked against `max_terms`.
+pub fn omegas_base(
+    mech: &Mechanism,
+    upto: usize,
+    max_terms: usize,
+) -> Result<Vec<Vec3>, DeriveError> {
+    let mut out: Vec<Vec3> = Vec::with_capacity(upto);
     let mut t = identity();
     let mut omega: Vec3 = Default::default();
+    let mut held = 0usize;
     for k in 1..=upto {
         let block = rotation_block(mech, k)?;
+        let in_t = terms(t.iter().flatten());
+        let needed = product_bound(&t, &block);
+        if held.saturating_add(in_t).saturating_add(needed) > max_terms {
+            return Err(DeriveError::TooManyTerms {
+                link: k,
+                so_far: held.saturating_add(in_t),
+                needed,
+                limit: max_terms,
+            });
+        }
         let before = t.clone();
         t = mat_mul(&t, &block)?;
         let frame = match mech.convention() {
@@ -174,7 +210,9 @@ pub fn omegas_base(mech: &Mechanism, upto: usize) -> Result<Vec<Vec3>, DeriveErr
         for (entry, a) in omega.iter_mut().zip(added.iter()) {
             *entry = entry.add(a)?;
         }
-        out.push(normal(omega.clone())?);
+        let reduced = normal(omega.clone())?;
+        held = held.saturating_add(terms(reduced.iter()));
+        out.push(reduced);
     }
     Ok(out)
 }
@@ -210,7 +248,7 @@ fn inverse_block(block: &Mat3, link: usize) -> Result<Mat3, DeriveError> {
 /// adjugate over determinant. Inverting the whole product instead squares the size of its
 /// entries and is out of reach beyond a few symbolic links.
 pub fn omegas_classic(mech: &Mechanism, upto: usize) -> Result<Vec<Vec3>, DeriveError> {
-    let base = omegas_base(mech, upto)?;
+    let base = omegas_base(mech, upto, usize::MAX)?;
     let inverses = (1..=base.len())
         .map(|row| inverse_block(&rotation_block(mech, row)?, row))
         .collect::<Result<Vec<_>, _>>()?;

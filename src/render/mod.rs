@@ -67,6 +67,26 @@ impl fmt::Display for Format {
     }
 }
 
+/// An upper estimate of the bytes `format` prints for `polys`: a fixed cost per term (sign,
+/// coefficient) and per factor, measured on long chains with room to spare (JSON spells
+/// every factor as an object, about 145 bytes; text about 7). Closed forms are checked
+/// against `derive --max-bytes` with it before anything is printed.
+pub fn estimated_bytes<'p>(format: Format, polys: impl IntoIterator<Item = &'p Poly>) -> u64 {
+    let (per_term, per_factor): (u64, u64) = match format {
+        Format::Text => (48, 16),
+        Format::Ascii => (48, 12),
+        Format::Latex | Format::Markdown => (64, 24),
+        Format::Json => (160, 200),
+    };
+    let mut bytes = 0u64;
+    for p in polys {
+        for t in p.terms() {
+            bytes = bytes.saturating_add(per_term + per_factor * t.factors().len() as u64);
+        }
+    }
+    bytes
+}
+
 /// How formulas are dressed, independent of what they are.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Style {
