@@ -259,7 +259,7 @@ fn eval_prints_numbers_for_a_hand_calculation() {
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(
         text(&out.stderr),
-        "error: --rate value 2 \"x\" is not a number\n"
+        "error: --rate value 2 \"x\" is not a finite number of magnitude at most 1e100\n"
     );
 }
 
@@ -706,6 +706,7 @@ fn hostile_and_careless_command_lines_are_refused_as_pinned() {
     let planar = |n| dhomega::command::chain_toml(n, Some(&[0]));
     let spatial = |n| dhomega::command::chain_toml(n, Some(&[-90, 90, 90, 0]));
     let symbolic = |n| dhomega::command::chain_toml(n, None);
+    let two_symbols = "[[link]]\nalpha = \"beta\"\nd = \"L1\"\n[[link]]\nalpha = 90\n".to_owned();
     let cases: Vec<(&str, String)> = vec![
         ("verify puma560 -k 0", String::new()),
         ("verify puma560 -k 1000000", String::new()),
@@ -730,6 +731,33 @@ fn hostile_and_careless_command_lines_are_refused_as_pinned() {
         ("codegen - --lang c --max-terms 20000", spatial(26)),
         ("codegen - --lang c --energy --max-terms 20000", symbolic(8)),
         ("verify - --max-terms 20000", symbolic(12)),
+        ("chain 3 --twists -9223372036854775808", String::new()),
+        ("chain 3 --twists 90,x", String::new()),
+        (
+            "eval - --theta 0,0 --rate 1,1 --set gamma=1",
+            two_symbols.clone(),
+        ),
+        (
+            "eval - --theta 0,0 --rate 1,1 --set bta=1",
+            two_symbols.clone(),
+        ),
+        (
+            "eval - --theta 0,0 --rate 1,1 --set beta=1 --set beta=2",
+            two_symbols.clone(),
+        ),
+        (
+            "eval - --theta 0,0 --rate 1,1 --set beta=abc",
+            two_symbols.clone(),
+        ),
+        (
+            "eval - --theta 0,0 --rate 1,1 --set L1=long --set beta=1",
+            two_symbols.clone(),
+        ),
+        (
+            "eval - --theta 0,0 --rate 1e308,0 --set beta=1",
+            two_symbols.clone(),
+        ),
+        ("eval - --theta 0,0 --rate 1,1", two_symbols.clone()),
     ];
     let mut pinned = String::new();
     let dir = tempfile::tempdir().unwrap();
@@ -767,4 +795,21 @@ fn hostile_and_careless_command_lines_are_refused_as_pinned() {
         }
     }
     common::golden(&common::root().join("tests/golden/refusals.txt"), &pinned);
+}
+
+#[test]
+fn eval_takes_length_symbols_and_prints_large_values_in_scientific_notation() {
+    let file = "[[link]]\nalpha = \"beta\"\nd = \"L1\"\n[[link]]\nalpha = 90\n";
+    let out = dhomega_stdin(
+        &[
+            "eval", "-", "--theta", "0,0", "--rate", "1e20,2", "--set", "beta=0", "--set",
+            "L1=0.718",
+        ],
+        file.as_bytes(),
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(
+        text(&out.stdout),
+        "ω₁₁ = [0, 0, 1e20]\nω₂₂ = [0, 1e20, 0]\n"
+    );
 }

@@ -44,11 +44,11 @@ pub fn chain(n: usize, twists: Option<&str>, symbolic: bool) -> Result<String, E
         None => vec![-90, 90, 90, 0],
         Some(text) => text
             .split(',')
-            .map(|t| t.trim().parse::<i64>())
-            .collect::<Result<_, _>>()
-            .map_err(|_| {
-                Error::Chain("--twists takes whole degrees, comma-separated, such as -90,90,90,0")
-            })?,
+            .map(|t| t.trim().parse::<i64>().ok().filter(|d| d.unsigned_abs() <= 360))
+            .collect::<Option<_>>()
+            .ok_or(Error::Chain(
+                "--twists takes whole degrees from -360 to 360, comma-separated, such as -90,90,90,0",
+            ))?,
     };
     Ok(chain_toml(n, Some(&list)))
 }

@@ -93,8 +93,24 @@ pub enum EvalError {
     },
     /// A symbol of the file has no `--set NAME=VALUE`.
     MissingSymbol(String),
-    /// `--set` names a symbol the file does not use, or is not `NAME=VALUE`.
+    /// A `--set` that is not `NAME=VALUE`.
     BadSet(String),
+    /// `--set` names a symbol the file does not use.
+    UnknownSymbol {
+        name: String,
+        suggestion: Option<String>,
+        known: Vec<String>,
+    },
+    /// The same symbol in two `--set`s.
+    DuplicateSet(String),
+    /// A `--set` value that is not a number (or, for an angle, not a numeric angle).
+    BadValue {
+        name: String,
+        text: String,
+        angle: bool,
+    },
+    /// A component came out infinite or NaN.
+    Overflow { link: usize },
 }
 
 impl fmt::Display for EvalError {
@@ -114,11 +130,11 @@ impl fmt::Display for EvalError {
                 text,
             } => write!(
                 f,
-                "{option} value {index} \"{text}\" is not a number{}",
+                "{option} value {index} \"{text}\" is not {}",
                 if *option == "--theta" {
-                    " or a numeric angle such as 90, \"pi/2\" or \"0.5rad\""
+                    "a number or a numeric angle such as 90, \"pi/2\" or \"0.5rad\""
                 } else {
-                    ""
+                    "a finite number of magnitude at most 1e100"
                 }
             ),
             EvalError::MissingSymbol(name) => write!(
@@ -128,6 +144,34 @@ impl fmt::Display for EvalError {
             EvalError::BadSet(text) => write!(
                 f,
                 "invalid --set \"{text}\": expected NAME=VALUE for a symbol of the file"
+            ),
+            EvalError::UnknownSymbol {
+                name,
+                suggestion,
+                known,
+            } => {
+                write!(f, "--set {name}: the file has no symbol `{name}`")?;
+                match (suggestion, known.is_empty()) {
+                    (Some(s), _) => write!(f, "; did you mean `{s}`?"),
+                    (None, true) => f.write_str("; it has no symbols at all"),
+                    (None, false) => write!(f, "; its symbols are {}", known.join(", ")),
+                }
+            }
+            EvalError::DuplicateSet(name) => {
+                write!(f, "--set {name} is given twice: give each symbol one value")
+            }
+            EvalError::BadValue { name, text, angle } => write!(
+                f,
+                "--set {name}=\"{text}\": expected {}",
+                if *angle {
+                    "a numeric angle in the file's unit, such as 90, \"pi/2\" or \"0.5rad\""
+                } else {
+                    "a finite number"
+                }
+            ),
+            EvalError::Overflow { link } => write!(
+                f,
+                "ω of link {link} overflows: the values given are too large for floating point"
             ),
         }
     }

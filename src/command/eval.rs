@@ -1,8 +1,11 @@
 //! `dhomega eval`: every ω_ii as numbers at given joint values, rates and symbol values.
+//!
+//! It evaluates the nested form, whose size is linear in the links, so it needs no closed
+//! form and works on any chain the loader accepts.
 
 use super::{Error, EvalError};
 use crate::derive;
-use crate::mechanism::{self, Mechanism};
+use crate::mechanism::{self, InertiaValue, Length, Mechanism};
 use crate::render::{self, Frame};
 
 /// Options of `dhomega eval`: comma-separated joint values and rates, and symbol values.
@@ -34,7 +37,7 @@ fn angle_values(option: &'static str, list: &str, mech: &Mechanism) -> Result<Ve
                 return text
                     .parse::<f64>()
                     .ok()
-                    .filter(|x| x.is_finite())
+                    .filter(|x| x.is_finite() && x.abs() <= MAX_RATE)
                     .ok_or_else(bad);
             }
             mechanism::parse_angle(text, mech.angle_unit())
@@ -45,50 +48,128 @@ fn angle_values(option: &'static str, list: &str, mech: &Mechanism) -> Result<Ve
         .collect()
 }
 
-/// Formats a value for reading: at most 12 significant decimals, no `-0`.
+/// The largest joint rate `eval` takes: ω is a sum of rates times sines and cosines, so
+/// its components stay far from overflow.
+const MAX_RATE: f64 = 1e100;
+
+/// Formats a value for reading: at most 12 significant decimals, no `-0`, and scientific
+/// notation outside [1e-4, 1e15) so that a large rate never prints hundreds of digits.
 fn number(x: f64) -> String {
     if x.abs() < 1e-14 {
         return "0".to_owned();
     }
-    let s = format!("{x:.12}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    s.replace('-', "−")
+    let magnitude = x.abs();
+    let digits = if (1e-4..1e15).contains(&magnitude) {
+        let s = format!("{magnitude:.12}");
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        let s = format!("{magnitude:.11e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        format!("{mantissa}e{exponent}")
+    };
+    if x < 0.0 {
+        format!("−{digits}")
+    } else {
+        digits
+    }
+}
+
+/// What a symbol of the file stands for, which decides how its `--set` value is read.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum SymbolKind {
+    /// An angle, read in the file's unit; ω depends on it.
+    Angle,
+    /// A length or an inertia component: accepted, and unused by ω.
+    Other,
+}
+
+/// Every symbol of the file with its kind, in first-use order.
+fn file_symbols(mech: &Mechanism) -> Vec<(String, SymbolKind)> {
+    let mut out: Vec<(String, SymbolKind)> = crate::numeric::angle_symbol_names(mech)
+        .into_iter()
+        .map(|n| (n, SymbolKind::Angle))
+        .collect();
+    let mut push = |name: &str| {
+        if !out.iter().any(|(n, _)| n == name) {
+            out.push((name.to_owned(), SymbolKind::Other));
+        }
+    };
+    for link in mech.links() {
+        for length in [&link.a.value, &link.d.value] {
+            if let Length::Symbol(s) = length {
+                push(s);
+            }
+        }
+        for entry in link.inertia.iter().flat_map(|i| i.entries.iter()) {
+            if let InertiaValue::Symbol(s) = &entry.value {
+                push(s);
+            }
+        }
+    }
+    out
 }
 
 /// Runs `eval`: ω_ii as numbers at the given joint angles (in the file's unit) and rates.
 pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
     let q = angle_values("--theta", &options.theta, mech).map_err(Error::Eval)?;
     let rates = angle_values("--rate", &options.rate, mech).map_err(Error::Eval)?;
-    let names = crate::numeric::angle_symbol_names(mech);
+    let symbols = file_symbols(mech);
     let mut point = crate::numeric::Point {
         q,
         rates,
         ..Default::default()
     };
     for item in &options.set {
-        let bad = || Error::Eval(EvalError::BadSet(item.clone()));
-        let (name, value) = item.split_once('=').ok_or_else(bad)?;
+        let (name, value) = item
+            .split_once('=')
+            .ok_or_else(|| Error::Eval(EvalError::BadSet(item.clone())))?;
         let name = name.trim();
-        if !names.iter().any(|n| n == name) {
-            return Err(bad());
+        let Some((_, kind)) = symbols.iter().find(|(n, _)| n == name) else {
+            let known: Vec<&str> = symbols.iter().map(|(n, _)| n.as_str()).collect();
+            return Err(Error::Eval(EvalError::UnknownSymbol {
+                name: name.to_owned(),
+                suggestion: known
+                    .iter()
+                    .map(|k| (strsim::osa_distance(name, k), *k))
+                    .filter(|(d, k)| *d <= 2.max(k.len() / 3))
+                    .min_by_key(|(d, _)| *d)
+                    .map(|(_, k)| k.to_owned()),
+                known: known.iter().map(|k| (*k).to_owned()).collect(),
+            }));
+        };
+        if point.symbols.contains_key(name) {
+            return Err(Error::Eval(EvalError::DuplicateSet(name.to_owned())));
         }
-        let value = mechanism::parse_angle(value, mech.angle_unit())
-            .ok()
-            .and_then(|v| v.radians())
-            .ok_or_else(bad)?;
+        let value = match kind {
+            SymbolKind::Angle => mechanism::parse_angle(value, mech.angle_unit())
+                .ok()
+                .and_then(|v| v.radians()),
+            SymbolKind::Other => value.trim().parse::<f64>().ok().filter(|x| x.is_finite()),
+        }
+        .ok_or_else(|| {
+            Error::Eval(EvalError::BadValue {
+                name: name.to_owned(),
+                text: value.to_owned(),
+                angle: *kind == SymbolKind::Angle,
+            })
+        })?;
         point.symbols.insert(name.to_owned(), value);
     }
-    if let Some(missing) = names.iter().find(|n| !point.symbols.contains_key(*n)) {
+    if let Some((missing, _)) = symbols
+        .iter()
+        .find(|(n, k)| *k == SymbolKind::Angle && !point.symbols.contains_key(n))
+    {
         return Err(Error::Eval(EvalError::MissingSymbol(missing.clone())));
     }
-    let omegas =
-        derive::omegas(mech, mech.len(), derive::DEFAULT_MAX_TERMS).map_err(Error::Derive)?;
+    let program = derive::nested(mech, mech.len()).map_err(|e| Error::Derive(e.into()))?;
+    let omegas = program.eval(|atom| point.atom(mech, atom));
     let mut out = String::new();
     for (i, omega) in omegas.iter().enumerate() {
-        let values: Vec<String> = omega
-            .iter()
-            .map(|p| number(p.eval(|atom| point.atom(mech, atom))))
-            .collect();
+        if omega.iter().any(|x| !x.is_finite()) {
+            return Err(Error::Eval(EvalError::Overflow { link: i + 1 }));
+        }
+        let values: Vec<String> = omega.iter().map(|x| number(*x)).collect();
         out += &format!(
             "{} = [{}]\n",
             render::omega_label(i + 1, Frame::Link, crate::algebra::Notation::Unicode),
@@ -96,4 +177,19 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
         );
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::number;
+
+    #[test]
+    fn numbers_read_well_at_every_magnitude() {
+        assert_eq!(number(0.5), "0.5");
+        assert_eq!(number(-2.125), "−2.125");
+        assert_eq!(number(1e-20), "0");
+        assert_eq!(number(3.0e300), "3e300");
+        assert_eq!(number(-1.5e20), "−1.5e20");
+        assert_eq!(number(2.5e-7), "2.5e-7");
+    }
 }

@@ -69,6 +69,27 @@ pub enum AngleErrorKind {
     ReservedWord(String),
     /// A symbol name longer than `MAX_SYMBOL_LEN` (64) characters.
     NameTooLong(usize),
+    /// A symbol named like a number that is none (`nan`, `inf`) or like a multiple of π
+    /// (`pi2`): almost surely a mistake, so refused with what was probably meant.
+    NumberLike(String),
+    /// `º` (the ordinal indicator) or `˚` (ring above) where the degree sign `°` belongs.
+    WrongDegreeSign(char),
+}
+
+/// Why a symbol name reads like a number, if it does: `nan`, `inf` and `infinity` in any
+/// case (the number parser would take them), and `pi` followed by digits (`pi2`, `pi_4`).
+pub fn number_like(name: &str) -> Option<String> {
+    let lower = name.to_ascii_lowercase();
+    if matches!(lower.as_str(), "nan" | "inf" | "infinity") {
+        return Some(format!(
+            "`{name}` reads as a number that is none; a symbol cannot be named so"
+        ));
+    }
+    let digits = lower.strip_prefix("pi")?;
+    let digits = digits.strip_prefix('_').unwrap_or(digits);
+    (!digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit())).then(|| {
+        format!("`{name}` reads like π but is a symbol name; did you mean \"pi/{digits}\"?")
+    })
 }
 
 /// The longest symbol name accepted.
@@ -89,6 +110,14 @@ impl fmt::Display for AngleErrorKind {
             AngleErrorKind::NameTooLong(n) => write!(
                 f,
                 "a symbol name of {n} characters is too long, expected at most {MAX_SYMBOL_LEN}"
+            ),
+            AngleErrorKind::NumberLike(name) => {
+                f.write_str(&number_like(name).unwrap_or_else(|| format!("`{name}`")))
+            }
+            AngleErrorKind::WrongDegreeSign(c) => write!(
+                f,
+                "`{c}` (U+{:04X}) is not the degree sign; write ° (U+00B0) or deg, as in \"90deg\"",
+                u32::from(*c)
             ),
         }
     }
@@ -202,6 +231,13 @@ pub fn parse_angle(text: &str, default_unit: AngleUnit) -> Result<AngleValue, An
         offset: text.len() - rest.len(),
         kind,
     };
+    if let Some(at_sign) = text.find(['º', '˚']) {
+        let c = text[at_sign..].chars().next().unwrap_or('º');
+        return Err(AngleError {
+            offset: at_sign,
+            kind: AngleErrorKind::WrongDegreeSign(c),
+        });
+    }
     let i = ws(text);
     let (i, negative) = match one_of::<&str, &str, nom::error::Error<&str>>("+-−").parse(i) {
         Ok((rest, c)) => (ws(rest), c != '+'),
@@ -225,6 +261,9 @@ pub fn parse_angle(text: &str, default_unit: AngleUnit) -> Result<AngleValue, An
         }
         if name.len() > MAX_SYMBOL_LEN {
             return Err(at(i, AngleErrorKind::NameTooLong(name.len())));
+        }
+        if number_like(name).is_some() {
+            return Err(at(i, AngleErrorKind::NumberLike(name.to_owned())));
         }
         let rest = ws(rest);
         if !rest.is_empty() {

@@ -84,6 +84,23 @@ pub enum LoadErrorKind {
         key: &'static str,
         place: Place,
     },
+    /// A decimal with more digits (or a larger exponent) than an exact i64 rational holds.
+    TooPrecise {
+        key: &'static str,
+        place: Place,
+        text: String,
+    },
+    /// A numeric inertia tensor that no body can have.
+    ImpossibleInertia {
+        place: Place,
+        why: String,
+    },
+    /// A length or inertia symbol named like a number (`NaN`, `inf`, `pi2`).
+    NumberLikeSymbol {
+        key: &'static str,
+        place: Place,
+        name: String,
+    },
     BadInertia {
         key: &'static str,
         place: Place,
@@ -140,7 +157,18 @@ impl LoadError {
             } => Some(format!("did you mean \"{s}\"?")),
             WrongType { key, .. } if is_angle_key(key) => Some(ANGLE_FORMS.into()),
             NotFinite { key, .. } if is_angle_key(key) => Some(ANGLE_FORMS.into()),
+            BadAngle {
+                kind: AngleErrorKind::WrongDegreeSign(_) | AngleErrorKind::NumberLike(_),
+                ..
+            } => None,
             BadAngle { .. } => Some(ANGLE_FORMS.into()),
+            TooPrecise { .. } => Some(
+                "round it to 18 significant digits or fewer, with an exponent of at most ±18".into(),
+            ),
+            ImpossibleInertia { .. } => Some(
+                "give the tensor about the link frame's origin, [[Ixx Ixy Ixz] [Ixy Iyy Iyz] [Ixz Iyz Izz]], in consistent units".into(),
+            ),
+            NumberLikeSymbol { .. } => Some("a symbol name is a name, such as \"L2\" or \"I3\"".into()),
             BadLength { .. } | NotFinite { .. } => {
                 Some("a length is a finite number or a symbol name such as \"L2\"".into())
             }
@@ -179,7 +207,12 @@ impl LoadError {
         let mut out = format!("error: {message}\n");
         let excerpt = self.span.is_some() && !source.is_empty();
         let span = self.span.clone().unwrap_or(0..0);
-        let start = span.start.min(source.len());
+        // A span that cuts a character in two is widened to whole characters.
+        let continuation = |i: usize| source.get(i).is_some_and(|b| b & 0xc0 == 0x80);
+        let mut start = span.start.min(source.len());
+        while start > 0 && continuation(start) {
+            start -= 1;
+        }
         let line_start = source[..start]
             .iter()
             .rposition(|&b| b == b'\n')
@@ -188,7 +221,10 @@ impl LoadError {
             .iter()
             .position(|&b| b == b'\n')
             .map_or(source.len(), |p| start + p);
-        let span_end = span.end.clamp(start, line_end);
+        let mut span_end = span.end.clamp(start, line_end);
+        while span_end < line_end && continuation(span_end) {
+            span_end += 1;
+        }
         let line_no = source[..start].iter().filter(|&&b| b == b'\n').count() + 1;
         let col = String::from_utf8_lossy(&source[line_start..start])
             .chars()
@@ -315,6 +351,21 @@ impl fmt::Display for LoadError {
                 write!(f, "`{key}` {place} is not a length: \"{text}\"")
             }
             NotFinite { key, place } => write!(f, "`{key}` {place} must be finite"),
+            TooPrecise { key, place, text } => write!(
+                f,
+                "`inertia.{key}` {place} is {text}, which dhomega cannot keep exact: decimals are held as 64-bit fractions"
+            ),
+            ImpossibleInertia { place, why } => {
+                write!(
+                    f,
+                    "the inertia tensor {place} cannot belong to a body: {why}"
+                )
+            }
+            NumberLikeSymbol { key, place, name } => write!(
+                f,
+                "`{key}` {place}: {}",
+                super::angle::number_like(name).unwrap_or_default()
+            ),
             BadInertia { key, place } => write!(
                 f,
                 "`inertia.{key}` {place} must be a finite decimal number or a symbol name"

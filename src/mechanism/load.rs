@@ -276,6 +276,16 @@ impl<'s> Loader<'s> {
             }
             DeValue::Float(x) => number(x.as_str(), x.as_str().parse().unwrap_or(f64::NAN)),
             DeValue::String(s) => {
+                if super::angle::number_like(s).is_some() {
+                    return Err(LoadError::new(
+                        LoadErrorKind::NumberLikeSymbol {
+                            key,
+                            place,
+                            name: s.to_string(),
+                        },
+                        value.span(),
+                    ));
+                }
                 if is_identifier(s) {
                     Ok(Written {
                         value: Length::Symbol(s.to_string()),
@@ -341,10 +351,36 @@ impl<'s> Loader<'s> {
                         text: n.as_str().to_owned(),
                     }
                 }
-                DeValue::Float(x) => Written {
-                    value: InertiaValue::Exact(exact_decimal(x.as_str()).ok_or_else(bad)?),
-                    text: x.as_str().to_owned(),
-                },
+                DeValue::Float(x) => {
+                    let exact = exact_decimal(x.as_str()).ok_or_else(|| {
+                        match x.as_str().replace('_', "").parse::<f64>() {
+                            // A number, but not one 64-bit integers hold exactly.
+                            Ok(f) if f.is_finite() => LoadError::new(
+                                LoadErrorKind::TooPrecise {
+                                    key: k,
+                                    place,
+                                    text: x.as_str().to_owned(),
+                                },
+                                v.span(),
+                            ),
+                            _ => bad(),
+                        }
+                    })?;
+                    Written {
+                        value: InertiaValue::Exact(exact),
+                        text: x.as_str().to_owned(),
+                    }
+                }
+                DeValue::String(s) if super::angle::number_like(s).is_some() => {
+                    return Err(LoadError::new(
+                        LoadErrorKind::NumberLikeSymbol {
+                            key: k,
+                            place,
+                            name: s.to_string(),
+                        },
+                        v.span(),
+                    ));
+                }
                 DeValue::String(s) if is_identifier(s) => Written {
                     value: InertiaValue::Symbol(s.to_string()),
                     text: s.to_string(),
@@ -361,14 +397,21 @@ impl<'s> Loader<'s> {
                 ));
             }
         }
-        Ok(Inertia {
+        let inertia = Inertia {
             entries: entries.map(|e| {
                 e.unwrap_or(Written {
                     value: InertiaValue::Exact(Rational::ZERO),
                     text: "0".into(),
                 })
             }),
-        })
+        };
+        if let Some(why) = impossible_inertia(&inertia) {
+            return Err(LoadError::new(
+                LoadErrorKind::ImpossibleInertia { place, why },
+                value.span(),
+            ));
+        }
+        Ok(inertia)
     }
 
     /// Converts one row; `whole` is the span to blame for a missing parameter.
@@ -747,4 +790,78 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
         };
         LoadError::new(kind, span)
     })
+}
+
+/// Why a numeric inertia tensor cannot belong to any body, if it cannot: a body's principal
+/// moments are never negative and each is at most the sum of the other two. A tensor with a
+/// symbolic entry is not checked.
+fn impossible_inertia(inertia: &Inertia) -> Option<String> {
+    let mut v = [0.0f64; 6];
+    for (x, e) in v.iter_mut().zip(&inertia.entries) {
+        match e.value {
+            InertiaValue::Exact(r) => *x = r.to_f64(),
+            InertiaValue::Symbol(_) => return None,
+        }
+    }
+    let [xx, yy, zz, xy, xz, yz] = v;
+    let moments = symmetric_eigenvalues([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]);
+    let scale = moments.iter().map(|m| m.abs()).fold(0.0, f64::max);
+    let slack = 1e-9 * scale;
+    let show = |m: &[f64; 3]| format!("{:.6}, {:.6}, {:.6}", m[0], m[1], m[2]);
+    if moments.iter().any(|m| *m < -slack) {
+        return Some(format!(
+            "its principal moments {} include a negative one",
+            show(&moments)
+        ));
+    }
+    let [a, b, c] = moments;
+    if c > a + b + slack {
+        return Some(format!(
+            "its principal moments {} break the triangle inequality: {c:.6} > {a:.6} + {b:.6}",
+            show(&moments)
+        ));
+    }
+    None
+}
+
+/// The eigenvalues of a symmetric 3×3 matrix, ascending (the trigonometric closed form).
+fn symmetric_eigenvalues(m: [[f64; 3]; 3]) -> [f64; 3] {
+    let p1 = m[0][1].powi(2) + m[0][2].powi(2) + m[1][2].powi(2);
+    let mut out = if p1 == 0.0 {
+        [m[0][0], m[1][1], m[2][2]]
+    } else {
+        let q = (m[0][0] + m[1][1] + m[2][2]) / 3.0;
+        let p2 = (m[0][0] - q).powi(2) + (m[1][1] - q).powi(2) + (m[2][2] - q).powi(2) + 2.0 * p1;
+        let p = (p2 / 6.0).sqrt();
+        let b = |i: usize, j: usize| (m[i][j] - if i == j { q } else { 0.0 }) / p;
+        let det = b(0, 0) * (b(1, 1) * b(2, 2) - b(1, 2) * b(2, 1))
+            - b(0, 1) * (b(1, 0) * b(2, 2) - b(1, 2) * b(2, 0))
+            + b(0, 2) * (b(1, 0) * b(2, 1) - b(1, 1) * b(2, 0));
+        let phi = (det / 2.0).clamp(-1.0, 1.0).acos() / 3.0;
+        let largest = q + 2.0 * p * phi.cos();
+        let smallest = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
+        [smallest, 3.0 * q - largest - smallest, largest]
+    };
+    out.sort_by(f64::total_cmp);
+    out
+}
+
+#[cfg(test)]
+mod inertia_tests {
+    use super::symmetric_eigenvalues;
+
+    #[test]
+    fn eigenvalues_of_a_rotated_diagonal_tensor_are_its_diagonal() {
+        // R diag(1, 2, 4) Rᵀ for a rotation by 30° about z.
+        let (s, c) = (0.5f64, 3f64.sqrt() / 2.0);
+        let m = [
+            [c * c + 2.0 * s * s, (1.0 - 2.0) * c * s, 0.0],
+            [(1.0 - 2.0) * c * s, s * s + 2.0 * c * c, 0.0],
+            [0.0, 0.0, 4.0],
+        ];
+        let e = symmetric_eigenvalues(m);
+        for (got, want) in e.iter().zip([1.0, 2.0, 4.0]) {
+            assert!((got - want).abs() < 1e-12, "{e:?}");
+        }
+    }
 }
