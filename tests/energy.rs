@@ -157,3 +157,35 @@ fn the_array_layout_takes_one_inertia_table_per_link() {
     let mut rng = Rng(7);
     check(&rows, &mut rng, "array layout");
 }
+
+#[test]
+fn energy_and_jacobian_json_carry_what_it_takes_to_evaluate_them() {
+    let mech = common::load_str(
+        "[[link]]\nalpha = 30\n[link.inertia]\nixx = 1\niyy = \"J\"\nizz = 2\n[[link]]\nalpha = \"beta\"\n",
+    );
+    for quantity in [
+        dhomega::command::Quantity::MassMatrix,
+        dhomega::command::Quantity::Jacobian,
+    ] {
+        let text = dhomega::command::derive(
+            &mech,
+            &dhomega::command::DeriveOptions {
+                quantity,
+                format: dhomega::render::Format::Json,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(
+            json["constants"]["alpha1"].as_f64(),
+            Some(30f64.to_radians()),
+            "{quantity:?}"
+        );
+        assert_eq!(json["symbols"], serde_json::json!(["beta"]), "{quantity:?}");
+        if quantity == dhomega::command::Quantity::MassMatrix {
+            assert_eq!(json["inertia"]["Iyy1"], "J");
+            assert!(json["inertia"]["Ixx2"].is_null());
+        }
+    }
+}

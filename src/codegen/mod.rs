@@ -204,6 +204,8 @@ impl Idents {
 struct Builder<'m> {
     mech: &'m Mechanism,
     params: Vec<ParamKey>,
+    /// Where each parameter sits in `params`: a chain of 100 000 symbols stays linear.
+    param_index: BTreeMap<ParamKey, usize>,
     trig: Vec<TrigLocal>,
     seen: BTreeMap<(u8, Angle), usize>,
 }
@@ -213,19 +215,19 @@ impl<'m> Builder<'m> {
         Builder {
             mech,
             params: Vec::new(),
+            param_index: BTreeMap::new(),
             trig: Vec::new(),
             seen: BTreeMap::new(),
         }
     }
 
     fn param(&mut self, key: ParamKey) -> usize {
-        match self.params.iter().position(|p| *p == key) {
-            Some(k) => k,
-            None => {
-                self.params.push(key);
-                self.params.len() - 1
-            }
+        if let Some(&k) = self.param_index.get(&key) {
+            return k;
         }
+        self.params.push(key.clone());
+        self.param_index.insert(key, self.params.len() - 1);
+        self.params.len() - 1
     }
 
     fn symbol(&mut self, name: &str) -> usize {

@@ -185,12 +185,10 @@ pub fn render(report: &Report<'_>) -> String {
     String::from_utf8(out).expect("serde_json writes UTF-8")
 }
 
-/// [`render`] into `out`, term by term.
-pub fn write(report: &Report<'_>, out: &mut dyn std::io::Write) -> std::io::Result<()> {
-    let mech = report.mechanism;
-    let mut used: Vec<Angle> = report
-        .selected()
-        .flat_map(|(_, omega)| omega.iter().flat_map(Poly::atoms))
+/// The radian value of every numeric angle some `arg` of `polys` names, in row order.
+fn constants<'p>(mech: &Mechanism, polys: impl Iterator<Item = &'p Poly>) -> Ordered {
+    let mut used: Vec<Angle> = polys
+        .flat_map(Poly::atoms)
         .filter_map(|atom| match atom {
             Atom::Trig(_, angle) => Some(angle),
             Atom::Rate(_) | Atom::Accel(_) | Atom::Inertia(..) => None,
@@ -199,11 +197,61 @@ pub fn write(report: &Report<'_>, out: &mut dyn std::io::Write) -> std::io::Resu
     used.sort();
     used.dedup();
     let used_names: Vec<String> = used.iter().map(|a| mech.angle_name(*a)).collect();
-    let constants = mech
-        .constants()
-        .into_iter()
-        .filter(|(name, _)| used_names.contains(name))
+    Ordered(
+        mech.constants()
+            .into_iter()
+            .filter(|(name, _)| used_names.contains(name))
+            .collect(),
+    )
+}
+
+/// Every inertia atom of `polys` (`Iyy2`) with the file's symbol for it, or `null` where the
+/// file gives none (the atom is then a parameter of its own), in atom order.
+fn inertia_names<'p>(
+    mech: &Mechanism,
+    polys: impl Iterator<Item = &'p Poly>,
+) -> Vec<(String, Option<String>)> {
+    use crate::mechanism::InertiaValue;
+    let mut atoms: Vec<(u32, crate::algebra::InertiaComponent)> = polys
+        .flat_map(Poly::atoms)
+        .filter_map(|atom| match atom {
+            Atom::Inertia(j, c) => Some((j, c)),
+            _ => None,
+        })
         .collect();
+    atoms.sort();
+    atoms.dedup();
+    atoms
+        .into_iter()
+        .map(|(j, c)| {
+            let named = mech.link(j as usize).inertia.as_ref().and_then(|i| {
+                match &i.entries[c as usize].value {
+                    InertiaValue::Symbol(s) => Some(s.clone()),
+                    InertiaValue::Exact(_) => None,
+                }
+            });
+            (format!("I{}{j}", c.axes()), named)
+        })
+        .collect()
+}
+
+/// A JSON object of optional strings whose keys keep the given order.
+struct OrderedNames(Vec<(String, Option<String>)>);
+
+impl Serialize for OrderedNames {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            map.serialize_entry(k, v)?;
+        }
+        map.end()
+    }
+}
+
+/// [`render`] into `out`, term by term.
+pub fn write(report: &Report<'_>, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+    let mech = report.mechanism;
+    let constants = constants(mech, report.selected().flat_map(|(_, omega)| omega.iter()));
     let vectors: Vec<LinkOmega<'_>> = report
         .shown()
         .into_iter()
@@ -225,7 +273,7 @@ pub fn write(report: &Report<'_>, out: &mut dyn std::io::Write) -> std::io::Resu
         mechanism: MechanismInfo::of(mech),
         frame: report.frame.name(),
         method: report.method.name(),
-        constants: Ordered(constants),
+        constants,
         symbols: mech.symbols().iter().collect(),
         compact: report.style.compact,
         omega,
@@ -323,6 +371,8 @@ struct JacobianDocument<'a> {
     mechanism: MechanismInfo<'a>,
     frame: &'static str,
     method: &'static str,
+    constants: Ordered,
+    symbols: Vec<&'a str>,
     compact: bool,
     jacobian: Vec<JacobianJson<'a>>,
 }
@@ -335,6 +385,11 @@ pub fn jacobian(report: &Report<'_>, jacobians: &super::Jacobians) -> String {
         mechanism: MechanismInfo::of(mech),
         frame: report.frame.name(),
         method: report.method.name(),
+        constants: constants(
+            mech,
+            jacobians.iter().flat_map(|(_, rows)| rows.iter().flatten()),
+        ),
+        symbols: mech.symbols().iter().collect(),
         compact: report.style.compact,
         jacobian: jacobians
             .iter()
@@ -368,6 +423,10 @@ struct MassEntry<'a> {
 struct EnergyDocument<'a> {
     dhomega: &'static str,
     mechanism: MechanismInfo<'a>,
+    constants: Ordered,
+    symbols: Vec<&'a str>,
+    /// Each inertia atom's symbol in the file, or null where the file gives none.
+    inertia: OrderedNames,
     compact: bool,
     /// T_rot = ½ Σ_jk M_jk Θ̇_j Θ̇_k; the entries j ≤ k of the symmetric M, zeros left out.
     mass_matrix: Vec<MassEntry<'a>>,
@@ -384,9 +443,13 @@ pub fn energy(report: &Report<'_>, m: &[Vec<Poly>]) -> String {
             expr: expr(p, report.style.compact, mech),
         });
     }
+    let shown = || super::energy::entries(report, m).map(|(_, _, p)| p);
     let doc = EnergyDocument {
         dhomega: SCHEMA_VERSION,
         mechanism: MechanismInfo::of(mech),
+        constants: constants(mech, shown()),
+        symbols: mech.symbols().iter().collect(),
+        inertia: OrderedNames(inertia_names(mech, shown())),
         compact: report.style.compact,
         mass_matrix: entries,
     };
