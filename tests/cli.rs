@@ -813,3 +813,47 @@ fn eval_takes_length_symbols_and_prints_large_values_in_scientific_notation() {
         "ω₁₁ = [0, 0, 1e20]\nω₂₂ = [0, 1e20, 0]\n"
     );
 }
+
+#[test]
+fn an_interrupted_write_leaves_no_temporary_file_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("chain.toml");
+    std::fs::write(
+        &input,
+        dhomega::command::chain_toml(23, Some(&[-90, 90, 90, 0])),
+    )
+    .unwrap();
+    let out_dir = dir.path().join("out");
+    std::fs::create_dir(&out_dir).unwrap();
+    for signal in ["-INT", "-TERM"] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_dhomega"))
+            .args(["derive", input.to_str().unwrap(), "--no-compact", "-o"])
+            .arg(out_dir.join("big.txt"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        // Wait until the temporary file exists: the write is under way.
+        let started = std::time::Instant::now();
+        while names_in(&out_dir).is_empty() {
+            assert!(
+                started.elapsed().as_secs() < 120,
+                "no temporary file appeared"
+            );
+            assert!(
+                child.try_wait().unwrap().is_none(),
+                "finished before the signal"
+            );
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        let killed = Command::new("kill")
+            .arg(signal)
+            .arg(child.id().to_string())
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(130), "{signal}");
+        assert_eq!(names_in(&out_dir), Vec::<String>::new(), "{signal}");
+    }
+}

@@ -8,6 +8,7 @@
 
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, Once};
 
 use super::Error;
 
@@ -96,6 +97,33 @@ fn resolve(path: &Path) -> io::Result<PathBuf> {
     Err(io::Error::other("too many levels of symbolic links"))
 }
 
+/// The temporary file being written, which an interrupt must not leave behind.
+static PENDING: Mutex<Option<PathBuf>> = Mutex::new(None);
+
+/// On SIGINT, SIGTERM or SIGHUP while `-o` writes, the temporary file is removed before the
+/// process ends with the usual 130, so a stopped run leaves nothing behind (the `ctrlc` crate
+/// waits for the signal on its own thread, where removing a file is safe).
+fn remove_pending_on_interrupt() {
+    static INSTALL: Once = Once::new();
+    INSTALL.call_once(|| {
+        // Without a handler, an interrupt leaves the temporary file, as before.
+        let _ = ctrlc::set_handler(|| {
+            if let Ok(pending) = PENDING.lock()
+                && let Some(path) = pending.as_ref()
+            {
+                let _ = std::fs::remove_file(path);
+            }
+            std::process::exit(130);
+        });
+    });
+}
+
+fn set_pending(path: Option<PathBuf>) {
+    if let Ok(mut pending) = PENDING.lock() {
+        *pending = path;
+    }
+}
+
 /// [`write_atomically`] of whatever `write` writes, through a buffer.
 pub fn write_atomically_with(
     path: &str,
@@ -145,7 +173,9 @@ pub fn write_atomically_with(
         use std::os::unix::fs::PermissionsExt;
         builder.permissions(std::fs::Permissions::from_mode(0o666));
     }
+    remove_pending_on_interrupt();
     let temp = builder.tempfile_in(&dir).map_err(write_error)?;
+    set_pending(Some(temp.path().to_path_buf()));
     let result = (|| {
         let mut out = io::BufWriter::new(temp);
         write(&mut out)?;
@@ -157,6 +187,7 @@ pub fn write_atomically_with(
         temp.persist(&target).map_err(|e| e.error)?;
         Ok(())
     })();
+    set_pending(None);
     // On any error the temporary file was dropped, which removed it.
     result.map_err(write_error)
 }
