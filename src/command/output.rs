@@ -133,11 +133,12 @@ pub fn write_atomically_with(
         path: path.to_owned(),
         error,
     };
-    let target = resolve(Path::new(path)).map_err(write_error)?;
-    let existing = std::fs::metadata(&target).ok();
     // A device, FIFO or socket (`-o /dev/null`, `-o /dev/stdout`) is written in place:
-    // renaming a file over it would replace the device itself.
-    if let Some(meta) = existing.as_ref().filter(|m| !m.is_file()) {
+    // renaming a file over it would replace the device itself. The kernel follows the links
+    // here, /proc's `pipe:[…]` ones included.
+    if let Ok(meta) = std::fs::metadata(path)
+        && !meta.is_file()
+    {
         if meta.is_dir() {
             return Err(write_error(io::Error::new(
                 io::ErrorKind::IsADirectory,
@@ -146,7 +147,7 @@ pub fn write_atomically_with(
         }
         return std::fs::OpenOptions::new()
             .write(true)
-            .open(&target)
+            .open(path)
             .and_then(|f| {
                 let mut out = io::BufWriter::new(f);
                 write(&mut out)?;
@@ -154,6 +155,8 @@ pub fn write_atomically_with(
             })
             .map_err(write_error);
     }
+    let target = resolve(Path::new(path)).map_err(write_error)?;
+    let existing = std::fs::metadata(&target).ok();
     let dir = match target.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
