@@ -485,6 +485,16 @@ fn output_through_a_symbolic_link_writes_the_target_and_keeps_the_link() {
         names_in(dir.path()),
         ["dangling.txt", "link.txt", "new.txt", "target.txt"]
     );
+    // /dev/stdout is a link to /proc/self/fd/1, here a pipe: written in place, link kept.
+    let out = dhomega(&["derive", FIG1, "-o", "/dev/stdout"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("ω₃₃ = ["));
+    assert!(
+        std::fs::symlink_metadata("/dev/stdout")
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
 }
 
 #[test]
