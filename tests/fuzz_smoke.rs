@@ -76,3 +76,28 @@ fn angle_parser_survives_mutated_strings() {
 fn derivation_and_printers_survive_mutated_files() {
     smoke("derive", dhomega::fuzzing::derive_bytes, 300);
 }
+
+#[test]
+fn every_accepted_combination_survives_mutated_files() {
+    smoke("derive", dhomega::fuzzing::every_quantity, 60);
+}
+
+#[test]
+fn generated_code_stays_well_formed_on_mutated_files() {
+    smoke("derive", dhomega::fuzzing::codegen_bytes, 200);
+}
+
+#[test]
+fn convert_survives_mutated_files_and_its_output_loads() {
+    smoke("derive", dhomega::fuzzing::convert_bytes, 300);
+}
+
+#[test]
+fn eval_survives_mutated_files_and_arguments() {
+    smoke("eval", dhomega::fuzzing::eval_bytes, 3_000);
+}
+
+#[test]
+fn the_output_writer_leaves_one_whole_file_or_nothing() {
+    smoke("output", dhomega::fuzzing::output_bytes, 1_000);
+}
