@@ -133,16 +133,17 @@ pub fn codegen_bytes(data: &[u8]) {
 /// The checks of [`codegen_bytes`]; panics on a malformed function.
 fn well_formed(code: &str, lang: Lang) {
     let comment = match lang {
-        Lang::C => " * ",
-        Lang::Python => "# ",
-        Lang::Rust => "// ",
-        Lang::Matlab => "% ",
+        Lang::C => "*",
+        Lang::Python => "#",
+        Lang::Rust => "//",
+        Lang::Matlab => "%",
     };
     let mut declared = std::collections::BTreeSet::new();
     let mut depth = 0i64;
     for line in code.lines() {
         let body = line.trim_start();
-        if body.starts_with(comment.trim_end()) || body.starts_with("/*") || body == "*/" {
+        // Comment lines hold the mechanism's name, whose brackets need not balance.
+        if body.starts_with(comment) || body.starts_with("/*") {
             continue;
         }
         for c in body.chars() {

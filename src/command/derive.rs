@@ -339,6 +339,13 @@ pub fn derive_output<'m>(
                 .iter()
                 .flat_map(|s| s.omega.iter().map(|p| p.len()))
                 .sum();
+            // The steps print each link's block, row vector and product.
+            fits(
+                shown
+                    .iter()
+                    .flat_map(|s| s.block.iter().flatten().chain(&s.row).chain(&s.omega))
+                    .collect(),
+            )?;
             let text = render::render_steps(options.format, mech, &shown, options.style)
                 .ok_or(Error::Internal("--steps has no form in this format"))?;
             (Body::Text(text), Size::Monomials(size))
