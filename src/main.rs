@@ -127,6 +127,9 @@ enum Command {
         /// Stop when the closed form exceeds this many terms in all.
         #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_TERMS)]
         max_terms: usize,
+        /// Stop when the code would take more than this many bytes (estimated first).
+        #[arg(long, value_name = "N", default_value_t = command::DEFAULT_MAX_BYTES)]
+        max_bytes: u64,
         /// Generate energy(q, qd, …), the rotational kinetic energy, instead of ω.
         #[arg(long)]
         energy: bool,
@@ -266,6 +269,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             links,
             output,
             max_terms,
+            max_bytes,
             energy,
         } => {
             let options = CodegenOptions {
@@ -278,6 +282,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 form,
                 links,
                 max_terms,
+                max_bytes,
             };
             options.check().map_err(Error::Conflict)?;
             let mech = command::load_mechanism(&file)?;

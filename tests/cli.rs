@@ -740,6 +740,7 @@ fn hostile_and_careless_command_lines_are_refused_as_pinned() {
         ("convert - --to modified --max-terms 20000", symbolic(16)),
         ("codegen - --lang c --max-terms 20000", spatial(26)),
         ("codegen - --lang c --energy --max-terms 20000", symbolic(8)),
+        ("codegen - --lang python --max-bytes 100000", spatial(12)),
         ("verify - --max-terms 20000", symbolic(12)),
         ("chain 3 --twists -9223372036854775808", String::new()),
         ("chain 3 --twists 90,x", String::new()),

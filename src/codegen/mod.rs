@@ -94,6 +94,7 @@ enum Offset {
     Param(usize),
 }
 
+#[derive(Clone)]
 struct TrigLocal {
     /// The name it would like: `s2`, `c_a3`, `s_beta`.
     want: String,
@@ -130,14 +131,55 @@ pub struct Parameter {
 }
 
 /// The language-neutral function.
-struct Function {
+struct Function<'m> {
     joints: usize,
     params: Vec<ParamKey>,
     trig: Vec<TrigLocal>,
     lets: Vec<(String, Expr)>,
-    outputs: Vec<(usize, [Expr; 3])>,
+    outputs: Outputs,
+    /// Turns the closed form's polynomials into expressions when they are printed; every
+    /// sine, cosine and parameter they name was registered while the function was built.
+    builder: std::cell::RefCell<Builder<'m>>,
     muls: u64,
     adds: u64,
+    /// Some expression reads a joint rate (Rust names an unread parameter `_qd`).
+    uses_qd: bool,
+}
+
+/// The returned components of each link.
+enum Outputs {
+    /// Built expressions: the nested form's, a term or two each.
+    Built(Vec<(usize, [Expr; 3])>),
+    /// The closed form's polynomials, each turned into an expression only while it is
+    /// printed, so a long chain's expansion is never held as expressions all at once.
+    Closed(Vec<(usize, derive::Vec3)>),
+}
+
+impl Function<'_> {
+    fn links(&self) -> usize {
+        match &self.outputs {
+            Outputs::Built(o) => o.len(),
+            Outputs::Closed(o) => o.len(),
+        }
+    }
+
+    /// Component `c` of the `slot`-th returned link.
+    fn expr(&self, slot: usize, c: usize) -> std::borrow::Cow<'_, Expr> {
+        match &self.outputs {
+            Outputs::Built(o) => std::borrow::Cow::Borrowed(&o[slot].1[c]),
+            Outputs::Closed(o) => {
+                std::borrow::Cow::Owned(self.builder.borrow_mut().poly(&o[slot].1[c]))
+            }
+        }
+    }
+
+    /// How many terms that component has.
+    fn terms(&self, slot: usize, c: usize) -> usize {
+        match &self.outputs {
+            Outputs::Built(o) => o[slot].1[c].terms.len(),
+            Outputs::Closed(o) => o[slot].1[c].len(),
+        }
+    }
 }
 
 /// The identifiers of a function's parameters, sin/cos locals, intermediate quantities, and
@@ -373,23 +415,49 @@ fn statement_local(program: &Program, k: usize, mech: &Mechanism) -> String {
     format!("{letter}{}", s.link)
 }
 
-fn build(
-    mech: &Mechanism,
+fn build<'m>(
+    mech: &'m Mechanism,
     form: Form,
     links: &RangeInclusive<usize>,
     max_terms: usize,
-) -> Result<Function, DeriveError> {
+    max_bytes: u64,
+) -> Result<Function<'m>, DeriveError> {
     let mut b = Builder::new(mech);
     let upto = *links.end();
     let mut lets = Vec::new();
-    let mut outputs = Vec::new();
-    match form {
+    let (mut muls, mut adds) = (0, 0);
+    let mut uses_qd = false;
+    let mut tally = |e: &Expr| {
+        let (m, a) = count(e);
+        muls += m;
+        adds += a;
+        uses_qd |= e
+            .terms
+            .iter()
+            .any(|(_, refs)| refs.iter().any(|r| matches!(r, Ref::Rate(_))));
+    };
+    let outputs = match form {
         Form::Closed => {
-            let omegas = derive::omegas(mech, upto, max_terms)?;
-            for i in links.clone() {
-                let w = &omegas[i - 1];
-                outputs.push((i, [b.poly(&w[0]), b.poly(&w[1]), b.poly(&w[2])]));
+            let mut omegas = derive::omegas(mech, upto, max_terms)?;
+            let estimate = crate::render::estimated_bytes(
+                crate::render::Format::Text,
+                links.clone().flat_map(|i| omegas[i - 1].iter()),
+            );
+            if estimate > max_bytes {
+                return Err(DeriveError::OutputTooLarge {
+                    estimate,
+                    limit: max_bytes,
+                });
             }
+            // Every sine, cosine and parameter is registered now; the expressions themselves
+            // are built again, one at a time, when they are printed.
+            for i in links.clone() {
+                for p in &omegas[i - 1] {
+                    tally(&b.poly(p));
+                }
+            }
+            let kept = omegas.split_off(*links.start() - 1);
+            Outputs::Closed(links.clone().zip(kept).collect())
         }
         Form::Nested => {
             let program = derive::nested(mech, upto).map_err(DeriveError::from)?;
@@ -411,7 +479,9 @@ fn build(
                     }
                     terms.push((coef, refs));
                 }
-                lets.push((statement_local(&program, k, mech), Expr { terms }));
+                let e = Expr { terms };
+                tally(&e);
+                lets.push((statement_local(&program, k, mech), e));
             }
             let value = |b: &mut Builder<'_>, v: &Value| match v {
                 None => Expr::default(),
@@ -424,29 +494,20 @@ fn build(
                     },
                 },
             };
+            let mut outputs = Vec::new();
             for i in links.clone() {
                 let w = program.omegas[i - 1];
-                outputs.push((
-                    i,
-                    [
-                        value(&mut b, &w[0]),
-                        value(&mut b, &w[1]),
-                        value(&mut b, &w[2]),
-                    ],
-                ));
+                let built = [
+                    value(&mut b, &w[0]),
+                    value(&mut b, &w[1]),
+                    value(&mut b, &w[2]),
+                ];
+                built.iter().for_each(&mut tally);
+                outputs.push((i, built));
             }
+            Outputs::Built(outputs)
         }
-    }
-    let (mut muls, mut adds) = (0, 0);
-    for e in lets
-        .iter()
-        .map(|(_, e)| e)
-        .chain(outputs.iter().flat_map(|(_, w)| w.iter()))
-    {
-        let (m, a) = count(e);
-        muls += m;
-        adds += a;
-    }
+    };
     // Offsets added at run time are additions too.
     adds += b
         .trig
@@ -463,12 +524,14 @@ fn build(
         .count() as u64;
     Ok(Function {
         joints: mech.len(),
-        params: b.params,
-        trig: b.trig,
+        params: b.params.clone(),
+        trig: b.trig.clone(),
         lets,
         outputs,
+        builder: std::cell::RefCell::new(b),
         muls,
         adds,
+        uses_qd,
     })
 }
 
@@ -671,22 +734,31 @@ pub fn generate(
     links: RangeInclusive<usize>,
     max_terms: usize,
 ) -> Result<String, DeriveError> {
-    let f = build(mech, form, &links, max_terms)?;
+    generate_within(mech, lang, form, links, max_terms, u64::MAX)
+}
+
+/// [`generate`], refused with [`DeriveError::OutputTooLarge`] when the code is estimated
+/// (from the closed form's terms and factors, as `derive --format text` would print them)
+/// at more than `max_bytes`.
+pub fn generate_within(
+    mech: &Mechanism,
+    lang: Lang,
+    form: Form,
+    links: RangeInclusive<usize>,
+    max_terms: usize,
+    max_bytes: u64,
+) -> Result<String, DeriveError> {
+    let f = build(mech, form, &links, max_terms, max_bytes)?;
     // Components too long for one statement, accumulated in locals first.
-    let long: Vec<(usize, usize)> = f
-        .outputs
-        .iter()
-        .enumerate()
-        .flat_map(|(slot, (_, w))| {
-            w.iter()
-                .enumerate()
-                .filter(|(_, e)| e.terms.len() > CHUNK)
-                .map(move |(c, _)| (slot, c))
-        })
+    let k = f.links();
+    let long: Vec<(usize, usize)> = (0..k)
+        .flat_map(|slot| (0..3).map(move |c| (slot, c)))
+        .filter(|(slot, c)| f.terms(*slot, *c) > CHUNK)
         .collect();
+    let link_of = |slot: usize| links.start() + slot;
     let wants: Vec<String> = long
         .iter()
-        .map(|(slot, c)| format!("w{}_{}", f.outputs[*slot].0, ["x", "y", "z"][*c]))
+        .map(|(slot, c)| format!("w{}_{}", link_of(*slot), ["x", "y", "z"][*c]))
         .collect();
     let idents = Idents::of(&f.params, &f.trig, &f.lets, &wants);
     let sx = Syntax {
@@ -694,7 +766,6 @@ pub fn generate(
         idents: &idents,
     };
     let n = f.joints;
-    let k = f.outputs.len();
     let trig_calls = f.trig.len();
     let name = mech.name().unwrap_or("mechanism");
     let form_name = match form {
@@ -727,15 +798,14 @@ pub fn generate(
     let mut out = String::new();
     let lines: Vec<&String> = about.iter().chain(params_doc.iter()).collect();
     // A component as the return value reads it: its accumulator, or the expression itself.
-    let component =
-        |slot: usize, c: usize, e: &Expr| match long.iter().position(|l| *l == (slot, c)) {
-            Some(k) => idents.sums[k].clone(),
-            None => sx.expr(e),
-        };
+    let component = |slot: usize, c: usize| match long.iter().position(|l| *l == (slot, c)) {
+        Some(k) => idents.sums[k].clone(),
+        None => sx.expr(&f.expr(slot, c)),
+    };
     let sums: String = long
         .iter()
         .zip(&idents.sums)
-        .map(|((slot, c), name)| sx.accumulate(name, &f.outputs[*slot].1[*c], true))
+        .map(|((slot, c), name)| sx.accumulate(name, &f.expr(*slot, *c), true))
         .collect();
     match lang {
         Lang::C => {
@@ -761,9 +831,10 @@ pub fn generate(
             for (name, (_, e)) in idents.lets.iter().zip(&f.lets) {
                 let _ = writeln!(out, "    const double {name} = {};", sx.expr(e));
             }
-            for (slot, (_, w)) in f.outputs.iter().enumerate() {
-                for (c, e) in w.iter().enumerate() {
-                    out += &sx.accumulate(&format!("out[{}]", 3 * slot + c), e, false);
+            for slot in 0..k {
+                for c in 0..3 {
+                    out +=
+                        &sx.accumulate(&format!("out[{}]", 3 * slot + c), &f.expr(slot, c), false);
                 }
             }
             out += "}\n";
@@ -781,8 +852,8 @@ pub fn generate(
             }
             out += &sums;
             out += "    return [\n";
-            for (slot, (_, w)) in f.outputs.iter().enumerate() {
-                let comps: Vec<String> = (0..3).map(|c| component(slot, c, &w[c])).collect();
+            for slot in 0..k {
+                let comps: Vec<String> = (0..3).map(|c| component(slot, c)).collect();
                 let _ = writeln!(out, "        [{}],", comps.join(", "));
             }
             out += "    ]\n";
@@ -790,15 +861,12 @@ pub fn generate(
         Lang::Rust => {
             out += &sx.comments(&lines);
             out += "// Returns one [x, y, z] per returned link.\n";
-            let uses = |needle: &str| {
-                f.trig.iter().any(|t| sx.trig_arg(&t.arg).contains(needle))
-                    || f.lets.iter().any(|(_, e)| sx.expr(e).contains(needle))
-                    || f.outputs
-                        .iter()
-                        .any(|(_, w)| w.iter().any(|e| sx.expr(e).contains(needle)))
-            };
-            let q = if uses("q[") { "q" } else { "_q" };
-            let qd = if uses("qd[") { "qd" } else { "_qd" };
+            let uses_q = f
+                .trig
+                .iter()
+                .any(|t| matches!(t.arg, TrigArg::Joint { .. }));
+            let q = if uses_q { "q" } else { "_q" };
+            let qd = if f.uses_qd { "qd" } else { "_qd" };
             let mut params = vec![format!("{q}: &[f64; {n}]"), format!("{qd}: &[f64; {n}]")];
             params.extend(idents.params.iter().map(|p| format!("{p}: f64")));
             out += "#[allow(clippy::all, non_snake_case)]\n";
@@ -813,8 +881,8 @@ pub fn generate(
             }
             out += &sums;
             out += "    [\n";
-            for (slot, (_, w)) in f.outputs.iter().enumerate() {
-                let comps: Vec<String> = (0..3).map(|c| component(slot, c, &w[c])).collect();
+            for slot in 0..k {
+                let comps: Vec<String> = (0..3).map(|c| component(slot, c)).collect();
                 let _ = writeln!(out, "        [{}],", comps.join(", "));
             }
             out += "    ]\n}\n";
@@ -834,8 +902,8 @@ pub fn generate(
             }
             out += &sums;
             let _ = writeln!(out, "  w = zeros(3, {k});");
-            for (slot, (_, w)) in f.outputs.iter().enumerate() {
-                let comps: Vec<String> = (0..3).map(|c| component(slot, c, &w[c])).collect();
+            for slot in 0..k {
+                let comps: Vec<String> = (0..3).map(|c| component(slot, c)).collect();
                 let _ = writeln!(out, "  w(:, {}) = [{}];", slot + 1, comps.join("; "));
             }
             out += "end\n";
@@ -852,8 +920,26 @@ pub fn generate_energy(
     lang: Lang,
     max_terms: usize,
 ) -> Result<String, DeriveError> {
+    generate_energy_within(mech, lang, max_terms, u64::MAX)
+}
+
+/// [`generate_energy`], refused past `max_bytes` as [`generate_within`] is.
+pub fn generate_energy_within(
+    mech: &Mechanism,
+    lang: Lang,
+    max_terms: usize,
+    max_bytes: u64,
+) -> Result<String, DeriveError> {
     let omegas = derive::omegas(mech, mech.len(), max_terms)?;
     let energy = derive::rotational_energy(mech, &omegas, max_terms)?;
+    let estimate =
+        crate::render::estimated_bytes(crate::render::Format::Text, std::iter::once(&energy));
+    if estimate > max_bytes {
+        return Err(DeriveError::OutputTooLarge {
+            estimate,
+            limit: max_bytes,
+        });
+    }
     let mut b = Builder::new(mech);
     let e = b.poly(&energy);
     let (muls, adds) = count(&e);
@@ -960,7 +1046,7 @@ pub fn parameters(
     form: Form,
     links: RangeInclusive<usize>,
 ) -> Result<Vec<Parameter>, DeriveError> {
-    let f = build(mech, form, &links, usize::MAX)?;
+    let f = build(mech, form, &links, usize::MAX, u64::MAX)?;
     Ok(Idents::of(&f.params, &f.trig, &f.lets, &[]).parameters(&f.params))
 }
 

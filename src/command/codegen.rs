@@ -2,6 +2,7 @@
 
 use super::{Conflict, Error, NESTED_OR_MORE, budget, selected_links};
 use crate::codegen::{Form, Lang};
+use crate::derive::DeriveError;
 use crate::mechanism::Mechanism;
 
 /// What the generated function returns.
@@ -20,6 +21,8 @@ pub struct CodegenOptions {
     pub form: Form,
     pub links: Option<String>,
     pub max_terms: usize,
+    /// The most bytes the code may take (estimated before it is written).
+    pub max_bytes: u64,
 }
 
 impl CodegenOptions {
@@ -49,15 +52,39 @@ impl CodegenOptions {
 pub fn codegen(mech: &Mechanism, options: &CodegenOptions) -> Result<String, Error> {
     options.check().map_err(Error::Conflict)?;
     let links = selected_links(options.links.as_deref(), mech)?;
+    // What to do past the term budget, and past the byte budget.
+    let too_large = |terms: &'static str, bytes: &'static str| {
+        move |e: DeriveError| match e {
+            DeriveError::OutputTooLarge { estimate, limit } => Error::TooMuchOutput {
+                estimate,
+                limit,
+                help: bytes,
+            },
+            other => budget(terms)(other),
+        }
+    };
     match options.quantity {
-        CodegenQuantity::Energy => {
-            crate::codegen::generate_energy(mech, options.lang, options.max_terms).map_err(budget(
-                "raise --max-terms; the energy has no nested form yet",
-            ))
-        }
-        CodegenQuantity::AngularVelocity => {
-            crate::codegen::generate(mech, options.lang, options.form, links, options.max_terms)
-                .map_err(budget(NESTED_OR_MORE))
-        }
+        CodegenQuantity::Energy => crate::codegen::generate_energy_within(
+            mech,
+            options.lang,
+            options.max_terms,
+            options.max_bytes,
+        )
+        .map_err(too_large(
+            "raise --max-terms; the energy has no nested form yet",
+            "raise --max-bytes; the energy has no nested form yet",
+        )),
+        CodegenQuantity::AngularVelocity => crate::codegen::generate_within(
+            mech,
+            options.lang,
+            options.form,
+            links,
+            options.max_terms,
+            options.max_bytes,
+        )
+        .map_err(too_large(
+            NESTED_OR_MORE,
+            "use --form nested, whose size grows only linearly with the links, or raise --max-bytes",
+        )),
     }
 }

@@ -45,6 +45,11 @@ pub enum DeriveError {
         links: usize,
         max: usize,
     },
+    /// What would be printed is estimated at `estimate` bytes, past `limit`.
+    OutputTooLarge {
+        estimate: u64,
+        limit: u64,
+    },
 }
 
 /// The longest chain dependence (13) and the classic route (1)+(2) are run on.
@@ -57,6 +62,10 @@ impl fmt::Display for DeriveError {
             DeriveError::RouteTooLong { links, max } => write!(
                 f,
                 "dependence (13) and the classic route run on chains of at most {max} links, this one has {links}; dependence (20) has no such bound"
+            ),
+            DeriveError::OutputTooLarge { estimate, limit } => write!(
+                f,
+                "the output would be about {estimate} bytes, past --max-bytes {limit}"
             ),
             DeriveError::NotLinearInRates => {
                 f.write_str("a component is not linear in the joint rates, so it has no Jacobian")
