@@ -53,7 +53,8 @@ fn run(bin: &str, args: &[&str], input: Option<&str>) -> Run {
     let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
     let waited = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
     assert_eq!(waited, pid, "wait4 failed for {args:?}");
-    std::mem::forget(child);
+    // Dropping a Child neither waits for nor kills it; wait4 above reaped it.
+    drop(child);
     Run {
         code: if libc::WIFEXITED(status) {
             libc::WEXITSTATUS(status)
