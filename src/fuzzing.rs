@@ -40,93 +40,91 @@ fn small_mechanism(data: &[u8]) -> Option<Mechanism> {
     mechanism::load(data).ok().filter(|m| m.len() <= MAX_LINKS)
 }
 
-/// Loading, deriving and printing in every format, on arbitrary bytes, within a term budget.
+/// The input's last byte, which picks the variant a run exercises: one variant a run keeps
+/// each run cheap, and libFuzzer's mutations reach every variant. A TOML file may end in
+/// any byte, so no mechanism is lost to the choice.
+fn choice(data: &[u8]) -> usize {
+    usize::from(data.last().copied().unwrap_or(0))
+}
+
+/// Loading, deriving and printing ω in one format, closed or nested, compact or not (the
+/// input's last byte picks), on arbitrary bytes, within the budgets.
 pub fn derive_bytes(data: &[u8]) {
     let Some(mech) = small_mechanism(data) else {
         return;
     };
-    for format in Format::ALL {
-        for compact in [true, false] {
-            let options = DeriveOptions {
-                format,
-                max_terms: MAX_TERMS,
-                max_bytes: MAX_BYTES,
-                style: Style {
-                    compact,
-                    ..Style::default()
-                },
-                ..DeriveOptions::default()
-            };
-            let _ = command::derive(&mech, &options);
-        }
-    }
-    let nested = DeriveOptions {
-        form: Form::Nested,
+    let pick = choice(data);
+    let format = Format::ALL[pick % Format::ALL.len()];
+    let options = DeriveOptions {
+        format,
+        max_terms: MAX_TERMS,
+        max_bytes: MAX_BYTES,
+        form: if pick / 10 % 4 == 0 && format != Format::Json {
+            Form::Nested
+        } else {
+            Form::Closed
+        },
+        style: Style {
+            compact: pick / 5 % 2 == 0,
+            ..Style::default()
+        },
         ..DeriveOptions::default()
     };
-    let _ = command::derive(&mech, &nested);
+    let _ = command::derive(&mech, &options);
 }
 
-/// Every quantity, form, frame and method that `DeriveOptions::check` accepts, in every
-/// format: none may panic, and a refused combination must be refused by the check alone.
+/// Any quantity, form, frame, method and format, with `--links`, chosen by the input's
+/// last two bytes: none may panic, a combination the check refuses is refused by the check
+/// alone, and one it accepts is never refused later as a conflict.
 pub fn every_quantity(data: &[u8]) {
     let Some(mech) = small_mechanism(data) else {
         return;
     };
-    // The first byte picks the links, so `--links` is fuzzed too.
-    let links = data.first().map(|b| {
-        let last = 1 + usize::from(*b) % mech.len();
-        format!("{}..{last}", 1 + usize::from(*b / 16) % last)
-    });
-    for quantity in Quantity::ALL {
-        for form in Form::ALL {
-            for frame in [Frame::Link, Frame::Base] {
-                for method in Method::ALL {
-                    for format in Format::ALL {
-                        let options = DeriveOptions {
-                            quantity,
-                            form,
-                            format,
-                            frame,
-                            method,
-                            links: links.clone(),
-                            max_terms: MAX_TERMS,
-                            max_bytes: MAX_BYTES,
-                            style: Style::default(),
-                        };
-                        if options.check().is_err() {
-                            continue;
-                        }
-                        if let Err(e) = command::derive(&mech, &options) {
-                            assert!(
-                                !matches!(e, command::Error::Conflict(_)),
-                                "a combination the check accepts was refused later: {e}"
-                            );
-                        }
-                    }
-                }
-            }
-        }
+    let pick = choice(data);
+    let second = data.len().checked_sub(2).map_or(0, |i| usize::from(data[i]));
+    let last = 1 + second % mech.len();
+    let options = DeriveOptions {
+        quantity: Quantity::ALL[pick % 4],
+        form: Form::ALL[pick / 4 % 3],
+        frame: [Frame::Link, Frame::Base][pick / 12 % 2],
+        method: Method::ALL[pick / 24 % 3],
+        format: Format::ALL[second / 16 % Format::ALL.len()],
+        links: Some(format!("{}..{last}", 1 + second / 8 % last)),
+        max_terms: MAX_TERMS,
+        max_bytes: MAX_BYTES,
+        style: Style {
+            compact: pick / 72 % 2 == 0,
+            ..Style::default()
+        },
+    };
+    if options.check().is_err() {
+        return;
+    }
+    if let Err(e) = command::derive(&mech, &options) {
+        assert!(
+            !matches!(e, command::Error::Conflict(_)),
+            "a combination the check accepts was refused later: {e}"
+        );
     }
 }
 
-/// Generated code in all four languages, closed and nested, and the energy: none may panic,
-/// and the code must be well formed: brackets balance, C has exactly one block comment, and
-/// no identifier is declared twice in one function.
+/// Generated code in one of the four languages, closed, nested or the energy (the input's last
+/// byte picks): it may not panic, and it must be well formed: brackets balance, C has exactly
+/// one block comment, and no identifier is declared twice in one function.
 pub fn codegen_bytes(data: &[u8]) {
     let Some(mech) = small_mechanism(data) else {
         return;
     };
     let n = mech.len();
-    for lang in Lang::ALL {
-        for form in [codegen::Form::Closed, codegen::Form::Nested] {
-            if let Ok(code) = codegen::generate(&mech, lang, form, 1..=n, MAX_TERMS) {
-                well_formed(&code, lang);
-            }
-        }
-        if let Ok(code) = codegen::generate_energy(&mech, lang, MAX_TERMS) {
-            well_formed(&code, lang);
-        }
+    let pick = choice(data);
+    let lang = Lang::ALL[pick % 4];
+    let code = match pick / 4 % 3 {
+        0 => codegen::generate(&mech, lang, codegen::Form::Closed, 1..=n, MAX_TERMS),
+        1 => codegen::generate(&mech, lang, codegen::Form::Nested, 1..=n, MAX_TERMS),
+        _ => codegen::generate_energy(&mech, lang, MAX_TERMS),
+    };
+    if let Ok(code) = code {
+        well_formed(&code, lang);
     }
 }
 
@@ -178,12 +176,14 @@ fn well_formed(code: &str, lang: Lang) {
     }
 }
 
-/// `convert` both ways: none may panic, and what it returns must load and be checked.
+/// `convert` to one convention (the input's last byte picks): it may not panic, and what it
+/// returns must load again.
 pub fn convert_bytes(data: &[u8]) {
     let Some(mech) = small_mechanism(data) else {
         return;
     };
-    for to in [Convention::Standard, Convention::Modified] {
+    let to = [Convention::Standard, Convention::Modified][choice(data) % 2];
+    {
         if let Ok(converted) = command::convert(&mech, to, MAX_TERMS) {
             let reloaded = mechanism::load(converted.toml.as_bytes())
                 .expect("a converted table loads again (convert checked it)");

@@ -74,22 +74,22 @@ fn angle_parser_survives_mutated_strings() {
 
 #[test]
 fn derivation_and_printers_survive_mutated_files() {
-    smoke("derive", dhomega::fuzzing::derive_bytes, 300);
+    smoke("derive", dhomega::fuzzing::derive_bytes, 3_000);
 }
 
 #[test]
 fn every_accepted_combination_survives_mutated_files() {
-    smoke("derive", dhomega::fuzzing::every_quantity, 60);
+    smoke("derive", dhomega::fuzzing::every_quantity, 4_000);
 }
 
 #[test]
 fn generated_code_stays_well_formed_on_mutated_files() {
-    smoke("derive", dhomega::fuzzing::codegen_bytes, 200);
+    smoke("derive", dhomega::fuzzing::codegen_bytes, 2_000);
 }
 
 #[test]
 fn convert_survives_mutated_files_and_its_output_loads() {
-    smoke("derive", dhomega::fuzzing::convert_bytes, 300);
+    smoke("derive", dhomega::fuzzing::convert_bytes, 600);
 }
 
 #[test]
