@@ -81,7 +81,10 @@ pub fn every_quantity(data: &[u8]) {
         return;
     };
     let pick = choice(data);
-    let second = data.len().checked_sub(2).map_or(0, |i| usize::from(data[i]));
+    let second = data
+        .len()
+        .checked_sub(2)
+        .map_or(0, |i| usize::from(data[i]));
     let last = 1 + second % mech.len();
     let options = DeriveOptions {
         quantity: Quantity::ALL[pick % 4],
