@@ -1,24 +1,14 @@
 //! `derive --energy`: the rotational kinetic energy T_rot = ½ Σ_jk M_jk Θ̇_j Θ̇_k as the
 //! entries of the rotational mass matrix M.
 
-use std::fmt::Write;
+use std::fmt::{self, Write};
 
 use super::latex::broken_terms;
+use super::preset::{Preset, write_legend, write_markdown_legend};
 use super::text::legend;
 use super::{Format, Report, Shown};
 use crate::algebra::{Notation, Poly, Syntax, subscript};
 use crate::mechanism::{InertiaValue, Mechanism};
-
-fn entry_label(j: usize, k: usize, syntax: Syntax) -> String {
-    match syntax {
-        Syntax::Unicode if j < 10 && k < 10 => {
-            format!("M{}{}", subscript(j as u32), subscript(k as u32))
-        }
-        Syntax::Unicode => format!("M{},{}", subscript(j as u32), subscript(k as u32)),
-        Syntax::Ascii => format!("M{j}_{k}"),
-        Syntax::Latex => format!("M_{{{j},{k}}}"),
-    }
-}
 
 /// What the inertia atoms mean, and which components the file gave.
 fn inertia_legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
@@ -81,75 +71,73 @@ pub(super) fn entries<'m>(
 }
 
 pub fn render(format: Format, report: &Report<'_>, m: &[Vec<Poly>]) -> String {
-    let mech = report.mechanism;
-    let notation = report.style.notation(format);
-    let syntax = notation.syntax();
-    let symbols = mech.symbols();
-    let compact = report.style.compact;
-    fn shown(p: &Poly, compact: bool) -> Shown<'_> {
-        Shown::of(p, compact)
+    if format == Format::Json {
+        return super::json::energy(report, m);
     }
     let mut out = String::new();
+    write(&mut out, format, report, m).expect("writing into a String does not fail");
+    out
+}
+
+/// [`render`] of the text, LaTeX and Markdown documents into any writer.
+pub fn write(
+    out: &mut impl Write,
+    format: Format,
+    report: &Report<'_>,
+    m: &[Vec<Poly>],
+) -> fmt::Result {
+    let mech = report.mechanism;
+    let notation = report.style.notation(format);
+    let preset = Preset::new(notation);
+    let symbols = mech.symbols();
+    let compact = report.style.compact;
     let name = mech.name().unwrap_or("mechanism");
     let mut legend_lines = legend(mech, notation);
     legend_lines.extend(inertia_legend(mech, notation));
     match format {
         Format::Text | Format::Ascii => {
-            let formula = if syntax == Syntax::Ascii {
-                "T_rot = 1/2 sum_i omega_ii^T I_i omega_ii = 1/2 sum_jk M_jk dtheta_j dtheta_k"
-            } else {
-                "T_rot = ½ Σᵢ ω_iiᵀ I_i ω_ii = ½ Σⱼₖ Mⱼₖ Θ̇ⱼ Θ̇ₖ"
-            };
-            let _ = writeln!(
+            writeln!(
                 out,
-                "{name}: rotational kinetic energy {formula} ({} DH, {} links; M is symmetric, entries j ≤ k shown)\n",
+                "{name}: rotational kinetic energy {} ({} DH, {} links; M is symmetric, entries j ≤ k shown)\n",
+                preset.energy_formula(),
                 mech.convention().name(),
                 mech.len()
-            );
+            )?;
             for (j, k, entry) in entries(report, m) {
-                let _ = writeln!(
-                    out,
-                    "{} = {}",
-                    entry_label(j, k, syntax),
-                    shown(entry, compact).text(notation, symbols)
-                );
+                write!(out, "{} = ", preset.mass_entry(j, k))?;
+                Shown::of(entry, compact).write(out, notation, symbols)?;
+                out.write_char('\n')?;
             }
-            out.push('\n');
-            for (n, line) in legend_lines.iter().enumerate() {
-                let lead = if n == 0 { "where " } else { "      " };
-                let _ = writeln!(out, "{lead}{line}");
-            }
+            out.write_char('\n')?;
+            write_legend(out, &legend_lines)
         }
-        Format::Latex | Format::Markdown => {
+        Format::Latex | Format::Markdown | Format::Json => {
+            let latex = Preset::new(Notation::Latex);
             let mut lines = vec!["T_{\\mathrm{rot}} &= \\tfrac{1}{2} \\sum_{j,k} M_{j,k} \\dot{\\Theta}_j \\dot{\\Theta}_k".to_owned()];
             for (j, k, entry) in entries(report, m) {
                 lines.extend(broken_terms(
-                    &entry_label(j, k, Syntax::Latex),
-                    &shown(entry, compact),
+                    &latex.mass_entry(j, k),
+                    &Shown::of(entry, compact),
                     notation,
                     symbols,
                 ));
             }
             let body = lines.join(" \\\\\n");
             if format == Format::Markdown {
-                let _ = writeln!(
+                writeln!(
                     out,
                     "# {}: rotational kinetic energy\n\n$$\n\\begin{{aligned}}\n{body}\n\\end{{aligned}}\n$$\n\nwhere\n",
                     crate::escape::markdown(name)
-                );
-                for line in legend_lines {
-                    let _ = writeln!(out, "- {line}");
-                }
+                )?;
+                write_markdown_legend(out, &legend_lines)
             } else {
-                out += &super::latex::align(
+                out.write_str(&super::latex::align(
                     report,
                     &body,
                     "The rotational kinetic energy $T_{\\mathrm{rot}} = \\tfrac{1}{2} \\sum_i \\omega_{i,i}^{T} I_i \\omega_{i,i}$ as the rotational mass matrix $M$ (entries $j \\le k$ of the symmetric $M$)",
                     || legend_lines,
-                );
+                ))
             }
         }
-        Format::Json => return super::json::energy(report, m),
     }
-    out
 }

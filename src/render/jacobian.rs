@@ -1,79 +1,67 @@
 //! `derive --jacobian`: the 3×n angular Jacobian J_i of each link, with ω = J_i Θ̇.
 
-use std::fmt::Write;
+use std::fmt::{self, Write};
 
 use super::latex::broken_terms;
+use super::preset::{Preset, write_legend, write_markdown_legend};
 use super::steps::matrix_rows;
 use super::text::{derivation, report_legend};
 use super::{Format, Frame, Report, Shown};
-use crate::algebra::{Notation, Poly, Syntax, subscript};
+use crate::algebra::{Notation, Poly};
 
 /// The Jacobians of the selected links: `(link, rows)`, rows of n entries.
 pub type Jacobians = Vec<(usize, [Vec<Poly>; 3])>;
 
-fn label(i: usize, frame: Frame, syntax: Syntax) -> String {
-    let base = frame == Frame::Base;
-    match syntax {
-        Syntax::Unicode => format!("J{}{}", if base { "⁰" } else { "" }, subscript(i as u32)),
-        Syntax::Ascii => format!("J{}_{i}", if base { "0" } else { "" }),
-        Syntax::Latex => format!("J{}_{{{i}}}", if base { "^{0}" } else { "" }),
-    }
+/// `--jacobian` in `format` (JSON has its own document, [`super::json::jacobian`]).
+pub fn render(format: Format, report: &Report<'_>, jacobians: &Jacobians) -> Option<String> {
+    let mut out = String::new();
+    write(&mut out, format, report, jacobians)
+        .ok()?
+        .then_some(out)
 }
 
-pub fn render(format: Format, report: &Report<'_>, jacobians: &Jacobians) -> Option<String> {
+/// [`render`] into any writer; `Ok(false)` for a format this document is not printed in.
+pub fn write(
+    out: &mut impl Write,
+    format: Format,
+    report: &Report<'_>,
+    jacobians: &Jacobians,
+) -> Result<bool, fmt::Error> {
     let mech = report.mechanism;
     let notation = report.style.notation(format);
-    let syntax = notation.syntax();
+    let preset = Preset::new(notation);
     let symbols = mech.symbols();
     let compact = report.style.compact;
     let text = |p: &Poly| Shown::of(p, compact).text(notation, symbols);
-    let what = match report.frame {
-        Frame::Link => "ω_ii = J_i Θ̇ in link frame i",
-        Frame::Base => "ω_i = J⁰_i Θ̇ in the base frame",
-    };
-    let mut out = String::new();
     match format {
         Format::Text | Format::Ascii => {
-            let what = if syntax == Syntax::Ascii {
-                what.replace("ω_ii", "omega_i")
-                    .replace("ω_i", "omega0_i")
-                    .replace("Θ̇", "dtheta")
-                    .replace('⁰', "0")
-            } else {
-                what.to_owned()
-            };
-            let _ = writeln!(
+            writeln!(
                 out,
-                "{}: angular Jacobians, {what} ({} DH, {} links, {})\n",
+                "{}: angular Jacobians, {} ({} DH, {} links, {})\n",
                 mech.name().unwrap_or("mechanism"),
+                preset.jacobian_relation(report.frame),
                 mech.convention().name(),
                 mech.len(),
-                derivation(report, syntax)
-            );
+                derivation(report, preset.syntax())
+            )?;
             for (i, rows) in jacobians {
                 let cells: Vec<Vec<String>> =
                     rows.iter().map(|r| r.iter().map(text).collect()).collect();
-                let lines = matrix_rows(&cells);
-                let lead = format!("{} = ", label(*i, report.frame, syntax));
-                for (r, line) in lines.iter().enumerate() {
-                    let prefix = if r == 1 {
-                        lead.clone()
-                    } else {
-                        " ".repeat(lead.chars().count())
-                    };
-                    let _ = writeln!(out, "{prefix}{line}");
+                let lead = format!("{} = ", preset.jacobian(*i, report.frame));
+                let blank = " ".repeat(lead.chars().count());
+                for (r, line) in matrix_rows(&cells).iter().enumerate() {
+                    let prefix = if r == 1 { &lead } else { &blank };
+                    writeln!(out, "{prefix}{line}")?;
                 }
-                out.push('\n');
+                out.write_char('\n')?;
             }
-            for (n, line) in report_legend(report, notation).iter().enumerate() {
-                let lead = if n == 0 { "where " } else { "      " };
-                let _ = writeln!(out, "{lead}{line}");
-            }
+            write_legend(out, &report_legend(report, notation))?;
         }
         Format::Latex | Format::Markdown => {
+            let latex = Preset::new(Notation::Latex);
             let mut lines = Vec::new();
             for (i, rows) in jacobians {
-                let j = label(*i, report.frame, Syntax::Latex);
+                let j = latex.jacobian(*i, report.frame);
                 for (r, row) in rows.iter().enumerate() {
                     for (c, entry) in row.iter().enumerate() {
                         if !entry.is_zero() {
@@ -90,7 +78,7 @@ pub fn render(format: Format, report: &Report<'_>, jacobians: &Jacobians) -> Opt
             }
             let body = lines.join(" \\\\\n");
             if format == Format::Markdown {
-                let _ = writeln!(
+                writeln!(
                     out,
                     "# {}\n\nAngular Jacobians, non-zero entries ({}):\n\n$$\n\\begin{{aligned}}\n{body}\n\\end{{aligned}}\n$$\n\nwhere\n",
                     crate::escape::markdown(mech.name().unwrap_or("mechanism")),
@@ -99,10 +87,8 @@ pub fn render(format: Format, report: &Report<'_>, jacobians: &Jacobians) -> Opt
                     } else {
                         "$\\omega_i = J^{0}_i \\dot{\\Theta}$"
                     }
-                );
-                for line in report_legend(report, notation) {
-                    let _ = writeln!(out, "- {line}");
-                }
+                )?;
+                write_markdown_legend(out, &report_legend(report, notation))?;
             } else {
                 let what = match report.frame {
                     Frame::Link => {
@@ -112,12 +98,12 @@ pub fn render(format: Format, report: &Report<'_>, jacobians: &Jacobians) -> Opt
                         "The non-zero entries of the angular Jacobians $J^{0}_i$, $\\omega_i = J^{0}_i \\dot{\\Theta}$"
                     }
                 };
-                out +=
-                    &super::latex::align(report, &body, what, || report_legend(report, notation));
+                out.write_str(&super::latex::align(report, &body, what, || {
+                    report_legend(report, notation)
+                }))?;
             }
         }
-        Format::Json => return None,
+        Format::Json => return Ok(false),
     }
-    let _ = notation == Notation::Unicode;
-    Some(out)
+    Ok(true)
 }

@@ -6,6 +6,7 @@ mod json;
 mod latex;
 mod nested;
 mod ops;
+mod preset;
 mod steps;
 mod text;
 
@@ -22,6 +23,7 @@ use crate::mechanism::Mechanism;
 pub use jacobian::Jacobians;
 pub use json::{SCHEMA_VERSION, ops_json};
 pub use ops::{OpsReport, render_text as ops_text};
+pub use preset::Preset;
 pub use steps::paper_notes;
 pub use text::{legend, omega_label, symbol_name, written_angle};
 
