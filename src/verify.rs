@@ -1,6 +1,6 @@
 //! `dhomega verify`: prove the three routes equal in normal form, and check ω against the full 4×4 transforms.
 
-use std::fmt::Write;
+use std::fmt::{self, Write};
 
 use crate::algebra::{Notation, Poly};
 use crate::derive::{self, DeriveError, Vec3};
@@ -155,24 +155,30 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 /// The report `dhomega verify` prints: one line per link and a verdict.
 pub fn render(mech: &Mechanism, v: &Verification) -> String {
     let mut out = String::new();
+    write_report(&mut out, mech, v).expect("writing into a String does not fail");
+    out
+}
+
+/// [`render`] into any writer.
+pub fn write_report(out: &mut impl Write, mech: &Mechanism, v: &Verification) -> fmt::Result {
     let o = &v.options;
-    let _ = writeln!(
+    writeln!(
         out,
         "{}: {} DH, {} links",
         mech.name().unwrap_or("mechanism"),
         mech.convention().name(),
         mech.len()
-    );
-    let _ = writeln!(
+    )?;
+    writeln!(
         out,
         "symbolic: dependences (20), (13) and (1)+(2) compared in normal form; base frame by (6) against T₁,ᵢ·ωᵢᵢ"
-    );
-    let _ = writeln!(
+    )?;
+    writeln!(
         out,
         "numeric:  {} random configurations (seed {}) against the full 4×4 transforms, tolerance {:e}",
         o.samples, o.seed, o.tolerance
-    );
-    out.push('\n');
+    )?;
+    out.write_char('\n')?;
     for l in &v.links {
         let label = omega_label(l.link, Frame::Link, Notation::Unicode);
         let symbolic = match &l.symbolic_mismatch {
@@ -189,36 +195,36 @@ pub fn render(mech: &Mechanism, v: &Verification) -> String {
         } else {
             "numeric MISMATCH"
         };
-        let _ = writeln!(
+        writeln!(
             out,
             "link {}: {label} {symbolic}; {numeric} (max error {:.1e}, base {:.1e})",
             l.link, l.numeric_error, l.base_error
-        );
+        )?;
     }
-    out.push('\n');
+    out.write_char('\n')?;
     match v.links.iter().find(|l| !l.passed(o.tolerance)) {
         None if o.samples == 0 => {
-            let _ = writeln!(
+            writeln!(
                 out,
                 "verdict: FAILED, no random configuration was checked numerically (0 samples)"
-            );
+            )?;
         }
         None => {
-            let _ = writeln!(
+            writeln!(
                 out,
                 "verdict: ok, all {} links agree symbolically and numerically",
                 v.links.len()
-            );
+            )?;
         }
         Some(l) => {
-            let _ = writeln!(
+            writeln!(
                 out,
                 "verdict: FAILED, first disagreement at link {}",
                 l.link
-            );
+            )?;
         }
     }
-    out
+    Ok(())
 }
 
 #[cfg(test)]

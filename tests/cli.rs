@@ -868,3 +868,23 @@ fn an_interrupted_write_leaves_no_temporary_file_behind() {
         assert_eq!(names_in(&out_dir), Vec::<String>::new(), "{signal}");
     }
 }
+
+#[test]
+fn the_nested_ascii_header_of_a_modified_table_is_ascii_throughout() {
+    // Its header was once made by replacing ω_ii in the Unicode text, which also mangled the
+    // formula after "by" into "omega_i = omega_ii^T = ω_{i−1,i−1}^T R_i + [0 0 Θ̇_i]".
+    let out = dhomega(&[
+        "derive",
+        "franka-panda",
+        "--form",
+        "nested",
+        "--format",
+        "ascii",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let stdout = text(&out.stdout);
+    assert_eq!(
+        stdout.lines().next().unwrap(),
+        "Franka Emika Panda: omega_i = omega_ii of link i in its own frame, nested form (modified DH, 7 links, by omega_i^T = omega_(i-1)^T R_i + [0 0 dtheta_i]; 22 multiplications, 15 additions)"
+    );
+}

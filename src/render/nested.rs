@@ -1,7 +1,8 @@
 //! `--form nested`: the straight-line program of dependence (20), one named quantity a line.
 
-use std::fmt::Write;
+use std::fmt::{self, Write};
 
+use super::preset::{write_legend, write_markdown_legend};
 use super::text::{derivation, legend, omega_label};
 use super::{Frame, Report};
 use crate::algebra::{Atom, FactorView, Notation, Symbols, Syntax, subscript, write_factor};
@@ -111,6 +112,20 @@ pub fn render(
     notation: Notation,
     markdown: bool,
 ) -> String {
+    let mut out = String::new();
+    write(&mut out, report, program, notation, markdown)
+        .expect("writing into a String does not fail");
+    out
+}
+
+/// [`render`] into any writer.
+pub fn write(
+    out: &mut impl Write,
+    report: &Report<'_>,
+    program: &Program,
+    notation: Notation,
+    markdown: bool,
+) -> fmt::Result {
     let mech = report.mechanism;
     let syntax = notation.syntax();
     let (mut muls, mut adds) = (0u64, 0u64);
@@ -147,52 +162,52 @@ pub fn render(
         }
     }
     let name = mech.name().unwrap_or("mechanism");
+    let what = match syntax {
+        Syntax::Ascii => "omega_i = omega_ii",
+        _ => "ω_ii",
+    };
     let header = format!(
-        "{name}: ω_ii of link i in its own frame, nested form ({} DH, {} links, {}; {muls} multiplications, {adds} additions)",
+        "{name}: {what} of link i in its own frame, nested form ({} DH, {} links, {}; {muls} multiplications, {adds} additions)",
         mech.convention().name(),
         mech.len(),
-        derivation(report, Syntax::Unicode),
+        derivation(
+            report,
+            match syntax {
+                Syntax::Ascii => Syntax::Ascii,
+                _ => Syntax::Unicode,
+            }
+        ),
     );
-    let mut out = String::new();
     match syntax {
         Syntax::Latex => {
             let body = lines.join(" \\\\\n");
             if markdown {
-                let _ = writeln!(
+                writeln!(
                     out,
                     "# {}\n\nNested form of $\\omega_{{i,i}}$: {muls} multiplications, {adds} additions.\n",
                     crate::escape::markdown(name)
-                );
-                let _ = writeln!(
+                )?;
+                writeln!(
                     out,
                     "$$\n\\begin{{aligned}}\n{body}\n\\end{{aligned}}\n$$\n\nwhere\n"
-                );
-                for line in legend(mech, notation) {
-                    let _ = writeln!(out, "- {line}");
-                }
+                )?;
+                write_markdown_legend(out, &legend(mech, notation))
             } else {
                 let what = format!(
                     "The nested form of $\\omega_{{i,i}}$, the angular velocity of link $i$ in its own frame: {muls} multiplications, {adds} additions"
                 );
-                out += &super::latex::align(report, &body, &what, || legend(mech, notation));
+                out.write_str(&super::latex::align(report, &body, &what, || {
+                    legend(mech, notation)
+                }))
             }
         }
         _ => {
-            let header = if syntax == Syntax::Ascii {
-                header.replace("ω_ii", "omega_i = omega_ii")
-            } else {
-                header
-            };
-            let _ = writeln!(out, "{header}\n");
+            writeln!(out, "{header}\n")?;
             for line in lines {
-                let _ = writeln!(out, "{line}");
+                writeln!(out, "{line}")?;
             }
-            out.push('\n');
-            for (n, line) in legend(mech, notation).iter().enumerate() {
-                let lead = if n == 0 { "where " } else { "      " };
-                let _ = writeln!(out, "{lead}{line}");
-            }
+            out.write_char('\n')?;
+            write_legend(out, &legend(mech, notation))
         }
     }
-    out
 }

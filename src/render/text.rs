@@ -15,20 +15,7 @@ pub fn omega_label(i: usize, frame: Frame, notation: Notation) -> String {
 
 /// [`omega_label`] of either vector: `ε₃₃`, `epsilon_3`, `\varepsilon_{3,3}` for accelerations.
 pub fn vector_label(vector: Vector, i: usize, frame: Frame, notation: Notation) -> String {
-    let sub = subscript(i as u32);
-    let (unicode, ascii, latex) = match vector {
-        Vector::AngularVelocity => ("ω", "omega", "\\omega"),
-        Vector::AngularAcceleration => ("ε", "epsilon", "\\varepsilon"),
-    };
-    match (frame, notation.syntax()) {
-        (Frame::Link, Syntax::Ascii) => format!("{ascii}_{i}"),
-        (Frame::Link, Syntax::Unicode) if i < 10 => format!("{unicode}{sub}{sub}"),
-        (Frame::Link, Syntax::Unicode) => format!("{unicode}{sub},{sub}"),
-        (Frame::Link, Syntax::Latex) => format!("{latex}_{{{i},{i}}}"),
-        (Frame::Base, Syntax::Ascii) => format!("{ascii}0_{i}"),
-        (Frame::Base, Syntax::Unicode) => format!("{unicode}{sub}"),
-        (Frame::Base, Syntax::Latex) => format!("{latex}_{{{i}}}"),
-    }
+    super::Preset::new(notation).vector(vector, i, frame)
 }
 
 /// An angle written in LaTeX math: `-90^{\circ}`, `3\pi/4`, `0.5\,\mathrm{rad}`, `\beta`.
