@@ -1,6 +1,6 @@
 //! LaTeX (amsmath) and Markdown renderers: equations in the paper's notation, the DH table, standalone documents.
 
-use std::fmt::Write;
+use std::fmt::{self, Write};
 
 use super::text::{derivation, legend, omega_label, report_legend, symbol_name, written_angle};
 use super::{Frame, Report, Shown};
@@ -74,20 +74,16 @@ pub fn broken_terms(
     broken(label, &term_strings(shown, notation, symbols))
 }
 
-/// The equations of one link: a row vector when short, else one component per line.
-fn link_equations(
-    report: &Report<'_>,
-    i: usize,
-    omega: &[Shown<'_>; 3],
-    notation: Notation,
-) -> String {
+/// The aligned lines of one link: a row vector when short, else one component per line.
+/// LaTeX sets them in an `align*`, Markdown in an `aligned` block.
+fn link_lines(report: &Report<'_>, i: usize, omega: &[Shown<'_>; 3], notation: Notation) -> String {
     let symbols = report.mechanism.symbols();
     let label = report.label(i, notation);
     let total: usize = omega.iter().map(Shown::len).sum();
     if total <= ROW_FORM_TERMS {
         let comps: Vec<String> = omega.iter().map(|p| p.text(notation, symbols)).collect();
         return format!(
-            "\\begin{{align*}}\n{label}^{{T}} &= \\begin{{bmatrix}} {} \\end{{bmatrix}}\n\\end{{align*}}\n",
+            "{label}^{{T}} &= \\begin{{bmatrix}} {} \\end{{bmatrix}}",
             comps.join(" & ")
         );
     }
@@ -96,9 +92,19 @@ fn link_equations(
         let comp_label = format!("({label})_{{{}}}", AXES[c]);
         lines.extend(broken(&comp_label, &term_strings(p, notation, symbols)));
     }
+    lines.join(" \\\\\n")
+}
+
+/// The equations of one link in an `align*`.
+fn link_equations(
+    report: &Report<'_>,
+    i: usize,
+    omega: &[Shown<'_>; 3],
+    notation: Notation,
+) -> String {
     format!(
         "\\begin{{align*}}\n{}\n\\end{{align*}}\n",
-        lines.join(" \\\\\n")
+        link_lines(report, i, omega, notation)
     )
 }
 
@@ -214,39 +220,52 @@ const PREAMBLE: &str = "\\documentclass[11pt]{article}\n\\usepackage[margin=2cm]
 
 /// A complete LaTeX document around `body`: title, intro, the DH table, body, legend.
 fn document(mech: &Mechanism, legend: Vec<String>, intro: &str, body: &str) -> String {
-    let mut out = String::from(PREAMBLE);
-    let _ = writeln!(
+    let mut out = String::new();
+    write_document(&mut out, mech, &legend, intro, body)
+        .expect("writing into a String does not fail");
+    out
+}
+
+/// [`document`] into any writer.
+fn write_document(
+    out: &mut impl Write,
+    mech: &Mechanism,
+    legend: &[String],
+    intro: &str,
+    body: &str,
+) -> fmt::Result {
+    out.write_str(PREAMBLE)?;
+    writeln!(
         out,
         "\\begin{{document}}\n\\section*{{{}}}\n",
         escape(&title(mech))
-    );
-    let _ = writeln!(out, "{intro}\n");
+    )?;
+    writeln!(out, "{intro}\n")?;
     let (head, rows) = dh_cells(mech, Notation::Latex);
-    out += "\\begin{center}\n\\begin{tabular}{cl";
-    out += &"c".repeat(head.len() - 2);
-    out += "}\n";
+    out.write_str("\\begin{center}\n\\begin{tabular}{cl")?;
+    out.write_str(&"c".repeat(head.len() - 2))?;
+    out.write_str("}\n")?;
     let math_head: Vec<String> = head
         .iter()
         .enumerate()
         .map(|(k, h)| if k == 1 { h.clone() } else { format!("${h}$") })
         .collect();
-    let _ = writeln!(out, "{} \\\\ \\hline", math_head.join(" & "));
+    writeln!(out, "{} \\\\ \\hline", math_head.join(" & "))?;
     for row in rows {
         let cells: Vec<String> = row
             .iter()
             .enumerate()
             .map(|(k, c)| if k == 1 { c.clone() } else { format!("${c}$") })
             .collect();
-        let _ = writeln!(out, "{} \\\\", cells.join(" & "));
+        writeln!(out, "{} \\\\", cells.join(" & "))?;
     }
-    out += "\\end{tabular}\n\\end{center}\n\n";
-    out += body;
-    out += "\n\\noindent where\n\\begin{itemize}\n";
+    out.write_str("\\end{tabular}\n\\end{center}\n\n")?;
+    out.write_str(body)?;
+    out.write_str("\n\\noindent where\n\\begin{itemize}\n")?;
     for line in legend {
-        let _ = writeln!(out, "\\item {line}");
+        writeln!(out, "\\item {line}")?;
     }
-    out += "\\end{itemize}\n\\end{document}\n";
-    out
+    out.write_str("\\end{itemize}\n\\end{document}\n")
 }
 
 /// The LaTeX of the Jacobian, energy and nested forms: `lines` (already joined) in an
@@ -342,69 +361,73 @@ pub fn steps(
     let standard = mech.convention() == Convention::Standard;
     let block = if standard { "B" } else { "R" };
     let mut body = String::new();
-    for step in steps {
-        let i = step.link;
-        let alpha = written_angle(&mech.link(i).alpha, mech.angle_unit(), Notation::Latex);
-        let prev = if i == 1 {
-            "\\omega_{0,0}".to_owned()
-        } else {
-            omega_label(i - 1, Frame::Link, Notation::Latex)
-        };
-        let this = omega_label(i, Frame::Link, Notation::Latex);
-        let b = bmatrix(&step.block, notation, symbols);
-        let rate = if notation.is_q() {
-            format!("\\dot{{q}}_{{{i}}}")
-        } else {
-            format!("\\dot{{\\Theta}}_{{{i}}}")
-        };
-        let row_label = if standard {
-            format!("({prev} + \\omega_{{{i},{}}})", i - 1)
-        } else {
-            prev.clone()
-        };
-        let short = |v: &[Poly; 3]| v.iter().map(Poly::len).sum::<usize>() <= ROW_FORM_TERMS;
-        let mut lines = vec![format!("{block}_{{{i}}} &= {b}")];
-        lines.extend(vector_lines(&row_label, &step.row, notation, symbols));
-        let product = if standard {
-            format!("{row_label}^{{T}} {block}_{{{i}}}")
-        } else {
-            format!(
-                "{row_label}^{{T}} {block}_{{{i}}} + \\begin{{bmatrix}} 0 & 0 & {rate} \\end{{bmatrix}}"
-            )
-        };
-        if short(&step.omega) {
-            let result = row_bmatrix(&step.omega, notation, symbols);
-            lines.push(format!("{this}^{{T}} &= {product} = {result}"));
-        } else {
-            lines.push(format!("{this}^{{T}} &= {product}"));
-            lines.extend(vector_lines(&this, &step.omega, notation, symbols));
-        }
-        if markdown {
-            let _ = writeln!(body, "### i = {i}, $\\alpha_{{{i}}} = {alpha}$\n");
-            let _ = writeln!(
-                body,
-                "$$\n\\begin{{aligned}}\n{}\n\\end{{aligned}}\n$$\n",
-                lines.join(" \\\\\n")
-            );
-        } else {
-            let _ = writeln!(
-                body,
-                "\\paragraph{{$i = {i}$, $\\alpha_{{{i}}} = {alpha}$.}}"
-            );
-            let _ = writeln!(
-                body,
-                "\\begin{{align*}}\n{}\n\\end{{align*}}",
-                lines.join(" \\\\\n")
-            );
-        }
-        if let Some(note) = super::steps::paper_notes_latex(mech, i) {
-            if markdown {
-                let _ = writeln!(body, "> {note}\n");
+    let write_steps = |body: &mut String| -> fmt::Result {
+        for step in steps {
+            let i = step.link;
+            let alpha = written_angle(&mech.link(i).alpha, mech.angle_unit(), Notation::Latex);
+            let prev = if i == 1 {
+                "\\omega_{0,0}".to_owned()
             } else {
-                let _ = writeln!(body, "\\noindent\\emph{{{note}}}\n");
+                omega_label(i - 1, Frame::Link, Notation::Latex)
+            };
+            let this = omega_label(i, Frame::Link, Notation::Latex);
+            let b = bmatrix(&step.block, notation, symbols);
+            let rate = if notation.is_q() {
+                format!("\\dot{{q}}_{{{i}}}")
+            } else {
+                format!("\\dot{{\\Theta}}_{{{i}}}")
+            };
+            let row_label = if standard {
+                format!("({prev} + \\omega_{{{i},{}}})", i - 1)
+            } else {
+                prev.clone()
+            };
+            let short = |v: &[Poly; 3]| v.iter().map(Poly::len).sum::<usize>() <= ROW_FORM_TERMS;
+            let mut lines = vec![format!("{block}_{{{i}}} &= {b}")];
+            lines.extend(vector_lines(&row_label, &step.row, notation, symbols));
+            let product = if standard {
+                format!("{row_label}^{{T}} {block}_{{{i}}}")
+            } else {
+                format!(
+                    "{row_label}^{{T}} {block}_{{{i}}} + \\begin{{bmatrix}} 0 & 0 & {rate} \\end{{bmatrix}}"
+                )
+            };
+            if short(&step.omega) {
+                let result = row_bmatrix(&step.omega, notation, symbols);
+                lines.push(format!("{this}^{{T}} &= {product} = {result}"));
+            } else {
+                lines.push(format!("{this}^{{T}} &= {product}"));
+                lines.extend(vector_lines(&this, &step.omega, notation, symbols));
+            }
+            if markdown {
+                writeln!(body, "### i = {i}, $\\alpha_{{{i}}} = {alpha}$\n")?;
+                writeln!(
+                    body,
+                    "$$\n\\begin{{aligned}}\n{}\n\\end{{aligned}}\n$$\n",
+                    lines.join(" \\\\\n")
+                )?;
+            } else {
+                writeln!(
+                    body,
+                    "\\paragraph{{$i = {i}$, $\\alpha_{{{i}}} = {alpha}$.}}"
+                )?;
+                writeln!(
+                    body,
+                    "\\begin{{align*}}\n{}\n\\end{{align*}}",
+                    lines.join(" \\\\\n")
+                )?;
+            }
+            if let Some(note) = super::steps::paper_notes_latex(mech, i) {
+                if markdown {
+                    writeln!(body, "> {note}\n")?;
+                } else {
+                    writeln!(body, "\\noindent\\emph{{{note}}}\n")?;
+                }
             }
         }
-    }
+        Ok(())
+    };
+    write_steps(&mut body).expect("writing into a String does not fail");
     let intro = format!(
         "The recursion of {} link by link, as Section 4 of Stepniewski (2001) shows it.",
         if standard {
@@ -430,12 +453,24 @@ pub fn steps(
 
 /// `--format markdown`: the DH table and every ω_ii with `$…$` math, for GitHub and Jupyter.
 pub fn markdown(report: &Report<'_>, notation: Notation) -> String {
+    let mut out = String::new();
+    write_markdown(&mut out, report, notation).expect("writing into a String does not fail");
+    out
+}
+
+/// [`markdown`] into any writer.
+pub fn write_markdown(
+    out: &mut impl Write,
+    report: &Report<'_>,
+    notation: Notation,
+) -> fmt::Result {
     let mech = report.mechanism;
-    let mut out = format!(
+    write!(
+        out,
         "# {}\n\n{}\n\n",
         crate::escape::markdown(&title(mech)),
         intro(report)
-    );
+    )?;
     let (head, rows) = dh_cells(mech, Notation::Latex);
     let cell = |k: usize, c: &str| {
         if k == 1 {
@@ -444,7 +479,7 @@ pub fn markdown(report: &Report<'_>, notation: Notation) -> String {
             format!("${c}$")
         }
     };
-    let _ = writeln!(
+    writeln!(
         out,
         "| {} |",
         head.iter()
@@ -452,10 +487,10 @@ pub fn markdown(report: &Report<'_>, notation: Notation) -> String {
             .map(|(k, h)| cell(k, h))
             .collect::<Vec<_>>()
             .join(" | ")
-    );
-    let _ = writeln!(out, "|{}|", vec!["---"; head.len()].join("|"));
+    )?;
+    writeln!(out, "|{}|", vec!["---"; head.len()].join("|"))?;
     for row in rows {
-        let _ = writeln!(
+        writeln!(
             out,
             "| {} |",
             row.iter()
@@ -463,24 +498,16 @@ pub fn markdown(report: &Report<'_>, notation: Notation) -> String {
                 .map(|(k, c)| cell(k, c))
                 .collect::<Vec<_>>()
                 .join(" | ")
-        );
+        )?;
     }
-    out.push('\n');
+    out.write_char('\n')?;
     for (i, omega) in report.shown() {
-        let eq = link_equations(report, i, &omega, notation);
-        let inner = eq
-            .trim_end()
-            .trim_start_matches("\\begin{align*}\n")
-            .trim_end_matches("\\end{align*}")
-            .trim_end();
-        let _ = writeln!(
+        let inner = link_lines(report, i, &omega, notation);
+        writeln!(
             out,
             "$$\n\\begin{{aligned}}\n{inner}\n\\end{{aligned}}\n$$\n"
-        );
+        )?;
     }
-    out += "where\n\n";
-    for line in report_legend(report, notation) {
-        let _ = writeln!(out, "- {line}");
-    }
-    out
+    out.write_str("where\n\n")?;
+    super::preset::write_markdown_legend(out, &report_legend(report, notation))
 }

@@ -1,6 +1,6 @@
 //! `derive --steps`: the recursion link by link as Section 4 of the paper shows it, for teaching.
 
-use std::fmt::Write;
+use std::fmt::{self, Write};
 
 use super::Frame;
 use super::text::{omega_label, written_angle};
@@ -121,8 +121,14 @@ fn paper_note_kind(mech: &Mechanism, link: usize) -> Option<usize> {
 
 pub fn render(mech: &Mechanism, steps: &[Step], n: Notation) -> String {
     let mut out = String::new();
+    write(&mut out, mech, steps, n).expect("writing into a String does not fail");
+    out
+}
+
+/// [`render`] into any writer.
+pub fn write(out: &mut impl Write, mech: &Mechanism, steps: &[Step], n: Notation) -> fmt::Result {
     let standard = mech.convention() == Convention::Standard;
-    let _ = writeln!(
+    writeln!(
         out,
         "{}: ω_ii step by step ({} DH, {})",
         mech.name().unwrap_or("mechanism"),
@@ -132,7 +138,7 @@ pub fn render(mech: &Mechanism, steps: &[Step], n: Notation) -> String {
         } else {
             "ω_iiᵀ = ω_{i−1,i−1}ᵀ · R_i + [0 0 Θ̇_i], R_i = Rx(α_{i−1}) Rz(θ_i); αᵢ below is the twist in row i, Craig's α_{i−1}"
         }
-    );
+    )?;
     for step in steps {
         let i = step.link;
         let sub = subscript(i as u32);
@@ -148,8 +154,8 @@ pub fn render(mech: &Mechanism, steps: &[Step], n: Notation) -> String {
             _ => written_angle(&link.alpha, mech.angle_unit(), n),
         };
         let name = if standard { "B" } else { "R" };
-        out.push('\n');
-        let _ = writeln!(out, "i = {i}, α{sub} = {alpha}:");
+        out.write_char('\n')?;
+        writeln!(out, "i = {i}, α{sub} = {alpha}:")?;
         let cells: [[String; 3]; 3] =
             std::array::from_fn(|r| std::array::from_fn(|c| show(&step.block[r][c], mech, n)));
         let lines = matrix_lines(&cells);
@@ -160,7 +166,7 @@ pub fn render(mech: &Mechanism, steps: &[Step], n: Notation) -> String {
             } else {
                 " ".repeat(width(&lead))
             };
-            let _ = writeln!(out, "{prefix}{line}");
+            writeln!(out, "{prefix}{line}")?;
         }
         let row = row_vector(&step.row, mech, n);
         let result = row_vector(&step.omega, mech, n);
@@ -170,18 +176,18 @@ pub fn render(mech: &Mechanism, steps: &[Step], n: Notation) -> String {
             } else {
                 format!("ω{sub},{}", subscript(i as u32 - 1))
             };
-            let _ = writeln!(out, "  ({prev} + {joint_rate})ᵀ = {row}");
-            let _ = writeln!(out, "  {this}ᵀ = {row} · {name}{sub} = {result}");
+            writeln!(out, "  ({prev} + {joint_rate})ᵀ = {row}")?;
+            writeln!(out, "  {this}ᵀ = {row} · {name}{sub} = {result}")?;
         } else {
-            let _ = writeln!(out, "  {prev}ᵀ = {row}");
-            let _ = writeln!(
+            writeln!(out, "  {prev}ᵀ = {row}")?;
+            writeln!(
                 out,
                 "  {this}ᵀ = {row} · {name}{sub} + [0  0  Θ̇{sub}] = {result}"
-            );
+            )?;
         }
         for note in paper_notes(mech, i) {
-            let _ = writeln!(out, "  {note}");
+            writeln!(out, "  {note}")?;
         }
     }
-    out
+    Ok(())
 }
