@@ -41,7 +41,7 @@ fn closed_form_symbolic(bencher: divan::Bencher<'_, '_>, n: usize) {
 #[divan::bench(args = [10, 1_000, 100_000], sample_count = 10)]
 fn nested_form(bencher: divan::Bencher<'_, '_>, n: usize) {
     let mech = chain(n, false);
-    bencher.bench(|| derive::nested(&mech, n).unwrap().statements.len());
+    bencher.bench(|| derive::nested(&mech, n).unwrap().statements().len());
 }
 
 #[divan::bench(args = [Format::Text, Format::Json], sample_count = 10)]

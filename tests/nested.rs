@@ -13,7 +13,7 @@ fn check_expands_to_closed_form(mech: &Mechanism, label: &str) {
     let closed = derive::omegas(mech, mech.len(), DEFAULT_MAX_TERMS).unwrap();
     assert_eq!(program.expand().unwrap(), closed, "{label}");
     assert!(
-        program.statements.len() <= 5 * mech.len(),
+        program.statements().len() <= 5 * mech.len(),
         "{label}: not linear"
     );
 }

@@ -403,7 +403,7 @@ fn count(e: &Expr) -> (u64, u64) {
 }
 
 fn statement_local(program: &Program, k: usize, mech: &Mechanism) -> String {
-    let s = &program.statements[k];
+    let s = &program.statements()[k];
     let letter = match s.role {
         Role::Input if mech.convention() == Convention::Modified => "p",
         Role::Input => "v",
@@ -466,7 +466,7 @@ fn build<'m>(
                 Operand::Trig(t, a) => b.trig(t, a),
                 Operand::Var(k) => Ref::Let(k),
             };
-            for (k, s) in program.statements.iter().enumerate() {
+            for (k, s) in program.statements().iter().enumerate() {
                 let mut terms = Vec::new();
                 for p in &s.sum {
                     let mut coef = if p.negative { -1.0 } else { 1.0 };
@@ -496,7 +496,7 @@ fn build<'m>(
             };
             let mut outputs = Vec::new();
             for i in links.clone() {
-                let w = program.omegas[i - 1];
+                let w = program.omegas()[i - 1];
                 let built = [
                     value(&mut b, &w[0]),
                     value(&mut b, &w[1]),

@@ -358,7 +358,7 @@ pub fn derive_output<'m>(
         }
         Form::Nested => {
             let program = derive::nested(mech, upto).map_err(|e| Error::Derive(e.into()))?;
-            let size = Size::Statements(program.statements.len());
+            let size = Size::Statements(program.statements().len());
             let text = render::render_nested(
                 options.format,
                 &report(Vec::new(), links, Vector::AngularVelocity),

@@ -53,10 +53,27 @@ pub struct Statement {
 }
 
 /// The whole program, with each link's ω_ii as three (possibly zero) signed values.
+///
+/// Invariant: statement j reads only statements k < j, and the values read only existing
+/// statements. It holds by construction: the fields are private, and [`nested`], the only
+/// constructor, refers to a statement by its index only after pushing it. So every
+/// consumer (evaluation, expansion, printing, code) can run the statements in order.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Program {
-    pub statements: Vec<Statement>,
-    pub omegas: Vec<[Value; 3]>,
+    statements: Vec<Statement>,
+    omegas: Vec<[Value; 3]>,
+}
+
+impl Program {
+    /// The statements, in an order in which each reads only earlier ones.
+    pub fn statements(&self) -> &[Statement] {
+        &self.statements
+    }
+
+    /// Each link's ω_ii as three signed values (`None` is a structural zero).
+    pub fn omegas(&self) -> &[[Value; 3]] {
+        &self.omegas
+    }
 }
 
 /// A factor of a block entry: zero, ±1, or an operand.

@@ -16,7 +16,7 @@ pub fn statement_name(
     convention: Convention,
     syntax: Syntax,
 ) -> String {
-    let s = &program.statements[k];
+    let s = &program.statements()[k];
     let letter = match s.role {
         Role::Input if convention == Convention::Modified => "p",
         Role::Input => "v",
@@ -88,7 +88,7 @@ pub fn sum(k: usize, program: &Program, mech: &Mechanism, notation: Notation) ->
         " "
     };
     let mut out = String::new();
-    for (n, p) in program.statements[k].sum.iter().enumerate() {
+    for (n, p) in program.statements()[k].sum.iter().enumerate() {
         let m = minus(notation);
         match (n, p.negative) {
             (0, true) => out += m,
@@ -129,15 +129,15 @@ pub fn write(
     let mech = report.mechanism;
     let syntax = notation.syntax();
     let (mut muls, mut adds) = (0u64, 0u64);
-    for s in &program.statements {
+    for s in program.statements() {
         muls += s.sum.iter().filter(|p| p.b.is_some()).count() as u64;
         adds += s.sum.len().saturating_sub(1) as u64;
     }
     let mut lines: Vec<String> = Vec::new();
     let mut next = 0;
-    for (i, omega) in program.omegas.iter().enumerate() {
+    for (i, omega) in program.omegas().iter().enumerate() {
         let link = i + 1;
-        while next < program.statements.len() && program.statements[next].link == link {
+        while next < program.statements().len() && program.statements()[next].link == link {
             let name = statement_name(program, next, mech.convention(), syntax);
             let rhs = sum(next, program, mech, notation);
             lines.push(match syntax {
