@@ -162,3 +162,62 @@ fn standalone_jacobian_energy_and_nested_documents_compile() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn angle_strings_are_spelled_from_their_grammar_in_every_notation() {
+    // Patching the text once turned "π/2" into "\\pi  /2" and "2 π" into "2 \\pi", which
+    // LaTeX reads as a line break.
+    let mech = common::load_str(
+        "[[link]]\nalpha = \"3*pi/4\"\ntheta = \"90deg\"\n[[link]]\nalpha = \"-90 deg\"\ntheta = \"0.5rad\"\n[[link]]\nalpha = \"2 π\"\ntheta = \"-pi\"\n[[link]]\njoint = \"prismatic\"\nalpha = \"π/2\"\ntheta = \"1.5\"\n",
+    );
+    let show = |format| {
+        command::derive(
+            &mech,
+            &DeriveOptions {
+                format,
+                ..DeriveOptions::default()
+            },
+        )
+        .unwrap()
+    };
+    let markdown = show(Format::Markdown);
+    for cell in [
+        "$3\\pi /4$",
+        "$-90^{\\circ}$",
+        "$2\\pi$",
+        "$\\pi /2$",
+        "$q_{3} - \\pi$",
+    ] {
+        assert!(markdown.contains(cell), "{cell} missing:\n{markdown}");
+    }
+    assert!(!markdown.contains("\\\\pi"), "{markdown}");
+    let text = show(Format::Text);
+    for spelled in ["q₁ + 90°", "α₁ = 3π/4", "q₂ + 0.5 rad"] {
+        assert!(text.contains(spelled), "{spelled} missing:\n{text}");
+    }
+    let ascii = show(Format::Ascii);
+    for spelled in ["q1 + 90 deg", "alpha1 = 3*pi/4", "q2 + 0.5 rad"] {
+        assert!(ascii.contains(spelled), "{spelled} missing:\n{ascii}");
+    }
+    // The standalone document compiles (it did not while "π/2" became "\\pi  /2").
+    if common::consumer(
+        "pdflatex",
+        "texlive-latex-base",
+        "angle_strings_are_spelled_from_their_grammar_in_every_notation",
+    ) {
+        let dir = tempfile::tempdir().unwrap();
+        let source = command::derive(
+            &mech,
+            &DeriveOptions {
+                format: Format::Latex,
+                style: Style {
+                    standalone: true,
+                    ..Style::default()
+                },
+                ..DeriveOptions::default()
+            },
+        )
+        .unwrap();
+        pdflatex(dir.path(), "angles", &source);
+    }
+}

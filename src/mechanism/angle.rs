@@ -355,10 +355,110 @@ pub fn parse_angle(text: &str, default_unit: AngleUnit) -> Result<AngleValue, An
     .map_err(|k| at(body_start, k))
 }
 
+/// How an angle string is spelled, so that a printer can show it as the file wrote it in any
+/// notation (`-pi/2` as `−π/2`, `-\pi /2` or `-pi/2`) without patching the text.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Spelling {
+    /// A number as written, and the unit the string names, if it names one.
+    Number {
+        negative: bool,
+        digits: String,
+        unit: Option<AngleUnit>,
+    },
+    /// `[k[*]]pi[/m]`, with k and m as written.
+    Pi {
+        negative: bool,
+        coef: Option<String>,
+        den: Option<String>,
+    },
+    /// A symbol's name.
+    Symbol(String),
+}
+
+/// The spelling of an angle string, read by the same grammar as [`parse_angle`]: `None` for
+/// a string that is not an angle (the loader refuses those).
+pub fn spell_angle(text: &str) -> Option<Spelling> {
+    let digits_of = |i: &str| -> Option<(String, usize)> {
+        let (rest, _) = number(i).ok()?;
+        Some((i[..i.len() - rest.len()].to_owned(), i.len() - rest.len()))
+    };
+    let i = ws(text);
+    let (i, negative) = match one_of::<&str, &str, nom::error::Error<&str>>("+-−").parse(i) {
+        Ok((rest, c)) => (ws(rest), c != '+'),
+        Err(_) => (i, false),
+    };
+    if let Ok((rest, name)) = identifier(i)
+        && pi(i).map(|(r, _)| r.len() != rest.len()).unwrap_or(true)
+    {
+        return Some(Spelling::Symbol(name.to_owned()));
+    }
+    let (coef, after_coef) = match digits_of(i) {
+        Some((digits, used)) => (Some(digits), &i[used..]),
+        None => (None, i),
+    };
+    let after_star = {
+        let r = ws(after_coef);
+        r.strip_prefix('*').map(ws).unwrap_or(r)
+    };
+    if let Ok((rest, _)) = pi(after_star) {
+        let rest = ws(rest);
+        let den = rest
+            .strip_prefix('/')
+            .and_then(|r| digits_of(ws(r)))
+            .map(|(d, _)| d);
+        return Some(Spelling::Pi {
+            negative,
+            coef,
+            den,
+        });
+    }
+    let unit = match unit(ws(after_coef)) {
+        Ok((_, Unit::Degree)) => Some(AngleUnit::Degree),
+        Ok((_, Unit::Radian)) => Some(AngleUnit::Radian),
+        Err(_) => None,
+    };
+    Some(Spelling::Number {
+        negative,
+        digits: coef?,
+        unit,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use AngleValue::*;
+
+    #[test]
+    fn every_angle_form_has_a_spelling() {
+        let number = |negative, digits: &str, unit| Spelling::Number {
+            negative,
+            digits: digits.to_owned(),
+            unit,
+        };
+        assert_eq!(
+            spell_angle("90deg"),
+            Some(number(false, "90", Some(AngleUnit::Degree)))
+        );
+        assert_eq!(
+            spell_angle(" -90 deg"),
+            Some(number(true, "90", Some(AngleUnit::Degree)))
+        );
+        assert_eq!(
+            spell_angle("0.5rad"),
+            Some(number(false, "0.5", Some(AngleUnit::Radian)))
+        );
+        assert_eq!(spell_angle("1.5"), Some(number(false, "1.5", None)));
+        let pi = |negative, coef: Option<&str>, den: Option<&str>| Spelling::Pi {
+            negative,
+            coef: coef.map(str::to_owned),
+            den: den.map(str::to_owned),
+        };
+        assert_eq!(spell_angle("-pi/2"), Some(pi(true, None, Some("2"))));
+        assert_eq!(spell_angle("3*pi/4"), Some(pi(false, Some("3"), Some("4"))));
+        assert_eq!(spell_angle("2 π"), Some(pi(false, Some("2"), None)));
+        assert_eq!(spell_angle("beta"), Some(Spelling::Symbol("beta".into())));
+    }
 
     fn deg(s: &str) -> Result<AngleValue, AngleError> {
         parse_angle(s, AngleUnit::Degree)

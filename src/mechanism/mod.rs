@@ -7,7 +7,7 @@ mod model;
 
 pub use angle::{
     ANGLE_FORMS, AngleError, AngleErrorKind, AngleUnit, AngleValue, MAX_ANGLE_RADIANS,
-    SPECIAL_TOLERANCE, parse_angle,
+    SPECIAL_TOLERANCE, Spelling, parse_angle, spell_angle,
 };
 pub use error::{LoadError, LoadErrorKind, Place};
 pub use load::load;

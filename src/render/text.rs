@@ -18,26 +18,11 @@ pub fn vector_label(vector: Vector, i: usize, frame: Frame, notation: Notation) 
     super::Preset::new(notation).vector(vector, i, frame)
 }
 
-/// An angle written in LaTeX math: `-90^{\circ}`, `3\pi/4`, `0.5\,\mathrm{rad}`, `\beta`.
-fn latex_angle(text: &str) -> String {
-    let mut out = text
-        .replace("degrees", "°")
-        .replace("degree", "°")
-        .replace("deg", "°")
-        .replace("radians", "rad")
-        .replace("radian", "rad");
-    out = out
-        .replace('°', "^{\\circ}")
-        .replace("rad", "\\,\\mathrm{rad}");
-    out = out
-        .replace("π", "\\pi ")
-        .replace("pi", "\\pi ")
-        .replace('*', "");
-    out.trim().to_owned()
-}
-
-/// An angle as the file wrote it, with its unit made explicit.
+/// An angle as the file wrote it, in `notation`, with its unit made explicit: `−90°`, `π/2`,
+/// `-90 deg`, `3*pi/4`, `-90^{\circ}`, `3\pi /4`, `0.5\,\mathrm{rad}`, `\beta`. It is spelled
+/// from the angle's [`Spelling`](crate::mechanism::Spelling), read by the loader's own grammar.
 pub fn written_angle(angle: &Written<AngleValue>, unit: AngleUnit, notation: Notation) -> String {
+    use crate::mechanism::Spelling;
     if let AngleValue::Symbol(s) = &angle.value {
         return symbol_name(s, notation);
     }
@@ -46,18 +31,47 @@ pub fn written_angle(angle: &Written<AngleValue>, unit: AngleUnit, notation: Not
         return "0".to_owned();
     }
     let syntax = notation.syntax();
-    let text = match (bare_number, unit, syntax) {
-        (true, AngleUnit::Degree, Syntax::Unicode) => format!("{}°", angle.text),
-        (true, AngleUnit::Degree, Syntax::Ascii) => format!("{} deg", angle.text),
-        (true, AngleUnit::Degree, Syntax::Latex) => format!("{}^{{\\circ}}", angle.text),
-        (true, AngleUnit::Radian, Syntax::Latex) => format!("{}\\,\\mathrm{{rad}}", angle.text),
-        (true, AngleUnit::Radian, _) => format!("{} rad", angle.text),
-        (false, _, Syntax::Latex) => latex_angle(&angle.text),
-        (false, _, _) => angle.text.clone(),
+    let Some(spelling) = crate::mechanism::spell_angle(&angle.text) else {
+        // The loader read this text as an angle, so the grammar spells it.
+        return angle.text.clone();
     };
-    match syntax {
-        Syntax::Unicode => text.replace("pi", "π").replace('-', &MINUS.to_string()),
-        _ => text,
+    let minus = |negative: bool| match (negative, syntax) {
+        (false, _) => String::new(),
+        (true, Syntax::Unicode) => MINUS.to_string(),
+        (true, _) => "-".to_owned(),
+    };
+    match spelling {
+        Spelling::Symbol(name) => symbol_name(&name, notation),
+        Spelling::Number {
+            negative,
+            digits,
+            unit: written,
+        } => {
+            let unit_text = match (written.unwrap_or(unit), syntax) {
+                (AngleUnit::Degree, Syntax::Unicode) => "°",
+                (AngleUnit::Degree, Syntax::Ascii) => " deg",
+                (AngleUnit::Degree, Syntax::Latex) => "^{\\circ}",
+                (AngleUnit::Radian, Syntax::Latex) => "\\,\\mathrm{rad}",
+                (AngleUnit::Radian, _) => " rad",
+            };
+            format!("{}{digits}{unit_text}", minus(negative))
+        }
+        Spelling::Pi {
+            negative,
+            coef,
+            den,
+        } => {
+            let coef = coef.unwrap_or_default();
+            let pi = match (syntax, coef.is_empty(), den.is_some()) {
+                (Syntax::Unicode, ..) => "π",
+                (Syntax::Ascii, true, _) => "pi",
+                (Syntax::Ascii, false, _) => "*pi",
+                (Syntax::Latex, _, true) => "\\pi ",
+                (Syntax::Latex, _, false) => "\\pi",
+            };
+            let den = den.map(|d| format!("/{d}")).unwrap_or_default();
+            format!("{}{coef}{pi}{den}", minus(negative))
+        }
     }
 }
 
