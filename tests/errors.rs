@@ -61,6 +61,11 @@ fn huge_strings_and_deep_nesting_are_located_errors() {
             "error: `alpha` in [[link]] 1: a symbol name of 1048576 characters is too long, expected at most 64\n --> huge-string.toml:2:10\n",
         ),
         (
+            "two-megabyte-line.toml",
+            format!("[[link]]\nalpha = 0\nd = 1 {}\n", "y".repeat(2 << 20)),
+            "error: invalid TOML: ",
+        ),
+        (
             "deep-inline-tables.toml",
             format!(
                 "[[link]]\nalpha = 0\nx = {}{}\n",
@@ -87,6 +92,12 @@ fn huge_strings_and_deep_nesting_are_located_errors() {
         assert!(
             stderr.contains(&format!("--> {name}:")),
             "{name}: no location"
+        );
+        // The source line is shown as a window around the error, never whole.
+        assert!(
+            stderr.len() < 2_000,
+            "{name}: {} bytes of stderr",
+            stderr.len()
         );
     }
     std::fs::remove_dir_all(&dir).unwrap();

@@ -124,6 +124,12 @@ fn every_command_is_refused_at_its_bound_within_the_memory_ceiling() {
         bin,
         &[
             case("input past 64 MiB", "derive /dev/zero", None, 2),
+            case(
+                "65 MiB of NULs on standard input",
+                "derive -",
+                Some("\0".repeat(65 << 20)),
+                2,
+            ),
             case("ω past --max-terms", "derive -", spatial(28), 1),
             case(
                 "JSON past --max-bytes",

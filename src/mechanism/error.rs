@@ -253,6 +253,20 @@ impl LoadError {
                 "^".repeat(spanned.chars().count().max(1))
             );
         }
+        if excerpt {
+            let line = String::from_utf8_lossy(&source[line_start..line_end]);
+            let hidden = line
+                .chars()
+                .find(|c| crate::escape::is_invisible(*c) && !matches!(c, '\t' | '\r'));
+            if let Some(c) = hidden {
+                let _ = writeln!(
+                    out,
+                    "{gutter} = note: the line holds {}, shown as \\u{{{:x}}}",
+                    invisible_name(c),
+                    u32::from(c)
+                );
+            }
+        }
         if let Some(help) = self.help() {
             let _ = writeln!(out, "{gutter} = help: {help}");
         }
@@ -263,6 +277,22 @@ impl LoadError {
 /// The most characters of the message, and of the source on each side of the error, shown.
 const MAX_MESSAGE: usize = 300;
 const CONTEXT: usize = 80;
+
+/// What an invisible character is, for a reader who cannot see it.
+fn invisible_name(c: char) -> String {
+    let name = match c {
+        '\u{feff}' => "a byte-order mark",
+        '\u{200b}' => "a zero-width space",
+        '\u{200c}' => "a zero-width non-joiner",
+        '\u{200d}' => "a zero-width joiner",
+        '\u{2060}' => "a word joiner",
+        '\u{00ad}' => "a soft hyphen",
+        '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' => "a bidirectional control",
+        '\u{2028}' | '\u{2029}' => "a line separator",
+        _ => "a control character",
+    };
+    format!("{name} (U+{:04X})", u32::from(c))
+}
 
 /// Source bytes as they are shown in an excerpt (see [`LoadError::render`]).
 fn shown(bytes: &[u8]) -> String {
