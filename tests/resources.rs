@@ -1,6 +1,8 @@
 //! Every command driven at its bound, at default settings: each must end, with the exit code
 //! the bound gives, and its peak memory (the child's maximum resident set, from `wait4`) must
-//! stay under 2 GiB. README's "Resources" table states the same bounds.
+//! stay under 2 GiB. README's "Resources" table states the same bounds. Linux starts a child's
+//! count at its parent's size when it forks, so the figure is an upper bound: it never hides
+//! what a command uses.
 //!
 //! The refusals at a bound are cheap and always run. The largest inputs each command still
 //! accepts take minutes in a debug build, so they run against the binary named by
