@@ -276,6 +276,25 @@ pub fn omegas_by(
     }
 }
 
+/// `Ok` while the terms bounded so far (`bound`, of which links before `link` hold `before`)
+/// fit in `max_terms`.
+fn within_budget(
+    link: usize,
+    before: usize,
+    bound: usize,
+    max_terms: usize,
+) -> Result<(), DeriveError> {
+    if bound > max_terms {
+        return Err(DeriveError::TooManyTerms {
+            link,
+            so_far: before,
+            needed: bound - before,
+            limit: max_terms,
+        });
+    }
+    Ok(())
+}
+
 /// ε = dω/dt of every vector by symbolic time differentiation: joint accelerations Θ̈_j
 /// appear as atoms, and only the angles of revolute joints change with time.
 ///
@@ -295,14 +314,7 @@ pub fn accelerations(
                 bound = bound.saturating_add(t.factors().len() + 1);
             }
         }
-        if bound > max_terms {
-            return Err(DeriveError::TooManyTerms {
-                link: i + 1,
-                so_far: before,
-                needed: bound - before,
-                limit: max_terms,
-            });
-        }
+        within_budget(i + 1, before, bound, max_terms)?;
     }
     let rate_of = |angle: Angle| match angle {
         Angle::Theta(j) => mech.rate(j as usize),
@@ -444,14 +456,7 @@ pub fn mass_matrix(
                 bound = bound.saturating_add(prefix.saturating_mul(ij));
             }
         }
-        if bound > max_terms {
-            return Err(DeriveError::TooManyTerms {
-                link: i + 1,
-                so_far: before,
-                needed: bound - before,
-                limit: max_terms,
-            });
-        }
+        within_budget(i + 1, before, bound, max_terms)?;
     }
     let mut m = vec![vec![Poly::zero(); n]; n];
     for (jac, tensor) in jacobians.iter().zip(&tensors) {
@@ -515,14 +520,7 @@ pub fn rotational_energy(
                 .fold(0, usize::saturating_add);
             bound = bound.saturating_add(w.len().saturating_mul(iw));
         }
-        if bound > max_terms {
-            return Err(DeriveError::TooManyTerms {
-                link: i + 1,
-                so_far: before,
-                needed: bound - before,
-                limit: max_terms,
-            });
-        }
+        within_budget(i + 1, before, bound, max_terms)?;
         let iw = mat_vec(&tensor, omega)?;
         for c in 0..3 {
             total = total.add(&omega[c].mul(&iw[c])?)?;
