@@ -4,8 +4,8 @@
 use std::fmt::{self, Write};
 
 use super::latex::broken_terms;
+use super::legend::legend;
 use super::preset::{Preset, write_legend, write_markdown_legend};
-use super::text::legend;
 use super::{Format, Report, Shown};
 use crate::algebra::{Notation, Poly, Syntax, subscript};
 use crate::mechanism::{InertiaValue, Mechanism};

@@ -3,9 +3,9 @@
 use std::fmt::{self, Write};
 
 use super::latex::broken_terms;
+use super::legend::{derivation, report_legend};
 use super::preset::{Preset, write_legend, write_markdown_legend};
 use super::steps::matrix_rows;
-use super::text::{derivation, report_legend};
 use super::{Format, Frame, Report, Shown};
 use crate::algebra::{Notation, Poly};
 

@@ -2,7 +2,8 @@
 
 use std::fmt::{self, Write};
 
-use super::text::{derivation, legend, omega_label, report_legend, symbol_name, written_angle};
+use super::legend::{derivation, legend, report_legend};
+use super::spell::{omega_label, symbol_name, written_angle};
 use super::{Frame, Report, Shown};
 use crate::algebra::{Notation, Poly, Symbols, write_terms};
 use crate::derive::Step;

@@ -4,9 +4,11 @@ mod energy;
 mod jacobian;
 mod json;
 mod latex;
+mod legend;
 mod nested;
 mod ops;
 mod preset;
+mod spell;
 mod steps;
 mod text;
 
@@ -22,10 +24,11 @@ use crate::mechanism::Mechanism;
 
 pub use jacobian::Jacobians;
 pub use json::{SCHEMA_VERSION, ops_json};
+pub use legend::legend;
 pub use ops::{OpsReport, render_text as ops_text};
 pub use preset::Preset;
+pub use spell::{omega_label, symbol_name, written_angle};
 pub use steps::paper_notes;
-pub use text::{legend, omega_label, symbol_name, written_angle};
 
 /// An output format of `derive`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -263,7 +266,7 @@ pub struct Report<'a> {
 impl Report<'_> {
     /// The symbol of link i's vector: ω₃₃ or ε₃₃ (ω₃, ε₃ in the base frame).
     pub fn label(&self, i: usize, notation: Notation) -> String {
-        text::vector_label(self.vector, i, self.frame, notation)
+        spell::vector_label(self.vector, i, self.frame, notation)
     }
 
     fn selected(&self) -> impl Iterator<Item = (usize, &Vec3)> {

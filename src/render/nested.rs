@@ -2,8 +2,9 @@
 
 use std::fmt::{self, Write};
 
+use super::legend::{derivation, legend};
 use super::preset::{write_legend, write_markdown_legend};
-use super::text::{derivation, legend, omega_label};
+use super::spell::omega_label;
 use super::{Frame, Report};
 use crate::algebra::{Atom, FactorView, Notation, Symbols, Syntax, subscript, write_factor};
 use crate::derive::{Operand, Program, Role, Value};
