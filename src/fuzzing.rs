@@ -16,7 +16,7 @@ use crate::render::{Format, Frame, Style};
 /// The most links a fuzzed mechanism may have before the entry points skip it.
 pub const MAX_LINKS: usize = 12;
 /// The term budget of every fuzzed derivation.
-pub const MAX_TERMS: usize = 20_000;
+pub const MAX_TERMS: usize = 5_000;
 /// The output budget of every fuzzed derivation.
 pub const MAX_BYTES: u64 = 4 << 20;
 
