@@ -50,7 +50,7 @@ fn render_n20(bencher: divan::Bencher<'_, '_>, format: Format) {
     let options = DeriveOptions {
         format,
         style: Style {
-            compact: false,
+            folding: dhomega::render::Folding::Expanded,
             ..Style::default()
         },
         ..DeriveOptions::default()

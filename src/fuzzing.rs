@@ -11,7 +11,7 @@ use crate::codegen::{self, Lang};
 use crate::command::{self, DeriveOptions, Form, Quantity};
 use crate::derive::Method;
 use crate::mechanism::{self, Convention, Mechanism};
-use crate::render::{Format, Frame, Style};
+use crate::render::{Folding, Format, Frame, Style};
 
 /// The most links a fuzzed mechanism may have before the entry points skip it.
 pub const MAX_LINKS: usize = 12;
@@ -65,7 +65,7 @@ pub fn derive_bytes(data: &[u8]) {
             Form::Closed
         },
         style: Style {
-            compact: pick / 5 % 2 == 0,
+            folding: [Folding::Compact, Folding::Expanded][pick / 5 % 2],
             ..Style::default()
         },
         ..DeriveOptions::default()
@@ -96,7 +96,7 @@ pub fn every_quantity(data: &[u8]) {
         max_terms: MAX_TERMS,
         max_bytes: MAX_BYTES,
         style: Style {
-            compact: pick / 72 % 2 == 0,
+            folding: [Folding::Compact, Folding::Expanded][pick / 72 % 2],
             ..Style::default()
         },
     };

@@ -10,7 +10,7 @@ use dhomega::command::{
 };
 use dhomega::derive::{DEFAULT_MAX_TERMS, Method};
 use dhomega::mechanism::Convention;
-use dhomega::render::{Format, Frame, Style};
+use dhomega::render::{Document, Folding, Format, Frame, Letters, Style};
 use dhomega::verify::VerifyOptions;
 
 /// Exact closed-form angular velocities of serial mechanisms.
@@ -248,9 +248,20 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 method,
                 frame,
                 style: Style {
-                    q: matches!(notation, NotationArg::Q),
-                    standalone,
-                    compact: !no_compact,
+                    letters: match notation {
+                        NotationArg::Paper => Letters::Paper,
+                        NotationArg::Q => Letters::Robotics,
+                    },
+                    document: if standalone {
+                        Document::Standalone
+                    } else {
+                        Document::Equations
+                    },
+                    folding: if no_compact {
+                        Folding::Expanded
+                    } else {
+                        Folding::Compact
+                    },
                 },
                 max_bytes,
             };

@@ -588,7 +588,7 @@ fn a_file_of_a_million_links_is_refused_at_once() {
 #[test]
 fn a_closed_form_is_printed_as_the_library_renders_it_on_stdout_and_into_a_file() {
     use dhomega::command::{self, DeriveOptions};
-    use dhomega::render::{Format, Style};
+    use dhomega::render::{Folding, Format, Style};
     // The binary writes a closed form straight into its output; the library renders a
     // String. They must agree byte for byte, in every format, compact or not.
     let dir = std::env::temp_dir().join(format!("dhomega-stream-{}", std::process::id()));
@@ -612,7 +612,11 @@ fn a_closed_form_is_printed_as_the_library_renders_it_on_stdout_and_into_a_file(
                     &DeriveOptions {
                         format,
                         style: Style {
-                            compact,
+                            folding: if compact {
+                                Folding::Compact
+                            } else {
+                                Folding::Expanded
+                            },
                             ..Style::default()
                         },
                         ..DeriveOptions::default()

@@ -140,7 +140,7 @@ fn parallel_axes_of_puma_and_ur5_print_as_angle_sums() {
         &ur5,
         &dhomega::command::DeriveOptions {
             style: dhomega::render::Style {
-                compact: false,
+                folding: dhomega::render::Folding::Expanded,
                 ..Default::default()
             },
             ..Default::default()

@@ -6,7 +6,7 @@ mod common;
 use std::process::Command;
 
 use dhomega::command::{self, DeriveOptions, Form, Quantity};
-use dhomega::render::{Format, Style};
+use dhomega::render::{Document, Folding, Format, Letters, Style};
 
 fn pdflatex(dir: &std::path::Path, name: &str, source: &str) {
     let tex = dir.join(format!("{name}.tex"));
@@ -48,9 +48,13 @@ fn standalone_latex_of_every_shipped_mechanism_compiles() {
         let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
         for q in [false, true] {
             let style = Style {
-                q,
-                standalone: true,
-                compact: !q,
+                letters: if q { Letters::Robotics } else { Letters::Paper },
+                document: Document::Standalone,
+                folding: if q {
+                    Folding::Expanded
+                } else {
+                    Folding::Compact
+                },
             };
             for steps in [false, true] {
                 let source = command::derive(
@@ -95,7 +99,7 @@ fn a_symbolic_and_odd_mechanism_compiles_too() {
         &DeriveOptions {
             format: Format::Latex,
             style: Style {
-                standalone: true,
+                document: Document::Standalone,
                 ..Style::default()
             },
             ..DeriveOptions::default()
@@ -148,7 +152,7 @@ fn standalone_jacobian_energy_and_nested_documents_compile() {
                 &DeriveOptions {
                     format: Format::Latex,
                     style: Style {
-                        standalone: true,
+                        document: Document::Standalone,
                         ..Style::default()
                     },
                     ..options
@@ -211,7 +215,7 @@ fn angle_strings_are_spelled_from_their_grammar_in_every_notation() {
             &DeriveOptions {
                 format: Format::Latex,
                 style: Style {
-                    standalone: true,
+                    document: Document::Standalone,
                     ..Style::default()
                 },
                 ..DeriveOptions::default()

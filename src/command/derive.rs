@@ -125,7 +125,7 @@ impl DeriveOptions {
     /// Refuses a combination of options that makes no sense, before any work, naming both.
     pub fn check(&self) -> Result<(), Conflict> {
         let conflict = |option, with, why| Err(Conflict { option, with, why });
-        if self.style.standalone && self.format != Format::Latex {
+        if self.style.standalone() && self.format != Format::Latex {
             return conflict(
                 "--standalone",
                 format_flag(self.format),
@@ -160,7 +160,7 @@ impl DeriveOptions {
                 if self.frame == Frame::Base {
                     return conflict(form, "--frame base", "it works in link frames");
                 }
-                if self.form == Form::Nested && !self.style.compact {
+                if self.form == Form::Nested && !self.style.compact() {
                     return conflict(
                         "--no-compact",
                         form,

@@ -90,7 +90,7 @@ pub fn write(
     let notation = report.style.notation(format);
     let preset = Preset::new(notation);
     let symbols = mech.symbols();
-    let compact = report.style.compact;
+    let compact = report.style.compact();
     let name = mech.name().unwrap_or("mechanism");
     let mut legend_lines = legend(mech, notation);
     legend_lines.extend(inertia_legend(mech, notation));

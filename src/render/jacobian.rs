@@ -31,7 +31,7 @@ pub fn write(
     let notation = report.style.notation(format);
     let preset = Preset::new(notation);
     let symbols = mech.symbols();
-    let compact = report.style.compact;
+    let compact = report.style.compact();
     let text = |p: &Poly| Shown::of(p, compact).text(notation, symbols);
     match format {
         Format::Text | Format::Ascii => {

@@ -275,7 +275,7 @@ pub fn write(report: &Report<'_>, out: &mut dyn std::io::Write) -> std::io::Resu
         method: report.method.name(),
         constants,
         symbols: mech.symbols().iter().collect(),
-        compact: report.style.compact,
+        compact: report.style.compact(),
         omega,
         epsilon,
     };
@@ -390,7 +390,7 @@ pub fn jacobian(report: &Report<'_>, jacobians: &super::Jacobians) -> String {
             jacobians.iter().flat_map(|(_, rows)| rows.iter().flatten()),
         ),
         symbols: mech.symbols().iter().collect(),
-        compact: report.style.compact,
+        compact: report.style.compact(),
         jacobian: jacobians
             .iter()
             .map(|(i, rows)| JacobianJson {
@@ -399,7 +399,7 @@ pub fn jacobian(report: &Report<'_>, jacobians: &super::Jacobians) -> String {
                     .iter()
                     .map(|row| {
                         row.iter()
-                            .map(|p| expr(p, report.style.compact, mech))
+                            .map(|p| expr(p, report.style.compact(), mech))
                             .collect()
                     })
                     .collect(),
@@ -440,7 +440,7 @@ pub fn energy(report: &Report<'_>, m: &[Vec<Poly>]) -> String {
         entries.push(MassEntry {
             row,
             col,
-            expr: expr(p, report.style.compact, mech),
+            expr: expr(p, report.style.compact(), mech),
         });
     }
     let shown = || super::energy::entries(report, m).map(|(_, _, p)| p);
@@ -450,7 +450,7 @@ pub fn energy(report: &Report<'_>, m: &[Vec<Poly>]) -> String {
         constants: constants(mech, shown()),
         symbols: mech.symbols().iter().collect(),
         inertia: OrderedNames(inertia_names(mech, shown())),
-        compact: report.style.compact,
+        compact: report.style.compact(),
         mass_matrix: entries,
     };
     let mut out = serde_json::to_string_pretty(&doc)

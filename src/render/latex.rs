@@ -4,7 +4,7 @@ use std::fmt::{self, Write};
 
 use super::legend::{derivation, legend, report_legend};
 use super::spell::{omega_label, symbol_name, written_angle};
-use super::{Frame, Report, Shown};
+use super::{Document, Frame, Markup, Report, Shown};
 use crate::algebra::{Notation, Poly, Symbols, write_terms};
 use crate::derive::Step;
 use crate::mechanism::{Convention, JointKind, Length, Mechanism, Written};
@@ -220,14 +220,14 @@ fn intro(report: &Report<'_>) -> String {
 const PREAMBLE: &str = "\\documentclass[11pt]{article}\n\\usepackage[margin=2cm]{geometry}\n\\usepackage{amsmath}\n\\allowdisplaybreaks\n";
 
 /// A complete LaTeX document around `body`: title, intro, the DH table, body, legend.
-fn document(mech: &Mechanism, legend: Vec<String>, intro: &str, body: &str) -> String {
+fn whole_document(mech: &Mechanism, legend: Vec<String>, intro: &str, body: &str) -> String {
     let mut out = String::new();
     write_document(&mut out, mech, &legend, intro, body)
         .expect("writing into a String does not fail");
     out
 }
 
-/// [`document`] into any writer.
+/// [`whole_document`] into any writer.
 fn write_document(
     out: &mut impl Write,
     mech: &Mechanism,
@@ -278,7 +278,7 @@ pub(super) fn align(
     legend: impl FnOnce() -> Vec<String>,
 ) -> String {
     let block = format!("\\begin{{align*}}\n{lines}\n\\end{{align*}}\n");
-    if !report.style.standalone {
+    if !report.style.standalone() {
         return block;
     }
     let mech = report.mechanism;
@@ -288,14 +288,14 @@ pub(super) fn align(
         mech.len(),
         env!("CARGO_PKG_VERSION")
     );
-    document(mech, legend(), &intro, &block)
+    whole_document(mech, legend(), &intro, &block)
 }
 
 /// `--format latex`: the equations, or with `standalone` a whole document.
-pub fn render(report: &Report<'_>, notation: Notation, standalone: bool) -> String {
+pub fn render(report: &Report<'_>, notation: Notation, document: Document) -> String {
     let body = equations(report, notation);
-    if standalone {
-        document(
+    if document == Document::Standalone {
+        whole_document(
             report.mechanism,
             report_legend(report, notation),
             &intro(report),
@@ -355,9 +355,10 @@ pub fn steps(
     mech: &Mechanism,
     steps: &[Step],
     notation: Notation,
-    standalone: bool,
-    markdown: bool,
+    markup: Markup,
+    document: Document,
 ) -> String {
+    let markdown = markup == Markup::Markdown;
     let symbols = mech.symbols();
     let standard = mech.convention() == Convention::Standard;
     let block = if standard { "B" } else { "R" };
@@ -445,8 +446,8 @@ pub fn steps(
         out += &body;
         return out;
     }
-    if standalone {
-        document(mech, legend(mech, notation), &intro, &body)
+    if document == Document::Standalone {
+        whole_document(mech, legend(mech, notation), &intro, &body)
     } else {
         body
     }

@@ -93,23 +93,59 @@ pub fn estimated_bytes<'p>(format: Format, polys: impl IntoIterator<Item = &'p P
 }
 
 /// How formulas are dressed, independent of what they are.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct Style {
-    /// The robotics style q̇_i, S_i, C_i instead of the paper's Θ̇_i, s_i, c_i.
-    pub q: bool,
-    /// LaTeX: a complete document instead of the equations alone.
-    pub standalone: bool,
-    /// Fold angle sums (s₂c₃ + c₂s₃ → s₂₃) and sin² + cos² = 1; on by default.
-    pub compact: bool,
+    pub letters: Letters,
+    pub document: Document,
+    pub folding: Folding,
 }
 
-impl Default for Style {
-    fn default() -> Self {
-        Style {
-            q: false,
-            standalone: false,
-            compact: true,
-        }
+/// The letters of the formulas.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Letters {
+    /// The paper's Θ̇_i, s_i, c_i.
+    #[default]
+    Paper,
+    /// The robotics style q̇_i, S_i, C_i.
+    Robotics,
+}
+
+/// What LaTeX output is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Document {
+    /// The equations alone, to paste into a paper.
+    #[default]
+    Equations,
+    /// A complete document: title, DH table, the equations, the legend.
+    Standalone,
+}
+
+/// Which math markup a LaTeX-flavoured document is written in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Markup {
+    /// amsmath, for papers.
+    Latex,
+    /// `$…$` and `$$…$$` in Markdown, for GitHub and Jupyter.
+    Markdown,
+}
+
+/// Whether sums of angles are folded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Folding {
+    /// Angle sums (s₂c₃ + c₂s₃ → s₂₃) and sin² + cos² = 1 folded: the default.
+    #[default]
+    Compact,
+    /// Every component fully expanded.
+    Expanded,
+}
+
+impl Style {
+    pub fn compact(self) -> bool {
+        self.folding == Folding::Compact
+    }
+
+    pub fn standalone(self) -> bool {
+        self.document == Document::Standalone
     }
 }
 
@@ -215,7 +251,7 @@ impl<'a> Shown<'a> {
 impl Style {
     /// The notation of `format` in this style.
     pub fn notation(self, format: Format) -> Notation {
-        match (format, self.q) {
+        match (format, self.letters == Letters::Robotics) {
             (Format::Ascii | Format::Json, _) => Notation::Ascii,
             (Format::Text, false) => Notation::Unicode,
             (Format::Text, true) => Notation::UnicodeQ,
@@ -279,7 +315,7 @@ impl Report<'_> {
             .map(|(i, omega)| {
                 (
                     i,
-                    omega.each_ref().map(|p| Shown::of(p, self.style.compact)),
+                    omega.each_ref().map(|p| Shown::of(p, self.style.compact())),
                 )
             })
             .collect()
@@ -341,7 +377,7 @@ pub fn render(format: Format, report: &Report<'_>) -> String {
     match format {
         Format::Text | Format::Ascii => text::render(report, notation),
         Format::Json => json::render(report),
-        Format::Latex => latex::render(report, notation, report.style.standalone),
+        Format::Latex => latex::render(report, notation, report.style.document),
         Format::Markdown => latex::markdown(report, notation),
     }
 }
@@ -367,9 +403,10 @@ pub fn render_nested(
 ) -> Option<String> {
     let notation = report.style.notation(format);
     match format {
-        Format::Text | Format::Ascii => Some(nested::render(report, program, notation, false)),
-        Format::Latex => Some(nested::render(report, program, notation, false)),
-        Format::Markdown => Some(nested::render(report, program, notation, true)),
+        Format::Text | Format::Ascii | Format::Latex => {
+            Some(nested::render(report, program, notation, Markup::Latex))
+        }
+        Format::Markdown => Some(nested::render(report, program, notation, Markup::Markdown)),
         Format::Json => None,
     }
 }
@@ -384,8 +421,20 @@ pub fn render_steps(
     let notation = style.notation(format);
     match format {
         Format::Text => Some(steps::render(mech, steps, notation)),
-        Format::Latex => Some(latex::steps(mech, steps, notation, style.standalone, false)),
-        Format::Markdown => Some(latex::steps(mech, steps, notation, false, true)),
+        Format::Latex => Some(latex::steps(
+            mech,
+            steps,
+            notation,
+            Markup::Latex,
+            style.document,
+        )),
+        Format::Markdown => Some(latex::steps(
+            mech,
+            steps,
+            notation,
+            Markup::Markdown,
+            Document::Equations,
+        )),
         Format::Ascii | Format::Json => None,
     }
 }

@@ -5,7 +5,7 @@ use std::fmt::{self, Write};
 use super::legend::{derivation, legend};
 use super::preset::{write_legend, write_markdown_legend};
 use super::spell::omega_label;
-use super::{Frame, Report};
+use super::{Frame, Markup, Report};
 use crate::algebra::{Atom, FactorView, Notation, Symbols, Syntax, subscript, write_factor};
 use crate::derive::{Operand, Program, Role, Value};
 use crate::mechanism::{Convention, Mechanism};
@@ -111,10 +111,10 @@ pub fn render(
     report: &Report<'_>,
     program: &Program,
     notation: Notation,
-    markdown: bool,
+    markup: Markup,
 ) -> String {
     let mut out = String::new();
-    write(&mut out, report, program, notation, markdown)
+    write(&mut out, report, program, notation, markup)
         .expect("writing into a String does not fail");
     out
 }
@@ -125,7 +125,7 @@ pub fn write(
     report: &Report<'_>,
     program: &Program,
     notation: Notation,
-    markdown: bool,
+    markup: Markup,
 ) -> fmt::Result {
     let mech = report.mechanism;
     let syntax = notation.syntax();
@@ -182,7 +182,7 @@ pub fn write(
     match syntax {
         Syntax::Latex => {
             let body = lines.join(" \\\\\n");
-            if markdown {
+            if markup == Markup::Markdown {
                 writeln!(
                     out,
                     "# {}\n\nNested form of $\\omega_{{i,i}}$: {muls} multiplications, {adds} additions.\n",
