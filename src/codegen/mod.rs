@@ -14,6 +14,8 @@ mod names;
 /// A target language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+// The variants' docs are also `codegen --lang`'s help, where `q[n]` must read as C.
+#[allow(rustdoc::broken_intra_doc_links)]
 pub enum Lang {
     /// C99: void omega(const double q[n], const double qd[n], …, double out[3k])
     C,
