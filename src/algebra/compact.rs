@@ -540,22 +540,41 @@ impl Compact {
                 }
                 terms.push(folded);
             }
-            'outer: loop {
-                for i in 0..terms.len() {
-                    for j in i + 1..terms.len() {
-                        let merged = match fold(&terms[i], &terms[j])? {
+            let merge = |a: &CompactTerm, b: &CompactTerm| -> Result<_, AlgebraError> {
+                Ok(match fold(a, b)? {
+                    Some(m) => Some(m),
+                    None => match fold_pythagoras(a, b) {
+                        Some(m) => Some(m),
+                        None => match fold_complement(a, b)? {
                             Some(m) => Some(m),
-                            None => match fold_pythagoras(&terms[i], &terms[j]) {
-                                Some(m) => Some(m),
-                                None => match fold_complement(&terms[i], &terms[j])? {
-                                    Some(m) => Some(m),
-                                    None => fold_complement_sum(&terms[i], &terms[j])?,
-                                },
-                            },
-                        };
-                        if let Some(m) = merged {
+                            None => fold_complement_sum(a, b)?,
+                        },
+                    },
+                })
+            };
+            // The first pair (i, j), i < j, in order that merges is merged, until none does.
+            // After a merge at (i, j) the term at i is new, and every other pair in the rows
+            // before it had failed already: those rows need checking against it alone. So
+            // each pass costs the rows from the new term on, not the whole triangle, and the
+            // result is the same as rescanning from (0, 1).
+            let mut fresh: Option<usize> = None;
+            'outer: loop {
+                if let Some(f) = fresh {
+                    for i in 0..f {
+                        if let Some(m) = merge(&terms[i], &terms[f])? {
+                            terms.remove(f);
+                            terms[i] = m;
+                            fresh = Some(i);
+                            continue 'outer;
+                        }
+                    }
+                }
+                for i in fresh.unwrap_or(0)..terms.len() {
+                    for j in i + 1..terms.len() {
+                        if let Some(m) = merge(&terms[i], &terms[j])? {
                             terms.remove(j);
                             terms[i] = m;
+                            fresh = Some(i);
                             continue 'outer;
                         }
                     }
