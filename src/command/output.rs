@@ -73,11 +73,6 @@ fn refuse_input(path: &str, input: Option<&str>) -> Result<(), Error> {
     Ok(())
 }
 
-/// Writes `contents` to `path` atomically (see the module's description).
-pub fn write_atomically(path: &str, contents: &str) -> Result<(), Error> {
-    write_atomically_with(path, |w| w.write_all(contents.as_bytes()))
-}
-
 /// The file a path finally names: a symbolic link is followed to its target, which need not
 /// exist yet (a dangling link is written through, as the shell's `>` does).
 fn resolve(path: &Path) -> io::Result<PathBuf> {
@@ -124,7 +119,8 @@ fn set_pending(path: Option<PathBuf>) {
     }
 }
 
-/// [`write_atomically`] of whatever `write` writes, through a buffer.
+/// Writes whatever `write` writes to `path` atomically (see the module's description),
+/// through a buffer.
 pub fn write_atomically_with(
     path: &str,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,

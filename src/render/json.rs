@@ -16,7 +16,7 @@ struct Document<'a> {
     mechanism: MechanismInfo<'a>,
     frame: &'static str,
     method: &'static str,
-    constants: Ordered,
+    constants: Ordered<f64>,
     symbols: Vec<&'a str>,
     compact: bool,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -44,9 +44,9 @@ impl<'a> MechanismInfo<'a> {
 }
 
 /// A JSON object whose keys keep the given order.
-struct Ordered(Vec<(String, f64)>);
+struct Ordered<V>(Vec<(String, V)>);
 
-impl Serialize for Ordered {
+impl<V: Serialize> Serialize for Ordered<V> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut map = s.serialize_map(Some(self.0.len()))?;
         for (k, v) in &self.0 {
@@ -186,7 +186,7 @@ pub fn render(report: &Report<'_>) -> String {
 }
 
 /// The radian value of every numeric angle some `arg` of `polys` names, in row order.
-fn constants<'p>(mech: &Mechanism, polys: impl Iterator<Item = &'p Poly>) -> Ordered {
+fn constants<'p>(mech: &Mechanism, polys: impl Iterator<Item = &'p Poly>) -> Ordered<f64> {
     let mut used: Vec<Angle> = polys
         .flat_map(Poly::atoms)
         .filter_map(|atom| match atom {
@@ -233,19 +233,6 @@ fn inertia_names<'p>(
             (format!("I{}{j}", c.axes()), named)
         })
         .collect()
-}
-
-/// A JSON object of optional strings whose keys keep the given order.
-struct OrderedNames(Vec<(String, Option<String>)>);
-
-impl Serialize for OrderedNames {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut map = s.serialize_map(Some(self.0.len()))?;
-        for (k, v) in &self.0 {
-            map.serialize_entry(k, v)?;
-        }
-        map.end()
-    }
 }
 
 /// [`render`] into `out`, term by term.
@@ -371,7 +358,7 @@ struct JacobianDocument<'a> {
     mechanism: MechanismInfo<'a>,
     frame: &'static str,
     method: &'static str,
-    constants: Ordered,
+    constants: Ordered<f64>,
     symbols: Vec<&'a str>,
     compact: bool,
     jacobian: Vec<JacobianJson<'a>>,
@@ -423,10 +410,10 @@ struct MassEntry<'a> {
 struct EnergyDocument<'a> {
     dhomega: &'static str,
     mechanism: MechanismInfo<'a>,
-    constants: Ordered,
+    constants: Ordered<f64>,
     symbols: Vec<&'a str>,
     /// Each inertia atom's symbol in the file, or null where the file gives none.
-    inertia: OrderedNames,
+    inertia: Ordered<Option<String>>,
     compact: bool,
     /// T_rot = ½ Σ_jk M_jk Θ̇_j Θ̇_k; the entries j ≤ k of the symmetric M, zeros left out.
     mass_matrix: Vec<MassEntry<'a>>,
@@ -449,7 +436,7 @@ pub fn energy(report: &Report<'_>, m: &[Vec<Poly>]) -> String {
         mechanism: MechanismInfo::of(mech),
         constants: constants(mech, shown()),
         symbols: mech.symbols().iter().collect(),
-        inertia: OrderedNames(inertia_names(mech, shown())),
+        inertia: Ordered(inertia_names(mech, shown())),
         compact: report.style.compact(),
         mass_matrix: entries,
     };

@@ -59,9 +59,5 @@ pub fn render_into(report: &Report<'_>, notation: Notation, out: &mut impl Write
         out.write_str("]\n")?;
     }
     out.write_char('\n')?;
-    for (n, line) in report_legend(report, notation).iter().enumerate() {
-        let lead = if n == 0 { "where " } else { "      " };
-        writeln!(out, "{lead}{line}")?;
-    }
-    Ok(())
+    super::preset::write_legend(out, &report_legend(report, notation))
 }
