@@ -42,7 +42,7 @@ pub fn write(
                 preset.jacobian_relation(report.frame),
                 mech.convention().name(),
                 mech.len(),
-                derivation(report, preset.syntax())
+                derivation(report, preset.notation())
             )?;
             for (i, rows) in jacobians {
                 let cells: Vec<Vec<String>> =

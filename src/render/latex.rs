@@ -3,7 +3,7 @@
 use std::fmt::{self, Write};
 
 use super::legend::{derivation, legend, report_legend};
-use super::spell::{omega_label, symbol_name, written_angle};
+use super::preset::{omega_label, symbol_name, written_angle};
 use super::{Document, Frame, Markup, Report, Shown};
 use crate::algebra::{Notation, Poly, Symbols, write_terms};
 use crate::derive::Step;
@@ -212,7 +212,7 @@ fn intro(report: &Report<'_>) -> String {
         "{what}, {} Denavit--Hartenberg convention, {} links, {} (Stepniewski 2001), derived exactly by dhomega {}.",
         mech.convention().name(),
         mech.len(),
-        derivation(report, crate::algebra::Syntax::Latex),
+        derivation(report, Notation::Latex),
         env!("CARGO_PKG_VERSION")
     )
 }

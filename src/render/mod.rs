@@ -8,7 +8,6 @@ mod legend;
 mod nested;
 mod ops;
 mod preset;
-mod spell;
 mod steps;
 mod text;
 
@@ -27,7 +26,7 @@ pub use json::{SCHEMA_VERSION, ops_json};
 pub use legend::legend;
 pub use ops::{OpsReport, render_text as ops_text};
 pub use preset::Preset;
-pub use spell::{omega_label, symbol_name, written_angle};
+pub use preset::{omega_label, symbol_name, written_angle};
 pub use steps::paper_notes;
 
 /// An output format of `derive`.
@@ -302,7 +301,7 @@ pub struct Report<'a> {
 impl Report<'_> {
     /// The symbol of link i's vector: ω₃₃ or ε₃₃ (ω₃, ε₃ in the base frame).
     pub fn label(&self, i: usize, notation: Notation) -> String {
-        spell::vector_label(self.vector, i, self.frame, notation)
+        Preset::new(notation).vector(self.vector, i, self.frame)
     }
 
     fn selected(&self) -> impl Iterator<Item = (usize, &Vec3)> {

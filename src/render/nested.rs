@@ -3,8 +3,8 @@
 use std::fmt::{self, Write};
 
 use super::legend::{derivation, legend};
+use super::preset::omega_label;
 use super::preset::{write_legend, write_markdown_legend};
-use super::spell::omega_label;
 use super::{Frame, Markup, Report};
 use crate::algebra::{Atom, FactorView, Notation, Symbols, Syntax, subscript, write_factor};
 use crate::derive::{Operand, Program, Role, Value};
@@ -174,8 +174,8 @@ pub fn write(
         derivation(
             report,
             match syntax {
-                Syntax::Ascii => Syntax::Ascii,
-                _ => Syntax::Unicode,
+                Syntax::Ascii => Notation::Ascii,
+                _ => Notation::Unicode,
             }
         ),
     );

@@ -3,7 +3,7 @@
 use std::fmt::{self, Write};
 
 use super::Frame;
-use super::spell::{omega_label, written_angle};
+use super::preset::{omega_label, written_angle};
 use crate::algebra::{Notation, Poly, subscript};
 use crate::derive::{Step, Vec3};
 use crate::mechanism::{AngleValue, Convention, Mechanism};

@@ -43,7 +43,7 @@ pub fn render_into(report: &Report<'_>, notation: Notation, out: &mut impl Write
         out,
         "{name}: {what} ({} DH, {links} {plural}, {})",
         mech.convention().name(),
-        derivation(report, notation.syntax())
+        derivation(report, notation)
     )?;
     out.write_char('\n')?;
     // Each component is written straight into the output: no string per component.
