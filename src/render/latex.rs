@@ -1,21 +1,24 @@
-//! LaTeX (amsmath) and Markdown renderers: equations in the paper's notation, the DH table, standalone documents.
+//! The LaTeX building blocks every LaTeX and Markdown document shares: terms broken over
+//! `align` lines, matrices, the DH table, escaping, and the standalone page around a body.
 
 use std::fmt::{self, Write};
 
-use super::legend::{derivation, legend, report_legend};
-use super::preset::{omega_label, symbol_name, written_angle};
-use super::{Document, Frame, Markup, Report, Shown};
+use super::preset::{symbol_name, written_angle};
+use super::{Report, Shown};
 use crate::algebra::{Notation, Poly, Symbols, write_terms};
-use crate::derive::Step;
 use crate::mechanism::{Convention, JointKind, Length, Mechanism, Written};
 
 /// Terms per line when a component is broken over lines.
 const TERMS_PER_LINE: usize = 3;
 /// A link whose three components hold at most this many terms in all prints as one row vector.
-const ROW_FORM_TERMS: usize = 6;
+pub(super) const ROW_FORM_TERMS: usize = 6;
 
 /// Each term of a component as (negative, LaTeX of its magnitude).
-fn term_strings(shown: &Shown<'_>, notation: Notation, symbols: &Symbols) -> Vec<(bool, String)> {
+pub(super) fn term_strings(
+    shown: &Shown<'_>,
+    notation: Notation,
+    symbols: &Symbols,
+) -> Vec<(bool, String)> {
     shown
         .iter_terms()
         .map(|(coef, factors)| {
@@ -37,7 +40,7 @@ fn inline(poly: &Poly, notation: Notation, symbols: &Symbols) -> String {
 }
 
 /// Lines of an `aligned` body for one component: `label &= t1 + t2 + t3 \\ &\quad + t4`.
-fn broken(label: &str, terms: &[(bool, String)]) -> Vec<String> {
+pub(super) fn broken(label: &str, terms: &[(bool, String)]) -> Vec<String> {
     if terms.is_empty() {
         return vec![format!("{label} &= 0")];
     }
@@ -63,7 +66,7 @@ fn broken(label: &str, terms: &[(bool, String)]) -> Vec<String> {
     lines
 }
 
-const AXES: [&str; 3] = ["x", "y", "z"];
+pub(super) const AXES: [&str; 3] = ["x", "y", "z"];
 
 /// `label &= …` for one expression, broken over lines three terms at a time.
 pub fn broken_terms(
@@ -73,49 +76,6 @@ pub fn broken_terms(
     symbols: &Symbols,
 ) -> Vec<String> {
     broken(label, &term_strings(shown, notation, symbols))
-}
-
-/// The aligned lines of one link: a row vector when short, else one component per line.
-/// LaTeX sets them in an `align*`, Markdown in an `aligned` block.
-fn link_lines(report: &Report<'_>, i: usize, omega: &[Shown<'_>; 3], notation: Notation) -> String {
-    let symbols = report.mechanism.symbols();
-    let label = report.label(i, notation);
-    let total: usize = omega.iter().map(Shown::len).sum();
-    if total <= ROW_FORM_TERMS {
-        let comps: Vec<String> = omega.iter().map(|p| p.text(notation, symbols)).collect();
-        return format!(
-            "{label}^{{T}} &= \\begin{{bmatrix}} {} \\end{{bmatrix}}",
-            comps.join(" & ")
-        );
-    }
-    let mut lines = Vec::new();
-    for (c, p) in omega.iter().enumerate() {
-        let comp_label = format!("({label})_{{{}}}", AXES[c]);
-        lines.extend(broken(&comp_label, &term_strings(p, notation, symbols)));
-    }
-    lines.join(" \\\\\n")
-}
-
-/// The equations of one link in an `align*`.
-fn link_equations(
-    report: &Report<'_>,
-    i: usize,
-    omega: &[Shown<'_>; 3],
-    notation: Notation,
-) -> String {
-    format!(
-        "\\begin{{align*}}\n{}\n\\end{{align*}}\n",
-        link_lines(report, i, omega, notation)
-    )
-}
-
-/// The equations of every selected link, ready to paste into a paper (amsmath).
-pub fn equations(report: &Report<'_>, notation: Notation) -> String {
-    let mut out = String::new();
-    for (i, omega) in report.shown() {
-        out += &link_equations(report, i, &omega, notation);
-    }
-    out
 }
 
 /// Escapes text for LaTeX, keeping Latin letters and mapping Greek ones to math.
@@ -151,7 +111,7 @@ fn length_cell(length: &Written<Length>) -> String {
 }
 
 /// The DH table as (header, rows) of LaTeX math cells, in the file's convention and units.
-fn dh_cells(mech: &Mechanism, notation: Notation) -> (Vec<String>, Vec<Vec<String>>) {
+pub(super) fn dh_cells(mech: &Mechanism, notation: Notation) -> (Vec<String>, Vec<Vec<String>>) {
     let header = match mech.convention() {
         Convention::Standard => ["\\alpha_i", "a_i", "d_i", "\\theta_i"],
         Convention::Modified => ["\\alpha_{i-1}", "a_{i-1}", "\\theta_i", "d_i"],
@@ -198,29 +158,19 @@ fn dh_cells(mech: &Mechanism, notation: Notation) -> (Vec<String>, Vec<Vec<Strin
     (head, rows)
 }
 
-fn title(mech: &Mechanism) -> String {
+pub(super) fn title(mech: &Mechanism) -> String {
     mech.name().unwrap_or("mechanism").to_owned()
-}
-
-fn intro(report: &Report<'_>) -> String {
-    let mech = report.mechanism;
-    let what = match report.frame {
-        Frame::Link => "$\\omega_{i,i}$, the angular velocity of link $i$ in its own frame",
-        Frame::Base => "$\\omega_{i}$, the angular velocity of link $i$ in the base frame",
-    };
-    format!(
-        "{what}, {} Denavit--Hartenberg convention, {} links, {} (Stepniewski 2001), derived exactly by dhomega {}.",
-        mech.convention().name(),
-        mech.len(),
-        derivation(report, Notation::Latex),
-        env!("CARGO_PKG_VERSION")
-    )
 }
 
 const PREAMBLE: &str = "\\documentclass[11pt]{article}\n\\usepackage[margin=2cm]{geometry}\n\\usepackage{amsmath}\n\\allowdisplaybreaks\n";
 
 /// A complete LaTeX document around `body`: title, intro, the DH table, body, legend.
-fn whole_document(mech: &Mechanism, legend: Vec<String>, intro: &str, body: &str) -> String {
+pub(super) fn whole_document(
+    mech: &Mechanism,
+    legend: Vec<String>,
+    intro: &str,
+    body: &str,
+) -> String {
     let mut out = String::new();
     write_document(&mut out, mech, &legend, intro, body)
         .expect("writing into a String does not fail");
@@ -291,22 +241,7 @@ pub(super) fn align(
     whole_document(mech, legend(), &intro, &block)
 }
 
-/// `--format latex`: the equations, or with `standalone` a whole document.
-pub fn render(report: &Report<'_>, notation: Notation, document: Document) -> String {
-    let body = equations(report, notation);
-    if document == Document::Standalone {
-        whole_document(
-            report.mechanism,
-            report_legend(report, notation),
-            &intro(report),
-            &body,
-        )
-    } else {
-        body
-    }
-}
-
-fn bmatrix(m: &[[Poly; 3]; 3], notation: Notation, symbols: &Symbols) -> String {
+pub(super) fn bmatrix(m: &[[Poly; 3]; 3], notation: Notation, symbols: &Symbols) -> String {
     let rows: Vec<String> = m
         .iter()
         .map(|r| {
@@ -323,7 +258,12 @@ fn bmatrix(m: &[[Poly; 3]; 3], notation: Notation, symbols: &Symbols) -> String 
 }
 
 /// `label^T = [a b c]` when short, else one broken line group per component.
-fn vector_lines(label: &str, v: &[Poly; 3], notation: Notation, symbols: &Symbols) -> Vec<String> {
+pub(super) fn vector_lines(
+    label: &str,
+    v: &[Poly; 3],
+    notation: Notation,
+    symbols: &Symbols,
+) -> Vec<String> {
     if v.iter().map(Poly::len).sum::<usize>() <= ROW_FORM_TERMS {
         return vec![format!(
             "{label}^{{T}} &= {}",
@@ -345,134 +285,13 @@ fn vector_lines(label: &str, v: &[Poly; 3], notation: Notation, symbols: &Symbol
     lines
 }
 
-fn row_bmatrix(v: &[Poly; 3], notation: Notation, symbols: &Symbols) -> String {
+pub(super) fn row_bmatrix(v: &[Poly; 3], notation: Notation, symbols: &Symbols) -> String {
     let cells: Vec<String> = v.iter().map(|p| inline(p, notation, symbols)).collect();
     format!("\\begin{{bmatrix}} {} \\end{{bmatrix}}", cells.join(" & "))
 }
 
-/// `--steps` in LaTeX: for each link B_i, the row vector, the product and the result.
-pub fn steps(
-    mech: &Mechanism,
-    steps: &[Step],
-    notation: Notation,
-    markup: Markup,
-    document: Document,
-) -> String {
-    let markdown = markup == Markup::Markdown;
-    let symbols = mech.symbols();
-    let standard = mech.convention() == Convention::Standard;
-    let block = if standard { "B" } else { "R" };
-    let mut body = String::new();
-    let write_steps = |body: &mut String| -> fmt::Result {
-        for step in steps {
-            let i = step.link;
-            let alpha = written_angle(&mech.link(i).alpha, mech.angle_unit(), Notation::Latex);
-            let prev = if i == 1 {
-                "\\omega_{0,0}".to_owned()
-            } else {
-                omega_label(i - 1, Frame::Link, Notation::Latex)
-            };
-            let this = omega_label(i, Frame::Link, Notation::Latex);
-            let b = bmatrix(&step.block, notation, symbols);
-            let rate = if notation.is_q() {
-                format!("\\dot{{q}}_{{{i}}}")
-            } else {
-                format!("\\dot{{\\Theta}}_{{{i}}}")
-            };
-            let row_label = if standard {
-                format!("({prev} + \\omega_{{{i},{}}})", i - 1)
-            } else {
-                prev.clone()
-            };
-            let short = |v: &[Poly; 3]| v.iter().map(Poly::len).sum::<usize>() <= ROW_FORM_TERMS;
-            let mut lines = vec![format!("{block}_{{{i}}} &= {b}")];
-            lines.extend(vector_lines(&row_label, &step.row, notation, symbols));
-            let product = if standard {
-                format!("{row_label}^{{T}} {block}_{{{i}}}")
-            } else {
-                format!(
-                    "{row_label}^{{T}} {block}_{{{i}}} + \\begin{{bmatrix}} 0 & 0 & {rate} \\end{{bmatrix}}"
-                )
-            };
-            if short(&step.omega) {
-                let result = row_bmatrix(&step.omega, notation, symbols);
-                lines.push(format!("{this}^{{T}} &= {product} = {result}"));
-            } else {
-                lines.push(format!("{this}^{{T}} &= {product}"));
-                lines.extend(vector_lines(&this, &step.omega, notation, symbols));
-            }
-            if markdown {
-                writeln!(body, "### i = {i}, $\\alpha_{{{i}}} = {alpha}$\n")?;
-                writeln!(
-                    body,
-                    "$$\n\\begin{{aligned}}\n{}\n\\end{{aligned}}\n$$\n",
-                    lines.join(" \\\\\n")
-                )?;
-            } else {
-                writeln!(
-                    body,
-                    "\\paragraph{{$i = {i}$, $\\alpha_{{{i}}} = {alpha}$.}}"
-                )?;
-                writeln!(
-                    body,
-                    "\\begin{{align*}}\n{}\n\\end{{align*}}",
-                    lines.join(" \\\\\n")
-                )?;
-            }
-            if let Some(note) = super::steps::paper_notes_latex(mech, i) {
-                if markdown {
-                    writeln!(body, "> {note}\n")?;
-                } else {
-                    writeln!(body, "\\noindent\\emph{{{note}}}\n")?;
-                }
-            }
-        }
-        Ok(())
-    };
-    write_steps(&mut body).expect("writing into a String does not fail");
-    let intro = format!(
-        "The recursion of {} link by link, as Section 4 of Stepniewski (2001) shows it.",
-        if standard {
-            "dependence (20), $\\omega_{i,i}^{T} = (\\omega_{i-1,i-1} + \\omega_{i,i-1})^{T} B_i$"
-        } else {
-            "$\\omega_{i,i}^{T} = \\omega_{i-1,i-1}^{T} R_i + [0\\ 0\\ \\dot{\\Theta}_i]$, $R_i = R_x(\\alpha_{i-1}) R_z(\\theta_i)$"
-        }
-    );
-    if markdown {
-        let mut out = format!(
-            "# {}: step by step\n\n{intro}\n\n",
-            crate::escape::markdown(&title(mech))
-        );
-        out += &body;
-        return out;
-    }
-    if document == Document::Standalone {
-        whole_document(mech, legend(mech, notation), &intro, &body)
-    } else {
-        body
-    }
-}
-
-/// `--format markdown`: the DH table and every ω_ii with `$…$` math, for GitHub and Jupyter.
-pub fn markdown(report: &Report<'_>, notation: Notation) -> String {
-    let mut out = String::new();
-    write_markdown(&mut out, report, notation).expect("writing into a String does not fail");
-    out
-}
-
-/// [`markdown`] into any writer.
-pub fn write_markdown(
-    out: &mut impl Write,
-    report: &Report<'_>,
-    notation: Notation,
-) -> fmt::Result {
-    let mech = report.mechanism;
-    write!(
-        out,
-        "# {}\n\n{}\n\n",
-        crate::escape::markdown(&title(mech)),
-        intro(report)
-    )?;
+/// The DH table as a Markdown table with `$…$` cells.
+pub(super) fn write_markdown_table(out: &mut impl Write, mech: &Mechanism) -> fmt::Result {
     let (head, rows) = dh_cells(mech, Notation::Latex);
     let cell = |k: usize, c: &str| {
         if k == 1 {
@@ -502,14 +321,5 @@ pub fn write_markdown(
                 .join(" | ")
         )?;
     }
-    out.write_char('\n')?;
-    for (i, omega) in report.shown() {
-        let inner = link_lines(report, i, &omega, notation);
-        writeln!(
-            out,
-            "$$\n\\begin{{aligned}}\n{inner}\n\\end{{aligned}}\n$$\n"
-        )?;
-    }
-    out.write_str("where\n\n")?;
-    super::preset::write_markdown_legend(out, &report_legend(report, notation))
+    Ok(())
 }

@@ -6,10 +6,10 @@ mod json;
 mod latex;
 mod legend;
 mod nested;
+mod omega;
 mod ops;
 mod preset;
 mod steps;
-mod text;
 
 use std::fmt;
 use std::io;
@@ -332,7 +332,7 @@ pub fn render_to(format: Format, report: &Report<'_>, out: &mut dyn io::Write) -
                 buffer: String::with_capacity(IoSink::CHUNK),
                 error: None,
             };
-            let formatted = text::render_into(report, notation, &mut sink);
+            let formatted = omega::render_into(report, notation, &mut sink);
             match (formatted, sink.error.take()) {
                 (_, Some(error)) => Err(error),
                 (Err(fmt::Error), None) => Err(io::Error::other("the text could not be formatted")),
@@ -374,10 +374,10 @@ impl fmt::Write for IoSink<'_> {
 pub fn render(format: Format, report: &Report<'_>) -> String {
     let notation = report.style.notation(format);
     match format {
-        Format::Text | Format::Ascii => text::render(report, notation),
+        Format::Text | Format::Ascii => omega::text(report, notation),
         Format::Json => json::render(report),
-        Format::Latex => latex::render(report, notation, report.style.document),
-        Format::Markdown => latex::markdown(report, notation),
+        Format::Latex => omega::latex(report, notation, report.style.document),
+        Format::Markdown => omega::markdown(report, notation),
     }
 }
 
@@ -419,15 +419,15 @@ pub fn render_steps(
 ) -> Option<String> {
     let notation = style.notation(format);
     match format {
-        Format::Text => Some(steps::render(mech, steps, notation)),
-        Format::Latex => Some(latex::steps(
+        Format::Text => Some(steps::text(mech, steps, notation)),
+        Format::Latex => Some(steps::latex(
             mech,
             steps,
             notation,
             Markup::Latex,
             style.document,
         )),
-        Format::Markdown => Some(latex::steps(
+        Format::Markdown => Some(steps::latex(
             mech,
             steps,
             notation,

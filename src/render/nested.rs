@@ -5,8 +5,8 @@ use std::fmt::{self, Write};
 use super::legend::{derivation, legend};
 use super::preset::omega_label;
 use super::preset::{write_legend, write_markdown_legend};
-use super::{Frame, Markup, Report};
-use crate::algebra::{Atom, FactorView, Notation, Symbols, Syntax, subscript, write_factor};
+use super::{Frame, Markup, Preset, Report};
+use crate::algebra::{Atom, FactorView, Notation, Symbols, Syntax, write_factor};
 use crate::derive::{Operand, Program, Role, Value};
 use crate::mechanism::{Convention, Mechanism};
 
@@ -15,7 +15,7 @@ pub fn statement_name(
     program: &Program,
     k: usize,
     convention: Convention,
-    syntax: Syntax,
+    notation: Notation,
 ) -> String {
     let s = &program.statements()[k];
     let letter = match s.role {
@@ -26,11 +26,7 @@ pub fn statement_name(
         Role::Component(1) => "y",
         Role::Component(_) => "z",
     };
-    match syntax {
-        Syntax::Unicode => format!("{letter}{}", subscript(s.link as u32)),
-        Syntax::Ascii => format!("{letter}{}", s.link),
-        Syntax::Latex => format!("{letter}_{{{}}}", s.link),
-    }
+    format!("{letter}{}", Preset::new(notation).index(s.link))
 }
 
 fn operand(
@@ -42,7 +38,7 @@ fn operand(
 ) -> String {
     let mut out = String::new();
     match op {
-        Operand::Var(k) => out = statement_name(program, k, mech.convention(), notation.syntax()),
+        Operand::Var(k) => out = statement_name(program, k, mech.convention(), notation),
         Operand::Rate(j) => {
             let _ = write_factor(&mut out, FactorView::Atom(Atom::Rate(j)), notation, symbols);
         }
@@ -58,14 +54,6 @@ fn operand(
     out
 }
 
-fn minus(notation: Notation) -> &'static str {
-    if notation.syntax() == Syntax::Unicode {
-        "−"
-    } else {
-        "-"
-    }
-}
-
 /// A value of ω: `0`, a name, or a negated name.
 pub fn value(v: &Value, program: &Program, mech: &Mechanism, notation: Notation) -> String {
     match v {
@@ -73,7 +61,7 @@ pub fn value(v: &Value, program: &Program, mech: &Mechanism, notation: Notation)
         Some(s) => {
             let body = operand(s.operand, program, mech, notation, mech.symbols());
             if s.negative {
-                format!("{}{body}", minus(notation))
+                format!("{}{body}", Preset::new(notation).minus())
             } else {
                 body
             }
@@ -83,16 +71,13 @@ pub fn value(v: &Value, program: &Program, mech: &Mechanism, notation: Notation)
 
 /// The right-hand side of statement `k`.
 pub fn sum(k: usize, program: &Program, mech: &Mechanism, notation: Notation) -> String {
-    let times = if notation.syntax() == Syntax::Ascii {
-        "*"
-    } else {
-        " "
-    };
+    let preset = Preset::new(notation);
+    let times = preset.times();
     let mut out = String::new();
     for (n, p) in program.statements()[k].sum.iter().enumerate() {
-        let m = minus(notation);
+        let m = preset.minus();
         match (n, p.negative) {
-            (0, true) => out += m,
+            (0, true) => out.push(m),
             (0, false) => {}
             (_, true) => out += &format!(" {m} "),
             (_, false) => out += " + ",
@@ -139,12 +124,9 @@ pub fn write(
     for (i, omega) in program.omegas().iter().enumerate() {
         let link = i + 1;
         while next < program.statements().len() && program.statements()[next].link == link {
-            let name = statement_name(program, next, mech.convention(), syntax);
+            let name = statement_name(program, next, mech.convention(), notation);
             let rhs = sum(next, program, mech, notation);
-            lines.push(match syntax {
-                Syntax::Latex => format!("{name} &= {rhs}"),
-                _ => format!("{name} = {rhs}"),
-            });
+            lines.push(format!("{name}{}{rhs}", Preset::new(notation).equals()));
             next += 1;
         }
         if report.links.contains(&link) {

@@ -33,6 +33,22 @@ impl Preset {
         }
     }
 
+    /// The product of two names in a sum: `*` in ASCII, a space elsewhere.
+    pub fn times(self) -> &'static str {
+        match self.syntax() {
+            Syntax::Ascii => "*",
+            Syntax::Unicode | Syntax::Latex => " ",
+        }
+    }
+
+    /// The equals sign of a displayed equation: aligned (`&=`) in LaTeX.
+    pub fn equals(self) -> &'static str {
+        match self.syntax() {
+            Syntax::Latex => " &= ",
+            Syntax::Unicode | Syntax::Ascii => " = ",
+        }
+    }
+
     /// Link i's vector: `ω₃₃`, `omega_3`, `\omega_{3,3}` (ε for accelerations; ω₃ and
     /// `omega0_3` in the base frame).
     pub fn vector(self, vector: Vector, i: usize, frame: Frame) -> String {

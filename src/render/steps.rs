@@ -2,8 +2,10 @@
 
 use std::fmt::{self, Write};
 
-use super::Frame;
+use super::latex::{ROW_FORM_TERMS, bmatrix, row_bmatrix, title, vector_lines, whole_document};
+use super::legend::legend;
 use super::preset::{omega_label, written_angle};
+use super::{Document, Frame, Markup};
 use crate::algebra::{Notation, Poly, subscript};
 use crate::derive::{Step, Vec3};
 use crate::mechanism::{AngleValue, Convention, Mechanism};
@@ -119,13 +121,13 @@ fn paper_note_kind(mech: &Mechanism, link: usize) -> Option<usize> {
     }
 }
 
-pub fn render(mech: &Mechanism, steps: &[Step], n: Notation) -> String {
+pub fn text(mech: &Mechanism, steps: &[Step], n: Notation) -> String {
     let mut out = String::new();
     write(&mut out, mech, steps, n).expect("writing into a String does not fail");
     out
 }
 
-/// [`render`] into any writer.
+/// [`text`] into any writer.
 pub fn write(out: &mut impl Write, mech: &Mechanism, steps: &[Step], n: Notation) -> fmt::Result {
     let standard = mech.convention() == Convention::Standard;
     writeln!(
@@ -190,4 +192,107 @@ pub fn write(out: &mut impl Write, mech: &Mechanism, steps: &[Step], n: Notation
         }
     }
     Ok(())
+}
+
+/// `--steps` in LaTeX or Markdown: for each link B_i, the row vector, the product and the result.
+pub fn latex(
+    mech: &Mechanism,
+    steps: &[Step],
+    notation: Notation,
+    markup: Markup,
+    document: Document,
+) -> String {
+    let markdown = markup == Markup::Markdown;
+    let symbols = mech.symbols();
+    let standard = mech.convention() == Convention::Standard;
+    let block = if standard { "B" } else { "R" };
+    let mut body = String::new();
+    let write_steps = |body: &mut String| -> fmt::Result {
+        for step in steps {
+            let i = step.link;
+            let alpha = written_angle(&mech.link(i).alpha, mech.angle_unit(), Notation::Latex);
+            let prev = if i == 1 {
+                "\\omega_{0,0}".to_owned()
+            } else {
+                omega_label(i - 1, Frame::Link, Notation::Latex)
+            };
+            let this = omega_label(i, Frame::Link, Notation::Latex);
+            let b = bmatrix(&step.block, notation, symbols);
+            let rate = if notation.is_q() {
+                format!("\\dot{{q}}_{{{i}}}")
+            } else {
+                format!("\\dot{{\\Theta}}_{{{i}}}")
+            };
+            let row_label = if standard {
+                format!("({prev} + \\omega_{{{i},{}}})", i - 1)
+            } else {
+                prev.clone()
+            };
+            let short = |v: &[Poly; 3]| v.iter().map(Poly::len).sum::<usize>() <= ROW_FORM_TERMS;
+            let mut lines = vec![format!("{block}_{{{i}}} &= {b}")];
+            lines.extend(vector_lines(&row_label, &step.row, notation, symbols));
+            let product = if standard {
+                format!("{row_label}^{{T}} {block}_{{{i}}}")
+            } else {
+                format!(
+                    "{row_label}^{{T}} {block}_{{{i}}} + \\begin{{bmatrix}} 0 & 0 & {rate} \\end{{bmatrix}}"
+                )
+            };
+            if short(&step.omega) {
+                let result = row_bmatrix(&step.omega, notation, symbols);
+                lines.push(format!("{this}^{{T}} &= {product} = {result}"));
+            } else {
+                lines.push(format!("{this}^{{T}} &= {product}"));
+                lines.extend(vector_lines(&this, &step.omega, notation, symbols));
+            }
+            if markdown {
+                writeln!(body, "### i = {i}, $\\alpha_{{{i}}} = {alpha}$\n")?;
+                writeln!(
+                    body,
+                    "$$\n\\begin{{aligned}}\n{}\n\\end{{aligned}}\n$$\n",
+                    lines.join(" \\\\\n")
+                )?;
+            } else {
+                writeln!(
+                    body,
+                    "\\paragraph{{$i = {i}$, $\\alpha_{{{i}}} = {alpha}$.}}"
+                )?;
+                writeln!(
+                    body,
+                    "\\begin{{align*}}\n{}\n\\end{{align*}}",
+                    lines.join(" \\\\\n")
+                )?;
+            }
+            if let Some(note) = paper_notes_latex(mech, i) {
+                if markdown {
+                    writeln!(body, "> {note}\n")?;
+                } else {
+                    writeln!(body, "\\noindent\\emph{{{note}}}\n")?;
+                }
+            }
+        }
+        Ok(())
+    };
+    write_steps(&mut body).expect("writing into a String does not fail");
+    let intro = format!(
+        "The recursion of {} link by link, as Section 4 of Stepniewski (2001) shows it.",
+        if standard {
+            "dependence (20), $\\omega_{i,i}^{T} = (\\omega_{i-1,i-1} + \\omega_{i,i-1})^{T} B_i$"
+        } else {
+            "$\\omega_{i,i}^{T} = \\omega_{i-1,i-1}^{T} R_i + [0\\ 0\\ \\dot{\\Theta}_i]$, $R_i = R_x(\\alpha_{i-1}) R_z(\\theta_i)$"
+        }
+    );
+    if markdown {
+        let mut out = format!(
+            "# {}: step by step\n\n{intro}\n\n",
+            crate::escape::markdown(&title(mech))
+        );
+        out += &body;
+        return out;
+    }
+    if document == Document::Standalone {
+        whole_document(mech, legend(mech, notation), &intro, &body)
+    } else {
+        body
+    }
 }

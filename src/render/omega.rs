@@ -1,0 +1,173 @@
+//! The ω_ii and ε_ii document in every syntax: Unicode text and ASCII lines, LaTeX equations
+//! (alone or as a standalone page), and the Markdown page.
+
+use std::fmt::{self, Write};
+
+use super::latex::{
+    AXES, ROW_FORM_TERMS, broken, term_strings, title, whole_document, write_markdown_table,
+};
+use super::legend::{derivation, report_legend};
+use super::{Document, Frame, Report, Shown, Vector};
+use crate::algebra::{Notation, Syntax};
+
+pub fn text(report: &Report<'_>, notation: Notation) -> String {
+    let mut out = String::new();
+    let _ = render_into(report, notation, &mut out);
+    out
+}
+
+/// [`text`] into any writer; it fails only when the writer does.
+pub fn render_into(report: &Report<'_>, notation: Notation, out: &mut impl Write) -> fmt::Result {
+    let mech = report.mechanism;
+    let name = mech.name().unwrap_or("mechanism");
+    let links = mech.len();
+    let plural = if links == 1 { "link" } else { "links" };
+    let ascii = notation.syntax() == Syntax::Ascii;
+    let what = match (
+        report.frame,
+        ascii,
+        report.vector == Vector::AngularAcceleration,
+    ) {
+        (Frame::Link, false, false) => "ω_ii of link i in its own frame",
+        (Frame::Link, true, false) => "omega_i = omega_ii of link i in its own frame",
+        (Frame::Base, false, false) => "ω_i of link i in the base frame",
+        (Frame::Base, true, false) => "omega0_i = omega_i of link i in the base frame",
+        (Frame::Link, false, true) => {
+            "angular accelerations ε_ii = dω_ii/dt of link i in its own frame"
+        }
+        (Frame::Link, true, true) => {
+            "angular accelerations epsilon_i = d(omega_ii)/dt of link i in its own frame"
+        }
+        (Frame::Base, false, true) => "angular accelerations ε_i = dω_i/dt in the base frame",
+        (Frame::Base, true, true) => {
+            "angular accelerations epsilon0_i = d(omega_i)/dt in the base frame"
+        }
+    };
+    writeln!(
+        out,
+        "{name}: {what} ({} DH, {links} {plural}, {})",
+        mech.convention().name(),
+        derivation(report, notation)
+    )?;
+    out.write_char('\n')?;
+    // Each component is written straight into the output: no string per component.
+    let symbols = mech.symbols();
+    for (i, components) in report.shown() {
+        write!(out, "{} = [", report.label(i, notation))?;
+        for (n, c) in components.iter().enumerate() {
+            if n > 0 {
+                out.write_str(", ")?;
+            }
+            c.write(out, notation, symbols)?;
+        }
+        out.write_str("]\n")?;
+    }
+    out.write_char('\n')?;
+    super::preset::write_legend(out, &report_legend(report, notation))
+}
+
+fn intro(report: &Report<'_>) -> String {
+    let mech = report.mechanism;
+    let what = match report.frame {
+        Frame::Link => "$\\omega_{i,i}$, the angular velocity of link $i$ in its own frame",
+        Frame::Base => "$\\omega_{i}$, the angular velocity of link $i$ in the base frame",
+    };
+    format!(
+        "{what}, {} Denavit--Hartenberg convention, {} links, {} (Stepniewski 2001), derived exactly by dhomega {}.",
+        mech.convention().name(),
+        mech.len(),
+        derivation(report, Notation::Latex),
+        env!("CARGO_PKG_VERSION")
+    )
+}
+
+/// The aligned lines of one link: a row vector when short, else one component per line.
+/// LaTeX sets them in an `align*`, Markdown in an `aligned` block.
+fn link_lines(report: &Report<'_>, i: usize, omega: &[Shown<'_>; 3], notation: Notation) -> String {
+    let symbols = report.mechanism.symbols();
+    let label = report.label(i, notation);
+    let total: usize = omega.iter().map(Shown::len).sum();
+    if total <= ROW_FORM_TERMS {
+        let comps: Vec<String> = omega.iter().map(|p| p.text(notation, symbols)).collect();
+        return format!(
+            "{label}^{{T}} &= \\begin{{bmatrix}} {} \\end{{bmatrix}}",
+            comps.join(" & ")
+        );
+    }
+    let mut lines = Vec::new();
+    for (c, p) in omega.iter().enumerate() {
+        let comp_label = format!("({label})_{{{}}}", AXES[c]);
+        lines.extend(broken(&comp_label, &term_strings(p, notation, symbols)));
+    }
+    lines.join(" \\\\\n")
+}
+
+/// The equations of one link in an `align*`.
+fn link_equations(
+    report: &Report<'_>,
+    i: usize,
+    omega: &[Shown<'_>; 3],
+    notation: Notation,
+) -> String {
+    format!(
+        "\\begin{{align*}}\n{}\n\\end{{align*}}\n",
+        link_lines(report, i, omega, notation)
+    )
+}
+
+/// The equations of every selected link, ready to paste into a paper (amsmath).
+pub fn equations(report: &Report<'_>, notation: Notation) -> String {
+    let mut out = String::new();
+    for (i, omega) in report.shown() {
+        out += &link_equations(report, i, &omega, notation);
+    }
+    out
+}
+
+/// `--format latex`: the equations, or with `standalone` a whole document.
+pub fn latex(report: &Report<'_>, notation: Notation, document: Document) -> String {
+    let body = equations(report, notation);
+    if document == Document::Standalone {
+        whole_document(
+            report.mechanism,
+            report_legend(report, notation),
+            &intro(report),
+            &body,
+        )
+    } else {
+        body
+    }
+}
+
+/// `--format markdown`: the DH table and every ω_ii with `$…$` math, for GitHub and Jupyter.
+pub fn markdown(report: &Report<'_>, notation: Notation) -> String {
+    let mut out = String::new();
+    write_markdown(&mut out, report, notation).expect("writing into a String does not fail");
+    out
+}
+
+/// [`markdown`] into any writer.
+pub fn write_markdown(
+    out: &mut impl Write,
+    report: &Report<'_>,
+    notation: Notation,
+) -> fmt::Result {
+    let mech = report.mechanism;
+    write!(
+        out,
+        "# {}\n\n{}\n\n",
+        crate::escape::markdown(&title(mech)),
+        intro(report)
+    )?;
+    write_markdown_table(out, mech)?;
+    out.write_char('\n')?;
+    for (i, omega) in report.shown() {
+        let inner = link_lines(report, i, &omega, notation);
+        writeln!(
+            out,
+            "$$\n\\begin{{aligned}}\n{inner}\n\\end{{aligned}}\n$$\n"
+        )?;
+    }
+    out.write_str("where\n\n")?;
+    super::preset::write_markdown_legend(out, &report_legend(report, notation))
+}
