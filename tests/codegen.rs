@@ -483,8 +483,9 @@ fn generated_energy_compiles_and_returns_the_librarys_number() {
             ((*name).to_owned(), common::load_path(&path))
         })
         .collect();
-    // Inertia symbols that collide with the unnamed components' parameters (Ixx2), with
-    // locals (s1) and with an angle symbol of the same name (Ixx1 is both).
+    // Inertia symbols next to the unnamed components' parameters (Ixx_2 beside Ixx2), the
+    // trig locals (s_1 beside s1), and an angle symbol of the same name (Ixx_1 is both); the
+    // exact spellings Ixx2 and s1 are refused by the loader (tests/errors).
     // An energy of more than 64 terms, accumulated over several statements.
     mechs.push((
         "symbolic-chain-4".into(),
@@ -493,7 +494,7 @@ fn generated_energy_compiles_and_returns_the_librarys_number() {
     mechs.push((
         "adversarial".into(),
         common::load_str(
-            "[[link]]\nalpha = \"Ixx1\"\n[link.inertia]\nixx = \"Ixx2\"\niyy = \"s1\"\nizz = \"Ixx1\"\n[[link]]\nalpha = 90\ntheta = \"q\"\n[[link]]\nalpha = \"_x\"\n",
+            "[[link]]\nalpha = \"Ixx_1\"\n[link.inertia]\nixx = \"Ixx_2\"\niyy = \"s_1\"\nizz = \"Ixx_1\"\n[[link]]\nalpha = 90\ntheta = \"q\"\n[[link]]\nalpha = \"_x\"\n",
         ),
     ));
     for (name, mech) in &mechs {

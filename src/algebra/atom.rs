@@ -6,10 +6,12 @@
 //! sin before cos), user symbols last; for one atom, lower powers first.
 //!
 //! ```text
-//! bits 30..31  kind   0 joint rate or acceleration, 1 inertia (index 8·link + component),
-//!                     2 row angle, 3 user symbol
+//! bits 30..31  kind   0 joint rate or acceleration, 1 link parameter (index 16·link +
+//!                     slot: 0..=5 inertia, 6 mass, 7..=9 centre of mass, 10 slide d_j;
+//!                     gravity g is slot 11 of link 0), 2 row angle, 3 user symbol
 //! bits 10..29  index  joint / row / symbol number
-//! bit  9       class  kind 0: 0 Θ̇_j, 1 Θ̈_j; row angles: 0 θ_j, 1 α_j
+//! bit  9       class  kind 0: 0 Θ̇_j, 1 Θ̈_j; row angles: 0 θ_j, 1 α_j;
+//!                     user symbols: 0 inside sin/cos, 1 the symbol itself
 //! bit  8       fn     0 sin, 1 cos
 //! bits 0..7    pow    1..=255
 //! ```
@@ -69,6 +71,31 @@ impl InertiaComponent {
     }
 }
 
+/// A coordinate axis of a link frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Axis {
+    X = 0,
+    Y = 1,
+    Z = 2,
+}
+
+impl Axis {
+    pub const ALL: [Axis; 3] = [Axis::X, Axis::Y, Axis::Z];
+
+    /// `x`, `y`, `z`.
+    pub fn name(self) -> &'static str {
+        ["x", "y", "z"][self as usize]
+    }
+}
+
+/// The slots of a link parameter (kind 1) after the six inertia components.
+const MASS_SLOT: u32 = 6;
+const COM_SLOT: u32 = 7;
+const SLIDE_SLOT: u32 = 10;
+const GRAVITY_SLOT: u32 = 11;
+/// Link parameters per link in the packed index.
+const SLOTS: u32 = 16;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Trig {
     Sin,
@@ -82,8 +109,19 @@ pub enum Atom {
     Rate(u32),
     /// Θ̈_j, the acceleration of joint j.
     Accel(u32),
-    /// A component of link j's inertia tensor (about its own frame), symbolic.
+    /// A component of link j's inertia tensor, symbolic (about its own frame for `--energy`,
+    /// about its centre of mass for the dynamics).
     Inertia(u32, InertiaComponent),
+    /// m_j, link j's mass, symbolic.
+    Mass(u32),
+    /// A coordinate of link j's centre of mass in frame j (x̄_j, ȳ_j, z̄_j), symbolic.
+    Com(u32, Axis),
+    /// d_j, the whole length d of prismatic joint j (its variable, offset included).
+    Slide(u32),
+    /// g, the magnitude of gravity when the file gives none.
+    Gravity,
+    /// A user's symbol as a quantity of its own (a length, a mass, a component of gravity).
+    Symbol(u32),
     /// sin or cos of an angle.
     Trig(Trig, Angle),
 }
@@ -102,13 +140,12 @@ impl Atom {
         let (kind, index, class, func) = match self {
             Atom::Rate(j) => (0, j, 0, 0),
             Atom::Accel(j) => (0, j, 1, 0),
-            Atom::Inertia(j, c) => {
-                let index = j.checked_mul(8).map(|x| x + c as u32);
-                return match index {
-                    Some(index) if index <= MAX_INDEX => Some((1 << 30) | (index << 10)),
-                    _ => None,
-                };
-            }
+            Atom::Inertia(j, c) => return parameter_key(j, c as u32),
+            Atom::Mass(j) => return parameter_key(j, MASS_SLOT),
+            Atom::Com(j, axis) => return parameter_key(j, COM_SLOT + axis as u32),
+            Atom::Slide(j) => return parameter_key(j, SLIDE_SLOT),
+            Atom::Gravity => return parameter_key(0, GRAVITY_SLOT),
+            Atom::Symbol(k) => (3, k, 1, 0),
             Atom::Trig(t, angle) => {
                 let func = match t {
                     Trig::Sin => 0,
@@ -139,11 +176,29 @@ impl Atom {
         match (kind, class) {
             (0, 0) => Atom::Rate(index),
             (0, _) => Atom::Accel(index),
-            (1, _) => Atom::Inertia(index / 8, InertiaComponent::ALL[(index % 8) as usize % 6]),
+            (1, _) => {
+                let (j, slot) = (index / SLOTS, index % SLOTS);
+                match slot {
+                    0..=5 => Atom::Inertia(j, InertiaComponent::ALL[slot as usize]),
+                    MASS_SLOT => Atom::Mass(j),
+                    7..=9 => Atom::Com(j, Axis::ALL[(slot - COM_SLOT) as usize]),
+                    SLIDE_SLOT => Atom::Slide(j),
+                    _ => Atom::Gravity,
+                }
+            }
             (2, 0) => Atom::Trig(func, Angle::Theta(index)),
             (2, _) => Atom::Trig(func, Angle::Alpha(index)),
-            _ => Atom::Trig(func, Angle::Symbol(index)),
+            (_, 0) => Atom::Trig(func, Angle::Symbol(index)),
+            _ => Atom::Symbol(index),
         }
+    }
+}
+
+/// The packed key of link `j`'s parameter in `slot`; `None` past [`MAX_INDEX`].
+fn parameter_key(j: u32, slot: u32) -> Option<u32> {
+    match j.checked_mul(SLOTS).map(|x| x + slot) {
+        Some(index) if index <= MAX_INDEX => Some((1 << 30) | (index << 10)),
+        _ => None,
     }
 }
 
@@ -196,6 +251,14 @@ mod tests {
             Atom::cos(Angle::Alpha(3)),
             Atom::sin(Angle::Symbol(0)),
             Atom::cos(Angle::Symbol(12)),
+            Atom::Inertia(4, InertiaComponent::Iyz),
+            Atom::Mass(3),
+            Atom::Com(2, Axis::X),
+            Atom::Com(2, Axis::Z),
+            Atom::Slide(5),
+            Atom::Gravity,
+            Atom::Symbol(0),
+            Atom::Symbol(7),
         ] {
             let f = Factor::new(atom, 3).unwrap();
             assert_eq!(f.atom(), atom);
@@ -211,6 +274,13 @@ mod tests {
         let order = [
             Atom::Rate(1),
             Atom::Rate(2),
+            Atom::Gravity,
+            Atom::Inertia(1, InertiaComponent::Ixx),
+            Atom::Mass(1),
+            Atom::Com(1, Axis::X),
+            Atom::Com(1, Axis::Y),
+            Atom::Slide(1),
+            Atom::Mass(2),
             Atom::sin(Angle::Theta(1)),
             Atom::cos(Angle::Theta(1)),
             Atom::sin(Angle::Alpha(1)),
@@ -218,6 +288,7 @@ mod tests {
             Atom::sin(Angle::Theta(2)),
             Atom::sin(Angle::Symbol(0)),
             Atom::cos(Angle::Symbol(0)),
+            Atom::Symbol(0),
             Atom::sin(Angle::Symbol(1)),
         ];
         for pair in order.windows(2) {

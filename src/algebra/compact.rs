@@ -50,7 +50,12 @@ fn factor_key(f: &FactorView<'_>) -> FactorKey {
     match f {
         FactorView::Atom(Atom::Rate(j)) => (0, *j, 0, 0, Vec::new()),
         FactorView::Atom(Atom::Accel(j)) => (0, *j, 1, 0, Vec::new()),
-        FactorView::Atom(Atom::Inertia(j, c)) => (0, u32::MAX, *j, *c as u8, Vec::new()),
+        // Parameters after the rates, in packed order (inertia by link, then component).
+        FactorView::Atom(
+            a
+            @ (Atom::Inertia(..) | Atom::Mass(_) | Atom::Com(..) | Atom::Slide(_) | Atom::Gravity),
+        ) => (0, u32::MAX, a.key().unwrap_or(u32::MAX), 0, Vec::new()),
+        FactorView::Atom(Atom::Symbol(k)) => (2, *k, 1, 0, Vec::new()),
         FactorView::Atom(Atom::Trig(t, angle)) => {
             let func = u8::from(*t == Trig::Cos);
             match angle {

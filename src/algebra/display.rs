@@ -161,6 +161,15 @@ fn join_indices(parts: &[(u32, i8)], unicode: bool) -> String {
     out
 }
 
+/// An atom's ASCII spelling (`m3`, `xc3`, `Ixx3`, `dtheta2`): the name JSON and generated
+/// code give it.
+pub fn ascii_name(atom: Atom, symbols: &Symbols) -> String {
+    let mut out = String::new();
+    write_factor(&mut out, FactorView::Atom(atom), Notation::Ascii, symbols)
+        .expect("writing into a String does not fail");
+    out
+}
+
 /// Writes one factor, without its power.
 pub fn write_factor(
     out: &mut impl Write,
@@ -179,6 +188,46 @@ pub fn write_factor(
         Trig::Cos => "cos",
     };
     match (factor, notation.syntax()) {
+        // A prismatic joint's rate and acceleration: ḋ_j, d̈_j (q̇_j, q̈_j in the q style).
+        (FactorView::Atom(Atom::Rate(j) | Atom::Accel(j)), syntax)
+            if symbols.is_prismatic(j) && !(q && syntax != Syntax::Ascii) =>
+        {
+            let accel = matches!(factor, FactorView::Atom(Atom::Accel(_)));
+            match (syntax, accel) {
+                (Syntax::Unicode, false) => write!(out, "ḋ{}", subscript(j)),
+                (Syntax::Unicode, true) => write!(out, "d̈{}", subscript(j)),
+                (Syntax::Ascii, false) => write!(out, "dd{j}"),
+                (Syntax::Ascii, true) => write!(out, "ddd{j}"),
+                (Syntax::Latex, false) => write!(out, "\\dot{{d}}_{{{j}}}"),
+                (Syntax::Latex, true) => write!(out, "\\ddot{{d}}_{{{j}}}"),
+            }
+        }
+        (FactorView::Atom(Atom::Mass(j)), Syntax::Unicode) => write!(out, "m{}", subscript(j)),
+        (FactorView::Atom(Atom::Mass(j)), Syntax::Ascii) => write!(out, "m{j}"),
+        (FactorView::Atom(Atom::Mass(j)), Syntax::Latex) => write!(out, "m_{{{j}}}"),
+        (FactorView::Atom(Atom::Com(j, axis)), Syntax::Unicode) => {
+            write!(out, "{}\u{304}{}", axis.name(), subscript(j))
+        }
+        (FactorView::Atom(Atom::Com(j, axis)), Syntax::Ascii) => {
+            write!(out, "{}c{j}", axis.name())
+        }
+        (FactorView::Atom(Atom::Com(j, axis)), Syntax::Latex) => {
+            write!(out, "\\bar{{{}}}_{{{j}}}", axis.name())
+        }
+        (FactorView::Atom(Atom::Slide(j)), Syntax::Unicode) => write!(out, "d{}", subscript(j)),
+        (FactorView::Atom(Atom::Slide(j)), Syntax::Ascii) => write!(out, "d{j}"),
+        (FactorView::Atom(Atom::Slide(j)), Syntax::Latex) => write!(out, "d_{{{j}}}"),
+        (FactorView::Atom(Atom::Gravity), _) => out.write_char('g'),
+        (FactorView::Atom(Atom::Symbol(k)), syntax) => {
+            let name = symbols.name(k).unwrap_or("?");
+            match syntax {
+                Syntax::Unicode => {
+                    out.write_str(&greek_name(name).unwrap_or_else(|| name.to_owned()))
+                }
+                Syntax::Ascii => out.write_str(name),
+                Syntax::Latex => out.write_str(&latex_name(name)),
+            }
+        }
         (FactorView::Atom(Atom::Rate(j)), Syntax::Unicode) => {
             out.write_str(if q { "q̇" } else { "Θ̇" })?;
             write_subscript(out, j)

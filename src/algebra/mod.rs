@@ -18,11 +18,11 @@ mod rational;
 use std::collections::BTreeMap;
 use std::fmt;
 
-pub use atom::{Angle, Atom, InertiaComponent, MAX_INDEX, MAX_POW, Trig};
+pub use atom::{Angle, Atom, Axis, InertiaComponent, MAX_INDEX, MAX_POW, Trig};
 pub use compact::{Combo, Compact, CompactTerm, MAX_COMPACT_TERMS, expand_trig};
 pub use display::{
-    Display, FactorView, MINUS, greek_name, greek_name_of_char, latex_name, subscript, superscript,
-    write_atom, write_factor, write_terms,
+    Display, FactorView, MINUS, ascii_name, greek_name, greek_name_of_char, latex_name, subscript,
+    superscript, write_atom, write_factor, write_terms,
 };
 pub use parse::{ParseError, parse_poly};
 pub use poly::{Poly, SinCos, Term, Terms};
@@ -115,15 +115,31 @@ impl Notation {
     }
 }
 
-/// The names of user symbols; `Angle::Symbol(k)` is the `k`-th, in order of first use.
+/// What the printer needs to know beyond an atom itself: the names of user symbols
+/// (`Angle::Symbol(k)` and `Atom::Symbol(k)` are the `k`-th, in order of first use), and which
+/// joints slide (their rates print as ḋ_j, not Θ̇_j).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Symbols {
     names: Vec<String>,
     /// name → index, so that interning stays O(log n) on long chains.
     index: BTreeMap<String, u32>,
+    /// The prismatic joints, in increasing order.
+    prismatic: Vec<u32>,
 }
 
 impl Symbols {
+    /// Marks joint `j` as prismatic.
+    pub fn set_prismatic(&mut self, j: u32) {
+        if let Err(at) = self.prismatic.binary_search(&j) {
+            self.prismatic.insert(at, j);
+        }
+    }
+
+    /// `true` when joint `j` is prismatic.
+    pub fn is_prismatic(&self, j: u32) -> bool {
+        self.prismatic.binary_search(&j).is_ok()
+    }
+
     /// The index of `name`, adding it if new.
     pub fn intern(&mut self, name: &str) -> u32 {
         match self.index(name) {
@@ -360,16 +376,16 @@ mod tests {
             let poly = random_poly(&mut rng, &symbols);
             let nf = poly.normal_form().unwrap();
             let angle = |atom: Atom, x: f64| match atom {
-                Atom::Rate(j) | Atom::Accel(j) | Atom::Inertia(j, _) => 0.3 * f64::from(j) - 1.0,
                 Atom::Trig(Trig::Sin, _) => x.sin(),
                 Atom::Trig(Trig::Cos, _) => x.cos(),
+                _ => 0.3 * f64::from(atom.key().unwrap_or(0) >> 10) - 1.0,
             };
             let value = |atom: Atom| {
                 let x = match atom {
                     Atom::Trig(_, Angle::Theta(j)) => 0.7 * f64::from(j),
                     Atom::Trig(_, Angle::Alpha(j)) => -0.4 * f64::from(j),
                     Atom::Trig(_, Angle::Symbol(k)) => 1.1 + f64::from(k),
-                    Atom::Rate(_) | Atom::Accel(_) | Atom::Inertia(..) => 0.0,
+                    _ => 0.0,
                 };
                 angle(atom, x)
             };

@@ -641,7 +641,12 @@ impl Poly {
                 let (sign, replacement): (Rational, Vec<(Atom, u32)>) = match atom {
                     Atom::Rate(j) => (Rational::ONE, vec![(Atom::Accel(j), 1)]),
                     Atom::Accel(_) => return Err(AlgebraError::NotDifferentiable),
-                    Atom::Inertia(..) => continue,
+                    Atom::Slide(j) => (Rational::ONE, vec![(Atom::Rate(j), 1)]),
+                    Atom::Inertia(..)
+                    | Atom::Mass(_)
+                    | Atom::Com(..)
+                    | Atom::Gravity
+                    | Atom::Symbol(_) => continue,
                     Atom::Trig(trig, angle) => match rate_of(angle) {
                         None => continue,
                         Some(rate) => match trig {

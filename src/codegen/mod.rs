@@ -109,8 +109,8 @@ struct TrigLocal {
 enum ParamKey {
     /// A symbol of the file: an angle, or an inertia component the file names.
     Symbol(String),
-    /// An inertia component the file does not give: `Ixx3`.
-    Inertia(u32, crate::algebra::InertiaComponent),
+    /// A parameter the file does not give, by its ASCII name: `Ixx3`, `m3`, `xc3`, `g`.
+    Generated(String),
 }
 
 impl ParamKey {
@@ -118,7 +118,7 @@ impl ParamKey {
     fn symbol(&self) -> String {
         match self {
             ParamKey::Symbol(name) => name.clone(),
-            ParamKey::Inertia(j, c) => format!("I{}{j}", c.axes()),
+            ParamKey::Generated(name) => name.clone(),
         }
     }
 }
@@ -350,12 +350,13 @@ impl<'m> Builder<'m> {
         let named = self.mech.link(j as usize).inertia.as_ref().and_then(|i| {
             match &i.entries[c as usize].value {
                 InertiaValue::Symbol(name) => Some(name.clone()),
-                InertiaValue::Exact(_) => None,
+                // A negated symbol is asked for as the component itself.
+                InertiaValue::Exact(_) | InertiaValue::Negated(_) => None,
             }
         });
         Ref::Param(match named {
             Some(name) => self.symbol(&name),
-            None => self.param(ParamKey::Inertia(j, c)),
+            None => self.param(ParamKey::Generated(format!("I{}{j}", c.axes()))),
         })
     }
 
@@ -370,6 +371,14 @@ impl<'m> Builder<'m> {
                 let r = match atom {
                     Atom::Rate(j) => Ref::Rate(j),
                     Atom::Inertia(j, c) => self.inertia(j, c),
+                    Atom::Symbol(k) => {
+                        let name = self.mech.symbols().name(k).unwrap_or("?").to_owned();
+                        Ref::Param(self.symbol(&name))
+                    }
+                    Atom::Mass(_) | Atom::Com(..) | Atom::Slide(_) | Atom::Gravity => {
+                        let name = crate::algebra::ascii_name(atom, self.mech.symbols());
+                        Ref::Param(self.param(ParamKey::Generated(name)))
+                    }
                     Atom::Accel(_) => {
                         unreachable!("angular velocities hold no joint accelerations")
                     }

@@ -165,7 +165,7 @@ fn rate_value(mech: &Mechanism, row: usize) -> Value {
             negative: false,
             operand: Operand::Rate(j),
         },
-        Atom::Trig(..) | Atom::Accel(_) | Atom::Inertia(..) => {
+        _ => {
             unreachable!("rates are rate atoms")
         }
     })

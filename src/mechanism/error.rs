@@ -109,6 +109,27 @@ pub enum LoadErrorKind {
         name: String,
         owner: String,
     },
+    /// A mass of zero or below.
+    NotPositive {
+        key: &'static str,
+        place: Place,
+    },
+    /// An inertia tensor in a file with masses that does not say which point it is about.
+    AboutMissing {
+        place: Place,
+    },
+    /// Inertia tensors about different points in one file.
+    AboutMixed {
+        place: Place,
+        about: &'static str,
+        first: Place,
+        first_about: &'static str,
+    },
+    /// A quantity's symbol spelled like a name dhomega generates.
+    GeneratedName {
+        name: String,
+        meaning: String,
+    },
     AmbiguousSymbol {
         name: String,
         other: String,
@@ -178,9 +199,27 @@ impl LoadError {
             Missing { key: "theta", .. } => {
                 Some("a prismatic joint's angle θ is fixed: give it, e.g. theta = 0".into())
             }
-            BadInertia { .. } => Some(
+            BadInertia { key: "mass", .. } => Some(
+                "a mass is a number above zero such as 2.5 (kept exact), or a symbol name such as \"m_2\"".into(),
+            ),
+            WrongType { key, .. } if key == "gravity" => Some(
+                "gravity is a vector in the base frame, e.g. gravity = [0, 0, -9.81] or [0, 0, \"-g0\"]".into(),
+            ),
+            WrongType { key, .. } if key == "com" => Some(
+                "the centre of mass is a point in the link's own frame, e.g. com = [0, 0, 0.1]".into(),
+            ),
+            BadInertia { key, .. } if key.starts_with("inertia.") => Some(
                 "an inertia component is a number such as 0.35 or 1e-3 (kept exact), or a symbol name such as \"I3\"".into(),
             ),
+            BadInertia { .. } => Some(
+                "a number such as 0.35 or 1e-3 (kept exact), or a symbol name such as \"m_2\" (\"-name\" for its negative)".into(),
+            ),
+            NotPositive { .. } => Some("a mass is a number above zero, or a symbol".into()),
+            AboutMissing { .. } => Some(
+                "add about = \"com\" (the centre of mass, as URDF and Robotics Toolbox give it) or about = \"origin\" (the link frame's origin)".into(),
+            ),
+            AboutMixed { .. } => Some("give every link's inertia tensor about the same point".into()),
+            GeneratedName { .. } => Some("rename the symbol".into()),
             MixedLayouts => Some("use either [[link]] tables or top-level arrays".into()),
             SameParameterTwice { alias, .. } => Some(format!("remove `{alias}`")),
             ReservedName { .. } | AmbiguousSymbol { .. } => Some("rename the symbol".into()),
@@ -383,7 +422,7 @@ impl fmt::Display for LoadError {
             NotFinite { key, place } => write!(f, "`{key}` {place} must be finite"),
             TooPrecise { key, place, text } => write!(
                 f,
-                "`inertia.{key}` {place} is {text}, which dhomega cannot keep exact: decimals are held as 64-bit fractions"
+                "`{key}` {place} is {text}, which dhomega cannot keep exact: decimals are held as 64-bit fractions"
             ),
             ImpossibleInertia { place, why } => {
                 write!(
@@ -398,7 +437,27 @@ impl fmt::Display for LoadError {
             ),
             BadInertia { key, place } => write!(
                 f,
-                "`inertia.{key}` {place} must be a finite decimal number or a symbol name"
+                "`{key}` {place} must be a finite decimal number or a symbol name"
+            ),
+            NotPositive { key, place } => write!(f, "`{key}` {place} must be above zero"),
+            AboutMissing { place } => write!(
+                f,
+                "the inertia tensor {place} does not say which point it is about, and the file gives masses"
+            ),
+            AboutMixed {
+                place,
+                about,
+                first,
+                first_about,
+            } => write!(
+                f,
+                "the inertia tensor {place} is about the {}, but the one {first} about the {}",
+                about_name(about),
+                about_name(first_about)
+            ),
+            GeneratedName { name, meaning } => write!(
+                f,
+                "the symbol `{name}` is spelled like the name dhomega gives {meaning}"
             ),
             ReservedName { name, owner } => {
                 write!(f, "the name `{name}` is reserved for {owner}")
@@ -432,6 +491,13 @@ pub(crate) fn suggest(key: &str, valid: &'static [&'static str]) -> Option<&'sta
         .filter(|(d, v)| *d <= 2.max(v.len() / 3) && *d < v.len())
         .min_by_key(|(d, _)| *d)
         .map(|(_, v)| v)
+}
+
+fn about_name(word: &str) -> &'static str {
+    match word {
+        "com" => "centre of mass",
+        _ => "frame origin",
+    }
 }
 
 #[cfg(test)]

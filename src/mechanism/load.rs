@@ -10,8 +10,8 @@ use crate::algebra::Rational;
 use super::angle::{AngleErrorKind, classify_degrees, classify_radians, parse_angle};
 use super::error::{LoadError, LoadErrorKind, Place, suggest};
 use super::model::{
-    AngleUnit, AngleValue, Convention, Inertia, InertiaValue, JointKind, Length, Link, MAX_LINKS,
-    Mechanism, NameError, Slot, Written,
+    About, AngleUnit, AngleValue, Convention, Inertia, InertiaValue, JointKind, Length, Link,
+    MAX_LINKS, Mechanism, NameError, Slot, Written,
 };
 
 const TOP_KEYS: &[&str] = &[
@@ -27,11 +27,25 @@ const TOP_KEYS: &[&str] = &[
     "lambda",
     "theta",
     "inertia",
+    "mass",
+    "com",
+    "gravity",
 ];
 const LINK_KEYS: &[&str] = &[
-    "joint", "alpha", "a", "l", "d", "lambda", "theta", "inertia",
+    "joint", "alpha", "a", "l", "d", "lambda", "theta", "inertia", "mass", "com",
 ];
-const INERTIA_KEYS: &[&str] = &["ixx", "iyy", "izz", "ixy", "ixz", "iyz"];
+const INERTIA_KEYS: &[&str] = &["ixx", "iyy", "izz", "ixy", "ixz", "iyz", "about"];
+const INERTIA_PATHS: [&str; 6] = [
+    "inertia.ixx",
+    "inertia.iyy",
+    "inertia.izz",
+    "inertia.ixy",
+    "inertia.ixz",
+    "inertia.iyz",
+];
+const COM_PATHS: [&str; 3] = ["com[x]", "com[y]", "com[z]"];
+const GRAVITY_PATHS: [&str; 3] = ["gravity[x]", "gravity[y]", "gravity[z]"];
+const ABOUT: &[&str] = &["com", "origin"];
 const CONVENTIONS: &[&str] = &["standard", "modified"];
 const UNITS: &[&str] = &["degree", "radian"];
 const JOINTS: &[&str] = &["revolute", "prismatic"];
@@ -62,6 +76,21 @@ fn entries_of<'a, 'i>(
 struct Loader<'s> {
     source: &'s str,
     unit: AngleUnit,
+    /// Every symbol that stands for a quantity, with its span, for the checks of the whole file.
+    quantities: std::cell::RefCell<Vec<(String, Range<usize>)>>,
+    /// Every `[link.inertia]`: where, the `about` it gave, and its span.
+    abouts: std::cell::RefCell<Vec<InertiaPlace>>,
+}
+
+/// Where an inertia tensor stands, the `about` it gave, and its span.
+type InertiaPlace = (Place, Option<About>, Range<usize>);
+
+/// Whether a parameter may be negative.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Sign {
+    Any,
+    /// A mass: a number above zero, or a symbol.
+    Positive,
 }
 
 /// The parameters of one row before conversion: which key spelled each, and its value.
@@ -73,6 +102,8 @@ struct RawRow<'a, 'i> {
     d: Option<(&'static str, &'a Value<'i>)>,
     theta: Option<&'a Value<'i>>,
     inertia: Option<&'a Value<'i>>,
+    mass: Option<&'a Value<'i>>,
+    com: Option<&'a Value<'i>>,
 }
 
 impl<'a, 'i> RawRow<'a, 'i> {
@@ -99,6 +130,8 @@ impl<'a, 'i> RawRow<'a, 'i> {
             "alpha" => self.alpha = Some(value),
             "theta" => self.theta = Some(value),
             "inertia" => self.inertia = Some(value),
+            "mass" => self.mass = Some(value),
+            "com" => self.com = Some(value),
             "a" | "l" => match self.a {
                 Some((first, _)) => return Err(twice(first)),
                 None => self.a = Some((key, value)),
@@ -122,6 +155,15 @@ fn canonical_key(key: &str) -> Option<&'static str> {
 }
 
 impl<'s> Loader<'s> {
+    fn new(source: &'s str, unit: AngleUnit) -> Loader<'s> {
+        Loader {
+            source,
+            unit,
+            quantities: Default::default(),
+            abouts: Default::default(),
+        }
+    }
+
     /// The byte range of the `offset`-th byte of a string value's content, if it can be mapped.
     fn string_offset(&self, span: &Range<usize>, content: &str, offset: usize) -> Range<usize> {
         let raw = &self.source[span.clone()];
@@ -165,6 +207,15 @@ impl<'s> Loader<'s> {
             ("rad", "radian"),
             ("craig", "modified"),
             ("dh", "standard"),
+            ("centre", "com"),
+            ("center", "com"),
+            ("centre of mass", "com"),
+            ("center of mass", "com"),
+            ("cm", "com"),
+            ("cog", "com"),
+            ("barycentre", "com"),
+            ("barycenter", "com"),
+            ("frame", "origin"),
         ];
         let word = aliases
             .iter()
@@ -287,6 +338,9 @@ impl<'s> Loader<'s> {
                     ));
                 }
                 if is_identifier(s) {
+                    self.quantities
+                        .borrow_mut()
+                        .push((s.to_string(), value.span()));
                     Ok(Written {
                         value: Length::Symbol(s.to_string()),
                         text: s.to_string(),
@@ -334,6 +388,7 @@ impl<'s> Loader<'s> {
             ));
         };
         let mut entries: [Option<Written<InertiaValue>>; 6] = Default::default();
+        let mut about = None;
         for (key, v) in entries_of(table) {
             let Some(slot) = INERTIA_KEYS
                 .iter()
@@ -341,53 +396,14 @@ impl<'s> Loader<'s> {
             else {
                 return Err(unknown_key(key, place, INERTIA_KEYS));
             };
-            let k = INERTIA_KEYS[slot];
-            let bad = || LoadError::new(LoadErrorKind::BadInertia { key: k, place }, v.span());
-            let written = match v.get_ref() {
-                DeValue::Integer(n) => {
-                    let int = i64::from_str_radix(n.as_str(), n.radix()).map_err(|_| bad())?;
-                    Written {
-                        value: InertiaValue::Exact(Rational::int(int)),
-                        text: n.as_str().to_owned(),
-                    }
-                }
-                DeValue::Float(x) => {
-                    let exact = exact_decimal(x.as_str()).ok_or_else(|| {
-                        match x.as_str().replace('_', "").parse::<f64>() {
-                            // A number, but not one 64-bit integers hold exactly.
-                            Ok(f) if f.is_finite() => LoadError::new(
-                                LoadErrorKind::TooPrecise {
-                                    key: k,
-                                    place,
-                                    text: x.as_str().to_owned(),
-                                },
-                                v.span(),
-                            ),
-                            _ => bad(),
-                        }
-                    })?;
-                    Written {
-                        value: InertiaValue::Exact(exact),
-                        text: x.as_str().to_owned(),
-                    }
-                }
-                DeValue::String(s) if super::angle::number_like(s).is_some() => {
-                    return Err(LoadError::new(
-                        LoadErrorKind::NumberLikeSymbol {
-                            key: k,
-                            place,
-                            name: s.to_string(),
-                        },
-                        v.span(),
-                    ));
-                }
-                DeValue::String(s) if is_identifier(s) => Written {
-                    value: InertiaValue::Symbol(s.to_string()),
-                    text: s.to_string(),
-                },
-                _ => return Err(bad()),
-            };
-            entries[slot] = Some(written);
+            if slot == 6 {
+                about = Some(match self.word("inertia.about", place, v, ABOUT)? {
+                    0 => About::CentreOfMass,
+                    _ => About::Origin,
+                });
+                continue;
+            }
+            entries[slot] = Some(self.quantity(INERTIA_PATHS[slot], place, v, Sign::Any)?);
         }
         for (slot, key) in INERTIA_KEYS.iter().enumerate().take(3) {
             if entries[slot].is_none() {
@@ -404,7 +420,9 @@ impl<'s> Loader<'s> {
                     text: "0".into(),
                 })
             }),
+            about: about.unwrap_or(About::Origin),
         };
+        self.abouts.borrow_mut().push((place, about, value.span()));
         if let Some(why) = impossible_inertia(&inertia) {
             return Err(LoadError::new(
                 LoadErrorKind::ImpossibleInertia { place, why },
@@ -412,6 +430,121 @@ impl<'s> Loader<'s> {
             ));
         }
         Ok(inertia)
+    }
+
+    /// One inertial parameter: an integer or decimal (kept exact), a symbol name, or
+    /// `"-name"`; `key` is its path in the file (`inertia.ixx`, `mass`, `com[x]`).
+    fn quantity(
+        &self,
+        key: &'static str,
+        place: Place,
+        v: &Value<'_>,
+        sign: Sign,
+    ) -> Result<Written<InertiaValue>, LoadError> {
+        let bad = || LoadError::new(LoadErrorKind::BadInertia { key, place }, v.span());
+        let written = match v.get_ref() {
+            DeValue::Integer(n) => {
+                let int = i64::from_str_radix(n.as_str(), n.radix()).map_err(|_| bad())?;
+                Written {
+                    value: InertiaValue::Exact(Rational::int(int)),
+                    text: n.as_str().to_owned(),
+                }
+            }
+            DeValue::Float(x) => {
+                let exact = exact_decimal(x.as_str()).ok_or_else(|| {
+                    match x.as_str().replace('_', "").parse::<f64>() {
+                        // A number, but not one 64-bit integers hold exactly.
+                        Ok(f) if f.is_finite() => LoadError::new(
+                            LoadErrorKind::TooPrecise {
+                                key,
+                                place,
+                                text: x.as_str().to_owned(),
+                            },
+                            v.span(),
+                        ),
+                        _ => bad(),
+                    }
+                })?;
+                Written {
+                    value: InertiaValue::Exact(exact),
+                    text: x.as_str().to_owned(),
+                }
+            }
+            DeValue::String(s) => {
+                let (negated, name) = match s.strip_prefix('-') {
+                    Some(rest) if sign == Sign::Any => (true, rest.trim_start()),
+                    _ => (false, s.as_ref()),
+                };
+                if super::angle::number_like(name).is_some() {
+                    return Err(LoadError::new(
+                        LoadErrorKind::NumberLikeSymbol {
+                            key,
+                            place,
+                            name: name.to_string(),
+                        },
+                        v.span(),
+                    ));
+                }
+                if !is_identifier(name) {
+                    return Err(bad());
+                }
+                self.quantities
+                    .borrow_mut()
+                    .push((name.to_string(), v.span()));
+                Written {
+                    value: if negated {
+                        InertiaValue::Negated(name.to_string())
+                    } else {
+                        InertiaValue::Symbol(name.to_string())
+                    },
+                    text: s.to_string(),
+                }
+            }
+            _ => return Err(bad()),
+        };
+        if sign == Sign::Positive
+            && let InertiaValue::Exact(r) = &written.value
+            && r.numer() <= 0
+        {
+            return Err(LoadError::new(
+                LoadErrorKind::NotPositive { key, place },
+                v.span(),
+            ));
+        }
+        Ok(written)
+    }
+
+    /// `[x, y, z]` of three parameters: a centre of mass or gravity.
+    fn vector(
+        &self,
+        keys: [&'static str; 3],
+        place: Place,
+        value: &Value<'_>,
+    ) -> Result<[Written<InertiaValue>; 3], LoadError> {
+        let name = keys[0].split('[').next().unwrap_or(keys[0]);
+        match value.get_ref() {
+            DeValue::Array(items) if items.len() == 3 => {
+                let [x, y, z] = [&items[0], &items[1], &items[2]];
+                Ok([
+                    self.quantity(keys[0], place, x, Sign::Any)?,
+                    self.quantity(keys[1], place, y, Sign::Any)?,
+                    self.quantity(keys[2], place, z, Sign::Any)?,
+                ])
+            }
+            other => Err(LoadError::new(
+                LoadErrorKind::WrongType {
+                    key: name.into(),
+                    place,
+                    expected: "an array of three numbers or symbols, [x, y, z]",
+                    found: match other {
+                        DeValue::Array(items) if items.len() < 3 => "fewer than three entries",
+                        DeValue::Array(_) => "more than three entries",
+                        other => type_name(other),
+                    },
+                },
+                value.span(),
+            )),
+        }
     }
 
     /// Converts one row; `whole` is the span to blame for a missing parameter.
@@ -458,6 +591,14 @@ impl<'s> Loader<'s> {
         let d = self.length(row.d.map_or("d", |(k, _)| k), place, row.d.map(|(_, v)| v))?;
         let theta_span = row.theta.map_or(whole.clone(), |v| v.span());
         let inertia = row.inertia.map(|v| self.inertia(place, v)).transpose()?;
+        let mass = row
+            .mass
+            .map(|v| self.quantity("mass", place, v, Sign::Positive))
+            .transpose()?;
+        let com = row
+            .com
+            .map(|v| self.vector(COM_PATHS, place, v))
+            .transpose()?;
         Ok((
             Link {
                 joint,
@@ -466,6 +607,8 @@ impl<'s> Loader<'s> {
                 d,
                 theta,
                 inertia,
+                mass,
+                com,
             },
             [alpha_value.span(), theta_span],
         ))
@@ -587,12 +730,13 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
     let mut convention = Convention::Standard;
     let mut unit = AngleUnit::Degree;
     let mut link_tables = None;
+    let mut gravity = None;
     let mut arrays: Vec<(&'static str, Range<usize>, &Value<'_>)> = Vec::new();
     for (key, value) in entries_of(root) {
         let Some(k) = canonical_key(key.get_ref()).filter(|k| TOP_KEYS.contains(k)) else {
             return Err(unknown_key(key, Place::Top, TOP_KEYS));
         };
-        let loader = Loader { source, unit };
+        let loader = Loader::new(source, unit);
         match k {
             "name" => match value.get_ref() {
                 DeValue::String(s) => {
@@ -636,10 +780,11 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
                 }
             }
             "link" => link_tables = Some((key.span(), value)),
+            "gravity" => gravity = Some(value),
             _ => arrays.push((k, key.span(), value)),
         }
     }
-    let loader = Loader { source, unit };
+    let loader = Loader::new(source, unit);
 
     let mut links = Vec::new();
     let mut spans = Vec::new();
@@ -779,7 +924,11 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
             .or_else(|| arrays.first().map(|a| a.1.clone()));
         return Err(LoadError::new(LoadErrorKind::NoLinks, span));
     }
-    Mechanism::new(name, convention, unit, links).map_err(|(row, slot, err)| {
+    let gravity = gravity
+        .map(|v| loader.vector(GRAVITY_PATHS, Place::Top, v))
+        .transpose()?;
+    check_inertial(&loader, &links, gravity.is_some())?;
+    let mech = Mechanism::new(name, convention, unit, links).map_err(|(row, slot, err)| {
         let span = match slot {
             Slot::Alpha(_) => spans[row - 1][0].clone(),
             Slot::Theta(_) => spans[row - 1][1].clone(),
@@ -789,6 +938,87 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
             NameError::Ambiguous { name, other } => LoadErrorKind::AmbiguousSymbol { name, other },
         };
         LoadError::new(kind, span)
+    })?;
+    Ok(mech.with_gravity(gravity))
+}
+
+/// The checks that need the whole file: every inertia tensor of a file with masses or
+/// centres of mass says which point it is about, all about the same one; and no symbol that
+/// stands for a quantity is spelled like a name dhomega generates (`m3`, `xc2`, `Ixx1`, `g`).
+fn check_inertial(
+    loader: &Loader<'_>,
+    links: &[Link],
+    gravity_given: bool,
+) -> Result<(), LoadError> {
+    let inertial = links.iter().any(|l| l.mass.is_some() || l.com.is_some());
+    let abouts = loader.abouts.borrow();
+    if inertial {
+        if let Some((place, _, span)) = abouts.iter().find(|(_, about, _)| about.is_none()) {
+            return Err(LoadError::new(
+                LoadErrorKind::AboutMissing { place: *place },
+                span.clone(),
+            ));
+        }
+    }
+    let mut first: Option<(Place, About)> = None;
+    for (place, about, span) in abouts.iter() {
+        let about = about.unwrap_or(About::Origin);
+        match first {
+            None => first = Some((*place, about)),
+            Some((first_place, first_about)) if first_about != about => {
+                return Err(LoadError::new(
+                    LoadErrorKind::AboutMixed {
+                        place: *place,
+                        about: about.word(),
+                        first: first_place,
+                        first_about: first_about.word(),
+                    },
+                    span.clone(),
+                ));
+            }
+            Some(_) => {}
+        }
+    }
+    for (name, span) in loader.quantities.borrow().iter() {
+        if let Some(meaning) = generated_meaning(name, links, gravity_given) {
+            return Err(LoadError::new(
+                LoadErrorKind::GeneratedName {
+                    name: name.clone(),
+                    meaning,
+                },
+                span.clone(),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// What a name means when dhomega generates it (`m3`: link 3's mass), if it does.
+fn generated_meaning(name: &str, links: &[Link], gravity_given: bool) -> Option<String> {
+    if name == "g" && !gravity_given {
+        return Some("the magnitude of gravity (the file gives no `gravity`)".into());
+    }
+    let split = name.find(|c: char| c.is_ascii_digit())?;
+    let (head, digits) = name.split_at(split);
+    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    let j: usize = digits.parse().ok()?;
+    let prismatic = j >= 1
+        && links
+            .get(j - 1)
+            .is_some_and(|l| l.joint == JointKind::Prismatic);
+    Some(match head {
+        "m" => format!("the mass of link {j}"),
+        "xc" | "yc" | "zc" => format!("a coordinate of link {j}'s centre of mass"),
+        "Ixx" | "Iyy" | "Izz" | "Ixy" | "Ixz" | "Iyz" => {
+            format!("a component of link {j}'s inertia tensor")
+        }
+        "s" | "c" | "S" | "C" | "salpha" | "calpha" => format!("a sine or cosine of row {j}"),
+        "dtheta" | "ddtheta" => format!("the rate or acceleration of joint {j}"),
+        "dd" | "ddd" => format!("the rate or acceleration of joint {j}"),
+        "d" if prismatic => format!("the variable of prismatic joint {j}"),
+        _ => return None,
     })
 }
 
@@ -800,7 +1030,7 @@ fn impossible_inertia(inertia: &Inertia) -> Option<String> {
     for (x, e) in v.iter_mut().zip(&inertia.entries) {
         match e.value {
             InertiaValue::Exact(r) => *x = r.to_f64(),
-            InertiaValue::Symbol(_) => return None,
+            InertiaValue::Symbol(_) | InertiaValue::Negated(_) => return None,
         }
     }
     let [xx, yy, zz, xy, xz, yz] = v;

@@ -72,22 +72,61 @@ pub struct Link {
     pub d: Written<Length>,
     /// Revolute: the constant offset added to the joint variable. Prismatic: the fixed angle.
     pub theta: Written<AngleValue>,
-    /// The link's inertia tensor about its own frame, when the file gives one.
+    /// The link's inertia tensor, when the file gives one.
     pub inertia: Option<Inertia>,
+    /// The link's mass, when the file gives it.
+    pub mass: Option<Written<InertiaValue>>,
+    /// The link's centre of mass in its own frame, when the file gives it.
+    pub com: Option<[Written<InertiaValue>; 3]>,
 }
 
-/// One inertia component: an exact number (decimal literals are exact) or a symbol.
+/// One inertial parameter (an inertia component, a mass, a coordinate of a centre of mass,
+/// a component of gravity): an exact number (decimal literals are exact) or a symbol,
+/// possibly negated (`"-g"`).
 #[derive(Clone, Debug, PartialEq)]
 pub enum InertiaValue {
     Exact(crate::algebra::Rational),
     Symbol(String),
+    /// `"-name"`: the negative of a symbol.
+    Negated(String),
+}
+
+impl InertiaValue {
+    /// The symbol's name, if the value is one (negated or not).
+    pub fn symbol(&self) -> Option<&str> {
+        match self {
+            InertiaValue::Exact(_) => None,
+            InertiaValue::Symbol(name) | InertiaValue::Negated(name) => Some(name),
+        }
+    }
+}
+
+/// The point an inertia tensor is taken about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum About {
+    /// The link's centre of mass (URDF's and Robotics Toolbox's convention): `about = "com"`.
+    CentreOfMass,
+    /// The origin of the link's own frame: `about = "origin"`, and the meaning of a tensor in
+    /// a file that gives no masses or centres of mass.
+    Origin,
+}
+
+impl About {
+    pub fn word(self) -> &'static str {
+        match self {
+            About::CentreOfMass => "com",
+            About::Origin => "origin",
+        }
+    }
 }
 
 /// `[link.inertia]`: ixx, iyy, izz, ixy, ixz, iyz, the entries of the symmetric tensor
-/// [[ixx ixy ixz] [ixy iyy iyz] [ixz iyz izz]] (URDF's convention).
+/// [[ixx ixy ixz] [ixy iyy iyz] [ixz iyz izz]] (URDF's convention), in the link's frame
+/// axes, about the point `about`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Inertia {
     pub entries: [Written<InertiaValue>; 6],
+    pub about: About,
 }
 
 /// A validated mechanism. Built only by the loader (or [`Mechanism::new`]),
@@ -98,7 +137,11 @@ pub struct Mechanism {
     convention: Convention,
     angle_unit: AngleUnit,
     links: Vec<Link>,
+    /// Gravity in the base frame, when the file gives it (else [0, 0, −g]).
+    gravity: Option<[Written<InertiaValue>; 3]>,
     symbols: Symbols,
+    /// How many of `symbols` appear inside sin/cos (they come first).
+    angle_symbols: usize,
 }
 
 /// A name that cannot be a user symbol.
@@ -200,13 +243,96 @@ impl Mechanism {
                 }
             }
         }
-        Ok(Mechanism {
+        let angle_symbols = symbols.len();
+        for (i, link) in links.iter().enumerate() {
+            if link.joint == JointKind::Prismatic {
+                symbols.set_prismatic(i as u32 + 1);
+            }
+        }
+        let mut mech = Mechanism {
             name,
             convention,
             angle_unit,
             links,
+            gravity: None,
             symbols,
-        })
+            angle_symbols,
+        };
+        // The symbols that stand as quantities (lengths, inertial parameters) come after
+        // the angles, so that an angle's index does not depend on them.
+        for name in mech.quantity_symbol_names() {
+            mech.symbols.intern(&name);
+        }
+        Ok(mech)
+    }
+
+    /// Sets gravity (base frame), interning its symbols.
+    pub(crate) fn with_gravity(mut self, gravity: Option<[Written<InertiaValue>; 3]>) -> Mechanism {
+        if let Some(g) = &gravity {
+            for c in g {
+                if let Some(name) = c.value.symbol() {
+                    self.symbols.intern(name);
+                }
+            }
+        }
+        self.gravity = gravity;
+        self
+    }
+
+    /// Gravity in the base frame as the file gave it; `None` means [0, 0, −g].
+    pub fn gravity(&self) -> Option<&[Written<InertiaValue>; 3]> {
+        self.gravity.as_ref()
+    }
+
+    /// The names of every symbol that stands for a quantity (lengths, masses, centres of
+    /// mass, inertia components), in row order.
+    pub fn quantity_symbol_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        let mut push = |name: &str| {
+            if !names.iter().any(|n| n == name) {
+                names.push(name.to_owned());
+            }
+        };
+        for link in &self.links {
+            for len in [&link.a.value, &link.d.value] {
+                if let Length::Symbol(s) = len {
+                    push(s);
+                }
+            }
+            if let Some(m) = &link.mass
+                && let Some(name) = m.value.symbol()
+            {
+                push(name);
+            }
+            for c in link.com.iter().flatten() {
+                if let Some(name) = c.value.symbol() {
+                    push(name);
+                }
+            }
+            for e in link.inertia.iter().flat_map(|i| &i.entries) {
+                if let Some(name) = e.value.symbol() {
+                    push(name);
+                }
+            }
+        }
+        for c in self.gravity.iter().flatten() {
+            if let Some(name) = c.value.symbol() {
+                push(name);
+            }
+        }
+        names
+    }
+
+    /// The user symbols that appear inside sin/cos, in order of first use.
+    pub fn angle_symbols(&self) -> impl Iterator<Item = &str> {
+        self.symbols.iter().take(self.angle_symbols)
+    }
+
+    /// `true` when some link gives a mass or a centre of mass.
+    pub fn has_inertial_data(&self) -> bool {
+        self.links
+            .iter()
+            .any(|l| l.mass.is_some() || l.com.is_some())
     }
 
     pub fn name(&self) -> Option<&str> {

@@ -47,6 +47,7 @@ impl Point {
             match link.inertia.as_ref().map(|i| &i.entries[c].value) {
                 Some(InertiaValue::Exact(r)) => r.to_f64(),
                 Some(InertiaValue::Symbol(name)) => self.symbol(name),
+                Some(InertiaValue::Negated(name)) => -self.symbol(name),
                 None => self.symbol(&format!("I{}{j}", comp.axes())),
             }
         })
@@ -72,6 +73,11 @@ impl Point {
             Atom::Rate(j) => self.rates[j as usize - 1],
             Atom::Accel(j) => self.accels.get(j as usize - 1).copied().unwrap_or(0.0),
             Atom::Inertia(j, c) => self.inertia(mech, j as usize)[c as usize],
+            Atom::Mass(j) => self.symbol(&format!("m{j}")),
+            Atom::Com(j, axis) => self.symbol(&format!("{}c{j}", axis.name())),
+            Atom::Slide(j) => self.length(&mech.link(j as usize).d.value) + self.q[j as usize - 1],
+            Atom::Gravity => self.symbol("g"),
+            Atom::Symbol(k) => self.symbol(mech.symbols().name(k).unwrap_or("")),
             Atom::Trig(t, Angle::Theta(j)) => trig(t, self.theta(mech, j as usize)),
             Atom::Trig(t, Angle::Alpha(j)) => {
                 trig(t, self.angle(&mech.link(j as usize).alpha.value))

@@ -39,6 +39,16 @@ fn inertia_legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
                                 subscript(n as u32 + 1)
                             }
                         )),
+                        InertiaValue::Negated(s) => Some(format!(
+                            "I{}{} = {}{s}",
+                            c.axes(),
+                            if latex {
+                                format!("_{{{}}}", n + 1)
+                            } else {
+                                subscript(n as u32 + 1)
+                            },
+                            if latex { '-' } else { crate::algebra::MINUS }
+                        )),
                         InertiaValue::Exact(_) => None,
                     })
                     .collect();

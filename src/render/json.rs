@@ -140,7 +140,14 @@ fn arg_name(factor: &FactorView<'_>, mech: &Mechanism) -> String {
             out
         }
         FactorView::Atom(Atom::Rate(_) | Atom::Accel(_)) => String::new(),
-        FactorView::Atom(Atom::Inertia(j, c)) => format!("I{}{j}", c.axes()),
+        FactorView::Atom(
+            a @ (Atom::Inertia(..)
+            | Atom::Mass(_)
+            | Atom::Com(..)
+            | Atom::Slide(_)
+            | Atom::Gravity
+            | Atom::Symbol(_)),
+        ) => crate::algebra::ascii_name(*a, mech.symbols()),
     }
 }
 
@@ -156,9 +163,23 @@ fn factor_json(factor: FactorView<'_>, pow: u32, mech: &Mechanism) -> FactorJson
             joint: j,
             pow,
         },
-        FactorView::Atom(Atom::Inertia(j, c)) => FactorJson::Trig {
-            func: "inertia",
-            arg: format!("I{}{j}", c.axes()),
+        FactorView::Atom(
+            a @ (Atom::Inertia(..)
+            | Atom::Mass(_)
+            | Atom::Com(..)
+            | Atom::Slide(_)
+            | Atom::Gravity
+            | Atom::Symbol(_)),
+        ) => FactorJson::Trig {
+            func: match a {
+                Atom::Inertia(..) => "inertia",
+                Atom::Mass(_) => "mass",
+                Atom::Com(..) => "com",
+                Atom::Slide(_) => "slide",
+                Atom::Gravity => "gravity",
+                _ => "symbol",
+            },
+            arg: arg_name(&factor, mech),
             pow,
         },
         FactorView::Atom(Atom::Trig(t, _)) | FactorView::ThetaSum(t, _) => FactorJson::Trig {
@@ -191,7 +212,7 @@ fn constants<'p>(mech: &Mechanism, polys: impl Iterator<Item = &'p Poly>) -> Ord
         .flat_map(Poly::atoms)
         .filter_map(|atom| match atom {
             Atom::Trig(_, angle) => Some(angle),
-            Atom::Rate(_) | Atom::Accel(_) | Atom::Inertia(..) => None,
+            _ => None,
         })
         .collect();
     used.sort();
@@ -227,6 +248,7 @@ fn inertia_names<'p>(
             let named = mech.link(j as usize).inertia.as_ref().and_then(|i| {
                 match &i.entries[c as usize].value {
                     InertiaValue::Symbol(s) => Some(s.clone()),
+                    InertiaValue::Negated(s) => Some(format!("-{s}")),
                     InertiaValue::Exact(_) => None,
                 }
             });
@@ -261,7 +283,7 @@ pub fn write(report: &Report<'_>, out: &mut dyn std::io::Write) -> std::io::Resu
         frame: report.frame.name(),
         method: report.method.name(),
         constants,
-        symbols: mech.symbols().iter().collect(),
+        symbols: mech.angle_symbols().collect(),
         compact: report.style.compact(),
         omega,
         epsilon,
@@ -376,7 +398,7 @@ pub fn jacobian(report: &Report<'_>, jacobians: &super::Jacobians) -> String {
             mech,
             jacobians.iter().flat_map(|(_, rows)| rows.iter().flatten()),
         ),
-        symbols: mech.symbols().iter().collect(),
+        symbols: mech.angle_symbols().collect(),
         compact: report.style.compact(),
         jacobian: jacobians
             .iter()
@@ -435,7 +457,7 @@ pub fn energy(report: &Report<'_>, m: &[Vec<Poly>]) -> String {
         dhomega: SCHEMA_VERSION,
         mechanism: MechanismInfo::of(mech),
         constants: constants(mech, shown()),
-        symbols: mech.symbols().iter().collect(),
+        symbols: mech.angle_symbols().collect(),
         inertia: Ordered(inertia_names(mech, shown())),
         compact: report.style.compact(),
         mass_matrix: entries,

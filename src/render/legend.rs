@@ -60,7 +60,7 @@ pub fn legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
             _ => {}
         }
     }
-    for name in mech.symbols().iter() {
+    for name in mech.angle_symbols() {
         let shown = p.symbol(name);
         lines.push(match (notation.syntax(), greek_name(name)) {
             // A name with no letter of its own reads as a function call.
