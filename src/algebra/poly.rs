@@ -676,6 +676,51 @@ impl Poly {
         Poly::encode(&raw.finish().canonical()?)
     }
 
+    /// The derivative by the chain rule, where `d(atom)` is the derivative of an atom
+    /// (`None` for a constant): d(x^p · rest) = p x^(p−1) d(x) · rest + x^p · d(rest).
+    pub fn differentiate(&self, d: impl Fn(Atom) -> Option<Poly>) -> Result<Poly, AlgebraError> {
+        let mut raw = Builder::with_capacity(0, 0);
+        for t in self.terms() {
+            let factors: Vec<(Atom, u32)> = t.factors().collect();
+            for (k, &(atom, pow)) in factors.iter().enumerate() {
+                let Some(dx) = d(atom) else { continue };
+                let mut rest: Vec<(Atom, u32)> = Vec::with_capacity(factors.len() + 2);
+                for (m, &(other, p)) in factors.iter().enumerate() {
+                    if m != k {
+                        rest.push((other, p));
+                    } else if p > 1 {
+                        rest.push((other, p - 1));
+                    }
+                }
+                let coef = t.coef.checked_mul(Rational::int(i64::from(pow)))?;
+                let base = rest.len();
+                for dt in dx.terms() {
+                    rest.truncate(base);
+                    rest.extend(dt.factors());
+                    raw.push(&factors_of(&rest)?, coef.checked_mul(dt.coef)?)?;
+                }
+            }
+        }
+        Poly::encode(&raw.finish().canonical()?)
+    }
+
+    /// ∂/∂θ_j: d sin θ_j = cos θ_j, d cos θ_j = −sin θ_j.
+    pub fn partial_theta(&self, j: u32) -> Result<Poly, AlgebraError> {
+        let angle = Angle::Theta(j);
+        let (sin, cos) = (Poly::atom(Atom::sin(angle))?, Poly::atom(Atom::cos(angle))?);
+        let minus_sin = sin.neg()?;
+        self.differentiate(|atom| match atom {
+            Atom::Trig(Trig::Sin, a) if a == angle => Some(cos.clone()),
+            Atom::Trig(Trig::Cos, a) if a == angle => Some(minus_sin.clone()),
+            _ => None,
+        })
+    }
+
+    /// ∂/∂x for the atom `x`.
+    pub fn partial_atom(&self, x: Atom) -> Result<Poly, AlgebraError> {
+        self.differentiate(|atom| (atom == x).then(Poly::one))
+    }
+
     /// `true` when `self` and `other` are the same trigonometric polynomial.
     pub fn trig_eq(&self, other: &Poly) -> Result<bool, AlgebraError> {
         Ok(self.sub(other)?.normal_form()?.is_zero())

@@ -1,5 +1,8 @@
 //! The recursions: every link's ω_ii from the previous one, by the paper's dependence (20) (or Craig's form).
 
+pub mod dynamics;
+pub mod inertial;
+pub mod kinematics;
 mod nested;
 mod routes;
 
@@ -50,6 +53,12 @@ pub enum DeriveError {
         estimate: u64,
         limit: u64,
     },
+    /// A length whose decimal cannot be held as an exact 64-bit fraction.
+    Inexact {
+        row: usize,
+        key: &'static str,
+        text: String,
+    },
 }
 
 /// The longest chain dependence (13) and the classic route (1)+(2) are run on.
@@ -66,6 +75,10 @@ impl fmt::Display for DeriveError {
             DeriveError::OutputTooLarge { estimate, limit } => write!(
                 f,
                 "the output would be about {estimate} bytes, past --max-bytes {limit}"
+            ),
+            DeriveError::Inexact { row, key, text } => write!(
+                f,
+                "`{key}` of row {row} is {text}, which dhomega cannot keep exact: decimals are held as 64-bit fractions (round it to 18 significant digits or fewer)"
             ),
             DeriveError::NotLinearInRates => {
                 f.write_str("a component is not linear in the joint rates, so it has no Jacobian")
@@ -278,6 +291,37 @@ pub fn omegas_by(
 
 /// `Ok` while the terms bounded so far (`bound`, of which links before `link` hold `before`)
 /// fit in `max_terms`.
+/// The terms a derivation has produced, checked against `--max-terms` before each product.
+pub(crate) struct Budget {
+    spent: usize,
+    max: usize,
+}
+
+impl Budget {
+    pub(crate) fn new(max: usize) -> Budget {
+        Budget { spent: 0, max }
+    }
+
+    /// Refuses, before the products of `link` are formed, when they could hold more than
+    /// the terms left.
+    pub(crate) fn charge(&self, link: usize, needed: usize) -> Result<(), DeriveError> {
+        if self.spent.saturating_add(needed) > self.max {
+            return Err(DeriveError::TooManyTerms {
+                link,
+                so_far: self.spent,
+                needed,
+                limit: self.max,
+            });
+        }
+        Ok(())
+    }
+
+    /// Counts terms produced.
+    pub(crate) fn spend(&mut self, terms: usize) {
+        self.spent = self.spent.saturating_add(terms);
+    }
+}
+
 fn within_budget(
     link: usize,
     before: usize,

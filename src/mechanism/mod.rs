@@ -10,8 +10,9 @@ pub use angle::{
     SPECIAL_TOLERANCE, Spelling, parse_angle, spell_angle,
 };
 pub use error::{LoadError, LoadErrorKind, Place};
+pub(crate) use load::exact_decimal;
 pub use load::load;
 pub use model::{
-    Convention, Inertia, InertiaValue, JointKind, Length, Link, MAX_LINKS, MAX_NAME_LEN, Mechanism,
-    NameError, Slot, Written,
+    About, Convention, Inertia, InertiaValue, JointKind, Length, Link, MAX_LINKS, MAX_NAME_LEN,
+    Mechanism, NameError, Slot, Written,
 };

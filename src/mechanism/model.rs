@@ -328,6 +328,15 @@ impl Mechanism {
         self.symbols.iter().take(self.angle_symbols)
     }
 
+    /// The point every inertia tensor of the file is about: the file's (the loader makes them
+    /// agree), else the centre of mass, the point of the parameters dhomega generates.
+    pub fn inertia_about(&self) -> About {
+        self.links
+            .iter()
+            .find_map(|l| l.inertia.as_ref().map(|i| i.about))
+            .unwrap_or(About::CentreOfMass)
+    }
+
     /// `true` when some link gives a mass or a centre of mass.
     pub fn has_inertial_data(&self) -> bool {
         self.links

@@ -1,5 +1,7 @@
 //! Floating-point reference: ω_ii from the full 4×4 transforms by dependences (1) and (2), independent of the algebra.
 
+pub mod dynamics;
+
 use std::collections::BTreeMap;
 
 use crate::algebra::{Angle, Atom, Trig};
@@ -19,7 +21,7 @@ pub struct Point {
 }
 
 impl Point {
-    fn symbol(&self, name: &str) -> f64 {
+    pub(crate) fn symbol(&self, name: &str) -> f64 {
         self.symbols.get(name).copied().unwrap_or(0.0)
     }
 
@@ -89,7 +91,7 @@ impl Point {
     }
 }
 
-fn mul(a: &Mat4, b: &Mat4) -> Mat4 {
+pub(crate) fn mul(a: &Mat4, b: &Mat4) -> Mat4 {
     let mut out = [[0.0; 4]; 4];
     for (i, row) in out.iter_mut().enumerate() {
         for (j, x) in row.iter_mut().enumerate() {
@@ -315,6 +317,61 @@ pub fn random_point(mech: &Mechanism, rng: &mut Rng) -> Point {
     }
     for name in symbol_names(mech) {
         let v = rng.uniform(-3.0, 3.0);
+        point.symbols.insert(name, v);
+    }
+    point
+}
+
+/// The names of the parameters dhomega generates for what the file leaves out of the
+/// dynamics: `m3`, `xc3`, `Ixx3`, and `g` when the file gives no gravity.
+pub fn generated_parameter_names(mech: &Mechanism) -> Vec<String> {
+    let mut out = Vec::new();
+    if mech.gravity().is_none() {
+        out.push("g".to_owned());
+    }
+    for (n, link) in mech.links().iter().enumerate() {
+        let j = n + 1;
+        if link.mass.is_none() {
+            out.push(format!("m{j}"));
+        }
+        if link.com.is_none() {
+            out.extend(["x", "y", "z"].map(|a| format!("{a}c{j}")));
+        }
+        if link.inertia.is_none() {
+            out.extend(crate::algebra::InertiaComponent::ALL.map(|c| format!("I{}{j}", c.axes())));
+        }
+    }
+    out
+}
+
+/// [`random_point`] for the dynamics: joint accelerations in [−2, 2), and every symbol the
+/// model needs, the generated ones included (masses in [0.5, 3), the rest in [−1, 1)); the
+/// file's quantity symbols in [−3, 3).
+pub fn random_dynamics_point(mech: &Mechanism, rng: &mut Rng) -> Point {
+    let mut point = random_point(mech, rng);
+    point.accels = (0..mech.len()).map(|_| rng.uniform(-2.0, 2.0)).collect();
+    for name in mech.quantity_symbol_names() {
+        point
+            .symbols
+            .entry(name)
+            .or_insert_with(|| rng.uniform(-3.0, 3.0));
+    }
+    if let Some(g) = mech.gravity() {
+        for c in g {
+            if let Some(name) = c.value.symbol() {
+                point
+                    .symbols
+                    .entry(name.to_owned())
+                    .or_insert_with(|| rng.uniform(-3.0, 3.0));
+            }
+        }
+    }
+    for name in generated_parameter_names(mech) {
+        let v = if name.starts_with('m') || name == "g" {
+            rng.uniform(0.5, 3.0)
+        } else {
+            rng.uniform(-1.0, 1.0)
+        };
         point.symbols.insert(name, v);
     }
     point

@@ -1,0 +1,388 @@
+//! Lagrange's equations of the 2nd kind in closed form, from the link-frame recursions:
+//! T from ω_ii and v_ii, V from gravity and the origins carried frame by frame, M, the
+//! Christoffel-symbol Coriolis matrix C, G = ∂V/∂q, and τ = M q̈ + C q̇ + G; and the same τ by
+//! the recursive Newton–Euler algorithm expanded into polynomials, the cross-check.
+
+// The loops run over the formulas' own subscripts (M_jk, Γ_kji), as the equations read.
+#![allow(clippy::needless_range_loop)]
+
+use super::inertial::{Inertial, a_poly, d_poly, gravity, inertial, joint_rate};
+use super::kinematics::{LinkMotion, add, cross, dot, joint_axis, scale, translation, velocities};
+use super::{Budget, DeriveError, Mat3, Vec3, jacobian, mat_vec, rotation_block, row_times};
+use crate::algebra::{AlgebraError, Atom, Poly, Rational};
+use crate::mechanism::{Convention, JointKind, Mechanism, Slot};
+
+/// The equations of motion of a whole mechanism, every entry in normal form
+/// (sin² + cos² = 1 applied), so that `==` is equality of functions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dynamics {
+    /// T = ½ Σ_i (m_i v_ciᵀ v_ci + ω_iiᵀ I_ci ω_ii) = ½ q̇ᵀ M q̇.
+    pub kinetic: Poly,
+    /// V = −Σ_i m_i gᵀ r_ci.
+    pub potential: Poly,
+    /// M(q), symmetric.
+    pub mass: Vec<Vec<Poly>>,
+    /// C(q, q̇) from the Christoffel symbols, C_kj = Σ_i Γ_kji q̇_i.
+    pub coriolis: Vec<Vec<Poly>>,
+    /// G(q) = ∂V/∂q.
+    pub gravity: Vec<Poly>,
+    /// τ = M q̈ + C q̇ + G.
+    pub torque: Vec<Poly>,
+}
+
+fn terms(v: &Vec3) -> usize {
+    v.iter().map(Poly::len).sum()
+}
+
+fn normal(v: Vec3) -> Result<Vec3, AlgebraError> {
+    let [x, y, z] = v;
+    Ok([x.normal_form()?, y.normal_form()?, z.normal_form()?])
+}
+
+/// ∂p/∂q_j: θ_j for a revolute joint, d_j for a prismatic one.
+pub fn partial(mech: &Mechanism, p: &Poly, j: usize) -> Result<Poly, AlgebraError> {
+    match mech.link(j).joint {
+        JointKind::Revolute => p.partial_theta(j as u32),
+        JointKind::Prismatic => p.partial_atom(Atom::Slide(j as u32)),
+    }
+}
+
+/// Column `k` of a 3×n Jacobian as a vector.
+fn column(j: &[Vec<Poly>; 3], k: usize) -> Vec3 {
+    [j[0][k].clone(), j[1][k].clone(), j[2][k].clone()]
+}
+
+/// aᵀ I b.
+fn quadratic(a: &Vec3, i: &Mat3, b: &Vec3) -> Result<Poly, AlgebraError> {
+    dot(a, &mat_vec(i, b)?)
+}
+
+/// The potential energy V = −Σ_i g_i · (m_i P_i + h_i), with gravity g_i and the origin P_i
+/// (as seen from the base origin) carried into frame i by the same row-times-block step as ω:
+/// g_iᵀ = g_{i−1}ᵀ B_i; standard P_iᵀ = P_{i−1}ᵀ B_i + r_iᵀ, modified P_iᵀ = (P_{i−1} + p_i)ᵀ R_i.
+pub(crate) fn potential_energy(
+    mech: &Mechanism,
+    params: &[Inertial],
+    budget: &mut Budget,
+) -> Result<Poly, DeriveError> {
+    let mut g = gravity(mech)?;
+    let mut origin: Vec3 = Default::default();
+    let mut v = Poly::zero();
+    for (n, p) in params.iter().enumerate() {
+        let row = n + 1;
+        let block = rotation_block(mech, row)?;
+        budget.charge(row, (terms(&g) + terms(&origin) * 3) * 9)?;
+        g = row_times(&g, &block)?;
+        origin = match mech.convention() {
+            Convention::Standard => {
+                let a = a_poly(mech, row)?;
+                let d = d_poly(mech, row)?;
+                let al = mech.sin_cos(Slot::Alpha(row))?;
+                add(
+                    &row_times(&origin, &block)?,
+                    &[a, d.mul(&al.sin)?, d.mul(&al.cos)?],
+                )?
+            }
+            Convention::Modified => row_times(&add(&origin, &translation(mech, row)?)?, &block)?,
+        };
+        g = normal(g)?;
+        origin = normal(origin)?;
+        let weighted = add(&scale(&p.mass, &origin)?, &p.first_moment)?;
+        v = v.sub(&dot(&g, &weighted)?)?;
+        budget.spend(v.len());
+    }
+    Ok(v.normal_form()?)
+}
+
+/// M(q): M_jk = Σ_i m J_o,j·J_o,k + h·(J_o,j × J_ω,k) + h·(J_o,k × J_ω,j) + J_ω,jᵀ I_o J_ω,k,
+/// with J_o and J_ω the link-frame Jacobians of v_ii and ω_ii and I_o the inertia about the
+/// frame origin: 2T = m v_ᵀv + 2 v·(ω × h) + ωᵀ I_o ω.
+pub(crate) fn mass_matrix(
+    mech: &Mechanism,
+    motions: &[LinkMotion],
+    params: &[Inertial],
+    budget: &mut Budget,
+) -> Result<Vec<Vec<Poly>>, DeriveError> {
+    let n = mech.len();
+    let mut m = vec![vec![Poly::zero(); n]; n];
+    for (motion, p) in motions.iter().zip(params) {
+        let i = motion.link;
+        let jw = jacobian(&motion.omega, n)?;
+        let jo = jacobian(&motion.velocity, n)?;
+        let cols_w: Vec<Vec3> = (0..i).map(|k| column(&jw, k)).collect();
+        let cols_o: Vec<Vec3> = (0..i).map(|k| column(&jo, k)).collect();
+        let size = |v: &Vec3| terms(v).max(1);
+        let mut needed = 0usize;
+        for j in 0..i {
+            for k in j..i {
+                needed = needed.saturating_add(
+                    size(&cols_o[j]) * size(&cols_o[k]) * p.mass.len().max(1)
+                        + 2 * size(&cols_o[j]) * size(&cols_w[k]) * terms(&p.first_moment).max(1)
+                        + size(&cols_w[j]) * size(&cols_w[k]) * 9,
+                );
+            }
+        }
+        budget.charge(i, needed)?;
+        let iw: Vec<Vec3> = cols_w
+            .iter()
+            .map(|w| mat_vec(&p.about_origin, w))
+            .collect::<Result<_, _>>()?;
+        for j in 0..i {
+            for k in j..i {
+                let mut acc = p.mass.mul(&dot(&cols_o[j], &cols_o[k])?)?;
+                acc = acc.add(&dot(&p.first_moment, &cross(&cols_o[j], &cols_w[k])?)?)?;
+                acc = acc.add(&dot(&p.first_moment, &cross(&cols_o[k], &cols_w[j])?)?)?;
+                acc = acc.add(&dot(&cols_w[j], &iw[k])?)?;
+                m[j][k] = m[j][k].add(&acc)?;
+            }
+        }
+        budget.spend(m.iter().flatten().map(Poly::len).sum::<usize>() / (i.max(1)));
+    }
+    for j in 0..n {
+        for k in j..n {
+            m[j][k] = m[j][k].normal_form()?;
+        }
+    }
+    for j in 1..n {
+        for k in 0..j {
+            m[j][k] = m[k][j].clone();
+        }
+    }
+    Ok(m)
+}
+
+/// The whole model by Lagrange's equations, within `max_terms` terms.
+pub fn lagrange(mech: &Mechanism, max_terms: usize) -> Result<Dynamics, DeriveError> {
+    let n = mech.len();
+    let motions = velocities(mech, n, max_terms)?;
+    let params: Vec<Inertial> = (1..=n)
+        .map(|row| inertial(mech, row))
+        .collect::<Result<_, _>>()?;
+    let mut budget = Budget::new(max_terms);
+    let mass = mass_matrix(mech, &motions, &params, &mut budget)?;
+    let potential = potential_energy(mech, &params, &mut budget)?;
+    let rates: Vec<Poly> = (1..=n).map(joint_rate).collect::<Result<_, _>>()?;
+    let accels: Vec<Poly> = (1..=n)
+        .map(|j| Poly::atom(Atom::Accel(j as u32)))
+        .collect::<Result<_, _>>()?;
+    // T = ½ q̇ᵀ M q̇.
+    let mut kinetic = Poly::zero();
+    for j in 0..n {
+        for k in 0..n {
+            if !mass[j][k].is_zero() {
+                kinetic = kinetic.add(&mass[j][k].mul(&rates[j])?.mul(&rates[k])?)?;
+            }
+        }
+    }
+    let half = Rational::new(1, 2).map_err(AlgebraError::from)?;
+    let kinetic = kinetic.scale(half)?;
+    let gravity = (1..=n)
+        .map(|j| partial(mech, &potential, j).and_then(|p| p.normal_form()))
+        .collect::<Result<Vec<_>, _>>()?;
+    // ∂M_jk/∂q_i for j ≤ k: dm[i][j][k].
+    let entries: usize = mass.iter().flatten().map(Poly::len).sum();
+    budget.charge(n, entries.saturating_mul(n).saturating_mul(4))?;
+    let mut dm = vec![vec![vec![Poly::zero(); n]; n]; n];
+    for (i, dmi) in dm.iter_mut().enumerate() {
+        for j in 0..n {
+            for k in j..n {
+                let d = partial(mech, &mass[j][k], i + 1)?;
+                dmi[k][j] = d.clone();
+                dmi[j][k] = d;
+            }
+        }
+    }
+    let mut coriolis = vec![vec![Poly::zero(); n]; n];
+    for k in 0..n {
+        for j in 0..n {
+            let mut acc = Poly::zero();
+            for i in 0..n {
+                // Γ_kji = ½ (∂_i M_kj + ∂_j M_ki − ∂_k M_ij).
+                let gamma = dm[i][k][j].add(&dm[j][k][i])?.sub(&dm[k][i][j])?;
+                if !gamma.is_zero() {
+                    acc = acc.add(&gamma.mul(&rates[i])?)?;
+                }
+            }
+            coriolis[k][j] = acc.scale(half)?.normal_form()?;
+        }
+    }
+    let mut torque = Vec::with_capacity(n);
+    for k in 0..n {
+        let mut acc = gravity[k].clone();
+        for j in 0..n {
+            if !mass[k][j].is_zero() {
+                acc = acc.add(&mass[k][j].mul(&accels[j])?)?;
+            }
+            if !coriolis[k][j].is_zero() {
+                acc = acc.add(&coriolis[k][j].mul(&rates[j])?)?;
+            }
+        }
+        torque.push(acc.normal_form()?);
+    }
+    Ok(Dynamics {
+        kinetic: kinetic.normal_form()?,
+        potential,
+        mass,
+        coriolis,
+        gravity,
+        torque,
+    })
+}
+
+/// T = ½ Σ_i (m_i v_ciᵀ v_ci + ω_iiᵀ I_ci ω_ii), straight from the velocities: the
+/// cross-check of ½ q̇ᵀ M q̇.
+pub fn kinetic_energy(mech: &Mechanism, max_terms: usize) -> Result<Poly, DeriveError> {
+    let motions = velocities(mech, mech.len(), max_terms)?;
+    let mut total = Poly::zero();
+    for m in &motions {
+        let p = inertial(mech, m.link)?;
+        total = total.add(&p.mass.mul(&dot(&m.com_velocity, &m.com_velocity)?)?)?;
+        total = total.add(&quadratic(&m.omega, &p.about_com, &m.omega)?)?;
+    }
+    let half = Rational::new(1, 2).map_err(AlgebraError::from)?;
+    Ok(total.scale(half)?.normal_form()?)
+}
+
+/// τ by the recursive Newton–Euler algorithm, every quantity in its link's frame, expanded
+/// into polynomials (gravity enters as the base's acceleration −g).
+pub fn newton_euler(mech: &Mechanism, max_terms: usize) -> Result<Vec<Poly>, DeriveError> {
+    let n = mech.len();
+    let standard = mech.convention() == Convention::Standard;
+    let mut budget = Budget::new(max_terms);
+    let zero: Vec3 = Default::default();
+    let z: Vec3 = [Poly::zero(), Poly::zero(), Poly::one()];
+    let g = gravity(mech)?;
+    let mut w = zero.clone();
+    let mut wd = zero.clone();
+    let mut a = [g[0].neg()?, g[1].neg()?, g[2].neg()?];
+    let mut forces: Vec<(Vec3, Vec3)> = Vec::with_capacity(n);
+    let mut blocks: Vec<Mat3> = Vec::with_capacity(n);
+    let mut steps: Vec<Vec3> = Vec::with_capacity(n);
+    let mut params: Vec<Inertial> = Vec::with_capacity(n);
+    for row in 1..=n {
+        let block = rotation_block(mech, row)?;
+        let p = inertial(mech, row)?;
+        let revolute = mech.link(row).joint == JointKind::Revolute;
+        let rate = joint_rate(row)?;
+        let accel = Poly::atom(Atom::Accel(row as u32))?;
+        budget.charge(row, (terms(&w) + terms(&wd) + terms(&a)) * 27)?;
+        let (w_new, wd_new, a_new, step) = if standard {
+            let (spin, spin_d) = if revolute {
+                (scale(&rate, &z)?, scale(&accel, &z)?)
+            } else {
+                (zero.clone(), zero.clone())
+            };
+            let w_new = row_times(&add(&w, &spin)?, &block)?;
+            let wd_new = row_times(&add(&add(&wd, &spin_d)?, &cross(&w, &spin)?)?, &block)?;
+            let a_len = a_poly(mech, row)?;
+            let d = d_poly(mech, row)?;
+            let al = mech.sin_cos(Slot::Alpha(row))?;
+            let r: Vec3 = [a_len, d.mul(&al.sin)?, d.mul(&al.cos)?];
+            let mut a_new = add(
+                &add(&row_times(&a, &block)?, &cross(&wd_new, &r)?)?,
+                &cross(&w_new, &cross(&w_new, &r)?)?,
+            )?;
+            if !revolute {
+                let u = joint_axis(mech, row)?;
+                let two = Poly::constant(Rational::int(2));
+                a_new = add(&a_new, &scale(&accel, &u)?)?;
+                a_new = add(&a_new, &cross(&w_new, &scale(&two.mul(&rate)?, &u)?)?)?;
+            }
+            (w_new, wd_new, a_new, r)
+        } else {
+            let pstep = translation(mech, row)?;
+            let w_rot = row_times(&w, &block)?;
+            let (w_new, wd_new) = if revolute {
+                (
+                    add(&w_rot, &scale(&rate, &z)?)?,
+                    add(
+                        &add(
+                            &row_times(&wd, &block)?,
+                            &cross(&w_rot, &scale(&rate, &z)?)?,
+                        )?,
+                        &scale(&accel, &z)?,
+                    )?,
+                )
+            } else {
+                (w_rot, row_times(&wd, &block)?)
+            };
+            let mut a_new = row_times(
+                &add(
+                    &add(&a, &cross(&wd, &pstep)?)?,
+                    &cross(&w, &cross(&w, &pstep)?)?,
+                )?,
+                &block,
+            )?;
+            if !revolute {
+                let two = Poly::constant(Rational::int(2));
+                a_new = add(&a_new, &cross(&w_new, &scale(&two.mul(&rate)?, &z)?)?)?;
+                a_new = add(&a_new, &scale(&accel, &z)?)?;
+            }
+            (w_new, wd_new, a_new, pstep)
+        };
+        w = normal(w_new)?;
+        wd = normal(wd_new)?;
+        a = normal(a_new)?;
+        let ac = add(
+            &add(&a, &cross(&wd, &p.com)?)?,
+            &cross(&w, &cross(&w, &p.com)?)?,
+        )?;
+        let force = scale(&p.mass, &ac)?;
+        let moment = add(
+            &mat_vec(&p.about_com, &wd)?,
+            &cross(&w, &mat_vec(&p.about_com, &w)?)?,
+        )?;
+        budget.spend(terms(&force) + terms(&moment));
+        budget.charge(row, 0)?;
+        forces.push((force, moment));
+        blocks.push(block);
+        steps.push(step);
+        params.push(p);
+    }
+    let mut f = zero.clone();
+    let mut nm = zero.clone();
+    let mut torque = vec![Poly::zero(); n];
+    for i in (0..n).rev() {
+        // The next link's force and moment brought into frame i.
+        let (fr, nr) = if i + 1 < n {
+            (mat_vec(&blocks[i + 1], &f)?, mat_vec(&blocks[i + 1], &nm)?)
+        } else {
+            (zero.clone(), zero.clone())
+        };
+        let (force, moment) = &forces[i];
+        let c = &params[i].com;
+        let f_new = add(force, &fr)?;
+        let n_new = if standard {
+            let r = &steps[i];
+            add(
+                &add(&add(moment, &nr)?, &cross(&add(r, c)?, force)?)?,
+                &cross(r, &fr)?,
+            )?
+        } else {
+            let lever = if i + 1 < n {
+                steps[i + 1].clone()
+            } else {
+                zero.clone()
+            };
+            add(
+                &add(&add(moment, &nr)?, &cross(c, force)?)?,
+                &cross(&lever, &fr)?,
+            )?
+        };
+        f = normal(f_new)?;
+        nm = normal(n_new)?;
+        budget.spend(terms(&f) + terms(&nm));
+        budget.charge(i + 1, 0)?;
+        let axis = if standard {
+            joint_axis(mech, i + 1)?
+        } else {
+            z.clone()
+        };
+        let along = match mech.link(i + 1).joint {
+            JointKind::Revolute => dot(&nm, &axis)?,
+            JointKind::Prismatic => dot(&f, &axis)?,
+        };
+        torque[i] = along.normal_form()?;
+    }
+    Ok(torque)
+}

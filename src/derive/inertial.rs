@@ -1,0 +1,171 @@
+//! The mechanism's numbers as polynomials: lengths, the variable of a prismatic joint, each
+//! link's inertial parameters (m, m·c, the inertia about the frame origin) and gravity.
+
+use super::{DeriveError, Mat3, Vec3};
+use crate::algebra::{Atom, Axis, InertiaComponent, Poly, Rational};
+use crate::mechanism::{About, InertiaValue, JointKind, Length, Mechanism, Written};
+
+/// A parameter of the file as a polynomial: a number, a symbol, or a negated symbol.
+pub fn value_poly(mech: &Mechanism, value: &InertiaValue) -> Result<Poly, DeriveError> {
+    Ok(match value {
+        InertiaValue::Exact(r) => Poly::constant(*r),
+        InertiaValue::Symbol(name) => symbol(mech, name)?,
+        InertiaValue::Negated(name) => symbol(mech, name)?.neg()?,
+    })
+}
+
+fn symbol(mech: &Mechanism, name: &str) -> Result<Poly, DeriveError> {
+    let k = mech
+        .symbols()
+        .index(name)
+        .expect("the loader interns every quantity symbol");
+    Ok(Poly::atom(Atom::Symbol(k))?)
+}
+
+/// A length of the table, exactly: decimal literals are exact rationals.
+pub fn length_poly(
+    mech: &Mechanism,
+    length: &Written<Length>,
+    row: usize,
+    key: &'static str,
+) -> Result<Poly, DeriveError> {
+    match &length.value {
+        Length::Symbol(name) => symbol(mech, name),
+        Length::Number(x) => {
+            let exact = if x.fract() == 0.0 && x.abs() < 1e15 {
+                Some(Rational::int(*x as i64))
+            } else {
+                crate::mechanism::exact_decimal(&length.text)
+            };
+            exact
+                .map(Poly::constant)
+                .ok_or_else(|| DeriveError::Inexact {
+                    row,
+                    key,
+                    text: length.text.clone(),
+                })
+        }
+    }
+}
+
+/// a of row `row`.
+pub fn a_poly(mech: &Mechanism, row: usize) -> Result<Poly, DeriveError> {
+    length_poly(mech, &mech.link(row).a, row, "a")
+}
+
+/// d of row `row`: the slide atom d_j of a prismatic joint (its variable, the file's d its
+/// offset), else the file's length.
+pub fn d_poly(mech: &Mechanism, row: usize) -> Result<Poly, DeriveError> {
+    match mech.link(row).joint {
+        JointKind::Prismatic => Ok(Poly::atom(Atom::Slide(row as u32))?),
+        JointKind::Revolute => length_poly(mech, &mech.link(row).d, row, "d"),
+    }
+}
+
+/// The rate of joint `row` as a polynomial: Θ̇_j or ḋ_j.
+pub fn joint_rate(row: usize) -> Result<Poly, DeriveError> {
+    Ok(Poly::atom(Atom::Rate(row as u32))?)
+}
+
+/// One link's inertial parameters, all in its own frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Inertial {
+    /// m.
+    pub mass: Poly,
+    /// c, the centre of mass.
+    pub com: Vec3,
+    /// h = m·c, the first moment of mass.
+    pub first_moment: Vec3,
+    /// The inertia tensor about the centre of mass.
+    pub about_com: Mat3,
+    /// The inertia tensor about the frame origin: I_c + m (cᵀc E − c cᵀ).
+    pub about_origin: Mat3,
+}
+
+/// Link `row`'s parameters: the file's, and atoms (m₃, x̄₃, Ixx₃, …) for what it leaves out.
+/// A generated tensor is about the centre of mass unless the file's tensors are about the
+/// frame origin.
+pub fn inertial(mech: &Mechanism, row: usize) -> Result<Inertial, DeriveError> {
+    let link = mech.link(row);
+    let j = row as u32;
+    let mass = match &link.mass {
+        Some(m) => value_poly(mech, &m.value)?,
+        None => Poly::atom(Atom::Mass(j))?,
+    };
+    let com: Vec3 = match &link.com {
+        Some(c) => [
+            value_poly(mech, &c[0].value)?,
+            value_poly(mech, &c[1].value)?,
+            value_poly(mech, &c[2].value)?,
+        ],
+        None => [
+            Poly::atom(Atom::Com(j, Axis::X))?,
+            Poly::atom(Atom::Com(j, Axis::Y))?,
+            Poly::atom(Atom::Com(j, Axis::Z))?,
+        ],
+    };
+    let mut tensor: Mat3 = Default::default();
+    for (k, comp) in InertiaComponent::ALL.iter().enumerate() {
+        let value = match link.inertia.as_ref().map(|i| &i.entries[k].value) {
+            Some(InertiaValue::Exact(r)) => Poly::constant(*r),
+            _ => Poly::atom(Atom::Inertia(j, *comp))?,
+        };
+        let (r, c) = comp.position();
+        tensor[r][c] = value.clone();
+        tensor[c][r] = value;
+    }
+    let first_moment = [mass.mul(&com[0])?, mass.mul(&com[1])?, mass.mul(&com[2])?];
+    // m (cᵀc E − c cᵀ): the parallel-axis term.
+    let mut shift: Mat3 = Default::default();
+    for (r, shift_row) in shift.iter_mut().enumerate() {
+        for (c, entry) in shift_row.iter_mut().enumerate() {
+            let mut acc = Poly::zero();
+            if r == c {
+                for (k, ck) in com.iter().enumerate() {
+                    if k != r {
+                        acc = acc.add(&ck.mul(ck)?)?;
+                    }
+                }
+            } else {
+                acc = com[r].mul(&com[c])?.neg()?;
+            }
+            *entry = mass.mul(&acc)?;
+        }
+    }
+    let combine = |a: &Mat3, sign: i64| -> Result<Mat3, DeriveError> {
+        let mut out: Mat3 = Default::default();
+        for r in 0..3 {
+            for c in 0..3 {
+                out[r][c] = a[r][c].add(&shift[r][c].scale(Rational::int(sign))?)?;
+            }
+        }
+        Ok(out)
+    };
+    let (about_com, about_origin) = match mech.inertia_about() {
+        About::CentreOfMass => (tensor.clone(), combine(&tensor, 1)?),
+        About::Origin => (combine(&tensor, -1)?, tensor),
+    };
+    Ok(Inertial {
+        mass,
+        com,
+        first_moment,
+        about_com,
+        about_origin,
+    })
+}
+
+/// Gravity in the base frame: the file's vector, else [0, 0, −g].
+pub fn gravity(mech: &Mechanism) -> Result<Vec3, DeriveError> {
+    Ok(match mech.gravity() {
+        Some(g) => [
+            value_poly(mech, &g[0].value)?,
+            value_poly(mech, &g[1].value)?,
+            value_poly(mech, &g[2].value)?,
+        ],
+        None => [
+            Poly::zero(),
+            Poly::zero(),
+            Poly::atom(Atom::Gravity)?.neg()?,
+        ],
+    })
+}

@@ -1,0 +1,247 @@
+//! The floating-point reference of the dynamics, independent of the algebra: positions by
+//! products of the full 4×4 A_i, geometric Jacobians of the centres of mass from the joint
+//! axes, M from the Jacobians, C from central differences of M (Christoffel symbols), G from
+//! central differences of V, and τ = M q̈ + C q̇ + G.
+
+// The loops run over the formulas' own subscripts (M_jk, Γ_kji), as the equations read.
+#![allow(clippy::needless_range_loop)]
+
+use super::{Mat4, Point, mul, transform};
+use crate::algebra::{Axis, InertiaComponent};
+use crate::mechanism::{About, InertiaValue, JointKind, Mechanism};
+
+type V3 = [f64; 3];
+type M3 = [[f64; 3]; 3];
+
+/// One link's mass, centre of mass (own frame) and inertia about the centre of mass (own
+/// axes), at a point: the file's numbers, or the point's values of its symbols.
+pub fn parameters(mech: &Mechanism, j: usize, p: &Point) -> (f64, V3, M3) {
+    let link = mech.link(j);
+    let value = |v: &InertiaValue| match v {
+        InertiaValue::Exact(r) => r.to_f64(),
+        InertiaValue::Symbol(name) => p.symbol(name),
+        InertiaValue::Negated(name) => -p.symbol(name),
+    };
+    let m = link
+        .mass
+        .as_ref()
+        .map_or_else(|| p.symbol(&format!("m{j}")), |m| value(&m.value));
+    let c: V3 = std::array::from_fn(|k| match &link.com {
+        Some(c) => value(&c[k].value),
+        None => p.symbol(&format!("{}c{j}", Axis::ALL[k].name())),
+    });
+    let mut t = [[0.0; 3]; 3];
+    for (k, comp) in InertiaComponent::ALL.iter().enumerate() {
+        let x = match link.inertia.as_ref().map(|i| &i.entries[k].value) {
+            Some(v) => value(v),
+            None => p.symbol(&format!("I{}{j}", comp.axes())),
+        };
+        let (r, col) = comp.position();
+        t[r][col] = x;
+        t[col][r] = x;
+    }
+    if mech.inertia_about() == About::Origin {
+        // The parallel-axis theorem backwards: I_c = I_o − m (cᵀc E − c cᵀ).
+        let cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+        for r in 0..3 {
+            for col in 0..3 {
+                let e = if r == col { 1.0 } else { 0.0 };
+                t[r][col] -= m * (cc * e - c[r] * c[col]);
+            }
+        }
+    }
+    (m, c, t)
+}
+
+/// Gravity in the base frame at a point.
+pub fn gravity(mech: &Mechanism, p: &Point) -> V3 {
+    match mech.gravity() {
+        Some(g) => std::array::from_fn(|k| match &g[k].value {
+            InertiaValue::Exact(r) => r.to_f64(),
+            InertiaValue::Symbol(name) => p.symbol(name),
+            InertiaValue::Negated(name) => -p.symbol(name),
+        }),
+        None => [0.0, 0.0, -p.symbol("g")],
+    }
+}
+
+fn identity() -> Mat4 {
+    std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }))
+}
+
+/// T_{0,i} for i = 0..=n (T_{0,0} the identity), by products of the full A_i.
+pub fn frames(mech: &Mechanism, p: &Point) -> Vec<Mat4> {
+    let mut out = vec![identity()];
+    for row in 1..=mech.len() {
+        let next = mul(
+            out.last().expect("starts with the identity"),
+            &transform(mech, row, p),
+        );
+        out.push(next);
+    }
+    out
+}
+
+fn apply_point(t: &Mat4, v: V3) -> V3 {
+    std::array::from_fn(|i| t[i][0] * v[0] + t[i][1] * v[1] + t[i][2] * v[2] + t[i][3])
+}
+
+fn rotation(t: &Mat4) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| t[i][j]))
+}
+
+fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn dot(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The base-frame centres of mass r_ci.
+pub fn centres_of_mass(mech: &Mechanism, p: &Point) -> Vec<V3> {
+    let t = frames(mech, p);
+    (1..=mech.len())
+        .map(|i| apply_point(&t[i], parameters(mech, i, p).1))
+        .collect()
+}
+
+/// V = −Σ m_i gᵀ r_ci.
+pub fn potential(mech: &Mechanism, p: &Point) -> f64 {
+    let g = gravity(mech, p);
+    centres_of_mass(mech, p)
+        .iter()
+        .enumerate()
+        .map(|(i, r)| -parameters(mech, i + 1, p).0 * dot(g, *r))
+        .sum()
+}
+
+/// M(q) = Σ_i m_i J_viᵀ J_vi + J_ωiᵀ R_0i I_ci R_0iᵀ J_ωi, with the geometric Jacobians
+/// (joint j's axis z from T_{0,j−1} in standard DH, T_{0,j} in modified).
+pub fn mass_matrix(mech: &Mechanism, p: &Point) -> Vec<Vec<f64>> {
+    let n = mech.len();
+    let t = frames(mech, p);
+    let axis_frame = |j: usize| match mech.convention() {
+        crate::mechanism::Convention::Standard => &t[j - 1],
+        crate::mechanism::Convention::Modified => &t[j],
+    };
+    let mut m = vec![vec![0.0; n]; n];
+    for i in 1..=n {
+        let (mass, c, ic) = parameters(mech, i, p);
+        let rc = apply_point(&t[i], c);
+        let r = rotation(&t[i]);
+        // I in the base frame: R I Rᵀ.
+        let ib: M3 = std::array::from_fn(|a| {
+            std::array::from_fn(|b| {
+                (0..3)
+                    .map(|k| (0..3).map(|l| r[a][k] * ic[k][l] * r[b][l]).sum::<f64>())
+                    .sum()
+            })
+        });
+        let mut jv = vec![[0.0; 3]; n];
+        let mut jw = vec![[0.0; 3]; n];
+        for j in 1..=i {
+            let f = axis_frame(j);
+            let z = [f[0][2], f[1][2], f[2][2]];
+            let o = [f[0][3], f[1][3], f[2][3]];
+            match mech.link(j).joint {
+                JointKind::Revolute => {
+                    jw[j - 1] = z;
+                    jv[j - 1] = cross(z, [rc[0] - o[0], rc[1] - o[1], rc[2] - o[2]]);
+                }
+                JointKind::Prismatic => jv[j - 1] = z,
+            }
+        }
+        for a in 0..n {
+            for b in 0..n {
+                let iw: V3 = std::array::from_fn(|k| dot(ib[k], jw[b]));
+                m[a][b] += mass * dot(jv[a], jv[b]) + dot(jw[a], iw);
+            }
+        }
+    }
+    m
+}
+
+fn shifted(mech: &Mechanism, p: &Point, j: usize, h: f64) -> Point {
+    let mut q = p.clone();
+    q.q[j] += h;
+    let _ = mech;
+    q
+}
+
+/// The step of the central differences.
+const H: f64 = 1e-5;
+
+/// τ = M q̈ + C q̇ + G with C from the Christoffel symbols of central differences of M, and
+/// G from central differences of V; also returns M, C q̇ and G.
+pub fn inverse_dynamics(mech: &Mechanism, p: &Point) -> Reference {
+    let n = mech.len();
+    let m = mass_matrix(mech, p);
+    // dm[i][j][k] = ∂M_jk/∂q_i.
+    let dm: Vec<Vec<Vec<f64>>> = (0..n)
+        .map(|i| {
+            let plus = mass_matrix(mech, &shifted(mech, p, i, H));
+            let minus = mass_matrix(mech, &shifted(mech, p, i, -H));
+            (0..n)
+                .map(|j| {
+                    (0..n)
+                        .map(|k| (plus[j][k] - minus[j][k]) / (2.0 * H))
+                        .collect()
+                })
+                .collect()
+        })
+        .collect();
+    let qd = &p.rates;
+    let mut coriolis = vec![0.0; n];
+    for k in 0..n {
+        for j in 0..n {
+            for i in 0..n {
+                let gamma = 0.5 * (dm[i][k][j] + dm[j][k][i] - dm[k][i][j]);
+                coriolis[k] += gamma * qd[i] * qd[j];
+            }
+        }
+    }
+    let gravity: Vec<f64> = (0..n)
+        .map(|i| {
+            (potential(mech, &shifted(mech, p, i, H)) - potential(mech, &shifted(mech, p, i, -H)))
+                / (2.0 * H)
+        })
+        .collect();
+    let torque = (0..n)
+        .map(|k| {
+            (0..n)
+                .map(|j| m[k][j] * p.accels.get(j).copied().unwrap_or(0.0))
+                .sum::<f64>()
+                + coriolis[k]
+                + gravity[k]
+        })
+        .collect();
+    let kinetic = 0.5
+        * (0..n)
+            .map(|j| (0..n).map(|k| m[j][k] * qd[j] * qd[k]).sum::<f64>())
+            .sum::<f64>();
+    Reference {
+        mass: m,
+        coriolis,
+        gravity,
+        torque,
+        kinetic,
+        potential: potential(mech, p),
+    }
+}
+
+/// The reference's numbers at one point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reference {
+    pub mass: Vec<Vec<f64>>,
+    /// C(q, q̇) q̇.
+    pub coriolis: Vec<f64>,
+    pub gravity: Vec<f64>,
+    pub torque: Vec<f64>,
+    pub kinetic: f64,
+    pub potential: f64,
+}
