@@ -239,6 +239,17 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
         let _ = writeln!(out, "name = {}", toml_string(&format!("{name}{suffix}")));
     }
     let _ = writeln!(out, "convention = \"{}\"", to.name());
+    if let Some(g) = mech.gravity() {
+        // Both conventions share the base frame.
+        let _ = writeln!(
+            out,
+            "gravity = [{}]",
+            g.iter()
+                .map(|c| value_text(&c.text))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     let _ = writeln!(
         out,
         "angle_unit = \"{}\"",
@@ -269,20 +280,51 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
         if link.joint == JointKind::Prismatic || !link.theta.value.is_zero() {
             let _ = writeln!(out, "theta = {}", value_text(&link.theta.text));
         }
-        if link.inertia.is_some() && mech.convention() != to {
-            // The tensor is about the link's frame, which the other convention places
-            // elsewhere (turned by Rx(α_i), moved by a_i): carrying it over needs the link's
-            // mass and centre of mass, which the file does not hold.
-            out += "# [link.inertia] left out: it is about this link's frame in the original convention,\n# which this convention turns by Rx(alpha) and moves by a; transform it with the\n# link's mass and centre of mass before adding it here.\n";
-        } else if let Some(inertia) = &link.inertia {
-            out += "[link.inertia]\n";
-            for (entry, key) in inertia
-                .entries
-                .iter()
-                .zip(["ixx", "iyy", "izz", "ixy", "ixz", "iyz"])
-            {
-                let _ = writeln!(out, "{key} = {}", value_text(&entry.text));
+        if let Some(mass) = &link.mass {
+            // A mass belongs to the body, whatever frame describes it.
+            let _ = writeln!(out, "mass = {}", value_text(&mass.text));
+        }
+        let moved = mech.convention() != to;
+        match (&link.com, moved) {
+            (Some(_), true) => {
+                out += "# com left out: it is in this link's frame of the original convention, which
+# this convention turns by Rx(alpha) and moves by a; transform it before adding it here.
+"
             }
+            (Some(com), false) => {
+                let _ = writeln!(
+                    out,
+                    "com = [{}]",
+                    com.iter()
+                        .map(|c| value_text(&c.text))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+            }
+            (None, _) => {}
+        }
+        match (&link.inertia, moved) {
+            // The tensor is in the link's frame, which the other convention places
+            // elsewhere (turned by Rx(α_i), moved by a_i).
+            (Some(_), true) => {
+                out += "# [link.inertia] left out: it is about this link's frame in the original convention,\n# which this convention turns by Rx(alpha) and moves by a; transform it with the\n# link's mass and centre of mass before adding it here.\n"
+            }
+            (Some(inertia), false) => {
+                out += "[link.inertia]\n";
+                for (entry, key) in inertia
+                    .entries
+                    .iter()
+                    .zip(["ixx", "iyy", "izz", "ixy", "ixz", "iyz"])
+                {
+                    let _ = writeln!(out, "{key} = {}", value_text(&entry.text));
+                }
+                if mech.has_inertial_data()
+                    || inertia.about == crate::mechanism::About::CentreOfMass
+                {
+                    let _ = writeln!(out, "about = \"{}\"", inertia.about.word());
+                }
+            }
+            (None, _) => {}
         }
     }
     Converted {

@@ -31,7 +31,7 @@ enum Command {
     /// Derive ω_ii of every link of a mechanism file.
     ///
     /// Example: dhomega derive mechanisms/stepniewski-2001-fig1.toml
-    #[command(group(ArgGroup::new("quantity").args(["acceleration", "jacobian", "energy"])))]
+    #[command(group(ArgGroup::new("quantity").args(["acceleration", "jacobian", "energy", "position", "velocity", "dynamics"])))]
     Derive {
         /// The mechanism file (TOML), a shipped mechanism's name (see `dhomega mechanisms`), or - for standard input.
         file: String,
@@ -82,6 +82,19 @@ enum Command {
         /// Print the angular Jacobians: the 3×n matrix J_i with ω_ii = J_i Θ̇ (or ω_i with --frame base).
         #[arg(long)]
         jacobian: bool,
+        /// Print the positions: A_i (rotation block and translation), T_0,i's rotation, the
+        /// origins p_i and the centres of mass p̄_i in the base frame.
+        #[arg(long)]
+        position: bool,
+        /// Print the linear velocities of every frame origin (v_ii) and centre of mass (v̄_ii),
+        /// in the link frames by the recursion of dependence (20), or with --frame base.
+        #[arg(long)]
+        velocity: bool,
+        /// Print the equations of motion by Lagrange's equations: T, V, the mass matrix M, the
+        /// Coriolis matrix C (Christoffel symbols), the gravity vector G and τ = M q̈ + C q̇ + G
+        /// (masses, centres of mass and inertias from the file, symbolic where it gives none).
+        #[arg(long)]
+        dynamics: bool,
         /// Show the recursion step by step, as the paper's Section 4 does: B_i, the row
         /// vector (ω_{i−1,i−1} + ω_{i,i−1})ᵀ, the product and the result (= --form steps).
         #[arg(long, conflicts_with = "form")]
@@ -232,12 +245,24 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             jacobian,
             acceleration,
             energy,
+            position,
+            velocity,
+            dynamics,
         } => {
-            let quantity = match (acceleration, jacobian, energy) {
-                (true, _, _) => Quantity::AngularAcceleration,
-                (_, true, _) => Quantity::Jacobian,
-                (_, _, true) => Quantity::MassMatrix,
-                _ => Quantity::AngularVelocity,
+            let quantity = if acceleration {
+                Quantity::AngularAcceleration
+            } else if jacobian {
+                Quantity::Jacobian
+            } else if energy {
+                Quantity::MassMatrix
+            } else if position {
+                Quantity::Position
+            } else if velocity {
+                Quantity::Velocity
+            } else if dynamics {
+                Quantity::Dynamics
+            } else {
+                Quantity::AngularVelocity
             };
             let options = DeriveOptions {
                 quantity,

@@ -330,12 +330,23 @@ fn outcome(flags: &[&str]) -> String {
     format!("{} => {result}\n", flags.join(" "))
 }
 
+/// Every quantity flag of `derive` ("" is ω).
+const QUANTITIES: [&str; 7] = [
+    "",
+    "--acceleration",
+    "--jacobian",
+    "--energy",
+    "--position",
+    "--velocity",
+    "--dynamics",
+];
+
 #[test]
 fn every_combination_of_quantity_form_format_frame_and_method_is_pinned() {
     // Each line is a combination of derive's flags and either the first line of its output
     // or its refusal (exit 2, both flags named).
     let mut pinned = String::new();
-    for quantity in ["", "--acceleration", "--jacobian", "--energy"] {
+    for quantity in QUANTITIES {
         for form in ["", "--form nested", "--steps"] {
             for format in ["text", "ascii", "json", "latex", "markdown"] {
                 for frame in ["", "--frame base"] {
@@ -353,7 +364,7 @@ fn every_combination_of_quantity_form_format_frame_and_method_is_pinned() {
             }
         }
     }
-    for quantity in ["", "--acceleration", "--jacobian", "--energy"] {
+    for quantity in QUANTITIES {
         for form in ["", "--form nested", "--steps"] {
             for extra in ["--links 2..3", "--no-compact", "--stats"] {
                 let flags: Vec<&str> = [quantity, form, extra]
@@ -370,6 +381,8 @@ fn every_combination_of_quantity_form_format_frame_and_method_is_pinned() {
         "--acceleration --jacobian",
         "--jacobian --energy",
         "--method classic --frame base",
+        "--dynamics --velocity",
+        "--position --energy",
     ] {
         pinned += &outcome(&flags.split_whitespace().collect::<Vec<_>>());
     }

@@ -263,7 +263,12 @@ mod tests {
 
     #[test]
     fn coefficient_overflow_is_an_error() {
-        let big = Poly::constant(Rational::int(i64::MAX / 2 + 1));
+        // 2^126 + 2^126 = 2^127 is past i128.
+        let two63 = Rational::int(1 << 62)
+            .checked_mul(Rational::int(2))
+            .unwrap();
+        let two126 = two63.checked_mul(two63).unwrap();
+        let big = Poly::constant(two126);
         assert_eq!(big.add(&big), Err(AlgebraError::CoefficientOverflow));
         assert_eq!(big.mul(&p("2 Θ̇₁")), Err(AlgebraError::CoefficientOverflow));
         let s = p("s₁");
@@ -403,20 +408,29 @@ mod overflow {
     use super::*;
 
     #[test]
-    fn coefficients_past_64_bits_are_an_error_and_below_them_exact() {
+    fn coefficients_past_128_bits_are_an_error_and_below_them_exact() {
         let x: Poly = "Θ̇₁ + Θ̇₂".parse().unwrap();
-        // C(60, 30) = 118 264 581 564 861 424 fits in i64: the right answer.
+        // C(60, 30) = 118 264 581 564 861 424: the right answer.
         let p = x.pow(60).unwrap();
         let middle = p
             .terms()
             .find(|t| t.factors().any(|(a, k)| a == Atom::Rate(1) && k == 30))
             .unwrap();
         assert_eq!(middle.coef(), Rational::int(118_264_581_564_861_424));
-        // C(70, 35) ≈ 1.1e20 does not: a clear error, never a wrapped number.
-        assert_eq!(x.pow(70), Err(AlgebraError::CoefficientOverflow));
+        // C(70, 35) ≈ 1.1e20 is past 64 bits and still exact.
+        let p = x.pow(70).unwrap();
+        let middle = p
+            .terms()
+            .find(|t| t.factors().any(|(a, k)| a == Atom::Rate(1) && k == 35))
+            .unwrap();
+        assert_eq!(middle.coef().numer(), 112_186_277_816_662_845_432);
+        // C(130, 65) ≈ 9.5e37 fits; C(132, 66) ≈ 3.8e38 does not: a clear error, never a
+        // wrapped number.
+        assert!(x.pow(130).is_ok());
+        assert_eq!(x.pow(132), Err(AlgebraError::CoefficientOverflow));
         assert_eq!(
             AlgebraError::CoefficientOverflow.to_string(),
-            "exact arithmetic overflowed: a coefficient does not fit in 64-bit integers"
+            "exact arithmetic overflowed: a coefficient does not fit in 128-bit integers"
         );
     }
 }

@@ -1,9 +1,9 @@
-//! Exact rational numbers on 64-bit integers that refuse to overflow silently.
+//! Exact rational numbers on 128-bit integers that refuse to overflow silently.
 
 use std::cmp::Ordering;
 use std::fmt;
 
-/// Exact arithmetic left the range of 64-bit integers.
+/// Exact arithmetic left the range of 128-bit integers.
 ///
 /// Every operation that could overflow returns this instead of wrapping, so a
 /// printed coefficient is either exact or not printed at all.
@@ -12,7 +12,7 @@ pub struct Overflow;
 
 impl fmt::Display for Overflow {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("exact arithmetic overflowed: a coefficient does not fit in 64-bit integers")
+        f.write_str("exact arithmetic overflowed: a coefficient does not fit in 128-bit integers")
     }
 }
 
@@ -24,11 +24,11 @@ impl std::error::Error for Overflow {}
 /// equality and `Hash`/`Ord` agree with it.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Rational {
-    num: i64,
-    den: i64,
+    num: i128,
+    den: i128,
 }
 
-fn gcd(mut a: u64, mut b: u64) -> u64 {
+fn gcd(mut a: u128, mut b: u128) -> u128 {
     while b != 0 {
         (a, b) = (b, a % b);
     }
@@ -42,7 +42,10 @@ impl Rational {
 
     /// The integer `n`.
     pub const fn int(n: i64) -> Rational {
-        Rational { num: n, den: 1 }
+        Rational {
+            num: n as i128,
+            den: 1,
+        }
     }
 
     /// `num/den` reduced to lowest terms; an error when `den == 0` or the
@@ -55,21 +58,30 @@ impl Rational {
     }
 
     fn reduce(num: i128, den: i128) -> Result<Rational, Overflow> {
-        let (num, den) = if den < 0 { (-num, -den) } else { (num, den) };
-        let g = gcd(num.unsigned_abs() as u64, den.unsigned_abs() as u64).max(1);
-        let g = i128::from(g);
-        let (num, den) = (num / g, den / g);
+        let (num, den) = if den < 0 {
+            (
+                num.checked_neg().ok_or(Overflow)?,
+                den.checked_neg().ok_or(Overflow)?,
+            )
+        } else {
+            (num, den)
+        };
+        // i128::MIN is refused, so that negation never overflows later.
+        if num == i128::MIN {
+            return Err(Overflow);
+        }
+        let g = gcd(num.unsigned_abs(), den.unsigned_abs()).max(1) as i128;
         Ok(Rational {
-            num: i64::try_from(num).map_err(|_| Overflow)?,
-            den: i64::try_from(den).map_err(|_| Overflow)?,
+            num: num / g,
+            den: den / g,
         })
     }
 
-    pub fn numer(self) -> i64 {
+    pub fn numer(self) -> i128 {
         self.num
     }
 
-    pub fn denom(self) -> i64 {
+    pub fn denom(self) -> i128 {
         self.den
     }
 
@@ -106,14 +118,18 @@ impl Rational {
 
     pub fn checked_add(self, other: Rational) -> Result<Rational, Overflow> {
         if self.den == 1 && other.den == 1 {
-            return Ok(Rational::int(
-                self.num.checked_add(other.num).ok_or(Overflow)?,
-            ));
+            return Self::reduce(self.num.checked_add(other.num).ok_or(Overflow)?, 1);
         }
-        let (a, b) = (i128::from(self.num), i128::from(self.den));
-        let (c, d) = (i128::from(other.num), i128::from(other.den));
-        // |a|,|c| < 2^63 and b,d < 2^63, so a*d + c*b < 2^127 fits in i128.
-        Self::reduce(a * d + c * b, b * d)
+        // a/b + c/d over the least common denominator b·(d/g), g = gcd(b, d).
+        let g = gcd(self.den as u128, other.den as u128) as i128;
+        let (bg, dg) = (self.den / g, other.den / g);
+        let num = self
+            .num
+            .checked_mul(dg)
+            .and_then(|x| other.num.checked_mul(bg).and_then(|y| x.checked_add(y)))
+            .ok_or(Overflow)?;
+        let den = self.den.checked_mul(dg).ok_or(Overflow)?;
+        Self::reduce(num, den)
     }
 
     pub fn checked_sub(self, other: Rational) -> Result<Rational, Overflow> {
@@ -122,12 +138,17 @@ impl Rational {
 
     pub fn checked_mul(self, other: Rational) -> Result<Rational, Overflow> {
         if self.den == 1 && other.den == 1 {
-            return Ok(Rational::int(
-                self.num.checked_mul(other.num).ok_or(Overflow)?,
-            ));
+            return Self::reduce(self.num.checked_mul(other.num).ok_or(Overflow)?, 1);
         }
-        let num = i128::from(self.num) * i128::from(other.num);
-        let den = i128::from(self.den) * i128::from(other.den);
+        // Cross-cancel first, so that the products stay as small as the result.
+        let g1 = gcd(self.num.unsigned_abs(), other.den as u128).max(1) as i128;
+        let g2 = gcd(other.num.unsigned_abs(), self.den as u128).max(1) as i128;
+        let num = (self.num / g1)
+            .checked_mul(other.num / g2)
+            .ok_or(Overflow)?;
+        let den = (self.den / g2)
+            .checked_mul(other.den / g1)
+            .ok_or(Overflow)?;
         Self::reduce(num, den)
     }
 
@@ -135,9 +156,8 @@ impl Rational {
         if other.num == 0 {
             return Err(Overflow);
         }
-        let num = i128::from(self.num) * i128::from(other.den);
-        let den = i128::from(self.den) * i128::from(other.num);
-        Self::reduce(num, den)
+        let inverse = Self::reduce(other.den, other.num)?;
+        self.checked_mul(inverse)
     }
 
     pub fn to_f64(self) -> f64 {
@@ -147,8 +167,26 @@ impl Rational {
 
 impl Ord for Rational {
     fn cmp(&self, other: &Self) -> Ordering {
-        (i128::from(self.num) * i128::from(other.den))
-            .cmp(&(i128::from(other.num) * i128::from(self.den)))
+        // The sign decides first; equal signs compare by a/b − c/d, which a wide product
+        // would overflow on 128-bit numbers: compare as f64 and settle ties exactly.
+        match self.num.signum().cmp(&other.num.signum()) {
+            Ordering::Equal => {}
+            unequal => return unequal,
+        }
+        match (
+            self.num.checked_mul(other.den),
+            other.num.checked_mul(self.den),
+        ) {
+            (Some(a), Some(b)) => a.cmp(&b),
+            _ => self
+                .to_f64()
+                .partial_cmp(&other.to_f64())
+                .unwrap_or(Ordering::Equal)
+                .then_with(|| {
+                    self.checked_sub(*other)
+                        .map_or(Ordering::Equal, |d| d.num.signum().cmp(&0))
+                }),
+        }
     }
 }
 
@@ -203,21 +241,44 @@ mod tests {
 
     #[test]
     fn overflow_is_an_error_not_a_wrap() {
-        let big = Rational::int(i64::MAX);
-        assert_eq!(big.checked_add(Rational::ONE), Err(Overflow));
-        assert_eq!(big.checked_mul(Rational::int(2)), Err(Overflow));
-        assert_eq!(Rational::int(i64::MIN).checked_neg(), Err(Overflow));
-        assert_eq!(r(1, i64::MAX).checked_mul(r(1, 2)), Err(Overflow));
+        let big = Rational::int(i64::MAX)
+            .checked_mul(Rational::int(i64::MAX))
+            .unwrap();
+        let huge = big.checked_mul(Rational::int(2)).unwrap();
+        assert_eq!(huge.checked_add(huge), Err(Overflow));
+        assert_eq!(huge.checked_mul(Rational::int(4)), Err(Overflow));
+        let tiny = Rational::ONE.checked_div(huge).unwrap();
+        assert_eq!(tiny.checked_mul(r(1, 4)), Err(Overflow));
         assert_eq!(Rational::new(1, 0), Err(Overflow));
         assert_eq!(Rational::ONE.checked_div(Rational::ZERO), Err(Overflow));
     }
 
     #[test]
-    fn mixed_denominators_use_wide_intermediates() {
-        // (2^62)/3 + (2^62)/3 = 2^63/3 overflows i64 only in the numerator.
+    fn past_64_bits_stays_exact() {
+        // 10^-20 + 10^-20 = 2·10^-20: denominators past 64 bits, exact.
+        let e = r(1, 10_000_000_000)
+            .checked_mul(r(1, 10_000_000_000))
+            .unwrap();
+        assert_eq!(
+            e.checked_add(e).unwrap(),
+            r(1, 5_000_000_000)
+                .checked_mul(r(1, 10_000_000_000))
+                .unwrap()
+        );
+        assert_eq!(e.denom(), 100_000_000_000_000_000_000);
+        // Cross-cancelling keeps products of large fractions exact.
         let x = r(1 << 62, 3);
-        assert_eq!(x.checked_add(x), Err(Overflow));
-        let y = r(1 << 61, 3);
-        assert_eq!(y.checked_add(y).unwrap(), r(1 << 62, 3));
+        assert_eq!(x.checked_add(x).unwrap().numer(), 1 << 63);
+        assert!(e < r(1, 3) && r(-1, 3) < e);
+        assert_eq!(huge_cmp(), Ordering::Less);
+    }
+
+    fn huge_cmp() -> Ordering {
+        let big = Rational::int(i64::MAX)
+            .checked_mul(Rational::int(i64::MAX))
+            .unwrap();
+        let a = big.checked_div(Rational::int(3)).unwrap();
+        let b = big.checked_div(Rational::int(2)).unwrap();
+        a.cmp(&b)
     }
 }

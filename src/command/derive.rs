@@ -22,14 +22,23 @@ pub enum Quantity {
     Jacobian,
     /// The rotational kinetic energy as the mass matrix M (`--energy`).
     MassMatrix,
+    /// A_i, T_0,i, the origins and the centres of mass in the base frame (`--position`).
+    Position,
+    /// The linear velocities of the origins and the centres of mass (`--velocity`).
+    Velocity,
+    /// Lagrange's equations: T, V, M, C, G and τ (`--dynamics`).
+    Dynamics,
 }
 
 impl Quantity {
-    pub const ALL: [Quantity; 4] = [
+    pub const ALL: [Quantity; 7] = [
         Quantity::AngularVelocity,
         Quantity::AngularAcceleration,
         Quantity::Jacobian,
         Quantity::MassMatrix,
+        Quantity::Position,
+        Quantity::Velocity,
+        Quantity::Dynamics,
     ];
 
     /// The flag that asks for it, as conflict messages name it.
@@ -39,6 +48,9 @@ impl Quantity {
             Quantity::AngularAcceleration => "--acceleration",
             Quantity::Jacobian => "--jacobian",
             Quantity::MassMatrix => "--energy",
+            Quantity::Position => "--position",
+            Quantity::Velocity => "--velocity",
+            Quantity::Dynamics => "--dynamics",
         }
     }
 }
@@ -185,6 +197,34 @@ impl DeriveOptions {
                     _ => {}
                 }
             }
+        }
+        let kinetic = matches!(
+            self.quantity,
+            Quantity::Position | Quantity::Velocity | Quantity::Dynamics
+        );
+        if kinetic && self.method != Method::Dependence20 {
+            return conflict(
+                method_flag(self.method),
+                self.quantity.flag(),
+                "positions, velocities and dynamics are derived by the link-frame recursions of dependence (20)",
+            );
+        }
+        match (self.quantity, self.frame) {
+            (Quantity::Position, Frame::Base) => {
+                return conflict(
+                    "--position",
+                    "--frame base",
+                    "positions print both frames already: A_i link by link, T_0,i, p_i and p̄_i in the base frame",
+                );
+            }
+            (Quantity::Dynamics, Frame::Base) => {
+                return conflict(
+                    "--dynamics",
+                    "--frame base",
+                    "the equations of motion are in the joint variables and belong to no frame",
+                );
+            }
+            _ => {}
         }
         if self.quantity == Quantity::MassMatrix && self.frame == Frame::Base {
             return conflict(
@@ -407,6 +447,67 @@ pub fn derive_output<'m>(
                 let text = render::render_jacobian(options.format, &report, &jacobians);
                 (Body::Text(text), Size::Monomials(size))
             }
+            Quantity::Position => {
+                let placements = derive::kinematics::placements(mech, upto, options.max_terms)
+                    .map_err(budget("raise --max-terms, or print fewer links (--links)"))?;
+                let size = placements.iter().map(placement_terms).sum();
+                let shown: Vec<_> = placements
+                    .iter()
+                    .filter(|p| links.contains(&p.link))
+                    .collect();
+                let sheet = position_sheet(mech, &shown, options.style);
+                fits(sheet.polys())?;
+                (
+                    Body::Text(render::sheet::render(options.format, &sheet)),
+                    Size::Monomials(size),
+                )
+            }
+            Quantity::Velocity => {
+                let motions = derive::kinematics::velocities(mech, upto, options.max_terms)
+                    .map_err(budget("raise --max-terms, or print fewer links (--links)"))?;
+                let based = match options.frame {
+                    Frame::Link => None,
+                    Frame::Base => Some(
+                        derive::kinematics::base_velocities(mech, &motions, options.max_terms)
+                            .map_err(budget(
+                                "raise --max-terms: base-frame vectors are products of whole blocks; the link frames (the default) grow far slower",
+                            ))?,
+                    ),
+                };
+                let vectors: Vec<(usize, &Vec3, &Vec3)> = match &based {
+                    None => motions
+                        .iter()
+                        .map(|m| (m.link, &m.velocity, &m.com_velocity))
+                        .collect(),
+                    Some(b) => b.iter().map(|(i, v, c)| (*i, v, c)).collect(),
+                };
+                let size = vectors
+                    .iter()
+                    .map(|(_, v, c)| monomials(&[(*v).clone(), (*c).clone()]))
+                    .sum();
+                let shown: Vec<_> = vectors
+                    .into_iter()
+                    .filter(|(i, _, _)| links.contains(i))
+                    .collect();
+                let sheet = velocity_sheet(mech, &shown, options.frame, options.style);
+                fits(sheet.polys())?;
+                (
+                    Body::Text(render::sheet::render(options.format, &sheet)),
+                    Size::Monomials(size),
+                )
+            }
+            Quantity::Dynamics => {
+                let dynamics = derive::dynamics::lagrange(mech, options.max_terms).map_err(
+                    budget("raise --max-terms, or print fewer rows (--links); the nested Newton–Euler form is not there yet"),
+                )?;
+                let size = dynamics_terms(&dynamics);
+                let sheet = dynamics_sheet(mech, &dynamics, &links, options.style);
+                fits(sheet.polys())?;
+                (
+                    Body::Text(render::sheet::render(options.format, &sheet)),
+                    Size::Monomials(size),
+                )
+            }
             Quantity::MassMatrix => {
                 // M needs every link's ω, whichever rows and columns are printed.
                 let all = omegas(mech, mech.len(), options)?;
@@ -444,4 +545,190 @@ pub fn derive_output<'m>(
                 .as_secs_f64(),
         },
     })
+}
+
+fn placement_terms(p: &derive::kinematics::Placement) -> usize {
+    p.base_rotation
+        .iter()
+        .flatten()
+        .chain(&p.origin)
+        .chain(&p.com)
+        .map(Poly::len)
+        .sum()
+}
+
+fn dynamics_terms(d: &derive::dynamics::Dynamics) -> usize {
+    d.kinetic.len()
+        + d.potential.len()
+        + d.mass.iter().flatten().map(Poly::len).sum::<usize>()
+        + d.coriolis.iter().flatten().map(Poly::len).sum::<usize>()
+        + d.gravity.iter().map(Poly::len).sum::<usize>()
+        + d.torque.iter().map(Poly::len).sum::<usize>()
+}
+
+use render::sheet::{Item, Name, Section, Shape, Sheet};
+
+fn position_sheet<'a>(
+    mech: &'a Mechanism,
+    shown: &[&'a derive::kinematics::Placement],
+    style: Style,
+) -> Sheet<'a> {
+    let modified = mech.convention() == crate::mechanism::Convention::Modified;
+    let item = |name, shape| Item { name, shape };
+    Sheet {
+        mechanism: mech,
+        quantity: "position",
+        what: "positions: A_i = [B_i t_i; 0 1] link by link, R0_i of T_0,i, the origins p_i and the centres of mass p̄_i in the base frame",
+        sections: vec![
+            Section {
+                key: "transforms",
+                heading: "A_i: its rotation block and its translation t_i (O_i in frame i − 1)",
+                items: shown
+                    .iter()
+                    .flat_map(|p| {
+                        [
+                            item(Name::Rotation(p.link, modified), Shape::Matrix(&p.rotation)),
+                            item(Name::Translation(p.link), Shape::Vector(&p.translation)),
+                        ]
+                    })
+                    .collect(),
+            },
+            Section {
+                key: "base_rotations",
+                heading: "the rotation of T_0,i = A_1 ⋯ A_i",
+                items: shown
+                    .iter()
+                    .map(|p| item(Name::BaseRotation(p.link), Shape::Matrix(&p.base_rotation)))
+                    .collect(),
+            },
+            Section {
+                key: "origins",
+                heading: "the origin O_i in the base frame (the translation of T_0,i)",
+                items: shown
+                    .iter()
+                    .map(|p| item(Name::Origin(p.link), Shape::Vector(&p.origin)))
+                    .collect(),
+            },
+            Section {
+                key: "centres_of_mass",
+                heading: "the centre of mass of link i in the base frame",
+                items: shown
+                    .iter()
+                    .map(|p| item(Name::ComPosition(p.link), Shape::Vector(&p.com)))
+                    .collect(),
+            },
+        ],
+        style,
+    }
+}
+
+fn velocity_sheet<'a>(
+    mech: &'a Mechanism,
+    shown: &[(usize, &'a Vec3, &'a Vec3)],
+    frame: Frame,
+    style: Style,
+) -> Sheet<'a> {
+    Sheet {
+        mechanism: mech,
+        quantity: "velocity",
+        what: match frame {
+            Frame::Link => {
+                "linear velocities of the origin O_i (v_ii) and the centre of mass (v̄_ii) of link i in its own frame"
+            }
+            Frame::Base => {
+                "linear velocities of the origin O_i (v_i) and the centre of mass (v̄_i) of link i in the base frame"
+            }
+        },
+        sections: vec![
+            Section {
+                key: "origins",
+                heading: "the velocity of the frame origin O_i",
+                items: shown
+                    .iter()
+                    .map(|(i, v, _)| Item {
+                        name: Name::Velocity(*i, frame),
+                        shape: Shape::Vector(v),
+                    })
+                    .collect(),
+            },
+            Section {
+                key: "centres_of_mass",
+                heading: "the velocity of the centre of mass",
+                items: shown
+                    .iter()
+                    .map(|(i, _, c)| Item {
+                        name: Name::ComVelocity(*i, frame),
+                        shape: Shape::Vector(c),
+                    })
+                    .collect(),
+            },
+        ],
+        style,
+    }
+}
+
+fn dynamics_sheet<'a>(
+    mech: &'a Mechanism,
+    d: &'a derive::dynamics::Dynamics,
+    links: &RangeInclusive<usize>,
+    style: Style,
+) -> Sheet<'a> {
+    let n = mech.len();
+    let rows: Vec<usize> = links.clone().collect();
+    let scalar = |name, p| Item {
+        name,
+        shape: Shape::Scalar(p),
+    };
+    Sheet {
+        mechanism: mech,
+        quantity: "dynamics",
+        what: "equations of motion by Lagrange's equations, τ = M(q) q̈ + C(q, q̇) q̇ + G(q)",
+        sections: vec![
+            Section {
+                key: "energy",
+                heading: "kinetic energy T = ½ Σ (m_i v̄_iiᵀ v̄_ii + ω_iiᵀ I_i ω_ii) = ½ q̇ᵀ M q̇, potential energy V = −Σ m_i gᵀ p̄_i",
+                items: vec![
+                    scalar(Name::Kinetic, &d.kinetic),
+                    scalar(Name::Potential, &d.potential),
+                ],
+            },
+            Section {
+                key: "mass_matrix",
+                heading: "the mass matrix M(q), symmetric: entries j ≤ k",
+                items: rows
+                    .iter()
+                    .flat_map(|&j| (j..=n).map(move |k| (j, k)))
+                    .filter(|&(j, k)| !d.mass[j - 1][k - 1].is_zero())
+                    .map(|(j, k)| scalar(Name::Mass(j, k), &d.mass[j - 1][k - 1]))
+                    .collect(),
+            },
+            Section {
+                key: "coriolis",
+                heading: "the Coriolis matrix C(q, q̇), C_kj = Σ_i Γ_kji q̇_i with Γ_kji = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k)",
+                items: rows
+                    .iter()
+                    .flat_map(|&j| (1..=n).map(move |k| (j, k)))
+                    .filter(|&(j, k)| !d.coriolis[j - 1][k - 1].is_zero())
+                    .map(|(j, k)| scalar(Name::Coriolis(j, k), &d.coriolis[j - 1][k - 1]))
+                    .collect(),
+            },
+            Section {
+                key: "gravity",
+                heading: "the gravity vector G(q) = ∂V/∂q",
+                items: rows
+                    .iter()
+                    .map(|&j| scalar(Name::Gravity(j), &d.gravity[j - 1]))
+                    .collect(),
+            },
+            Section {
+                key: "torque",
+                heading: "the joint forces and torques τ = M q̈ + C q̇ + G",
+                items: rows
+                    .iter()
+                    .map(|&j| scalar(Name::Torque(j), &d.torque[j - 1]))
+                    .collect(),
+            },
+        ],
+        style,
+    }
 }

@@ -243,3 +243,35 @@ pub fn placements(
     }
     Ok(out)
 }
+
+/// v_i = R_{0,i} v_ii and v̄_i = R_{0,i} v̄_ii in the base frame, for each motion.
+pub fn base_velocities(
+    mech: &Mechanism,
+    motions: &[LinkMotion],
+    max_terms: usize,
+) -> Result<Vec<(usize, Vec3, Vec3)>, DeriveError> {
+    let upto = motions.len();
+    let placements = placements(mech, upto, max_terms)?;
+    let mut budget = Budget::new(max_terms);
+    let mut out = Vec::with_capacity(upto);
+    for (m, p) in motions.iter().zip(&placements) {
+        let r_terms: usize = p.base_rotation.iter().flatten().map(Poly::len).sum();
+        budget.charge(
+            m.link,
+            r_terms * (terms(&m.velocity) + terms(&m.com_velocity)),
+        )?;
+        let v = mat_vec(&p.base_rotation, &m.velocity)?;
+        let c = mat_vec(&p.base_rotation, &m.com_velocity)?;
+        let normal = |v: Vec3| -> Result<Vec3, AlgebraError> {
+            Ok([
+                v[0].normal_form()?,
+                v[1].normal_form()?,
+                v[2].normal_form()?,
+            ])
+        };
+        let (v, c) = (normal(v)?, normal(c)?);
+        budget.spend(terms(&v) + terms(&c));
+        out.push((m.link, v, c));
+    }
+    Ok(out)
+}

@@ -109,7 +109,7 @@ pub enum LoadErrorKind {
         name: String,
         owner: String,
     },
-    /// A mass of zero or below.
+    /// A negative mass.
     NotPositive {
         key: &'static str,
         place: Place,
@@ -187,7 +187,7 @@ impl LoadError {
                 "round it to 18 significant digits or fewer, with an exponent of at most ±18".into(),
             ),
             ImpossibleInertia { .. } => Some(
-                "give the tensor about the link frame's origin, [[Ixx Ixy Ixz] [Ixy Iyy Iyz] [Ixz Iyz Izz]], in consistent units".into(),
+                "give the whole tensor [[Ixx Ixy Ixz] [Ixy Iyy Iyz] [Ixz Iyz Izz]] in the link frame's axes, in consistent units".into(),
             ),
             NumberLikeSymbol { .. } => Some("a symbol name is a name, such as \"L2\" or \"I3\"".into()),
             BadLength { .. } | NotFinite { .. } => {
@@ -200,7 +200,7 @@ impl LoadError {
                 Some("a prismatic joint's angle θ is fixed: give it, e.g. theta = 0".into())
             }
             BadInertia { key: "mass", .. } => Some(
-                "a mass is a number above zero such as 2.5 (kept exact), or a symbol name such as \"m_2\"".into(),
+                "a mass is a number of zero or more such as 2.5 (kept exact), or a symbol name such as \"m_2\"".into(),
             ),
             WrongType { key, .. } if key == "gravity" => Some(
                 "gravity is a vector in the base frame, e.g. gravity = [0, 0, -9.81] or [0, 0, \"-g0\"]".into(),
@@ -214,7 +214,7 @@ impl LoadError {
             BadInertia { .. } => Some(
                 "a number such as 0.35 or 1e-3 (kept exact), or a symbol name such as \"m_2\" (\"-name\" for its negative)".into(),
             ),
-            NotPositive { .. } => Some("a mass is a number above zero, or a symbol".into()),
+            NotPositive { .. } => Some("a mass is a number of zero or more, or a symbol".into()),
             AboutMissing { .. } => Some(
                 "add about = \"com\" (the centre of mass, as URDF and Robotics Toolbox give it) or about = \"origin\" (the link frame's origin)".into(),
             ),
@@ -439,7 +439,7 @@ impl fmt::Display for LoadError {
                 f,
                 "`{key}` {place} must be a finite decimal number or a symbol name"
             ),
-            NotPositive { key, place } => write!(f, "`{key}` {place} must be above zero"),
+            NotPositive { key, place } => write!(f, "`{key}` {place} cannot be negative"),
             AboutMissing { place } => write!(
                 f,
                 "the inertia tensor {place} does not say which point it is about, and the file gives masses"

@@ -504,7 +504,7 @@ impl<'s> Loader<'s> {
         };
         if sign == Sign::Positive
             && let InertiaValue::Exact(r) = &written.value
-            && r.numer() <= 0
+            && r.numer() < 0
         {
             return Err(LoadError::new(
                 LoadErrorKind::NotPositive { key, place },
@@ -1022,9 +1022,8 @@ fn generated_meaning(name: &str, links: &[Link], gravity_given: bool) -> Option<
     })
 }
 
-/// Why a numeric inertia tensor cannot belong to any body, if it cannot: a body's principal
-/// moments are never negative and each is at most the sum of the other two. A tensor with a
-/// symbolic entry is not checked.
+/// Why a numeric inertia tensor cannot belong to any mass distribution, if it cannot: its
+/// principal moments are never negative. A tensor with a symbolic entry is not checked.
 fn impossible_inertia(inertia: &Inertia) -> Option<String> {
     let mut v = [0.0f64; 6];
     for (x, e) in v.iter_mut().zip(&inertia.entries) {
@@ -1044,13 +1043,10 @@ fn impossible_inertia(inertia: &Inertia) -> Option<String> {
             show(&moments)
         ));
     }
-    let [a, b, c] = moments;
-    if c > a + b + slack {
-        return Some(format!(
-            "its principal moments {} break the triangle inequality: {c:.6} > {a:.6} + {b:.6}",
-            show(&moments)
-        ));
-    }
+    // A rigid body's moments also obey the triangle inequality, but published identified
+    // models break it (Robotics Toolbox's PUMA 560 link 3: 0.086 > 0.066 + 0.0125), and a
+    // user comparing with them needs their numbers as given: only a negative moment, which
+    // no tensor of any mass distribution has, is refused.
     None
 }
 

@@ -467,3 +467,81 @@ pub fn energy(report: &Report<'_>, m: &[Vec<Poly>]) -> String {
     out.push('\n');
     out
 }
+
+#[derive(Serialize)]
+#[serde(untagged)]
+enum SheetValue<'a> {
+    Scalar(Expr<'a>),
+    Vector(Vec<Expr<'a>>),
+    Matrix(Vec<Vec<Expr<'a>>>),
+}
+
+#[derive(Serialize)]
+struct SheetEntry<'a> {
+    /// The entry's ASCII label: `M1_2`, `p3`, `R0_3`.
+    name: String,
+    value: SheetValue<'a>,
+}
+
+#[derive(Serialize)]
+struct SheetSection<'a> {
+    key: &'static str,
+    entries: Vec<SheetEntry<'a>>,
+}
+
+#[derive(Serialize)]
+struct SheetDocument<'a> {
+    dhomega: &'static str,
+    mechanism: MechanismInfo<'a>,
+    quantity: &'static str,
+    constants: Ordered<f64>,
+    /// Every user symbol: angles first, then lengths and inertial parameters.
+    symbols: Vec<&'a str>,
+    compact: bool,
+    sections: Vec<SheetSection<'a>>,
+}
+
+/// A position, velocity or dynamics document as JSON.
+pub fn sheet(sheet: &super::sheet::Sheet<'_>) -> String {
+    use super::sheet::Shape;
+    let mech = sheet.mechanism;
+    let compact = sheet.style.compact();
+    let ascii = super::Preset::new(Notation::Ascii);
+    let doc = SheetDocument {
+        dhomega: SCHEMA_VERSION,
+        mechanism: MechanismInfo::of(mech),
+        quantity: sheet.quantity,
+        constants: constants(mech, sheet.polys().into_iter()),
+        symbols: mech.symbols().iter().collect(),
+        compact,
+        sections: sheet
+            .sections
+            .iter()
+            .map(|s| SheetSection {
+                key: s.key,
+                entries: s
+                    .items
+                    .iter()
+                    .map(|item| SheetEntry {
+                        name: ascii.name(item.name),
+                        value: match item.shape {
+                            Shape::Scalar(p) => SheetValue::Scalar(expr(p, compact, mech)),
+                            Shape::Vector(v) => SheetValue::Vector(
+                                v.iter().map(|p| expr(p, compact, mech)).collect(),
+                            ),
+                            Shape::Matrix(m) => SheetValue::Matrix(
+                                m.iter()
+                                    .map(|row| row.iter().map(|p| expr(p, compact, mech)).collect())
+                                    .collect(),
+                            ),
+                        },
+                    })
+                    .collect(),
+            })
+            .collect(),
+    };
+    let mut out = serde_json::to_string_pretty(&doc)
+        .expect("the document holds only strings, numbers and arrays");
+    out.push('\n');
+    out
+}

@@ -9,6 +9,7 @@ mod nested;
 mod omega;
 mod ops;
 mod preset;
+pub mod sheet;
 mod steps;
 
 use std::fmt;

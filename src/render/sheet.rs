@@ -1,0 +1,435 @@
+//! The document of named expressions that positions, linear velocities and the equations
+//! of motion print: sections of scalars, vectors and 3×3 matrices, each entry labelled by the
+//! preset, in text, ASCII, LaTeX, Markdown and JSON.
+
+use std::fmt::{self, Write};
+
+use super::latex::{broken_terms, escape, whole_document};
+use super::legend::legend;
+use super::preset::{Preset, write_legend, write_markdown_legend};
+use super::{Format, Shown, Style};
+use crate::algebra::{Notation, Poly, Syntax, subscript, superscript};
+use crate::derive::{Mat3, Vec3};
+use crate::mechanism::Mechanism;
+
+/// What an entry of a sheet stands for, with its links and indices (1-based).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Name {
+    /// The rotation block of A_i: B_i (standard), R_i (modified, `true`).
+    Rotation(usize, bool),
+    /// The translation of A_i: O_i in frame i − 1.
+    Translation(usize),
+    /// R_{0,i}, the rotation of T_{0,i}.
+    BaseRotation(usize),
+    /// p_i, the origin O_i in the base frame.
+    Origin(usize),
+    /// p̄_i = r_ci, the centre of mass in the base frame.
+    ComPosition(usize),
+    /// v_ii (link frame) or v_i (base frame): the velocity of the origin O_i.
+    Velocity(usize, super::Frame),
+    /// v̄_ii or v̄_i: the velocity of the centre of mass.
+    ComVelocity(usize, super::Frame),
+    /// T, the kinetic energy.
+    Kinetic,
+    /// V, the potential energy.
+    Potential,
+    /// M_jk.
+    Mass(usize, usize),
+    /// C_jk.
+    Coriolis(usize, usize),
+    /// G_j.
+    Gravity(usize),
+    /// τ_j.
+    Torque(usize),
+}
+
+/// An entry's value.
+#[derive(Clone, Copy, Debug)]
+pub enum Shape<'a> {
+    Scalar(&'a Poly),
+    Vector(&'a Vec3),
+    Matrix(&'a Mat3),
+}
+
+impl<'a> Shape<'a> {
+    fn polys(self) -> Vec<&'a Poly> {
+        match self {
+            Shape::Scalar(p) => vec![p],
+            Shape::Vector(v) => v.iter().collect(),
+            Shape::Matrix(m) => m.iter().flatten().collect(),
+        }
+    }
+}
+
+/// One labelled entry.
+#[derive(Clone, Copy, Debug)]
+pub struct Item<'a> {
+    pub name: Name,
+    pub shape: Shape<'a>,
+}
+
+/// A group of entries under one heading.
+#[derive(Clone, Debug)]
+pub struct Section<'a> {
+    /// The JSON key: `mass_matrix`.
+    pub key: &'static str,
+    /// The heading in text: `mass matrix M(q), symmetric; entries j ≤ k`.
+    pub heading: &'static str,
+    pub items: Vec<Item<'a>>,
+}
+
+/// A whole document.
+#[derive(Clone, Debug)]
+pub struct Sheet<'a> {
+    pub mechanism: &'a Mechanism,
+    /// The JSON `quantity`: `position`, `velocity`, `dynamics`.
+    pub quantity: &'static str,
+    /// What the document holds, for its first line: `positions A_i, T_0,i, …`.
+    pub what: &'static str,
+    pub sections: Vec<Section<'a>>,
+    pub style: Style,
+}
+
+impl Sheet<'_> {
+    /// Every polynomial printed, for the size estimate.
+    pub fn polys(&self) -> Vec<&Poly> {
+        self.sections
+            .iter()
+            .flat_map(|s| s.items.iter().flat_map(|i| i.shape.polys()))
+            .collect()
+    }
+}
+
+impl Preset {
+    /// The label of a sheet's entry: `B₃`, `R⁰₃`, `p₃`, `p̄₃`, `v₃₃`, `v̄₃`, `M₁₂`, `τ₂`, …
+    pub fn name(self, name: Name) -> String {
+        let syntax = self.syntax();
+        let sub = |i: usize| match syntax {
+            Syntax::Unicode => subscript(i as u32),
+            Syntax::Ascii => i.to_string(),
+            Syntax::Latex => format!("_{{{i}}}"),
+        };
+        let pair = |j: usize, k: usize| match syntax {
+            Syntax::Unicode if j < 10 && k < 10 => {
+                format!("{}{}", subscript(j as u32), subscript(k as u32))
+            }
+            Syntax::Unicode => format!("{},{}", subscript(j as u32), subscript(k as u32)),
+            Syntax::Ascii => format!("{j}_{k}"),
+            Syntax::Latex => format!("_{{{j},{k}}}"),
+        };
+        let bar = |letter: &str| match syntax {
+            Syntax::Unicode => format!("{letter}\u{304}"),
+            Syntax::Ascii => format!("{letter}c"),
+            Syntax::Latex => format!("\\bar{{{letter}}}"),
+        };
+        let base = |letter: &str, i: usize| match syntax {
+            Syntax::Unicode => format!("{letter}{}{}", superscript(0), subscript(i as u32)),
+            Syntax::Ascii => format!("{letter}0_{i}"),
+            Syntax::Latex => format!("{{}}^{{0}}{letter}_{{{i}}}"),
+        };
+        use super::Frame;
+        match name {
+            Name::Rotation(i, modified) => {
+                format!("{}{}", if modified { "R" } else { "B" }, sub(i))
+            }
+            Name::Translation(i) => format!("t{}", sub(i)),
+            Name::BaseRotation(i) => base("R", i),
+            Name::Origin(i) => format!("p{}", sub(i)),
+            Name::ComPosition(i) => format!("{}{}", bar("p"), sub(i)),
+            Name::Velocity(i, Frame::Link) => format!("v{}", pair(i, i)),
+            Name::Velocity(i, Frame::Base) => base("v", i),
+            Name::ComVelocity(i, Frame::Link) => format!("{}{}", bar("v"), pair(i, i)),
+            Name::ComVelocity(i, Frame::Base) => match syntax {
+                Syntax::Ascii => format!("vc0_{i}"),
+                _ => base(&bar("v"), i),
+            },
+            Name::Kinetic => "T".to_owned(),
+            Name::Potential => "V".to_owned(),
+            Name::Mass(j, k) => format!("M{}", pair(j, k)),
+            Name::Coriolis(j, k) => format!("C{}", pair(j, k)),
+            Name::Gravity(j) => format!("G{}", sub(j)),
+            Name::Torque(j) => match syntax {
+                Syntax::Unicode => format!("τ{}", sub(j)),
+                Syntax::Ascii => format!("tau{j}"),
+                Syntax::Latex => format!("\\tau{}", sub(j)),
+            },
+        }
+    }
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+/// `label = expr` lines of a text or ASCII sheet.
+fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fmt::Result {
+    let mech = sheet.mechanism;
+    let preset = Preset::new(notation);
+    let symbols = mech.symbols();
+    let compact = sheet.style.compact();
+    writeln!(
+        out,
+        "{}: {} ({} DH, {} links)",
+        mech.name().unwrap_or("mechanism"),
+        sheet.what,
+        mech.convention().name(),
+        mech.len()
+    )?;
+    for section in &sheet.sections {
+        writeln!(out, "\n{}:", section.heading)?;
+        for item in &section.items {
+            let label = preset.name(item.name);
+            match item.shape {
+                Shape::Scalar(p) => {
+                    write!(out, "{label} = ")?;
+                    Shown::of(p, compact).write(out, notation, symbols)?;
+                }
+                Shape::Vector(v) => {
+                    write!(out, "{label} = [")?;
+                    for (c, p) in v.iter().enumerate() {
+                        if c > 0 {
+                            out.write_str(", ")?;
+                        }
+                        Shown::of(p, compact).write(out, notation, symbols)?;
+                    }
+                    out.write_char(']')?;
+                }
+                Shape::Matrix(m) => {
+                    let lead = format!("{label} = [");
+                    let indent = " ".repeat(
+                        lead.chars()
+                            .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+                            .count(),
+                    );
+                    out.write_str(&lead)?;
+                    for (r, row) in m.iter().enumerate() {
+                        if r > 0 {
+                            out.write_str(";\n")?;
+                            out.write_str(&indent)?;
+                        }
+                        for (c, p) in row.iter().enumerate() {
+                            if c > 0 {
+                                out.write_str(", ")?;
+                            }
+                            Shown::of(p, compact).write(out, notation, symbols)?;
+                        }
+                    }
+                    out.write_char(']')?;
+                }
+            }
+            out.write_char('\n')?;
+        }
+    }
+    out.write_char('\n')?;
+    write_legend(out, &sheet_legend(sheet, notation))
+}
+
+/// The aligned LaTeX lines of one section.
+fn latex_lines(sheet: &Sheet<'_>, section: &Section<'_>, notation: Notation) -> Vec<String> {
+    let mech = sheet.mechanism;
+    let preset = Preset::new(Notation::Latex);
+    let symbols = mech.symbols();
+    let compact = sheet.style.compact();
+    let mut lines = Vec::new();
+    for item in &section.items {
+        let label = preset.name(item.name);
+        match item.shape {
+            Shape::Scalar(p) => lines.extend(broken_terms(
+                &label,
+                &Shown::of(p, compact),
+                notation,
+                symbols,
+            )),
+            Shape::Vector(v) => {
+                for (c, p) in v.iter().enumerate() {
+                    lines.extend(broken_terms(
+                        &format!("({label})_{{{}}}", AXES[c]),
+                        &Shown::of(p, compact),
+                        notation,
+                        symbols,
+                    ));
+                }
+            }
+            Shape::Matrix(m) => {
+                for (r, row) in m.iter().enumerate() {
+                    for (c, p) in row.iter().enumerate() {
+                        lines.extend(broken_terms(
+                            &format!("({label})_{{{}{}}}", r + 1, c + 1),
+                            &Shown::of(p, compact),
+                            notation,
+                            symbols,
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    lines
+}
+
+fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fmt::Result {
+    let mut body = String::new();
+    for section in &sheet.sections {
+        let lines = latex_lines(sheet, section, notation);
+        if lines.is_empty() {
+            continue;
+        }
+        writeln!(
+            body,
+            "% {}\n\\begin{{align*}}\n{}\n\\end{{align*}}",
+            section.heading,
+            lines.join(" \\\\\n")
+        )?;
+    }
+    if !sheet.style.standalone() {
+        return out.write_str(&body);
+    }
+    let mech = sheet.mechanism;
+    let intro = format!(
+        "{}, {} Denavit--Hartenberg convention, {} links, derived exactly by dhomega {}.",
+        escape(sheet.what),
+        mech.convention().name(),
+        mech.len(),
+        env!("CARGO_PKG_VERSION")
+    );
+    out.write_str(&whole_document(
+        mech,
+        sheet_legend(sheet, notation),
+        &intro,
+        &body,
+    ))
+}
+
+fn write_markdown(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fmt::Result {
+    let mech = sheet.mechanism;
+    writeln!(
+        out,
+        "# {}: {}\n",
+        crate::escape::markdown(mech.name().unwrap_or("mechanism")),
+        crate::escape::markdown(sheet.what)
+    )?;
+    for section in &sheet.sections {
+        let lines = latex_lines(sheet, section, notation);
+        if lines.is_empty() {
+            continue;
+        }
+        writeln!(
+            out,
+            "## {}\n\n$$\n\\begin{{aligned}}\n{}\n\\end{{aligned}}\n$$\n",
+            crate::escape::markdown(section.heading),
+            lines.join(" \\\\\n")
+        )?;
+    }
+    out.write_str("where\n\n")?;
+    write_markdown_legend(out, &sheet_legend(sheet, notation))
+}
+
+/// The legend: the ω legend's atoms and joints, then what the dynamics' atoms mean.
+fn sheet_legend(sheet: &Sheet<'_>, notation: Notation) -> Vec<String> {
+    let mech = sheet.mechanism;
+    let mut lines = legend(mech, notation);
+    lines.extend(parameter_legend(
+        mech,
+        notation,
+        sheet.quantity == "dynamics",
+    ));
+    lines
+}
+
+/// What the atoms of positions, velocities and dynamics mean, and which parameters the file
+/// left out (they are symbols here).
+fn parameter_legend(mech: &Mechanism, notation: Notation, dynamics: bool) -> Vec<String> {
+    let p = Preset::new(notation);
+    let latex = notation.syntax() == Syntax::Latex;
+    let list = |rows: Vec<usize>| {
+        rows.iter()
+            .map(usize::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut lines = Vec::new();
+    let prismatic: Vec<usize> = (1..=mech.len())
+        .filter(|&j| mech.link(j).joint == crate::mechanism::JointKind::Prismatic)
+        .collect();
+    if !prismatic.is_empty() {
+        lines.push(format!(
+            "{}: the whole length d of prismatic joint j (its variable; the file's d is its offset), {} its rate (joints {})",
+            p.math(if latex { "d_j" } else { "dⱼ" }),
+            p.math(if latex { "\\dot{d}_j" } else { "ḋⱼ" }),
+            list(prismatic)
+        ));
+    }
+    if dynamics {
+        lines.push(p.acceleration_definition());
+    }
+    let missing = |f: &dyn Fn(&crate::mechanism::Link) -> bool| -> Vec<usize> {
+        (1..=mech.len()).filter(|&j| f(mech.link(j))).collect()
+    };
+    let no_mass = missing(&|l| l.mass.is_none());
+    if dynamics && !no_mass.is_empty() {
+        lines.push(format!(
+            "{}: link j's mass, symbolic where the file gives none (links {})",
+            p.math(if latex { "m_j" } else { "mⱼ" }),
+            list(no_mass)
+        ));
+    }
+    let no_com = missing(&|l| l.com.is_none());
+    if !no_com.is_empty() {
+        lines.push(format!(
+            "{}: link j's centre of mass in frame j, symbolic where the file gives none (links {})",
+            p.math(if latex {
+                "\\bar{x}_j, \\bar{y}_j, \\bar{z}_j"
+            } else {
+                "x̄ⱼ, ȳⱼ, z̄ⱼ"
+            }),
+            list(no_com)
+        ));
+    }
+    let no_inertia = missing(&|l| l.inertia.is_none());
+    if dynamics && !no_inertia.is_empty() {
+        let about = match mech.inertia_about() {
+            crate::mechanism::About::CentreOfMass => "its centre of mass",
+            crate::mechanism::About::Origin => "its frame origin",
+        };
+        lines.push(format!(
+            "{}: link j's inertia tensor about {about}, in frame j's axes, symbolic where the file gives none (links {})",
+            p.math(if latex { "I_{ab,j}" } else { "Iabⱼ" }),
+            list(no_inertia)
+        ));
+    }
+    if dynamics {
+        lines.push(match mech.gravity() {
+            None => format!(
+                "{}: the magnitude of gravity, which acts along {}",
+                p.math("g"),
+                p.math(if latex { "-z_0" } else { "−z₀" })
+            ),
+            Some(g) => {
+                let text = g
+                    .iter()
+                    .map(|c| c.text.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                format!(
+                    "gravity in the base frame: [{}] (the file's)",
+                    if latex { escape(&text) } else { text }
+                )
+            }
+        });
+    }
+    lines
+}
+
+/// `format`'s document of `sheet`.
+pub fn render(format: Format, sheet: &Sheet<'_>) -> String {
+    let notation = sheet.style.notation(format);
+    let mut out = String::new();
+    let written = match format {
+        Format::Text | Format::Ascii => write_text(&mut out, sheet, notation),
+        Format::Latex => write_latex(&mut out, sheet, notation),
+        Format::Markdown => write_markdown(&mut out, sheet, notation),
+        Format::Json => {
+            return super::json::sheet(sheet);
+        }
+    };
+    written.expect("writing into a String does not fail");
+    out
+}
