@@ -212,3 +212,227 @@ fn mdot_minus_two_c_is_skew_symmetric_and_m_is_symmetric() {
         }
     }
 }
+
+fn run(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_dhomega"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// The documents of positions, velocities and dynamics, pinned for the shipped arms that
+/// cover numeric inertial data (PUMA 560), a prismatic joint (Stanford arm), symbolic lengths
+/// and generated parameters (planar 3R) and Craig's convention (KUKA KR 16).
+#[test]
+fn position_velocity_and_dynamics_documents_match_their_goldens() {
+    let cases: &[(&str, &[&str], &str)] = &[
+        ("puma560", &["--dynamics"], "dynamics.txt"),
+        (
+            "puma560",
+            &["--dynamics", "--format", "latex", "--links", "2"],
+            "dynamics.tex",
+        ),
+        ("puma560", &["--position", "--links", "6"], "position.txt"),
+        ("stanford-arm", &["--velocity"], "velocity.txt"),
+        (
+            "stanford-arm",
+            &["--velocity", "--frame", "base", "--links", "3"],
+            "velocity.base.txt",
+        ),
+        (
+            "stanford-arm",
+            &["--position", "--format", "markdown", "--links", "3"],
+            "position.md",
+        ),
+        (
+            "planar-3r",
+            &["--dynamics", "--format", "ascii"],
+            "dynamics.ascii",
+        ),
+        (
+            "planar-3r",
+            &["--dynamics", "--notation", "q", "--format", "markdown"],
+            "dynamics.md",
+        ),
+        (
+            "kuka-kr16",
+            &["--velocity", "--links", "1..3"],
+            "velocity.txt",
+        ),
+    ];
+    for (mech, flags, ext) in cases {
+        let mut args = vec!["derive", mech];
+        args.extend_from_slice(flags);
+        let out = run(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(out.stderr.is_empty(), "{args:?}");
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert_eq!(
+            text,
+            String::from_utf8(run(&args).stdout).unwrap(),
+            "{args:?}: deterministic"
+        );
+        common::golden(
+            &common::root().join(format!("tests/golden/{mech}.{ext}")),
+            &text,
+        );
+    }
+}
+
+/// Every EXPR of the JSON documents reads back into the library's own polynomials.
+#[test]
+fn the_json_of_positions_velocities_and_dynamics_reads_back_exactly() {
+    use dhomega::command::{self, DeriveOptions, Quantity};
+    use dhomega::render::{Format, Frame};
+    // Numeric inertial data, a prismatic joint, symbolic lengths and parameters; the symbolic
+    // 6-axis models' documents are large, and read back through the same code.
+    for name in ["puma560", "stanford-arm", "planar-3r"] {
+        let mech = common::load_path(&common::root().join(format!("mechanisms/{name}.toml")));
+        let n = mech.len();
+        let d = lagrange(&mech, MAX_TERMS).unwrap();
+        let motions = dhomega::derive::kinematics::velocities(&mech, n, MAX_TERMS).unwrap();
+        let places = dhomega::derive::kinematics::placements(&mech, n, MAX_TERMS).unwrap();
+        for (quantity, frame) in [
+            (Quantity::Dynamics, Frame::Link),
+            (Quantity::Velocity, Frame::Link),
+            (Quantity::Position, Frame::Link),
+        ] {
+            let json = command::derive(
+                &mech,
+                &DeriveOptions {
+                    quantity,
+                    frame,
+                    format: Format::Json,
+                    ..DeriveOptions::default()
+                },
+            )
+            .unwrap();
+            let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+            let mut read = 0;
+            for section in doc["sections"].as_array().unwrap() {
+                let key = section["key"].as_str().unwrap();
+                for (k, entry) in section["entries"].as_array().unwrap().iter().enumerate() {
+                    let label = entry["name"].as_str().unwrap();
+                    let value = &entry["value"];
+                    let got: Vec<Poly> = if value.is_array() {
+                        value
+                            .as_array()
+                            .unwrap()
+                            .iter()
+                            .flat_map(|v| match v.as_array() {
+                                Some(row) => {
+                                    row.iter().map(|e| common::json_poly(e, &mech)).collect()
+                                }
+                                None => vec![common::json_poly(v, &mech)],
+                            })
+                            .collect()
+                    } else {
+                        vec![common::json_poly(value, &mech)]
+                    };
+                    let want: Vec<Poly> = match (quantity, key) {
+                        (Quantity::Dynamics, "energy") => {
+                            vec![[&d.kinetic, &d.potential][k].clone()]
+                        }
+                        (Quantity::Dynamics, "gravity") => vec![d.gravity[k].clone()],
+                        (Quantity::Dynamics, "torque") => vec![d.torque[k].clone()],
+                        (Quantity::Dynamics, "mass_matrix") => {
+                            let (j, c) = label[1..].split_once('_').unwrap();
+                            vec![
+                                d.mass[j.parse::<usize>().unwrap() - 1]
+                                    [c.parse::<usize>().unwrap() - 1]
+                                    .clone(),
+                            ]
+                        }
+                        (Quantity::Dynamics, "coriolis") => {
+                            let (j, c) = label[1..].split_once('_').unwrap();
+                            vec![
+                                d.coriolis[j.parse::<usize>().unwrap() - 1]
+                                    [c.parse::<usize>().unwrap() - 1]
+                                    .clone(),
+                            ]
+                        }
+                        (Quantity::Velocity, "origins") => motions[k].velocity.to_vec(),
+                        (Quantity::Velocity, "centres_of_mass") => motions[k].com_velocity.to_vec(),
+                        (Quantity::Position, "transforms") if k % 2 == 0 => {
+                            places[k / 2].rotation.iter().flatten().cloned().collect()
+                        }
+                        (Quantity::Position, "transforms") => places[k / 2].translation.to_vec(),
+                        (Quantity::Position, "base_rotations") => {
+                            places[k].base_rotation.iter().flatten().cloned().collect()
+                        }
+                        (Quantity::Position, "origins") => places[k].origin.to_vec(),
+                        (Quantity::Position, "centres_of_mass") => places[k].com.to_vec(),
+                        other => panic!("unexpected section {other:?}"),
+                    };
+                    assert_eq!(got.len(), want.len(), "{name} {label}");
+                    for (g, w) in got.iter().zip(&want) {
+                        assert!(
+                            g.trig_eq(w).unwrap(),
+                            "{name} {label}: the JSON reads back as another polynomial"
+                        );
+                        read += 1;
+                    }
+                }
+            }
+            assert!(
+                read > n,
+                "{name} {quantity:?}: only {read} expressions in the JSON"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_standalone_latex_of_positions_velocities_and_dynamics_compiles() {
+    if !common::consumer(
+        "pdflatex",
+        "texlive-latex-base",
+        "the_standalone_latex_of_positions_velocities_and_dynamics_compiles",
+    ) {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("dhomega-latex-dyn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for mech in ["puma560", "stanford-arm", "kuka-kr16"] {
+        for (quantity, extra) in [
+            ("--dynamics", "--links=2"),
+            ("--position", "--links=3"),
+            ("--velocity", "--notation=q"),
+        ] {
+            let out = run(&[
+                "derive",
+                mech,
+                quantity,
+                extra,
+                "--format",
+                "latex",
+                "--standalone",
+            ]);
+            assert_eq!(out.status.code(), Some(0));
+            let name = format!("{mech}{}", quantity.replace('-', "_"));
+            std::fs::write(dir.join(format!("{name}.tex")), &out.stdout).unwrap();
+            let tex = std::process::Command::new("pdflatex")
+                .current_dir(&dir)
+                .args([
+                    "-interaction=nonstopmode",
+                    "-halt-on-error",
+                    "-no-shell-escape",
+                ])
+                .arg(format!("{name}.tex"))
+                .output()
+                .unwrap();
+            let log = String::from_utf8_lossy(&tex.stdout);
+            assert!(tex.status.success(), "{name}.tex does not compile:\n{log}");
+            assert!(
+                !log.contains("Overfull \\hbox"),
+                "{name}.tex runs off the page:\n{log}"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

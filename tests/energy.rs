@@ -97,8 +97,9 @@ fn inertia_numbers_are_exact_and_bad_ones_are_located_errors() {
         },
     )
     .unwrap();
-    // Link 2's decimal products of inertia stay exact: 0.1 and 0.3 give 1/10 and 3/10.
-    assert!(text.contains(" − 1/10 s₂ + 3/10 c₂\n"), "{text}");
+    // Link 2's decimal products of inertia stay exact: 0.1 and 0.3 are 1/10 and 3/10, and
+    // print as the decimals they are.
+    assert!(text.contains(" − 0.1 s₂ + 0.3 c₂\n"), "{text}");
     assert!(text.contains("M₂₂ = 3 + Iyy₃"), "{text}");
     assert!(text.contains("link 1: Iyy₁ = J1"), "{text}");
     for (bad, message) in [

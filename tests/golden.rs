@@ -3,7 +3,7 @@
 
 mod common;
 
-use dhomega::algebra::{Angle, Atom, Poly, Rational, Trig, expand_trig};
+use dhomega::algebra::Poly;
 use dhomega::command::{self, DeriveOptions};
 use dhomega::derive::{self, DEFAULT_MAX_TERMS};
 use dhomega::mechanism::Mechanism;
@@ -48,77 +48,8 @@ fn every_shipped_mechanism_matches_its_golden_outputs() {
     }
 }
 
-/// A factor of the JSON as a polynomial: an atom to a power, or sin/cos of an angle sum expanded.
-fn factor_of(factor: &Value, mech: &Mechanism) -> Poly {
-    let pow = factor["pow"].as_u64().unwrap() as u32;
-    let arg = factor["arg"].as_str().unwrap_or("");
-    if arg.contains(['+', '-']) {
-        let mut combo = Vec::new();
-        let mut sign = 1i8;
-        let mut rest = arg;
-        while !rest.is_empty() {
-            let end = rest[1..].find(['+', '-']).map_or(rest.len(), |e| e + 1);
-            let (piece, tail) = rest.split_at(end);
-            let (s, name) = match piece.as_bytes()[0] {
-                b'+' => (1, &piece[1..]),
-                b'-' => (-1, &piece[1..]),
-                _ => (sign, piece),
-            };
-            sign = 1;
-            combo.push((
-                name.strip_prefix("theta").unwrap().parse::<u32>().unwrap(),
-                s,
-            ));
-            rest = tail;
-        }
-        let t = if factor["fn"] == "sin" {
-            Trig::Sin
-        } else {
-            Trig::Cos
-        };
-        return expand_trig(t, &combo).unwrap().pow(pow).unwrap();
-    }
-    let (atom, pow) = atom_of(factor, mech);
-    Poly::monomial(Rational::ONE, &[(atom, pow)]).unwrap()
-}
-
-fn atom_of(factor: &Value, mech: &Mechanism) -> (Atom, u32) {
-    let pow = factor["pow"].as_u64().unwrap() as u32;
-    let func = factor["fn"].as_str().unwrap();
-    if func == "rate" {
-        return (Atom::Rate(factor["joint"].as_u64().unwrap() as u32), pow);
-    }
-    let arg = factor["arg"].as_str().unwrap();
-    let angle = if let Some(j) = arg.strip_prefix("theta").and_then(|j| j.parse().ok()) {
-        Angle::Theta(j)
-    } else if let Some(j) = arg.strip_prefix("alpha").and_then(|j| j.parse().ok()) {
-        Angle::Alpha(j)
-    } else {
-        Angle::Symbol(mech.symbols().index(arg).expect("a symbol of the file"))
-    };
-    match func {
-        "sin" => (Atom::sin(angle), pow),
-        "cos" => (Atom::cos(angle), pow),
-        other => panic!("unknown fn {other}"),
-    }
-}
-
-fn rational(s: &str) -> Rational {
-    match s.split_once('/') {
-        Some((n, d)) => Rational::new(n.parse().unwrap(), d.parse().unwrap()).unwrap(),
-        None => Rational::int(s.parse().unwrap()),
-    }
-}
-
 fn poly_of(expr: &Value, mech: &Mechanism) -> Poly {
-    let mut poly = Poly::zero();
-    for t in expr["terms"].as_array().unwrap() {
-        let mut term = Poly::constant(rational(t["coef"].as_str().unwrap()));
-        for f in t["factors"].as_array().unwrap() {
-            term = term.mul(&factor_of(f, mech)).unwrap();
-        }
-        poly = poly.add(&term).unwrap();
-    }
+    let poly = common::json_poly(expr, mech);
     // Without angle sums, the text field reads back as the same polynomial.
     let text = expr["text"].as_str().unwrap();
     let has_sums = expr["terms"].as_array().unwrap().iter().any(|t| {

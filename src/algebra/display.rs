@@ -170,6 +170,33 @@ pub fn ascii_name(atom: Atom, symbols: &Symbols) -> String {
     out
 }
 
+/// `num/den` as the exact decimal it is, when `den` is at least 10 and has no prime factor
+/// but 2 and 5 (as every coefficient made from a file's decimals has): `203/10000` is
+/// `0.0203`. Smaller denominators (`1/2`, `3/4`) stay fractions.
+pub fn decimal(num: u128, den: u128) -> Option<String> {
+    if den < 10 {
+        return None;
+    }
+    let (mut twos, mut fives, mut rest) = (0u32, 0u32, den);
+    while rest % 2 == 0 {
+        rest /= 2;
+        twos += 1;
+    }
+    while rest % 5 == 0 {
+        rest /= 5;
+        fives += 1;
+    }
+    if rest != 1 {
+        return None;
+    }
+    let places = twos.max(fives);
+    let scale = 10u128.checked_pow(places)?;
+    let scaled = num.checked_mul(scale / den)?;
+    let (whole, fraction) = (scaled / scale, scaled % scale);
+    let digits = format!("{fraction:0width$}", width = places as usize);
+    Some(format!("{whole}.{}", digits.trim_end_matches('0')))
+}
+
 /// Writes one factor, without its power.
 pub fn write_factor(
     out: &mut impl Write,
@@ -348,10 +375,15 @@ where
         let magnitude = (coef.numer().unsigned_abs(), coef.denom());
         let mut first = true;
         if magnitude != (1, 1) || factors.len() == 0 {
-            match (magnitude.1, syntax) {
-                (1, _) => write!(f, "{}", magnitude.0)?,
-                (d, Syntax::Latex) => write!(f, "\\frac{{{}}}{{{d}}}", magnitude.0)?,
-                (d, _) => write!(f, "{}/{d}", magnitude.0)?,
+            match (
+                magnitude.1,
+                decimal(magnitude.0, magnitude.1 as u128),
+                syntax,
+            ) {
+                (1, _, _) => write!(f, "{}", magnitude.0)?,
+                (_, Some(d), _) => f.write_str(&d)?,
+                (d, None, Syntax::Latex) => write!(f, "\\frac{{{}}}{{{d}}}", magnitude.0)?,
+                (d, None, _) => write!(f, "{}/{d}", magnitude.0)?,
             }
             first = false;
         }

@@ -249,6 +249,31 @@ mod tests {
     }
 
     #[test]
+    fn decimal_coefficients_print_as_the_exact_decimals_they_are_and_parse_back() {
+        assert_eq!(display::decimal(203, 10_000).as_deref(), Some("0.0203"));
+        assert_eq!(
+            display::decimal(5_048_291_657, 1_600_000_000).as_deref(),
+            Some("3.155182285625")
+        );
+        assert_eq!(display::decimal(1, 3 * 10), None);
+        assert_eq!(display::decimal(1, 2), None);
+        for text in ["0.0203 Θ̇₁ s₂ − 12.5 c₃", "−0.001 Θ̇₂ + 3/4 Θ̇₁"] {
+            let poly = p(text);
+            let printed = poly
+                .display(Notation::Unicode, &Symbols::default())
+                .to_string();
+            assert_eq!(p(&printed), poly, "{printed}");
+            let ascii = poly
+                .display(Notation::Ascii, &Symbols::default())
+                .to_string();
+            assert_eq!(p(&ascii), poly, "{ascii}");
+        }
+        assert_eq!(text(&p("0.0203 Θ̇₁")), "0.0203 Θ̇₁");
+        assert_eq!(text(&p("1/8 Θ̇₁")), "1/8 Θ̇₁");
+        assert_eq!(text(&p("1/16 Θ̇₁")), "0.0625 Θ̇₁");
+    }
+
+    #[test]
     fn normal_form_applies_sin2_plus_cos2_equals_one() {
         let lhs = p("Θ̇₁ s₂² + Θ̇₁ c₂²");
         assert_eq!(lhs.normal_form().unwrap(), p("Θ̇₁"));

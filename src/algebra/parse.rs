@@ -195,7 +195,15 @@ impl<'s> Grammar<'s> {
 }
 
 fn coefficient(i: &str) -> Res<'_, (&str, Option<&str>)> {
-    pair(digit1, opt(preceded(char('/'), digit1))).parse(i)
+    alt((
+        // A decimal, `0.0203`: written `num/den` as the second part, with the point.
+        map(
+            pair(digit1, preceded(char('.'), digit1)),
+            |(whole, fraction): (&str, &str)| (whole, Some(fraction)),
+        ),
+        pair(digit1, opt(preceded(char('/'), digit1))),
+    ))
+    .parse(i)
 }
 
 fn sign(i: &str) -> Res<'_, bool> {
@@ -230,6 +238,17 @@ pub fn parse_poly(text: &str, symbols: &Symbols) -> Result<Poly, ParseError> {
         first = false;
         let mut factors = Vec::new();
         let (rest, coef) = match coefficient(after_sign) {
+            Ok((rest, (whole, Some(fraction)))) if after_sign[whole.len()..].starts_with('.') => {
+                let digits = format!("{whole}{fraction}");
+                let num: i128 = digits
+                    .parse()
+                    .map_err(|_| ParseError::Algebra(AlgebraError::CoefficientOverflow))?;
+                let den = 10i128
+                    .checked_pow(fraction.len() as u32)
+                    .ok_or(ParseError::Algebra(AlgebraError::CoefficientOverflow))?;
+                let c = Rational::from_i128(num, den).map_err(|e| ParseError::Algebra(e.into()))?;
+                (g.more_factors(rest, &mut factors), c)
+            }
             Ok((rest, (num, den))) => {
                 let num: i64 = num
                     .parse()

@@ -57,6 +57,14 @@ impl Rational {
         Self::reduce(i128::from(num), i128::from(den))
     }
 
+    /// `num/den` on 128-bit integers, reduced; an error when `den == 0`.
+    pub fn from_i128(num: i128, den: i128) -> Result<Rational, Overflow> {
+        if den == 0 {
+            return Err(Overflow);
+        }
+        Self::reduce(num, den)
+    }
+
     fn reduce(num: i128, den: i128) -> Result<Rational, Overflow> {
         let (num, den) = if den < 0 {
             (

@@ -579,10 +579,12 @@ fn position_sheet<'a>(
         mechanism: mech,
         quantity: "position",
         what: "positions: A_i = [B_i t_i; 0 1] link by link, R0_i of T_0,i, the origins p_i and the centres of mass p̄_i in the base frame",
+        what_latex: "Positions: $A_i$ (its rotation block and its translation $t_i$) link by link, the rotation ${}^{0}R_i$ of $T_{0,i}$, the origins $p_i$ and the centres of mass $\\bar{p}_i$ in the base frame",
         sections: vec![
             Section {
                 key: "transforms",
                 heading: "A_i: its rotation block and its translation t_i (O_i in frame i − 1)",
+                heading_latex: "$A_i$: its rotation block and its translation $t_i$ ($O_i$ in frame $i-1$)",
                 items: shown
                     .iter()
                     .flat_map(|p| {
@@ -596,6 +598,7 @@ fn position_sheet<'a>(
             Section {
                 key: "base_rotations",
                 heading: "the rotation of T_0,i = A_1 ⋯ A_i",
+                heading_latex: "The rotation of $T_{0,i} = A_1 \\cdots A_i$",
                 items: shown
                     .iter()
                     .map(|p| item(Name::BaseRotation(p.link), Shape::Matrix(&p.base_rotation)))
@@ -604,6 +607,7 @@ fn position_sheet<'a>(
             Section {
                 key: "origins",
                 heading: "the origin O_i in the base frame (the translation of T_0,i)",
+                heading_latex: "The origin $O_i$ in the base frame (the translation of $T_{0,i}$)",
                 items: shown
                     .iter()
                     .map(|p| item(Name::Origin(p.link), Shape::Vector(&p.origin)))
@@ -612,6 +616,7 @@ fn position_sheet<'a>(
             Section {
                 key: "centres_of_mass",
                 heading: "the centre of mass of link i in the base frame",
+                heading_latex: "The centre of mass of link $i$ in the base frame",
                 items: shown
                     .iter()
                     .map(|p| item(Name::ComPosition(p.link), Shape::Vector(&p.com)))
@@ -639,10 +644,19 @@ fn velocity_sheet<'a>(
                 "linear velocities of the origin O_i (v_i) and the centre of mass (v̄_i) of link i in the base frame"
             }
         },
+        what_latex: match frame {
+            Frame::Link => {
+                "Linear velocities of the origin $O_i$ ($v_{i,i}$) and the centre of mass ($\\bar{v}_{i,i}$) of link $i$ in its own frame"
+            }
+            Frame::Base => {
+                "Linear velocities of the origin $O_i$ (${}^{0}v_{i}$) and the centre of mass (${}^{0}\\bar{v}_{i}$) of link $i$ in the base frame"
+            }
+        },
         sections: vec![
             Section {
                 key: "origins",
                 heading: "the velocity of the frame origin O_i",
+                heading_latex: "The velocity of the frame origin $O_i$",
                 items: shown
                     .iter()
                     .map(|(i, v, _)| Item {
@@ -654,6 +668,7 @@ fn velocity_sheet<'a>(
             Section {
                 key: "centres_of_mass",
                 heading: "the velocity of the centre of mass",
+                heading_latex: "The velocity of the centre of mass",
                 items: shown
                     .iter()
                     .map(|(i, _, c)| Item {
@@ -683,10 +698,12 @@ fn dynamics_sheet<'a>(
         mechanism: mech,
         quantity: "dynamics",
         what: "equations of motion by Lagrange's equations, τ = M(q) q̈ + C(q, q̇) q̇ + G(q)",
+        what_latex: "The equations of motion by Lagrange's equations, $\\tau = M(q)\\,\\ddot{q} + C(q, \\dot{q})\\,\\dot{q} + G(q)$",
         sections: vec![
             Section {
                 key: "energy",
                 heading: "kinetic energy T = ½ Σ (m_i v̄_iiᵀ v̄_ii + ω_iiᵀ I_i ω_ii) = ½ q̇ᵀ M q̇, potential energy V = −Σ m_i gᵀ p̄_i",
+                heading_latex: "The kinetic energy $T = \\tfrac{1}{2} \\sum_i (m_i \\bar{v}_{i,i}^{T} \\bar{v}_{i,i} + \\omega_{i,i}^{T} I_i \\omega_{i,i}) = \\tfrac{1}{2} \\dot{q}^{T} M \\dot{q}$ and the potential energy $V = -\\sum_i m_i g^{T} \\bar{p}_i$",
                 items: vec![
                     scalar(Name::Kinetic, &d.kinetic),
                     scalar(Name::Potential, &d.potential),
@@ -695,6 +712,7 @@ fn dynamics_sheet<'a>(
             Section {
                 key: "mass_matrix",
                 heading: "the mass matrix M(q), symmetric: entries j ≤ k",
+                heading_latex: "The mass matrix $M(q)$, symmetric: the entries $j \\le k$",
                 items: rows
                     .iter()
                     .flat_map(|&j| (j..=n).map(move |k| (j, k)))
@@ -705,6 +723,7 @@ fn dynamics_sheet<'a>(
             Section {
                 key: "coriolis",
                 heading: "the Coriolis matrix C(q, q̇), C_kj = Σ_i Γ_kji q̇_i with Γ_kji = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k)",
+                heading_latex: "The Coriolis matrix $C(q, \\dot{q})$, $C_{k,j} = \\sum_i \\Gamma_{kji} \\dot{q}_i$ with $\\Gamma_{kji} = \\tfrac{1}{2} (\\partial M_{k,j}/\\partial q_i + \\partial M_{k,i}/\\partial q_j - \\partial M_{i,j}/\\partial q_k)$",
                 items: rows
                     .iter()
                     .flat_map(|&j| (1..=n).map(move |k| (j, k)))
@@ -715,6 +734,7 @@ fn dynamics_sheet<'a>(
             Section {
                 key: "gravity",
                 heading: "the gravity vector G(q) = ∂V/∂q",
+                heading_latex: "The gravity vector $G(q) = \\partial V/\\partial q$",
                 items: rows
                     .iter()
                     .map(|&j| scalar(Name::Gravity(j), &d.gravity[j - 1]))
@@ -723,6 +743,7 @@ fn dynamics_sheet<'a>(
             Section {
                 key: "torque",
                 heading: "the joint forces and torques τ = M q̈ + C q̇ + G",
+                heading_latex: "The joint forces and torques $\\tau = M \\ddot{q} + C \\dot{q} + G$",
                 items: rows
                     .iter()
                     .map(|&j| scalar(Name::Torque(j), &d.torque[j - 1]))

@@ -5,6 +5,7 @@
 use std::fmt::{self, Write};
 
 use super::latex::{broken_terms, escape, whole_document};
+
 use super::legend::legend;
 use super::preset::{Preset, write_legend, write_markdown_legend};
 use super::{Format, Shown, Style};
@@ -75,6 +76,8 @@ pub struct Section<'a> {
     pub key: &'static str,
     /// The heading in text: `mass matrix M(q), symmetric; entries j ≤ k`.
     pub heading: &'static str,
+    /// The same heading in LaTeX (text with inline math).
+    pub heading_latex: &'static str,
     pub items: Vec<Item<'a>>,
 }
 
@@ -86,6 +89,8 @@ pub struct Sheet<'a> {
     pub quantity: &'static str,
     /// What the document holds, for its first line: `positions A_i, T_0,i, …`.
     pub what: &'static str,
+    /// The same in LaTeX, for a standalone document's introduction.
+    pub what_latex: &'static str,
     pub sections: Vec<Section<'a>>,
     pub style: Style,
 }
@@ -272,10 +277,14 @@ fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> f
         if lines.is_empty() {
             continue;
         }
+        if sheet.style.standalone() {
+            writeln!(body, "\\noindent {}:", section.heading_latex)?;
+        } else {
+            writeln!(body, "% {}", section.heading)?;
+        }
         writeln!(
             body,
-            "% {}\n\\begin{{align*}}\n{}\n\\end{{align*}}",
-            section.heading,
+            "\\begin{{align*}}\n{}\n\\end{{align*}}",
             lines.join(" \\\\\n")
         )?;
     }
@@ -285,7 +294,7 @@ fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> f
     let mech = sheet.mechanism;
     let intro = format!(
         "{}, {} Denavit--Hartenberg convention, {} links, derived exactly by dhomega {}.",
-        escape(sheet.what),
+        sheet.what_latex,
         mech.convention().name(),
         mech.len(),
         env!("CARGO_PKG_VERSION")

@@ -3,8 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
+use dhomega::algebra::{Angle, Atom, Axis, InertiaComponent, Poly, Rational, Trig, expand_trig};
 use dhomega::mechanism::{self, Mechanism};
 use dhomega::numeric::Point;
+use serde_json::Value;
 
 pub use dhomega::numeric::Rng;
 
@@ -143,4 +145,115 @@ pub fn consumer(program: &str, package: &str, check: &str) -> bool {
          Install {package} (as .ci/run does) to run it. ***"
     );
     false
+}
+
+/// A factor of the JSON as a polynomial: an atom to a power, or sin/cos of an angle sum expanded.
+pub fn factor_of(factor: &Value, mech: &Mechanism) -> Poly {
+    let pow = factor["pow"].as_u64().unwrap() as u32;
+    let arg = factor["arg"].as_str().unwrap_or("");
+    if arg.contains(['+', '-']) {
+        let mut combo = Vec::new();
+        let mut sign = 1i8;
+        let mut rest = arg;
+        while !rest.is_empty() {
+            let end = rest[1..].find(['+', '-']).map_or(rest.len(), |e| e + 1);
+            let (piece, tail) = rest.split_at(end);
+            let (s, name) = match piece.as_bytes()[0] {
+                b'+' => (1, &piece[1..]),
+                b'-' => (-1, &piece[1..]),
+                _ => (sign, piece),
+            };
+            sign = 1;
+            combo.push((
+                name.strip_prefix("theta").unwrap().parse::<u32>().unwrap(),
+                s,
+            ));
+            rest = tail;
+        }
+        let t = if factor["fn"] == "sin" {
+            Trig::Sin
+        } else {
+            Trig::Cos
+        };
+        return expand_trig(t, &combo).unwrap().pow(pow).unwrap();
+    }
+    let (atom, pow) = atom_of(factor, mech);
+    Poly::monomial(Rational::ONE, &[(atom, pow)]).unwrap()
+}
+
+pub fn atom_of(factor: &Value, mech: &Mechanism) -> (Atom, u32) {
+    let pow = factor["pow"].as_u64().unwrap() as u32;
+    let func = factor["fn"].as_str().unwrap();
+    if func == "rate" || func == "accel" {
+        let j = factor["joint"].as_u64().unwrap() as u32;
+        return (
+            if func == "rate" {
+                Atom::Rate(j)
+            } else {
+                Atom::Accel(j)
+            },
+            pow,
+        );
+    }
+    let arg = factor["arg"].as_str().unwrap();
+    let link = |prefix: &str| -> u32 { arg.strip_prefix(prefix).unwrap().parse().unwrap() };
+    match func {
+        "mass" => return (Atom::Mass(link("m")), pow),
+        "slide" => return (Atom::Slide(link("d")), pow),
+        "gravity" => return (Atom::Gravity, pow),
+        "symbol" => {
+            return (
+                Atom::Symbol(mech.symbols().index(arg).expect("a symbol")),
+                pow,
+            );
+        }
+        "com" => {
+            let axis = match &arg[..1] {
+                "x" => Axis::X,
+                "y" => Axis::Y,
+                _ => Axis::Z,
+            };
+            return (Atom::Com(link(&arg[..2]), axis), pow);
+        }
+        "inertia" => {
+            let comp = InertiaComponent::ALL
+                .into_iter()
+                .find(|c| arg[1..].starts_with(c.axes()))
+                .unwrap();
+            return (Atom::Inertia(link(&arg[..3]), comp), pow);
+        }
+        _ => {}
+    }
+    let angle = if let Some(j) = arg.strip_prefix("theta").and_then(|j| j.parse().ok()) {
+        Angle::Theta(j)
+    } else if let Some(j) = arg.strip_prefix("alpha").and_then(|j| j.parse().ok()) {
+        Angle::Alpha(j)
+    } else {
+        Angle::Symbol(mech.symbols().index(arg).expect("a symbol of the file"))
+    };
+    match func {
+        "sin" => (Atom::sin(angle), pow),
+        "cos" => (Atom::cos(angle), pow),
+        other => panic!("unknown fn {other}"),
+    }
+}
+
+pub fn rational(s: &str) -> Rational {
+    match s.split_once('/') {
+        Some((n, d)) => Rational::from_i128(n.parse().unwrap(), d.parse().unwrap()).unwrap(),
+        None => Rational::from_i128(s.parse().unwrap(), 1).unwrap(),
+    }
+}
+
+/// An EXPR of the JSON schema read back into a polynomial (angle sums expanded).
+pub fn json_poly(expr: &Value, mech: &Mechanism) -> Poly {
+    let mut poly = Poly::zero();
+    for t in expr["terms"].as_array().unwrap() {
+        let mut term = Poly::constant(rational(t["coef"].as_str().unwrap()));
+        for f in t["factors"].as_array().unwrap() {
+            term = term.mul(&factor_of(f, mech)).unwrap();
+        }
+        poly = poly.add(&term).unwrap();
+    }
+    poly
 }
