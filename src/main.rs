@@ -116,6 +116,10 @@ enum Command {
         /// Stop when a route's closed form exceeds this many terms in all.
         #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_TERMS)]
         max_terms: usize,
+        /// Check the equations of motion instead of ω: τ by Lagrange against Newton–Euler,
+        /// Ṁ − 2C skew, and M, C q̇, G, τ against the full 4×4 transforms.
+        #[arg(long)]
+        dynamics: bool,
     },
     /// Generate a function that returns every ω_ii, in C, Python, Rust or MATLAB/Octave.
     ///
@@ -368,6 +372,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             samples,
             seed,
             max_terms,
+            dynamics,
         } => {
             let mech = command::load_mechanism(&file)?;
             let options = VerifyOptions {
@@ -376,7 +381,11 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 max_terms,
                 ..VerifyOptions::default()
             };
-            let (text, passed) = command::verify(&mech, options)?;
+            let (text, passed) = if dynamics {
+                command::verify_dynamics(&mech, options)?
+            } else {
+                command::verify(&mech, options)?
+            };
             output::emit_text(None, None, &text)?;
             if !passed {
                 return Ok(ExitCode::from(1));

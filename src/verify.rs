@@ -256,6 +256,38 @@ mod tests {
     }
 
     #[test]
+    fn a_dynamics_disagreement_fails_the_verdict_at_its_joint() {
+        let mech = crate::mechanism::load(
+            b"gravity = [0, 0, -9.81]\n[[link]]\nalpha = 90\na = 0.5\n[[link]]\njoint = \"prismatic\"\ntheta = 0\nalpha = 0\n",
+        )
+        .unwrap();
+        let options = VerifyOptions {
+            samples: 5,
+            ..VerifyOptions::default()
+        };
+        let mut v = verify_dynamics(&mech, options).unwrap();
+        assert!(v.passed(), "{}", render_dynamics(&mech, &v));
+        assert!(
+            render_dynamics(&mech, &v)
+                .ends_with("verdict: ok, all 2 joints agree symbolically and numerically\n")
+        );
+        v.joints[1].numeric_error = 1e-3;
+        assert!(!v.passed());
+        let text = render_dynamics(&mech, &v);
+        assert!(text.contains("joint 2: τ Lagrange = Newton–Euler; Ṁ − 2C skew; numeric MISMATCH (max error 1.0e-3)"), "{text}");
+        assert!(
+            text.ends_with("verdict: FAILED, first disagreement at joint 2\n"),
+            "{text}"
+        );
+        v.joints[1].numeric_error = 0.0;
+        v.joints[0].newton_euler = false;
+        assert!(
+            render_dynamics(&mech, &v)
+                .contains("joint 1: τ MISMATCH between Lagrange and Newton–Euler")
+        );
+    }
+
+    #[test]
     fn a_verification_of_no_sample_is_no_verdict_of_agreement() {
         let mech = crate::mechanism::load(b"[[link]]\nalpha = 90\n").unwrap();
         let options = VerifyOptions {
@@ -268,4 +300,185 @@ mod tests {
             "verdict: FAILED, no random configuration was checked numerically (0 samples)\n"
         ));
     }
+}
+
+/// What `verify --dynamics` found for one joint's row of the equations of motion.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointCheck {
+    pub joint: usize,
+    /// τ_j by Lagrange's equations equals τ_j by the expanded Newton–Euler recursion.
+    pub newton_euler: bool,
+    /// Row j of Ṁ − 2C is minus column j (the skew symmetry, in normal form).
+    pub skew: bool,
+    /// The largest relative error of M_jk, (C q̇)_j, G_j and τ_j against the 4×4 reference.
+    pub numeric_error: f64,
+}
+
+/// The whole check of a mechanism's equations of motion.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DynamicsVerification {
+    pub options: VerifyOptions,
+    /// T = ½ q̇ᵀ M q̇ equals ½ Σ (m v̄ᵀ v̄ + ωᵀ I ω) from the velocities.
+    pub energy: bool,
+    pub joints: Vec<JointCheck>,
+}
+
+impl DynamicsVerification {
+    pub fn passed(&self) -> bool {
+        self.options.samples > 0
+            && self.energy
+            && self
+                .joints
+                .iter()
+                .all(|j| j.newton_euler && j.skew && j.numeric_error <= self.options.tolerance)
+    }
+}
+
+/// The tolerance of the dynamics' numeric check: the reference differentiates M and V by
+/// central differences (step 1e-5), good to about 1e-9 relative.
+pub const DYNAMICS_TOLERANCE: f64 = 1e-6;
+
+/// `verify --dynamics`: Lagrange's closed form against the Newton–Euler recursion and the
+/// identities (symbolically), and against the floating-point reference (numerically).
+pub fn verify_dynamics(
+    mech: &Mechanism,
+    options: VerifyOptions,
+) -> Result<DynamicsVerification, DeriveError> {
+    use crate::algebra::Atom;
+    use crate::derive::dynamics::{kinetic_energy, lagrange, newton_euler, partial};
+    let n = mech.len();
+    let d = lagrange(mech, options.max_terms)?;
+    let ne = newton_euler(mech, options.max_terms)?;
+    let energy = d
+        .kinetic
+        .trig_eq(&kinetic_energy(mech, options.max_terms)?)?;
+    let rates: Vec<Poly> = (1..=n)
+        .map(|j| Poly::atom(Atom::Rate(j as u32)))
+        .collect::<Result<_, _>>()?;
+    // N = Ṁ − 2C.
+    let two = crate::algebra::Rational::int(2);
+    let mut skew_n = vec![vec![Poly::zero(); n]; n];
+    for (j, row) in skew_n.iter_mut().enumerate() {
+        for (k, entry) in row.iter_mut().enumerate() {
+            let mut mdot = Poly::zero();
+            for (i, rate) in rates.iter().enumerate() {
+                let dm = partial(mech, &d.mass[j][k], i + 1)?;
+                if !dm.is_zero() {
+                    mdot = mdot.add(&dm.mul(rate)?)?;
+                }
+            }
+            *entry = mdot.sub(&d.coriolis[j][k].scale(two)?)?;
+        }
+    }
+    let mut joints: Vec<JointCheck> = (0..n)
+        .map(|j| -> Result<JointCheck, DeriveError> {
+            let skew = (0..n).try_fold(true, |ok, k| -> Result<bool, DeriveError> {
+                Ok(ok && skew_n[j][k].add(&skew_n[k][j])?.normal_form()?.is_zero())
+            })?;
+            Ok(JointCheck {
+                joint: j + 1,
+                newton_euler: d.torque[j].trig_eq(&ne[j])?,
+                skew,
+                numeric_error: 0.0,
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let mut rng = Rng(options.seed);
+    for _ in 0..options.samples {
+        let point = numeric::random_dynamics_point(mech, &mut rng);
+        let r = numeric::dynamics::inverse_dynamics(mech, &point);
+        let value = |p: &Poly| p.eval(|atom| point.atom(mech, atom));
+        let scale = 1.0
+            + r.mass.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()))
+            + r.gravity.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+            + r.coriolis.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (j, check) in joints.iter_mut().enumerate() {
+            let cq: f64 = (0..n)
+                .map(|k| value(&d.coriolis[j][k]) * point.rates[k])
+                .sum();
+            let mut worst = [
+                (value(&d.torque[j]), r.torque[j]),
+                (value(&d.gravity[j]), r.gravity[j]),
+                (cq, r.coriolis[j]),
+            ]
+            .iter()
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs() / scale));
+            for k in 0..n {
+                worst = worst.max((value(&d.mass[j][k]) - r.mass[j][k]).abs() / scale);
+            }
+            check.numeric_error = check.numeric_error.max(worst);
+        }
+    }
+    Ok(DynamicsVerification {
+        options: VerifyOptions {
+            tolerance: DYNAMICS_TOLERANCE,
+            ..options
+        },
+        energy,
+        joints,
+    })
+}
+
+/// The report of `verify --dynamics`: one line per joint and a verdict.
+pub fn render_dynamics(mech: &Mechanism, v: &DynamicsVerification) -> String {
+    let o = &v.options;
+    let mut out = format!(
+        "{}: {} DH, {} links, equations of motion\n",
+        mech.name().unwrap_or("mechanism"),
+        mech.convention().name(),
+        mech.len()
+    );
+    out += "symbolic: τ by Lagrange's equations against the Newton–Euler recursion, Ṁ − 2C skew-symmetric, T = ½ q̇ᵀ M q̇ against ½ Σ (m v̄ᵀ v̄ + ωᵀ I ω), in normal form\n";
+    out += &format!(
+        "numeric:  {} random configurations (seed {}) against M, C q̇, G and τ from the full 4×4 transforms, tolerance {:e}\n\n",
+        o.samples, o.seed, o.tolerance
+    );
+    out += &format!(
+        "energy: T {}\n",
+        if v.energy {
+            "agrees both ways"
+        } else {
+            "MISMATCH between ½ q̇ᵀ M q̇ and the velocities"
+        }
+    );
+    for j in &v.joints {
+        out += &format!(
+            "joint {}: τ {}; Ṁ − 2C {}; numeric {} (max error {:.1e})\n",
+            j.joint,
+            if j.newton_euler {
+                "Lagrange = Newton–Euler"
+            } else {
+                "MISMATCH between Lagrange and Newton–Euler"
+            },
+            if j.skew { "skew" } else { "NOT skew" },
+            if j.numeric_error <= o.tolerance {
+                "ok"
+            } else {
+                "MISMATCH"
+            },
+            j.numeric_error
+        );
+    }
+    out += "\n";
+    match (
+        v.passed(),
+        v.joints
+            .iter()
+            .find(|j| !(j.newton_euler && j.skew && j.numeric_error <= o.tolerance)),
+    ) {
+        (true, _) => {
+            out += &format!(
+                "verdict: ok, all {} joints agree symbolically and numerically\n",
+                v.joints.len()
+            )
+        }
+        (false, _) if o.samples == 0 => {
+            out += "verdict: FAILED, no random configuration was checked numerically (0 samples)\n"
+        }
+        (false, Some(j)) => {
+            out += &format!("verdict: FAILED, first disagreement at joint {}\n", j.joint)
+        }
+        (false, None) => out += "verdict: FAILED, the kinetic energy disagrees\n",
+    }
+    out
 }

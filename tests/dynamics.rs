@@ -436,3 +436,31 @@ fn the_standalone_latex_of_positions_velocities_and_dynamics_compiles() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn verify_dynamics_passes_on_the_puma_560_and_says_what_it_checked() {
+    let out = run(&["verify", "puma560", "--dynamics", "-k", "20"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(out.stderr.is_empty());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.starts_with("PUMA 560 (Corke): standard DH, 6 links, equations of motion\n"),
+        "{text}"
+    );
+    assert!(
+        text.contains("numeric:  20 random configurations (seed 2001)"),
+        "{text}"
+    );
+    for j in 1..=6 {
+        assert!(
+            text.contains(&format!(
+                "joint {j}: τ Lagrange = Newton–Euler; Ṁ − 2C skew; numeric ok"
+            )),
+            "{text}"
+        );
+    }
+    assert!(
+        text.ends_with("verdict: ok, all 6 joints agree symbolically and numerically\n"),
+        "{text}"
+    );
+}

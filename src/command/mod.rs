@@ -32,7 +32,7 @@ pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure};
 pub use eval::{EvalOptions, eval};
 pub use mechanisms::list_mechanisms;
 pub use ops::{MAX_OPS_LINKS, ops};
-pub use verify::verify;
+pub use verify::{verify, verify_dynamics};
 
 /// The largest mechanism file read, in bytes: a 100 000-link table with every key fits in a
 /// fraction of it, and `/dev/zero` or an endless pipe stops here instead of filling memory.
