@@ -464,3 +464,35 @@ fn verify_dynamics_passes_on_the_puma_560_and_says_what_it_checked() {
         "{text}"
     );
 }
+
+/// Robotics Toolbox's `p560.gravload(qz)` is [0, 37.4837, 0.2489, 0, 0, 0] for the data the
+/// PUMA 560 ships with; README quotes G₂ and G₃, which must be the golden's own lines.
+#[test]
+fn puma_560_gravity_at_qz_is_robotics_toolbox_gravload() {
+    let mech = common::load_path(&common::root().join("mechanisms/puma560.toml"));
+    let d = lagrange(&mech, MAX_TERMS).unwrap();
+    let point = Point {
+        q: vec![0.0; 6],
+        rates: vec![0.0; 6],
+        accels: vec![0.0; 6],
+        symbols: Default::default(),
+    };
+    let g: Vec<f64> = d.gravity.iter().map(|p| eval(&mech, p, &point)).collect();
+    let toolbox = [0.0, 37.4837, 0.2489, 0.0, 0.0, 0.0];
+    for (j, (ours, theirs)) in g.iter().zip(toolbox).enumerate() {
+        assert!(
+            (ours - theirs).abs() < 5e-5,
+            "G[{j}] = {ours}, the toolbox gives {theirs}"
+        );
+    }
+    let golden =
+        std::fs::read_to_string(common::root().join("tests/golden/puma560.dynamics.txt")).unwrap();
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    for label in ["G₂ = ", "G₃ = "] {
+        let line = golden.lines().find(|l| l.starts_with(label)).unwrap();
+        assert!(
+            readme.contains(line),
+            "README's {label} line is not the golden's: {line}"
+        );
+    }
+}
