@@ -11,6 +11,7 @@ use std::fmt::Write;
 
 use crate::algebra::{AlgebraError, Poly, Rational};
 use crate::derive::{self, DeriveError, Mat3};
+use crate::mechanism::InertiaValue;
 use crate::mechanism::{
     AngleUnit, AngleValue, Convention, JointKind, Length, Link, Mechanism, Written,
 };
@@ -240,15 +241,29 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
     }
     let _ = writeln!(out, "convention = \"{}\"", to.name());
     if let Some(g) = mech.gravity() {
-        // Both conventions share the base frame.
-        let _ = writeln!(
-            out,
-            "gravity = [{}]",
-            g.iter()
-                .map(|c| value_text(&c.text))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+        if note_is_base(&note) {
+            // The base frame is shared: gravity is the same vector.
+            let _ = writeln!(
+                out,
+                "gravity = [{}]",
+                g.iter()
+                    .map(|c| value_text(&c.text))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        } else {
+            // The new base is the old one after Rx(α₀) Tx(a₀): gravity turns by Rx(α₀)ᵀ.
+            let turned = Step::exact(&links[0].alpha, &zero_length, Direction::ToStandard)
+                .and_then(|step| step.point(g));
+            match turned {
+                Some(g) => {
+                    let _ = writeln!(out, "gravity = [{}]", g.join(", "));
+                }
+                None => {
+                    out += "# gravity left out: it is in the original's base frame, which this file's base frame\n# turns by Rx(alpha_0), and the result is not exact numbers; turn it before adding it here.\n"
+                }
+            }
+        }
     }
     let _ = writeln!(
         out,
@@ -258,7 +273,7 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
             AngleUnit::Radian => "radian",
         }
     );
-    for (link, a, (alpha, rename)) in &rows {
+    for (idx, (link, a, (alpha, rename))) in rows.iter().enumerate() {
         out += "\n[[link]]\n";
         if link.joint == JointKind::Prismatic {
             out += "joint = \"prismatic\"\n";
@@ -284,46 +299,51 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
             // A mass belongs to the body, whatever frame describes it.
             let _ = writeln!(out, "mass = {}", value_text(&mass.text));
         }
-        let moved = mech.convention() != to;
-        match (&link.com, moved) {
-            (Some(_), true) => {
-                out += "# com left out: it is in this link's frame of the original convention, which
-# this convention turns by Rx(alpha) and moves by a; transform it before adding it here.
-"
-            }
-            (Some(com), false) => {
-                let _ = writeln!(
-                    out,
-                    "com = [{}]",
-                    com.iter()
-                        .map(|c| value_text(&c.text))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
-            }
+        // The step between this body's frame in the two conventions, when it is exact: the
+        // standard frame i is Craig's frame i moved by Tx(a_i) Rx(α_i), with the standard row's
+        // a_i and α_i (the original row's going to modified, the new row's coming from it).
+        let step = match (mech.convention(), to) {
+            (from, to) if from == to => Some(Step::identity()),
+            (Convention::Standard, _) => Step::exact(&link.alpha, &link.a, Direction::ToModified),
+            _ => Step::exact(
+                new_alpha_of(alpha, link, &rows, idx),
+                a,
+                Direction::ToStandard,
+            ),
+        };
+        match (&link.com, &step) {
+            (Some(com), Some(step)) => match step.point(com) {
+                Some(c) => {
+                    let _ = writeln!(out, "com = [{}]", c.join(", "));
+                }
+                None => out += COM_LEFT_OUT,
+            },
+            (Some(_), None) => out += COM_LEFT_OUT,
             (None, _) => {}
         }
-        match (&link.inertia, moved) {
-            // The tensor is in the link's frame, which the other convention places
-            // elsewhere (turned by Rx(α_i), moved by a_i).
-            (Some(_), true) => {
-                out += "# [link.inertia] left out: it is about this link's frame in the original convention,\n# which this convention turns by Rx(alpha) and moves by a; transform it with the\n# link's mass and centre of mass before adding it here.\n"
-            }
-            (Some(inertia), false) => {
-                out += "[link.inertia]\n";
-                for (entry, key) in inertia
-                    .entries
-                    .iter()
-                    .zip(["ixx", "iyy", "izz", "ixy", "ixz", "iyz"])
-                {
-                    let _ = writeln!(out, "{key} = {}", value_text(&entry.text));
+        match (&link.inertia, &step) {
+            (Some(inertia), Some(step))
+                if inertia.about == crate::mechanism::About::CentreOfMass || step.is_identity() =>
+            {
+                match step.tensor(inertia) {
+                    Some(entries) => {
+                        out += "[link.inertia]\n";
+                        for (value, key) in entries
+                            .iter()
+                            .zip(["ixx", "iyy", "izz", "ixy", "ixz", "iyz"])
+                        {
+                            let _ = writeln!(out, "{key} = {value}");
+                        }
+                        if mech.has_inertial_data()
+                            || inertia.about == crate::mechanism::About::CentreOfMass
+                        {
+                            let _ = writeln!(out, "about = \"{}\"", inertia.about.word());
+                        }
+                    }
+                    None => out += INERTIA_LEFT_OUT,
                 }
-                if mech.has_inertial_data()
-                    || inertia.about == crate::mechanism::About::CentreOfMass
-                {
-                    let _ = writeln!(out, "about = \"{}\"", inertia.about.word());
-                }
             }
+            (Some(_), _) => out += INERTIA_LEFT_OUT,
             (None, _) => {}
         }
     }
@@ -332,6 +352,187 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
         base_twist,
         renamed,
     }
+}
+
+const COM_LEFT_OUT: &str = "# com left out: it is in this link's frame of the original convention, which\n# this convention turns by Rx(alpha) and moves by a, and the result is not exact\n# numbers (a symbolic or non-right twist, or a symbolic a); transform it before adding it here.\n";
+const INERTIA_LEFT_OUT: &str = "# [link.inertia] left out: it is in this link's frame of the original convention,\n# which this convention turns by Rx(alpha) and moves by a, and the result is not exact\n# numbers (a symbolic or non-right twist, or a tensor about the frame origin); transform it\n# before adding it here.\n";
+
+/// `true` when the conversion's note names no base transform (the base frames coincide).
+fn note_is_base(note: &str) -> bool {
+    !note.contains("fixed base")
+}
+
+/// The twist of the standard row for body `idx` going from modified to standard: the new
+/// row's own (it came from the modified row after it).
+fn new_alpha_of<'a>(
+    _text: &str,
+    _link: &Link,
+    rows: &[(&'a Link, Written<Length>, (String, Option<Renamed>))],
+    idx: usize,
+) -> &'a Written<AngleValue> {
+    // rows[idx].0 is body idx; its standard α is the original modified row idx + 2's twist,
+    // the next body's link in `rows`.
+    match rows.get(idx + 1) {
+        Some((next, _, _)) => &next.alpha,
+        None => &ZERO_TWIST,
+    }
+}
+
+static ZERO_TWIST: std::sync::LazyLock<Written<AngleValue>> =
+    std::sync::LazyLock::new(|| Written {
+        value: AngleValue::QuarterTurns(0),
+        text: "0".into(),
+    });
+
+/// Which way a point or tensor moves between a body's two frames.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Direction {
+    /// From the standard frame i to Craig's: p ↦ [a, 0, 0] + Rx(α) p.
+    ToModified,
+    /// From Craig's frame i to the standard one: p ↦ Rx(α)ᵀ (p − [a, 0, 0]).
+    ToStandard,
+}
+
+/// The exact step between a body's frames: a quarter-turn Rx(α) and a numeric shift a.
+struct Step {
+    /// Rx(α) for α = k·90°: the entries are 0 or ±1.
+    rotation: [[i64; 3]; 3],
+    shift: Rational,
+    direction: Direction,
+}
+
+impl Step {
+    fn identity() -> Step {
+        Step {
+            rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+            shift: Rational::ZERO,
+            direction: Direction::ToModified,
+        }
+    }
+
+    fn is_identity(&self) -> bool {
+        self.shift.is_zero() && self.rotation == [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    }
+
+    fn exact(
+        alpha: &Written<AngleValue>,
+        a: &Written<Length>,
+        direction: Direction,
+    ) -> Option<Step> {
+        let AngleValue::QuarterTurns(k) = alpha.value else {
+            return None;
+        };
+        let (s, c) = match k.rem_euclid(4) {
+            0 => (0, 1),
+            1 => (1, 0),
+            2 => (0, -1),
+            _ => (-1, 0),
+        };
+        let shift = match &a.value {
+            Length::Number(x) if *x == 0.0 => Rational::ZERO,
+            Length::Number(_) => crate::mechanism::exact_decimal(&a.text)?,
+            Length::Symbol(_) => return None,
+        };
+        Some(Step {
+            rotation: [[1, 0, 0], [0, c, -s], [0, s, c]],
+            shift,
+            direction,
+        })
+    }
+
+    /// The matrix applied to vectors: Rx(α), or Rx(α)ᵀ going to standard.
+    fn matrix(&self) -> [[i64; 3]; 3] {
+        match self.direction {
+            Direction::ToModified => self.rotation,
+            Direction::ToStandard => {
+                let r = self.rotation;
+                std::array::from_fn(|i| std::array::from_fn(|j| r[j][i]))
+            }
+        }
+    }
+
+    /// A centre of mass in the other frame, as TOML values; `None` unless every entry is a number.
+    fn point(&self, com: &[Written<InertiaValue>; 3]) -> Option<[String; 3]> {
+        let mut p = [Rational::ZERO; 3];
+        for (x, c) in p.iter_mut().zip(com) {
+            *x = match c.value {
+                InertiaValue::Exact(r) => r,
+                _ if self.is_identity() => return Some(com.clone().map(|c| value_text(&c.text))),
+                _ => return None,
+            };
+        }
+        if self.direction == Direction::ToStandard {
+            p[0] = p[0].checked_sub(self.shift).ok()?;
+        }
+        let m = self.matrix();
+        let mut out = [Rational::ZERO; 3];
+        for (i, o) in out.iter_mut().enumerate() {
+            for (j, x) in p.iter().enumerate() {
+                *o = o
+                    .checked_add(x.checked_mul(Rational::int(m[i][j])).ok()?)
+                    .ok()?;
+            }
+        }
+        if self.direction == Direction::ToModified {
+            out[0] = out[0].checked_add(self.shift).ok()?;
+        }
+        let [x, y, z] = out.map(number_text);
+        Some([x?, y?, z?])
+    }
+
+    /// An inertia tensor in the other frame's axes: M I Mᵀ; `None` unless every entry is a
+    /// number (a tensor about the centre of mass does not move with the origin).
+    fn tensor(&self, inertia: &crate::mechanism::Inertia) -> Option<[String; 6]> {
+        use crate::algebra::InertiaComponent;
+        if self.is_identity() {
+            return Some(inertia.entries.clone().map(|e| value_text(&e.text)));
+        }
+        let mut t = [[Rational::ZERO; 3]; 3];
+        for (k, comp) in InertiaComponent::ALL.iter().enumerate() {
+            let InertiaValue::Exact(v) = inertia.entries[k].value else {
+                return None;
+            };
+            let (r, c) = comp.position();
+            t[r][c] = v;
+            t[c][r] = v;
+        }
+        let m = self.matrix();
+        let mut out = [[Rational::ZERO; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                for k in 0..3 {
+                    for l in 0..3 {
+                        let w = m[i][k] * m[j][l];
+                        if w != 0 {
+                            out[i][j] = out[i][j]
+                                .checked_add(t[k][l].checked_mul(Rational::int(w)).ok()?)
+                                .ok()?;
+                        }
+                    }
+                }
+            }
+        }
+        let texts = InertiaComponent::ALL.map(|comp| {
+            let (r, c) = comp.position();
+            number_text(out[r][c])
+        });
+        if texts.iter().any(Option::is_none) {
+            return None;
+        }
+        Some(texts.map(Option::unwrap_or_default))
+    }
+}
+
+/// An exact rational as a TOML number, when it is a decimal (every value made from a file's
+/// decimals by right-angle turns and shifts is); `None` for one no decimal writes exactly.
+fn number_text(r: Rational) -> Option<String> {
+    let (num, den) = (r.numer(), r.denom());
+    if den == 1 {
+        return Some(num.to_string());
+    }
+    // ×10/10 lifts a small denominator (1/2) past the printer's threshold for decimals.
+    let d = crate::algebra::decimal(num.unsigned_abs().checked_mul(10)?, den as u128 * 10)?;
+    Some(if num < 0 { format!("-{d}") } else { d })
 }
 
 /// Rx(α) as a block of exact or atomic entries (for the base-frame comparison).

@@ -496,3 +496,59 @@ fn puma_560_gravity_at_qz_is_robotics_toolbox_gravload() {
         );
     }
 }
+
+/// `convert` carries masses, centres of mass, tensors about the centre of mass and gravity
+/// across conventions when the step between the frames is exact (right-angle twists, numeric
+/// lengths): the equations of motion it derives are the original's, symbol for symbol.
+#[test]
+fn converting_a_mechanism_with_inertial_data_keeps_its_equations_of_motion() {
+    use dhomega::mechanism::Convention;
+    let mut cases: Vec<(String, Mechanism)> = ["puma560", "franka-panda"]
+        .iter()
+        .map(|n| {
+            (
+                n.to_string(),
+                common::load_path(&common::root().join(format!("mechanisms/{n}.toml"))),
+            )
+        })
+        .collect();
+    let mut rng = Rng(77);
+    for k in 0..8 {
+        let mut text = String::from(if k % 2 == 0 {
+            ""
+        } else {
+            "convention = \"modified\"\n"
+        });
+        text += "gravity = [0.5, 0, -9.81]\n";
+        for _ in 0..3 {
+            text += &format!(
+                "[[link]]\nalpha = {}\na = {}\nd = 0.25\nmass = 1.5\ncom = [0.1, -0.2, 0.3]\ninertia = {{ ixx = 0.5, iyy = 0.4, izz = 0.3, ixy = 0.01, iyz = -0.02, about = \"com\" }}\n",
+                90 * (rng.below(3) as i64 - 1),
+                rng.below(3) as f64 / 4.0
+            );
+        }
+        cases.push((format!("random {k}:\n{text}"), common::load_str(&text)));
+    }
+    for (name, mech) in cases {
+        let to = match mech.convention() {
+            Convention::Standard => Convention::Modified,
+            Convention::Modified => Convention::Standard,
+        };
+        let converted = dhomega::command::convert(&mech, to, MAX_TERMS)
+            .unwrap()
+            .toml;
+        assert!(!converted.contains("left out"), "{name}: {converted}");
+        let other = common::load_str(&converted);
+        let (a, b) = (
+            lagrange(&mech, MAX_TERMS).unwrap(),
+            lagrange(&other, MAX_TERMS).unwrap(),
+        );
+        for (j, (x, y)) in a.torque.iter().zip(&b.torque).enumerate() {
+            assert!(
+                x.trig_eq(y).unwrap(),
+                "{name}: τ[{j}] changes under convert --to {}\n{converted}",
+                to.name()
+            );
+        }
+    }
+}

@@ -21,8 +21,8 @@ use std::fmt;
 pub use atom::{Angle, Atom, Axis, InertiaComponent, MAX_INDEX, MAX_POW, Trig};
 pub use compact::{Combo, Compact, CompactTerm, MAX_COMPACT_TERMS, expand_trig};
 pub use display::{
-    Display, FactorView, MINUS, ascii_name, greek_name, greek_name_of_char, latex_name, subscript,
-    superscript, write_atom, write_factor, write_terms,
+    Display, FactorView, MINUS, ascii_name, decimal, greek_name, greek_name_of_char, latex_name,
+    subscript, superscript, write_atom, write_factor, write_terms,
 };
 pub use parse::{ParseError, parse_poly};
 pub use poly::{Poly, SinCos, Term, Terms};
@@ -250,13 +250,13 @@ mod tests {
 
     #[test]
     fn decimal_coefficients_print_as_the_exact_decimals_they_are_and_parse_back() {
-        assert_eq!(display::decimal(203, 10_000).as_deref(), Some("0.0203"));
+        assert_eq!(decimal(203, 10_000).as_deref(), Some("0.0203"));
         assert_eq!(
-            display::decimal(5_048_291_657, 1_600_000_000).as_deref(),
+            decimal(5_048_291_657, 1_600_000_000).as_deref(),
             Some("3.155182285625")
         );
-        assert_eq!(display::decimal(1, 3 * 10), None);
-        assert_eq!(display::decimal(1, 2), None);
+        assert_eq!(decimal(1, 3 * 10), None);
+        assert_eq!(decimal(1, 2), None);
         for text in ["0.0203 Θ̇₁ s₂ − 12.5 c₃", "−0.001 Θ̇₂ + 3/4 Θ̇₁"] {
             let poly = p(text);
             let printed = poly
