@@ -305,8 +305,10 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
         let step = match (mech.convention(), to) {
             (from, to) if from == to => Some(Step::identity()),
             (Convention::Standard, _) => Step::exact(&link.alpha, &link.a, Direction::ToModified),
+            // Body idx's standard twist is the next body's modified one (zero past the end).
             _ => Step::exact(
-                new_alpha_of(alpha, link, &rows, idx),
+                rows.get(idx + 1)
+                    .map_or(&*ZERO_TWIST, |(next, _, _)| &next.alpha),
                 a,
                 Direction::ToStandard,
             ),
@@ -360,22 +362,6 @@ const INERTIA_LEFT_OUT: &str = "# [link.inertia] left out: it is in this link's 
 /// `true` when the conversion's note names no base transform (the base frames coincide).
 fn note_is_base(note: &str) -> bool {
     !note.contains("fixed base")
-}
-
-/// The twist of the standard row for body `idx` going from modified to standard: the new
-/// row's own (it came from the modified row after it).
-fn new_alpha_of<'a>(
-    _text: &str,
-    _link: &Link,
-    rows: &[(&'a Link, Written<Length>, (String, Option<Renamed>))],
-    idx: usize,
-) -> &'a Written<AngleValue> {
-    // rows[idx].0 is body idx; its standard α is the original modified row idx + 2's twist,
-    // the next body's link in `rows`.
-    match rows.get(idx + 1) {
-        Some((next, _, _)) => &next.alpha,
-        None => &ZERO_TWIST,
-    }
 }
 
 static ZERO_TWIST: std::sync::LazyLock<Written<AngleValue>> =
