@@ -28,7 +28,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Derive ω_ii of every link of a mechanism file.
+    /// Derive ω_ii of every link of a mechanism file (or ε, Jacobians, positions, velocities,
+    /// the equations of motion).
     ///
     /// Example: dhomega derive mechanisms/stepniewski-2001-fig1.toml
     #[command(group(ArgGroup::new("quantity").args(["acceleration", "jacobian", "energy", "position", "velocity", "dynamics"])))]
@@ -73,7 +74,8 @@ enum Command {
         #[arg(long)]
         stats: bool,
         /// Print the rotational kinetic energy T_rot = ½ Σ ω_iiᵀ I_i ω_ii as the mass matrix
-        /// entries M_jk (inertia from [link.inertia], symbolic where the file gives none).
+        /// entries M_jk (inertia from [link.inertia], symbolic where the file gives none);
+        /// --dynamics gives the whole model, masses and gravity included.
         #[arg(long)]
         energy: bool,
         /// Print the angular accelerations ε_ii = dω_ii/dt, with joint accelerations Θ̈_j as atoms.

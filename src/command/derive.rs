@@ -498,7 +498,7 @@ pub fn derive_output<'m>(
             }
             Quantity::Dynamics => {
                 let dynamics = derive::dynamics::lagrange(mech, options.max_terms).map_err(
-                    budget("raise --max-terms, or print fewer rows (--links); the nested Newton–Euler form is not there yet"),
+                    budget("raise --max-terms: the equations of motion need every link, whatever --links prints (a nested Newton–Euler form, linear in the links, is not there yet)"),
                 )?;
                 let size = dynamics_terms(&dynamics);
                 let sheet = dynamics_sheet(mech, &dynamics, &links, options.style);

@@ -105,14 +105,25 @@ pub(crate) fn mass_matrix(
 ) -> Result<Vec<Vec<Poly>>, DeriveError> {
     let n = mech.len();
     let mut m = vec![vec![Poly::zero(); n]; n];
-    for (motion, p) in motions.iter().zip(params) {
-        let i = motion.link;
-        let jw = jacobian(&motion.omega, n)?;
-        let jo = jacobian(&motion.velocity, n)?;
-        let cols_w: Vec<Vec3> = (0..i).map(|k| column(&jw, k)).collect();
-        let cols_o: Vec<Vec3> = (0..i).map(|k| column(&jo, k)).collect();
-        let size = |v: &Vec3| terms(v).max(1);
-        let mut needed = 0usize;
+    // The products every link could form are bounded from the sizes of its Jacobians before
+    // any of them is formed, so that a chain past --max-terms is refused at once.
+    let columns: Vec<(Vec<Vec3>, Vec<Vec3>)> = motions
+        .iter()
+        .map(|motion| -> Result<_, DeriveError> {
+            let i = motion.link;
+            let jw = jacobian(&motion.omega, n)?;
+            let jo = jacobian(&motion.velocity, n)?;
+            Ok((
+                (0..i).map(|k| column(&jw, k)).collect(),
+                (0..i).map(|k| column(&jo, k)).collect(),
+            ))
+        })
+        .collect::<Result<_, _>>()?;
+    let size = |v: &Vec3| terms(v).max(1);
+    let mut needed = 0usize;
+    let mut first_over = None;
+    for ((cols_w, cols_o), p) in columns.iter().zip(params) {
+        let i = cols_w.len();
         for j in 0..i {
             for k in j..i {
                 needed = needed.saturating_add(
@@ -122,7 +133,15 @@ pub(crate) fn mass_matrix(
                 );
             }
         }
-        budget.charge(i, needed)?;
+        if first_over.is_none() && budget.charge(i, needed).is_err() {
+            first_over = Some(i);
+        }
+    }
+    if let Some(link) = first_over {
+        budget.charge(link, needed)?;
+    }
+    for ((cols_w, cols_o), p) in columns.iter().zip(params) {
+        let i = cols_w.len();
         let iw: Vec<Vec3> = cols_w
             .iter()
             .map(|w| mat_vec(&p.about_origin, w))
@@ -136,8 +155,8 @@ pub(crate) fn mass_matrix(
                 m[j][k] = m[j][k].add(&acc)?;
             }
         }
-        budget.spend(m.iter().flatten().map(Poly::len).sum::<usize>() / (i.max(1)));
     }
+    budget.spend(m.iter().flatten().map(Poly::len).sum::<usize>());
     for j in 0..n {
         for k in j..n {
             m[j][k] = m[j][k].normal_form()?;
