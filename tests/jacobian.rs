@@ -1,4 +1,5 @@
-//! The angular Jacobian: ω_ii = J_i Θ̇ exactly, in link and base frames, and its outputs.
+//! The geometric Jacobian: [v_ii; ω_ii] = J_i q̇ exactly, in link and base frames, and its
+//! outputs.
 
 mod common;
 
@@ -64,17 +65,91 @@ fn jacobian_prints_in_every_format() {
         .unwrap()
     };
     let text = run(dhomega::render::Format::Text);
-    assert!(text.contains("     ⎡ −s₂ c₃  s₃  0 ⎤\n"), "{text}");
-    assert!(text.contains("J₃ = ⎢  s₂ s₃  c₃  0 ⎥\n"), "{text}");
-    assert!(text.contains("     ⎣     c₂   0  1 ⎦\n"), "{text}");
+    // Rows 1–3: the velocity of O₃ (the file's a = d = 1); rows 4–6: ω₃₃.
+    assert!(
+        text.contains("     ⎡      c₂ s₃ − c₂₃ + s₃       c₃  0 ⎤\n"),
+        "{text}"
+    );
+    assert!(
+        text.contains("J₃ = ⎢                −s₂ c₃       s₃  0 ⎥\n"),
+        "{text}"
+    );
+    assert!(
+        text.contains("     ⎣                    c₂        0  1 ⎦\n"),
+        "{text}"
+    );
     let json: serde_json::Value =
         serde_json::from_str(&run(dhomega::render::Format::Json)).unwrap();
     assert_eq!(json["jacobian"][2]["rows"][0][0]["text"], "−s₂ c₃");
+    assert_eq!(json["jacobian"][0]["linear"][2][0]["text"], "1");
     let latex = run(dhomega::render::Format::Latex);
-    assert!(latex.contains("(J_{3})_{1,1} &= -s_{2} c_{3}"), "{latex}");
+    assert!(latex.contains("(J_{3})_{4,1} &= -s_{2} c_{3}"), "{latex}");
     let md = run(dhomega::render::Format::Markdown);
     assert!(
-        md.contains("$$\n\\begin{aligned}\n(J_{1})_{2,1} &= -1"),
+        md.contains("$$\n\\begin{aligned}\n(J_{1})_{3,1} &= 1 \\\\\n(J_{1})_{5,1} &= -1"),
         "{md}"
     );
+}
+
+/// The linear rows: J_v q̇ is the velocity of the frame origin, link and base frame, and the
+/// base-frame one is the time derivative of the origin's position from the 4×4 transforms.
+#[test]
+fn the_linear_rows_give_the_velocity_of_the_origin_the_transforms_differentiate_to() {
+    use dhomega::derive::kinematics::{base_velocities, velocities};
+    let mut rng = common::Rng(61);
+    let mut mechs: Vec<_> = common::shipped()
+        .iter()
+        .map(|p| common::load_path(p))
+        .collect();
+    // Base-frame vectors are products of whole blocks: random chains of up to four links.
+    while mechs.len() < 40 {
+        let mech = common::load_str(&common::random_file(&mut rng));
+        if mech.len() <= 4 {
+            mechs.push(mech);
+        }
+    }
+    for mech in &mechs {
+        let n = mech.len();
+        let motions = velocities(mech, n, DEFAULT_MAX_TERMS).unwrap();
+        let base = base_velocities(mech, &motions, DEFAULT_MAX_TERMS).unwrap();
+        for (m, (_, vb, _)) in motions.iter().zip(&base) {
+            for v in [&m.velocity, vb] {
+                let j = derive::jacobian(v, n).unwrap();
+                for c in 0..3 {
+                    let mut back = Poly::zero();
+                    for (k, entry) in j[c].iter().enumerate() {
+                        back = back
+                            .add(
+                                &entry
+                                    .mul(&Poly::atom(Atom::Rate(k as u32 + 1)).unwrap())
+                                    .unwrap(),
+                            )
+                            .unwrap();
+                    }
+                    assert_eq!(back, v[c]);
+                }
+            }
+        }
+        let point = common::random_point(mech, &mut rng);
+        let h = 1e-6;
+        let at = |t: f64| {
+            let mut p = point.clone();
+            for (q, r) in p.q.iter_mut().zip(&point.rates) {
+                *q += t * r;
+            }
+            dhomega::numeric::dynamics::frames(mech, &p)
+        };
+        let (plus, minus) = (at(h), at(-h));
+        for (i, (_, vb, _)) in base.iter().enumerate() {
+            for c in 0..3 {
+                let numeric = (plus[i + 1][c][3] - minus[i + 1][c][3]) / (2.0 * h);
+                let ours = vb[c].eval(|a| point.atom(mech, a));
+                assert!(
+                    (numeric - ours).abs() < 1e-5 * (1.0 + numeric.abs()),
+                    "link {}: v = {ours}, d/dt p = {numeric}",
+                    i + 1
+                );
+            }
+        }
+    }
 }

@@ -428,9 +428,31 @@ pub fn derive_output<'m>(
             }
             Quantity::Jacobian => {
                 let omegas = omegas(mech, upto, options)?;
+                // The linear rows: the Jacobian of the origin's velocity, by the link-frame
+                // recursion, turned into the base frame with --frame base.
+                let motions = derive::kinematics::velocities(mech, upto, options.max_terms)
+                    .map_err(budget("raise --max-terms, or print fewer links (--links)"))?;
+                let velocities: Vec<Vec3> = match options.frame {
+                    Frame::Link => motions.iter().map(|m| m.velocity.clone()).collect(),
+                    Frame::Base => derive::kinematics::base_velocities(
+                        mech,
+                        &motions,
+                        options.max_terms,
+                    )
+                    .map_err(budget(
+                        "raise --max-terms: base-frame vectors are products of whole blocks; the link frames (the default) grow far slower",
+                    ))?
+                    .into_iter()
+                    .map(|(_, v, _)| v)
+                    .collect(),
+                };
                 let jacobians = links
                     .clone()
-                    .map(|i| Ok((i, derive::jacobian(&omegas[i - 1], mech.len())?)))
+                    .map(|i| {
+                        let [vx, vy, vz] = derive::jacobian(&velocities[i - 1], mech.len())?;
+                        let [wx, wy, wz] = derive::jacobian(&omegas[i - 1], mech.len())?;
+                        Ok((i, [vx, vy, vz, wx, wy, wz]))
+                    })
                     .collect::<Result<Vec<_>, DeriveError>>()
                     .map_err(Error::Derive)?;
                 let size = jacobians

@@ -78,7 +78,7 @@ impl fmt::Display for DeriveError {
             ),
             DeriveError::Inexact { row, key, text } => write!(
                 f,
-                "`{key}` of row {row} is {text}, which dhomega cannot keep exact: decimals are held as 64-bit fractions (round it to 18 significant digits or fewer)"
+                "`{key}` of row {row} is {text}, which dhomega cannot keep exact: decimals are held as 128-bit fractions (round it to 38 significant digits or fewer)"
             ),
             DeriveError::NotLinearInRates => {
                 f.write_str("a component is not linear in the joint rates, so it has no Jacobian")

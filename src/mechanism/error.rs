@@ -184,7 +184,7 @@ impl LoadError {
             } => None,
             BadAngle { .. } => Some(ANGLE_FORMS.into()),
             TooPrecise { .. } => Some(
-                "round it to 18 significant digits or fewer, with an exponent of at most ±18".into(),
+                "round it to 38 significant digits or fewer, with an exponent of at most ±38".into(),
             ),
             ImpossibleInertia { .. } => Some(
                 "give the whole tensor [[Ixx Ixy Ixz] [Ixy Iyy Iyz] [Ixz Iyz Izz]] in the link frame's axes, in consistent units".into(),
@@ -422,7 +422,7 @@ impl fmt::Display for LoadError {
             NotFinite { key, place } => write!(f, "`{key}` {place} must be finite"),
             TooPrecise { key, place, text } => write!(
                 f,
-                "`{key}` {place} is {text}, which dhomega cannot keep exact: decimals are held as 64-bit fractions"
+                "`{key}` {place} is {text}, which dhomega cannot keep exact: decimals are held as 128-bit fractions"
             ),
             ImpossibleInertia { place, why } => {
                 write!(

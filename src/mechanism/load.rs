@@ -640,7 +640,7 @@ fn is_identifier(s: &str) -> bool {
 }
 
 /// A decimal literal (`0.35`, `-1.5e-3`) as the exact rational it denotes; `None` for
-/// inf, nan, or one too long for 64-bit integers.
+/// inf, nan, or one too long for 128-bit integers.
 pub(crate) fn exact_decimal(text: &str) -> Option<Rational> {
     let text = text.replace('_', "");
     let (mantissa, exponent) = match text.find(['e', 'E']) {
@@ -660,9 +660,9 @@ pub(crate) fn exact_decimal(text: &str) -> Option<Rational> {
     {
         return None;
     }
-    let digits: i64 = format!("{whole}{fraction}")
+    let digits: i128 = format!("{whole}{fraction}")
         .trim_start_matches('0')
-        .parse::<i64>()
+        .parse::<i128>()
         .or_else(|e| {
             if format!("{whole}{fraction}").bytes().all(|b| b == b'0') {
                 Ok(0)
@@ -672,11 +672,11 @@ pub(crate) fn exact_decimal(text: &str) -> Option<Rational> {
         })
         .ok()?;
     let scale = exponent.checked_sub(i32::try_from(fraction.len()).ok()?)?;
-    let ten = |k: u32| 10i64.checked_pow(k);
+    let ten = |k: u32| 10i128.checked_pow(k);
     let value = if scale >= 0 {
-        Rational::int(digits.checked_mul(ten(scale as u32)?)?)
+        Rational::from_i128(digits.checked_mul(ten(scale as u32)?)?, 1).ok()?
     } else {
-        Rational::new(digits, ten(scale.unsigned_abs())?).ok()?
+        Rational::from_i128(digits, ten(scale.unsigned_abs())?).ok()?
     };
     if negative {
         value.checked_neg().ok()

@@ -1,4 +1,5 @@
-//! `derive --jacobian`: the 3×n angular Jacobian J_i of each link, with ω = J_i Θ̇.
+//! `derive --jacobian`: the 6×n geometric Jacobian J_i of each link, [v_ii; ω_ii] = J_i q̇:
+//! three linear rows (the velocity of the frame origin), then three angular ones.
 
 use std::fmt::{self, Write};
 
@@ -9,8 +10,9 @@ use super::steps::matrix_rows;
 use super::{Format, Frame, Report, Shown};
 use crate::algebra::{Notation, Poly};
 
-/// The Jacobians of the selected links: `(link, rows)`, rows of n entries.
-pub type Jacobians = Vec<(usize, [Vec<Poly>; 3])>;
+/// The Jacobians of the selected links: `(link, rows)`, six rows of n entries, the linear
+/// ones first.
+pub type Jacobians = Vec<(usize, [Vec<Poly>; 6])>;
 
 /// `--jacobian` in `format` (JSON has its own document, [`super::json::jacobian`]).
 pub fn render(format: Format, report: &Report<'_>, jacobians: &Jacobians) -> Option<String> {
@@ -37,7 +39,7 @@ pub fn write(
         Format::Text | Format::Ascii => {
             writeln!(
                 out,
-                "{}: angular Jacobians, {} ({} DH, {} links, {})\n",
+                "{}: geometric Jacobians, {} ({} DH, {} links, ω {})\n",
                 mech.name().unwrap_or("mechanism"),
                 preset.jacobian_relation(report.frame),
                 mech.convention().name(),
@@ -49,8 +51,9 @@ pub fn write(
                     rows.iter().map(|r| r.iter().map(text).collect()).collect();
                 let lead = format!("{} = ", preset.jacobian(*i, report.frame));
                 let blank = " ".repeat(lead.chars().count());
+                let middle = cells.len() / 2;
                 for (r, line) in matrix_rows(&cells).iter().enumerate() {
-                    let prefix = if r == 1 { &lead } else { &blank };
+                    let prefix = if r == middle { &lead } else { &blank };
                     writeln!(out, "{prefix}{line}")?;
                 }
                 out.write_char('\n')?;
@@ -80,22 +83,22 @@ pub fn write(
             if format == Format::Markdown {
                 writeln!(
                     out,
-                    "# {}\n\nAngular Jacobians, non-zero entries ({}):\n\n$$\n\\begin{{aligned}}\n{body}\n\\end{{aligned}}\n$$\n\nwhere\n",
+                    "# {}\n\nGeometric Jacobians, non-zero entries ({}; rows 1 to 3 linear, 4 to 6 angular):\n\n$$\n\\begin{{aligned}}\n{body}\n\\end{{aligned}}\n$$\n\nwhere\n",
                     crate::escape::markdown(mech.name().unwrap_or("mechanism")),
                     if report.frame == Frame::Link {
-                        "$\\omega_{i,i} = J_i \\dot{\\Theta}$"
+                        "$[v_{i,i};\\ \\omega_{i,i}] = J_i \\dot{q}$"
                     } else {
-                        "$\\omega_i = J^{0}_i \\dot{\\Theta}$"
+                        "$[v_i;\\ \\omega_i] = J^{0}_i \\dot{q}$"
                     }
                 )?;
                 write_markdown_legend(out, &report_legend(report, notation))?;
             } else {
                 let what = match report.frame {
                     Frame::Link => {
-                        "The non-zero entries of the angular Jacobians $J_i$, $\\omega_{i,i} = J_i \\dot{\\Theta}$"
+                        "The non-zero entries of the geometric Jacobians $J_i$, $[v_{i,i};\\ \\omega_{i,i}] = J_i \\dot{q}$ (rows 1 to 3 linear, 4 to 6 angular)"
                     }
                     Frame::Base => {
-                        "The non-zero entries of the angular Jacobians $J^{0}_i$, $\\omega_i = J^{0}_i \\dot{\\Theta}$"
+                        "The non-zero entries of the geometric Jacobians $J^{0}_i$, $[v_i;\\ \\omega_i] = J^{0}_i \\dot{q}$ (rows 1 to 3 linear, 4 to 6 angular)"
                     }
                 };
                 out.write_str(&super::latex::align(report, &body, what, || {

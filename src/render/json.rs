@@ -371,7 +371,10 @@ pub fn ops_json(report: &super::OpsReport<'_>) -> String {
 #[derive(Serialize)]
 struct JacobianJson<'a> {
     link: usize,
+    /// The angular rows: ω = rows · q̇ (the Jacobian's rows 4 to 6).
     rows: Vec<Vec<Expr<'a>>>,
+    /// The linear rows: the velocity of the frame origin = linear · q̇ (rows 1 to 3).
+    linear: Vec<Vec<Expr<'a>>>,
 }
 
 #[derive(Serialize)]
@@ -398,13 +401,25 @@ pub fn jacobian(report: &Report<'_>, jacobians: &super::Jacobians) -> String {
             mech,
             jacobians.iter().flat_map(|(_, rows)| rows.iter().flatten()),
         ),
-        symbols: mech.angle_symbols().collect(),
+        // The linear rows hold lengths too: the angles' symbols, then the others they use.
+        symbols: used_symbols(
+            mech,
+            jacobians.iter().flat_map(|(_, rows)| rows.iter().flatten()),
+        ),
         compact: report.style.compact(),
         jacobian: jacobians
             .iter()
             .map(|(i, rows)| JacobianJson {
                 link: *i,
-                rows: rows
+                linear: rows[..3]
+                    .iter()
+                    .map(|row| {
+                        row.iter()
+                            .map(|p| expr(p, report.style.compact(), mech))
+                            .collect()
+                    })
+                    .collect(),
+                rows: rows[3..]
                     .iter()
                     .map(|row| {
                         row.iter()
@@ -543,5 +558,30 @@ pub fn sheet(sheet: &super::sheet::Sheet<'_>) -> String {
     let mut out = serde_json::to_string_pretty(&doc)
         .expect("the document holds only strings, numbers and arrays");
     out.push('\n');
+    out
+}
+
+/// The angle symbols, then every other symbol of the file that `polys` use, in table order.
+fn used_symbols<'m, 'p>(
+    mech: &'m Mechanism,
+    polys: impl Iterator<Item = &'p Poly>,
+) -> Vec<&'m str> {
+    let mut used: Vec<u32> = polys
+        .flat_map(Poly::atoms)
+        .filter_map(|atom| match atom {
+            Atom::Symbol(k) => Some(k),
+            _ => None,
+        })
+        .collect();
+    used.sort_unstable();
+    used.dedup();
+    let mut out: Vec<&str> = mech.angle_symbols().collect();
+    for k in used {
+        if let Some(name) = mech.symbols().name(k)
+            && !out.contains(&name)
+        {
+            out.push(name);
+        }
+    }
     out
 }

@@ -79,13 +79,21 @@ impl Preset {
         }
     }
 
-    /// What a Jacobian is, for a document's first line: `ω_ii = J_i Θ̇ in link frame i`.
+    /// What a Jacobian is, for a document's first line: `[v_ii; ω_ii] = J_i q̇ in link frame i`.
     pub fn jacobian_relation(self, frame: Frame) -> &'static str {
         match (self.syntax(), frame) {
-            (Syntax::Ascii, Frame::Link) => "omega_i = J_i dtheta in link frame i",
-            (Syntax::Ascii, Frame::Base) => "omega0_i = J0_i dtheta in the base frame",
-            (_, Frame::Link) => "ω_ii = J_i Θ̇ in link frame i",
-            (_, Frame::Base) => "ω_i = J⁰_i Θ̇ in the base frame",
+            (Syntax::Ascii, Frame::Link) => {
+                "[v_i; omega_i] = J_i dtheta in link frame i (rows 1-3 the velocity of the origin O_i, 4-6 omega)"
+            }
+            (Syntax::Ascii, Frame::Base) => {
+                "[v0_i; omega0_i] = J0_i dtheta in the base frame (rows 1-3 the velocity of the origin O_i, 4-6 omega)"
+            }
+            (_, Frame::Link) => {
+                "[v_ii; ω_ii] = J_i q̇ in link frame i (rows 1–3 the velocity of the origin O_i, 4–6 ω)"
+            }
+            (_, Frame::Base) => {
+                "[v_i; ω_i] = J⁰_i q̇ in the base frame (rows 1–3 the velocity of the origin O_i, 4–6 ω)"
+            }
         }
     }
 
