@@ -32,7 +32,7 @@ enum Command {
     /// the equations of motion).
     ///
     /// Example: dhomega derive mechanisms/stepniewski-2001-fig1.toml
-    #[command(group(ArgGroup::new("quantity").args(["acceleration", "jacobian", "energy", "position", "velocity", "dynamics"])))]
+    #[command(group(ArgGroup::new("quantity").args(["acceleration", "jacobian", "energy", "position", "velocity", "dynamics", "regressor"])))]
     Derive {
         /// The mechanism file (TOML), a shipped mechanism's name (see `dhomega mechanisms`), or - for standard input.
         file: String,
@@ -97,6 +97,11 @@ enum Command {
         /// (masses, centres of mass and inertias from the file, symbolic where it gives none).
         #[arg(long)]
         dynamics: bool,
+        /// Print the regressor Y(q, q̇, q̈) of τ = Y π: τ is linear in each link's ten
+        /// barycentric parameters π (inertia about the frame origin XX…ZZ, first moment MX, MY,
+        /// MZ, mass m), whatever the file gives for them.
+        #[arg(long)]
+        regressor: bool,
         /// Show the recursion step by step, as the paper's Section 4 does: B_i, the row
         /// vector (ω_{i−1,i−1} + ω_{i,i−1})ᵀ, the product and the result (= --form steps).
         #[arg(long, conflicts_with = "form")]
@@ -254,6 +259,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             position,
             velocity,
             dynamics,
+            regressor,
         } => {
             let quantity = if acceleration {
                 Quantity::AngularAcceleration
@@ -267,6 +273,8 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 Quantity::Velocity
             } else if dynamics {
                 Quantity::Dynamics
+            } else if regressor {
+                Quantity::Regressor
             } else {
                 Quantity::AngularVelocity
             };

@@ -331,7 +331,7 @@ fn outcome(flags: &[&str]) -> String {
 }
 
 /// Every quantity flag of `derive` ("" is ω).
-const QUANTITIES: [&str; 7] = [
+const QUANTITIES: [&str; 8] = [
     "",
     "--acceleration",
     "--jacobian",
@@ -339,6 +339,7 @@ const QUANTITIES: [&str; 7] = [
     "--position",
     "--velocity",
     "--dynamics",
+    "--regressor",
 ];
 
 #[test]

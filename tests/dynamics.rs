@@ -259,6 +259,12 @@ fn position_velocity_and_dynamics_documents_match_their_goldens() {
             &["--velocity", "--links", "1..3"],
             "velocity.txt",
         ),
+        ("planar-3r", &["--regressor"], "regressor.txt"),
+        (
+            "stanford-arm",
+            &["--regressor", "--links", "3", "--format", "latex"],
+            "regressor.tex",
+        ),
     ];
     for (mech, flags, ext) in cases {
         let mut args = vec!["derive", mech];
@@ -297,7 +303,9 @@ fn the_json_of_positions_velocities_and_dynamics_reads_back_exactly() {
         let d = lagrange(&mech, MAX_TERMS).unwrap();
         let motions = dhomega::derive::kinematics::velocities(&mech, n, MAX_TERMS).unwrap();
         let places = dhomega::derive::kinematics::placements(&mech, n, MAX_TERMS).unwrap();
+        let reg = dhomega::derive::dynamics::regressor(&mech, MAX_TERMS).unwrap();
         for (quantity, frame) in [
+            (Quantity::Regressor, Frame::Link),
             (Quantity::Dynamics, Frame::Link),
             (Quantity::Velocity, Frame::Link),
             (Quantity::Position, Frame::Link),
@@ -356,6 +364,22 @@ fn the_json_of_positions_velocities_and_dynamics_reads_back_exactly() {
                                     .clone(),
                             ]
                         }
+                        (Quantity::Regressor, "regressor") => {
+                            // dtau<j>_d<P><link>
+                            let (joint, rest) = label
+                                .strip_prefix("dtau")
+                                .unwrap()
+                                .split_once("_d")
+                                .unwrap();
+                            let split = rest.find(|c: char| c.is_ascii_digit()).unwrap();
+                            let (p, link) = rest.split_at(split);
+                            let column = (link.parse::<usize>().unwrap() - 1) * 10
+                                + dhomega::render::sheet::PARAMETERS
+                                    .iter()
+                                    .position(|x| *x == p)
+                                    .unwrap();
+                            vec![reg.y[joint.parse::<usize>().unwrap() - 1][column].clone()]
+                        }
                         (Quantity::Velocity, "origins") => motions[k].velocity.to_vec(),
                         (Quantity::Velocity, "centres_of_mass") => motions[k].com_velocity.to_vec(),
                         (Quantity::Position, "transforms") if k % 2 == 0 => {
@@ -403,6 +427,7 @@ fn the_standalone_latex_of_positions_velocities_and_dynamics_compiles() {
             ("--dynamics", "--links=2"),
             ("--position", "--links=3"),
             ("--velocity", "--notation=q"),
+            ("--regressor", "--links=3"),
         ] {
             let out = run(&[
                 "derive",
@@ -549,6 +574,47 @@ fn converting_a_mechanism_with_inertial_data_keeps_its_equations_of_motion() {
                 "{name}: τ[{j}] changes under convert --to {}\n{converted}",
                 to.name()
             );
+        }
+    }
+}
+
+/// τ = Y π: the regressor times the file's barycentric parameters (m, m·c, the inertia about
+/// the frame origin, generated where the file gives none) is Lagrange's τ, in normal form.
+#[test]
+fn the_regressor_times_the_barycentric_parameters_is_tau() {
+    use dhomega::derive::dynamics::regressor;
+    use dhomega::derive::inertial::inertial;
+    for (name, mech) in mechanisms() {
+        let n = mech.len();
+        let r = regressor(&mech, MAX_TERMS).unwrap();
+        assert_eq!(r.columns.len(), 10 * n);
+        let pi: Vec<Poly> = (1..=n)
+            .flat_map(|j| inertial(&mech, j).unwrap().barycentric().values())
+            .collect();
+        let tau = lagrange(&mech, MAX_TERMS).unwrap().torque;
+        for (k, row) in r.y.iter().enumerate() {
+            let mut y_pi = Poly::zero();
+            for (y, p) in row.iter().zip(&pi) {
+                y_pi = y_pi.add(&y.mul(p).unwrap()).unwrap();
+            }
+            assert!(
+                y_pi.trig_eq(&tau[k]).unwrap(),
+                "{name}: (Y π)[{k}] ≠ τ[{k}]"
+            );
+            // Y holds no inertial parameter of its own.
+            for y in row {
+                assert!(
+                    y.atoms().iter().all(|a| !matches!(
+                        a,
+                        dhomega::algebra::Atom::Mass(_)
+                            | dhomega::algebra::Atom::FirstMoment(..)
+                            | dhomega::algebra::Atom::OriginInertia(..)
+                            | dhomega::algebra::Atom::Com(..)
+                            | dhomega::algebra::Atom::Inertia(..)
+                    )),
+                    "{name}: Y[{k}] holds an inertial parameter"
+                );
+            }
         }
     }
 }

@@ -6,8 +6,9 @@
 //! sin before cos), user symbols last; for one atom, lower powers first.
 //!
 //! ```text
-//! bits 30..31  kind   0 joint rate or acceleration, 1 link parameter (index 16·link +
-//!                     slot: 0..=5 inertia, 6 mass, 7..=9 centre of mass, 10 slide d_j;
+//! bits 30..31  kind   0 joint rate or acceleration, 1 link parameter (index 32·link +
+//!                     slot: 0..=5 inertia, 6 mass, 7..=9 centre of mass, 10 slide d_j,
+//!                     12..=14 first moment MX..MZ, 16..=21 inertia about the origin XX..ZZ;
 //!                     gravity g is slot 11 of link 0), 2 row angle, 3 user symbol
 //! bits 10..29  index  joint / row / symbol number
 //! bit  9       class  kind 0: 0 Θ̇_j, 1 Θ̈_j; row angles: 0 θ_j, 1 α_j;
@@ -93,8 +94,10 @@ const MASS_SLOT: u32 = 6;
 const COM_SLOT: u32 = 7;
 const SLIDE_SLOT: u32 = 10;
 const GRAVITY_SLOT: u32 = 11;
+const FIRST_MOMENT_SLOT: u32 = 12;
+const ORIGIN_INERTIA_SLOT: u32 = 16;
 /// Link parameters per link in the packed index.
-const SLOTS: u32 = 16;
+const SLOTS: u32 = 32;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Trig {
@@ -120,6 +123,12 @@ pub enum Atom {
     Slide(u32),
     /// g, the magnitude of gravity when the file gives none.
     Gravity,
+    /// A component of link j's first moment of mass m·c (Khalil's MX_j, MY_j, MZ_j): a
+    /// barycentric parameter of the regressor.
+    FirstMoment(u32, Axis),
+    /// A component of link j's inertia about its frame origin (Khalil's XX_j, XY_j, …): a
+    /// barycentric parameter of the regressor.
+    OriginInertia(u32, InertiaComponent),
     /// A user's symbol as a quantity of its own (a length, a mass, a component of gravity).
     Symbol(u32),
     /// sin or cos of an angle.
@@ -145,6 +154,8 @@ impl Atom {
             Atom::Com(j, axis) => return parameter_key(j, COM_SLOT + axis as u32),
             Atom::Slide(j) => return parameter_key(j, SLIDE_SLOT),
             Atom::Gravity => return parameter_key(0, GRAVITY_SLOT),
+            Atom::FirstMoment(j, axis) => return parameter_key(j, FIRST_MOMENT_SLOT + axis as u32),
+            Atom::OriginInertia(j, c) => return parameter_key(j, ORIGIN_INERTIA_SLOT + c as u32),
             Atom::Symbol(k) => (3, k, 1, 0),
             Atom::Trig(t, angle) => {
                 let func = match t {
@@ -183,6 +194,11 @@ impl Atom {
                     MASS_SLOT => Atom::Mass(j),
                     7..=9 => Atom::Com(j, Axis::ALL[(slot - COM_SLOT) as usize]),
                     SLIDE_SLOT => Atom::Slide(j),
+                    12..=14 => Atom::FirstMoment(j, Axis::ALL[(slot - FIRST_MOMENT_SLOT) as usize]),
+                    16..=21 => Atom::OriginInertia(
+                        j,
+                        InertiaComponent::ALL[(slot - ORIGIN_INERTIA_SLOT) as usize],
+                    ),
                     _ => Atom::Gravity,
                 }
             }
@@ -259,6 +275,9 @@ mod tests {
             Atom::Gravity,
             Atom::Symbol(0),
             Atom::Symbol(7),
+            Atom::FirstMoment(3, Axis::Y),
+            Atom::OriginInertia(2, InertiaComponent::Ixz),
+            Atom::OriginInertia(6, InertiaComponent::Iyz),
         ] {
             let f = Factor::new(atom, 3).unwrap();
             assert_eq!(f.atom(), atom);

@@ -52,8 +52,13 @@ fn factor_key(f: &FactorView<'_>) -> FactorKey {
         FactorView::Atom(Atom::Accel(j)) => (0, *j, 1, 0, Vec::new()),
         // Parameters after the rates, in packed order (inertia by link, then component).
         FactorView::Atom(
-            a
-            @ (Atom::Inertia(..) | Atom::Mass(_) | Atom::Com(..) | Atom::Slide(_) | Atom::Gravity),
+            a @ (Atom::Inertia(..)
+            | Atom::Mass(_)
+            | Atom::Com(..)
+            | Atom::Slide(_)
+            | Atom::Gravity
+            | Atom::FirstMoment(..)
+            | Atom::OriginInertia(..)),
         ) => (0, u32::MAX, a.key().unwrap_or(u32::MAX), 0, Vec::new()),
         FactorView::Atom(Atom::Symbol(k)) => (2, *k, 1, 0, Vec::new()),
         FactorView::Atom(Atom::Trig(t, angle)) => {

@@ -245,6 +245,22 @@ pub fn write_factor(
         (FactorView::Atom(Atom::Slide(j)), Syntax::Ascii) => write!(out, "d{j}"),
         (FactorView::Atom(Atom::Slide(j)), Syntax::Latex) => write!(out, "d_{{{j}}}"),
         (FactorView::Atom(Atom::Gravity), _) => out.write_char('g'),
+        (FactorView::Atom(Atom::FirstMoment(j, axis)), syntax) => {
+            let name = format!("M{}", axis.name().to_uppercase());
+            match syntax {
+                Syntax::Unicode => write!(out, "{name}{}", subscript(j)),
+                Syntax::Ascii => write!(out, "{name}{j}"),
+                Syntax::Latex => write!(out, "\\mathit{{{name}}}_{{{j}}}"),
+            }
+        }
+        (FactorView::Atom(Atom::OriginInertia(j, c)), syntax) => {
+            let name = c.axes().to_uppercase();
+            match syntax {
+                Syntax::Unicode => write!(out, "{name}{}", subscript(j)),
+                Syntax::Ascii => write!(out, "{name}{j}"),
+                Syntax::Latex => write!(out, "\\mathit{{{name}}}_{{{j}}}"),
+            }
+        }
         (FactorView::Atom(Atom::Symbol(k)), syntax) => {
             let name = symbols.name(k).unwrap_or("?");
             match syntax {

@@ -646,6 +646,8 @@ impl Poly {
                     | Atom::Mass(_)
                     | Atom::Com(..)
                     | Atom::Gravity
+                    | Atom::FirstMoment(..)
+                    | Atom::OriginInertia(..)
                     | Atom::Symbol(_) => continue,
                     Atom::Trig(trig, angle) => match rate_of(angle) {
                         None => continue,

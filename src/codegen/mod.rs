@@ -375,7 +375,12 @@ impl<'m> Builder<'m> {
                         let name = self.mech.symbols().name(k).unwrap_or("?").to_owned();
                         Ref::Param(self.symbol(&name))
                     }
-                    Atom::Mass(_) | Atom::Com(..) | Atom::Slide(_) | Atom::Gravity => {
+                    Atom::Mass(_)
+                    | Atom::Com(..)
+                    | Atom::Slide(_)
+                    | Atom::Gravity
+                    | Atom::FirstMoment(..)
+                    | Atom::OriginInertia(..) => {
                         let name = crate::algebra::ascii_name(atom, self.mech.symbols());
                         Ref::Param(self.param(ParamKey::Generated(name)))
                     }

@@ -28,10 +28,12 @@ pub enum Quantity {
     Velocity,
     /// Lagrange's equations: T, V, M, C, G and τ (`--dynamics`).
     Dynamics,
+    /// The regressor Y of τ = Y π, π the barycentric parameters (`--regressor`).
+    Regressor,
 }
 
 impl Quantity {
-    pub const ALL: [Quantity; 7] = [
+    pub const ALL: [Quantity; 8] = [
         Quantity::AngularVelocity,
         Quantity::AngularAcceleration,
         Quantity::Jacobian,
@@ -39,6 +41,7 @@ impl Quantity {
         Quantity::Position,
         Quantity::Velocity,
         Quantity::Dynamics,
+        Quantity::Regressor,
     ];
 
     /// The flag that asks for it, as conflict messages name it.
@@ -51,6 +54,7 @@ impl Quantity {
             Quantity::Position => "--position",
             Quantity::Velocity => "--velocity",
             Quantity::Dynamics => "--dynamics",
+            Quantity::Regressor => "--regressor",
         }
     }
 }
@@ -200,7 +204,7 @@ impl DeriveOptions {
         }
         let kinetic = matches!(
             self.quantity,
-            Quantity::Position | Quantity::Velocity | Quantity::Dynamics
+            Quantity::Position | Quantity::Velocity | Quantity::Dynamics | Quantity::Regressor
         );
         if kinetic && self.method != Method::Dependence20 {
             return conflict(
@@ -217,9 +221,9 @@ impl DeriveOptions {
                     "positions print both frames already: A_i link by link, T_0,i, p_i and p̄_i in the base frame",
                 );
             }
-            (Quantity::Dynamics, Frame::Base) => {
+            (q @ (Quantity::Dynamics | Quantity::Regressor), Frame::Base) => {
                 return conflict(
-                    "--dynamics",
+                    q.flag(),
                     "--frame base",
                     "the equations of motion are in the joint variables and belong to no frame",
                 );
@@ -530,6 +534,18 @@ pub fn derive_output<'m>(
                     Size::Monomials(size),
                 )
             }
+            Quantity::Regressor => {
+                let r = derive::dynamics::regressor(mech, options.max_terms).map_err(budget(
+                    "raise --max-terms: the regressor needs every link, whatever --links prints",
+                ))?;
+                let size = r.y.iter().flatten().map(Poly::len).sum();
+                let sheet = regressor_sheet(mech, &r, &links, options.style);
+                fits(sheet.polys())?;
+                (
+                    Body::Text(render::sheet::render(options.format, &sheet)),
+                    Size::Monomials(size),
+                )
+            }
             Quantity::MassMatrix => {
                 // M needs every link's ω, whichever rows and columns are printed.
                 let all = omegas(mech, mech.len(), options)?;
@@ -772,6 +788,43 @@ fn dynamics_sheet<'a>(
                     .collect(),
             },
         ],
+        style,
+    }
+}
+
+fn regressor_sheet<'a>(
+    mech: &'a Mechanism,
+    r: &'a derive::dynamics::Regressor,
+    links: &RangeInclusive<usize>,
+    style: Style,
+) -> Sheet<'a> {
+    Sheet {
+        mechanism: mech,
+        quantity: "regressor",
+        what: "the regressor Y(q, q̇, q̈) of τ = Y π, π the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m of every link",
+        what_latex: "The regressor $Y(q, \\dot{q}, \\ddot{q})$ of $\\tau = Y \\pi$, $\\pi$ the barycentric parameters $\\mathit{XX}$, $\\mathit{XY}$, $\\mathit{XZ}$, $\\mathit{YY}$, $\\mathit{YZ}$, $\\mathit{ZZ}$, $\\mathit{MX}$, $\\mathit{MY}$, $\\mathit{MZ}$, $m$ of every link",
+        sections: vec![Section {
+            key: "regressor",
+            heading: "the non-zero entries Y_jc = ∂τ_j/∂π_c",
+            heading_latex: "The non-zero entries $Y_{j,c} = \\partial\\tau_j/\\partial\\pi_c$",
+            items: links
+                .clone()
+                .flat_map(|j| {
+                    r.y[j - 1]
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, y)| !y.is_zero())
+                        .map(move |(c, y)| Item {
+                            name: Name::Regressor {
+                                joint: j,
+                                link: c / 10 + 1,
+                                parameter: c % 10,
+                            },
+                            shape: Shape::Scalar(y),
+                        })
+                })
+                .collect(),
+        }],
         style,
     }
 }

@@ -6,7 +6,7 @@
 // The loops run over the formulas' own subscripts (M_jk, Γ_kji), as the equations read.
 #![allow(clippy::needless_range_loop)]
 
-use super::inertial::{Inertial, a_poly, d_poly, gravity, inertial, joint_rate};
+use super::inertial::{Barycentric, Inertial, a_poly, d_poly, gravity, inertial, joint_rate};
 use super::kinematics::{LinkMotion, add, cross, dot, joint_axis, scale, translation, velocities};
 use super::{Budget, DeriveError, Mat3, Vec3, jacobian, mat_vec, rotation_block, row_times};
 use crate::algebra::{AlgebraError, Atom, Poly, Rational};
@@ -62,7 +62,7 @@ fn quadratic(a: &Vec3, i: &Mat3, b: &Vec3) -> Result<Poly, AlgebraError> {
 /// g_iᵀ = g_{i−1}ᵀ B_i; standard P_iᵀ = P_{i−1}ᵀ B_i + r_iᵀ, modified P_iᵀ = (P_{i−1} + p_i)ᵀ R_i.
 pub(crate) fn potential_energy(
     mech: &Mechanism,
-    params: &[Inertial],
+    params: &[Barycentric],
     budget: &mut Budget,
 ) -> Result<Poly, DeriveError> {
     let mut g = gravity(mech)?;
@@ -100,7 +100,7 @@ pub(crate) fn potential_energy(
 pub(crate) fn mass_matrix(
     mech: &Mechanism,
     motions: &[LinkMotion],
-    params: &[Inertial],
+    params: &[Barycentric],
     budget: &mut Budget,
 ) -> Result<Vec<Vec<Poly>>, DeriveError> {
     let n = mech.len();
@@ -172,14 +172,68 @@ pub(crate) fn mass_matrix(
 
 /// The whole model by Lagrange's equations, within `max_terms` terms.
 pub fn lagrange(mech: &Mechanism, max_terms: usize) -> Result<Dynamics, DeriveError> {
+    let params: Vec<Barycentric> = (1..=mech.len())
+        .map(|row| inertial(mech, row).map(|p| p.barycentric()))
+        .collect::<Result<_, _>>()?;
+    lagrange_with(mech, &params, max_terms)
+}
+
+/// The regressor Y(q, q̇, q̈) of τ = Y π, with π the barycentric parameters of every link in
+/// [`Barycentric::columns`] order: `y[k][c]` is ∂τ_k/∂π_c.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Regressor {
+    pub columns: Vec<Atom>,
+    pub y: Vec<Vec<Poly>>,
+}
+
+/// τ derived with every barycentric parameter an atom, then split by parameter: τ is linear
+/// in them, so each term holds exactly one.
+pub fn regressor(mech: &Mechanism, max_terms: usize) -> Result<Regressor, DeriveError> {
+    let n = mech.len();
+    let params: Vec<Barycentric> = (1..=n as u32)
+        .map(Barycentric::atoms)
+        .collect::<Result<_, _>>()?;
+    let tau = lagrange_with(mech, &params, max_terms)?.torque;
+    let columns: Vec<Atom> = (1..=n as u32).flat_map(Barycentric::columns).collect();
+    let column_of = |atom: Atom| columns.iter().position(|c| *c == atom);
+    let mut y = Vec::with_capacity(n);
+    for t in &tau {
+        type Terms = Vec<(Rational, Vec<(Atom, u32)>)>;
+        let mut split: Vec<Terms> = vec![Vec::new(); columns.len()];
+        for term in t.terms() {
+            let mut column = None;
+            let mut rest = Vec::new();
+            for (atom, pow) in term.factors() {
+                match column_of(atom) {
+                    Some(c) if pow == 1 && column.is_none() => column = Some(c),
+                    Some(_) => return Err(DeriveError::NotLinearInParameters),
+                    None => rest.push((atom, pow)),
+                }
+            }
+            let c = column.ok_or(DeriveError::NotLinearInParameters)?;
+            split[c].push((term.coef(), rest));
+        }
+        y.push(
+            split
+                .iter()
+                .map(|terms| Poly::from_terms(terms.iter().map(|(k, f)| (*k, f.as_slice()))))
+                .collect::<Result<Vec<_>, _>>()?,
+        );
+    }
+    Ok(Regressor { columns, y })
+}
+
+/// [`lagrange`] with the given barycentric parameters.
+pub fn lagrange_with(
+    mech: &Mechanism,
+    params: &[Barycentric],
+    max_terms: usize,
+) -> Result<Dynamics, DeriveError> {
     let n = mech.len();
     let motions = velocities(mech, n, max_terms)?;
-    let params: Vec<Inertial> = (1..=n)
-        .map(|row| inertial(mech, row))
-        .collect::<Result<_, _>>()?;
     let mut budget = Budget::new(max_terms);
-    let mass = mass_matrix(mech, &motions, &params, &mut budget)?;
-    let potential = potential_energy(mech, &params, &mut budget)?;
+    let mass = mass_matrix(mech, &motions, params, &mut budget)?;
+    let potential = potential_energy(mech, params, &mut budget)?;
     let rates: Vec<Poly> = (1..=n).map(joint_rate).collect::<Result<_, _>>()?;
     let accels: Vec<Poly> = (1..=n)
         .map(|j| Poly::atom(Atom::Accel(j as u32)))

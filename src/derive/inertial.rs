@@ -82,6 +82,85 @@ pub struct Inertial {
     pub about_origin: Mat3,
 }
 
+/// The ten barycentric parameters of one link, the ones τ is linear in: m, the first moment
+/// m·c and the inertia about the frame origin (all in the link's own frame).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Barycentric {
+    pub mass: Poly,
+    pub first_moment: Vec3,
+    pub about_origin: Mat3,
+}
+
+impl Barycentric {
+    /// The parameters as atoms, Khalil's XX_j … ZZ_j, MX_j, MY_j, MZ_j and m_j: the
+    /// regressor's unknowns.
+    pub fn atoms(j: u32) -> Result<Barycentric, DeriveError> {
+        let mut about_origin: Mat3 = Default::default();
+        for comp in InertiaComponent::ALL {
+            let value = Poly::atom(Atom::OriginInertia(j, comp))?;
+            let (r, c) = comp.position();
+            about_origin[r][c] = value.clone();
+            about_origin[c][r] = value;
+        }
+        Ok(Barycentric {
+            mass: Poly::atom(Atom::Mass(j))?,
+            first_moment: [
+                Poly::atom(Atom::FirstMoment(j, Axis::X))?,
+                Poly::atom(Atom::FirstMoment(j, Axis::Y))?,
+                Poly::atom(Atom::FirstMoment(j, Axis::Z))?,
+            ],
+            about_origin,
+        })
+    }
+
+    /// The regressor's columns for link j, in Khalil's order: XX, XY, XZ, YY, YZ, ZZ, MX,
+    /// MY, MZ, M.
+    pub fn columns(j: u32) -> [Atom; 10] {
+        use InertiaComponent::*;
+        [
+            Atom::OriginInertia(j, Ixx),
+            Atom::OriginInertia(j, Ixy),
+            Atom::OriginInertia(j, Ixz),
+            Atom::OriginInertia(j, Iyy),
+            Atom::OriginInertia(j, Iyz),
+            Atom::OriginInertia(j, Izz),
+            Atom::FirstMoment(j, Axis::X),
+            Atom::FirstMoment(j, Axis::Y),
+            Atom::FirstMoment(j, Axis::Z),
+            Atom::Mass(j),
+        ]
+    }
+
+    /// The values of [`Barycentric::columns`] in this parameter set.
+    pub fn values(&self) -> [Poly; 10] {
+        let i = &self.about_origin;
+        let h = &self.first_moment;
+        [
+            i[0][0].clone(),
+            i[0][1].clone(),
+            i[0][2].clone(),
+            i[1][1].clone(),
+            i[1][2].clone(),
+            i[2][2].clone(),
+            h[0].clone(),
+            h[1].clone(),
+            h[2].clone(),
+            self.mass.clone(),
+        ]
+    }
+}
+
+impl Inertial {
+    /// The barycentric parameters these are.
+    pub fn barycentric(&self) -> Barycentric {
+        Barycentric {
+            mass: self.mass.clone(),
+            first_moment: self.first_moment.clone(),
+            about_origin: self.about_origin.clone(),
+        }
+    }
+}
+
 /// Link `row`'s parameters: the file's, and atoms (m₃, x̄₃, Ixx₃, …) for what it leaves out.
 /// A generated tensor is about the centre of mass unless the file's tensors are about the
 /// frame origin.

@@ -42,6 +42,8 @@ pub enum DeriveError {
     },
     /// A component is not linear in the joint rates, so it has no Jacobian.
     NotLinearInRates,
+    /// A term of τ holds no barycentric parameter, or two (it cannot: τ is linear in them).
+    NotLinearInParameters,
     /// Dependence (13) and the classic route multiply whole blocks (and the classic route
     /// inverts their product), whose size grows much faster than (20)'s: they are bounded.
     RouteTooLong {
@@ -79,6 +81,9 @@ impl fmt::Display for DeriveError {
             DeriveError::Inexact { row, key, text } => write!(
                 f,
                 "`{key}` of row {row} is {text}, which dhomega cannot keep exact: decimals are held as 128-bit fractions (round it to 38 significant digits or fewer)"
+            ),
+            DeriveError::NotLinearInParameters => f.write_str(
+                "a term of τ is not linear in the inertial parameters, so it has no regressor",
             ),
             DeriveError::NotLinearInRates => {
                 f.write_str("a component is not linear in the joint rates, so it has no Jacobian")

@@ -1014,6 +1014,10 @@ fn generated_meaning(name: &str, links: &[Link], gravity_given: bool) -> Option<
         "Ixx" | "Iyy" | "Izz" | "Ixy" | "Ixz" | "Iyz" => {
             format!("a component of link {j}'s inertia tensor")
         }
+        "MX" | "MY" | "MZ" => format!("a component of link {j}'s first moment of mass"),
+        "XX" | "YY" | "ZZ" | "XY" | "XZ" | "YZ" => {
+            format!("a component of link {j}'s inertia about its frame origin")
+        }
         "s" | "c" | "S" | "C" | "salpha" | "calpha" => format!("a sine or cosine of row {j}"),
         "dtheta" | "ddtheta" => format!("the rate or acceleration of joint {j}"),
         "dd" | "ddd" => format!("the rate or acceleration of joint {j}"),

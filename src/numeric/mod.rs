@@ -79,6 +79,9 @@ impl Point {
             Atom::Com(j, axis) => self.symbol(&format!("{}c{j}", axis.name())),
             Atom::Slide(j) => self.length(&mech.link(j as usize).d.value) + self.q[j as usize - 1],
             Atom::Gravity => self.symbol("g"),
+            Atom::FirstMoment(..) | Atom::OriginInertia(..) => {
+                self.symbol(&crate::algebra::ascii_name(atom, mech.symbols()))
+            }
             Atom::Symbol(k) => self.symbol(mech.symbols().name(k).unwrap_or("")),
             Atom::Trig(t, Angle::Theta(j)) => trig(t, self.theta(mech, j as usize)),
             Atom::Trig(t, Angle::Alpha(j)) => {

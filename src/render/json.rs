@@ -146,6 +146,8 @@ fn arg_name(factor: &FactorView<'_>, mech: &Mechanism) -> String {
             | Atom::Com(..)
             | Atom::Slide(_)
             | Atom::Gravity
+            | Atom::FirstMoment(..)
+            | Atom::OriginInertia(..)
             | Atom::Symbol(_)),
         ) => crate::algebra::ascii_name(*a, mech.symbols()),
     }
@@ -169,10 +171,14 @@ fn factor_json(factor: FactorView<'_>, pow: u32, mech: &Mechanism) -> FactorJson
             | Atom::Com(..)
             | Atom::Slide(_)
             | Atom::Gravity
+            | Atom::FirstMoment(..)
+            | Atom::OriginInertia(..)
             | Atom::Symbol(_)),
         ) => FactorJson::Trig {
             func: match a {
                 Atom::Inertia(..) => "inertia",
+                Atom::FirstMoment(..) => "first_moment",
+                Atom::OriginInertia(..) => "origin_inertia",
                 Atom::Mass(_) => "mass",
                 Atom::Com(..) => "com",
                 Atom::Slide(_) => "slide",

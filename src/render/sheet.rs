@@ -42,7 +42,17 @@ pub enum Name {
     Gravity(usize),
     /// τ_j.
     Torque(usize),
+    /// Y_{j,c} = ∂τ_j/∂π_c for the c-th (0..10) barycentric parameter of `link`, in
+    /// Khalil's order XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m.
+    Regressor {
+        joint: usize,
+        link: usize,
+        parameter: usize,
+    },
 }
+
+/// The barycentric parameters' letters, in the regressor's order.
+pub const PARAMETERS: [&str; 10] = ["XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "m"];
 
 /// An entry's value.
 #[derive(Clone, Copy, Debug)]
@@ -158,6 +168,25 @@ impl Preset {
                 Syntax::Ascii => format!("tau{j}"),
                 Syntax::Latex => format!("\\tau{}", sub(j)),
             },
+            Name::Regressor {
+                joint,
+                link,
+                parameter,
+            } => {
+                let p = PARAMETERS[parameter];
+                match syntax {
+                    Syntax::Unicode => format!("∂τ{}/∂{p}{}", sub(joint), sub(link)),
+                    Syntax::Ascii => format!("dtau{joint}_d{p}{link}"),
+                    Syntax::Latex if p == "m" => {
+                        format!("\\partial\\tau{}/\\partial m{}", sub(joint), sub(link))
+                    }
+                    Syntax::Latex => format!(
+                        "\\partial\\tau{}/\\partial \\mathit{{{p}}}{}",
+                        sub(joint),
+                        sub(link)
+                    ),
+                }
+            }
         }
     }
 }
@@ -335,12 +364,43 @@ fn write_markdown(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -
 fn sheet_legend(sheet: &Sheet<'_>, notation: Notation) -> Vec<String> {
     let mech = sheet.mechanism;
     let mut lines = legend(mech, notation);
-    lines.extend(parameter_legend(
-        mech,
-        notation,
-        sheet.quantity == "dynamics",
-    ));
+    if sheet.quantity == "regressor" {
+        lines.push(Preset::new(notation).acceleration_definition());
+        lines.push(regressor_legend(notation));
+    } else {
+        lines.extend(parameter_legend(
+            mech,
+            notation,
+            sheet.quantity == "dynamics",
+        ));
+    }
     lines
+}
+
+/// What the regressor's parameters are.
+fn regressor_legend(notation: Notation) -> String {
+    let p = Preset::new(notation);
+    let latex = notation.syntax() == Syntax::Latex;
+    // Each name in math of its own, so that a LaTeX line can break between them.
+    let names = |list: &[&str]| {
+        list.iter()
+            .map(|n| {
+                if latex {
+                    p.math(&format!("\\mathit{{{n}}}_j"))
+                } else {
+                    format!("{n}ⱼ")
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    format!(
+        "{}: link j's inertia about its frame origin, in frame j's axes; {}: its first moment of mass, its mass times its centre of mass; {}: its mass (Khalil's barycentric parameters, {})",
+        names(&["XX", "XY", "XZ", "YY", "YZ", "ZZ"]),
+        names(&["MX", "MY", "MZ"]),
+        p.math(if latex { "m_j" } else { "mⱼ" }),
+        p.math(if latex { "\\tau = Y \\pi" } else { "τ = Y π" })
+    )
 }
 
 /// What the atoms of positions, velocities and dynamics mean, and which parameters the file

@@ -201,6 +201,17 @@ pub fn atom_of(factor: &Value, mech: &Mechanism) -> (Atom, u32) {
         "mass" => return (Atom::Mass(link("m")), pow),
         "slide" => return (Atom::Slide(link("d")), pow),
         "gravity" => return (Atom::Gravity, pow),
+        "first_moment" => {
+            let axis = Axis::ALL[(arg.as_bytes()[1] - b'X') as usize];
+            return (Atom::FirstMoment(link(&arg[..2]), axis), pow);
+        }
+        "origin_inertia" => {
+            let comp = InertiaComponent::ALL
+                .into_iter()
+                .find(|c| arg[..2].eq_ignore_ascii_case(c.axes()))
+                .unwrap();
+            return (Atom::OriginInertia(link(&arg[..2]), comp), pow);
+        }
         "symbol" => {
             return (
                 Atom::Symbol(mech.symbols().index(arg).expect("a symbol")),
