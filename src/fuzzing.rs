@@ -87,16 +87,16 @@ pub fn every_quantity(data: &[u8]) {
         .map_or(0, |i| usize::from(data[i]));
     let last = 1 + second % mech.len();
     let options = DeriveOptions {
-        quantity: Quantity::ALL[pick % 4],
-        form: Form::ALL[pick / 4 % 3],
-        frame: [Frame::Link, Frame::Base][pick / 12 % 2],
-        method: Method::ALL[pick / 24 % 3],
+        quantity: Quantity::ALL[pick % Quantity::ALL.len()],
+        form: Form::ALL[pick / 8 % 3],
+        frame: [Frame::Link, Frame::Base][pick / 24 % 2],
+        method: Method::ALL[pick / 48 % 3],
         format: Format::ALL[second / 16 % Format::ALL.len()],
         links: Some(format!("{}..{last}", 1 + second / 8 % last)),
         max_terms: MAX_TERMS,
         max_bytes: MAX_BYTES,
         style: Style {
-            folding: [Folding::Compact, Folding::Expanded][pick / 72 % 2],
+            folding: [Folding::Compact, Folding::Expanded][pick / 144 % 2],
             ..Style::default()
         },
     };
