@@ -252,31 +252,44 @@ pub fn lagrange_with(
     let gravity = (1..=n)
         .map(|j| partial(mech, &potential, j).and_then(|p| p.normal_form()))
         .collect::<Result<Vec<_>, _>>()?;
-    // ∂M_jk/∂q_i for j ≤ k: dm[i][j][k].
+    // C_kj = Σ_i Γ_kji q̇_i with Γ_kji = ½ (∂_i M_kj + ∂_j M_ki − ∂_k M_ij) is, summed over i
+    // first, ½ (Ṁ_kj + ∂_j p_k − ∂_k p_j) with the momentum p = M q̇: n² derivatives, not n³.
     let entries: usize = mass.iter().flatten().map(Poly::len).sum();
     budget.charge(n, entries.saturating_mul(n).saturating_mul(4))?;
-    let mut dm = vec![vec![vec![Poly::zero(); n]; n]; n];
-    for (i, dmi) in dm.iter_mut().enumerate() {
-        for j in 0..n {
-            for k in j..n {
+    let mut mdot = vec![vec![Poly::zero(); n]; n];
+    for j in 0..n {
+        for k in j..n {
+            let mut acc = Poly::zero();
+            for (i, rate) in rates.iter().enumerate() {
                 let d = partial(mech, &mass[j][k], i + 1)?;
-                dmi[k][j] = d.clone();
-                dmi[j][k] = d;
+                if !d.is_zero() {
+                    acc = acc.add(&d.mul(rate)?)?;
+                }
             }
+            mdot[k][j] = acc.clone();
+            mdot[j][k] = acc;
         }
     }
+    let momentum: Vec<Poly> = (0..n)
+        .map(|k| {
+            let pairs: Vec<(&Poly, &Poly)> = (0..n).map(|i| (&mass[k][i], &rates[i])).collect();
+            Poly::sum_of_products(&pairs)
+        })
+        .collect::<Result<_, _>>()?;
+    // dp[j][k] = ∂p_k/∂q_j.
+    let dp: Vec<Vec<Poly>> = (0..n)
+        .map(|j| {
+            momentum
+                .iter()
+                .map(|p| partial(mech, p, j + 1))
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<_, _>>()?;
     let mut coriolis = vec![vec![Poly::zero(); n]; n];
     for k in 0..n {
         for j in 0..n {
-            let mut acc = Poly::zero();
-            for i in 0..n {
-                // Γ_kji = ½ (∂_i M_kj + ∂_j M_ki − ∂_k M_ij).
-                let gamma = dm[i][k][j].add(&dm[j][k][i])?.sub(&dm[k][i][j])?;
-                if !gamma.is_zero() {
-                    acc = acc.add(&gamma.mul(&rates[i])?)?;
-                }
-            }
-            coriolis[k][j] = acc.scale(half)?.normal_form()?;
+            let c = mdot[k][j].add(&dp[j][k])?.sub(&dp[k][j])?;
+            coriolis[k][j] = c.scale(half)?.normal_form()?;
         }
     }
     let mut torque = Vec::with_capacity(n);
