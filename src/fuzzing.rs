@@ -197,7 +197,8 @@ pub fn convert_bytes(data: &[u8]) {
 }
 
 /// `eval` on a mechanism (the bytes before the first NUL) with arguments taken from the
-/// bytes after it: `--theta`, `--rate` and `--set` lines. None may panic, and every number
+/// bytes after it: `--theta`, `--rate` and `--set` lines (and `accel LIST` for the
+/// dynamics of a chain of up to four links). None may panic, and every number
 /// it prints must be finite.
 pub fn eval_bytes(data: &[u8]) {
     let (file, args) = match data.iter().position(|b| *b == 0) {
@@ -210,10 +211,24 @@ pub fn eval_bytes(data: &[u8]) {
     let args = String::from_utf8_lossy(args);
     let mut lines = args.lines();
     let zeros = vec!["0"; mech.len()].join(",");
+    let theta = lines.next().map_or(zeros.clone(), str::to_owned);
+    let rate = lines.next().map_or(zeros, str::to_owned);
+    let rest: Vec<&str> = lines.collect();
+    // A line `accel LIST` asks for the dynamics, on short chains (their closed form).
+    let accel = rest
+        .iter()
+        .find_map(|l| l.strip_prefix("accel "))
+        .filter(|_| mech.len() <= 4)
+        .map(str::to_owned);
     let options = command::EvalOptions {
-        theta: lines.next().map_or(zeros.clone(), str::to_owned),
-        rate: lines.next().map_or(zeros, str::to_owned),
-        set: lines.map(str::to_owned).collect(),
+        theta,
+        rate,
+        set: rest
+            .iter()
+            .filter(|l| !l.starts_with("accel "))
+            .map(|l| (*l).to_owned())
+            .collect(),
+        accel,
     };
     if let Ok(text) = command::eval(&mech, &options) {
         assert!(

@@ -219,6 +219,19 @@ enum Command {
         /// The value of a symbol of the file (an angle in the file's unit, or a length).
         #[arg(long, value_name = "NAME=VALUE")]
         set: Vec<String>,
+        /// Print τ, G, C q̇ and M at the configuration instead of ω (a prismatic joint's
+        /// --theta entry is then its displacement; every symbol and generated parameter such
+        /// as m3 or g needs a --set).
+        #[arg(long, requires = "accel")]
+        dynamics: bool,
+        /// Joint accelerations, one per joint, comma-separated (with --dynamics).
+        #[arg(
+            long,
+            value_name = "LIST",
+            allow_hyphen_values = true,
+            requires = "dynamics"
+        )]
+        accel: Option<String>,
     },
 }
 
@@ -372,9 +385,19 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             theta,
             rate,
             set,
+            dynamics: _,
+            accel,
         } => {
             let mech = command::load_mechanism(&file)?;
-            let text = command::eval(&mech, &EvalOptions { theta, rate, set })?;
+            let text = command::eval(
+                &mech,
+                &EvalOptions {
+                    theta,
+                    rate,
+                    set,
+                    accel,
+                },
+            )?;
             output::emit_text(None, None, &text)?;
         }
         Command::Verify {

@@ -618,3 +618,90 @@ fn the_regressor_times_the_barycentric_parameters_is_tau() {
         }
     }
 }
+
+/// `eval --dynamics` prints τ, G, C q̇ and M at a configuration from the closed form: at the
+/// toolbox's zero pose, at rest, τ = G = Robotics Toolbox's gravload(qz); a generated
+/// parameter left without `--set` is named.
+#[test]
+fn eval_dynamics_prints_tau_g_and_m_at_a_configuration() {
+    let zeros = "0,0,0,0,0,0";
+    let out = run(&[
+        "eval",
+        "puma560",
+        "--dynamics",
+        "--theta",
+        zeros,
+        "--rate",
+        zeros,
+        "--accel",
+        zeros,
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.starts_with("τ = [0, 37.48366665, 0.24892875, 0, 0, 0]\nG = [0, 37.48366665, 0.24892875, 0, 0, 0]\nC q̇ = [0, 0, 0, 0, 0, 0]\nM = [3.177096135625, "), "{text}");
+    // The values agree with the library's closed form at another point.
+    let mech = common::load_path(&common::root().join("mechanisms/puma560.toml"));
+    let out = run(&[
+        "eval",
+        "puma560",
+        "--dynamics",
+        "--theta",
+        "0.3,-0.2,0.5,0.1,0.7,-0.4",
+        "--rate",
+        "1,-0.5,0.25,2,0,1",
+        "--accel",
+        "0.5,1,-1,0,2,0.5",
+    ]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let point = Point {
+        q: vec![0.3, -0.2, 0.5, 0.1, 0.7, -0.4],
+        rates: vec![1.0, -0.5, 0.25, 2.0, 0.0, 1.0],
+        accels: vec![0.5, 1.0, -1.0, 0.0, 2.0, 0.5],
+        symbols: Default::default(),
+    };
+    let reference = reference::inverse_dynamics(&mech, &point);
+    let tau_line = text.lines().next().unwrap();
+    let printed: Vec<f64> = tau_line
+        .trim_start_matches("τ = [")
+        .trim_end_matches(']')
+        .split(", ")
+        .map(|x| x.replace('−', "-").parse().unwrap())
+        .collect();
+    for (a, b) in printed.iter().zip(&reference.torque) {
+        assert!((a - b).abs() < 1e-6, "eval τ {a}, reference {b}");
+    }
+    // A symbolic model needs every parameter.
+    let out = run(&[
+        "eval",
+        "planar-3r",
+        "--dynamics",
+        "--theta",
+        "0,0,0",
+        "--rate",
+        "0,0,0",
+        "--accel",
+        "0,0,0",
+        "--set",
+        "L1=1",
+        "--set",
+        "L2=1",
+        "--set",
+        "L3=1",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("add --set g=VALUE"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // --accel belongs to --dynamics.
+    let out = run(&[
+        "eval", "puma560", "--theta", zeros, "--rate", zeros, "--accel", zeros,
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}

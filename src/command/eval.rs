@@ -8,14 +8,28 @@ use crate::derive;
 use crate::mechanism::{self, InertiaValue, Length, Mechanism};
 use crate::render::{self, Frame};
 
-/// Options of `dhomega eval`: comma-separated joint values and rates, and symbol values.
+/// Options of `dhomega eval`: comma-separated joint values and rates, and symbol values;
+/// with `accel`, the equations of motion instead of ω.
 pub struct EvalOptions {
     pub theta: String,
     pub rate: String,
     pub set: Vec<String>,
+    /// `--dynamics --accel LIST`: τ, G and M at the point, from the closed form.
+    pub accel: Option<String>,
 }
 
 fn angle_values(option: &'static str, list: &str, mech: &Mechanism) -> Result<Vec<f64>, EvalError> {
+    values(option, list, mech, false)
+}
+
+/// The entries of `list`: rates and accelerations as numbers, joint values as angles in the
+/// file's unit, or (with `slides`) a prismatic joint's as a length.
+fn values(
+    option: &'static str,
+    list: &str,
+    mech: &Mechanism,
+    slides: bool,
+) -> Result<Vec<f64>, EvalError> {
     let entries: Vec<&str> = list.split(',').map(str::trim).collect();
     if entries.len() != mech.len() {
         return Err(EvalError::Count {
@@ -33,7 +47,8 @@ fn angle_values(option: &'static str, list: &str, mech: &Mechanism) -> Result<Ve
                 index: i + 1,
                 text: (*text).to_owned(),
             };
-            if option == "--rate" {
+            let prismatic = mech.link(i + 1).joint == mechanism::JointKind::Prismatic;
+            if option != "--theta" || (slides && prismatic) {
                 return text
                     .parse::<f64>()
                     .ok()
@@ -84,8 +99,10 @@ enum SymbolKind {
     Other,
 }
 
-/// Every symbol of the file with its kind, in first-use order.
-fn file_symbols(mech: &Mechanism) -> Vec<(String, SymbolKind)> {
+/// Every symbol of the file with its kind, in first-use order; with `dynamics`, the masses',
+/// centres of mass' and gravity's symbols too, and the names of the parameters dhomega
+/// generates for what the file leaves out (`m3`, `xc3`, `Ixx3`, `g`).
+fn file_symbols(mech: &Mechanism, dynamics: bool) -> Vec<(String, SymbolKind)> {
     let mut out: Vec<(String, SymbolKind)> = crate::numeric::angle_symbol_names(mech)
         .into_iter()
         .map(|n| (n, SymbolKind::Angle))
@@ -107,17 +124,36 @@ fn file_symbols(mech: &Mechanism) -> Vec<(String, SymbolKind)> {
             }
         }
     }
+    if dynamics {
+        for name in mech.quantity_symbol_names() {
+            push(&name);
+        }
+        for c in mech.gravity().iter().flat_map(|g| g.iter()) {
+            if let Some(name) = c.value.symbol() {
+                push(name);
+            }
+        }
+        for name in crate::numeric::generated_parameter_names(mech) {
+            push(&name);
+        }
+    }
     out
 }
 
 /// Runs `eval`: ω_ii as numbers at the given joint angles (in the file's unit) and rates.
 pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
-    let q = angle_values("--theta", &options.theta, mech).map_err(Error::Eval)?;
+    let dynamics = options.accel.is_some();
+    let q = values("--theta", &options.theta, mech, dynamics).map_err(Error::Eval)?;
     let rates = angle_values("--rate", &options.rate, mech).map_err(Error::Eval)?;
-    let symbols = file_symbols(mech);
+    let accels = match &options.accel {
+        Some(list) => values("--accel", list, mech, true).map_err(Error::Eval)?,
+        None => Vec::new(),
+    };
+    let symbols = file_symbols(mech, dynamics);
     let mut point = crate::numeric::Point {
         q,
         rates,
+        accels,
         ..Default::default()
     };
     for item in &options.set {
@@ -158,9 +194,12 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
     }
     if let Some((missing, _)) = symbols
         .iter()
-        .find(|(n, k)| *k == SymbolKind::Angle && !point.symbols.contains_key(n))
+        .find(|(n, k)| (dynamics || *k == SymbolKind::Angle) && !point.symbols.contains_key(n))
     {
         return Err(Error::Eval(EvalError::MissingSymbol(missing.clone())));
+    }
+    if dynamics {
+        return eval_dynamics(mech, &point);
     }
     let program = derive::nested(mech, mech.len()).map_err(|e| Error::Derive(e.into()))?;
     let omegas = program.eval(|atom| point.atom(mech, atom));
@@ -175,6 +214,38 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
             render::omega_label(i + 1, Frame::Link, crate::algebra::Notation::Unicode),
             values.join(", ")
         );
+    }
+    Ok(out)
+}
+
+/// τ, G and M at `point`, from the closed form of Lagrange's equations.
+fn eval_dynamics(mech: &Mechanism, point: &crate::numeric::Point) -> Result<String, Error> {
+    let d = derive::dynamics::lagrange(mech, derive::DEFAULT_MAX_TERMS).map_err(super::budget(
+        "eval --dynamics evaluates the closed form: check a shorter chain",
+    ))?;
+    let value = |p: &crate::algebra::Poly| p.eval(|atom| point.atom(mech, atom));
+    let n = mech.len();
+    let mut out = String::new();
+    let list = |xs: Vec<f64>| -> Result<String, Error> {
+        if let Some(k) = xs.iter().position(|x| !x.is_finite()) {
+            return Err(Error::Eval(EvalError::Overflow { link: k + 1 }));
+        }
+        Ok(xs.iter().map(|x| number(*x)).collect::<Vec<_>>().join(", "))
+    };
+    out += &format!("τ = [{}]\n", list(d.torque.iter().map(value).collect())?);
+    out += &format!("G = [{}]\n", list(d.gravity.iter().map(value).collect())?);
+    let cq: Vec<f64> = (0..n)
+        .map(|k| {
+            (0..n)
+                .map(|j| value(&d.coriolis[k][j]) * point.rates[j])
+                .sum()
+        })
+        .collect();
+    out += &format!("C q̇ = [{}]\n", list(cq)?);
+    for (j, row) in d.mass.iter().enumerate() {
+        let label = if j == 0 { "M = [" } else { "     " };
+        let end = if j + 1 == n { "]" } else { ";" };
+        out += &format!("{label}{}{end}\n", list(row.iter().map(value).collect())?);
     }
     Ok(out)
 }
