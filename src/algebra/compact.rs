@@ -592,10 +592,13 @@ impl Compact {
                 break;
             }
         }
-        terms.sort_by(|a, b| match a.key().cmp(&b.key()) {
+        // Each term's key is built once (it allocates), not once per comparison.
+        let mut keyed: Vec<_> = terms.into_iter().map(|t| (t.key(), t)).collect();
+        keyed.sort_by(|(ka, a), (kb, b)| match ka.cmp(kb) {
             Ordering::Equal => a.coef.cmp(&b.coef),
             other => other,
         });
+        let terms = keyed.into_iter().map(|(_, t)| t).collect();
         Ok(Compact { terms })
     }
 
