@@ -119,6 +119,17 @@ fn symbolic(n: usize) -> Option<String> {
     Some(chain_toml(n, None))
 }
 
+/// A spatial arm with lengths (a = 0.25, d = 0.5) and no inertial data: the dynamics'
+/// workload, every link with ten symbolic parameters.
+fn arm(n: usize) -> Option<String> {
+    let mut text = String::from("name = \"arm\"\n");
+    for i in 0..n {
+        let twist = [-90, 90, 90, 0][i % 4];
+        text += &format!("[[link]]\nalpha = {twist}\na = 0.25\nd = 0.5\n");
+    }
+    Some(text)
+}
+
 #[test]
 fn every_command_is_refused_at_its_bound_within_the_memory_ceiling() {
     let bin = env!("CARGO_BIN_EXE_dhomega");
@@ -164,6 +175,16 @@ fn every_command_is_refused_at_its_bound_within_the_memory_ceiling() {
                 1,
             ),
             case("verify past --max-terms", "verify -", spatial(28), 1),
+            case("dynamics past --max-terms", "derive - --dynamics", arm(10), 1),
+            case("regressor past --max-terms", "derive - --regressor", arm(10), 1),
+            case(
+                "verify --dynamics past --max-terms",
+                "verify - --dynamics",
+                arm(10),
+                1,
+            ),
+            case("positions past --max-terms", "derive - --position", arm(24), 1),
+            case("velocities past --max-terms", "derive - --velocity", arm(24), 1),
             case("chain at its largest", "chain 100000", None, 0),
             case("chain past its largest", "chain 100001", None, 2),
             case("ops at its largest", "ops --links 100", None, 0),
@@ -228,6 +249,10 @@ fn the_largest_accepted_inputs_stay_within_the_memory_ceiling() {
                 1,
             ),
             case("ops of 100 000 links", "ops -", spatial(100_000), 0),
+            case("the dynamics of 8 links", "derive - --dynamics", arm(8), 0),
+            case("the regressor of 8 links", "derive - --regressor", arm(8), 0),
+            case("positions of 20 links", "derive - --position", arm(20), 0),
+            case("velocities of 20 links", "derive - --velocity", arm(20), 0),
             case(
                 "eval of 30 000 links",
                 &format!("eval - --theta {many} --rate {many}"),
