@@ -705,3 +705,39 @@ fn eval_dynamics_prints_tau_g_and_m_at_a_configuration() {
     ]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn a_one_link_mechanism_is_one_link_in_every_header() {
+    let mech = common::load_str("gravity = [0, 0, \"-g0\"]\n[[link]]\nalpha = 0\na = 1\n");
+    for quantity in [
+        dhomega::command::Quantity::Dynamics,
+        dhomega::command::Quantity::Jacobian,
+        dhomega::command::Quantity::MassMatrix,
+        dhomega::command::Quantity::AngularVelocity,
+    ] {
+        for format in [
+            dhomega::render::Format::Text,
+            dhomega::render::Format::Latex,
+        ] {
+            let text = dhomega::command::derive(
+                &mech,
+                &dhomega::command::DeriveOptions {
+                    quantity,
+                    format,
+                    style: dhomega::render::Style {
+                        document: if format == dhomega::render::Format::Latex {
+                            dhomega::render::Document::Standalone
+                        } else {
+                            dhomega::render::Document::Equations
+                        },
+                        ..Default::default()
+                    },
+                    ..Default::default()
+                },
+            );
+            let text = text.unwrap();
+            assert!(!text.contains("1 links"), "{quantity:?} {format}: {text}");
+            assert!(text.contains("1 link"), "{quantity:?} {format}: {text}");
+        }
+    }
+}

@@ -108,10 +108,10 @@ pub fn write(
         Format::Text | Format::Ascii => {
             writeln!(
                 out,
-                "{name}: rotational kinetic energy {} ({} DH, {} links; M is symmetric, entries j ≤ k shown)\n",
+                "{name}: rotational kinetic energy {} ({} DH, {}; M is symmetric, entries j ≤ k shown)\n",
                 preset.energy_formula(),
                 mech.convention().name(),
-                mech.len()
+                super::links_phrase(mech.len())
             )?;
             for (j, k, entry) in entries(report, m) {
                 write!(out, "{} = ", preset.mass_entry(j, k))?;

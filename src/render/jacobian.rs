@@ -39,11 +39,11 @@ pub fn write(
         Format::Text | Format::Ascii => {
             writeln!(
                 out,
-                "{}: geometric Jacobians, {} ({} DH, {} links, ω {})\n",
+                "{}: geometric Jacobians, {} ({} DH, {}, ω {})\n",
                 mech.name().unwrap_or("mechanism"),
                 preset.jacobian_relation(report.frame),
                 mech.convention().name(),
-                mech.len(),
+                super::links_phrase(mech.len()),
                 derivation(report, preset.notation())
             )?;
             for (i, rows) in jacobians {

@@ -233,9 +233,9 @@ pub(super) fn align(
     }
     let mech = report.mechanism;
     let intro = format!(
-        "{what}, {} Denavit--Hartenberg convention, {} links, derived exactly by dhomega {}.",
+        "{what}, {} Denavit--Hartenberg convention, {}, derived exactly by dhomega {}.",
         mech.convention().name(),
-        mech.len(),
+        super::links_phrase(mech.len()),
         env!("CARGO_PKG_VERSION")
     );
     whole_document(mech, legend(), &intro, &block)

@@ -92,6 +92,15 @@ pub fn estimated_bytes<'p>(format: Format, polys: impl IntoIterator<Item = &'p P
     bytes
 }
 
+/// `1 link`, `6 links`: a document's count of links.
+pub(crate) fn links_phrase(n: usize) -> String {
+    if n == 1 {
+        "1 link".to_owned()
+    } else {
+        format!("{n} links")
+    }
+}
+
 /// How formulas are dressed, independent of what they are.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct Style {

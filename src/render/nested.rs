@@ -150,9 +150,9 @@ pub fn write(
         _ => "ω_ii",
     };
     let header = format!(
-        "{name}: {what} of link i in its own frame, nested form ({} DH, {} links, {}; {muls} multiplications, {adds} additions)",
+        "{name}: {what} of link i in its own frame, nested form ({} DH, {}, {}; {muls} multiplications, {adds} additions)",
         mech.convention().name(),
-        mech.len(),
+        super::links_phrase(mech.len()),
         derivation(
             report,
             match syntax {

@@ -73,9 +73,9 @@ fn intro(report: &Report<'_>) -> String {
         Frame::Base => "$\\omega_{i}$, the angular velocity of link $i$ in the base frame",
     };
     format!(
-        "{what}, {} Denavit--Hartenberg convention, {} links, {} (Stepniewski 2001), derived exactly by dhomega {}.",
+        "{what}, {} Denavit--Hartenberg convention, {}, {} (Stepniewski 2001), derived exactly by dhomega {}.",
         mech.convention().name(),
-        mech.len(),
+        super::links_phrase(mech.len()),
         derivation(report, Notation::Latex),
         env!("CARGO_PKG_VERSION")
     )

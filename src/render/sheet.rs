@@ -201,11 +201,11 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
     let compact = sheet.style.compact();
     writeln!(
         out,
-        "{}: {} ({} DH, {} links)",
+        "{}: {} ({} DH, {})",
         mech.name().unwrap_or("mechanism"),
         sheet.what,
         mech.convention().name(),
-        mech.len()
+        super::links_phrase(mech.len())
     )?;
     for section in &sheet.sections {
         writeln!(out, "\n{}:", section.heading)?;
@@ -322,10 +322,10 @@ fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> f
     }
     let mech = sheet.mechanism;
     let intro = format!(
-        "{}, {} Denavit--Hartenberg convention, {} links, derived exactly by dhomega {}.",
+        "{}, {} Denavit--Hartenberg convention, {}, derived exactly by dhomega {}.",
         sheet.what_latex,
         mech.convention().name(),
-        mech.len(),
+        super::links_phrase(mech.len()),
         env!("CARGO_PKG_VERSION")
     );
     out.write_str(&whole_document(
