@@ -9,6 +9,20 @@ use crate::mechanism::{AngleValue, Convention, JointKind, Mechanism};
 /// One line per fact a reader needs to read the formulas. In LaTeX each line is
 /// text with inline math.
 pub fn legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
+    legend_for(mech, notation, Motion::Rotation)
+}
+
+/// What a document's formulas move with: the rotation alone (ω, ε, their Jacobians), where a
+/// prismatic joint contributes no rate, or the whole motion, where its variable d_j and rate
+/// ḋ_j appear.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Motion {
+    Rotation,
+    Whole,
+}
+
+/// [`legend`] for a document of `motion`.
+pub fn legend_for(mech: &Mechanism, notation: Notation, motion: Motion) -> Vec<String> {
     let p = Preset::new(notation);
     let unit = mech.angle_unit();
     let mut lines = vec![p.joint_atoms()];
@@ -38,6 +52,20 @@ pub fn legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
                 ));
             }
             JointKind::Revolute => {}
+            JointKind::Prismatic if motion == Motion::Whole => {
+                let value = p.angle(&link.theta, unit);
+                let (d, rate) = match notation.syntax() {
+                    Syntax::Unicode => (format!("d{}", p.index(row)), format!("ḋ{}", p.index(row))),
+                    Syntax::Ascii => (format!("d{row}"), format!("dd{row}")),
+                    Syntax::Latex => (format!("d_{{{row}}}"), format!("\\dot{{d}}_{{{row}}}")),
+                };
+                lines.push(format!(
+                    "joint {row} is prismatic: {} fixed; its variable is {}, the whole length d of its row (the file's d is the offset), its rate {}",
+                    p.math(&format!("{theta} = {value}")),
+                    p.math(&d),
+                    p.math(&rate)
+                ));
+            }
             JointKind::Prismatic => {
                 let value = p.angle(&link.theta, unit);
                 lines.push(format!(

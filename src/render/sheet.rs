@@ -6,7 +6,7 @@ use std::fmt::{self, Write};
 
 use super::latex::{broken_terms, escape, whole_document};
 
-use super::legend::legend;
+use super::legend::{Motion, legend_for};
 use super::preset::{Preset, write_legend, write_markdown_legend};
 use super::{Format, Shown, Style};
 use crate::algebra::{Notation, Poly, Syntax, subscript, superscript};
@@ -363,7 +363,7 @@ fn write_markdown(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -
 /// The legend: the ω legend's atoms and joints, then what the dynamics' atoms mean.
 fn sheet_legend(sheet: &Sheet<'_>, notation: Notation) -> Vec<String> {
     let mech = sheet.mechanism;
-    let mut lines = legend(mech, notation);
+    let mut lines = legend_for(mech, notation, Motion::Whole);
     if sheet.quantity == "regressor" {
         lines.push(Preset::new(notation).acceleration_definition());
         lines.push(regressor_legend(notation));
@@ -415,17 +415,6 @@ fn parameter_legend(mech: &Mechanism, notation: Notation, dynamics: bool) -> Vec
             .join(", ")
     };
     let mut lines = Vec::new();
-    let prismatic: Vec<usize> = (1..=mech.len())
-        .filter(|&j| mech.link(j).joint == crate::mechanism::JointKind::Prismatic)
-        .collect();
-    if !prismatic.is_empty() {
-        lines.push(format!(
-            "{}: the whole length d of prismatic joint j (its variable; the file's d is its offset), {} its rate (joints {})",
-            p.math(if latex { "d_j" } else { "dⱼ" }),
-            p.math(if latex { "\\dot{d}_j" } else { "ḋⱼ" }),
-            list(prismatic)
-        ));
-    }
     if dynamics {
         lines.push(p.acceleration_definition());
     }
