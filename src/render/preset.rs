@@ -83,16 +83,16 @@ impl Preset {
     pub fn jacobian_relation(self, frame: Frame) -> &'static str {
         match (self.syntax(), frame) {
             (Syntax::Ascii, Frame::Link) => {
-                "[v_i; omega_i] = J_i dtheta in link frame i (rows 1-3 the velocity of the origin O_i, 4-6 omega)"
+                "[v_i; omega_i] = J_i dtheta in link frame i, rows 1-3 the velocity of the origin O_i and 4-6 omega"
             }
             (Syntax::Ascii, Frame::Base) => {
-                "[v0_i; omega0_i] = J0_i dtheta in the base frame (rows 1-3 the velocity of the origin O_i, 4-6 omega)"
+                "[v0_i; omega0_i] = J0_i dtheta in the base frame, rows 1-3 the velocity of the origin O_i and 4-6 omega"
             }
             (_, Frame::Link) => {
-                "[v_ii; ω_ii] = J_i q̇ in link frame i (rows 1–3 the velocity of the origin O_i, 4–6 ω)"
+                "[v_ii; ω_ii] = J_i q̇ in link frame i, rows 1–3 the velocity of the origin O_i and 4–6 ω"
             }
             (_, Frame::Base) => {
-                "[v_i; ω_i] = J⁰_i q̇ in the base frame (rows 1–3 the velocity of the origin O_i, 4–6 ω)"
+                "[v_i; ω_i] = J⁰_i q̇ in the base frame, rows 1–3 the velocity of the origin O_i and 4–6 ω"
             }
         }
     }
