@@ -695,7 +695,8 @@ fn eval_dynamics_prints_tau_g_and_m_at_a_configuration() {
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(
-        String::from_utf8_lossy(&out.stderr).contains("add --set g=VALUE"),
+        String::from_utf8_lossy(&out.stderr)
+            == "error: `g`, a parameter the file does not give, has no value: add --set g=VALUE\n",
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );

@@ -93,6 +93,8 @@ pub enum EvalError {
     },
     /// A symbol of the file has no `--set NAME=VALUE`.
     MissingSymbol(String),
+    /// A parameter dhomega generates for what the file leaves out (`m3`, `g`) has no `--set`.
+    MissingParameter(String),
     /// A `--set` that is not `NAME=VALUE`.
     BadSet(String),
     /// `--set` names a symbol the file does not use.
@@ -140,6 +142,10 @@ impl fmt::Display for EvalError {
             EvalError::MissingSymbol(name) => write!(
                 f,
                 "the file's symbol `{name}` has no value: add --set {name}=VALUE"
+            ),
+            EvalError::MissingParameter(name) => write!(
+                f,
+                "`{name}`, a parameter the file does not give, has no value: add --set {name}=VALUE"
             ),
             EvalError::BadSet(text) => write!(
                 f,

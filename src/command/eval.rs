@@ -196,7 +196,12 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
         .iter()
         .find(|(n, k)| (dynamics || *k == SymbolKind::Angle) && !point.symbols.contains_key(n))
     {
-        return Err(Error::Eval(EvalError::MissingSymbol(missing.clone())));
+        let generated = crate::numeric::generated_parameter_names(mech);
+        return Err(Error::Eval(if generated.contains(missing) {
+            EvalError::MissingParameter(missing.clone())
+        } else {
+            EvalError::MissingSymbol(missing.clone())
+        }));
     }
     if dynamics {
         return eval_dynamics(mech, &point);
