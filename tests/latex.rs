@@ -121,9 +121,21 @@ fn standalone_jacobian_energy_and_nested_documents_compile() {
     }
     let dir = std::env::temp_dir().join(format!("dhomega-latex-more-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for path in common::shipped() {
-        let mech = common::load_path(&path);
-        let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
+    let mut mechs: Vec<(String, dhomega::mechanism::Mechanism)> = common::shipped()
+        .iter()
+        .map(|path| {
+            let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
+            (stem, common::load_path(path))
+        })
+        .collect();
+    // The energy's legend names the file's inertia symbols, underscores and signs included.
+    mechs.push((
+        "named-inertia".to_owned(),
+        common::load_str(
+            "[[link]]\nalpha = 90\n[link.inertia]\nixx = 1\niyy = \"J_2\"\nizz = 1\nixy = \"-K\"\n",
+        ),
+    ));
+    for (stem, mech) in mechs {
         for (what, options) in [
             (
                 "jacobian",

@@ -29,27 +29,20 @@ fn inertia_legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
                     .entries
                     .iter()
                     .zip(crate::algebra::InertiaComponent::ALL)
-                    .filter_map(|(e, c)| match &e.value {
-                        InertiaValue::Symbol(s) => Some(format!(
-                            "I{}{} = {s}",
-                            c.axes(),
-                            if latex {
-                                format!("_{{{}}}", n + 1)
-                            } else {
-                                subscript(n as u32 + 1)
-                            }
-                        )),
-                        InertiaValue::Negated(s) => Some(format!(
-                            "I{}{} = {}{s}",
-                            c.axes(),
-                            if latex {
-                                format!("_{{{}}}", n + 1)
-                            } else {
-                                subscript(n as u32 + 1)
-                            },
-                            if latex { '-' } else { crate::algebra::MINUS }
-                        )),
-                        InertiaValue::Exact(_) => None,
+                    .filter_map(|(e, c)| {
+                        let (sign, name) = match &e.value {
+                            InertiaValue::Symbol(s) => ("", s),
+                            InertiaValue::Negated(s) => (if latex { "-" } else { "−" }, s),
+                            InertiaValue::Exact(_) => return None,
+                        };
+                        // The entry and the user's name, spelled (and escaped) by the preset.
+                        let p = Preset::new(notation);
+                        let entry = if latex {
+                            format!("I_{{{},{}}}", c.axes(), n + 1)
+                        } else {
+                            format!("I{}{}", c.axes(), subscript(n as u32 + 1))
+                        };
+                        Some(p.math(&format!("{entry} = {sign}{}", p.symbol(name))))
                     })
                     .collect();
                 if !named.is_empty() {
