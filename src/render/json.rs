@@ -140,16 +140,8 @@ fn arg_name(factor: &FactorView<'_>, mech: &Mechanism) -> String {
             out
         }
         FactorView::Atom(Atom::Rate(_) | Atom::Accel(_)) => String::new(),
-        FactorView::Atom(
-            a @ (Atom::Inertia(..)
-            | Atom::Mass(_)
-            | Atom::Com(..)
-            | Atom::Slide(_)
-            | Atom::Gravity
-            | Atom::FirstMoment(..)
-            | Atom::OriginInertia(..)
-            | Atom::Symbol(_)),
-        ) => crate::algebra::ascii_name(*a, mech.symbols()),
+        // A parameter or a user symbol: its ASCII name, as generated code calls it.
+        FactorView::Atom(a) => crate::algebra::ascii_name(*a, mech.symbols()),
     }
 }
 
@@ -165,16 +157,15 @@ fn factor_json(factor: FactorView<'_>, pow: u32, mech: &Mechanism) -> FactorJson
             joint: j,
             pow,
         },
-        FactorView::Atom(
-            a @ (Atom::Inertia(..)
-            | Atom::Mass(_)
-            | Atom::Com(..)
-            | Atom::Slide(_)
-            | Atom::Gravity
-            | Atom::FirstMoment(..)
-            | Atom::OriginInertia(..)
-            | Atom::Symbol(_)),
-        ) => FactorJson::Trig {
+        FactorView::Atom(Atom::Trig(t, _)) | FactorView::ThetaSum(t, _) => FactorJson::Trig {
+            func: match t {
+                Trig::Sin => "sin",
+                Trig::Cos => "cos",
+            },
+            arg: arg_name(&factor, mech),
+            pow,
+        },
+        FactorView::Atom(a) => FactorJson::Trig {
             func: match a {
                 Atom::Inertia(..) => "inertia",
                 Atom::FirstMoment(..) => "first_moment",
@@ -183,15 +174,10 @@ fn factor_json(factor: FactorView<'_>, pow: u32, mech: &Mechanism) -> FactorJson
                 Atom::Com(..) => "com",
                 Atom::Slide(_) => "slide",
                 Atom::Gravity => "gravity",
-                _ => "symbol",
-            },
-            arg: arg_name(&factor, mech),
-            pow,
-        },
-        FactorView::Atom(Atom::Trig(t, _)) | FactorView::ThetaSum(t, _) => FactorJson::Trig {
-            func: match t {
-                Trig::Sin => "sin",
-                Trig::Cos => "cos",
+                Atom::Symbol(_) => "symbol",
+                Atom::Rate(_) | Atom::Accel(_) | Atom::Trig(..) => {
+                    unreachable!("rates and sines are matched above")
+                }
             },
             arg: arg_name(&factor, mech),
             pow,
