@@ -412,57 +412,6 @@ fn the_json_of_positions_velocities_and_dynamics_reads_back_exactly() {
 }
 
 #[test]
-fn the_standalone_latex_of_positions_velocities_and_dynamics_compiles() {
-    if !common::consumer(
-        "pdflatex",
-        "texlive-latex-base",
-        "the_standalone_latex_of_positions_velocities_and_dynamics_compiles",
-    ) {
-        return;
-    }
-    let dir = std::env::temp_dir().join(format!("dhomega-latex-dyn-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    for mech in ["puma560", "stanford-arm", "kuka-kr16"] {
-        for (quantity, extra) in [
-            ("--dynamics", "--links=2"),
-            ("--position", "--links=3"),
-            ("--velocity", "--notation=q"),
-            ("--regressor", "--links=3"),
-        ] {
-            let out = run(&[
-                "derive",
-                mech,
-                quantity,
-                extra,
-                "--format",
-                "latex",
-                "--standalone",
-            ]);
-            assert_eq!(out.status.code(), Some(0));
-            let name = format!("{mech}{}", quantity.replace('-', "_"));
-            std::fs::write(dir.join(format!("{name}.tex")), &out.stdout).unwrap();
-            let tex = std::process::Command::new("pdflatex")
-                .current_dir(&dir)
-                .args([
-                    "-interaction=nonstopmode",
-                    "-halt-on-error",
-                    "-no-shell-escape",
-                ])
-                .arg(format!("{name}.tex"))
-                .output()
-                .unwrap();
-            let log = String::from_utf8_lossy(&tex.stdout);
-            assert!(tex.status.success(), "{name}.tex does not compile:\n{log}");
-            assert!(
-                !log.contains("Overfull \\hbox"),
-                "{name}.tex runs off the page:\n{log}"
-            );
-        }
-    }
-    std::fs::remove_dir_all(&dir).unwrap();
-}
-
-#[test]
 fn verify_dynamics_passes_on_the_puma_560_and_says_what_it_checked() {
     let out = run(&["verify", "puma560", "--dynamics", "-k", "20"]);
     assert_eq!(out.status.code(), Some(0));

@@ -237,3 +237,43 @@ fn angle_strings_are_spelled_from_their_grammar_in_every_notation() {
         pdflatex(dir.path(), "angles", &source);
     }
 }
+
+#[test]
+fn the_standalone_latex_of_positions_velocities_and_dynamics_compiles() {
+    if !common::consumer(
+        "pdflatex",
+        "texlive-latex-base",
+        "the_standalone_latex_of_positions_velocities_and_dynamics_compiles",
+    ) {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("dhomega-latex-dyn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for stem in ["puma560", "stanford-arm", "kuka-kr16"] {
+        let mech = common::load_path(&common::root().join(format!("mechanisms/{stem}.toml")));
+        for (what, quantity, links, letters) in [
+            ("dynamics", Quantity::Dynamics, Some("2"), Letters::Paper),
+            ("position", Quantity::Position, Some("3"), Letters::Paper),
+            ("velocity", Quantity::Velocity, None, Letters::Robotics),
+            ("regressor", Quantity::Regressor, Some("3"), Letters::Paper),
+        ] {
+            let source = command::derive(
+                &mech,
+                &DeriveOptions {
+                    quantity,
+                    format: Format::Latex,
+                    links: links.map(str::to_owned),
+                    style: Style {
+                        letters,
+                        document: Document::Standalone,
+                        ..Style::default()
+                    },
+                    ..DeriveOptions::default()
+                },
+            )
+            .unwrap();
+            pdflatex(&dir, &format!("{stem}-{what}"), &source);
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
