@@ -157,6 +157,12 @@ enum Command {
         /// Generate energy(q, qd, …), the rotational kinetic energy, instead of ω.
         #[arg(long)]
         energy: bool,
+        /// Generate the equations of motion instead of ω: inverse_dynamics(q, qd, qdd, …),
+        /// mass_matrix(q, …), gravity(q, …) and coriolis(q, qd, …), from the recursive
+        /// Newton–Euler algorithm as straight-line code (MATLAB: static methods of a
+        /// classdef `dynamics`).
+        #[arg(long, conflicts_with_all = ["energy", "form", "links"])]
+        dynamics: bool,
     },
     /// Rewrite a table in the other DH convention (checked: base-frame ω is unchanged).
     ///
@@ -202,6 +208,14 @@ enum Command {
         /// Output format.
         #[arg(short, long, value_enum, default_value_t = OpsFormat::Text)]
         format: OpsFormat,
+        /// Count the generated equations of motion of FILE instead (inverse_dynamics link by
+        /// link beside the general Newton–Euler algorithm on dense data; gravity,
+        /// mass_matrix, coriolis in all).
+        #[arg(long, requires = "file", conflicts_with = "links")]
+        dynamics: bool,
+        /// Stop when the generated program exceeds this many products (with --dynamics).
+        #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_TERMS, requires = "dynamics")]
+        max_terms: usize,
     },
     /// Evaluate every ω_ii numerically, to check a hand calculation.
     ///
@@ -334,10 +348,13 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             max_terms,
             max_bytes,
             energy,
+            dynamics,
         } => {
             let options = CodegenOptions {
                 lang,
-                quantity: if energy {
+                quantity: if dynamics {
+                    CodegenQuantity::Dynamics
+                } else if energy {
                     CodegenQuantity::Energy
                 } else {
                     CodegenQuantity::AngularVelocity
@@ -375,9 +392,15 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             file,
             links,
             format,
+            dynamics,
+            max_terms,
         } => {
             let mech = file.as_deref().map(command::load_mechanism).transpose()?;
-            let text = command::ops(mech.as_ref(), links, matches!(format, OpsFormat::Json))?;
+            let json = matches!(format, OpsFormat::Json);
+            let text = match (&mech, dynamics) {
+                (Some(m), true) => command::ops_dynamics(m, max_terms, json)?,
+                _ => command::ops(mech.as_ref(), links, json)?,
+            };
             output::emit_text(None, None, &text)?;
         }
         Command::Eval {

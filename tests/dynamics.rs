@@ -20,54 +20,6 @@ fn close(a: f64, b: f64, scale: f64) -> bool {
     (a - b).abs() <= 1e-6 * (1.0 + scale)
 }
 
-/// A random mechanism whose numbers stay small fractions (exact arithmetic multiplies their
-/// denominators): both conventions, revolute and prismatic joints, special, numeric and
-/// symbolic twists, symbolic lengths, given and generated inertial parameters, gravity
-/// given or not.
-fn random_dynamic_file(rng: &mut Rng, links: u64) -> String {
-    let mut text = String::new();
-    if rng.below(2) == 0 {
-        text += "convention = \"modified\"\n";
-    }
-    match rng.below(3) {
-        0 => text += "gravity = [0, 0, -9.81]\n",
-        1 => text += "gravity = [\"gx\", 0, \"-gz\"]\n",
-        _ => {}
-    }
-    let given = rng.below(2) == 0;
-    let about = if rng.below(2) == 0 { "com" } else { "origin" };
-    let small = |rng: &mut Rng| format!("{}", (rng.below(9) as f64 - 4.0) / 4.0);
-    for j in 1..=links {
-        text += "[[link]]\n";
-        if rng.below(4) == 0 {
-            text += "joint = \"prismatic\"\ntheta = 0\n";
-        }
-        let alpha = match rng.below(6) {
-            0..=2 => format!("\"{}deg\"", 90 * (rng.below(5) as i64 - 2)),
-            3 => "30".to_owned(),
-            4 => format!("\"alpha{j}\""),
-            _ => "\"beta\"".to_owned(),
-        };
-        text += &format!("alpha = {alpha}\n");
-        text += &format!("a = {}\n", small(rng));
-        if rng.below(3) == 0 {
-            text += &format!("d = \"L{j}\"\n");
-        } else {
-            text += &format!("d = {}\n", small(rng));
-        }
-        if given {
-            text += &format!("mass = {}\n", 0.5 + rng.below(4) as f64 / 2.0);
-            text += &format!("com = [{}, {}, \"cz{j}\"]\n", small(rng), small(rng));
-            text += &format!(
-                "inertia = {{ ixx = {}, iyy = \"J{j}\", izz = 0.5, ixy = {}, about = \"{about}\" }}\n",
-                1.0 + rng.below(3) as f64 / 2.0,
-                (rng.below(3) as f64 - 1.0) / 10.0
-            );
-        }
-    }
-    text
-}
-
 fn mechanisms() -> Vec<(String, Mechanism)> {
     let mut out: Vec<(String, Mechanism)> = common::shipped()
         .iter()
@@ -80,7 +32,7 @@ fn mechanisms() -> Vec<(String, Mechanism)> {
         .collect();
     let mut rng = Rng(2026);
     for k in 0..12 {
-        let text = random_dynamic_file(&mut rng, 1 + k % 4);
+        let text = common::random_dynamic_file(&mut rng, 1 + k % 4);
         out.push((format!("random {k}:\n{text}"), common::load_str(&text)));
     }
     out
@@ -159,6 +111,32 @@ fn lagrange_tau_equals_the_expanded_newton_euler_recursion_in_normal_form() {
                 "{name}: τ[{j}] differs between Lagrange and Newton–Euler"
             );
         }
+    }
+}
+
+/// The nested form's four programs, expanded back into polynomials, are Lagrange's τ, M, G
+/// and Christoffel C in normal form: two derivations that share nothing but the model.
+#[test]
+fn the_nested_newton_euler_programs_expand_to_lagranges_tau_m_g_and_c() {
+    for (name, mech) in mechanisms() {
+        let d = lagrange(&mech, MAX_TERMS).unwrap();
+        let p = dhomega::derive::rnea::programs(&mech, MAX_TERMS).unwrap();
+        let n = mech.len();
+        let same = |what: &str, program: &dhomega::derive::rnea::Program, want: Vec<&Poly>| {
+            let got = program.expand().unwrap();
+            assert_eq!(got.len(), want.len(), "{name}: {what} has the wrong shape");
+            for (k, (g, w)) in got.iter().zip(want).enumerate() {
+                assert!(
+                    g.trig_eq(w).unwrap(),
+                    "{name}: {what}[{k}] of the nested form differs from Lagrange's"
+                );
+            }
+        };
+        same("τ", &p.inverse_dynamics, d.torque.iter().collect());
+        same("G", &p.gravity, d.gravity.iter().collect());
+        same("M", &p.mass_matrix, d.mass.iter().flatten().collect());
+        same("C", &p.coriolis, d.coriolis.iter().flatten().collect());
+        assert_eq!(p.mass_matrix.shape(), (n, n));
     }
 }
 
@@ -690,4 +668,49 @@ fn a_one_link_mechanism_is_one_link_in_every_header() {
             assert!(text.contains("1 link"), "{quantity:?} {format}: {text}");
         }
     }
+}
+
+/// The general algorithm that `ops --dynamics` counts as the baseline computes τ: on every
+/// modified-convention mechanism (its frames are the ones Craig's equations use), fed the
+/// 4×4 reference's rotations and steps, it returns the reference's τ.
+#[test]
+fn the_counted_dense_newton_euler_baseline_computes_the_reference_tau() {
+    use dhomega::mechanism::{Convention, JointKind};
+    use dhomega::ops::{DenseLink, dense_rnea};
+    let mut rng = Rng(61);
+    let mut checked = 0;
+    for (name, mech) in mechanisms() {
+        if mech.convention() != Convention::Modified {
+            continue;
+        }
+        let point = random_dynamics_point(&mech, &mut rng);
+        let links: Vec<DenseLink> = (1..=mech.len())
+            .map(|j| {
+                let a = dhomega::numeric::transform(&mech, j, &point);
+                let (mass, com, inertia) = reference::parameters(&mech, j, &point);
+                DenseLink {
+                    rotation: std::array::from_fn(|r| std::array::from_fn(|c| a[r][c])),
+                    step: [a[0][3], a[1][3], a[2][3]],
+                    com,
+                    mass,
+                    inertia,
+                    prismatic: mech.link(j).joint == JointKind::Prismatic,
+                }
+            })
+            .collect();
+        let (tau, counts) = dense_rnea(
+            &links,
+            &point.rates,
+            &point.accels,
+            reference::gravity(&mech, &point),
+        );
+        let want = reference::inverse_dynamics(&mech, &point).torque;
+        let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (j, (g, w)) in tau.iter().zip(&want).enumerate() {
+            assert!(close(*g, *w, scale), "{name}: τ[{j}] {g} vs {w}");
+        }
+        assert!(counts.iter().all(|c| c.mul > 0));
+        checked += 1;
+    }
+    assert!(checked >= 3, "only {checked} modified mechanisms");
 }

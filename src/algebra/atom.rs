@@ -135,6 +135,25 @@ pub enum Atom {
     Trig(Trig, Angle),
 }
 
+/// The print order (the packed order); atoms too large to pack, which no polynomial holds,
+/// come last in an order of their own.
+impl Ord for Atom {
+    fn cmp(&self, other: &Atom) -> std::cmp::Ordering {
+        match (self.key(), other.key()) {
+            (Some(a), Some(b)) => a.cmp(&b),
+            (Some(_), None) => std::cmp::Ordering::Less,
+            (None, Some(_)) => std::cmp::Ordering::Greater,
+            (None, None) => format!("{self:?}").cmp(&format!("{other:?}")),
+        }
+    }
+}
+
+impl PartialOrd for Atom {
+    fn partial_cmp(&self, other: &Atom) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
 impl Atom {
     pub fn sin(angle: Angle) -> Atom {
         Atom::Trig(Trig::Sin, angle)

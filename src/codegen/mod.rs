@@ -9,7 +9,10 @@ use crate::algebra::{Angle, Atom, Poly, Trig};
 use crate::derive::{self, DeriveError, Operand, Program, Role, Value};
 use crate::mechanism::{AngleValue, Convention, JointKind, Mechanism};
 
+mod dynamics;
 mod names;
+
+pub use dynamics::{dynamics_parameters, generate_dynamics};
 
 /// A target language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,6 +68,10 @@ pub enum Form {
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Ref {
     Rate(u32),
+    /// q̈_j.
+    Accel(u32),
+    /// The k-th prismatic displacement local (q_j plus the file's offset d).
+    Slide(usize),
     /// Parameter k of the function.
     Param(usize),
     /// The k-th sin/cos local.
@@ -191,6 +198,8 @@ struct Idents {
     trig: Vec<String>,
     lets: Vec<String>,
     sums: Vec<String>,
+    /// Prismatic displacement locals (the dynamics only).
+    slides: Vec<String>,
 }
 
 /// The most terms one generated statement holds. A longer sum is accumulated over several
@@ -214,6 +223,7 @@ impl Idents {
             trig: trig.iter().map(|t| names.fresh(&t.want)).collect(),
             lets: lets.iter().map(|(want, _)| names.fresh(want)).collect(),
             sums: sums.iter().map(|want| names.fresh(want)).collect(),
+            slides: Vec::new(),
         }
     }
 
@@ -605,6 +615,11 @@ impl Syntax<'_> {
     fn reference(&self, r: &Ref) -> String {
         match r {
             Ref::Rate(j) => self.qd(*j),
+            Ref::Accel(j) => match self.lang {
+                Lang::Matlab => format!("qdd({j})"),
+                _ => format!("qdd[{}]", j - 1),
+            },
+            Ref::Slide(k) => self.idents.slides[*k].clone(),
             Ref::Param(k) => self.idents.params[*k].clone(),
             Ref::Trig(k) => self.idents.trig[*k].clone(),
             Ref::Let(k) => self.idents.lets[*k].clone(),
@@ -618,7 +633,8 @@ impl Syntax<'_> {
             Ref::Param(k) => Some(&self.idents.params[*k]),
             Ref::Trig(k) => Some(&self.idents.trig[*k]),
             Ref::Let(k) => Some(&self.idents.lets[*k]),
-            Ref::Rate(_) | Ref::Literal(_) => None,
+            Ref::Slide(k) => Some(&self.idents.slides[*k]),
+            Ref::Rate(_) | Ref::Accel(_) | Ref::Literal(_) => None,
         }
     }
 

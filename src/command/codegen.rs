@@ -12,6 +12,8 @@ pub enum CodegenQuantity {
     AngularVelocity,
     /// `energy(q, qd, …)`: the rotational kinetic energy of the whole chain.
     Energy,
+    /// `inverse_dynamics`, `mass_matrix`, `gravity` and `coriolis`: the equations of motion.
+    Dynamics,
 }
 
 /// Options of `dhomega codegen`.
@@ -64,6 +66,10 @@ pub fn codegen(mech: &Mechanism, options: &CodegenOptions) -> Result<String, Err
         }
     };
     match options.quantity {
+        CodegenQuantity::Dynamics => {
+            crate::codegen::generate_dynamics(mech, options.lang, options.max_terms)
+                .map_err(budget("raise --max-terms"))
+        }
         CodegenQuantity::Energy => crate::codegen::generate_energy_within(
             mech,
             options.lang,

@@ -31,7 +31,7 @@ pub use derive::{
 pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure};
 pub use eval::{EvalOptions, eval};
 pub use mechanisms::list_mechanisms;
-pub use ops::{MAX_OPS_LINKS, ops};
+pub use ops::{MAX_OPS_LINKS, ops, ops_dynamics};
 pub use verify::{verify, verify_dynamics};
 
 /// The largest mechanism file read, in bytes: a 100 000-link table with every key fits in a

@@ -36,3 +36,15 @@ pub fn ops(mech: Option<&Mechanism>, links: usize, json: bool) -> Result<String,
         render::ops_text(&report)
     })
 }
+
+/// Runs `ops FILE --dynamics`: the cost of the generated equations of motion.
+pub fn ops_dynamics(mech: &Mechanism, max_terms: usize, json: bool) -> Result<String, Error> {
+    let counts =
+        crate::ops::dynamics_counts(mech, max_terms).map_err(super::budget("raise --max-terms"))?;
+    let name = mech.name().unwrap_or("the mechanism");
+    Ok(if json {
+        render::dynamics_ops_json(name, &counts)
+    } else {
+        render::dynamics_ops_text(name, &counts)
+    })
+}

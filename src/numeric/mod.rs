@@ -21,7 +21,8 @@ pub struct Point {
 }
 
 impl Point {
-    pub(crate) fn symbol(&self, name: &str) -> f64 {
+    /// The value of a symbol (the file's, or a generated parameter such as `m3`), 0 if unset.
+    pub fn symbol(&self, name: &str) -> f64 {
         self.symbols.get(name).copied().unwrap_or(0.0)
     }
 

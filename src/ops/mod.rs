@@ -231,6 +231,206 @@ pub fn measured(i: usize) -> RouteCounts {
     }
 }
 
+/// One link of the general recursive Newton–Euler algorithm: a dense rotation R_i (frame
+/// i − 1 to frame i, columns the new axes), the step P_i to O_i in frame i − 1, the centre of
+/// mass and the dense inertia about it in frame i, and the joint axis z_i (Craig's form, which
+/// every textbook statement of the algorithm takes).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DenseLink {
+    pub rotation: [[f64; 3]; 3],
+    pub step: [f64; 3],
+    pub com: [f64; 3],
+    pub mass: f64,
+    pub inertia: [[f64; 3]; 3],
+    pub prismatic: bool,
+}
+
+/// Pseudo-random dense links (the blocks of [`general_blocks`]), for counting.
+pub fn general_links(prismatic: &[bool]) -> Vec<DenseLink> {
+    let blocks = general_blocks(prismatic.len());
+    blocks
+        .into_iter()
+        .zip(prismatic)
+        .enumerate()
+        .map(|(k, (rotation, &prismatic))| {
+            let x = 0.3 + 0.1 * k as f64;
+            DenseLink {
+                rotation,
+                step: [x, -0.2 * x, 0.7 - x],
+                com: [0.1, x, -0.3],
+                mass: 1.0 + x,
+                inertia: [[0.5, 0.01, 0.02], [0.01, 0.6, 0.03], [0.02, 0.03, 0.4]],
+                prismatic,
+            }
+        })
+        .collect()
+}
+
+impl Counter {
+    fn cross(&mut self, a: &V3, b: &V3) -> V3 {
+        std::array::from_fn(|k| {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            let p = self.mul(a[i], b[j]);
+            let q = self.mul(a[j], b[i]);
+            self.sub(p, q)
+        })
+    }
+
+    fn scale(&mut self, k: S, v: &V3) -> V3 {
+        v.map(|x| self.mul(k, x))
+    }
+
+    fn transpose_times(&mut self, m: &M3, v: &V3) -> V3 {
+        self.row_times(v, m)
+    }
+}
+
+/// τ by the general recursive Newton–Euler algorithm on dense 3×3 rotations, 3-vectors and
+/// inertia tensors (Craig's equations 6.45–6.53: the centre-of-mass form), counted with
+/// the arithmetic of Table 2: only the joint axis [0 0 1] and the base's ω_0 = ω̇_0 = 0 are
+/// structural. Returns τ and each link's count, outward and inward passes together.
+pub fn dense_rnea(
+    links: &[DenseLink],
+    qd: &[f64],
+    qdd: &[f64],
+    gravity: [f64; 3],
+) -> (Vec<f64>, Vec<Count>) {
+    let n = links.len();
+    let mut counts = vec![Count::default(); n];
+    let mut c = Counter::default();
+    let mut w: V3 = [None; 3];
+    let mut wd: V3 = [None; 3];
+    let mut a: V3 = gravity.map(|g| Some(-g));
+    let mut wrenches: Vec<(V3, V3)> = Vec::with_capacity(n);
+    for (i, l) in links.iter().enumerate() {
+        let before = c.0;
+        let r = dense(&l.rotation);
+        let p: V3 = l.step.map(Some);
+        let z_rate: V3 = [None, None, Some(qd[i])];
+        let z_accel: V3 = [None, None, Some(qdd[i])];
+        // v̇_i = Rᵀ (ω̇_{i−1} × P + ω_{i−1} × (ω_{i−1} × P) + v̇_{i−1}).
+        let wp = c.cross(&w, &p);
+        let wwp = c.cross(&w, &wp);
+        let wdp = c.cross(&wd, &p);
+        let sum = c.vec_add(&wdp, &wwp);
+        let sum = c.vec_add(&sum, &a);
+        let mut a_new = c.transpose_times(&r, &sum);
+        let w_rot = c.transpose_times(&r, &w);
+        let wd_rot = c.transpose_times(&r, &wd);
+        if l.prismatic {
+            w = w_rot;
+            wd = wd_rot;
+            // + 2 ω_i × ḋ z + d̈ z.
+            let two = c.scale(Some(2.0), &z_rate);
+            let cor = c.cross(&w, &two);
+            a_new = c.vec_add(&a_new, &cor);
+            a_new = c.vec_add(&a_new, &z_accel);
+        } else {
+            w = c.vec_add(&w_rot, &z_rate);
+            let spin = c.cross(&w_rot, &z_rate);
+            let t = c.vec_add(&wd_rot, &spin);
+            wd = c.vec_add(&t, &z_accel);
+        }
+        a = a_new;
+        // The centre of mass, F = m v̇_c, N = I ω̇ + ω × I ω.
+        let pc: V3 = l.com.map(Some);
+        let wpc = c.cross(&w, &pc);
+        let wwpc = c.cross(&w, &wpc);
+        let wdpc = c.cross(&wd, &pc);
+        let ac = c.vec_add(&wdpc, &wwpc);
+        let ac = c.vec_add(&ac, &a);
+        let force = c.scale(Some(l.mass), &ac);
+        let inertia = dense(&l.inertia);
+        let iwd = c.mat_vec(&inertia, &wd);
+        let iw = c.mat_vec(&inertia, &w);
+        let wiw = c.cross(&w, &iw);
+        let moment = c.vec_add(&iwd, &wiw);
+        wrenches.push((force, moment));
+        counts[i] = diff(c.0, before);
+    }
+    let mut f: V3 = [None; 3];
+    let mut nm: V3 = [None; 3];
+    let mut tau = vec![0.0; n];
+    for i in (0..n).rev() {
+        let before = c.0;
+        let (force, moment) = &wrenches[i];
+        let (fr, nr, p_next) = match links.get(i + 1) {
+            Some(next) => {
+                let r = dense(&next.rotation);
+                (c.mat_vec(&r, &f), c.mat_vec(&r, &nm), next.step.map(Some))
+            }
+            None => ([None; 3], [None; 3], [None; 3]),
+        };
+        // f_i = R f_{i+1} + F_i; n_i = N_i + R n_{i+1} + P_c × F_i + P_{i+1} × R f_{i+1}.
+        let f_new = c.vec_add(&fr, force);
+        let pc: V3 = links[i].com.map(Some);
+        let t = c.vec_add(moment, &nr);
+        let pcf = c.cross(&pc, force);
+        let t = c.vec_add(&t, &pcf);
+        let pf = c.cross(&p_next, &fr);
+        nm = c.vec_add(&t, &pf);
+        f = f_new;
+        tau[i] = if links[i].prismatic { f[2] } else { nm[2] }.unwrap_or(0.0);
+        let d = diff(c.0, before);
+        counts[i].add += d.add;
+        counts[i].mul += d.mul;
+    }
+    (tau, counts)
+}
+
+fn diff(after: Count, before: Count) -> Count {
+    Count {
+        add: after.add - before.add,
+        mul: after.mul - before.mul,
+        div: after.div - before.div,
+    }
+}
+
+/// What `ops --dynamics` reports: each function's cost link by link in the nested form, and
+/// the general algorithm's on dense data for the same joints.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DynamicsCounts {
+    pub inverse_dynamics: Vec<Count>,
+    pub dense: Vec<Count>,
+    pub mass_matrix: Count,
+    pub gravity: Count,
+    pub coriolis: Count,
+    pub sin_cos: u64,
+}
+
+/// Counts the nested programs of `mech`.
+pub fn dynamics_counts(
+    mech: &Mechanism,
+    max_terms: usize,
+) -> Result<DynamicsCounts, crate::derive::DeriveError> {
+    let n = mech.len();
+    let programs = crate::derive::rnea::programs(mech, max_terms)?;
+    let count = |c: crate::derive::rnea::Cost| Count {
+        add: c.add,
+        mul: c.mul,
+        div: 0,
+    };
+    let prismatic: Vec<bool> = (1..=n)
+        .map(|j| mech.link(j).joint == crate::mechanism::JointKind::Prismatic)
+        .collect();
+    let links = general_links(&prismatic);
+    let ones = vec![1.0; n];
+    let (_, dense) = dense_rnea(&links, &ones, &ones, [0.1, 0.2, -9.81]);
+    Ok(DynamicsCounts {
+        inverse_dynamics: programs
+            .inverse_dynamics
+            .costs(n)
+            .into_iter()
+            .map(count)
+            .collect(),
+        dense,
+        mass_matrix: count(programs.mass_matrix.cost(n)),
+        gravity: count(programs.gravity.cost(n)),
+        coriolis: count(programs.coriolis.cost(n)),
+        sin_cos: trig_calls(mech),
+    })
+}
+
 /// The cost of each link in the nested form that dhomega emits (`derive --form nested`,
 /// `codegen --form nested`): counted on the emitted program itself.
 pub fn nested_counts(mech: &Mechanism) -> Result<Vec<Count>, AlgebraError> {

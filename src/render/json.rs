@@ -338,6 +338,52 @@ fn routes(rows: &[crate::ops::RouteCounts]) -> Vec<RouteJson> {
         .collect()
 }
 
+#[derive(Serialize)]
+struct DynamicsOpsJson<'a> {
+    dhomega: &'static str,
+    mechanism: &'a str,
+    /// Per link: the nested form's inverse_dynamics and the general dense algorithm's.
+    inverse_dynamics: Vec<DynamicsLinkJson>,
+    gravity: CountJson,
+    mass_matrix: CountJson,
+    coriolis: CountJson,
+    sin_cos: u64,
+}
+
+#[derive(Serialize)]
+struct DynamicsLinkJson {
+    link: usize,
+    nested: CountJson,
+    dense: CountJson,
+}
+
+/// `dhomega ops FILE --dynamics --format json`.
+pub fn dynamics_ops_json(name: &str, c: &crate::ops::DynamicsCounts) -> String {
+    let doc = DynamicsOpsJson {
+        dhomega: SCHEMA_VERSION,
+        mechanism: name,
+        inverse_dynamics: c
+            .inverse_dynamics
+            .iter()
+            .zip(&c.dense)
+            .enumerate()
+            .map(|(i, (a, b))| DynamicsLinkJson {
+                link: i + 1,
+                nested: a.into(),
+                dense: b.into(),
+            })
+            .collect(),
+        gravity: (&c.gravity).into(),
+        mass_matrix: (&c.mass_matrix).into(),
+        coriolis: (&c.coriolis).into(),
+        sin_cos: c.sin_cos,
+    };
+    let mut out = serde_json::to_string_pretty(&doc)
+        .expect("the document holds only strings, numbers and arrays");
+    out.push('\n');
+    out
+}
+
 /// `dhomega ops --format json`.
 pub fn ops_json(report: &super::OpsReport<'_>) -> String {
     let doc = OpsJson {

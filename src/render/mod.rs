@@ -23,9 +23,9 @@ use crate::derive::{Method, Vec3};
 use crate::mechanism::Mechanism;
 
 pub use jacobian::Jacobians;
-pub use json::{SCHEMA_VERSION, ops_json};
+pub use json::{SCHEMA_VERSION, dynamics_ops_json, ops_json};
 pub use legend::legend;
-pub use ops::{OpsReport, render_text as ops_text};
+pub use ops::{OpsReport, dynamics_text as dynamics_ops_text, render_text as ops_text};
 pub use preset::Preset;
 pub use preset::{omega_label, symbol_name, written_angle};
 pub use steps::paper_notes;

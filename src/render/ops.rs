@@ -2,7 +2,7 @@
 
 use std::fmt::{self, Write};
 
-use crate::ops::{Count, RouteCounts};
+use crate::ops::{Count, DynamicsCounts, RouteCounts};
 
 /// Everything `ops` reports.
 pub struct OpsReport<'a> {
@@ -80,6 +80,65 @@ pub fn write_text(out: &mut impl Write, report: &OpsReport<'_>) -> fmt::Result {
             "total: {} additions, {} multiplications, {} sin/cos evaluations",
             total.add, total.mul, trig
         )?;
+    }
+    Ok(())
+}
+
+fn total(counts: &[Count]) -> Count {
+    counts.iter().fold(Count::default(), |t, c| Count {
+        add: t.add + c.add,
+        mul: t.mul + c.mul,
+        div: t.div + c.div,
+    })
+}
+
+fn percent(part: u64, whole: u64) -> String {
+    if whole == 0 {
+        "-".to_owned()
+    } else {
+        format!("{:.0}%", 100.0 * part as f64 / whole as f64)
+    }
+}
+
+/// `ops FILE --dynamics`: the nested Newton–Euler program's cost per link beside the general
+/// algorithm's on dense data, and the totals of the other three generated functions.
+pub fn dynamics_text(name: &str, c: &DynamicsCounts) -> String {
+    let mut out = String::new();
+    write_dynamics(&mut out, name, c).expect("writing into a String does not fail");
+    out
+}
+
+fn write_dynamics(out: &mut impl Write, name: &str, c: &DynamicsCounts) -> fmt::Result {
+    writeln!(
+        out,
+        "Operations of the equations of motion of {name}, as additions/multiplications\n"
+    )?;
+    out.write_str("inverse_dynamics, link by link: the nested form (the recursive Newton–Euler\n")?;
+    out.write_str(
+        "program dhomega generates: zeros, ±1 and constants folded, repeated lines shared)\n",
+    )?;
+    out.write_str("beside the general algorithm on dense 3×3 rotations, 3-vectors and inertias\n")?;
+    out.write_str("(Craig's equations 6.45–6.53; only the joint axis [0 0 1] is structural):\n")?;
+    writeln!(out, "{:>5}  {:>12}  {:>12}", "link", "nested", "dense")?;
+    for (i, (a, b)) in c.inverse_dynamics.iter().zip(&c.dense).enumerate() {
+        writeln!(out, "{:>5}  {:>12}  {:>12}", i + 1, cell(a), cell(b))?;
+    }
+    let (a, b) = (total(&c.inverse_dynamics), total(&c.dense));
+    writeln!(out, "{:>5}  {:>12}  {:>12}", "total", cell(&a), cell(&b))?;
+    writeln!(
+        out,
+        "The nested form takes {} of the additions and {} of the multiplications, and {} sin/cos evaluations.",
+        percent(a.add, b.add),
+        percent(a.mul, b.mul),
+        c.sin_cos
+    )?;
+    out.write_str("\nThe other generated functions, in all:\n")?;
+    for (what, k) in [
+        ("gravity(q)", &c.gravity),
+        ("mass_matrix(q)", &c.mass_matrix),
+        ("coriolis(q, qd)", &c.coriolis),
+    ] {
+        writeln!(out, "{what:>16}  {:>12}", cell(k))?;
     }
     Ok(())
 }

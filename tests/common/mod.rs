@@ -268,3 +268,51 @@ pub fn json_poly(expr: &Value, mech: &Mechanism) -> Poly {
     }
     poly
 }
+
+/// A random mechanism whose numbers stay small fractions (exact arithmetic multiplies their
+/// denominators): both conventions, revolute and prismatic joints, special, numeric and
+/// symbolic twists, symbolic lengths, given and generated inertial parameters, gravity
+/// given or not.
+pub fn random_dynamic_file(rng: &mut Rng, links: u64) -> String {
+    let mut text = String::new();
+    if rng.below(2) == 0 {
+        text += "convention = \"modified\"\n";
+    }
+    match rng.below(3) {
+        0 => text += "gravity = [0, 0, -9.81]\n",
+        1 => text += "gravity = [\"gx\", 0, \"-gz\"]\n",
+        _ => {}
+    }
+    let given = rng.below(2) == 0;
+    let about = if rng.below(2) == 0 { "com" } else { "origin" };
+    let small = |rng: &mut Rng| format!("{}", (rng.below(9) as f64 - 4.0) / 4.0);
+    for j in 1..=links {
+        text += "[[link]]\n";
+        if rng.below(4) == 0 {
+            text += "joint = \"prismatic\"\ntheta = 0\n";
+        }
+        let alpha = match rng.below(6) {
+            0..=2 => format!("\"{}deg\"", 90 * (rng.below(5) as i64 - 2)),
+            3 => "30".to_owned(),
+            4 => format!("\"alpha{j}\""),
+            _ => "\"beta\"".to_owned(),
+        };
+        text += &format!("alpha = {alpha}\n");
+        text += &format!("a = {}\n", small(rng));
+        if rng.below(3) == 0 {
+            text += &format!("d = \"L{j}\"\n");
+        } else {
+            text += &format!("d = {}\n", small(rng));
+        }
+        if given {
+            text += &format!("mass = {}\n", 0.5 + rng.below(4) as f64 / 2.0);
+            text += &format!("com = [{}, {}, \"cz{j}\"]\n", small(rng), small(rng));
+            text += &format!(
+                "inertia = {{ ixx = {}, iyy = \"J{j}\", izz = 0.5, ixy = {}, about = \"{about}\" }}\n",
+                1.0 + rng.below(3) as f64 / 2.0,
+                (rng.below(3) as f64 - 1.0) / 10.0
+            );
+        }
+    }
+    text
+}

@@ -1,0 +1,466 @@
+//! `codegen --dynamics`: inverse_dynamics, mass_matrix, gravity and coriolis, each the nested
+//! Newton–Euler program of `derive::rnea` printed line by line, in the four languages.
+
+use std::collections::BTreeSet;
+use std::fmt::Write;
+
+use super::{Builder, Expr, Idents, Lang, ParamKey, Parameter, Ref, Syntax, names};
+use crate::algebra::{Atom, Rational};
+use crate::derive::rnea::{self, Program, Quantity, Read, Val};
+use crate::derive::{DeriveError, inertial};
+use crate::mechanism::Mechanism;
+
+/// One generated function.
+struct Function {
+    name: &'static str,
+    /// What it is, for the header.
+    about: &'static str,
+    /// The arrays it reads before the parameters.
+    reads: &'static [&'static str],
+    /// Its result's identifier.
+    result: &'static str,
+    /// Lines, as (wanted identifier, expression).
+    lets: Vec<(String, Expr)>,
+    /// Offset of its first line among all functions' lines.
+    first: usize,
+    outputs: Vec<Expr>,
+    shape: (usize, usize),
+    /// The sin/cos locals and prismatic displacements it reads.
+    trig: BTreeSet<usize>,
+    slides: BTreeSet<usize>,
+    cost: rnea::Cost,
+}
+
+/// A generated function's name, what it returns, the arrays it reads, and its result.
+type Spec = (
+    &'static str,
+    &'static str,
+    &'static [&'static str],
+    &'static str,
+);
+
+/// Converts programs into expressions with one registry of parameters and sin/cos locals.
+struct Converter<'m> {
+    b: Builder<'m>,
+    mech: &'m Mechanism,
+    /// Each prismatic joint's displacement local: (joint, offset expression).
+    slides: Vec<(usize, Expr)>,
+}
+
+impl Converter<'_> {
+    fn atom(&mut self, atom: Atom, f: &mut Function) -> Ref {
+        match atom {
+            Atom::Rate(j) => Ref::Rate(j),
+            Atom::Accel(j) => Ref::Accel(j),
+            Atom::Slide(j) => {
+                let j = j as usize;
+                let k = match self.slides.iter().position(|(joint, _)| *joint == j) {
+                    Some(k) => k,
+                    None => {
+                        let link = self.mech.link(j);
+                        let offset = inertial::length_poly(self.mech, &link.d, j, "d")
+                            .map(|p| self.b.poly(&p))
+                            .unwrap_or_default();
+                        self.slides.push((j, offset));
+                        self.slides.len() - 1
+                    }
+                };
+                f.slides.insert(k);
+                Ref::Slide(k)
+            }
+            Atom::Trig(t, angle) => {
+                let r = self.b.trig(t, angle);
+                if let Ref::Trig(k) = r {
+                    f.trig.insert(k);
+                }
+                r
+            }
+            other => {
+                // Parameters and symbols: the closed form's own conversion names them.
+                let p = crate::algebra::Poly::atom(other).expect("atoms of a program pack");
+                let e = self.b.poly(&p);
+                let (_, refs) = &e.terms[0];
+                refs[0]
+            }
+        }
+    }
+
+    fn read(&mut self, r: Read, f: &mut Function) -> Ref {
+        match r {
+            Read::Atom(a) => self.atom(a, f),
+            Read::Line(k) => Ref::Let(f.first + k),
+        }
+    }
+
+    fn product(&mut self, coef: Rational, reads: &[Read], f: &mut Function) -> (f64, Vec<Ref>) {
+        let mut c = coef.to_f64();
+        let mut refs = Vec::with_capacity(reads.len());
+        for r in reads {
+            match self.read(*r, f) {
+                Ref::Literal(x) => c *= x,
+                other => refs.push(other),
+            }
+        }
+        (c, refs)
+    }
+
+    fn value(&mut self, v: &Val, f: &mut Function) -> Expr {
+        match v {
+            Val::Zero => Expr::default(),
+            Val::Const(c) => Expr {
+                terms: vec![(c.to_f64(), Vec::new())],
+            },
+            Val::Ref(c, r) => Expr {
+                terms: vec![self.product(*c, &[*r], f)],
+            },
+        }
+    }
+
+    fn function(&mut self, program: &Program, spec: Spec, first: usize, links: usize) -> Function {
+        let (name, about, reads, result) = spec;
+        let mut f = Function {
+            name,
+            about,
+            reads,
+            result,
+            lets: Vec::with_capacity(program.lines().len()),
+            first,
+            outputs: Vec::new(),
+            shape: program.shape(),
+            trig: BTreeSet::new(),
+            slides: BTreeSet::new(),
+            cost: program.cost(links),
+        };
+        for line in program.lines() {
+            let mut terms = Vec::with_capacity(line.sum.len() + 1);
+            for p in &line.sum {
+                let reads: Vec<Read> = std::iter::once(p.a).chain(p.b).collect();
+                terms.push(self.product(p.coef, &reads, &mut f));
+            }
+            if !line.constant.is_zero() {
+                terms.push((line.constant.to_f64(), Vec::new()));
+            }
+            let want = want(line.quantity, line.link, line.component);
+            f.lets.push((want, Expr { terms }));
+        }
+        f.outputs = program
+            .outputs()
+            .iter()
+            .map(|v| self.value(v, &mut f))
+            .collect();
+        f
+    }
+}
+
+/// The identifier a line would like: `w3x` for ω₃ₓ, `f2z`, `t4` for a partial result.
+fn want(q: Quantity, link: usize, component: Option<u8>) -> String {
+    let stem = match q {
+        Quantity::Parameter => "k",
+        Quantity::Omega => "w",
+        Quantity::OmegaDot => "wd",
+        Quantity::Accel => "a",
+        Quantity::Force => "f",
+        Quantity::Moment => "n",
+        Quantity::Output => "o",
+        Quantity::Temp => "t",
+    };
+    match component {
+        Some(c) => format!("{stem}{link}{}", ["x", "y", "z"][c as usize]),
+        None => format!("{stem}{link}"),
+    }
+}
+
+/// Everything the file's four functions need, named.
+struct Generated {
+    functions: Vec<Function>,
+    params: Vec<ParamKey>,
+    idents: Idents,
+    /// Identifiers of the prismatic displacement locals, and their expressions.
+    slides: Vec<(usize, Expr, String)>,
+    trig: Vec<super::TrigLocal>,
+}
+
+fn generated(mech: &Mechanism, max_terms: usize) -> Result<Generated, DeriveError> {
+    let programs = rnea::programs(mech, max_terms)?;
+    let n = mech.len();
+    let mut conv = Converter {
+        b: Builder::new(mech),
+        mech,
+        slides: Vec::new(),
+    };
+    let specs: [(&Program, Spec); 4] = [
+        (
+            &programs.inverse_dynamics,
+            (
+                "inverse_dynamics",
+                "tau = M(q) qdd + C(q, qd) qd + G(q), the generalized forces",
+                &["q", "qd", "qdd"],
+                "tau",
+            ),
+        ),
+        (
+            &programs.mass_matrix,
+            ("mass_matrix", "M(q), the mass matrix", &["q"], "M"),
+        ),
+        (
+            &programs.gravity,
+            ("gravity", "G(q), the gravity forces", &["q"], "G"),
+        ),
+        (
+            &programs.coriolis,
+            (
+                "coriolis",
+                "C(q, qd), the Coriolis matrix from the Christoffel symbols (C qd is the velocity term)",
+                &["q", "qd"],
+                "C",
+            ),
+        ),
+    ];
+    let mut functions = Vec::with_capacity(4);
+    let mut first = 0;
+    for (program, spec) in specs {
+        let f = conv.function(program, spec, first, n);
+        first += f.lets.len();
+        functions.push(f);
+    }
+    let params = conv.b.params.clone();
+    let trig = conv.b.trig.clone();
+    let mut names = names::Names::new();
+    let param_idents: Vec<String> = params
+        .iter()
+        .map(|p| names.parameter(&p.symbol()))
+        .collect();
+    let trig_idents: Vec<String> = trig.iter().map(|t| names.fresh(&t.want)).collect();
+    let slides: Vec<(usize, Expr, String)> = conv
+        .slides
+        .iter()
+        .map(|(j, e)| (*j, e.clone(), names.fresh(&format!("d{j}"))))
+        .collect();
+    let lets: Vec<String> = functions
+        .iter()
+        .flat_map(|f| f.lets.iter().map(|(w, _)| w.clone()).collect::<Vec<_>>())
+        .map(|w| names.fresh(&w))
+        .collect();
+    let idents = Idents {
+        params: param_idents,
+        trig: trig_idents,
+        lets,
+        sums: Vec::new(),
+        slides: slides.iter().map(|(_, _, name)| name.clone()).collect(),
+    };
+    Ok(Generated {
+        functions,
+        params,
+        idents,
+        slides,
+        trig,
+    })
+}
+
+/// The parameters every generated dynamics function takes after its arrays, in order.
+pub fn dynamics_parameters(
+    mech: &Mechanism,
+    max_terms: usize,
+) -> Result<Vec<Parameter>, DeriveError> {
+    let g = generated(mech, max_terms)?;
+    Ok(g.idents.parameters(&g.params))
+}
+
+/// The source of the four functions; the header names the mechanism, dhomega's version,
+/// each function's operation count and the parameters.
+pub fn generate_dynamics(
+    mech: &Mechanism,
+    lang: Lang,
+    max_terms: usize,
+) -> Result<String, DeriveError> {
+    let g = generated(mech, max_terms)?;
+    let sx = Syntax {
+        lang,
+        idents: &g.idents,
+    };
+    let n = mech.len();
+    let name = mech.name().unwrap_or("mechanism");
+    let mut about = vec![
+        format!("The equations of motion of {name}: tau = M(q) qdd + C(q, qd) qd + G(q)."),
+        format!(
+            "Generated by dhomega {} from the {} DH table (nested form: the recursive Newton-Euler algorithm as straight-line code).",
+            env!("CARGO_PKG_VERSION"),
+            mech.convention().name()
+        ),
+        "q: joint variables (radians for a revolute joint, the displacement for a prismatic one); qd: joint rates; qdd: joint accelerations.".to_owned(),
+        format!("Matrices are {n}-by-{n}; C and Rust store them row by row (M[i*{n} + j] in C)."),
+    ];
+    for f in &g.functions {
+        about.push(format!(
+            "{}: {}; {} multiplications, {} additions.",
+            f.name, f.about, f.cost.mul, f.cost.add
+        ));
+    }
+    if !g.params.is_empty() {
+        about.push(format!(
+            "Parameters after the arrays, in every function: {}.",
+            g.idents.parameter_doc(&g.params)
+        ));
+    }
+    let gravity_note = match mech.gravity() {
+        Some(_) => "Gravity is the file's vector, in the base frame.",
+        None => "Gravity is g along -z0 (the parameter g, e.g. 9.81).",
+    };
+    about.push(gravity_note.to_owned());
+    let lines: Vec<&String> = about.iter().collect();
+    let mut out = String::new();
+    let preamble = |f: &Function| -> String {
+        let mut body = String::new();
+        for k in &f.trig {
+            let t = &g.trig[*k];
+            body += &sx.local(&g.idents.trig[*k], &sx.call(t.trig, &sx.trig_arg(&t.arg)));
+        }
+        for k in &f.slides {
+            let (j, offset, ident) = &g.slides[*k];
+            let q = sx.q(*j);
+            let value = if offset.terms.is_empty() {
+                q
+            } else {
+                format!("{q} + {}", sx.expr(offset))
+            };
+            body += &sx.local(ident, &value);
+        }
+        for (k, (_, e)) in f.lets.iter().enumerate() {
+            body += &sx.local(&g.idents.lets[f.first + k], &sx.expr(e));
+        }
+        body
+    };
+    let params = &g.idents.params;
+    match lang {
+        Lang::C => {
+            out += &sx.comments(&lines);
+            out += " */\n#include <math.h>\n";
+            for f in &g.functions {
+                let mut args: Vec<String> = f
+                    .reads
+                    .iter()
+                    .map(|a| format!("const double {a}[{n}]"))
+                    .collect();
+                args.extend(params.iter().map(|p| format!("double {p}")));
+                let (r, c) = f.shape;
+                args.push(format!("double {}[{}]", f.result, r * c));
+                let _ = writeln!(
+                    out,
+                    "\n/* {}. */\nvoid {}({})\n{{",
+                    f.about,
+                    f.name,
+                    args.join(", ")
+                );
+                for a in f.reads {
+                    let _ = writeln!(out, "    (void){a};");
+                }
+                for p in params {
+                    let _ = writeln!(out, "    (void){p};");
+                }
+                out += &preamble(f);
+                for (k, e) in f.outputs.iter().enumerate() {
+                    let _ = writeln!(out, "    {}[{k}] = {};", f.result, sx.expr(e));
+                }
+                out += "}\n";
+            }
+        }
+        Lang::Python => {
+            out += &sx.comments(&lines);
+            out += "\nimport math\n";
+            for f in &g.functions {
+                let mut args: Vec<String> = f.reads.iter().map(|a| (*a).to_owned()).collect();
+                args.extend(params.iter().cloned());
+                let _ = writeln!(
+                    out,
+                    "\n\ndef {}({}):\n    \"\"\"{}.\"\"\"",
+                    f.name,
+                    args.join(", "),
+                    f.about
+                );
+                out += &preamble(f);
+                let (r, c) = f.shape;
+                let items: Vec<String> = f.outputs.iter().map(|e| sx.expr(e)).collect();
+                if c == 1 {
+                    let _ = writeln!(out, "    return [{}]", items.join(", "));
+                } else {
+                    out += "    return [\n";
+                    for row in 0..r {
+                        let _ = writeln!(
+                            out,
+                            "        [{}],",
+                            items[row * c..(row + 1) * c].join(", ")
+                        );
+                    }
+                    out += "    ]\n";
+                }
+            }
+        }
+        Lang::Rust => {
+            out += &sx.comments(&lines);
+            for f in &g.functions {
+                let mut args: Vec<String> = f
+                    .reads
+                    .iter()
+                    .map(|a| format!("{a}: &[f64; {n}]"))
+                    .collect();
+                args.extend(params.iter().map(|p| format!("{p}: f64")));
+                let (r, c) = f.shape;
+                let ret = if c == 1 {
+                    format!("[f64; {r}]")
+                } else {
+                    format!("[[f64; {c}]; {r}]")
+                };
+                let _ = writeln!(
+                    out,
+                    "\n/// {}.\n#[allow(clippy::all, non_snake_case, unused_variables)]\npub fn {}({}) -> {ret} {{",
+                    f.about,
+                    f.name,
+                    args.join(", ")
+                );
+                out += &preamble(f);
+                let items: Vec<String> = f.outputs.iter().map(|e| sx.expr(e)).collect();
+                if c == 1 {
+                    let _ = writeln!(out, "    [{}]", items.join(", "));
+                } else {
+                    out += "    [\n";
+                    for row in 0..r {
+                        let _ = writeln!(
+                            out,
+                            "        [{}],",
+                            items[row * c..(row + 1) * c].join(", ")
+                        );
+                    }
+                    out += "    ]\n";
+                }
+                out += "}\n";
+            }
+        }
+        Lang::Matlab => {
+            out += "classdef dynamics\n";
+            out += &sx.comments(&lines);
+            out += "% Call as dynamics.inverse_dynamics(q, qd, qdd, ...); save the file as dynamics.m.\n";
+            out += "  methods (Static)\n";
+            for f in &g.functions {
+                let mut args: Vec<String> = f.reads.iter().map(|a| (*a).to_owned()).collect();
+                args.extend(params.iter().cloned());
+                let _ = writeln!(
+                    out,
+                    "    function {} = {}({})\n      % {}.",
+                    f.result,
+                    f.name,
+                    args.join(", "),
+                    f.about
+                );
+                out += &preamble(f);
+                let (r, c) = f.shape;
+                let items: Vec<String> = f.outputs.iter().map(|e| sx.expr(e)).collect();
+                let rows: Vec<String> = (0..r)
+                    .map(|row| items[row * c..(row + 1) * c].join(", "))
+                    .collect();
+                let _ = writeln!(out, "      {} = [{}];\n    end", f.result, rows.join("; "));
+            }
+            out += "  end\nend\n";
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,1228 @@
+//! The nested form of the equations of motion: the recursive Newton–Euler algorithm written
+//! out as a straight-line program, every vector in its link's own frame, with zeros, ±1 and
+//! rational constants folded while it is built and repeated lines computed once.
+//!
+//! Forward, standard DH (r_i = [a_i, d_i sα_i, d_i cα_i] is O_{i−1} → O_i in frame i,
+//! u_i = [0, sα_i, cα_i] the joint axis z_{i−1} in frame i, R_i = Rz(θ_i) Rx(α_i)):
+//! ω_i = R_iᵀ (ω_{i−1} + z Θ̇_i), ω̇_i = R_iᵀ (ω̇_{i−1} + z Θ̈_i + ω_{i−1} × z Θ̇_i),
+//! a_i = R_iᵀ a_{i−1} + ω̇_i × r_i + ω_i × (ω_i × r_i) (+ d̈_i u_i + 2 ω_i × ḋ_i u_i), a_0 = −g.
+//! Modified DH (Craig), with p_i = [a_{i−1}, −sα d_i, cα d_i] in frame i − 1:
+//! ω_i = R_iᵀ ω_{i−1} + z Θ̇_i, a_i = R_iᵀ (a_{i−1} + ω̇_{i−1} × p_i + ω_{i−1} × (ω_{i−1} × p_i)).
+//! Each link's wrench about its own origin, from its ten barycentric parameters (m, h = m c,
+//! the inertia I about the origin): F_i = m a_i + ω̇_i × h + ω_i × (ω_i × h),
+//! N_i = I ω̇_i + ω_i × I ω_i + h × a_i. Backward: f_i = F_i + R_{i+1} f_{i+1}; standard
+//! n_i = N_i + R_{i+1} m_{i+1} with m_i = n_i + r_i × f_i (the moment about O_{i−1}) and
+//! τ_i = m_i · u_i; modified n_i = N_i + R_{i+1} n_{i+1} + p_{i+1} × R_{i+1} f_{i+1}, τ_i = n_{i,z}.
+//! A prismatic joint reads f instead of the moment.
+//!
+//! From the same recursion: G is τ at q̇ = q̈ = 0; column j of M is τ at q̈ = e_j with no
+//! gravity (rows below j only, M being symmetric); Coriolis C_ij = Σ_k Γ_ijk q̇_k with the
+//! Christoffel symbols read off the velocity terms, Γ_ijj = h_i(e_j) and
+//! Γ_ijk = (h_i(e_j + e_k) − h_i(e_j) − h_i(e_k)) / 2.
+
+// The loops run over the formulas' own subscripts (U_ij, I_jk), as the equations read.
+#![allow(clippy::needless_range_loop)]
+
+use std::collections::BTreeMap;
+
+use super::inertial::{a_poly, d_poly, gravity, inertial};
+use super::{Budget, DeriveError};
+use crate::algebra::{AlgebraError, Atom, Poly, Rational};
+use crate::mechanism::{About, Convention, JointKind, Mechanism, Slot};
+
+/// What a line reads: an atom of the model (a joint variable's sine, a rate, a parameter) or
+/// an earlier line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Read {
+    Atom(Atom),
+    Line(usize),
+}
+
+/// A value while the program is built: a structural zero, a constant, or `coef · read`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Val {
+    Zero,
+    Const(Rational),
+    Ref(Rational, Read),
+}
+
+/// One product of a line: `coef · a` or `coef · a · b`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Product {
+    pub coef: Rational,
+    pub a: Read,
+    pub b: Option<Read>,
+}
+
+/// Which quantity a line computes (for naming it in code and text).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// A parameter of the link computed from the file's (h = m c, the inertia about O_i).
+    Parameter,
+    /// ω_i.
+    Omega,
+    /// ω̇_i.
+    OmegaDot,
+    /// The acceleration of O_i (gravity included).
+    Accel,
+    /// The link's force F_i or the force f_i through its joint.
+    Force,
+    /// The link's moment N_i or the moment n_i through its joint.
+    Moment,
+    /// A joint's generalized force, or an entry of M, C, G.
+    Output,
+    /// A partial result inside one of the above.
+    Temp,
+}
+
+/// `Σ products + constant`, for link `link`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Line {
+    pub link: usize,
+    pub quantity: Quantity,
+    /// 0, 1, 2 for x, y, z of a vector.
+    pub component: Option<u8>,
+    pub sum: Vec<Product>,
+    pub constant: Rational,
+}
+
+/// One function of the dynamics: lines, then the returned values.
+///
+/// Invariant: line j reads only lines k < j; the fields are private and the builder refers
+/// to a line only after pushing it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Program {
+    lines: Vec<Line>,
+    outputs: Vec<Val>,
+    /// Rows and columns of the returned values (n × 1 for a vector).
+    shape: (usize, usize),
+}
+
+/// The four functions `codegen --dynamics` writes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Programs {
+    /// τ(q, q̇, q̈).
+    pub inverse_dynamics: Program,
+    /// M(q), row-major.
+    pub mass_matrix: Program,
+    /// G(q).
+    pub gravity: Program,
+    /// C(q, q̇) from the Christoffel symbols, row-major.
+    pub coriolis: Program,
+}
+
+/// Multiplications and additions (subtractions count as additions; ±1 and 0 are free).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Cost {
+    pub mul: u64,
+    pub add: u64,
+}
+
+impl std::ops::AddAssign for Cost {
+    fn add_assign(&mut self, o: Cost) {
+        self.mul += o.mul;
+        self.add += o.add;
+    }
+}
+
+fn unit(c: Rational) -> bool {
+    c == Rational::ONE || c == Rational::MINUS_ONE
+}
+
+impl Program {
+    pub fn lines(&self) -> &[Line] {
+        &self.lines
+    }
+
+    /// The returned values, row-major.
+    pub fn outputs(&self) -> &[Val] {
+        &self.outputs
+    }
+
+    /// (rows, columns) of the returned values.
+    pub fn shape(&self) -> (usize, usize) {
+        self.shape
+    }
+
+    /// The cost of each link's lines (index 0 is link 1; parameter lines count for their
+    /// link), and of scaling the returned values, which counts for the last link.
+    pub fn costs(&self, links: usize) -> Vec<Cost> {
+        let mut out = vec![Cost::default(); links.max(1)];
+        for line in &self.lines {
+            let c = &mut out[line.link.clamp(1, links.max(1)) - 1];
+            for p in &line.sum {
+                c.mul += u64::from(p.b.is_some()) + u64::from(!unit(p.coef));
+            }
+            c.add += line.sum.len().saturating_sub(1) as u64 + u64::from(!line.constant.is_zero());
+        }
+        let last = out.len() - 1;
+        for v in &self.outputs {
+            if let Val::Ref(c, _) = v {
+                out[last].mul += u64::from(!unit(*c));
+            }
+        }
+        out
+    }
+
+    /// The total cost.
+    pub fn cost(&self, links: usize) -> Cost {
+        let mut total = Cost::default();
+        for c in self.costs(links) {
+            total += c;
+        }
+        total
+    }
+
+    /// Every returned value expanded into a polynomial, for proving the program right.
+    pub fn expand(&self) -> Result<Vec<Poly>, AlgebraError> {
+        let mut values: Vec<Poly> = Vec::with_capacity(self.lines.len());
+        fn read(r: Read, values: &[Poly]) -> Result<Poly, AlgebraError> {
+            match r {
+                Read::Atom(a) => Poly::atom(a),
+                Read::Line(k) => Ok(values[k].clone()),
+            }
+        }
+        for line in &self.lines {
+            let mut acc = Poly::constant(line.constant);
+            for p in &line.sum {
+                let mut term = read(p.a, &values)?;
+                if let Some(b) = p.b {
+                    term = term.mul(&read(b, &values)?)?;
+                }
+                acc = acc.add(&term.scale(p.coef)?)?;
+            }
+            values.push(acc);
+        }
+        self.outputs
+            .iter()
+            .map(|v| match v {
+                Val::Zero => Ok(Poly::zero()),
+                Val::Const(c) => Ok(Poly::constant(*c)),
+                Val::Ref(c, r) => read(*r, &values)?.scale(*c),
+            })
+            .collect()
+    }
+
+    /// Every returned value at a point, `atom` giving the value of each atom.
+    pub fn eval(&self, mut atom: impl FnMut(Atom) -> f64) -> Vec<f64> {
+        let mut values: Vec<f64> = Vec::with_capacity(self.lines.len());
+        let mut read = |r: Read, values: &[f64]| match r {
+            Read::Atom(a) => atom(a),
+            Read::Line(k) => values[k],
+        };
+        for line in &self.lines {
+            let mut acc = line.constant.to_f64();
+            for p in &line.sum {
+                let mut term = read(p.a, &values);
+                if let Some(b) = p.b {
+                    term *= read(b, &values);
+                }
+                acc += p.coef.to_f64() * term;
+            }
+            values.push(acc);
+        }
+        self.outputs
+            .iter()
+            .map(|v| match v {
+                Val::Zero => 0.0,
+                Val::Const(c) => c.to_f64(),
+                Val::Ref(c, r) => c.to_f64() * read(*r, &values),
+            })
+            .collect()
+    }
+}
+
+/// A line's identity for sharing: its products and constant, with rationals as integer pairs.
+type Key = (Vec<(i128, i128, Read, Option<Read>)>, i128, i128);
+
+struct Builder {
+    lines: Vec<Line>,
+    seen: BTreeMap<Key, usize>,
+    link: usize,
+    budget: Budget,
+}
+
+/// One item of a sum: `coef · x · y`.
+type Item = (Rational, Val, Val);
+
+const ONE: Val = Val::Const(Rational::ONE);
+
+fn item(x: Val) -> Item {
+    (Rational::ONE, x, ONE)
+}
+
+fn times(x: Val, y: Val) -> Item {
+    (Rational::ONE, x, y)
+}
+
+fn minus(x: Val, y: Val) -> Item {
+    (Rational::MINUS_ONE, x, y)
+}
+
+fn mul(a: Rational, b: Rational) -> Result<Rational, AlgebraError> {
+    a.checked_mul(b).map_err(AlgebraError::from)
+}
+
+fn neg(a: Rational) -> Result<Rational, AlgebraError> {
+    a.checked_neg().map_err(AlgebraError::from)
+}
+
+impl Builder {
+    /// Σ coef·x·y, folded: zeros vanish, constants multiply out, equal products merge, and a
+    /// sum of one unscaled read is that read. A new line is shared with an equal earlier one.
+    fn sum(
+        &mut self,
+        quantity: Quantity,
+        component: Option<u8>,
+        items: &[Item],
+    ) -> Result<Val, DeriveError> {
+        let mut constant = Rational::ZERO;
+        let mut products: Vec<Product> = Vec::with_capacity(items.len());
+        for &(k, x, y) in items {
+            let (coef, a, b) = match (x, y) {
+                (Val::Zero, _) | (_, Val::Zero) => continue,
+                (Val::Const(p), Val::Const(q)) => {
+                    constant = constant
+                        .checked_add(mul(k, mul(p, q)?)?)
+                        .map_err(AlgebraError::from)?;
+                    continue;
+                }
+                (Val::Const(p), Val::Ref(c, r)) | (Val::Ref(c, r), Val::Const(p)) => {
+                    (mul(k, mul(p, c)?)?, r, None)
+                }
+                (Val::Ref(c, r), Val::Ref(d, s)) => (mul(k, mul(c, d)?)?, r.min(s), Some(r.max(s))),
+            };
+            match products.iter_mut().find(|p| p.a == a && p.b == b) {
+                Some(p) => p.coef = p.coef.checked_add(coef).map_err(AlgebraError::from)?,
+                None => products.push(Product { coef, a, b }),
+            }
+        }
+        products.retain(|p| !p.coef.is_zero());
+        let mut products = self.collect(products)?;
+        products.sort_by_key(|p| (p.a, p.b));
+        match products.as_slice() {
+            [] if constant.is_zero() => return Ok(Val::Zero),
+            [] => return Ok(Val::Const(constant)),
+            [p] if constant.is_zero() && p.b.is_none() => return Ok(Val::Ref(p.coef, p.a)),
+            _ => {}
+        }
+        // The first coefficient moves to the reference when it divides every other one to ±1
+        // (c·x + c·y is c·(x + y)); otherwise only its sign does.
+        let first = products[0].coef;
+        let opposite = neg(first)?;
+        let common = products
+            .iter()
+            .all(|p| p.coef == first || p.coef == opposite)
+            && (constant.is_zero() || constant == first || constant == opposite);
+        let scale = if common {
+            first
+        } else if first.is_negative() {
+            Rational::MINUS_ONE
+        } else {
+            Rational::ONE
+        };
+        if scale != Rational::ONE {
+            for p in &mut products {
+                p.coef = p.coef.checked_div(scale).map_err(AlgebraError::from)?;
+            }
+            constant = constant.checked_div(scale).map_err(AlgebraError::from)?;
+        }
+        let key: Key = (
+            products
+                .iter()
+                .map(|p| (p.coef.numer(), p.coef.denom(), p.a, p.b))
+                .collect(),
+            constant.numer(),
+            constant.denom(),
+        );
+        if let Some(&k) = self.seen.get(&key) {
+            return Ok(Val::Ref(scale, Read::Line(k)));
+        }
+        self.budget.charge(self.link, products.len())?;
+        self.budget.spend(products.len());
+        self.lines.push(Line {
+            link: self.link,
+            quantity,
+            component,
+            sum: products,
+            constant,
+        });
+        self.seen.insert(key, self.lines.len() - 1);
+        Ok(Val::Ref(scale, Read::Line(self.lines.len() - 1)))
+    }
+
+    /// Collects common factors, each saving multiplications: a read in several products
+    /// (a·x + a·y = a·(x + y)), then a coefficient other than ±1 in several
+    /// (c·x + c·y·z = c·(x + y·z)). The inner sums become lines of their own.
+    fn collect(&mut self, mut products: Vec<Product>) -> Result<Vec<Product>, DeriveError> {
+        loop {
+            // The read found in the most two-factor products, the smallest on a tie.
+            let mut counts: BTreeMap<Read, usize> = BTreeMap::new();
+            for p in &products {
+                if let Some(b) = p.b {
+                    *counts.entry(p.a).or_default() += 1;
+                    if b != p.a {
+                        *counts.entry(b).or_default() += 1;
+                    }
+                }
+            }
+            let best = counts
+                .iter()
+                .filter(|(_, n)| **n >= 2)
+                .max_by(|(r, n), (s, m)| n.cmp(m).then(s.cmp(r)))
+                .map(|(r, _)| *r);
+            if let Some(r) = best {
+                let (with_r, rest): (Vec<Product>, Vec<Product>) = products
+                    .into_iter()
+                    .partition(|p| p.b.is_some() && (p.a == r || p.b == Some(r)));
+                let inner: Vec<Item> = with_r
+                    .iter()
+                    .map(|p| {
+                        let other = if p.a == r { p.b.unwrap_or(p.a) } else { p.a };
+                        (p.coef, Val::Ref(Rational::ONE, other), ONE)
+                    })
+                    .collect();
+                let inner = self.sum(Quantity::Temp, None, &inner)?;
+                products = rest;
+                self.push_product(
+                    &mut products,
+                    Rational::ONE,
+                    Val::Ref(Rational::ONE, r),
+                    inner,
+                )?;
+                continue;
+            }
+            // The coefficient (up to sign) found most often, other than ±1.
+            let mut coefs: Vec<(Rational, usize)> = Vec::new();
+            for p in &products {
+                let c = p.coef.abs().map_err(AlgebraError::from)?;
+                if c == Rational::ONE {
+                    continue;
+                }
+                match coefs.iter_mut().find(|(d, _)| *d == c) {
+                    Some(e) => e.1 += 1,
+                    None => coefs.push((c, 1)),
+                }
+            }
+            let Some((c, _)) = coefs
+                .iter()
+                .filter(|(_, n)| *n >= 2)
+                .max_by_key(|(_, n)| *n)
+                .copied()
+            else {
+                return Ok(products);
+            };
+            let (with_c, rest): (Vec<Product>, Vec<Product>) = products
+                .into_iter()
+                .partition(|p| p.coef == c || p.coef == neg(c).unwrap_or(c));
+            let inner: Vec<Item> = with_c
+                .iter()
+                .map(|p| {
+                    let sign = if p.coef.is_negative() {
+                        Rational::MINUS_ONE
+                    } else {
+                        Rational::ONE
+                    };
+                    let b = p.b.map_or(ONE, |b| Val::Ref(Rational::ONE, b));
+                    (sign, Val::Ref(Rational::ONE, p.a), b)
+                })
+                .collect();
+            let inner = self.sum(Quantity::Temp, None, &inner)?;
+            products = rest;
+            self.push_product(&mut products, c, inner, ONE)?;
+        }
+    }
+
+    /// Adds `coef · x · y` (x and y references or constants) to `products`.
+    fn push_product(
+        &mut self,
+        products: &mut Vec<Product>,
+        coef: Rational,
+        x: Val,
+        y: Val,
+    ) -> Result<(), DeriveError> {
+        let (coef, a, b) = match (x, y) {
+            (Val::Zero, _) | (_, Val::Zero) => return Ok(()),
+            (Val::Ref(c, r), Val::Ref(d, s)) => (mul(coef, mul(c, d)?)?, r.min(s), Some(r.max(s))),
+            (Val::Ref(c, r), Val::Const(k)) | (Val::Const(k), Val::Ref(c, r)) => {
+                (mul(coef, mul(c, k)?)?, r, None)
+            }
+            (Val::Const(_), Val::Const(_)) => {
+                unreachable!("an inner sum of products is never constant")
+            }
+        };
+        match products.iter_mut().find(|p| p.a == a && p.b == b) {
+            Some(p) => p.coef = p.coef.checked_add(coef).map_err(AlgebraError::from)?,
+            None => products.push(Product { coef, a, b }),
+        }
+        products.retain(|p| !p.coef.is_zero());
+        Ok(())
+    }
+
+    /// A polynomial of the model as a value: a constant, an atom, or lines for its monomials.
+    fn poly(&mut self, p: &Poly) -> Result<Val, DeriveError> {
+        let mut items: Vec<Item> = Vec::with_capacity(p.len());
+        for t in p.terms() {
+            let mut factors: Vec<Atom> = Vec::new();
+            for (atom, pow) in t.factors() {
+                factors.extend(std::iter::repeat_n(atom, pow as usize));
+            }
+            let mut value = ONE;
+            let mut rest = factors.as_slice();
+            while let [first, tail @ ..] = rest {
+                let atom = Val::Ref(Rational::ONE, Read::Atom(*first));
+                value = if value == ONE {
+                    atom
+                } else {
+                    self.sum(Quantity::Parameter, None, &[times(value, atom)])?
+                };
+                rest = tail;
+            }
+            items.push((t.coef(), value, ONE));
+        }
+        self.sum(Quantity::Parameter, None, &items)
+    }
+
+    fn vector(&mut self, q: Quantity, items: [Vec<Item>; 3]) -> Result<V3, DeriveError> {
+        let [x, y, z] = items;
+        Ok([
+            self.sum(q, Some(0), &x)?,
+            self.sum(q, Some(1), &y)?,
+            self.sum(q, Some(2), &z)?,
+        ])
+    }
+}
+
+type V3 = [Val; 3];
+
+/// The two products of component `k` of a × b.
+fn cross(a: &V3, b: &V3, k: usize) -> [Item; 2] {
+    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+    [times(a[i], b[j]), minus(a[j], b[i])]
+}
+
+/// Items of `x` plus further items, for component `k`.
+fn with(x: &V3, k: usize, more: &[Item]) -> Vec<Item> {
+    let mut v = vec![item(x[k])];
+    v.extend_from_slice(more);
+    v
+}
+
+/// One link's constants as values.
+struct LinkData {
+    revolute: bool,
+    st: Val,
+    ct: Val,
+    sa: Val,
+    ca: Val,
+    /// Standard: r_i in frame i. Modified: p_i in frame i − 1.
+    step: V3,
+    /// The joint axis in frame i: standard u_i, modified z.
+    axis: V3,
+    mass: Val,
+    /// Where the inertia is taken about: the centre of mass c (the file's tensors, the
+    /// usual case), or O_i with the first moment h = m c (a file whose tensors are about
+    /// the origin). Both cost the same in the recursion; neither needs the other computed.
+    about: Point,
+    /// The inertia about that point, symmetric.
+    inertia: [V3; 3],
+    /// I_jj − I_ii for the component k = (i + 2) mod 3 of ω × I ω.
+    spread: V3,
+}
+
+#[derive(Clone, Copy)]
+enum Point {
+    CentreOfMass(V3),
+    Origin(V3),
+}
+
+/// The mechanism's constants, built once per function.
+struct Model {
+    standard: bool,
+    links: Vec<LinkData>,
+    gravity: V3,
+}
+
+fn model(mech: &Mechanism, b: &mut Builder) -> Result<Model, DeriveError> {
+    let n = mech.len();
+    let standard = mech.convention() == Convention::Standard;
+    let mut links = Vec::with_capacity(n);
+    for row in 1..=n {
+        b.link = row;
+        let t = mech.sin_cos(Slot::Theta(row))?;
+        let al = mech.sin_cos(Slot::Alpha(row))?;
+        let (st, ct, sa, ca) = (
+            b.poly(&t.sin)?,
+            b.poly(&t.cos)?,
+            b.poly(&al.sin)?,
+            b.poly(&al.cos)?,
+        );
+        let a = b.poly(&a_poly(mech, row)?)?;
+        let d = b.poly(&d_poly(mech, row)?)?;
+        let step = if standard {
+            [
+                a,
+                b.sum(Quantity::Parameter, None, &[times(d, sa)])?,
+                b.sum(Quantity::Parameter, None, &[times(d, ca)])?,
+            ]
+        } else {
+            [
+                a,
+                b.sum(Quantity::Parameter, None, &[minus(d, sa)])?,
+                b.sum(Quantity::Parameter, None, &[times(d, ca)])?,
+            ]
+        };
+        let axis = if standard {
+            [Val::Zero, sa, ca]
+        } else {
+            [Val::Zero, Val::Zero, ONE]
+        };
+        let p = inertial(mech, row)?;
+        let mass = b.poly(&p.mass)?;
+        let (about, tensor) = match mech.inertia_about() {
+            About::CentreOfMass => (
+                Point::CentreOfMass([b.poly(&p.com[0])?, b.poly(&p.com[1])?, b.poly(&p.com[2])?]),
+                &p.about_com,
+            ),
+            About::Origin => (
+                Point::Origin([
+                    b.poly(&p.first_moment[0])?,
+                    b.poly(&p.first_moment[1])?,
+                    b.poly(&p.first_moment[2])?,
+                ]),
+                &p.about_origin,
+            ),
+        };
+        let mut inertia = [[Val::Zero; 3]; 3];
+        for r in 0..3 {
+            for c in r..3 {
+                let v = b.poly(&tensor[r][c])?;
+                inertia[r][c] = v;
+                inertia[c][r] = v;
+            }
+        }
+        let mut spread = [Val::Zero; 3];
+        for (k, slot) in spread.iter_mut().enumerate() {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            *slot = b.sum(
+                Quantity::Parameter,
+                None,
+                &[
+                    item(inertia[j][j]),
+                    (Rational::MINUS_ONE, inertia[i][i], ONE),
+                ],
+            )?;
+        }
+        links.push(LinkData {
+            revolute: mech.link(row).joint == JointKind::Revolute,
+            st,
+            ct,
+            sa,
+            ca,
+            step,
+            axis,
+            mass,
+            about,
+            inertia,
+            spread,
+        });
+    }
+    b.link = 1;
+    let g = gravity(mech)?;
+    let gravity = [b.poly(&g[0])?, b.poly(&g[1])?, b.poly(&g[2])?];
+    Ok(Model {
+        standard,
+        links,
+        gravity,
+    })
+}
+
+/// Rz(θ)ᵀ x.
+fn rz_t(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity, last: bool) -> Result<V3, DeriveError> {
+    let c = |k: u8| if last { Some(k) } else { None };
+    let q = if last { q } else { Quantity::Temp };
+    Ok([
+        b.sum(q, c(0), &[times(l.ct, x[0]), times(l.st, x[1])])?,
+        b.sum(q, c(1), &[minus(l.st, x[0]), times(l.ct, x[1])])?,
+        x[2],
+    ])
+}
+
+/// Rx(α)ᵀ x.
+fn rx_t(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity, last: bool) -> Result<V3, DeriveError> {
+    let c = |k: u8| if last { Some(k) } else { None };
+    let q = if last { q } else { Quantity::Temp };
+    Ok([
+        x[0],
+        b.sum(q, c(1), &[times(l.ca, x[1]), times(l.sa, x[2])])?,
+        b.sum(q, c(2), &[minus(l.sa, x[1]), times(l.ca, x[2])])?,
+    ])
+}
+
+/// Rz(θ) x.
+fn rz(b: &mut Builder, l: &LinkData, x: &V3) -> Result<V3, DeriveError> {
+    Ok([
+        b.sum(
+            Quantity::Temp,
+            None,
+            &[times(l.ct, x[0]), minus(l.st, x[1])],
+        )?,
+        b.sum(
+            Quantity::Temp,
+            None,
+            &[times(l.st, x[0]), times(l.ct, x[1])],
+        )?,
+        x[2],
+    ])
+}
+
+/// Rx(α) x.
+fn rx(b: &mut Builder, l: &LinkData, x: &V3) -> Result<V3, DeriveError> {
+    Ok([
+        x[0],
+        b.sum(
+            Quantity::Temp,
+            None,
+            &[times(l.ca, x[1]), minus(l.sa, x[2])],
+        )?,
+        b.sum(
+            Quantity::Temp,
+            None,
+            &[times(l.sa, x[1]), times(l.ca, x[2])],
+        )?,
+    ])
+}
+
+/// R_iᵀ x, from frame i − 1 into frame i.
+fn rot_t(b: &mut Builder, m: &Model, l: &LinkData, x: &V3, q: Quantity) -> Result<V3, DeriveError> {
+    if m.standard {
+        let y = rz_t(b, l, x, q, false)?;
+        rx_t(b, l, &y, q, true)
+    } else {
+        let y = rx_t(b, l, x, q, false)?;
+        rz_t(b, l, &y, q, true)
+    }
+}
+
+/// R_i x, from frame i into frame i − 1.
+fn rot(b: &mut Builder, m: &Model, l: &LinkData, x: &V3) -> Result<V3, DeriveError> {
+    if m.standard {
+        let y = rx(b, l, x)?;
+        rz(b, l, &y)
+    } else {
+        let y = rz(b, l, x)?;
+        rx(b, l, &y)
+    }
+}
+
+/// A link's ω and ω̇ with the products ω_a ω_b and U = ω̇˜ + ω˜ω˜ (so that
+/// ω̇ × x + ω × (ω × x) = U x), computed once and read by its acceleration, its force and
+/// ω × I ω.
+struct Motion {
+    /// ω_a ω_b, symmetric.
+    products: [V3; 3],
+    u: [V3; 3],
+}
+
+impl Motion {
+    fn rest() -> Motion {
+        Motion {
+            products: [[Val::Zero; 3]; 3],
+            u: [[Val::Zero; 3]; 3],
+        }
+    }
+
+    fn of(b: &mut Builder, w: V3, wd: V3) -> Result<Motion, DeriveError> {
+        let mut products = [[Val::Zero; 3]; 3];
+        for r in 0..3 {
+            for c in r..3 {
+                let v = b.sum(Quantity::Temp, None, &[times(w[r], w[c])])?;
+                products[r][c] = v;
+                products[c][r] = v;
+            }
+        }
+        let mut u = [[Val::Zero; 3]; 3];
+        for k in 0..3 {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            // U_kk = −(ω_i² + ω_j²); U_ij = ω_i ω_j − ω̇_k, U_ji = ω_i ω_j + ω̇_k.
+            u[k][k] = b.sum(
+                Quantity::Temp,
+                None,
+                &[
+                    (Rational::MINUS_ONE, products[i][i], ONE),
+                    (Rational::MINUS_ONE, products[j][j], ONE),
+                ],
+            )?;
+            u[i][j] = b.sum(
+                Quantity::Temp,
+                None,
+                &[item(products[i][j]), (Rational::MINUS_ONE, wd[k], ONE)],
+            )?;
+            u[j][i] = b.sum(Quantity::Temp, None, &[item(products[i][j]), item(wd[k])])?;
+        }
+        Ok(Motion { products, u })
+    }
+
+    /// The items of component `k` of U x.
+    fn u_times(&self, x: &V3, k: usize) -> Vec<Item> {
+        (0..3).map(|j| times(self.u[k][j], x[j])).collect()
+    }
+
+    /// The items of component k of ω × I ω from the products:
+    /// I_jk P_ik − I_ik P_jk + (I_jj − I_ii) P_ij + I_ij (P_ii − P_jj), (i, j) = (k + 1, k + 2).
+    fn w_iw(&self, b: &mut Builder, l: &LinkData, k: usize) -> Result<Vec<Item>, DeriveError> {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let p = &self.products;
+        let mut v = vec![
+            times(l.inertia[j][k], p[i][k]),
+            minus(l.inertia[i][k], p[j][k]),
+            times(l.spread[k], p[i][j]),
+        ];
+        // I_ij (P_ii − P_jj), the difference formed first when I_ij is not a number.
+        match l.inertia[i][j] {
+            Val::Zero => {}
+            Val::Const(_) => {
+                v.push(times(l.inertia[i][j], p[i][i]));
+                v.push(minus(l.inertia[i][j], p[j][j]));
+            }
+            iij => {
+                let diff = b.sum(
+                    Quantity::Temp,
+                    None,
+                    &[item(p[i][i]), (Rational::MINUS_ONE, p[j][j], ONE)],
+                )?;
+                v.push(times(iij, diff));
+            }
+        }
+        Ok(v)
+    }
+}
+
+/// What one run of the recursion is given.
+struct Run<'a> {
+    qd: &'a [Val],
+    qdd: &'a [Val],
+    gravity: bool,
+    /// The lowest row whose τ is wanted (rows below it are not run backward).
+    lowest: usize,
+}
+
+/// τ of rows `run.lowest..=n` (index 0 is row `lowest`).
+fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, DeriveError> {
+    let n = m.links.len();
+    let zero = [Val::Zero; 3];
+    let mut w = zero;
+    let mut wd = zero;
+    let mut a = if run.gravity {
+        let mut a0 = zero;
+        for k in 0..3 {
+            a0[k] = b.sum(
+                Quantity::Accel,
+                Some(k as u8),
+                &[(Rational::MINUS_ONE, m.gravity[k], ONE)],
+            )?;
+        }
+        a0
+    } else {
+        zero
+    };
+    let mut wrenches: Vec<(V3, V3)> = Vec::with_capacity(n);
+    // The base does not move: its U is zero.
+    let mut motion = Motion::rest();
+    for (i, l) in m.links.iter().enumerate() {
+        b.link = i + 1;
+        let (qd, qdd) = (run.qd[i], run.qdd[i]);
+        let (w_new, wd_new, a_new);
+        if m.standard {
+            if l.revolute {
+                let v = [
+                    w[0],
+                    w[1],
+                    b.sum(Quantity::Temp, None, &[item(w[2]), item(qd)])?,
+                ];
+                w_new = rot_t(b, m, l, &v, Quantity::Omega)?;
+                let vd = [
+                    b.sum(Quantity::Temp, None, &[item(wd[0]), times(w[1], qd)])?,
+                    b.sum(Quantity::Temp, None, &[item(wd[1]), minus(w[0], qd)])?,
+                    b.sum(Quantity::Temp, None, &[item(wd[2]), item(qdd)])?,
+                ];
+                wd_new = rot_t(b, m, l, &vd, Quantity::OmegaDot)?;
+            } else {
+                w_new = rot_t(b, m, l, &w, Quantity::Omega)?;
+                wd_new = rot_t(b, m, l, &wd, Quantity::OmegaDot)?;
+            }
+            let ra = rot_t(b, m, l, &a, Quantity::Temp)?;
+            let r = &l.step;
+            motion = Motion::of(b, w_new, wd_new)?;
+            let mut extra: [Vec<Item>; 3] = Default::default();
+            if !l.revolute {
+                // d̈ u + 2 ω × ḋ u.
+                let e: V3 = [
+                    Val::Zero,
+                    b.sum(Quantity::Temp, None, &[times(qd, l.axis[1])])?,
+                    b.sum(Quantity::Temp, None, &[times(qd, l.axis[2])])?,
+                ];
+                for (k, x) in extra.iter_mut().enumerate() {
+                    x.push(times(qdd, l.axis[k]));
+                    let [p, q] = cross(&w_new, &e, k);
+                    x.push((Rational::int(2), p.1, p.2));
+                    x.push((Rational::int(-2), q.1, q.2));
+                }
+            }
+            a_new = b.vector(
+                Quantity::Accel,
+                [0, 1, 2].map(|k| {
+                    let mut v = with(&ra, k, &motion.u_times(r, k));
+                    v.extend(extra[k].iter().copied());
+                    v
+                }),
+            )?;
+        } else {
+            let p = &l.step;
+            // The previous link's U carries its origin's acceleration to this one's.
+            let before = b.vector(
+                Quantity::Temp,
+                [0, 1, 2].map(|k| with(&a, k, &motion.u_times(p, k))),
+            )?;
+            let rotated = rot_t(b, m, l, &before, Quantity::Accel)?;
+            if l.revolute {
+                let w_rot = rot_t(b, m, l, &w, Quantity::Temp)?;
+                w_new = [
+                    w_rot[0],
+                    w_rot[1],
+                    b.sum(Quantity::Omega, Some(2), &[item(w_rot[2]), item(qd)])?,
+                ];
+                let wd_rot = rot_t(b, m, l, &wd, Quantity::Temp)?;
+                wd_new = b.vector(
+                    Quantity::OmegaDot,
+                    [
+                        vec![item(wd_rot[0]), times(w_rot[1], qd)],
+                        vec![item(wd_rot[1]), minus(w_rot[0], qd)],
+                        vec![item(wd_rot[2]), item(qdd)],
+                    ],
+                )?;
+                a_new = rotated;
+            } else {
+                w_new = rot_t(b, m, l, &w, Quantity::Omega)?;
+                wd_new = rot_t(b, m, l, &wd, Quantity::OmegaDot)?;
+                // + 2 ω × ḋ z + d̈ z.
+                a_new = b.vector(
+                    Quantity::Accel,
+                    [
+                        vec![item(rotated[0]), (Rational::int(2), w_new[1], qd)],
+                        vec![item(rotated[1]), (Rational::int(-2), w_new[0], qd)],
+                        vec![item(rotated[2]), item(qdd)],
+                    ],
+                )?;
+            }
+        }
+        w = w_new;
+        wd = wd_new;
+        a = a_new;
+        if !m.standard {
+            motion = Motion::of(b, w, wd)?;
+        }
+        // The link's wrench about O_i.
+        let spin = [
+            motion.w_iw(b, l, 0)?,
+            motion.w_iw(b, l, 1)?,
+            motion.w_iw(b, l, 2)?,
+        ];
+        let (force, moment) = match l.about {
+            Point::CentreOfMass(c) => {
+                // F = m (a + U c), N = I_c ω̇ + ω × I_c ω + c × F.
+                let ac = b.vector(
+                    Quantity::Temp,
+                    [0, 1, 2].map(|k| with(&a, k, &motion.u_times(&c, k))),
+                )?;
+                let force = b.vector(
+                    Quantity::Force,
+                    [0, 1, 2].map(|k| vec![times(l.mass, ac[k])]),
+                )?;
+                let moment = b.vector(
+                    Quantity::Moment,
+                    [0, 1, 2].map(|k| {
+                        let mut v: Vec<Item> =
+                            (0..3).map(|j| times(l.inertia[k][j], wd[j])).collect();
+                        v.extend(spin[k].iter().copied());
+                        v.extend(cross(&c, &force, k));
+                        v
+                    }),
+                )?;
+                (force, moment)
+            }
+            Point::Origin(h) => {
+                // F = m a + U h, N = I_o ω̇ + ω × I_o ω + h × a.
+                let force = b.vector(
+                    Quantity::Force,
+                    [0, 1, 2].map(|k| {
+                        let mut v = vec![times(l.mass, a[k])];
+                        v.extend(motion.u_times(&h, k));
+                        v
+                    }),
+                )?;
+                let moment = b.vector(
+                    Quantity::Moment,
+                    [0, 1, 2].map(|k| {
+                        let mut v: Vec<Item> =
+                            (0..3).map(|j| times(l.inertia[k][j], wd[j])).collect();
+                        v.extend(spin[k].iter().copied());
+                        v.extend(cross(&h, &a, k));
+                        v
+                    }),
+                )?;
+                (force, moment)
+            }
+        };
+        wrenches.push((force, moment));
+    }
+    // Backward, from the tip to row `lowest`.
+    let mut f = zero;
+    let mut nm = zero;
+    let mut torque = vec![Val::Zero; n + 1 - run.lowest];
+    for i in (run.lowest - 1..n).rev() {
+        b.link = i + 1;
+        let l = &m.links[i];
+        let (force, moment) = &wrenches[i];
+        let (fr, nr, lever) = if i + 1 < n {
+            let next = &m.links[i + 1];
+            (rot(b, m, next, &f)?, rot(b, m, next, &nm)?, next.step)
+        } else {
+            (zero, zero, zero)
+        };
+        f = b.vector(
+            Quantity::Force,
+            [0, 1, 2].map(|k| vec![item(force[k]), item(fr[k])]),
+        )?;
+        nm = if m.standard {
+            b.vector(
+                Quantity::Moment,
+                [0, 1, 2].map(|k| vec![item(moment[k]), item(nr[k])]),
+            )?
+        } else {
+            b.vector(
+                Quantity::Moment,
+                [0, 1, 2].map(|k| {
+                    let mut v = vec![item(moment[k]), item(nr[k])];
+                    v.extend(cross(&lever, &fr, k));
+                    v
+                }),
+            )?
+        };
+        if m.standard && (l.revolute || i + 1 > run.lowest) {
+            // The moment about O_{i−1}, which the joint and the link before read.
+            nm = b.vector(
+                Quantity::Moment,
+                [0, 1, 2].map(|k| with(&nm, k, &cross(&l.step, &f, k))),
+            )?;
+        }
+        let along = if l.revolute { &nm } else { &f };
+        torque[i + 1 - run.lowest] = b.sum(
+            Quantity::Output,
+            None,
+            &(0..3)
+                .map(|k| times(along[k], l.axis[k]))
+                .collect::<Vec<_>>(),
+        )?;
+    }
+    Ok(torque)
+}
+
+fn atom(a: Atom) -> Val {
+    Val::Ref(Rational::ONE, Read::Atom(a))
+}
+
+/// The program of `outputs`: only the lines they read, directly or not, renumbered in order
+/// (the last link's moments about x and y, say, are never read by τ).
+fn finish(b: Builder, mut outputs: Vec<Val>, shape: (usize, usize)) -> Program {
+    let mut used = vec![false; b.lines.len()];
+    let mark = |v: &Val, used: &mut Vec<bool>| {
+        if let Val::Ref(_, Read::Line(k)) = v {
+            used[*k] = true;
+        }
+    };
+    for v in &outputs {
+        mark(v, &mut used);
+    }
+    for k in (0..b.lines.len()).rev() {
+        if !used[k] {
+            continue;
+        }
+        for p in &b.lines[k].sum {
+            for r in std::iter::once(p.a).chain(p.b) {
+                if let Read::Line(j) = r {
+                    used[j] = true;
+                }
+            }
+        }
+    }
+    let mut index = vec![usize::MAX; b.lines.len()];
+    let mut lines = Vec::with_capacity(used.iter().filter(|u| **u).count());
+    let renumber = |r: Read, index: &[usize]| match r {
+        Read::Line(k) => Read::Line(index[k]),
+        atom => atom,
+    };
+    for (k, mut line) in b.lines.into_iter().enumerate() {
+        if !used[k] {
+            continue;
+        }
+        for p in &mut line.sum {
+            p.a = renumber(p.a, &index);
+            p.b = p.b.map(|r| renumber(r, &index));
+        }
+        index[k] = lines.len();
+        lines.push(line);
+    }
+    for v in &mut outputs {
+        if let Val::Ref(c, r) = *v {
+            *v = Val::Ref(c, renumber(r, &index));
+        }
+    }
+    Program {
+        lines,
+        outputs,
+        shape,
+    }
+}
+
+fn builder(max_terms: usize) -> Builder {
+    Builder {
+        lines: Vec::new(),
+        seen: BTreeMap::new(),
+        link: 1,
+        budget: Budget::new(max_terms),
+    }
+}
+
+/// The four programs of `mech`, within `max_terms` products in all for each.
+pub fn programs(mech: &Mechanism, max_terms: usize) -> Result<Programs, DeriveError> {
+    let n = mech.len();
+    let rates: Vec<Val> = (1..=n).map(|j| atom(Atom::Rate(j as u32))).collect();
+    let accels: Vec<Val> = (1..=n).map(|j| atom(Atom::Accel(j as u32))).collect();
+    let zeros = vec![Val::Zero; n];
+    let unit = |j: usize| -> Vec<Val> {
+        (0..n)
+            .map(|k| if k == j { ONE } else { Val::Zero })
+            .collect()
+    };
+
+    let mut b = builder(max_terms);
+    let m = model(mech, &mut b)?;
+    let tau = recursion(
+        &mut b,
+        &m,
+        &Run {
+            qd: &rates,
+            qdd: &accels,
+            gravity: true,
+            lowest: 1,
+        },
+    )?;
+    let inverse_dynamics = finish(b, tau, (n, 1));
+
+    let mut b = builder(max_terms);
+    let m = model(mech, &mut b)?;
+    let g = recursion(
+        &mut b,
+        &m,
+        &Run {
+            qd: &zeros,
+            qdd: &zeros,
+            gravity: true,
+            lowest: 1,
+        },
+    )?;
+    let gravity = finish(b, g, (n, 1));
+
+    let mut b = builder(max_terms);
+    let m = model(mech, &mut b)?;
+    let mut mass = vec![Val::Zero; n * n];
+    for j in 0..n {
+        let col = recursion(
+            &mut b,
+            &m,
+            &Run {
+                qd: &zeros,
+                qdd: &unit(j),
+                gravity: false,
+                lowest: j + 1,
+            },
+        )?;
+        for (k, v) in col.into_iter().enumerate() {
+            let i = j + k;
+            mass[i * n + j] = v;
+            mass[j * n + i] = v;
+        }
+    }
+    let mass_matrix = finish(b, mass, (n, n));
+
+    let mut b = builder(max_terms);
+    let m = model(mech, &mut b)?;
+    // h(e_j) for every j, then Γ_ijk for j < k.
+    let mut single: Vec<Vec<Val>> = Vec::with_capacity(n);
+    for j in 0..n {
+        single.push(recursion(
+            &mut b,
+            &m,
+            &Run {
+                qd: &unit(j),
+                qdd: &zeros,
+                gravity: false,
+                lowest: 1,
+            },
+        )?);
+    }
+    // gamma[i][j][k], symmetric in j and k.
+    let mut gamma = vec![vec![vec![Val::Zero; n]; n]; n];
+    for j in 0..n {
+        for i in 0..n {
+            gamma[i][j][j] = single[j][i];
+        }
+        for k in j + 1..n {
+            let mut both = zeros.clone();
+            both[j] = ONE;
+            both[k] = ONE;
+            let h = recursion(
+                &mut b,
+                &m,
+                &Run {
+                    qd: &both,
+                    qdd: &zeros,
+                    gravity: false,
+                    lowest: 1,
+                },
+            )?;
+            let half = Rational::new(1, 2).map_err(AlgebraError::from)?;
+            let minus_half = neg(half)?;
+            for i in 0..n {
+                b.link = i + 1;
+                let v = b.sum(
+                    Quantity::Temp,
+                    None,
+                    &[
+                        (half, h[i], ONE),
+                        (minus_half, single[j][i], ONE),
+                        (minus_half, single[k][i], ONE),
+                    ],
+                )?;
+                gamma[i][j][k] = v;
+                gamma[i][k][j] = v;
+            }
+        }
+    }
+    let mut coriolis = vec![Val::Zero; n * n];
+    for i in 0..n {
+        b.link = i + 1;
+        for j in 0..n {
+            let items: Vec<Item> = (0..n).map(|k| times(gamma[i][j][k], rates[k])).collect();
+            coriolis[i * n + j] = b.sum(Quantity::Output, None, &items)?;
+        }
+    }
+    let coriolis = finish(b, coriolis, (n, n));
+    Ok(Programs {
+        inverse_dynamics,
+        mass_matrix,
+        gravity,
+        coriolis,
+    })
+}

@@ -1,0 +1,456 @@
+//! `codegen --dynamics` (issue 13): the four generated functions compiled and run by their
+//! real consumers (gcc, rustc, python3, octave), returning the library's numbers for τ, M, G
+//! and C at random configurations; and the library's numbers against the 4×4 reference.
+
+mod common;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use common::Rng;
+use dhomega::codegen::{self, Lang};
+use dhomega::derive::rnea::{Programs, programs};
+use dhomega::mechanism::Mechanism;
+use dhomega::numeric::{Point, dynamics as reference, random_dynamics_point};
+
+const MAX_TERMS: usize = 5_000_000;
+
+struct Case {
+    label: String,
+    mech: Mechanism,
+    point: Point,
+    /// The values of the functions' parameters after the arrays, in order.
+    params: Vec<f64>,
+    /// τ, M (row by row), G, C (row by row), from the library's programs.
+    expected: Vec<f64>,
+}
+
+fn eval(mech: &Mechanism, p: &Programs, point: &Point) -> Vec<f64> {
+    let value = |atom| point.atom(mech, atom);
+    let mut out = p.inverse_dynamics.eval(value);
+    out.extend(p.mass_matrix.eval(value));
+    out.extend(p.gravity.eval(value));
+    out.extend(p.coriolis.eval(value));
+    out
+}
+
+fn cases() -> Vec<Case> {
+    let mut mechs: Vec<(String, Mechanism)> = ["puma560", "franka-panda", "stanford-arm"]
+        .iter()
+        .map(|name| {
+            let path = common::root()
+                .join("mechanisms")
+                .join(format!("{name}.toml"));
+            ((*name).to_owned(), common::load_path(&path))
+        })
+        .collect();
+    // The PUMA with every inertial parameter a symbol (m1, xc1, Ixx1, …, g).
+    let puma = std::fs::read_to_string(common::root().join("mechanisms/puma560.toml")).unwrap();
+    let bare: String = puma
+        .lines()
+        .filter(|l| {
+            !["mass", "com", "inertia", "gravity"]
+                .iter()
+                .any(|k| l.starts_with(k))
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    mechs.push(("puma560_symbolic".to_owned(), common::load_str(&bare)));
+    // A parameter spelled like a function or an output of the generated code.
+    mechs.push((
+        "reserved_names".to_owned(),
+        common::load_str(
+            "gravity = [\"G\", \"tau\", 0]\n[[link]]\nalpha = 90\na = \"M\"\nmass = \"coriolis\"\ncom = [\"C\", 0, 0.1]\ninertia = { ixx = 1, iyy = \"qdd\", izz = 2, about = \"com\" }\n[[link]]\njoint = \"prismatic\"\ntheta = 0\nd = \"inverse_dynamics\"\nalpha = -90\nmass = 2\ncom = [\"mass_matrix\", 0, 0]\ninertia = { ixx = 1, iyy = 1, izz = 1, about = \"com\" }\n",
+        ),
+    ));
+    let mut rng = Rng(1313);
+    for k in 0..6 {
+        let text = common::random_dynamic_file(&mut rng, 2 + k % 3);
+        mechs.push((format!("random{k}"), common::load_str(&text)));
+    }
+    mechs
+        .into_iter()
+        .map(|(label, mech)| {
+            let point = random_dynamics_point(&mech, &mut rng);
+            let p = programs(&mech, MAX_TERMS).unwrap();
+            let params = codegen::dynamics_parameters(&mech, MAX_TERMS)
+                .unwrap()
+                .iter()
+                .map(|p| point.symbol(&p.symbol))
+                .collect();
+            let expected = eval(&mech, &p, &point);
+            Case {
+                label,
+                mech,
+                point,
+                params,
+                expected,
+            }
+        })
+        .collect()
+}
+
+fn source(case: &Case, lang: Lang) -> String {
+    codegen::generate_dynamics(&case.mech, lang, MAX_TERMS).unwrap()
+}
+
+fn dir(lang: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!(
+        "dhomega-codegen-dynamics-{lang}-{}",
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(cmd: &mut Command, what: &str) -> String {
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("{what} could not run ({e}); .ci/run installs it"));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{what} failed:\n{stderr}");
+    assert!(stderr.trim().is_empty(), "{what} warned:\n{stderr}");
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn compare(case: &Case, printed: &str) {
+    let values: Vec<f64> = printed
+        .split_whitespace()
+        .map(|v| {
+            v.parse()
+                .unwrap_or_else(|_| panic!("{}: not a number {v:?}", case.label))
+        })
+        .collect();
+    assert_eq!(values.len(), case.expected.len(), "{}", case.label);
+    for (k, (a, b)) in values.iter().zip(&case.expected).enumerate() {
+        assert!(
+            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+            "{}: value {k} is {a}, the library gives {b}",
+            case.label
+        );
+    }
+}
+
+fn list(values: &[f64], open: &str, close: &str) -> String {
+    let items: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
+    format!("{open}{}{close}", items.join(", "))
+}
+
+/// The arguments after the arrays.
+fn params(case: &Case) -> Vec<String> {
+    case.params.iter().map(|v| format!("{v:?}")).collect()
+}
+
+fn with(arrays: &[String], params: &[String], out: Option<&str>) -> String {
+    let mut args: Vec<String> = arrays.to_vec();
+    args.extend(params.iter().cloned());
+    args.extend(out.map(str::to_owned));
+    args.join(", ")
+}
+
+/// The library's τ, M, G and C at the point agree with the 4×4 reference (M, G, τ, and C q̇,
+/// which is all the reference gives of C), so the numbers the code is held to are right.
+#[test]
+fn the_programs_numbers_agree_with_the_4x4_reference() {
+    for case in cases() {
+        let n = case.mech.len();
+        let r = reference::inverse_dynamics(&case.mech, &case.point);
+        let e = &case.expected;
+        let (tau, m, g, c) = (
+            &e[..n],
+            &e[n..n + n * n],
+            &e[n + n * n..2 * n + n * n],
+            &e[2 * n + n * n..],
+        );
+        let scale = 1.0
+            + r.mass
+                .iter()
+                .flatten()
+                .chain(&r.gravity)
+                .fold(0.0f64, |m, x| m.max(x.abs()));
+        let close = |a: f64, b: f64, what: &str| {
+            assert!(
+                (a - b).abs() <= 1e-6 * scale,
+                "{}: {what}: {a} vs the reference's {b}",
+                case.label
+            );
+        };
+        for i in 0..n {
+            close(tau[i], r.torque[i], "τ");
+            close(g[i], r.gravity[i], "G");
+            let cq: f64 = (0..n).map(|j| c[i * n + j] * case.point.rates[j]).sum();
+            close(cq, r.coriolis[i], "C q̇");
+            for j in 0..n {
+                close(m[i * n + j], r.mass[i][j], "M");
+            }
+        }
+    }
+}
+
+#[test]
+fn generated_dynamics_in_c_compile_without_warnings_and_return_the_librarys_numbers() {
+    if !common::consumer(
+        "gcc",
+        "gcc and libc6-dev",
+        "generated_dynamics_in_c_compile_without_warnings_and_return_the_librarys_numbers",
+    ) {
+        return;
+    }
+    let d = dir("c");
+    for case in cases() {
+        let n = case.mech.len();
+        let p = params(&case);
+        let q = ["q".to_owned()];
+        let qd = ["q".to_owned(), "qd".to_owned()];
+        let all = ["q".to_owned(), "qd".to_owned(), "qdd".to_owned()];
+        let main = format!(
+            "{}\n#include <stdio.h>\nint main(void)\n{{\n    const double q[] = {};\n    const double qd[] = {};\n    const double qdd[] = {};\n    double tau[{n}], M[{nn}], G[{n}], C[{nn}];\n    inverse_dynamics({});\n    mass_matrix({});\n    gravity({});\n    coriolis({});\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", tau[i]);\n    for (int i = 0; i < {nn}; i++) printf(\"%.17g\\n\", M[i]);\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", G[i]);\n    for (int i = 0; i < {nn}; i++) printf(\"%.17g\\n\", C[i]);\n    return 0;\n}}\n",
+            source(&case, Lang::C),
+            list(&case.point.q, "{", "}"),
+            list(&case.point.rates, "{", "}"),
+            list(&case.point.accels, "{", "}"),
+            with(&all, &p, Some("tau")),
+            with(&q, &p, Some("M")),
+            with(&q, &p, Some("G")),
+            with(&qd, &p, Some("C")),
+            nn = n * n,
+        );
+        let src = d.join(format!("{}.c", case.label));
+        let bin = d.join(&case.label);
+        std::fs::write(&src, main).unwrap();
+        run(
+            Command::new("gcc")
+                .args([
+                    "-std=c99",
+                    "-Wall",
+                    "-Wextra",
+                    "-Werror",
+                    "-pedantic",
+                    "-O1",
+                    "-o",
+                ])
+                .arg(&bin)
+                .arg(&src)
+                .arg("-lm"),
+            &format!("gcc on {}", case.label),
+        );
+        compare(&case, &run(&mut Command::new(&bin), &case.label));
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn generated_dynamics_in_python_run_under_w_error_and_return_the_librarys_numbers() {
+    if !common::consumer(
+        "python3",
+        "python3",
+        "generated_dynamics_in_python_run_under_w_error_and_return_the_librarys_numbers",
+    ) {
+        return;
+    }
+    let d = dir("python");
+    for case in cases() {
+        let module = format!("dyn_{}", case.label.replace('-', "_"));
+        std::fs::write(d.join(format!("{module}.py")), source(&case, Lang::Python)).unwrap();
+        let p = params(&case);
+        let q = [list(&case.point.q, "[", "]")];
+        let qd = [q[0].clone(), list(&case.point.rates, "[", "]")];
+        let all = [
+            qd[0].clone(),
+            qd[1].clone(),
+            list(&case.point.accels, "[", "]"),
+        ];
+        let script = format!(
+            "import {module} as m\ndef flat(x):\n    for v in x:\n        if isinstance(v, list):\n            yield from v\n        else:\n            yield v\nfor part in (m.inverse_dynamics({}), m.mass_matrix({}), m.gravity({}), m.coriolis({})):\n    for x in flat(part):\n        print(repr(x))\n",
+            with(&all, &p, None),
+            with(&q, &p, None),
+            with(&q, &p, None),
+            with(&qd, &p, None),
+        );
+        let out = run(
+            Command::new("python3")
+                .current_dir(&d)
+                .args(["-W", "error", "-c", &script]),
+            &format!("python3 on {}", case.label),
+        );
+        compare(&case, &out);
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn generated_dynamics_in_rust_compile_with_deny_warnings_and_return_the_librarys_numbers() {
+    let d = dir("rust");
+    let cases = cases();
+    let mut main = String::from("#![deny(warnings)]\n");
+    let mut body = String::new();
+    for (k, case) in cases.iter().enumerate() {
+        let file = d.join(format!("m{k}.rs"));
+        std::fs::write(&file, source(case, Lang::Rust)).unwrap();
+        main += &format!(
+            "mod m{k} {{ include!({:?}); }}\n",
+            file.display().to_string()
+        );
+        let p = params(case);
+        let q = [list(&case.point.q, "&[", "]")];
+        let qd = [q[0].clone(), list(&case.point.rates, "&[", "]")];
+        let all = [
+            qd[0].clone(),
+            qd[1].clone(),
+            list(&case.point.accels, "&[", "]"),
+        ];
+        body += &format!(
+            "    println!(\"case {k}\");\n    for x in m{k}::inverse_dynamics({}) {{ println!(\"{{x:?}}\"); }}\n    for x in m{k}::mass_matrix({}).iter().flatten() {{ println!(\"{{x:?}}\"); }}\n    for x in m{k}::gravity({}) {{ println!(\"{{x:?}}\"); }}\n    for x in m{k}::coriolis({}).iter().flatten() {{ println!(\"{{x:?}}\"); }}\n",
+            with(&all, &p, None),
+            with(&q, &p, None),
+            with(&q, &p, None),
+            with(&qd, &p, None),
+        );
+    }
+    main += &format!("fn main() {{\n{body}}}\n");
+    let src = d.join("main.rs");
+    std::fs::write(&src, main).unwrap();
+    let bin = d.join("main");
+    run(
+        Command::new("rustc")
+            .args(["--edition", "2021", "-D", "warnings", "-o"])
+            .arg(&bin)
+            .arg(&src),
+        "rustc",
+    );
+    let printed = run(&mut Command::new(&bin), "the rust harness");
+    let blocks: Vec<&str> = printed.split("case ").filter(|b| !b.is_empty()).collect();
+    assert_eq!(blocks.len(), cases.len());
+    for (case, block) in cases.iter().zip(blocks) {
+        compare(case, block.split_once('\n').unwrap().1);
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn generated_dynamics_in_matlab_run_in_octave_and_return_the_librarys_numbers() {
+    if !common::consumer(
+        "octave",
+        "octave",
+        "generated_dynamics_in_matlab_run_in_octave_and_return_the_librarys_numbers",
+    ) {
+        return;
+    }
+    let d = dir("octave");
+    let cases = cases();
+    let mut script = String::new();
+    for case in &cases {
+        let class = format!("dyn_{}", case.label.replace('-', "_"));
+        let code = source(case, Lang::Matlab).replacen(
+            "classdef dynamics",
+            &format!("classdef {class}"),
+            1,
+        );
+        std::fs::write(d.join(format!("{class}.m")), code).unwrap();
+        let p = params(case);
+        let q = [list(&case.point.q, "[", "]")];
+        let qd = [q[0].clone(), list(&case.point.rates, "[", "]")];
+        let all = [
+            qd[0].clone(),
+            qd[1].clone(),
+            list(&case.point.accels, "[", "]"),
+        ];
+        // Matrices print row by row, as the other targets store them.
+        script += &format!(
+            "disp('case'); t = {class}.inverse_dynamics({}); M = {class}.mass_matrix({}); G = {class}.gravity({}); C = {class}.coriolis({}); printf('%.17g\\n', t(:), M'(:), G(:), C'(:));\n",
+            with(&all, &p, None),
+            with(&q, &p, None),
+            with(&q, &p, None),
+            with(&qd, &p, None),
+        );
+    }
+    std::fs::write(d.join("run_all.m"), script).unwrap();
+    let printed = run(
+        Command::new("octave").current_dir(&d).args([
+            "--no-gui",
+            "--no-window-system",
+            "--quiet",
+            "--norc",
+            "--no-history",
+            "run_all.m",
+        ]),
+        "octave",
+    );
+    let blocks: Vec<&str> = printed
+        .split("case")
+        .filter(|b| !b.trim().is_empty())
+        .collect();
+    assert_eq!(blocks.len(), cases.len(), "{printed}");
+    for (case, block) in cases.iter().zip(blocks) {
+        compare(case, block);
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// The header says what each function returns, what it costs, and which parameters it takes.
+#[test]
+fn the_dynamics_header_names_every_function_its_cost_and_the_parameters() {
+    let path = common::root().join("mechanisms/puma560.toml");
+    let mech = common::load_path(&path);
+    let code = codegen::generate_dynamics(&mech, Lang::C, MAX_TERMS).unwrap();
+    let p = programs(&mech, MAX_TERMS).unwrap();
+    let cost = p.inverse_dynamics.cost(mech.len());
+    assert!(
+        code.contains(&format!(
+            "inverse_dynamics: tau = M(q) qdd + C(q, qd) qd + G(q), the generalized forces; {} multiplications, {} additions.",
+            cost.mul, cost.add
+        )),
+        "{code}"
+    );
+    for f in [
+        "void inverse_dynamics(",
+        "void mass_matrix(",
+        "void gravity(",
+        "void coriolis(",
+    ] {
+        assert!(code.contains(f), "{f} missing");
+    }
+    let symbolic = common::load_str("[[link]]\nalpha = 90\n[[link]]\nalpha = 0\na = 1\n");
+    let code = codegen::generate_dynamics(&symbolic, Lang::Python, MAX_TERMS).unwrap();
+    assert!(
+        code.contains("# Parameters after the arrays, in every function: "),
+        "{code}"
+    );
+    assert!(
+        code.contains("def gravity(q, ") && code.contains(", g"),
+        "{code}"
+    );
+}
+
+/// A symbol spelled like a function, an argument or an output of the generated code is a
+/// parameter under another identifier, and every one of them reaches the code.
+#[test]
+fn symbols_named_like_the_generated_functions_become_distinct_parameters() {
+    let case = cases()
+        .into_iter()
+        .find(|c| c.label == "reserved_names")
+        .unwrap();
+    let params = codegen::dynamics_parameters(&case.mech, MAX_TERMS).unwrap();
+    let mut symbols: Vec<&str> = params.iter().map(|p| p.symbol.as_str()).collect();
+    symbols.sort_unstable();
+    assert_eq!(
+        symbols,
+        [
+            "C",
+            "G",
+            "M",
+            "coriolis",
+            "inverse_dynamics",
+            "mass_matrix",
+            "qdd",
+            "tau"
+        ]
+    );
+    for p in &params {
+        assert_ne!(p.ident, p.symbol, "{} kept a reserved name", p.symbol);
+    }
+    let mut idents: Vec<&str> = params.iter().map(|p| p.ident.as_str()).collect();
+    idents.sort_unstable();
+    idents.dedup();
+    assert_eq!(idents.len(), params.len());
+}
