@@ -274,7 +274,7 @@ mod tests {
         v.joints[1].numeric_error = 1e-3;
         assert!(!v.passed());
         let text = render_dynamics(&mech, &v);
-        assert!(text.contains("joint 2: τ Lagrange = Newton–Euler; Ṁ − 2C skew; numeric MISMATCH (max error 1.0e-3)"), "{text}");
+        assert!(text.contains("joint 2: τ Lagrange = Newton–Euler; nested = Lagrange; Ṁ − 2C skew; numeric MISMATCH (max error 1.0e-3)"), "{text}");
         assert!(
             text.ends_with("verdict: FAILED, first disagreement at joint 2\n"),
             "{text}"
@@ -284,6 +284,18 @@ mod tests {
         assert!(
             render_dynamics(&mech, &v)
                 .contains("joint 1: τ MISMATCH between Lagrange and Newton–Euler")
+        );
+        v.joints[0].newton_euler = true;
+        v.joints[0].nested = false;
+        assert!(!v.passed());
+        let text = render_dynamics(&mech, &v);
+        assert!(
+            text.contains("joint 1: τ Lagrange = Newton–Euler; nested MISMATCH;"),
+            "{text}"
+        );
+        assert!(
+            text.ends_with("verdict: FAILED, first disagreement at joint 1\n"),
+            "{text}"
         );
     }
 
@@ -310,8 +322,18 @@ pub struct JointCheck {
     pub newton_euler: bool,
     /// Row j of Ṁ − 2C is minus column j (the skew symmetry, in normal form).
     pub skew: bool,
+    /// τ_j, G_j and rows j of M and C of the nested Newton–Euler programs (the code
+    /// `codegen --dynamics` writes) expand to Lagrange's.
+    pub nested: bool,
     /// The largest relative error of M_jk, (C q̇)_j, G_j and τ_j against the 4×4 reference.
     pub numeric_error: f64,
+}
+
+impl JointCheck {
+    /// Every check of this joint passed.
+    pub fn agrees(&self, tolerance: f64) -> bool {
+        self.newton_euler && self.skew && self.nested && self.numeric_error <= tolerance
+    }
 }
 
 /// The whole check of a mechanism's equations of motion.
@@ -327,10 +349,7 @@ impl DynamicsVerification {
     pub fn passed(&self) -> bool {
         self.options.samples > 0
             && self.energy
-            && self
-                .joints
-                .iter()
-                .all(|j| j.newton_euler && j.skew && j.numeric_error <= self.options.tolerance)
+            && self.joints.iter().all(|j| j.agrees(self.options.tolerance))
     }
 }
 
@@ -370,8 +389,22 @@ pub fn verify_dynamics(
             *entry = mdot.sub(&d.coriolis[j][k].scale(two)?)?;
         }
     }
+    let programs = derive::rnea::programs(mech, options.max_terms)?;
+    let tau = programs.inverse_dynamics.expand()?;
+    let gravity = programs.gravity.expand()?;
+    let mass = programs.mass_matrix.expand()?;
+    let coriolis = programs.coriolis.expand()?;
     let mut joints: Vec<JointCheck> = (0..n)
         .map(|j| -> Result<JointCheck, DeriveError> {
+            // Lagrange's entries are in normal form already.
+            let same =
+                |p: &Poly, q: &Poly| -> Result<bool, DeriveError> { Ok(p.normal_form()? == *q) };
+            let mut nested = same(&tau[j], &d.torque[j])? && same(&gravity[j], &d.gravity[j])?;
+            for k in 0..n {
+                nested = nested
+                    && same(&mass[j * n + k], &d.mass[j][k])?
+                    && same(&coriolis[j * n + k], &d.coriolis[j][k])?;
+            }
             let skew = (0..n).try_fold(true, |ok, k| -> Result<bool, DeriveError> {
                 Ok(ok && skew_n[j][k].add(&skew_n[k][j])?.normal_form()?.is_zero())
             })?;
@@ -379,6 +412,7 @@ pub fn verify_dynamics(
                 joint: j + 1,
                 newton_euler: d.torque[j].trig_eq(&ne[j])?,
                 skew,
+                nested,
                 numeric_error: 0.0,
             })
         })
@@ -428,7 +462,7 @@ pub fn render_dynamics(mech: &Mechanism, v: &DynamicsVerification) -> String {
         mech.convention().name(),
         mech.len()
     );
-    out += "symbolic: τ by Lagrange's equations against the Newton–Euler recursion, Ṁ − 2C skew-symmetric, T = ½ q̇ᵀ M q̇ against ½ Σ (m v̄ᵀ v̄ + ωᵀ I ω), in normal form\n";
+    out += "symbolic: τ by Lagrange's equations against the Newton–Euler recursion, τ, M, C, G against the nested programs that codegen --dynamics writes, Ṁ − 2C skew-symmetric, T = ½ q̇ᵀ M q̇ against ½ Σ (m v̄ᵀ v̄ + ωᵀ I ω), in normal form\n";
     out += &format!(
         "numeric:  {} random configurations (seed {}) against M, C q̇, G and τ from the full 4×4 transforms, tolerance {:e}\n\n",
         o.samples, o.seed, o.tolerance
@@ -443,13 +477,14 @@ pub fn render_dynamics(mech: &Mechanism, v: &DynamicsVerification) -> String {
     );
     for j in &v.joints {
         out += &format!(
-            "joint {}: τ {}; Ṁ − 2C {}; numeric {} (max error {:.1e})\n",
+            "joint {}: τ {}; nested {}; Ṁ − 2C {}; numeric {} (max error {:.1e})\n",
             j.joint,
             if j.newton_euler {
                 "Lagrange = Newton–Euler"
             } else {
                 "MISMATCH between Lagrange and Newton–Euler"
             },
+            if j.nested { "= Lagrange" } else { "MISMATCH" },
             if j.skew { "skew" } else { "NOT skew" },
             if j.numeric_error <= o.tolerance {
                 "ok"
@@ -460,12 +495,7 @@ pub fn render_dynamics(mech: &Mechanism, v: &DynamicsVerification) -> String {
         );
     }
     out += "\n";
-    match (
-        v.passed(),
-        v.joints
-            .iter()
-            .find(|j| !(j.newton_euler && j.skew && j.numeric_error <= o.tolerance)),
-    ) {
+    match (v.passed(), v.joints.iter().find(|j| !j.agrees(o.tolerance))) {
         (true, _) => {
             out += &format!(
                 "verdict: ok, all {} joints agree symbolically and numerically\n",

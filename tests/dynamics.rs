@@ -406,7 +406,7 @@ fn verify_dynamics_passes_on_the_puma_560_and_says_what_it_checked() {
     for j in 1..=6 {
         assert!(
             text.contains(&format!(
-                "joint {j}: τ Lagrange = Newton–Euler; Ṁ − 2C skew; numeric ok"
+                "joint {j}: τ Lagrange = Newton–Euler; nested = Lagrange; Ṁ − 2C skew; numeric ok"
             )),
             "{text}"
         );

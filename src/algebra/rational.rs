@@ -28,11 +28,45 @@ pub struct Rational {
     den: i128,
 }
 
-fn gcd(mut a: u128, mut b: u128) -> u128 {
-    while b != 0 {
-        (a, b) = (b, a % b);
+/// The greatest common divisor, by Stein's binary algorithm (shifts and subtractions: a
+/// 128-bit remainder is a slow library call), on 64 bits whenever both fit.
+fn gcd(a: u128, b: u128) -> u128 {
+    if a == 0 {
+        return b;
     }
-    a
+    if b == 0 {
+        return a;
+    }
+    if let (Ok(a), Ok(b)) = (u64::try_from(a), u64::try_from(b)) {
+        return u128::from(gcd64(a, b));
+    }
+    let shift = (a | b).trailing_zeros();
+    let (mut a, mut b) = (a >> a.trailing_zeros(), b);
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+fn gcd64(a: u64, b: u64) -> u64 {
+    let shift = (a | b).trailing_zeros();
+    let (mut a, mut b) = (a >> a.trailing_zeros(), b);
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
 }
 
 impl Rational {
@@ -148,6 +182,22 @@ impl Rational {
         if self.den == 1 && other.den == 1 {
             return Self::reduce(self.num.checked_mul(other.num).ok_or(Overflow)?, 1);
         }
+        if let (Ok(a), Ok(b), Ok(c), Ok(d)) = (
+            i64::try_from(self.num),
+            i64::try_from(self.den),
+            i64::try_from(other.num),
+            i64::try_from(other.den),
+        ) {
+            // The same on 64-bit words: the common case, without 128-bit divisions.
+            if a == 0 || c == 0 {
+                return Ok(Rational::ZERO);
+            }
+            let g1 = gcd64(a.unsigned_abs(), d as u64) as i64;
+            let g2 = gcd64(c.unsigned_abs(), b as u64) as i64;
+            let num = i128::from(a / g1) * i128::from(c / g2);
+            let den = i128::from(b / g2) * i128::from(d / g1);
+            return Ok(Rational { num, den });
+        }
         // Cross-cancel first, so that the products stay as small as the result.
         let g1 = gcd(self.num.unsigned_abs(), other.den as u128).max(1) as i128;
         let g2 = gcd(other.num.unsigned_abs(), self.den as u128).max(1) as i128;
@@ -157,7 +207,15 @@ impl Rational {
         let den = (self.den / g2)
             .checked_mul(other.den / g1)
             .ok_or(Overflow)?;
-        Self::reduce(num, den)
+        // Both factors were in lowest terms and the cross factors are cancelled, so the
+        // product is too; only i128::MIN stays refused, and zero is 0/1.
+        if num == 0 {
+            return Ok(Rational::ZERO);
+        }
+        if num == i128::MIN {
+            return Err(Overflow);
+        }
+        Ok(Rational { num, den })
     }
 
     pub fn checked_div(self, other: Rational) -> Result<Rational, Overflow> {
@@ -223,6 +281,45 @@ impl fmt::Debug for Rational {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn binary_gcd_agrees_with_euclid_and_products_stay_in_lowest_terms() {
+        fn euclid(mut a: u128, mut b: u128) -> u128 {
+            while b != 0 {
+                (a, b) = (b, a % b);
+            }
+            a
+        }
+        let mut x: u128 = 0x9e37_79b9_7f4a_7c15_f39c_c060_5ced_c834;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        for k in 0..2000u32 {
+            // Mixed sizes: both 64-bit, one or both wider, shared powers of two, zeros.
+            let (a, b) = (next() >> (k % 100), next() >> ((k * 7) % 120));
+            let (a, b) = if k % 11 == 0 {
+                (a << 5, b << 9)
+            } else {
+                (a, b)
+            };
+            let (a, b) = if k % 97 == 0 { (0, b) } else { (a, b) };
+            assert_eq!(gcd(a, b), euclid(a, b), "{a} {b}");
+        }
+        for (a, b, c, d) in [(0, 3, 5, 7), (4, 9, 3, 8), (-6, 35, 14, 9), (7, 1, 0, 1)] {
+            let p = Rational::new(a, b)
+                .unwrap()
+                .checked_mul(Rational::new(c, d).unwrap())
+                .unwrap();
+            let q =
+                Rational::from_i128(i128::from(a) * i128::from(c), i128::from(b) * i128::from(d))
+                    .unwrap();
+            assert_eq!(p, q);
+            assert_eq!((p.numer(), p.denom()), (q.numer(), q.denom()));
+        }
+    }
+
     use super::*;
 
     fn r(n: i64, d: i64) -> Rational {

@@ -14,7 +14,7 @@ pub struct EvalOptions {
     pub theta: String,
     pub rate: String,
     pub set: Vec<String>,
-    /// `--dynamics --accel LIST`: τ, G and M at the point, from the closed form.
+    /// `--dynamics --accel LIST`: τ, G, C q̇ and M at the point, from the nested programs.
     pub accel: Option<String>,
 }
 
@@ -223,34 +223,31 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
     Ok(out)
 }
 
-/// τ, G and M at `point`, from the closed form of Lagrange's equations.
+/// τ, G, C q̇ and M at `point`, from the nested Newton–Euler programs (no closed form is
+/// formed, so a long chain takes time linear in its links for τ, G and C q̇).
 fn eval_dynamics(mech: &Mechanism, point: &crate::numeric::Point) -> Result<String, Error> {
-    let d = derive::dynamics::lagrange(mech, derive::DEFAULT_MAX_TERMS).map_err(super::budget(
-        "eval --dynamics evaluates the closed form: check a shorter chain",
-    ))?;
-    let value = |p: &crate::algebra::Poly| p.eval(|atom| point.atom(mech, atom));
+    use derive::rnea::{Function, program};
     let n = mech.len();
-    let mut out = String::new();
-    let list = |xs: Vec<f64>| -> Result<String, Error> {
+    let run = |f: Function| -> Result<Vec<f64>, Error> {
+        let p = program(mech, f, derive::DEFAULT_MAX_TERMS)
+            .map_err(super::budget("check a shorter chain"))?;
+        Ok(p.eval(|atom| point.atom(mech, atom)))
+    };
+    let list = |xs: &[f64]| -> Result<String, Error> {
         if let Some(k) = xs.iter().position(|x| !x.is_finite()) {
-            return Err(Error::Eval(EvalError::Overflow { link: k + 1 }));
+            return Err(Error::Eval(EvalError::Overflow { link: k % n + 1 }));
         }
         Ok(xs.iter().map(|x| number(*x)).collect::<Vec<_>>().join(", "))
     };
-    out += &format!("τ = [{}]\n", list(d.torque.iter().map(value).collect())?);
-    out += &format!("G = [{}]\n", list(d.gravity.iter().map(value).collect())?);
-    let cq: Vec<f64> = (0..n)
-        .map(|k| {
-            (0..n)
-                .map(|j| value(&d.coriolis[k][j]) * point.rates[j])
-                .sum()
-        })
-        .collect();
-    out += &format!("C q̇ = [{}]\n", list(cq)?);
-    for (j, row) in d.mass.iter().enumerate() {
+    let mut out = String::new();
+    out += &format!("τ = [{}]\n", list(&run(Function::InverseDynamics)?)?);
+    out += &format!("G = [{}]\n", list(&run(Function::Gravity)?)?);
+    out += &format!("C q̇ = [{}]\n", list(&run(Function::VelocityTerms)?)?);
+    let mass = run(Function::MassMatrix)?;
+    for (j, row) in mass.chunks(n).enumerate() {
         let label = if j == 0 { "M = [" } else { "     " };
         let end = if j + 1 == n { "]" } else { ";" };
-        out += &format!("{label}{}{end}\n", list(row.iter().map(value).collect())?);
+        out += &format!("{label}{}{end}\n", list(row)?);
     }
     Ok(out)
 }

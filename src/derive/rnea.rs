@@ -175,23 +175,47 @@ impl Program {
 
     /// Every returned value expanded into a polynomial, for proving the program right.
     pub fn expand(&self) -> Result<Vec<Poly>, AlgebraError> {
+        use std::borrow::Cow;
         let mut values: Vec<Poly> = Vec::with_capacity(self.lines.len());
-        fn read(r: Read, values: &[Poly]) -> Result<Poly, AlgebraError> {
+        fn read(r: Read, values: &[Poly]) -> Result<Cow<'_, Poly>, AlgebraError> {
             match r {
-                Read::Atom(a) => Poly::atom(a),
-                Read::Line(k) => Ok(values[k].clone()),
+                Read::Atom(a) => Ok(Cow::Owned(Poly::atom(a)?)),
+                Read::Line(k) => Ok(Cow::Borrowed(&values[k])),
             }
         }
+        let one = Poly::one();
         for line in &self.lines {
-            let mut acc = Poly::constant(line.constant);
+            let mut factors: Vec<(Cow<'_, Poly>, Cow<'_, Poly>)> =
+                Vec::with_capacity(line.sum.len() + 1);
             for p in &line.sum {
-                let mut term = read(p.a, &values)?;
-                if let Some(b) = p.b {
-                    term = term.mul(&read(b, &values)?)?;
-                }
-                acc = acc.add(&term.scale(p.coef)?)?;
+                let x = read(p.a, &values)?;
+                let y = match p.b {
+                    Some(b) => read(b, &values)?,
+                    None => Cow::Borrowed(&one),
+                };
+                // The coefficient scales the smaller factor.
+                let (x, y) = if x.len() <= y.len() { (x, y) } else { (y, x) };
+                let x = if p.coef == Rational::ONE {
+                    x
+                } else {
+                    Cow::Owned(x.scale(p.coef)?)
+                };
+                factors.push((x, y));
             }
-            values.push(acc);
+            let constant = Poly::constant(line.constant);
+            if !line.constant.is_zero() {
+                factors.push((Cow::Borrowed(&constant), Cow::Borrowed(&one)));
+            }
+            let pairs: Vec<(&Poly, &Poly)> = factors
+                .iter()
+                .map(|(x, y)| (x.as_ref(), y.as_ref()))
+                .collect();
+            let acc = Poly::sum_of_products(&pairs)?;
+            drop(pairs);
+            drop(factors);
+            // sin² + cos² = 1 applied line by line keeps every expansion as small as the
+            // function it is (the closed forms it is compared with are in normal form).
+            values.push(acc.normal_form()?);
         }
         self.outputs
             .iter()
@@ -1094,8 +1118,23 @@ fn builder(max_terms: usize) -> Builder {
     }
 }
 
-/// The four programs of `mech`, within `max_terms` products in all for each.
-pub fn programs(mech: &Mechanism, max_terms: usize) -> Result<Programs, DeriveError> {
+/// Which program to build.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Function {
+    /// τ(q, q̇, q̈).
+    InverseDynamics,
+    /// M(q), row-major.
+    MassMatrix,
+    /// G(q).
+    Gravity,
+    /// C(q, q̇), row-major: n (n + 1) / 2 runs of the recursion.
+    Coriolis,
+    /// C(q, q̇) q̇, one run: what a simulation needs without the matrix.
+    VelocityTerms,
+}
+
+/// One program of `mech`, within `max_terms` products in all.
+pub fn program(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, DeriveError> {
     let n = mech.len();
     let rates: Vec<Val> = (1..=n).map(|j| atom(Atom::Rate(j as u32))).collect();
     let accels: Vec<Val> = (1..=n).map(|j| atom(Atom::Accel(j as u32))).collect();
@@ -1105,124 +1144,100 @@ pub fn programs(mech: &Mechanism, max_terms: usize) -> Result<Programs, DeriveEr
             .map(|k| if k == j { ONE } else { Val::Zero })
             .collect()
     };
-
     let mut b = builder(max_terms);
     let m = model(mech, &mut b)?;
-    let tau = recursion(
-        &mut b,
-        &m,
-        &Run {
-            qd: &rates,
-            qdd: &accels,
-            gravity: true,
-            lowest: 1,
-        },
-    )?;
-    let inverse_dynamics = finish(b, tau, (n, 1));
-
-    let mut b = builder(max_terms);
-    let m = model(mech, &mut b)?;
-    let g = recursion(
-        &mut b,
-        &m,
-        &Run {
-            qd: &zeros,
-            qdd: &zeros,
-            gravity: true,
-            lowest: 1,
-        },
-    )?;
-    let gravity = finish(b, g, (n, 1));
-
-    let mut b = builder(max_terms);
-    let m = model(mech, &mut b)?;
-    let mut mass = vec![Val::Zero; n * n];
-    for j in 0..n {
-        let col = recursion(
-            &mut b,
+    let run = |qd: &[Val], qdd: &[Val], gravity: bool, lowest: usize, b: &mut Builder| {
+        recursion(
+            b,
             &m,
             &Run {
-                qd: &zeros,
-                qdd: &unit(j),
-                gravity: false,
-                lowest: j + 1,
+                qd,
+                qdd,
+                gravity,
+                lowest,
             },
-        )?;
-        for (k, v) in col.into_iter().enumerate() {
-            let i = j + k;
-            mass[i * n + j] = v;
-            mass[j * n + i] = v;
+        )
+    };
+    match f {
+        Function::InverseDynamics => {
+            let tau = run(&rates, &accels, true, 1, &mut b)?;
+            Ok(finish(b, tau, (n, 1)))
         }
-    }
-    let mass_matrix = finish(b, mass, (n, n));
-
-    let mut b = builder(max_terms);
-    let m = model(mech, &mut b)?;
-    // h(e_j) for every j, then Γ_ijk for j < k.
-    let mut single: Vec<Vec<Val>> = Vec::with_capacity(n);
-    for j in 0..n {
-        single.push(recursion(
-            &mut b,
-            &m,
-            &Run {
-                qd: &unit(j),
-                qdd: &zeros,
-                gravity: false,
-                lowest: 1,
-            },
-        )?);
-    }
-    // gamma[i][j][k], symmetric in j and k.
-    let mut gamma = vec![vec![vec![Val::Zero; n]; n]; n];
-    for j in 0..n {
-        for i in 0..n {
-            gamma[i][j][j] = single[j][i];
+        Function::Gravity => {
+            let g = run(&zeros, &zeros, true, 1, &mut b)?;
+            Ok(finish(b, g, (n, 1)))
         }
-        for k in j + 1..n {
-            let mut both = zeros.clone();
-            both[j] = ONE;
-            both[k] = ONE;
-            let h = recursion(
-                &mut b,
-                &m,
-                &Run {
-                    qd: &both,
-                    qdd: &zeros,
-                    gravity: false,
-                    lowest: 1,
-                },
-            )?;
+        Function::VelocityTerms => {
+            let h = run(&rates, &zeros, false, 1, &mut b)?;
+            Ok(finish(b, h, (n, 1)))
+        }
+        Function::MassMatrix => {
+            let mut mass = vec![Val::Zero; n * n];
+            for j in 0..n {
+                let col = run(&zeros, &unit(j), false, j + 1, &mut b)?;
+                for (k, v) in col.into_iter().enumerate() {
+                    let i = j + k;
+                    mass[i * n + j] = v;
+                    mass[j * n + i] = v;
+                }
+            }
+            Ok(finish(b, mass, (n, n)))
+        }
+        Function::Coriolis => {
+            // h(e_j) for every j, then Γ_ijk for j < k.
+            let mut single: Vec<Vec<Val>> = Vec::with_capacity(n);
+            for j in 0..n {
+                single.push(run(&unit(j), &zeros, false, 1, &mut b)?);
+            }
             let half = Rational::new(1, 2).map_err(AlgebraError::from)?;
             let minus_half = neg(half)?;
+            // gamma[i][j][k], symmetric in j and k.
+            let mut gamma = vec![vec![vec![Val::Zero; n]; n]; n];
+            for j in 0..n {
+                for i in 0..n {
+                    gamma[i][j][j] = single[j][i];
+                }
+                for k in j + 1..n {
+                    let mut both = zeros.clone();
+                    both[j] = ONE;
+                    both[k] = ONE;
+                    let h = run(&both, &zeros, false, 1, &mut b)?;
+                    for i in 0..n {
+                        b.link = i + 1;
+                        let v = b.sum(
+                            Quantity::Temp,
+                            None,
+                            &[
+                                (half, h[i], ONE),
+                                (minus_half, single[j][i], ONE),
+                                (minus_half, single[k][i], ONE),
+                            ],
+                        )?;
+                        gamma[i][j][k] = v;
+                        gamma[i][k][j] = v;
+                    }
+                }
+            }
+            let mut coriolis = vec![Val::Zero; n * n];
             for i in 0..n {
                 b.link = i + 1;
-                let v = b.sum(
-                    Quantity::Temp,
-                    None,
-                    &[
-                        (half, h[i], ONE),
-                        (minus_half, single[j][i], ONE),
-                        (minus_half, single[k][i], ONE),
-                    ],
-                )?;
-                gamma[i][j][k] = v;
-                gamma[i][k][j] = v;
+                for j in 0..n {
+                    let items: Vec<Item> =
+                        (0..n).map(|k| times(gamma[i][j][k], rates[k])).collect();
+                    coriolis[i * n + j] = b.sum(Quantity::Output, None, &items)?;
+                }
             }
+            Ok(finish(b, coriolis, (n, n)))
         }
     }
-    let mut coriolis = vec![Val::Zero; n * n];
-    for i in 0..n {
-        b.link = i + 1;
-        for j in 0..n {
-            let items: Vec<Item> = (0..n).map(|k| times(gamma[i][j][k], rates[k])).collect();
-            coriolis[i * n + j] = b.sum(Quantity::Output, None, &items)?;
-        }
-    }
-    let coriolis = finish(b, coriolis, (n, n));
+}
+
+/// The four programs `codegen --dynamics` writes, within `max_terms` products each.
+pub fn programs(mech: &Mechanism, max_terms: usize) -> Result<Programs, DeriveError> {
     Ok(Programs {
-        inverse_dynamics,
-        mass_matrix,
-        gravity,
-        coriolis,
+        inverse_dynamics: program(mech, Function::InverseDynamics, max_terms)?,
+        mass_matrix: program(mech, Function::MassMatrix, max_terms)?,
+        gravity: program(mech, Function::Gravity, max_terms)?,
+        coriolis: program(mech, Function::Coriolis, max_terms)?,
     })
 }
