@@ -906,3 +906,79 @@ fn the_nested_ascii_header_of_a_modified_table_is_ascii_throughout() {
         "Franka Emika Panda: omega_i = omega_ii of link i in its own frame, nested form (modified DH, 7 links, by omega_i^T = omega_(i-1)^T R_i + [0 0 dtheta_i]; 22 multiplications, 15 additions)"
     );
 }
+
+#[test]
+fn codegen_and_ops_dynamics_run_on_a_shipped_arm_and_refuse_what_makes_no_sense() {
+    let out = dhomega(&["codegen", "puma560", "--dynamics", "--lang", "python"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(text(&out.stderr), "");
+    let code = text(&out.stdout);
+    for f in [
+        "def inverse_dynamics(q, qd, qdd):",
+        "def mass_matrix(q):",
+        "def gravity(q):",
+        "def coriolis(q, qd):",
+    ] {
+        assert!(code.contains(f), "{f} missing:\n{code}");
+    }
+    assert_eq!(
+        dhomega(&["codegen", "puma560", "--dynamics", "--lang", "python"]).stdout,
+        out.stdout,
+        "not deterministic"
+    );
+    let out = dhomega(&["ops", "puma560", "--dynamics"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(text(&out.stderr), "");
+    let golden =
+        std::fs::read_to_string(common::root().join("tests/golden/puma560.ops-dynamics.txt"))
+            .unwrap();
+    assert_eq!(text(&out.stdout), golden);
+    let json = dhomega(&["ops", "puma560", "--dynamics", "--format", "json"]);
+    assert_eq!(json.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(v["mechanism"], "PUMA 560 (Corke)");
+    assert_eq!(v["inverse_dynamics"].as_array().unwrap().len(), 6);
+    assert_eq!(v["inverse_dynamics"][5]["link"], 6);
+    for (args, message) in [
+        (
+            &[
+                "codegen",
+                "puma560",
+                "--dynamics",
+                "--form",
+                "nested",
+                "--lang",
+                "c",
+            ][..],
+            "error: the argument '--dynamics' cannot be used with '--form <FORM>'",
+        ),
+        (
+            &[
+                "codegen",
+                "puma560",
+                "--dynamics",
+                "--energy",
+                "--lang",
+                "c",
+            ][..],
+            "error: the argument '--dynamics' cannot be used with '--energy'",
+        ),
+        (
+            &["ops", "--dynamics"][..],
+            "error: the following required arguments were not provided:\n  <FILE>",
+        ),
+        (
+            &["ops", "puma560", "--dynamics", "--links", "3"][..],
+            "error: the argument '--dynamics' cannot be used with '--links <N>'",
+        ),
+    ] {
+        let out = dhomega(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+        assert!(
+            text(&out.stderr).starts_with(message),
+            "{args:?}: {}",
+            text(&out.stderr)
+        );
+    }
+}

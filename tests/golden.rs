@@ -211,6 +211,31 @@ fn generated_code_matches_its_golden_files() {
     }
 }
 
+/// `codegen --dynamics` of the planar 3R in every language, and `ops --dynamics` of every
+/// shipped mechanism: a change to the nested Newton–Euler program shows as a reviewable diff.
+#[test]
+fn generated_dynamics_and_their_operation_counts_match_their_golden_files() {
+    use dhomega::codegen::{self, Lang};
+    let mech = common::load_path(&common::root().join("mechanisms/planar-3r.toml"));
+    for lang in Lang::ALL {
+        let code = codegen::generate_dynamics(&mech, lang, DEFAULT_MAX_TERMS).unwrap();
+        let path = common::root().join(format!(
+            "tests/golden/planar-3r.dynamics.{}",
+            lang.extension()
+        ));
+        common::golden(&path, &code);
+    }
+    for path in common::shipped() {
+        let mech = common::load_path(&path);
+        let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
+        let text = command::ops_dynamics(&mech, DEFAULT_MAX_TERMS, false).unwrap();
+        common::golden(
+            &common::root().join(format!("tests/golden/{stem}.ops-dynamics.txt")),
+            &text,
+        );
+    }
+}
+
 #[test]
 fn every_shipped_mechanism_matches_its_golden_conversion() {
     for path in common::shipped() {

@@ -302,9 +302,11 @@ pub fn generate_dynamics(
             g.idents.parameter_doc(&g.params)
         ));
     }
-    let gravity_note = match mech.gravity() {
-        Some(_) => "Gravity is the file's vector, in the base frame.",
-        None => "Gravity is g along -z0 (the parameter g, e.g. 9.81).",
+    let takes_g = g.params.contains(&ParamKey::Generated("g".to_owned()));
+    let gravity_note = match (mech.gravity(), takes_g) {
+        (Some(_), _) => "Gravity is the file's vector, in the base frame.",
+        (None, true) => "Gravity is g along -z0 (the parameter g, e.g. 9.81).",
+        (None, false) => "Gravity is along -z0 and does not enter these equations.",
     };
     about.push(gravity_note.to_owned());
     let lines: Vec<&String> = about.iter().collect();

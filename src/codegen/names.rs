@@ -260,12 +260,15 @@ const MAX_LEN: usize = 63;
 /// Hands out identifiers, each at most once.
 pub(super) struct Names {
     taken: BTreeSet<String>,
+    /// The next suffix to try for each stem, so that the k-th `t5` is found in one step.
+    next: std::collections::BTreeMap<String, u32>,
 }
 
 impl Names {
     pub(super) fn new() -> Names {
         Names {
             taken: RESERVED.iter().map(|s| (*s).to_owned()).collect(),
+            next: std::collections::BTreeMap::new(),
         }
     }
 
@@ -277,10 +280,13 @@ impl Names {
             return want.to_owned();
         }
         let base = &want[..want.len().min(MAX_LEN - 8)];
-        (2u32..)
-            .map(|n| format!("{base}_{n}"))
-            .find(|name| self.taken.insert(name.clone()))
-            .expect("some suffix is free")
+        let start = self.next.get(base).copied().unwrap_or(2);
+        let (n, name) = (start..)
+            .map(|n| (n, format!("{base}_{n}")))
+            .find(|(_, name)| self.taken.insert(name.clone()))
+            .expect("some suffix is free");
+        self.next.insert(base.to_owned(), n + 1);
+        name
     }
 
     /// A parameter's identifier for the symbol `name` of the file (`[A-Za-z_][A-Za-z0-9_]*`):

@@ -136,7 +136,8 @@ pub fn parse_links(spec: &str, links: usize) -> Result<RangeInclusive<usize>, Li
 /// A derivation's error; when it is the term budget, with `help`: what this command offers.
 fn budget(help: &'static str) -> impl Fn(crate::derive::DeriveError) -> Error {
     move |error| match error {
-        e @ crate::derive::DeriveError::TooManyTerms { .. } => Error::Budget { error: e, help },
+        e @ (crate::derive::DeriveError::TooManyTerms { .. }
+        | crate::derive::DeriveError::ProgramTooLarge { .. }) => Error::Budget { error: e, help },
         other => Error::Derive(other),
     }
 }

@@ -37,6 +37,13 @@ pub enum DeriveError {
         needed: usize,
         limit: usize,
     },
+    /// A nested Newton–Euler program (`function`, e.g. `coriolis`) would hold more than
+    /// `limit` products: `estimate` is how many it holds or is expected to.
+    ProgramTooLarge {
+        function: &'static str,
+        estimate: usize,
+        limit: usize,
+    },
     /// The classic route met a T_{1,i} whose determinant is not a non-zero constant.
     NotInvertible {
         link: usize,
@@ -92,6 +99,14 @@ impl fmt::Display for DeriveError {
             DeriveError::NotInvertible { link } => write!(
                 f,
                 "T_1,{link} has no constant non-zero determinant, so the classic route cannot invert it"
+            ),
+            DeriveError::ProgramTooLarge {
+                function,
+                estimate,
+                limit,
+            } => write!(
+                f,
+                "the nested {function} program would hold about {estimate} products, past --max-terms {limit}"
             ),
             DeriveError::TooManyTerms {
                 link,

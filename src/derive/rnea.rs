@@ -32,7 +32,7 @@ use crate::mechanism::{About, Convention, JointKind, Mechanism, Slot};
 
 /// What a line reads: an atom of the model (a joint variable's sine, a rate, a parameter) or
 /// an earlier line.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Read {
     Atom(Atom),
     Line(usize),
@@ -164,6 +164,11 @@ impl Program {
         out
     }
 
+    /// How many products its lines hold.
+    pub fn products(&self) -> usize {
+        self.lines.iter().map(|l| l.sum.len()).sum()
+    }
+
     /// The total cost.
     pub fn cost(&self, links: usize) -> Cost {
         let mut total = Cost::default();
@@ -256,12 +261,25 @@ impl Program {
     }
 }
 
-/// A line's identity for sharing: its products and constant, with rationals as integer pairs.
-type Key = (Vec<(i128, i128, Read, Option<Read>)>, i128, i128);
+/// A hash of a line's products and constant: lines with the same hash are compared whole.
+fn key(products: &[Product], constant: Rational) -> u64 {
+    use std::hash::{Hash, Hasher};
+    // A fixed hasher, so that the program built never depends on a random seed (it would
+    // not anyway: the hash only finds candidates, equality decides).
+    let mut h = std::hash::DefaultHasher::new();
+    for p in products {
+        p.coef.hash(&mut h);
+        p.a.hash(&mut h);
+        p.b.hash(&mut h);
+    }
+    constant.hash(&mut h);
+    h.finish()
+}
 
 struct Builder {
     lines: Vec<Line>,
-    seen: BTreeMap<Key, usize>,
+    /// The lines of each hash (see [`key`]), for sharing equal lines.
+    seen: std::collections::HashMap<u64, Vec<usize>>,
     link: usize,
     budget: Budget,
 }
@@ -351,15 +369,11 @@ impl Builder {
             }
             constant = constant.checked_div(scale).map_err(AlgebraError::from)?;
         }
-        let key: Key = (
-            products
-                .iter()
-                .map(|p| (p.coef.numer(), p.coef.denom(), p.a, p.b))
-                .collect(),
-            constant.numer(),
-            constant.denom(),
-        );
-        if let Some(&k) = self.seen.get(&key) {
+        let hash = key(&products, constant);
+        if let Some(&k) = self.seen.get(&hash).and_then(|ks| {
+            ks.iter()
+                .find(|&&k| self.lines[k].sum == products && self.lines[k].constant == constant)
+        }) {
             return Ok(Val::Ref(scale, Read::Line(k)));
         }
         self.budget.charge(self.link, products.len())?;
@@ -371,7 +385,10 @@ impl Builder {
             sum: products,
             constant,
         });
-        self.seen.insert(key, self.lines.len() - 1);
+        self.seen
+            .entry(hash)
+            .or_default()
+            .push(self.lines.len() - 1);
         Ok(Val::Ref(scale, Read::Line(self.lines.len() - 1)))
     }
 
@@ -1112,7 +1129,7 @@ fn finish(b: Builder, mut outputs: Vec<Val>, shape: (usize, usize)) -> Program {
 fn builder(max_terms: usize) -> Builder {
     Builder {
         lines: Vec::new(),
-        seen: BTreeMap::new(),
+        seen: std::collections::HashMap::new(),
         link: 1,
         budget: Budget::new(max_terms),
     }
@@ -1133,8 +1150,56 @@ pub enum Function {
     VelocityTerms,
 }
 
-/// One program of `mech`, within `max_terms` products in all.
+impl Function {
+    /// Its name in generated code and messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Function::InverseDynamics => "inverse_dynamics",
+            Function::MassMatrix => "mass_matrix",
+            Function::Gravity => "gravity",
+            Function::Coriolis => "coriolis",
+            Function::VelocityTerms => "velocity_terms",
+        }
+    }
+}
+
+/// One program of `mech`, within `max_terms` products in all. The matrices, which run the
+/// recursion n and n (n + 1) / 2 times, are refused at once when that many runs of one
+/// velocity-only recursion would pass the bound.
 pub fn program(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, DeriveError> {
+    let n = mech.len();
+    let runs = match f {
+        Function::MassMatrix => n,
+        Function::Coriolis => n * (n + 1) / 2,
+        _ => 1,
+    };
+    if runs > 1 {
+        let one = build(mech, Function::VelocityTerms, max_terms)?;
+        let estimate = one.products().saturating_mul(runs);
+        if estimate > max_terms {
+            return Err(DeriveError::ProgramTooLarge {
+                function: f.name(),
+                estimate,
+                limit: max_terms,
+            });
+        }
+    }
+    build(mech, f, max_terms).map_err(|e| match e {
+        DeriveError::TooManyTerms {
+            so_far,
+            needed,
+            limit,
+            ..
+        } => DeriveError::ProgramTooLarge {
+            function: f.name(),
+            estimate: so_far.saturating_add(needed),
+            limit,
+        },
+        other => other,
+    })
+}
+
+fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, DeriveError> {
     let n = mech.len();
     let rates: Vec<Val> = (1..=n).map(|j| atom(Atom::Rate(j as u32))).collect();
     let accels: Vec<Val> = (1..=n).map(|j| atom(Atom::Accel(j as u32))).collect();
