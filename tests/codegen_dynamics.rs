@@ -454,3 +454,84 @@ fn symbols_named_like_the_generated_functions_become_distinct_parameters() {
     idents.dedup();
     assert_eq!(idents.len(), params.len());
 }
+
+/// The fenced block of `lang` that follows `heading` in README.
+fn readme_block(readme: &str, heading: &str, lang: &str, nth: usize) -> String {
+    let section = &readme[readme.find(heading).expect("README has the section")..];
+    let fence = format!("```{lang}\n");
+    let mut rest = section;
+    for _ in 0..nth {
+        rest = &rest[rest.find(&fence).unwrap() + fence.len()..];
+    }
+    let start = rest.find(&fence).unwrap() + fence.len();
+    let end = rest[start..].find("```").unwrap();
+    rest[start..start + end].to_owned()
+}
+
+/// README's walk-through from the PUMA 560's file to a compiled inverse_dynamics, run as
+/// written: its commands, its C program against the generated file, its printed output.
+#[test]
+fn readmes_puma_560_walk_through_runs_as_written() {
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    let heading = "### From the PUMA 560's file to its equations of motion";
+    let d = dir("readme");
+    let latex = common::consumer(
+        "pdflatex",
+        "texlive-latex-base",
+        "readmes_puma_560_walk_through_runs_as_written (pdflatex)",
+    );
+    for line in readme_block(&readme, heading, "sh", 0).lines() {
+        let command = line.split('#').next().unwrap().trim();
+        let words: Vec<&str> = command.split_whitespace().collect();
+        match words.first() {
+            Some(&"dhomega") => {
+                run(
+                    Command::new(env!("CARGO_BIN_EXE_dhomega"))
+                        .current_dir(&d)
+                        .args(&words[1..]),
+                    command,
+                );
+            }
+            Some(&"pdflatex") if latex => {
+                let out = Command::new("pdflatex")
+                    .current_dir(&d)
+                    .args(["-interaction=nonstopmode", "-halt-on-error"])
+                    .args(&words[1..])
+                    .output()
+                    .unwrap();
+                assert!(
+                    out.status.success(),
+                    "{command}: {}",
+                    String::from_utf8_lossy(&out.stdout)
+                );
+            }
+            Some(&"pdflatex") => {}
+            other => panic!("README's walk-through runs {other:?}, which this test does not know"),
+        }
+    }
+    assert!(d.join("puma560_dynamics.c").is_file());
+    if !common::consumer(
+        "gcc",
+        "gcc and libc6-dev",
+        "readmes_puma_560_walk_through_runs_as_written",
+    ) {
+        return;
+    }
+    std::fs::write(d.join("main.c"), readme_block(&readme, heading, "c", 0)).unwrap();
+    let shown = readme_block(&readme, heading, "text", 0);
+    let (prompt, printed) = shown.split_once('\n').unwrap();
+    let build = prompt.strip_prefix("$ ").unwrap();
+    let (compile, program) = build.split_once(" && ").unwrap();
+    let words: Vec<&str> = compile.split_whitespace().collect();
+    assert_eq!(words[0], "gcc");
+    run(
+        Command::new("gcc").current_dir(&d).args(&words[1..]),
+        compile,
+    );
+    let out = run(
+        Command::new(d.join(program.trim_start_matches("./"))).current_dir(&d),
+        program,
+    );
+    assert_eq!(out, printed, "README's output of the walk-through");
+    std::fs::remove_dir_all(&d).unwrap();
+}
