@@ -238,75 +238,64 @@ pub fn lagrange_with(
     let accels: Vec<Poly> = (1..=n)
         .map(|j| Poly::atom(Atom::Accel(j as u32)))
         .collect::<Result<_, _>>()?;
-    // T = ½ q̇ᵀ M q̇.
-    let mut kinetic = Poly::zero();
+    // Every entry below is a sum of products of normal forms with rates, which leaves a
+    // normal form a normal form (it has no cos² to rewrite): only derivatives need it again.
+    // T = ½ q̇ᵀ M q̇ = Σ_j ½ M_jj q̇_j² + Σ_{j<k} M_jk q̇_j q̇_k.
+    let half = Rational::new(1, 2).map_err(AlgebraError::from)?;
+    let mut weights: Vec<Poly> = Vec::with_capacity(n * (n + 1) / 2);
+    let mut entries: Vec<&Poly> = Vec::with_capacity(n * (n + 1) / 2);
     for j in 0..n {
-        for k in 0..n {
-            if !mass[j][k].is_zero() {
-                kinetic = kinetic.add(&mass[j][k].mul(&rates[j])?.mul(&rates[k])?)?;
-            }
+        for k in j..n {
+            let w = rates[j].mul(&rates[k])?;
+            weights.push(if j == k { w.scale(half)? } else { w });
+            entries.push(&mass[j][k]);
         }
     }
-    let half = Rational::new(1, 2).map_err(AlgebraError::from)?;
-    let kinetic = kinetic.scale(half)?;
+    let pairs: Vec<(&Poly, &Poly)> = entries.iter().copied().zip(&weights).collect();
+    let kinetic = Poly::sum_of_products(&pairs)?;
     let gravity = (1..=n)
         .map(|j| partial(mech, &potential, j).and_then(|p| p.normal_form()))
         .collect::<Result<Vec<_>, _>>()?;
-    // C_kj = Σ_i Γ_kji q̇_i with Γ_kji = ½ (∂_i M_kj + ∂_j M_ki − ∂_k M_ij) is, summed over i
-    // first, ½ (Ṁ_kj + ∂_j p_k − ∂_k p_j) with the momentum p = M q̇: n² derivatives, not n³.
+    // The Christoffel symbols of the first kind, Γ_kji = ½ (∂_i M_kj + ∂_j M_ki − ∂_k M_ij),
+    // from the n · n(n+1)/2 derivatives d[i][j][k] = ∂M_jk/∂q_i (each in normal form), and
+    // C_kj = Σ_i Γ_kji q̇_i.
     let entries: usize = mass.iter().flatten().map(Poly::len).sum();
     budget.charge(n, entries.saturating_mul(n).saturating_mul(4))?;
-    let mut mdot = vec![vec![Poly::zero(); n]; n];
-    for j in 0..n {
-        for k in j..n {
-            let mut acc = Poly::zero();
-            for (i, rate) in rates.iter().enumerate() {
-                let d = partial(mech, &mass[j][k], i + 1)?;
-                if !d.is_zero() {
-                    acc = acc.add(&d.mul(rate)?)?;
-                }
+    let mut d = vec![vec![vec![Poly::zero(); n]; n]; n];
+    for (i, di) in d.iter_mut().enumerate() {
+        for j in 0..n {
+            for k in j..n {
+                let p = partial(mech, &mass[j][k], i + 1)?.normal_form()?;
+                di[k][j] = p.clone();
+                di[j][k] = p;
             }
-            mdot[k][j] = acc.clone();
-            mdot[j][k] = acc;
         }
     }
-    let momentum: Vec<Poly> = (0..n)
-        .map(|k| {
-            let pairs: Vec<(&Poly, &Poly)> = (0..n).map(|i| (&mass[k][i], &rates[i])).collect();
-            Poly::sum_of_products(&pairs)
-        })
-        .collect::<Result<_, _>>()?;
-    // dp[j][k] = ∂p_k/∂q_j.
-    let dp: Vec<Vec<Poly>> = (0..n)
-        .map(|j| {
-            momentum
-                .iter()
-                .map(|p| partial(mech, p, j + 1))
-                .collect::<Result<Vec<_>, _>>()
-        })
-        .collect::<Result<_, _>>()?;
+    let minus: Vec<Poly> = rates.iter().map(Poly::neg).collect::<Result<_, _>>()?;
     let mut coriolis = vec![vec![Poly::zero(); n]; n];
     for k in 0..n {
         for j in 0..n {
-            let c = mdot[k][j].add(&dp[j][k])?.sub(&dp[k][j])?;
-            coriolis[k][j] = c.scale(half)?.normal_form()?;
+            let mut pairs: Vec<(&Poly, &Poly)> = Vec::with_capacity(3 * n);
+            for i in 0..n {
+                pairs.push((&d[i][k][j], &rates[i]));
+                pairs.push((&d[j][k][i], &rates[i]));
+                pairs.push((&d[k][i][j], &minus[i]));
+            }
+            coriolis[k][j] = Poly::sum_of_products(&pairs)?.scale(half)?;
         }
     }
     let mut torque = Vec::with_capacity(n);
     for k in 0..n {
-        let mut acc = gravity[k].clone();
+        let one = Poly::one();
+        let mut pairs: Vec<(&Poly, &Poly)> = vec![(&gravity[k], &one)];
         for j in 0..n {
-            if !mass[k][j].is_zero() {
-                acc = acc.add(&mass[k][j].mul(&accels[j])?)?;
-            }
-            if !coriolis[k][j].is_zero() {
-                acc = acc.add(&coriolis[k][j].mul(&rates[j])?)?;
-            }
+            pairs.push((&mass[k][j], &accels[j]));
+            pairs.push((&coriolis[k][j], &rates[j]));
         }
-        torque.push(acc.normal_form()?);
+        torque.push(Poly::sum_of_products(&pairs)?);
     }
     Ok(Dynamics {
-        kinetic: kinetic.normal_form()?,
+        kinetic,
         potential,
         mass,
         coriolis,
