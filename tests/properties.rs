@@ -92,8 +92,43 @@ fn mechanism(links: &[LinkChoice], modified: bool) -> Mechanism {
         .unwrap_or_else(|e| panic!("{}\n{text}", e.render("<prop>", text.as_bytes())))
 }
 
+/// A random polynomial in sin and cos of θ₁, θ₂, a rate and a twist, with powers up to 4.
+fn trig_poly() -> impl Strategy<Value = dhomega::algebra::Poly> {
+    use dhomega::algebra::{Angle, Atom, Poly, Rational};
+    let atoms = [
+        Atom::sin(Angle::Theta(1)),
+        Atom::cos(Angle::Theta(1)),
+        Atom::sin(Angle::Theta(2)),
+        Atom::cos(Angle::Theta(2)),
+        Atom::cos(Angle::Alpha(2)),
+        Atom::Rate(1),
+    ];
+    prop::collection::vec((-5i64..=5, prop::collection::vec(0u32..=4, 6)), 0..12).prop_map(
+        move |terms| {
+            let mut p = Poly::zero();
+            for (coef, pows) in terms {
+                let factors: Vec<(Atom, u32)> = atoms.iter().copied().zip(pows).collect();
+                p = p
+                    .add(&Poly::monomial(Rational::int(coef), &factors).unwrap())
+                    .unwrap();
+            }
+            p
+        },
+    )
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// The derivative taken straight into normal form is the derivative's normal form.
+    #[test]
+    fn the_normal_form_derivative_is_the_derivatives_normal_form(p in trig_poly(), j in 1u32..=3) {
+        let p = p.normal_form().unwrap();
+        prop_assert_eq!(
+            p.partial_theta_normal(j).unwrap(),
+            p.partial_theta(j).unwrap().normal_form().unwrap()
+        );
+    }
 
     #[test]
     fn symbolic_omega_equals_the_4x4_computation(links in prop::collection::vec(link(), 1..=12), modified: bool, seed: u64) {

@@ -406,8 +406,34 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
     let mut joints: Vec<u32> = terms.iter().flat_map(joints_of).collect();
     joints.sort_unstable();
     joints.dedup();
+    // Each identity has a term s_a² and one s_b² (sin² of a sum), or one s_a c_a and one
+    // s_b c_b (sin·cos of a sum), with nothing else of a or b: joints with neither cannot
+    // pair, and the splits below are built only for pairs that can.
+    let square = |j: u32| {
+        terms.iter().any(|t| {
+            t.rest
+                .iter()
+                .any(|&(atom, p)| p == 2 && atom == Atom::sin(Angle::Theta(j)))
+        })
+    };
+    let product = |j: u32| {
+        terms.iter().any(|t| {
+            let single = |f: Trig| {
+                t.trig
+                    .iter()
+                    .any(|(g, c)| *g == f && c.as_slice() == [(j, 1)])
+            };
+            single(Trig::Sin) && single(Trig::Cos)
+        })
+    };
+    let shapes: Vec<(bool, bool)> = joints.iter().map(|&j| (square(j), product(j))).collect();
     for (n, &a) in joints.iter().enumerate() {
-        for &b in &joints[n + 1..] {
+        for (m, &b) in joints.iter().enumerate().skip(n + 1) {
+            let (sa, pa) = shapes[n];
+            let (sb, pb) = shapes[m];
+            if !(sa && sb || pa && pb) {
+                continue;
+            }
             let splits: Vec<Option<Split>> = terms.iter().map(|t| split(t, a, b)).collect();
             // Terms by (powers, the rest), for finding partners.
             let mut by_shape: BTreeMap<(Powers, &Signature), Vec<usize>> = BTreeMap::new();
@@ -516,6 +542,16 @@ fn fold_complement_sum(
     }))
 }
 
+/// Hashes of a term's `rest` and of its `trig`, for skipping pairs that cannot fold.
+fn shape_hashes(t: &CompactTerm) -> (u64, u64) {
+    use std::hash::{Hash, Hasher};
+    let mut a = std::hash::DefaultHasher::new();
+    t.rest.hash(&mut a);
+    let mut b = std::hash::DefaultHasher::new();
+    t.trig.hash(&mut b);
+    (a.finish(), b.finish())
+}
+
 impl Compact {
     /// The compact form of `poly`: exact folds only, applied until none applies.
     /// Components with more than [`MAX_COMPACT_TERMS`] terms are left expanded.
@@ -567,12 +603,24 @@ impl Compact {
             // before it had failed already: those rows need checking against it alone. So
             // each pass costs the rows from the new term on, not the whole triangle, and the
             // result is the same as rescanning from (0, 1).
+            //
+            // Every fold needs equal `rest` (angle sums, sums' complements) or equal `trig`
+            // (sin² + cos², complements): a pair whose hashes of both differ cannot merge and
+            // is skipped without calling the folds.
+            let mut hashes: Vec<(u64, u64)> = terms.iter().map(shape_hashes).collect();
+            let may_merge =
+                |h: &[(u64, u64)], i: usize, j: usize| h[i].0 == h[j].0 || h[i].1 == h[j].1;
             let mut fresh: Option<usize> = None;
             'outer: loop {
                 if let Some(f) = fresh {
                     for i in 0..f {
+                        if !may_merge(&hashes, i, f) {
+                            continue;
+                        }
                         if let Some(m) = merge(&terms[i], &terms[f])? {
                             terms.remove(f);
+                            hashes.remove(f);
+                            hashes[i] = shape_hashes(&m);
                             terms[i] = m;
                             fresh = Some(i);
                             continue 'outer;
@@ -581,8 +629,13 @@ impl Compact {
                 }
                 for i in fresh.unwrap_or(0)..terms.len() {
                     for j in i + 1..terms.len() {
+                        if !may_merge(&hashes, i, j) {
+                            continue;
+                        }
                         if let Some(m) = merge(&terms[i], &terms[j])? {
                             terms.remove(j);
+                            hashes.remove(j);
+                            hashes[i] = shape_hashes(&m);
                             terms[i] = m;
                             fresh = Some(i);
                             continue 'outer;

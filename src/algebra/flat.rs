@@ -278,6 +278,46 @@ impl Flat {
     /// `Σ_r p_r · m_r` for canonical `p_r` and single-term `m_r` (given as its run and
     /// coefficient), in one merge of the product streams: each stays sorted (a monomial
     /// order), and only the head of each is built.
+    /// `Σ_r p_r · m_r` when the products of different streams never meet and, taken in
+    /// the order of their first terms, each stream's products all come before the next
+    /// one's (C_kj = Σ_i E_i q̇_i, each stream carrying its own rate): their concatenation,
+    /// with no comparison per term. `None` when the streams interleave.
+    pub(super) fn concatenated_monomial_products(
+        streams: &[(&Flat, &[Factor], Rational)],
+    ) -> Result<Option<Flat>, AlgebraError> {
+        let mut bounds: Vec<(Vec<Factor>, Vec<Factor>, usize)> = Vec::with_capacity(streams.len());
+        for (r, (p, run, _)) in streams.iter().enumerate() {
+            if p.len() == 0 {
+                continue;
+            }
+            let (mut first, mut last) = (Vec::new(), Vec::new());
+            push_product(p.run(0), run, &mut first)?;
+            push_product(p.run(p.len() - 1), run, &mut last)?;
+            bounds.push((first, last, r));
+        }
+        bounds.sort_by(|a, b| cmp_monomials(&a.0, &b.0));
+        if bounds
+            .windows(2)
+            .any(|w| cmp_monomials(&w[0].1, &w[1].0) != Ordering::Less)
+        {
+            return Ok(None);
+        }
+        let terms: usize = streams.iter().map(|s| s.0.len()).sum();
+        let factors: usize = streams
+            .iter()
+            .map(|s| s.0.factors.len() + s.0.len() * s.1.len())
+            .sum();
+        let mut out = Builder::with_capacity(terms, factors);
+        for (_, _, r) in &bounds {
+            let (p, run, c) = streams[*r];
+            for k in 0..p.len() {
+                push_product(p.run(k), run, out.factors())?;
+                out.close(p.coefs[k].checked_mul(c)?)?;
+            }
+        }
+        Ok(Some(out.finish()))
+    }
+
     pub(super) fn sum_of_monomial_products(
         streams: &[(&Flat, &[Factor], Rational)],
     ) -> Result<Flat, AlgebraError> {

@@ -431,7 +431,10 @@ impl Poly {
                 .zip(&streams)
                 .map(|(f, s)| (f, s.1, s.2))
                 .collect();
-            Poly::encode(&Flat::sum_of_monomial_products(&flat_streams)?)?
+            match Flat::concatenated_monomial_products(&flat_streams)? {
+                Some(flat) => Poly::encode(&flat)?,
+                None => Poly::encode(&Flat::sum_of_monomial_products(&flat_streams)?)?,
+            }
         };
         if rest.is_zero() {
             Ok(merged)
@@ -716,6 +719,82 @@ impl Poly {
             Atom::Trig(Trig::Cos, a) if a == angle => Some(minus_sin.clone()),
             _ => None,
         })
+    }
+
+    /// ∂/∂θ_j of a polynomial in normal form (no cos² of any angle), straight into normal
+    /// form: R·s^a ↦ a·R·s^(a−1)·c and R·s^a·c ↦ a·R·s^(a−1) − (a+1)·R·s^(a+1), with s and c
+    /// of θ_j and R free of both. The same as `partial_theta(j)?.normal_form()`, without
+    /// forming the cos² that the normal form would rewrite.
+    pub fn partial_theta_normal(&self, j: u32) -> Result<Poly, AlgebraError> {
+        let angle = Angle::Theta(j);
+        let sin = Atom::sin(angle)
+            .key()
+            .ok_or(AlgebraError::IndexOutOfRange)?;
+        let cos = Atom::cos(angle)
+            .key()
+            .ok_or(AlgebraError::IndexOutOfRange)?;
+        debug_assert!(
+            self.factors
+                .iter()
+                .all(|f| !is_cos(f.atom()) || f.pow() < 2)
+        );
+        let mut raw = Builder::with_capacity(self.len(), self.factors.len() + self.len());
+        let mut out: Vec<Factor> = Vec::new();
+        // `run` with sin θ_j to the power `a` and cos θ_j to the power `c` in their place.
+        let rebuild =
+            |run: &[Factor], a: u32, c: u32, out: &mut Vec<Factor>| -> Result<(), AlgebraError> {
+                if a > super::MAX_POW {
+                    return Err(AlgebraError::PowerOverflow);
+                }
+                out.clear();
+                let mut placed = false;
+                for f in run {
+                    let k = f.atom_key();
+                    if k == sin || k == cos {
+                        continue;
+                    }
+                    if !placed && k > cos {
+                        if a > 0 {
+                            out.push(Factor(sin | a));
+                        }
+                        if c > 0 {
+                            out.push(Factor(cos | c));
+                        }
+                        placed = true;
+                    }
+                    out.push(*f);
+                }
+                if !placed {
+                    if a > 0 {
+                        out.push(Factor(sin | a));
+                    }
+                    if c > 0 {
+                        out.push(Factor(cos | c));
+                    }
+                }
+                Ok(())
+            };
+        let mut cursor = Cursor::new(self);
+        while let Some(coef) = cursor.advance() {
+            let run = &cursor.run;
+            let a = run
+                .iter()
+                .find(|f| f.atom_key() == sin)
+                .map_or(0, |f| f.pow());
+            let has_cos = run.iter().any(|f| f.atom_key() == cos);
+            if has_cos {
+                if a > 0 {
+                    rebuild(run, a - 1, 0, &mut out)?;
+                    raw.push(&out, coef.checked_mul(Rational::int(i64::from(a)))?)?;
+                }
+                rebuild(run, a + 1, 0, &mut out)?;
+                raw.push(&out, coef.checked_mul(Rational::int(-i64::from(a) - 1))?)?;
+            } else if a > 0 {
+                rebuild(run, a - 1, 1, &mut out)?;
+                raw.push(&out, coef.checked_mul(Rational::int(i64::from(a)))?)?;
+            }
+        }
+        Poly::encode(&raw.finish().canonical()?)
     }
 
     /// ∂/∂x for the atom `x`.

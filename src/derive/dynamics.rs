@@ -47,6 +47,15 @@ pub fn partial(mech: &Mechanism, p: &Poly, j: usize) -> Result<Poly, AlgebraErro
     }
 }
 
+/// ∂p/∂q_j of a polynomial in normal form, in normal form.
+fn partial_normal(mech: &Mechanism, p: &Poly, j: usize) -> Result<Poly, AlgebraError> {
+    match mech.link(j).joint {
+        JointKind::Revolute => p.partial_theta_normal(j as u32),
+        // d_j is no angle: its derivative forms no cos².
+        JointKind::Prismatic => p.partial_atom(Atom::Slide(j as u32)),
+    }
+}
+
 /// Column `k` of a 3×n Jacobian as a vector.
 fn column(j: &[Vec<Poly>; 3], k: usize) -> Vec3 {
     [j[0][k].clone(), j[1][k].clone(), j[2][k].clone()]
@@ -253,8 +262,9 @@ pub fn lagrange_with(
     }
     let pairs: Vec<(&Poly, &Poly)> = entries.iter().copied().zip(&weights).collect();
     let kinetic = Poly::sum_of_products(&pairs)?;
+    let normal_potential = potential.normal_form()?;
     let gravity = (1..=n)
-        .map(|j| partial(mech, &potential, j).and_then(|p| p.normal_form()))
+        .map(|j| partial_normal(mech, &normal_potential, j))
         .collect::<Result<Vec<_>, _>>()?;
     // The Christoffel symbols of the first kind, Γ_kji = ½ (∂_i M_kj + ∂_j M_ki − ∂_k M_ij),
     // from the n · n(n+1)/2 derivatives d[i][j][k] = ∂M_jk/∂q_i (each in normal form), and
@@ -265,22 +275,21 @@ pub fn lagrange_with(
     for (i, di) in d.iter_mut().enumerate() {
         for j in 0..n {
             for k in j..n {
-                let p = partial(mech, &mass[j][k], i + 1)?.normal_form()?;
+                let p = partial_normal(mech, &mass[j][k], i + 1)?;
                 di[k][j] = p.clone();
                 di[j][k] = p;
             }
         }
     }
-    let minus: Vec<Poly> = rates.iter().map(Poly::neg).collect::<Result<_, _>>()?;
+    // Γ_kji summed first, so that C_kj is one stream per rate (and the streams, each
+    // carrying its own q̇_i, are concatenated rather than merged).
     let mut coriolis = vec![vec![Poly::zero(); n]; n];
     for k in 0..n {
         for j in 0..n {
-            let mut pairs: Vec<(&Poly, &Poly)> = Vec::with_capacity(3 * n);
-            for i in 0..n {
-                pairs.push((&d[i][k][j], &rates[i]));
-                pairs.push((&d[j][k][i], &rates[i]));
-                pairs.push((&d[k][i][j], &minus[i]));
-            }
+            let gammas: Vec<Poly> = (0..n)
+                .map(|i| d[i][k][j].add(&d[j][k][i])?.sub(&d[k][i][j]))
+                .collect::<Result<_, _>>()?;
+            let pairs: Vec<(&Poly, &Poly)> = gammas.iter().zip(&rates).collect();
             coriolis[k][j] = Poly::sum_of_products(&pairs)?.scale(half)?;
         }
     }
