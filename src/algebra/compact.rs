@@ -42,14 +42,48 @@ fn first_joint(c: &Combo) -> u32 {
     c.first().map_or(0, |(j, _)| *j)
 }
 
+/// The angle sum of a factor's sort key: a single joint, or a borrowed sum; compared as the
+/// sequence of (joint, sign) it stands for, so that θ_j sorts as the one-joint sum [(j, 1)].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum SumKey<'a> {
+    One(u32),
+    Many(&'a [(u32, i8)]),
+}
+
+impl SumKey<'_> {
+    fn parts(&self) -> std::borrow::Cow<'_, [(u32, i8)]> {
+        match self {
+            SumKey::One(j) => std::borrow::Cow::Owned(vec![(*j, 1)]),
+            SumKey::Many(p) => std::borrow::Cow::Borrowed(p),
+        }
+    }
+}
+
+impl Ord for SumKey<'_> {
+    fn cmp(&self, other: &Self) -> Ordering {
+        match (self, other) {
+            (SumKey::One(a), SumKey::One(b)) => a.cmp(b),
+            (SumKey::Many(a), SumKey::Many(b)) => a.cmp(b),
+            _ => self.parts().cmp(&other.parts()),
+        }
+    }
+}
+
+impl PartialOrd for SumKey<'_> {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
 /// Sort key of a factor in print order: (class, index, α after θ, cos after sin, the sum).
-type FactorKey = (u8, u32, u32, u8, Vec<(u32, i8)>);
+type FactorKey<'a> = (u8, u32, u32, u8, SumKey<'a>);
 
 /// Sort key of a factor in print order: rates, then row angles by row, then symbols.
-fn factor_key(f: &FactorView<'_>) -> FactorKey {
+fn factor_key<'a>(f: &FactorView<'a>) -> FactorKey<'a> {
+    const NONE: SumKey<'static> = SumKey::Many(&[]);
     match f {
-        FactorView::Atom(Atom::Rate(j)) => (0, *j, 0, 0, Vec::new()),
-        FactorView::Atom(Atom::Accel(j)) => (0, *j, 1, 0, Vec::new()),
+        FactorView::Atom(Atom::Rate(j)) => (0, *j, 0, 0, NONE),
+        FactorView::Atom(Atom::Accel(j)) => (0, *j, 1, 0, NONE),
         // Parameters after the rates, in packed order (inertia by link, then component).
         FactorView::Atom(
             a @ (Atom::Inertia(..)
@@ -59,19 +93,25 @@ fn factor_key(f: &FactorView<'_>) -> FactorKey {
             | Atom::Gravity
             | Atom::FirstMoment(..)
             | Atom::OriginInertia(..)),
-        ) => (0, u32::MAX, a.key().unwrap_or(u32::MAX), 0, Vec::new()),
-        FactorView::Atom(Atom::Symbol(k)) => (2, *k, 1, 0, Vec::new()),
+        ) => (0, u32::MAX, a.key().unwrap_or(u32::MAX), 0, NONE),
+        FactorView::Atom(Atom::Symbol(k)) => (2, *k, 1, 0, NONE),
         FactorView::Atom(Atom::Trig(t, angle)) => {
             let func = u8::from(*t == Trig::Cos);
             match angle {
-                Angle::Theta(j) => (1, *j, 0, func, vec![(*j, 1)]),
-                Angle::Alpha(j) => (1, *j, 1, func, Vec::new()),
-                Angle::Symbol(k) => (2, *k, 0, func, Vec::new()),
+                Angle::Theta(j) => (1, *j, 0, func, SumKey::One(*j)),
+                Angle::Alpha(j) => (1, *j, 1, func, NONE),
+                Angle::Symbol(k) => (2, *k, 0, func, NONE),
             }
         }
         FactorView::ThetaSum(t, parts) => {
             let func = u8::from(*t == Trig::Cos);
-            (1, parts.first().map_or(0, |p| p.0), 0, func, parts.to_vec())
+            (
+                1,
+                parts.first().map_or(0, |p| p.0),
+                0,
+                func,
+                SumKey::Many(parts),
+            )
         }
     }
 }
@@ -104,10 +144,10 @@ impl CompactTerm {
         merged
     }
 
-    fn key(&self) -> Vec<(FactorKey, u32)> {
+    fn key(&self) -> Vec<(FactorKey<'_>, u32)> {
         self.factors()
-            .iter()
-            .map(|(f, p)| (factor_key(f), *p))
+            .into_iter()
+            .map(|(f, p)| (factor_key(&f), p))
             .collect()
     }
 }
@@ -646,12 +686,18 @@ impl Compact {
             }
         }
         // Each term's key is built once (it allocates), not once per comparison.
-        let mut keyed: Vec<_> = terms.into_iter().map(|t| (t.key(), t)).collect();
-        keyed.sort_by(|(ka, a), (kb, b)| match ka.cmp(kb) {
-            Ordering::Equal => a.coef.cmp(&b.coef),
+        let keys: Vec<_> = terms.iter().map(CompactTerm::key).collect();
+        let mut order: Vec<usize> = (0..terms.len()).collect();
+        order.sort_by(|&a, &b| match keys[a].cmp(&keys[b]) {
+            Ordering::Equal => terms[a].coef.cmp(&terms[b].coef),
             other => other,
         });
-        let terms = keyed.into_iter().map(|(_, t)| t).collect();
+        drop(keys);
+        let mut slots: Vec<Option<CompactTerm>> = terms.into_iter().map(Some).collect();
+        let terms = order
+            .into_iter()
+            .map(|k| slots[k].take().expect("each index once"))
+            .collect();
         Ok(Compact { terms })
     }
 

@@ -360,6 +360,18 @@ pub fn write_atom(
     write_factor(out, FactorView::Atom(atom), notation, symbols)
 }
 
+/// `^pow` in the syntax, nothing for a first power.
+fn write_power(f: &mut impl Write, pow: u32, syntax: Syntax) -> fmt::Result {
+    if pow > 1 {
+        match syntax {
+            Syntax::Unicode => f.write_str(&superscript(pow))?,
+            Syntax::Ascii => write!(f, "^{pow}")?,
+            Syntax::Latex => write!(f, "^{{{pow}}}")?,
+        }
+    }
+    Ok(())
+}
+
 /// Writes a sum of terms `coef · Π factor^pow` in `notation`; `0` when there are none.
 pub fn write_terms<'f, F>(
     f: &mut impl Write,
@@ -379,6 +391,8 @@ where
     };
     let times = if syntax == Syntax::Ascii { "*" } else { " " };
     let mut empty = true;
+    // Keyed by the atom's packed key and the power.
+    let mut cache: std::collections::BTreeMap<u64, String> = std::collections::BTreeMap::new();
     for (n, (coef, factors)) in terms.enumerate() {
         empty = false;
         match (n, coef.is_negative()) {
@@ -408,14 +422,26 @@ where
                 f.write_str(times)?;
             }
             first = false;
-            write_factor(f, factor, notation, symbols)?;
-            if pow > 1 {
-                match syntax {
-                    Syntax::Unicode => f.write_str(&superscript(pow))?,
-                    Syntax::Ascii => write!(f, "^{pow}")?,
-                    Syntax::Latex => write!(f, "^{{{pow}}}")?,
-                }
+            // An atom to a power is written once per call and copied after: a long sum
+            // repeats a few dozen of them thousands of times.
+            if let FactorView::Atom(atom) = factor
+                && let Some(key) = atom.key()
+            {
+                let code = (u64::from(key) << 32) | u64::from(pow);
+                let text = match cache.entry(code) {
+                    std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),
+                    std::collections::btree_map::Entry::Vacant(e) => {
+                        let mut text = String::new();
+                        write_factor(&mut text, FactorView::Atom(atom), notation, symbols)?;
+                        write_power(&mut text, pow, syntax)?;
+                        e.insert(text)
+                    }
+                };
+                f.write_str(text)?;
+                continue;
             }
+            write_factor(f, factor, notation, symbols)?;
+            write_power(f, pow, syntax)?;
         }
     }
     if empty {
