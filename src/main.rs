@@ -32,7 +32,7 @@ enum Command {
     /// the equations of motion).
     ///
     /// Example: dhomega derive mechanisms/stepniewski-2001-fig1.toml
-    #[command(group(ArgGroup::new("quantity").args(["acceleration", "jacobian", "energy", "position", "velocity", "dynamics", "regressor"])))]
+    #[command(group(ArgGroup::new("quantity").args(["acceleration", "jacobian", "energy", "position", "velocity", "dynamics", "regressor", "base_parameters"])))]
     Derive {
         /// The mechanism file (TOML), a shipped mechanism's name (see `dhomega mechanisms`), or - for standard input.
         file: String,
@@ -102,6 +102,11 @@ enum Command {
         /// MZ, mass m), whatever the file gives for them.
         #[arg(long)]
         regressor: bool,
+        /// Print the base parameters: the fewest combinations β of the barycentric parameters
+        /// that τ depends on (found by exact elimination on the regressor's columns; needs
+        /// numeric lengths and twists in multiples of 90°), and the base regressor of τ = Y_b β.
+        #[arg(long)]
+        base_parameters: bool,
         /// Show the recursion step by step, as the paper's Section 4 does: B_i, the row
         /// vector (ω_{i−1,i−1} + ω_{i,i−1})ᵀ, the product and the result (= --form steps).
         #[arg(long, conflicts_with = "form")]
@@ -287,6 +292,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             velocity,
             dynamics,
             regressor,
+            base_parameters,
         } => {
             let quantity = if acceleration {
                 Quantity::AngularAcceleration
@@ -302,6 +308,8 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 Quantity::Dynamics
             } else if regressor {
                 Quantity::Regressor
+            } else if base_parameters {
+                Quantity::BaseParameters
             } else {
                 Quantity::AngularVelocity
             };

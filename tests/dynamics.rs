@@ -714,3 +714,130 @@ fn the_counted_dense_newton_euler_baseline_computes_the_reference_tau() {
     }
     assert!(checked >= 3, "only {checked} modified mechanisms");
 }
+
+/// The numeric rank of Y: Gaussian elimination with partial pivoting on Y stacked at
+/// `points` random configurations (rates and accelerations too), relative tolerance 1e-9.
+fn numeric_rank(mech: &Mechanism, y: &[Vec<Poly>], points: usize, rng: &mut Rng) -> usize {
+    let cols = y[0].len();
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    for _ in 0..points {
+        let point = random_dynamics_point(mech, rng);
+        for row in y {
+            rows.push(row.iter().map(|p| eval(mech, p, &point)).collect());
+        }
+    }
+    let scale = rows.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut rank = 0;
+    for c in 0..cols {
+        let Some(pivot) =
+            (rank..rows.len()).max_by(|&a, &b| rows[a][c].abs().total_cmp(&rows[b][c].abs()))
+        else {
+            break;
+        };
+        if rows[pivot][c].abs() <= 1e-9 * scale {
+            continue;
+        }
+        rows.swap(rank, pivot);
+        let p = rows[rank].clone();
+        for row in rows.iter_mut().skip(rank + 1) {
+            let f = row[c] / p[c];
+            for k in c..cols {
+                row[k] -= f * p[k];
+            }
+        }
+        rank += 1;
+    }
+    rank
+}
+
+/// The base parameters: Y_b β = τ exactly (τ derived with every barycentric parameter an
+/// atom), each β_k is its own column's parameter plus regrouped ones, there are as many as
+/// the numeric rank of the full regressor, and the counts known for the planar 3R (7) and
+/// the PUMA 560 (36) come out.
+#[test]
+fn base_parameters_regroup_tau_exactly_and_are_as_many_as_the_regressors_rank() {
+    use dhomega::derive::dynamics::{base_parameters, lagrange_with, regressor};
+    use dhomega::derive::inertial::Barycentric;
+    let planar =
+        "[[link]]\nalpha = 0\na = 1\n[[link]]\nalpha = 0\na = 0.5\n[[link]]\nalpha = 0\na = 0.25\n";
+    let mut cases: Vec<(String, Mechanism, Option<usize>)> = vec![
+        ("planar 3R".to_owned(), common::load_str(planar), Some(7)),
+        (
+            "puma560".to_owned(),
+            common::load_path(&common::root().join("mechanisms/puma560.toml")),
+            Some(36),
+        ),
+        (
+            "stanford-arm".to_owned(),
+            common::load_path(&common::root().join("mechanisms/stanford-arm.toml")),
+            None,
+        ),
+    ];
+    let mut rng = Rng(77);
+    let mut refused = 0;
+    for k in 0..16 {
+        let text = common::random_dynamic_file(&mut rng, 2 + k % 3);
+        cases.push((
+            format!("random {k}:\n{text}"),
+            common::load_str(&text),
+            None,
+        ));
+    }
+    let mut checked = 0;
+    for (name, mech, count) in cases {
+        let n = mech.len();
+        let b = match base_parameters(&mech, MAX_TERMS) {
+            Ok(b) => b,
+            Err(dhomega::derive::DeriveError::BaseParametersNeedNumbers { .. }) => {
+                assert!(count.is_none(), "{name} was refused");
+                refused += 1;
+                continue;
+            }
+            Err(e) => panic!("{name}: {e}"),
+        };
+        checked += 1;
+        if let Some(count) = count {
+            assert_eq!(b.columns.len(), count, "{name}");
+        }
+        let atoms: Vec<Barycentric> = (1..=n as u32)
+            .map(|j| Barycentric::atoms(j).unwrap())
+            .collect();
+        let tau = lagrange_with(&mech, &atoms, MAX_TERMS).unwrap().torque;
+        for (k, t) in tau.iter().enumerate() {
+            let mut sum = Poly::zero();
+            for (y, beta) in b.y[k].iter().zip(&b.parameters) {
+                sum = sum.add(&y.mul(beta).unwrap()).unwrap();
+            }
+            assert!(
+                sum.trig_eq(t).unwrap(),
+                "{name}: Y_b β ≠ τ at joint {}",
+                k + 1
+            );
+        }
+        for (column, beta) in b.columns.iter().zip(&b.parameters) {
+            let own = beta
+                .terms()
+                .find(|t| t.factors().collect::<Vec<_>>() == [(*column, 1)]);
+            assert_eq!(
+                own.map(|t| t.coef()),
+                Some(dhomega::algebra::Rational::ONE),
+                "{name}"
+            );
+        }
+        let full = regressor(&mech, MAX_TERMS).unwrap();
+        assert_eq!(
+            numeric_rank(&mech, &full.y, 8, &mut rng),
+            b.columns.len(),
+            "{name}: the numeric rank of Y"
+        );
+        assert_eq!(
+            numeric_rank(&mech, &b.y, 8, &mut rng),
+            b.columns.len(),
+            "{name}: Y_b has dependent columns"
+        );
+    }
+    assert!(
+        checked >= 6 && refused >= 1,
+        "{checked} checked, {refused} refused"
+    );
+}

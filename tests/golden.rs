@@ -211,6 +211,41 @@ fn generated_code_matches_its_golden_files() {
     }
 }
 
+/// The PUMA 560's base parameters and base regressor, and their JSON's sections.
+#[test]
+fn the_puma_560s_base_parameters_match_their_golden() {
+    let mech = common::load_path(&common::root().join("mechanisms/puma560.toml"));
+    let options = DeriveOptions {
+        quantity: command::Quantity::BaseParameters,
+        ..DeriveOptions::default()
+    };
+    let text = command::derive(&mech, &options).unwrap();
+    common::golden(
+        &common::root().join("tests/golden/puma560.base-parameters.txt"),
+        &text,
+    );
+    let json = command::derive(
+        &mech,
+        &DeriveOptions {
+            format: Format::Json,
+            ..options
+        },
+    )
+    .unwrap();
+    let v: Value = serde_json::from_str(&json).unwrap();
+    let sections = v["sections"].as_array().unwrap();
+    assert_eq!(sections[0]["key"], "base_parameters");
+    assert_eq!(sections[0]["entries"].as_array().unwrap().len(), 36);
+    assert_eq!(sections[1]["key"], "base_regressor");
+    // README quotes β₁: it must be the golden's own line.
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    let beta1 = text.lines().find(|l| l.starts_with("β₁ = ")).unwrap();
+    assert!(
+        readme.contains(&format!("\n{beta1}\n")),
+        "README's β₁ is not {beta1}"
+    );
+}
+
 /// `codegen --dynamics` of the planar 3R in every language, and `ops --dynamics` of every
 /// shipped mechanism: a change to the nested Newton–Euler program shows as a reviewable diff.
 #[test]

@@ -256,6 +256,7 @@ fn the_standalone_latex_of_positions_velocities_and_dynamics_compiles() {
             ("position", Quantity::Position, Some("3"), Letters::Paper),
             ("velocity", Quantity::Velocity, None, Letters::Robotics),
             ("regressor", Quantity::Regressor, Some("3"), Letters::Paper),
+            ("base", Quantity::BaseParameters, Some("6"), Letters::Paper),
         ] {
             let source = command::derive(
                 &mech,

@@ -11,11 +11,12 @@ takes SymPy hours). dhomega's closed form is the same model, expanded and reduce
 sin^2 + cos^2 = 1.
 
 Workloads: the PUMA 560 with symbolic inertial parameters (m, c, I about the centre of mass:
-10 per link, plus g), and with Robotics Toolbox's numbers. Each tool runs in its own child
+10 per link, plus g), and with Robotics Toolbox's numbers; the 7-axis Franka Emika Panda (its
+modified DH table, mechanisms/franka-panda.toml) with symbolic parameters (`--arms`). Each tool runs in its own child
 process, timed around the derivation; the median of --repeats runs is reported. dhomega is
 timed as a whole process (`derive --dynamics`, printing to /dev/null) and by `--stats`.
 
-Usage: python dynamics.py [--repeats 3] [--tools symengine,sympy] [--timeout 600]
+Usage: python dynamics.py [--repeats 3] [--tools symengine,sympy] [--timeout 600] [--arms puma,panda]
 """
 import argparse
 import json
@@ -35,11 +36,14 @@ DH = [(1, "0", "0"), (0, "0.4318", "0"), (-1, "0.0203", "0.15005"), (1, "0", "0.
 MASS = ["0", "17.4", "4.8", "0.82", "0.34", "0.09"]
 COM = [("0", "0", "0"), ("-0.3638", "0.006", "0.2275"), ("-0.0203", "-0.0141", "0.070"),
        ("0", "0.019", "0"), ("0", "0", "0"), ("0", "0", "0.032")]
+# The Panda's modified DH rows (alpha_{i-1} in quarter turns, a_{i-1}, d_i).
+PANDA = [(0, "0", "0.333"), (-1, "0", "0"), (1, "0", "0.316"), (1, "0.0825", "0"), (-1, "-0.0825", "0.384"),
+         (1, "0", "0"), (1, "0.088", "0")]
 INERTIA = [("0", "0.35", "0"), ("0.13", "0.524", "0.539"), ("0.066", "0.086", "0.0125"),
            ("1.8e-3", "1.3e-3", "1.8e-3"), ("0.3e-3", "0.4e-3", "0.3e-3"), ("0.15e-3", "0.15e-3", "0.04e-3")]
 
 
-def lagrangian(tool, numeric):
+def lagrangian(tool, numeric, arm="puma"):
     """The user's Lagrangian; returns (seconds, terms of tau)."""
     from fractions import Fraction
     if tool == "sympy":
@@ -49,7 +53,8 @@ def lagrangian(tool, numeric):
         import symengine as lib
         from symengine import Matrix, eye
     num = lambda s: lib.Rational(Fraction(s).numerator, Fraction(s).denominator)
-    n = 6
+    rows = DH if arm == "puma" else PANDA
+    n = len(rows)
     q = lib.symbols(" ".join(f"q{i}" for i in range(1, n + 1)))
     qd = lib.symbols(" ".join(f"qd{i}" for i in range(1, n + 1)))
     qdd = lib.symbols(" ".join(f"qdd{i}" for i in range(1, n + 1)))
@@ -57,11 +62,15 @@ def lagrangian(tool, numeric):
     start = time.perf_counter()
     T = eye(4)
     frames = [T]
-    for i, (k, a, d) in enumerate(DH):
+    for i, (k, a, d) in enumerate(rows):
         s, c = lib.sin(q[i]), lib.cos(q[i])
         sa, ca = (0, 1, 0, -1)[k % 4], (1, 0, -1, 0)[k % 4]
         a, d = num(a), num(d)
-        A = Matrix([[c, -s * ca, s * sa, a * c], [s, c * ca, -c * sa, a * s], [0, sa, ca, d], [0, 0, 0, 1]])
+        if arm == "puma":
+            A = Matrix([[c, -s * ca, s * sa, a * c], [s, c * ca, -c * sa, a * s], [0, sa, ca, d], [0, 0, 0, 1]])
+        else:
+            # Craig's A_i = Rx(alpha) Tx(a) Rz(theta) Tz(d).
+            A = Matrix([[c, -s, 0, a], [s * ca, c * ca, -sa, -sa * d], [s * sa, c * sa, ca, ca * d], [0, 0, 0, 1]])
         T = (T * A).applyfunc(lib.expand)
         frames.append(T)
     M = lib.zeros(n, n)
@@ -102,10 +111,10 @@ def lagrangian(tool, numeric):
     return seconds, terms
 
 
-def child(tool, numeric, timeout):
+def child(tool, numeric, timeout, arm="puma"):
     code = (
         "import json, sys; sys.path.insert(0, %r); import dynamics; "
-        "print(json.dumps(dynamics.lagrangian(%r, %r)))" % (HERE, tool, numeric)
+        "print(json.dumps(dynamics.lagrangian(%r, %r, %r)))" % (HERE, tool, numeric, arm)
     )
     try:
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout)
@@ -117,9 +126,10 @@ def child(tool, numeric, timeout):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def dhomega(binary, numeric, repeats):
+def dhomega(binary, numeric, repeats, arm="puma"):
     with tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False) as f:
-        text = open(os.path.join(ROOT, "mechanisms", "puma560.toml")).read()
+        shipped = "puma560.toml" if arm == "puma" else "franka-panda.toml"
+        text = open(os.path.join(ROOT, "mechanisms", shipped)).read()
         if not numeric:
             # Strip the inertial data: dhomega then gives every link m, c and I as symbols.
             keep = [l for l in text.splitlines() if not l.startswith(("mass", "com", "inertia", "gravity"))]
@@ -142,17 +152,22 @@ def main():
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--tools", default="symengine,sympy")
     p.add_argument("--timeout", type=float, default=600)
+    p.add_argument("--arms", default="puma")
     p.add_argument("--dhomega", default=os.path.join(ROOT, "target", "release", "dhomega"))
     args = p.parse_args()
     print("| workload | dhomega (whole process) | dhomega (--stats) | " + " | ".join(args.tools.split(",")) + " |")
     print("|---|---|---|" + "---|" * len(args.tools.split(",")))
-    for numeric in (False, True):
-        whole, derived = dhomega(args.dhomega, numeric, max(args.repeats, 5))
+    workloads = []
+    for arm in args.arms.split(","):
+        # The 7-axis arm is the symbolic workload only.
+        workloads += [(arm, False), (arm, True)] if arm == "puma" else [(arm, False)]
+    for arm, numeric in workloads:
+        whole, derived = dhomega(args.dhomega, numeric, max(args.repeats, 5), arm)
         cells = []
         for tool in args.tools.split(","):
             runs = []
             for _ in range(args.repeats):
-                r = child(tool, numeric, args.timeout)
+                r = child(tool, numeric, args.timeout, arm)
                 if r is None:
                     runs = None
                     break
@@ -162,8 +177,9 @@ def main():
             else:
                 t = statistics.median(r[0] for r in runs)
                 cells.append(f"{t:.2f} s ({t / whole:.0f}×, τ {runs[0][1]} terms unreduced)")
-        name = "PUMA 560, numeric parameters" if numeric else "PUMA 560, symbolic (10 per link + g)"
-        print(f"| {name} | {whole * 1000:.1f} ms | {derived * 1000:.1f} ms | " + " | ".join(cells) + " |")
+        arm_name = "PUMA 560" if arm == "puma" else "Panda (7 axes)"
+        name = f"{arm_name}, numeric parameters" if numeric else f"{arm_name}, symbolic (10 per link + g)"
+        print(f"| {name} | {whole * 1000:.1f} ms | {derived * 1000:.1f} ms | " + " | ".join(cells) + " |", flush=True)
 
 
 if __name__ == "__main__":

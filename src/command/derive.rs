@@ -30,10 +30,12 @@ pub enum Quantity {
     Dynamics,
     /// The regressor Y of τ = Y π, π the barycentric parameters (`--regressor`).
     Regressor,
+    /// The base parameters β and the base regressor of τ = Y_b β (`--base-parameters`).
+    BaseParameters,
 }
 
 impl Quantity {
-    pub const ALL: [Quantity; 8] = [
+    pub const ALL: [Quantity; 9] = [
         Quantity::AngularVelocity,
         Quantity::AngularAcceleration,
         Quantity::Jacobian,
@@ -42,6 +44,7 @@ impl Quantity {
         Quantity::Velocity,
         Quantity::Dynamics,
         Quantity::Regressor,
+        Quantity::BaseParameters,
     ];
 
     /// The flag that asks for it, as conflict messages name it.
@@ -55,6 +58,7 @@ impl Quantity {
             Quantity::Velocity => "--velocity",
             Quantity::Dynamics => "--dynamics",
             Quantity::Regressor => "--regressor",
+            Quantity::BaseParameters => "--base-parameters",
         }
     }
 }
@@ -204,7 +208,11 @@ impl DeriveOptions {
         }
         let kinetic = matches!(
             self.quantity,
-            Quantity::Position | Quantity::Velocity | Quantity::Dynamics | Quantity::Regressor
+            Quantity::Position
+                | Quantity::Velocity
+                | Quantity::Dynamics
+                | Quantity::Regressor
+                | Quantity::BaseParameters
         );
         if kinetic && self.method != Method::Dependence20 {
             return conflict(
@@ -221,7 +229,10 @@ impl DeriveOptions {
                     "positions print both frames already: A_i link by link, T_0,i, p_i and p̄_i in the base frame",
                 );
             }
-            (q @ (Quantity::Dynamics | Quantity::Regressor), Frame::Base) => {
+            (
+                q @ (Quantity::Dynamics | Quantity::Regressor | Quantity::BaseParameters),
+                Frame::Base,
+            ) => {
                 return conflict(
                     q.flag(),
                     "--frame base",
@@ -546,6 +557,18 @@ pub fn derive_output<'m>(
                     Size::Monomials(size),
                 )
             }
+            Quantity::BaseParameters => {
+                let b = derive::dynamics::base_parameters(mech, options.max_terms).map_err(
+                    budget("raise --max-terms: the base parameters need the whole regressor"),
+                )?;
+                let size = b.y.iter().flatten().map(Poly::len).sum();
+                let sheet = base_sheet(mech, &b, &links, options.style);
+                fits(sheet.polys())?;
+                (
+                    Body::Text(render::sheet::render(options.format, &sheet)),
+                    Size::Monomials(size),
+                )
+            }
             Quantity::MassMatrix => {
                 // M needs every link's ω, whichever rows and columns are printed.
                 let all = omegas(mech, mech.len(), options)?;
@@ -825,6 +848,58 @@ fn regressor_sheet<'a>(
                 })
                 .collect(),
         }],
+        style,
+    }
+}
+
+fn base_sheet<'a>(
+    mech: &'a Mechanism,
+    b: &'a derive::dynamics::BaseParameters,
+    links: &RangeInclusive<usize>,
+    style: Style,
+) -> Sheet<'a> {
+    Sheet {
+        mechanism: mech,
+        quantity: "base_parameters",
+        what: "the base parameters β, the fewest combinations of the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m that τ depends on, and the base regressor of τ = Y_b β",
+        what_latex: "The base parameters $\\beta$, the fewest combinations of the barycentric parameters that $\\tau$ depends on, and the base regressor of $\\tau = Y_b \\beta$",
+        sections: vec![
+            Section {
+                key: "base_parameters",
+                heading: "the base parameters, each regrouping the parameters that enter τ only with it",
+                heading_latex: "The base parameters, each regrouping the parameters that enter $\\tau$ only with it",
+                items: b
+                    .parameters
+                    .iter()
+                    .enumerate()
+                    .map(|(k, p)| Item {
+                        name: Name::Base(k + 1),
+                        shape: Shape::Scalar(p),
+                    })
+                    .collect(),
+            },
+            Section {
+                key: "base_regressor",
+                heading: "the non-zero entries of the base regressor Y_b,jk = ∂τ_j/∂β_k",
+                heading_latex: "The non-zero entries of the base regressor $Y_{b,jk} = \\partial\\tau_j/\\partial\\beta_k$",
+                items: links
+                    .clone()
+                    .flat_map(|j| {
+                        b.y[j - 1]
+                            .iter()
+                            .enumerate()
+                            .filter(|(_, y)| !y.is_zero())
+                            .map(move |(k, y)| Item {
+                                name: Name::BaseRegressor {
+                                    joint: j,
+                                    base: k + 1,
+                                },
+                                shape: Shape::Scalar(y),
+                            })
+                    })
+                    .collect(),
+            },
+        ],
         style,
     }
 }

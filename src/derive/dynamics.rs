@@ -9,6 +9,8 @@
 use super::inertial::{Barycentric, Inertial, a_poly, d_poly, gravity, inertial, joint_rate};
 use super::kinematics::{LinkMotion, add, cross, dot, joint_axis, scale, translation, velocities};
 use super::{Budget, DeriveError, Mat3, Vec3, jacobian, mat_vec, rotation_block, row_times};
+use std::collections::BTreeMap;
+
 use crate::algebra::{AlgebraError, Atom, Poly, Rational};
 use crate::mechanism::{Convention, JointKind, Mechanism, Slot};
 
@@ -230,6 +232,169 @@ pub fn regressor(mech: &Mechanism, max_terms: usize) -> Result<Regressor, Derive
         );
     }
     Ok(Regressor { columns, y })
+}
+
+/// The base parameters: the fewest combinations β of the barycentric parameters that τ
+/// depends on, with τ = Y_b β (Y_b the columns of Y kept).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BaseParameters {
+    /// The barycentric parameter each base parameter is built on (its column of Y).
+    pub columns: Vec<Atom>,
+    /// Each base parameter as a combination of barycentric parameters: its own column's
+    /// parameter plus the regrouped ones, with exact coefficients.
+    pub parameters: Vec<Poly>,
+    /// The barycentric parameters absent from τ altogether.
+    pub absent: Vec<Atom>,
+    /// Y_b: `y[k][b]` = ∂τ_k/∂β_b.
+    pub y: Vec<Vec<Poly>>,
+}
+
+/// The order in which columns are offered to the elimination: first each link's XX, XY,
+/// XZ, YZ, ZZ, MX, MY, then its YY, MZ and m, link by link. A later column that depends on
+/// earlier ones is regrouped into them, as Khalil and Gautier regroup YY_j into XX_j and
+/// MZ_j, m_j into link j and the link before.
+fn base_order(n: usize) -> Vec<usize> {
+    let first = [0usize, 1, 2, 4, 5, 6, 7];
+    let second = [3usize, 8, 9];
+    let mut order: Vec<usize> = (0..n).flat_map(|j| first.map(|c| 10 * j + c)).collect();
+    order.extend((0..n).flat_map(|j| second.map(|c| 10 * j + c)));
+    order
+}
+
+/// A column of Y as a sparse vector over (joint, monomial).
+type Sparse = BTreeMap<(usize, Vec<(Atom, u32)>), Rational>;
+
+fn sparse(y: &[Vec<Poly>], c: usize) -> Sparse {
+    let mut v = Sparse::new();
+    for (k, row) in y.iter().enumerate() {
+        for t in row[c].terms() {
+            v.insert((k, t.factors().collect()), t.coef());
+        }
+    }
+    v
+}
+
+/// `v − f·w`, dropping zeros.
+fn subtract(v: &mut Sparse, f: Rational, w: &Sparse) -> Result<(), AlgebraError> {
+    for (key, x) in w {
+        let d = x.checked_mul(f)?;
+        let entry = v.entry(key.clone()).or_insert(Rational::ZERO);
+        *entry = entry.checked_sub(d)?;
+        if entry.is_zero() {
+            v.remove(key);
+        }
+    }
+    Ok(())
+}
+
+/// The base parameters of `mech`, by exact Gaussian elimination over the columns of the
+/// regressor (each a vector of polynomials, compared term by term).
+pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParameters, DeriveError> {
+    let n = mech.len();
+    let r = regressor(mech, max_terms)?;
+    // Rates, accelerations, the joints' own sines and cosines, d_j and gravity are free; any
+    // other atom (a symbolic length, a twist's sine) could carry a regrouping of its own.
+    let gravity_symbols: Vec<&str> = mech
+        .gravity()
+        .map(|g| g.iter().filter_map(|c| c.value.symbol()).collect())
+        .unwrap_or_default();
+    for row in &r.y {
+        for p in row {
+            for atom in p.atoms() {
+                let free = match atom {
+                    Atom::Rate(_) | Atom::Accel(_) | Atom::Slide(_) | Atom::Gravity => true,
+                    Atom::Trig(_, crate::algebra::Angle::Theta(j)) => {
+                        mech.link(j as usize).joint == JointKind::Revolute
+                    }
+                    Atom::Symbol(k) => mech.symbols().name(k).is_some_and(|name| {
+                        gravity_symbols.contains(&name.trim_start_matches('-'))
+                    }),
+                    _ => false,
+                };
+                if !free {
+                    return Err(DeriveError::BaseParametersNeedNumbers {
+                        what: crate::algebra::ascii_name(atom, mech.symbols()),
+                    });
+                }
+            }
+        }
+    }
+    struct Pivot {
+        key: (usize, Vec<(Atom, u32)>),
+        vector: Sparse,
+        /// The vector as a combination of original columns.
+        combination: Vec<(usize, Rational)>,
+    }
+    let mut basis: Vec<Pivot> = Vec::new();
+    let mut kept: Vec<usize> = Vec::new();
+    // For each regrouped column d: col_d = Σ_b coef · col_b over kept columns b.
+    let mut regrouped: Vec<(usize, Vec<(usize, Rational)>)> = Vec::new();
+    let mut absent: Vec<usize> = Vec::new();
+    for c in base_order(n) {
+        let mut v = sparse(&r.y, c);
+        if v.is_empty() {
+            absent.push(c);
+            continue;
+        }
+        let mut combination: Vec<(usize, Rational)> = vec![(c, Rational::ONE)];
+        for b in &basis {
+            let Some(&x) = v.get(&b.key) else { continue };
+            let f = x.checked_div(b.vector[&b.key])?;
+            subtract(&mut v, f, &b.vector)?;
+            for &(col, k) in &b.combination {
+                let d = k.checked_mul(f)?;
+                match combination.iter_mut().find(|(cc, _)| *cc == col) {
+                    Some(e) => e.1 = e.1.checked_sub(d)?,
+                    None => combination.push((col, d.checked_neg()?)),
+                }
+            }
+        }
+        combination.retain(|(_, k)| !k.is_zero());
+        match v.keys().next().cloned() {
+            Some(key) => {
+                kept.push(c);
+                basis.push(Pivot {
+                    key,
+                    vector: v,
+                    combination,
+                });
+            }
+            None => {
+                // 0 = col_c + Σ e_b col_b, so col_c = −Σ e_b col_b.
+                let coefs = combination
+                    .iter()
+                    .filter(|(col, _)| *col != c)
+                    .map(|&(col, k)| Ok((col, k.checked_neg()?)))
+                    .collect::<Result<Vec<_>, AlgebraError>>()?;
+                regrouped.push((c, coefs));
+            }
+        }
+    }
+    kept.sort_unstable();
+    absent.sort_unstable();
+    // β_b = π_b + Σ_d coef(d, b) π_d.
+    let parameters = kept
+        .iter()
+        .map(|&b| {
+            let mut beta = Poly::atom(r.columns[b])?;
+            for (d, coefs) in &regrouped {
+                if let Some(&(_, k)) = coefs.iter().find(|(col, _)| *col == b) {
+                    beta = beta.add(&Poly::atom(r.columns[*d])?.scale(k)?)?;
+                }
+            }
+            Ok(beta)
+        })
+        .collect::<Result<Vec<_>, DeriveError>>()?;
+    let y =
+        r.y.iter()
+            .map(|row| kept.iter().map(|&b| row[b].clone()).collect())
+            .collect();
+    Ok(BaseParameters {
+        columns: kept.iter().map(|&b| r.columns[b]).collect(),
+        parameters,
+        absent: absent.iter().map(|&a| r.columns[a]).collect(),
+        y,
+    })
 }
 
 /// [`lagrange`] with the given barycentric parameters.

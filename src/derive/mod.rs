@@ -52,6 +52,11 @@ pub enum DeriveError {
     NotLinearInRates,
     /// A term of τ holds no barycentric parameter, or two (it cannot: τ is linear in them).
     NotLinearInParameters,
+    /// The base parameters are found by exact linear algebra over the rationals, which
+    /// needs every length and twist a number: `what` names the first that is not.
+    BaseParametersNeedNumbers {
+        what: String,
+    },
     /// Dependence (13) and the classic route multiply whole blocks (and the classic route
     /// inverts their product), whose size grows much faster than (20)'s: they are bounded.
     RouteTooLong {
@@ -90,6 +95,10 @@ impl fmt::Display for DeriveError {
                 f,
                 "`{key}` of row {row} is {text}, which dhomega cannot keep exact: decimals are held as 128-bit fractions (round it to 38 significant digits or fewer)"
             ),
+            DeriveError::BaseParametersNeedNumbers { what } => write!(
+                f,
+                "the base parameters need every length a number and every twist a multiple of 90°: {what} is not, and a regrouping could depend on it"
+            ),
             DeriveError::NotLinearInParameters => f.write_str(
                 "a term of τ is not linear in the inertial parameters, so it has no regressor",
             ),
@@ -122,6 +131,12 @@ impl fmt::Display for DeriveError {
 }
 
 impl std::error::Error for DeriveError {}
+
+impl From<crate::algebra::Overflow> for DeriveError {
+    fn from(e: crate::algebra::Overflow) -> Self {
+        DeriveError::Algebra(e.into())
+    }
+}
 
 impl From<AlgebraError> for DeriveError {
     fn from(e: AlgebraError) -> Self {

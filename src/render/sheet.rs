@@ -49,6 +49,10 @@ pub enum Name {
         link: usize,
         parameter: usize,
     },
+    /// β_k, the k-th base parameter.
+    Base(usize),
+    /// ∂τ_j/∂β_k, an entry of the base regressor.
+    BaseRegressor { joint: usize, base: usize },
 }
 
 /// The barycentric parameters' letters, in the regressor's order.
@@ -167,6 +171,18 @@ impl Preset {
                 Syntax::Unicode => format!("τ{}", sub(j)),
                 Syntax::Ascii => format!("tau{j}"),
                 Syntax::Latex => format!("\\tau{}", sub(j)),
+            },
+            Name::Base(k) => match syntax {
+                Syntax::Unicode => format!("β{}", sub(k)),
+                Syntax::Ascii => format!("beta{k}"),
+                Syntax::Latex => format!("\\beta{}", sub(k)),
+            },
+            Name::BaseRegressor { joint, base } => match syntax {
+                Syntax::Unicode => format!("∂τ{}/∂β{}", sub(joint), sub(base)),
+                Syntax::Ascii => format!("dtau{joint}_dbeta{base}"),
+                Syntax::Latex => {
+                    format!("\\partial\\tau{}/\\partial\\beta{}", sub(joint), sub(base))
+                }
             },
             Name::Regressor {
                 joint,
@@ -364,7 +380,7 @@ fn write_markdown(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -
 fn sheet_legend(sheet: &Sheet<'_>, notation: Notation) -> Vec<String> {
     let mech = sheet.mechanism;
     let mut lines = legend_for(mech, notation, Motion::Whole);
-    if sheet.quantity == "regressor" {
+    if matches!(sheet.quantity, "regressor" | "base_parameters") {
         lines.push(Preset::new(notation).acceleration_definition());
         lines.push(regressor_legend(notation));
     } else {
