@@ -2,7 +2,7 @@
 
 use std::process::ExitCode;
 
-use clap::{ArgGroup, Parser, Subcommand, ValueEnum};
+use clap::{ArgGroup, CommandFactory, Parser, Subcommand, ValueEnum};
 use dhomega::codegen::{Form as CodeForm, Lang};
 use dhomega::command::{
     self, CodegenOptions, CodegenQuantity, DeriveOptions, Error, EvalOptions, Form, Quantity,
@@ -13,12 +13,14 @@ use dhomega::mechanism::Convention;
 use dhomega::render::{Document, Folding, Format, Frame, Letters, Style};
 use dhomega::verify::VerifyOptions;
 
-/// Exact closed-form angular velocities of serial mechanisms.
+/// Exact closed-form kinematics and dynamics of serial mechanisms.
 ///
 /// dhomega reads a Denavit-Hartenberg table from a TOML file and prints, for
 /// every link i, ω_ii (the link's angular velocity in its own frame) as exact
 /// expressions in the sines and cosines of the joint angles and the joint
-/// rates, by Stepniewski's dependence (20).
+/// rates, by Stepniewski's dependence (20); and from the same recursions the
+/// positions, velocities, Jacobians and the equations of motion, as formulas,
+/// LaTeX, JSON or code.
 #[derive(Parser)]
 #[command(name = "dhomega", version, propagate_version = true)]
 struct Cli {
@@ -132,6 +134,9 @@ enum Command {
         /// Ṁ − 2C skew, and M, C q̇, G, τ against the full 4×4 transforms.
         #[arg(long)]
         dynamics: bool,
+        /// Write the report to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
     },
     /// Generate a function that returns every ω_ii, in C, Python, Rust or MATLAB/Octave.
     ///
@@ -188,7 +193,35 @@ enum Command {
     /// List the shipped mechanisms; a name works wherever a FILE does (a path wins).
     ///
     /// Example: dhomega derive puma560
-    Mechanisms,
+    Mechanisms {
+        /// Output format.
+        #[arg(short, long, value_enum, default_value_t = OpsFormat::Text)]
+        format: OpsFormat,
+        /// Write to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
+    /// Print a shipped mechanism's file, comments and sources included: a template to edit.
+    ///
+    /// Example: dhomega show puma560 > my-arm.toml
+    Show {
+        /// The shipped mechanism's name (see `dhomega mechanisms`).
+        name: String,
+        /// Write to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
+    /// Print a completion script for a shell.
+    ///
+    /// Example: dhomega completions bash > ~/.local/share/bash-completion/completions/dhomega
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page (roff), generated from this help.
+    ///
+    /// Example: dhomega man > dhomega.1 && man ./dhomega.1
+    Man,
     /// Print the mechanism file of a benchmark chain, so anyone can rerun the workload.
     ///
     /// Example: dhomega chain 25 > chain25.toml && dhomega derive chain25.toml --no-compact --stats
@@ -201,6 +234,9 @@ enum Command {
         /// Every twist symbolic (alpha1, alpha2, …) instead.
         #[arg(long)]
         symbolic: bool,
+        /// Write to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
     },
     /// Operation counts: the paper's Tables 1 and 2, counts measured in dhomega's own
     /// implementation of each route, and the nested form's counts of FILE.
@@ -221,6 +257,9 @@ enum Command {
         /// Stop when the generated program exceeds this many products (with --dynamics).
         #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_TERMS, requires = "dynamics")]
         max_terms: usize,
+        /// Write to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
     },
     /// Evaluate every ω_ii numerically, to check a hand calculation.
     ///
@@ -251,6 +290,9 @@ enum Command {
             requires = "dynamics"
         )]
         accel: Option<String>,
+        /// Write to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
     },
 }
 
@@ -390,18 +432,46 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 eprintln!("{note}");
             }
         }
-        Command::Mechanisms => output::emit_text(None, None, &command::list_mechanisms()?)?,
+        Command::Mechanisms { format, output } => {
+            let text = command::list_mechanisms(matches!(format, OpsFormat::Json))?;
+            output::emit_text(output.as_deref(), None, &text)?
+        }
+        Command::Show { name, output } => {
+            let text = command::show(&name)?;
+            output::emit_text(output.as_deref(), None, &text)?
+        }
+        Command::Completions { shell } => {
+            let mut out = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "dhomega", &mut out);
+            output::emit_text(None, None, &String::from_utf8_lossy(&out))?
+        }
+        Command::Man => {
+            let mut out = Vec::new();
+            clap_mangen::Man::new(Cli::command())
+                .render(&mut out)
+                .map_err(|error| Error::Write {
+                    path: "standard output".into(),
+                    error,
+                })?;
+            output::emit_text(None, None, &String::from_utf8_lossy(&out))?
+        }
         Command::Chain {
             n,
             twists,
             symbolic,
-        } => output::emit_text(None, None, &command::chain(n, twists.as_deref(), symbolic)?)?,
+            output,
+        } => output::emit_text(
+            output.as_deref(),
+            None,
+            &command::chain(n, twists.as_deref(), symbolic)?,
+        )?,
         Command::Ops {
             file,
             links,
             format,
             dynamics,
             max_terms,
+            output,
         } => {
             let mech = file.as_deref().map(command::load_mechanism).transpose()?;
             let json = matches!(format, OpsFormat::Json);
@@ -409,7 +479,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 (Some(m), true) => command::ops_dynamics(m, max_terms, json)?,
                 _ => command::ops(mech.as_ref(), links, json)?,
             };
-            output::emit_text(None, None, &text)?;
+            output::emit_text(output.as_deref(), file.as_deref(), &text)?;
         }
         Command::Eval {
             file,
@@ -418,6 +488,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             set,
             dynamics: _,
             accel,
+            output,
         } => {
             let mech = command::load_mechanism(&file)?;
             let text = command::eval(
@@ -429,7 +500,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                     accel,
                 },
             )?;
-            output::emit_text(None, None, &text)?;
+            output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
         Command::Verify {
             file,
@@ -437,6 +508,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             seed,
             max_terms,
             dynamics,
+            output,
         } => {
             let mech = command::load_mechanism(&file)?;
             let options = VerifyOptions {
@@ -450,7 +522,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             } else {
                 command::verify(&mech, options)?
             };
-            output::emit_text(None, None, &text)?;
+            output::emit_text(output.as_deref(), Some(&file), &text)?;
             if !passed {
                 return Ok(ExitCode::from(1));
             }

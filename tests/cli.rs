@@ -1002,3 +1002,76 @@ fn base_parameters_are_refused_for_a_symbolic_length_with_its_name() {
         text(&out.stdout)
     );
 }
+
+#[test]
+fn show_completions_man_and_json_listing_serve_an_installed_user() {
+    let out = dhomega(&["show", "puma560"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(
+        text(&out.stdout),
+        std::fs::read_to_string(common::root().join("mechanisms/puma560.toml")).unwrap()
+    );
+    let out = dhomega(&["show", "puma"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    assert!(text(&out.stderr).starts_with(
+        "error: cannot read puma: no such file, and no shipped mechanism has that name\n"
+    ));
+    let out = dhomega(&["mechanisms", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let list: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let names: Vec<&str> = list
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["name"].as_str().unwrap())
+        .collect();
+    assert!(
+        names.contains(&"puma560") && names.contains(&"franka-panda"),
+        "{names:?}"
+    );
+    for shell in ["bash", "zsh", "fish", "elvish", "powershell"] {
+        let out = dhomega(&["completions", shell]);
+        assert_eq!(out.status.code(), Some(0), "{shell}");
+        let script = text(&out.stdout);
+        assert!(
+            script.contains("codegen") && script.contains("--dynamics"),
+            "{shell}"
+        );
+    }
+    let man = text(&dhomega(&["man"]).stdout);
+    assert!(man.contains(".TH dhomega 1"), "{man}");
+    assert!(man.contains("derive") && man.contains("codegen"), "{man}");
+}
+
+#[test]
+fn every_command_that_prints_writes_to_o_instead() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = |name: &str| dir.path().join(name).to_str().unwrap().to_owned();
+    for (args, name) in [
+        (vec!["chain", "3"], "chain.toml"),
+        (vec!["ops", "--links", "2"], "ops.txt"),
+        (vec!["ops", "puma560", "--dynamics"], "ops-dynamics.txt"),
+        (
+            vec!["eval", FIG1, "--theta", "0,90,0", "--rate", "1,2,3"],
+            "eval.txt",
+        ),
+        (vec!["verify", FIG1, "-k", "3"], "verify.txt"),
+        (vec!["mechanisms"], "mechanisms.txt"),
+        (vec!["show", "scara"], "scara.toml"),
+    ] {
+        let path = file(name);
+        let mut with_o = args.clone();
+        with_o.extend(["-o", path.as_str()]);
+        let direct = dhomega(&args);
+        let out = dhomega(&with_o);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{args:?}: {}",
+            text(&out.stderr)
+        );
+        assert!(out.stdout.is_empty(), "{args:?} printed with -o");
+        assert_eq!(std::fs::read(&path).unwrap(), direct.stdout, "{args:?}");
+    }
+}

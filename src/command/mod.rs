@@ -30,7 +30,7 @@ pub use derive::{
 };
 pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure};
 pub use eval::{EvalOptions, eval};
-pub use mechanisms::list_mechanisms;
+pub use mechanisms::{list_mechanisms, show};
 pub use ops::{MAX_OPS_LINKS, ops, ops_dynamics};
 pub use verify::{verify, verify_dynamics};
 
