@@ -229,6 +229,7 @@ pub fn eval_bytes(data: &[u8]) {
             .map(|l| (*l).to_owned())
             .collect(),
         accel,
+        json: data.len() % 2 == 0,
     };
     if let Ok(text) = command::eval(&mech, &options) {
         assert!(

@@ -290,6 +290,9 @@ enum Command {
             requires = "dynamics"
         )]
         accel: Option<String>,
+        /// Output format (JSON: numbers that read back to the same f64).
+        #[arg(short, long, value_enum, default_value_t = OpsFormat::Text)]
+        format: OpsFormat,
         /// Write to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -488,6 +491,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             set,
             dynamics: _,
             accel,
+            format,
             output,
         } => {
             let mech = command::load_mechanism(&file)?;
@@ -498,6 +502,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                     rate,
                     set,
                     accel,
+                    json: matches!(format, OpsFormat::Json),
                 },
             )?;
             output::emit_text(output.as_deref(), Some(&file), &text)?;

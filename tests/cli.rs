@@ -1075,3 +1075,43 @@ fn every_command_that_prints_writes_to_o_instead() {
         assert_eq!(std::fs::read(&path).unwrap(), direct.stdout, "{args:?}");
     }
 }
+
+#[test]
+fn eval_prints_json_that_reads_back_to_the_text_numbers() {
+    let out = dhomega(&[
+        "eval", FIG1, "--theta", "0,90,0", "--rate", "1,2,3", "--format", "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["mechanism"], "Stepniewski (2001), Fig. 1");
+    let omega: Vec<Vec<f64>> = serde_json::from_value(v["omega"].clone()).unwrap();
+    assert_eq!(omega.len(), 3);
+    assert_eq!(omega[2], vec![-1.0, 2.0, 3.0]);
+    let zeros = "0,0,0,0,0,0";
+    let out = dhomega(&[
+        "eval",
+        "puma560",
+        "--dynamics",
+        "--theta",
+        zeros,
+        "--rate",
+        zeros,
+        "--accel",
+        zeros,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let tau: Vec<f64> = serde_json::from_value(v["tau"].clone()).unwrap();
+    // Robotics Toolbox's p560.gravload(qz): [0, 37.4837, 0.2489, 0, 0, 0].
+    assert!(
+        (tau[1] - 37.4837).abs() < 1e-4 && (tau[2] - 0.2489).abs() < 1e-4,
+        "{tau:?}"
+    );
+    assert_eq!(v["mass_matrix"].as_array().unwrap().len(), 6);
+    assert_eq!(
+        v["coriolis_qd"],
+        serde_json::json!([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    );
+}

@@ -16,6 +16,36 @@ pub struct EvalOptions {
     pub set: Vec<String>,
     /// `--dynamics --accel LIST`: τ, G, C q̇ and M at the point, from the nested programs.
     pub accel: Option<String>,
+    /// JSON (numbers a program reads back exactly) instead of text.
+    pub json: bool,
+}
+
+#[derive(serde::Serialize)]
+struct OmegaJson<'a> {
+    dhomega: &'static str,
+    mechanism: Option<&'a str>,
+    /// ω_ii of each link in its own frame.
+    omega: &'a [[f64; 3]],
+}
+
+#[derive(serde::Serialize)]
+struct DynamicsJson<'a> {
+    dhomega: &'static str,
+    mechanism: Option<&'a str>,
+    tau: &'a [f64],
+    gravity: &'a [f64],
+    /// C(q, q̇) q̇.
+    coriolis_qd: &'a [f64],
+    /// M(q), row by row.
+    mass_matrix: Vec<&'a [f64]>,
+}
+
+fn json(doc: &impl serde::Serialize) -> String {
+    // Every number was checked finite before, so serde_json writes it as the shortest
+    // decimal that reads back to the same f64.
+    let mut out = serde_json::to_string_pretty(doc).expect("finite numbers and strings only");
+    out.push('\n');
+    out
 }
 
 fn angle_values(option: &'static str, list: &str, mech: &Mechanism) -> Result<Vec<f64>, EvalError> {
@@ -204,15 +234,22 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
         }));
     }
     if dynamics {
-        return eval_dynamics(mech, &point);
+        return eval_dynamics(mech, &point, options.json);
     }
     let program = derive::nested(mech, mech.len()).map_err(|e| Error::Derive(e.into()))?;
     let omegas = program.eval(|atom| point.atom(mech, atom));
+    if let Some(i) = omegas.iter().position(|w| w.iter().any(|x| !x.is_finite())) {
+        return Err(Error::Eval(EvalError::Overflow { link: i + 1 }));
+    }
+    if options.json {
+        return Ok(json(&OmegaJson {
+            dhomega: render::SCHEMA_VERSION,
+            mechanism: mech.name(),
+            omega: &omegas,
+        }));
+    }
     let mut out = String::new();
     for (i, omega) in omegas.iter().enumerate() {
-        if omega.iter().any(|x| !x.is_finite()) {
-            return Err(Error::Eval(EvalError::Overflow { link: i + 1 }));
-        }
         let values: Vec<String> = omega.iter().map(|x| number(*x)).collect();
         out += &format!(
             "{} = [{}]\n",
@@ -225,7 +262,11 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
 
 /// τ, G, C q̇ and M at `point`, from the nested Newton–Euler programs (no closed form is
 /// formed, so a long chain takes time linear in its links for τ, G and C q̇).
-fn eval_dynamics(mech: &Mechanism, point: &crate::numeric::Point) -> Result<String, Error> {
+fn eval_dynamics(
+    mech: &Mechanism,
+    point: &crate::numeric::Point,
+    as_json: bool,
+) -> Result<String, Error> {
     use derive::rnea::{Function, program};
     let n = mech.len();
     let run = |f: Function| -> Result<Vec<f64>, Error> {
@@ -239,11 +280,29 @@ fn eval_dynamics(mech: &Mechanism, point: &crate::numeric::Point) -> Result<Stri
         }
         Ok(xs.iter().map(|x| number(*x)).collect::<Vec<_>>().join(", "))
     };
+    let (tau, gravity, cq, mass) = (
+        run(Function::InverseDynamics)?,
+        run(Function::Gravity)?,
+        run(Function::VelocityTerms)?,
+        run(Function::MassMatrix)?,
+    );
+    if as_json {
+        for xs in [&tau, &gravity, &cq, &mass] {
+            list(xs)?;
+        }
+        return Ok(json(&DynamicsJson {
+            dhomega: render::SCHEMA_VERSION,
+            mechanism: mech.name(),
+            tau: &tau,
+            gravity: &gravity,
+            coriolis_qd: &cq,
+            mass_matrix: mass.chunks(n).collect(),
+        }));
+    }
     let mut out = String::new();
-    out += &format!("τ = [{}]\n", list(&run(Function::InverseDynamics)?)?);
-    out += &format!("G = [{}]\n", list(&run(Function::Gravity)?)?);
-    out += &format!("C q̇ = [{}]\n", list(&run(Function::VelocityTerms)?)?);
-    let mass = run(Function::MassMatrix)?;
+    out += &format!("τ = [{}]\n", list(&tau)?);
+    out += &format!("G = [{}]\n", list(&gravity)?);
+    out += &format!("C q̇ = [{}]\n", list(&cq)?);
     for (j, row) in mass.chunks(n).enumerate() {
         let label = if j == 0 { "M = [" } else { "     " };
         let end = if j + 1 == n { "]" } else { ";" };
