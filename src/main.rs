@@ -134,6 +134,9 @@ enum Command {
         /// Ṁ − 2C skew, and M, C q̇, G, τ against the full 4×4 transforms.
         #[arg(long)]
         dynamics: bool,
+        /// Output format.
+        #[arg(short, long, value_enum, default_value_t = OpsFormat::Text)]
+        format: OpsFormat,
         /// Write the report to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -513,8 +516,10 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             seed,
             max_terms,
             dynamics,
+            format,
             output,
         } => {
+            let json = matches!(format, OpsFormat::Json);
             let mech = command::load_mechanism(&file)?;
             let options = VerifyOptions {
                 samples: samples as usize,
@@ -523,9 +528,9 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 ..VerifyOptions::default()
             };
             let (text, passed) = if dynamics {
-                command::verify_dynamics(&mech, options)?
+                command::verify_dynamics(&mech, options, json)?
             } else {
-                command::verify(&mech, options)?
+                command::verify(&mech, options, json)?
             };
             output::emit_text(output.as_deref(), Some(&file), &text)?;
             if !passed {

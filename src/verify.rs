@@ -512,3 +512,115 @@ pub fn render_dynamics(mech: &Mechanism, v: &DynamicsVerification) -> String {
     }
     out
 }
+
+#[derive(serde::Serialize)]
+struct OptionsJson {
+    samples: usize,
+    seed: u64,
+    tolerance: f64,
+}
+
+impl From<&VerifyOptions> for OptionsJson {
+    fn from(o: &VerifyOptions) -> OptionsJson {
+        OptionsJson {
+            samples: o.samples,
+            seed: o.seed,
+            tolerance: o.tolerance,
+        }
+    }
+}
+
+#[derive(serde::Serialize)]
+struct LinkJson {
+    link: usize,
+    /// The route that differs from (20) in normal form, if any, and its component.
+    symbolic_mismatch: Option<(&'static str, usize)>,
+    numeric_error: f64,
+    base_error: f64,
+    passed: bool,
+}
+
+#[derive(serde::Serialize)]
+struct VerificationJson<'a> {
+    dhomega: &'static str,
+    mechanism: Option<&'a str>,
+    check: &'static str,
+    options: OptionsJson,
+    links: Vec<LinkJson>,
+    passed: bool,
+}
+
+#[derive(serde::Serialize)]
+struct JointJson {
+    joint: usize,
+    newton_euler: bool,
+    nested: bool,
+    skew: bool,
+    numeric_error: f64,
+    passed: bool,
+}
+
+#[derive(serde::Serialize)]
+struct DynamicsVerificationJson<'a> {
+    dhomega: &'static str,
+    mechanism: Option<&'a str>,
+    check: &'static str,
+    options: OptionsJson,
+    energy: bool,
+    joints: Vec<JointJson>,
+    passed: bool,
+}
+
+fn json(doc: &impl serde::Serialize) -> String {
+    let mut out = serde_json::to_string_pretty(doc).expect("finite numbers and strings only");
+    out.push('\n');
+    out
+}
+
+/// `verify --format json`: each link's findings and the verdict.
+pub fn render_json(mech: &Mechanism, v: &Verification) -> String {
+    let t = v.options.tolerance;
+    json(&VerificationJson {
+        dhomega: crate::render::SCHEMA_VERSION,
+        mechanism: mech.name(),
+        check: "omega",
+        options: (&v.options).into(),
+        links: v
+            .links
+            .iter()
+            .map(|l| LinkJson {
+                link: l.link,
+                symbolic_mismatch: l.symbolic_mismatch.as_ref().map(|m| (m.0, m.1)),
+                numeric_error: l.numeric_error,
+                base_error: l.base_error,
+                passed: l.passed(t),
+            })
+            .collect(),
+        passed: v.passed(),
+    })
+}
+
+/// `verify --dynamics --format json`: each joint's findings and the verdict.
+pub fn render_dynamics_json(mech: &Mechanism, v: &DynamicsVerification) -> String {
+    let t = v.options.tolerance;
+    json(&DynamicsVerificationJson {
+        dhomega: crate::render::SCHEMA_VERSION,
+        mechanism: mech.name(),
+        check: "dynamics",
+        options: (&v.options).into(),
+        energy: v.energy,
+        joints: v
+            .joints
+            .iter()
+            .map(|j| JointJson {
+                joint: j.joint,
+                newton_euler: j.newton_euler,
+                nested: j.nested,
+                skew: j.skew,
+                numeric_error: j.numeric_error,
+                passed: j.agrees(t),
+            })
+            .collect(),
+        passed: v.passed(),
+    })
+}

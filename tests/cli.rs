@@ -1115,3 +1115,41 @@ fn eval_prints_json_that_reads_back_to_the_text_numbers() {
         serde_json::json!([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     );
 }
+
+#[test]
+fn verify_prints_json_with_each_link_and_the_verdict() {
+    let out = dhomega(&["verify", "ur5", "-k", "4", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["check"], "omega");
+    assert_eq!(v["options"]["samples"], 4);
+    assert_eq!(v["links"].as_array().unwrap().len(), 6);
+    assert_eq!(v["passed"], true);
+    assert!(
+        v["links"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|l| l["symbolic_mismatch"].is_null())
+    );
+    let out = dhomega(&[
+        "verify",
+        "stanford-arm",
+        "--dynamics",
+        "-k",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["check"], "dynamics");
+    assert_eq!(v["energy"], true);
+    let joints = v["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 6);
+    assert!(
+        joints
+            .iter()
+            .all(|j| j["nested"] == true && j["passed"] == true)
+    );
+}
