@@ -474,7 +474,20 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
             if !(sa && sb || pa && pb) {
                 continue;
             }
-            let splits: Vec<Option<Split>> = terms.iter().map(|t| split(t, a, b)).collect();
+            // A term with no sine or cosine of a or b has powers [0, 0, 0, 0], which no
+            // identity's entry has: it is never a partner, and is not split.
+            let involves = |t: &CompactTerm| {
+                t.rest.iter().any(|(atom, _)| {
+                    matches!(atom, Atom::Trig(_, Angle::Theta(j)) if *j == a || *j == b)
+                }) || t
+                    .trig
+                    .iter()
+                    .any(|(_, c)| c.iter().any(|(j, _)| *j == a || *j == b))
+            };
+            let splits: Vec<Option<Split>> = terms
+                .iter()
+                .map(|t| if involves(t) { split(t, a, b) } else { None })
+                .collect();
             // Terms by (powers, the rest), for finding partners.
             let mut by_shape: BTreeMap<(Powers, &Signature), Vec<usize>> = BTreeMap::new();
             for (k, s) in splits.iter().enumerate() {
