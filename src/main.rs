@@ -176,6 +176,16 @@ enum Command {
         /// classdef `dynamics`).
         #[arg(long, conflicts_with_all = ["energy", "form", "links"])]
         dynamics: bool,
+        /// With --dynamics, only these functions, comma-separated, in this order (a long
+        /// chain's inverse_dynamics grows linearly, its coriolis as the cube of the links).
+        #[arg(
+            long,
+            value_enum,
+            value_delimiter = ',',
+            value_name = "LIST",
+            requires = "dynamics"
+        )]
+        functions: Vec<DynFunction>,
     },
     /// Rewrite a table in the other DH convention (checked: base-frame ω is unchanged).
     ///
@@ -302,6 +312,37 @@ enum Command {
     },
 }
 
+/// A function of `codegen --dynamics`.
+#[derive(Clone, Copy, ValueEnum)]
+enum DynFunction {
+    /// tau(q, qd, qdd)
+    #[value(name = "inverse_dynamics")]
+    InverseDynamics,
+    /// M(q)
+    #[value(name = "mass_matrix")]
+    MassMatrix,
+    /// G(q)
+    Gravity,
+    /// C(q, qd), the Christoffel matrix
+    Coriolis,
+    /// C(q, qd) qd, one run of the recursion
+    #[value(name = "velocity_terms")]
+    VelocityTerms,
+}
+
+impl DynFunction {
+    fn function(self) -> dhomega::derive::rnea::Function {
+        use dhomega::derive::rnea::Function;
+        match self {
+            DynFunction::InverseDynamics => Function::InverseDynamics,
+            DynFunction::MassMatrix => Function::MassMatrix,
+            DynFunction::Gravity => Function::Gravity,
+            DynFunction::Coriolis => Function::Coriolis,
+            DynFunction::VelocityTerms => Function::VelocityTerms,
+        }
+    }
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum OpsFormat {
     Text,
@@ -405,8 +446,10 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             max_bytes,
             energy,
             dynamics,
+            functions,
         } => {
             let options = CodegenOptions {
+                functions: functions.iter().map(|f| f.function()).collect(),
                 lang,
                 quantity: if dynamics {
                     CodegenQuantity::Dynamics

@@ -1153,3 +1153,53 @@ fn verify_prints_json_with_each_link_and_the_verdict() {
             .all(|j| j["nested"] == true && j["passed"] == true)
     );
 }
+
+#[test]
+fn codegen_dynamics_functions_picks_the_functions_and_needs_dynamics() {
+    let out = dhomega(&[
+        "codegen",
+        "puma560",
+        "--dynamics",
+        "--functions",
+        "gravity,inverse_dynamics",
+        "--lang",
+        "rust",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let code = text(&out.stdout);
+    let (g, t) = (
+        code.find("pub fn gravity(").unwrap(),
+        code.find("pub fn inverse_dynamics(").unwrap(),
+    );
+    assert!(g < t);
+    assert!(!code.contains("pub fn coriolis(") && !code.contains("pub fn mass_matrix("));
+    let out = dhomega(&[
+        "codegen",
+        "puma560",
+        "--functions",
+        "gravity",
+        "--lang",
+        "c",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).starts_with(
+            "error: the following required arguments were not provided:\n  --dynamics"
+        )
+    );
+    let out = dhomega(&[
+        "codegen",
+        "puma560",
+        "--dynamics",
+        "--functions",
+        "gravty",
+        "--lang",
+        "c",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("invalid value 'gravty'"),
+        "{}",
+        text(&out.stderr)
+    );
+}

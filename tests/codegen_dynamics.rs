@@ -535,3 +535,94 @@ fn readmes_puma_560_walk_through_runs_as_written() {
     assert_eq!(out, printed, "README's output of the walk-through");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `--functions` writes only the functions asked for, in that order, and `velocity_terms`
+/// (C q̇ in one run) returns the library's numbers, compiled by gcc.
+#[test]
+fn selected_dynamics_functions_alone_compile_and_return_the_librarys_numbers() {
+    use dhomega::derive::rnea::{Function, program};
+    let which = [Function::VelocityTerms, Function::InverseDynamics];
+    let cases: Vec<Case> = cases()
+        .into_iter()
+        .filter(|c| c.label.starts_with("random") || c.label == "puma560")
+        .collect();
+    for case in &cases {
+        let code = codegen::generate_dynamics_of(&case.mech, Lang::C, &which, MAX_TERMS).unwrap();
+        assert!(
+            code.find("void velocity_terms(").unwrap()
+                < code.find("void inverse_dynamics(").unwrap()
+        );
+        assert!(!code.contains("void coriolis(") && !code.contains("void mass_matrix("));
+    }
+    if !common::consumer(
+        "gcc",
+        "gcc and libc6-dev",
+        "selected_dynamics_functions_alone_compile_and_return_the_librarys_numbers",
+    ) {
+        return;
+    }
+    let d = dir("c-selected");
+    for case in &cases {
+        let n = case.mech.len();
+        let code = codegen::generate_dynamics_of(&case.mech, Lang::C, &which, MAX_TERMS).unwrap();
+        let params: Vec<String> = codegen::dynamics_parameters_of(&case.mech, &which, MAX_TERMS)
+            .unwrap()
+            .iter()
+            .map(|p| format!("{:?}", case.point.symbol(&p.symbol)))
+            .collect();
+        let q = list(&case.point.q, "{", "}");
+        let qd = list(&case.point.rates, "{", "}");
+        let qdd = list(&case.point.accels, "{", "}");
+        let main = format!(
+            "{code}\n#include <stdio.h>\nint main(void)\n{{\n    const double q[] = {q};\n    const double qd[] = {qd};\n    const double qdd[] = {qdd};\n    double h[{n}], tau[{n}];\n    velocity_terms({});\n    inverse_dynamics({});\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", h[i]);\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", tau[i]);\n    return 0;\n}}\n",
+            with(&["q".to_owned(), "qd".to_owned()], &params, Some("h")),
+            with(
+                &["q".to_owned(), "qd".to_owned(), "qdd".to_owned()],
+                &params,
+                Some("tau")
+            ),
+        );
+        let src = d.join(format!("{}.c", case.label));
+        let bin = d.join(&case.label);
+        std::fs::write(&src, main).unwrap();
+        run(
+            Command::new("gcc")
+                .args([
+                    "-std=c99",
+                    "-Wall",
+                    "-Wextra",
+                    "-Werror",
+                    "-pedantic",
+                    "-O1",
+                    "-o",
+                ])
+                .arg(&bin)
+                .arg(&src)
+                .arg("-lm"),
+            &format!("gcc on {}", case.label),
+        );
+        let value = |atom| case.point.atom(&case.mech, atom);
+        let mut expected = program(&case.mech, Function::VelocityTerms, MAX_TERMS)
+            .unwrap()
+            .eval(value);
+        expected.extend(
+            program(&case.mech, Function::InverseDynamics, MAX_TERMS)
+                .unwrap()
+                .eval(value),
+        );
+        let printed = run(&mut Command::new(&bin), &case.label);
+        let got: Vec<f64> = printed
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect();
+        assert_eq!(got.len(), expected.len(), "{}", case.label);
+        for (k, (a, b)) in got.iter().zip(&expected).enumerate() {
+            assert!(
+                (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                "{}: value {k}: {a} vs {b}",
+                case.label
+            );
+        }
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -180,46 +180,59 @@ struct Generated {
     trig: Vec<super::TrigLocal>,
 }
 
-fn generated(mech: &Mechanism, max_terms: usize) -> Result<Generated, DeriveError> {
-    let programs = rnea::programs(mech, max_terms)?;
+/// What each generated function is: its name, what it returns, its arrays, its result.
+fn spec(f: rnea::Function) -> Spec {
+    match f {
+        rnea::Function::InverseDynamics => (
+            "inverse_dynamics",
+            "tau = M(q) qdd + C(q, qd) qd + G(q), the generalized forces",
+            &["q", "qd", "qdd"],
+            "tau",
+        ),
+        rnea::Function::MassMatrix => ("mass_matrix", "M(q), the mass matrix", &["q"], "M"),
+        rnea::Function::Gravity => ("gravity", "G(q), the gravity forces", &["q"], "G"),
+        rnea::Function::Coriolis => (
+            "coriolis",
+            "C(q, qd), the Coriolis matrix from the Christoffel symbols (C qd is the velocity term)",
+            &["q", "qd"],
+            "C",
+        ),
+        rnea::Function::VelocityTerms => (
+            "velocity_terms",
+            "C(q, qd) qd, the velocity terms (Coriolis and centrifugal)",
+            &["q", "qd"],
+            "cqd",
+        ),
+    }
+}
+
+/// The four functions `codegen --dynamics` writes unless told which.
+pub const ALL_FUNCTIONS: [rnea::Function; 4] = [
+    rnea::Function::InverseDynamics,
+    rnea::Function::MassMatrix,
+    rnea::Function::Gravity,
+    rnea::Function::Coriolis,
+];
+
+fn generated(
+    mech: &Mechanism,
+    which: &[rnea::Function],
+    max_terms: usize,
+) -> Result<Generated, DeriveError> {
     let n = mech.len();
+    let programs = which
+        .iter()
+        .map(|&f| rnea::program(mech, f, max_terms))
+        .collect::<Result<Vec<Program>, _>>()?;
     let mut conv = Converter {
         b: Builder::new(mech),
         mech,
         slides: Vec::new(),
     };
-    let specs: [(&Program, Spec); 4] = [
-        (
-            &programs.inverse_dynamics,
-            (
-                "inverse_dynamics",
-                "tau = M(q) qdd + C(q, qd) qd + G(q), the generalized forces",
-                &["q", "qd", "qdd"],
-                "tau",
-            ),
-        ),
-        (
-            &programs.mass_matrix,
-            ("mass_matrix", "M(q), the mass matrix", &["q"], "M"),
-        ),
-        (
-            &programs.gravity,
-            ("gravity", "G(q), the gravity forces", &["q"], "G"),
-        ),
-        (
-            &programs.coriolis,
-            (
-                "coriolis",
-                "C(q, qd), the Coriolis matrix from the Christoffel symbols (C qd is the velocity term)",
-                &["q", "qd"],
-                "C",
-            ),
-        ),
-    ];
-    let mut functions = Vec::with_capacity(4);
+    let mut functions = Vec::with_capacity(which.len());
     let mut first = 0;
-    for (program, spec) in specs {
-        let f = conv.function(program, spec, first, n);
+    for (program, &f) in programs.iter().zip(which) {
+        let f = conv.function(program, spec(f), first, n);
         first += f.lets.len();
         functions.push(f);
     }
@@ -262,7 +275,16 @@ pub fn dynamics_parameters(
     mech: &Mechanism,
     max_terms: usize,
 ) -> Result<Vec<Parameter>, DeriveError> {
-    let g = generated(mech, max_terms)?;
+    dynamics_parameters_of(mech, &ALL_FUNCTIONS, max_terms)
+}
+
+/// The parameters of [`generate_dynamics_of`]'s functions, in order.
+pub fn dynamics_parameters_of(
+    mech: &Mechanism,
+    which: &[rnea::Function],
+    max_terms: usize,
+) -> Result<Vec<Parameter>, DeriveError> {
+    let g = generated(mech, which, max_terms)?;
     Ok(g.idents.parameters(&g.params))
 }
 
@@ -273,7 +295,18 @@ pub fn generate_dynamics(
     lang: Lang,
     max_terms: usize,
 ) -> Result<String, DeriveError> {
-    let g = generated(mech, max_terms)?;
+    generate_dynamics_of(mech, lang, &ALL_FUNCTIONS, max_terms)
+}
+
+/// [`generate_dynamics`] for the functions `which` alone, in that order (a long chain's
+/// `inverse_dynamics` without the n³ lines of its `coriolis`, say).
+pub fn generate_dynamics_of(
+    mech: &Mechanism,
+    lang: Lang,
+    which: &[rnea::Function],
+    max_terms: usize,
+) -> Result<String, DeriveError> {
+    let g = generated(mech, which, max_terms)?;
     let sx = Syntax {
         lang,
         idents: &g.idents,
@@ -440,7 +473,11 @@ pub fn generate_dynamics(
         Lang::Matlab => {
             out += "classdef dynamics\n";
             out += &sx.comments(&lines);
-            out += "% Call as dynamics.inverse_dynamics(q, qd, qdd, ...); save the file as dynamics.m.\n";
+            let _ = writeln!(
+                out,
+                "% Call as dynamics.{}(...), each function as a static method; save the file as dynamics.m.",
+                g.functions.first().map_or("inverse_dynamics", |f| f.name)
+            );
             out += "  methods (Static)\n";
             for f in &g.functions {
                 let mut args: Vec<String> = f.reads.iter().map(|a| (*a).to_owned()).collect();

@@ -12,7 +12,10 @@ use crate::mechanism::{AngleValue, Convention, JointKind, Mechanism};
 mod dynamics;
 mod names;
 
-pub use dynamics::{dynamics_parameters, generate_dynamics};
+pub use dynamics::{
+    ALL_FUNCTIONS, dynamics_parameters, dynamics_parameters_of, generate_dynamics,
+    generate_dynamics_of,
+};
 
 /// A target language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -32,6 +32,8 @@ const RESERVED: &[&str] = &[
     "mass_matrix",
     "gravity",
     "coriolis",
+    "velocity_terms",
+    "cqd",
     "sin",
     "cos",
     "zeros",

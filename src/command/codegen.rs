@@ -25,6 +25,8 @@ pub struct CodegenOptions {
     pub max_terms: usize,
     /// The most bytes the code may take (estimated before it is written).
     pub max_bytes: u64,
+    /// With `--dynamics`: which functions, in order (all four when empty).
+    pub functions: Vec<crate::derive::rnea::Function>,
 }
 
 impl CodegenOptions {
@@ -67,8 +69,15 @@ pub fn codegen(mech: &Mechanism, options: &CodegenOptions) -> Result<String, Err
     };
     match options.quantity {
         CodegenQuantity::Dynamics => {
-            crate::codegen::generate_dynamics(mech, options.lang, options.max_terms)
-                .map_err(budget("raise --max-terms"))
+            let which = if options.functions.is_empty() {
+                &crate::codegen::ALL_FUNCTIONS[..]
+            } else {
+                &options.functions[..]
+            };
+            crate::codegen::generate_dynamics_of(mech, options.lang, which, options.max_terms)
+                .map_err(budget(
+                    "raise --max-terms, or ask for fewer functions with --functions (inverse_dynamics grows linearly)",
+                ))
         }
         CodegenQuantity::Energy => crate::codegen::generate_energy_within(
             mech,

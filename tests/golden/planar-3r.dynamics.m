@@ -9,7 +9,7 @@ classdef dynamics
 % coriolis: C(q, qd), the Coriolis matrix from the Christoffel symbols (C qd is the velocity term); 154 multiplications, 131 additions.
 % Parameters after the arrays, in every function: L1, yc1, xc1, m1, Izz1, L2, xc2, yc2, m2, Izz2, L3, xc3, yc3, m3, Izz3.
 % Gravity is along -z0 and does not enter these equations.
-% Call as dynamics.inverse_dynamics(q, qd, qdd, ...); save the file as dynamics.m.
+% Call as dynamics.inverse_dynamics(...), each function as a static method; save the file as dynamics.m.
   methods (Static)
     function tau = inverse_dynamics(q, qd, qdd, L1, yc1, xc1, m1, Izz1, L2, xc2, yc2, m2, Izz2, L3, xc3, yc3, m3, Izz3)
       % tau = M(q) qdd + C(q, qd) qd + G(q), the generalized forces.
