@@ -360,6 +360,9 @@ pub fn write_atom(
     write_factor(out, FactorView::Atom(atom), notation, symbols)
 }
 
+/// log2 of the slots of [`write_terms`]'s cache of atom texts.
+const CACHE_BITS: u32 = 8;
+
 /// `^pow` in the syntax, nothing for a first power.
 fn write_power(f: &mut impl Write, pow: u32, syntax: Syntax) -> fmt::Result {
     if pow > 1 {
@@ -391,8 +394,8 @@ where
     };
     let times = if syntax == Syntax::Ascii { "*" } else { " " };
     let mut empty = true;
-    // Keyed by the atom's packed key and the power.
-    let mut cache: std::collections::BTreeMap<u64, String> = std::collections::BTreeMap::new();
+    // Keyed by the atom's packed key and the power; u64::MAX is no code (powers stay small).
+    let mut cache: Vec<(u64, String)> = vec![(u64::MAX, String::new()); 1 << CACHE_BITS];
     for (n, (coef, factors)) in terms.enumerate() {
         empty = false;
         match (n, coef.is_negative()) {
@@ -427,17 +430,17 @@ where
             if let FactorView::Atom(atom) = factor
                 && let Some(key) = atom.key()
             {
+                // A direct-mapped cache: one slot per hash of (key, power), a miss rewrites it.
                 let code = (u64::from(key) << 32) | u64::from(pow);
-                let text = match cache.entry(code) {
-                    std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),
-                    std::collections::btree_map::Entry::Vacant(e) => {
-                        let mut text = String::new();
-                        write_factor(&mut text, FactorView::Atom(atom), notation, symbols)?;
-                        write_power(&mut text, pow, syntax)?;
-                        e.insert(text)
-                    }
-                };
-                f.write_str(text)?;
+                let slot = (code.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - CACHE_BITS)) as usize;
+                let entry = &mut cache[slot];
+                if entry.0 != code {
+                    entry.1.clear();
+                    write_factor(&mut entry.1, FactorView::Atom(atom), notation, symbols)?;
+                    write_power(&mut entry.1, pow, syntax)?;
+                    entry.0 = code;
+                }
+                f.write_str(&entry.1)?;
                 continue;
             }
             write_factor(f, factor, notation, symbols)?;
