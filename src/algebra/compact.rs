@@ -393,6 +393,27 @@ struct Split {
     signature: Signature,
 }
 
+/// The [`Powers`] of [`split`] alone, without building the rest.
+fn split_powers(t: &CompactTerm, a: u32, b: u32) -> Option<Powers> {
+    let slot = |f: Trig, j: u32| usize::from(f == Trig::Cos) + if j == a { 0 } else { 2 };
+    let mut powers = [0u32; 4];
+    for &(atom, p) in &t.rest {
+        if let Atom::Trig(f, Angle::Theta(j)) = atom
+            && (j == a || j == b)
+        {
+            powers[slot(f, j)] += p;
+        }
+    }
+    for (f, c) in &t.trig {
+        match c.as_slice() {
+            [(j, 1)] if *j == a || *j == b => powers[slot(*f, *j)] += 1,
+            _ if c.iter().any(|(j, _)| *j == a || *j == b) => return None,
+            _ => {}
+        }
+    }
+    Some(powers)
+}
+
 /// `None` when a sum of angles mentions a or b (it cannot be taken apart).
 fn split(t: &CompactTerm, a: u32, b: u32) -> Option<Split> {
     let slot = |f: Trig, j: u32| usize::from(f == Trig::Cos) + if j == a { 0 } else { 2 };
@@ -484,6 +505,15 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
                     .iter()
                     .any(|(_, c)| c.iter().any(|(j, _)| *j == a || *j == b))
             };
+            // Every identity starts from a term s_a² or s_a c_a with nothing else of a or b:
+            // without one, the pair is not split at all.
+            let starts = terms.iter().any(|t| {
+                involves(t)
+                    && matches!(split_powers(t, a, b), Some(p) if IDENTITIES.iter().any(|i| i.terms[0].2 == p))
+            });
+            if !starts {
+                continue;
+            }
             let splits: Vec<Option<Split>> = terms
                 .iter()
                 .map(|t| if involves(t) { split(t, a, b) } else { None })
