@@ -680,8 +680,8 @@ fn model(mech: &Mechanism, b: &mut Builder) -> Result<Model, DeriveError> {
 
 /// Rz(θ)ᵀ x.
 fn rz_t(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity, last: bool) -> Result<V3, DeriveError> {
+    // The first of the two stages is named after the quantity too, without a component.
     let c = |k: u8| if last { Some(k) } else { None };
-    let q = if last { q } else { Quantity::Temp };
     Ok([
         b.sum(q, c(0), &[times(l.ct, x[0]), times(l.st, x[1])])?,
         b.sum(q, c(1), &[minus(l.st, x[0]), times(l.ct, x[1])])?,
@@ -692,7 +692,6 @@ fn rz_t(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity, last: bool) -> Resul
 /// Rx(α)ᵀ x.
 fn rx_t(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity, last: bool) -> Result<V3, DeriveError> {
     let c = |k: u8| if last { Some(k) } else { None };
-    let q = if last { q } else { Quantity::Temp };
     Ok([
         x[0],
         b.sum(q, c(1), &[times(l.ca, x[1]), times(l.sa, x[2])])?,
@@ -701,36 +700,20 @@ fn rx_t(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity, last: bool) -> Resul
 }
 
 /// Rz(θ) x.
-fn rz(b: &mut Builder, l: &LinkData, x: &V3) -> Result<V3, DeriveError> {
+fn rz(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity) -> Result<V3, DeriveError> {
     Ok([
-        b.sum(
-            Quantity::Temp,
-            None,
-            &[times(l.ct, x[0]), minus(l.st, x[1])],
-        )?,
-        b.sum(
-            Quantity::Temp,
-            None,
-            &[times(l.st, x[0]), times(l.ct, x[1])],
-        )?,
+        b.sum(q, None, &[times(l.ct, x[0]), minus(l.st, x[1])])?,
+        b.sum(q, None, &[times(l.st, x[0]), times(l.ct, x[1])])?,
         x[2],
     ])
 }
 
 /// Rx(α) x.
-fn rx(b: &mut Builder, l: &LinkData, x: &V3) -> Result<V3, DeriveError> {
+fn rx(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity) -> Result<V3, DeriveError> {
     Ok([
         x[0],
-        b.sum(
-            Quantity::Temp,
-            None,
-            &[times(l.ca, x[1]), minus(l.sa, x[2])],
-        )?,
-        b.sum(
-            Quantity::Temp,
-            None,
-            &[times(l.sa, x[1]), times(l.ca, x[2])],
-        )?,
+        b.sum(q, None, &[times(l.ca, x[1]), minus(l.sa, x[2])])?,
+        b.sum(q, None, &[times(l.sa, x[1]), times(l.ca, x[2])])?,
     ])
 }
 
@@ -745,14 +728,14 @@ fn rot_t(b: &mut Builder, m: &Model, l: &LinkData, x: &V3, q: Quantity) -> Resul
     }
 }
 
-/// R_i x, from frame i into frame i − 1.
-fn rot(b: &mut Builder, m: &Model, l: &LinkData, x: &V3) -> Result<V3, DeriveError> {
+/// R_i x, from frame i into frame i − 1; its lines are named after `q`.
+fn rot(b: &mut Builder, m: &Model, l: &LinkData, x: &V3, q: Quantity) -> Result<V3, DeriveError> {
     if m.standard {
-        let y = rx(b, l, x)?;
-        rz(b, l, &y)
+        let y = rx(b, l, x, q)?;
+        rz(b, l, &y, q)
     } else {
-        let y = rz(b, l, x)?;
-        rx(b, l, &y)
+        let y = rz(b, l, x, q)?;
+        rx(b, l, &y, q)
     }
 }
 
@@ -879,20 +862,20 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
                 let v = [
                     w[0],
                     w[1],
-                    b.sum(Quantity::Temp, None, &[item(w[2]), item(qd)])?,
+                    b.sum(Quantity::Omega, None, &[item(w[2]), item(qd)])?,
                 ];
                 w_new = rot_t(b, m, l, &v, Quantity::Omega)?;
                 let vd = [
-                    b.sum(Quantity::Temp, None, &[item(wd[0]), times(w[1], qd)])?,
-                    b.sum(Quantity::Temp, None, &[item(wd[1]), minus(w[0], qd)])?,
-                    b.sum(Quantity::Temp, None, &[item(wd[2]), item(qdd)])?,
+                    b.sum(Quantity::OmegaDot, None, &[item(wd[0]), times(w[1], qd)])?,
+                    b.sum(Quantity::OmegaDot, None, &[item(wd[1]), minus(w[0], qd)])?,
+                    b.sum(Quantity::OmegaDot, None, &[item(wd[2]), item(qdd)])?,
                 ];
                 wd_new = rot_t(b, m, l, &vd, Quantity::OmegaDot)?;
             } else {
                 w_new = rot_t(b, m, l, &w, Quantity::Omega)?;
                 wd_new = rot_t(b, m, l, &wd, Quantity::OmegaDot)?;
             }
-            let ra = rot_t(b, m, l, &a, Quantity::Temp)?;
+            let ra = rot_t(b, m, l, &a, Quantity::Accel)?;
             let r = &l.step;
             motion = Motion::of(b, w_new, wd_new)?;
             let mut extra: [Vec<Item>; 3] = Default::default();
@@ -922,18 +905,18 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
             let p = &l.step;
             // The previous link's U carries its origin's acceleration to this one's.
             let before = b.vector(
-                Quantity::Temp,
+                Quantity::Accel,
                 [0, 1, 2].map(|k| with(&a, k, &motion.u_times(p, k))),
             )?;
             let rotated = rot_t(b, m, l, &before, Quantity::Accel)?;
             if l.revolute {
-                let w_rot = rot_t(b, m, l, &w, Quantity::Temp)?;
+                let w_rot = rot_t(b, m, l, &w, Quantity::Omega)?;
                 w_new = [
                     w_rot[0],
                     w_rot[1],
                     b.sum(Quantity::Omega, Some(2), &[item(w_rot[2]), item(qd)])?,
                 ];
-                let wd_rot = rot_t(b, m, l, &wd, Quantity::Temp)?;
+                let wd_rot = rot_t(b, m, l, &wd, Quantity::OmegaDot)?;
                 wd_new = b.vector(
                     Quantity::OmegaDot,
                     [
@@ -1027,7 +1010,11 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
         let (force, moment) = &wrenches[i];
         let (fr, nr, lever) = if i + 1 < n {
             let next = &m.links[i + 1];
-            (rot(b, m, next, &f)?, rot(b, m, next, &nm)?, next.step)
+            (
+                rot(b, m, next, &f, Quantity::Force)?,
+                rot(b, m, next, &nm, Quantity::Moment)?,
+                next.step,
+            )
         } else {
             (zero, zero, zero)
         };
