@@ -113,6 +113,30 @@ fn run(cmd: &mut Command, what: &str) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
+/// Writes `source` to `<dir>/<label>.c` and compiles it with gcc -Werror -pedantic: the binary.
+fn compile_c(dir: &std::path::Path, label: &str, source: &str) -> PathBuf {
+    let src = dir.join(format!("{label}.c"));
+    let bin = dir.join(label);
+    std::fs::write(&src, source).unwrap();
+    run(
+        Command::new("gcc")
+            .args([
+                "-std=c99",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                "-pedantic",
+                "-O1",
+                "-o",
+            ])
+            .arg(&bin)
+            .arg(&src)
+            .arg("-lm"),
+        &format!("gcc on {label}"),
+    );
+    bin
+}
+
 fn compare(case: &Case, printed: &str) {
     let values: Vec<f64> = printed
         .split_whitespace()
@@ -215,25 +239,7 @@ fn generated_dynamics_in_c_compile_without_warnings_and_return_the_librarys_numb
             with(&qd, &p, Some("C")),
             nn = n * n,
         );
-        let src = d.join(format!("{}.c", case.label));
-        let bin = d.join(&case.label);
-        std::fs::write(&src, main).unwrap();
-        run(
-            Command::new("gcc")
-                .args([
-                    "-std=c99",
-                    "-Wall",
-                    "-Wextra",
-                    "-Werror",
-                    "-pedantic",
-                    "-O1",
-                    "-o",
-                ])
-                .arg(&bin)
-                .arg(&src)
-                .arg("-lm"),
-            &format!("gcc on {}", case.label),
-        );
+        let bin = compile_c(&d, &case.label, &main);
         compare(&case, &run(&mut Command::new(&bin), &case.label));
     }
     std::fs::remove_dir_all(&d).unwrap();
@@ -582,25 +588,7 @@ fn selected_dynamics_functions_alone_compile_and_return_the_librarys_numbers() {
                 Some("tau")
             ),
         );
-        let src = d.join(format!("{}.c", case.label));
-        let bin = d.join(&case.label);
-        std::fs::write(&src, main).unwrap();
-        run(
-            Command::new("gcc")
-                .args([
-                    "-std=c99",
-                    "-Wall",
-                    "-Wextra",
-                    "-Werror",
-                    "-pedantic",
-                    "-O1",
-                    "-o",
-                ])
-                .arg(&bin)
-                .arg(&src)
-                .arg("-lm"),
-            &format!("gcc on {}", case.label),
-        );
+        let bin = compile_c(&d, &case.label, &main);
         let value = |atom| case.point.atom(&case.mech, atom);
         let mut expected = program(&case.mech, Function::VelocityTerms, MAX_TERMS)
             .unwrap()

@@ -79,8 +79,12 @@ impl Converter<'_> {
                 // Parameters and symbols: the closed form's own conversion names them.
                 let p = crate::algebra::Poly::atom(other).expect("atoms of a program pack");
                 let e = self.b.poly(&p);
-                let (_, refs) = &e.terms[0];
-                refs[0]
+                match e.terms.first() {
+                    Some((_, refs)) if refs.len() == 1 => refs[0],
+                    // No parameter is a number; were one ever, its value is the literal.
+                    Some((coef, _)) => Ref::Literal(*coef),
+                    None => Ref::Literal(0.0),
+                }
             }
         }
     }
@@ -288,6 +292,21 @@ pub fn dynamics_parameters_of(
     Ok(g.idents.parameters(&g.params))
 }
 
+/// A function's result as Python and Rust write it: `[a, b]`, or a list of rows, after `lead`.
+fn nested_list(f: &Function, sx: &Syntax<'_>, lead: &str) -> String {
+    let (r, c) = f.shape;
+    let items: Vec<String> = f.outputs.iter().map(|e| sx.expr(e)).collect();
+    if c == 1 {
+        return format!("    {lead}[{}]\n", items.join(", "));
+    }
+    let mut out = format!("    {lead}[\n");
+    for row in items.chunks(c).take(r) {
+        out += &format!("        [{}],\n", row.join(", "));
+    }
+    out += "    ]\n";
+    out
+}
+
 /// The source of the four functions; the header names the mechanism, dhomega's version,
 /// each function's operation count and the parameters.
 pub fn generate_dynamics(
@@ -413,21 +432,7 @@ pub fn generate_dynamics_of(
                     f.about
                 );
                 out += &preamble(f);
-                let (r, c) = f.shape;
-                let items: Vec<String> = f.outputs.iter().map(|e| sx.expr(e)).collect();
-                if c == 1 {
-                    let _ = writeln!(out, "    return [{}]", items.join(", "));
-                } else {
-                    out += "    return [\n";
-                    for row in 0..r {
-                        let _ = writeln!(
-                            out,
-                            "        [{}],",
-                            items[row * c..(row + 1) * c].join(", ")
-                        );
-                    }
-                    out += "    ]\n";
-                }
+                out += &nested_list(f, &sx, "return ");
             }
         }
         Lang::Rust => {
@@ -453,20 +458,7 @@ pub fn generate_dynamics_of(
                     args.join(", ")
                 );
                 out += &preamble(f);
-                let items: Vec<String> = f.outputs.iter().map(|e| sx.expr(e)).collect();
-                if c == 1 {
-                    let _ = writeln!(out, "    [{}]", items.join(", "));
-                } else {
-                    out += "    [\n";
-                    for row in 0..r {
-                        let _ = writeln!(
-                            out,
-                            "        [{}],",
-                            items[row * c..(row + 1) * c].join(", ")
-                        );
-                    }
-                    out += "    ]\n";
-                }
+                out += &nested_list(f, &sx, "");
                 out += "}\n";
             }
         }

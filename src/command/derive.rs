@@ -830,26 +830,35 @@ fn regressor_sheet<'a>(
             key: "regressor",
             heading: "the non-zero entries Y_jc = ∂τ_j/∂π_c",
             heading_latex: "The non-zero entries $Y_{j,c} = \\partial\\tau_j/\\partial\\pi_c$",
-            items: links
-                .clone()
-                .flat_map(|j| {
-                    r.y[j - 1]
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, y)| !y.is_zero())
-                        .map(move |(c, y)| Item {
-                            name: Name::Regressor {
-                                joint: j,
-                                link: c / 10 + 1,
-                                parameter: c % 10,
-                            },
-                            shape: Shape::Scalar(y),
-                        })
-                })
-                .collect(),
+            items: nonzero_entries(&r.y, links, |joint, c| Name::Regressor {
+                joint,
+                link: c / 10 + 1,
+                parameter: c % 10,
+            }),
         }],
         style,
     }
+}
+
+/// The non-zero entries of rows `links` of a regressor, each named by `name(joint, column)`.
+fn nonzero_entries<'a>(
+    y: &'a [Vec<Poly>],
+    links: &RangeInclusive<usize>,
+    name: impl Fn(usize, usize) -> Name + Copy + 'a,
+) -> Vec<Item<'a>> {
+    links
+        .clone()
+        .flat_map(|j| {
+            y[j - 1]
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| !p.is_zero())
+                .map(move |(c, p)| Item {
+                    name: name(j, c),
+                    shape: Shape::Scalar(p),
+                })
+        })
+        .collect()
 }
 
 fn base_sheet<'a>(
@@ -882,22 +891,10 @@ fn base_sheet<'a>(
                 key: "base_regressor",
                 heading: "the non-zero entries of the base regressor Y_b,jk = ∂τ_j/∂β_k",
                 heading_latex: "The non-zero entries of the base regressor $Y_{b,jk} = \\partial\\tau_j/\\partial\\beta_k$",
-                items: links
-                    .clone()
-                    .flat_map(|j| {
-                        b.y[j - 1]
-                            .iter()
-                            .enumerate()
-                            .filter(|(_, y)| !y.is_zero())
-                            .map(move |(k, y)| Item {
-                                name: Name::BaseRegressor {
-                                    joint: j,
-                                    base: k + 1,
-                                },
-                                shape: Shape::Scalar(y),
-                            })
-                    })
-                    .collect(),
+                items: nonzero_entries(&b.y, links, |joint, k| Name::BaseRegressor {
+                    joint,
+                    base: k + 1,
+                }),
             },
         ],
         style,
