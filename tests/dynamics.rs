@@ -35,6 +35,13 @@ fn mechanisms() -> Vec<(String, Mechanism)> {
         let text = common::random_dynamic_file(&mut rng, 1 + k % 4);
         out.push((format!("random {k}:\n{text}"), common::load_str(&text)));
     }
+    for k in 0..8 {
+        let text = common::random_numeric_dynamic_file(&mut rng, 1 + k % 4);
+        out.push((
+            format!("random numeric {k}:\n{text}"),
+            common::load_str(&text),
+        ));
+    }
     out
 }
 
@@ -840,4 +847,129 @@ fn base_parameters_regroup_tau_exactly_and_are_as_many_as_the_regressors_rank() 
         checked >= 6 && refused >= 1,
         "{checked} checked, {refused} refused"
     );
+}
+
+/// The grouping rules the nested form applies (a revolute link's m, MZ and YY carried to the
+/// link before, a prismatic link's inertia, the first link reduced to ZZ): Lagrange's τ from
+/// the grouped parameters is τ from the file's, on random all-number mechanisms (both
+/// conventions, prismatic joints, gravity along and across the first axis) and the shipped
+/// arms; and with every parameter a symbol the rules leave exactly as many non-zero
+/// parameters as the exact elimination's base set has.
+#[test]
+fn grouped_parameters_give_lagranges_tau_and_are_as_many_as_the_base_parameters() {
+    use dhomega::derive::dynamics::{base_parameters, lagrange_with};
+    use dhomega::derive::inertial::Barycentric;
+    use dhomega::derive::regroup::{grouped, grouped_from};
+    let strip = |name: &str| -> Mechanism {
+        let text = std::fs::read_to_string(common::root().join("mechanisms").join(name)).unwrap();
+        let kept: Vec<&str> = text
+            .lines()
+            .filter(|l| {
+                !["mass", "com", "inertia", "gravity"]
+                    .iter()
+                    .any(|k| l.starts_with(k))
+            })
+            .collect();
+        common::load_str(&kept.join("\n"))
+    };
+    let mut cases: Vec<(String, Mechanism, bool)> = vec![
+        (
+            "puma560".to_owned(),
+            common::load_path(&common::root().join("mechanisms/puma560.toml")),
+            true,
+        ),
+        (
+            "franka-panda".to_owned(),
+            common::load_path(&common::root().join("mechanisms/franka-panda.toml")),
+            true,
+        ),
+        ("symbolic puma560".to_owned(), strip("puma560.toml"), true),
+        (
+            "symbolic franka-panda".to_owned(),
+            strip("franka-panda.toml"),
+            false,
+        ),
+        (
+            "symbolic stanford-arm".to_owned(),
+            strip("stanford-arm.toml"),
+            true,
+        ),
+    ];
+    let mut rng = Rng(4242);
+    for k in 0..16 {
+        let text = common::random_numeric_dynamic_file(&mut rng, 1 + k % 5);
+        cases.push((
+            format!("random numeric {k}:\n{text}"),
+            common::load_str(&text),
+            true,
+        ));
+    }
+    let mut numeric = 0;
+    for (name, mech, check_tau) in cases {
+        let g = grouped(&mech).unwrap();
+        let values: Vec<Poly> = g.iter().flat_map(|l| l.values()).collect();
+        if values.iter().all(|v| v.as_constant().is_some()) {
+            numeric += 1;
+        } else {
+            // From the barycentric parameters as atoms, every grouped value is linear in
+            // them: the rank of those linear forms is how many parameters are left.
+            let atoms: Vec<Barycentric> = (1..=mech.len() as u32)
+                .map(|j| Barycentric::atoms(j).unwrap())
+                .collect();
+            let forms: Vec<Poly> = grouped_from(&mech, atoms)
+                .unwrap()
+                .iter()
+                .flat_map(|l| l.values())
+                .collect();
+            let base = base_parameters(&mech, MAX_TERMS).unwrap();
+            assert_eq!(
+                linear_rank(&forms),
+                base.columns.len(),
+                "{name}: grouped vs base"
+            );
+        }
+        if check_tau {
+            let want = lagrange(&mech, MAX_TERMS).unwrap().torque;
+            let got = lagrange_with(&mech, &g, MAX_TERMS).unwrap().torque;
+            for (k, (a, b)) in got.iter().zip(&want).enumerate() {
+                assert!(
+                    a.trig_eq(b).unwrap(),
+                    "{name}: τ{} differs once grouped",
+                    k + 1
+                );
+            }
+        }
+    }
+    assert_eq!(numeric, 18, "every all-number case groups into numbers");
+}
+
+/// The rank of linear forms (each term one atom to the first power), by exact elimination.
+fn linear_rank(forms: &[Poly]) -> usize {
+    use dhomega::algebra::{Atom, Rational};
+    use std::collections::BTreeMap;
+    let mut basis: Vec<(Atom, BTreeMap<Atom, Rational>)> = Vec::new();
+    for f in forms {
+        let mut v: BTreeMap<Atom, Rational> = f
+            .terms()
+            .map(|t| {
+                let factors: Vec<_> = t.factors().collect();
+                assert!(factors.len() == 1 && factors[0].1 == 1, "not linear: {f:?}");
+                (factors[0].0, t.coef())
+            })
+            .collect();
+        for (pivot, w) in &basis {
+            if let Some(&x) = v.get(pivot) {
+                let k = x.checked_div(w[pivot]).unwrap();
+                for (a, y) in w {
+                    let e = v.entry(*a).or_insert(Rational::ZERO);
+                    *e = e.checked_sub(y.checked_mul(k).unwrap()).unwrap();
+                }
+                v.retain(|_, x| !x.is_zero());
+            }
+        }
+        if let Some(&pivot) = v.keys().next() {
+            basis.push((pivot, v));
+        }
+    }
+    basis.len()
 }

@@ -4,6 +4,7 @@ pub mod dynamics;
 pub mod inertial;
 pub mod kinematics;
 mod nested;
+pub mod regroup;
 pub mod rnea;
 mod routes;
 

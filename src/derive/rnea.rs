@@ -25,7 +25,8 @@
 
 use std::collections::BTreeMap;
 
-use super::inertial::{a_poly, d_poly, gravity, inertial};
+use super::inertial::{Barycentric, a_poly, d_poly, gravity, inertial};
+use super::regroup::grouped;
 use super::{Budget, DeriveError};
 use crate::algebra::{AlgebraError, Atom, Poly, Rational};
 use crate::mechanism::{About, Convention, JointKind, Mechanism, Slot};
@@ -588,6 +589,7 @@ fn model(mech: &Mechanism, b: &mut Builder) -> Result<Model, DeriveError> {
     let n = mech.len();
     let standard = mech.convention() == Convention::Standard;
     let mut links = Vec::with_capacity(n);
+    let grouped = grouped_numbers(mech);
     for row in 1..=n {
         b.link = row;
         let t = mech.sin_cos(Slot::Theta(row))?;
@@ -619,20 +621,38 @@ fn model(mech: &Mechanism, b: &mut Builder) -> Result<Model, DeriveError> {
             [Val::Zero, Val::Zero, ONE]
         };
         let p = inertial(mech, row)?;
-        let mass = b.poly(&p.mass)?;
-        let (about, tensor) = match mech.inertia_about() {
-            About::CentreOfMass => (
-                Point::CentreOfMass([b.poly(&p.com[0])?, b.poly(&p.com[1])?, b.poly(&p.com[2])?]),
-                &p.about_com,
-            ),
-            About::Origin => (
-                Point::Origin([
-                    b.poly(&p.first_moment[0])?,
-                    b.poly(&p.first_moment[1])?,
-                    b.poly(&p.first_moment[2])?,
-                ]),
-                &p.about_origin,
-            ),
+        let (mass, (about, tensor)) = if let Some(g) = &grouped {
+            let g = &g[row - 1];
+            let h = &g.first_moment;
+            (
+                b.poly(&g.mass)?,
+                (
+                    Point::Origin([b.poly(&h[0])?, b.poly(&h[1])?, b.poly(&h[2])?]),
+                    &g.about_origin,
+                ),
+            )
+        } else {
+            (
+                b.poly(&p.mass)?,
+                match mech.inertia_about() {
+                    About::CentreOfMass => (
+                        Point::CentreOfMass([
+                            b.poly(&p.com[0])?,
+                            b.poly(&p.com[1])?,
+                            b.poly(&p.com[2])?,
+                        ]),
+                        &p.about_com,
+                    ),
+                    About::Origin => (
+                        Point::Origin([
+                            b.poly(&p.first_moment[0])?,
+                            b.poly(&p.first_moment[1])?,
+                            b.poly(&p.first_moment[2])?,
+                        ]),
+                        &p.about_origin,
+                    ),
+                },
+            )
         };
         let mut inertia = [[Val::Zero; 3]; 3];
         for r in 0..3 {
@@ -676,6 +696,39 @@ fn model(mech: &Mechanism, b: &mut Builder) -> Result<Model, DeriveError> {
         links,
         gravity,
     })
+}
+
+/// The grouped parameters ([`grouped`]) when every one of them is a number: the program then
+/// reads fewer constants and computes the same τ. With symbols they would cost lines of
+/// their own, and the file's parameters are read as they are.
+fn grouped_numbers(mech: &Mechanism) -> Option<Vec<Barycentric>> {
+    // Checked first: with symbols, the grouped parameters of long chains would grow with
+    // every link they pass.
+    let number = |p: &Poly| p.as_constant().is_some();
+    for row in 1..=mech.len() {
+        let p = inertial(mech, row).ok()?.barycentric();
+        let revolute = mech.link(row).joint == JointKind::Revolute;
+        let al = mech.sin_cos(Slot::Alpha(row)).ok()?;
+        let th = mech.sin_cos(Slot::Theta(row)).ok()?;
+        let lengths = number(&a_poly(mech, row).ok()?)
+            && (!revolute || number(&d_poly(mech, row).ok()?))
+            && number(&al.sin)
+            && number(&al.cos)
+            && (revolute || (number(&th.sin) && number(&th.cos)));
+        if !(lengths && p.values().iter().all(number)) {
+            return None;
+        }
+    }
+    let g = grouped(mech).ok()?;
+    let numbers = g.iter().all(|l| {
+        l.mass.as_constant().is_some()
+            && l.first_moment.iter().all(|x| x.as_constant().is_some())
+            && l.about_origin
+                .iter()
+                .flatten()
+                .all(|x| x.as_constant().is_some())
+    });
+    numbers.then_some(g)
 }
 
 /// Rz(θ)ᵀ x.

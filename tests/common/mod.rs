@@ -273,6 +273,46 @@ pub fn json_poly(expr: &Value, mech: &Mechanism) -> Poly {
 /// denominators): both conventions, revolute and prismatic joints, special, numeric and
 /// symbolic twists, symbolic lengths, given and generated inertial parameters, gravity
 /// given or not.
+/// A random mechanism whose every inertial parameter and length is a number, and every twist
+/// a multiple of 90°: the case where the nested form groups the parameters.
+pub fn random_numeric_dynamic_file(rng: &mut Rng, links: u64) -> String {
+    let mut text = String::new();
+    if rng.below(2) == 0 {
+        text += "convention = \"modified\"\n";
+    }
+    match rng.below(3) {
+        0 => text += "gravity = [0, 0, -9.81]\n",
+        1 => text += "gravity = [1.5, 0, -9.81]\n",
+        _ => {}
+    }
+    let about = if rng.below(2) == 0 { "com" } else { "origin" };
+    let small = |rng: &mut Rng| format!("{}", (rng.below(9) as f64 - 4.0) / 4.0);
+    let tenth = |rng: &mut Rng| format!("{}", (rng.below(5) as f64 - 2.0) / 10.0);
+    for _ in 1..=links {
+        text += "[[link]]\n";
+        if rng.below(4) == 0 {
+            text += &format!(
+                "joint = \"prismatic\"\ntheta = \"{}deg\"\n",
+                90 * rng.below(4)
+            );
+        }
+        text += &format!("alpha = \"{}deg\"\n", 90 * (rng.below(5) as i64 - 2));
+        text += &format!("a = {}\nd = {}\n", small(rng), small(rng));
+        text += &format!("mass = {}\n", 0.5 + rng.below(4) as f64 / 2.0);
+        text += &format!("com = [{}, {}, {}]\n", small(rng), small(rng), small(rng));
+        text += &format!(
+            "inertia = {{ ixx = {}, iyy = {}, izz = {}, ixy = {}, ixz = {}, iyz = {}, about = \"{about}\" }}\n",
+            1.0 + rng.below(3) as f64 / 2.0,
+            1.0 + rng.below(3) as f64 / 2.0,
+            1.0 + rng.below(3) as f64 / 2.0,
+            tenth(rng),
+            tenth(rng),
+            tenth(rng),
+        );
+    }
+    text
+}
+
 pub fn random_dynamic_file(rng: &mut Rng, links: u64) -> String {
     let mut text = String::new();
     if rng.below(2) == 0 {
