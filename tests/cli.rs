@@ -61,11 +61,11 @@ fn links_selects_a_range_and_format_ascii_uses_plain_names() {
     let stdout = text(&out.stdout);
     assert!(!stdout.contains("omega_1 ="), "{stdout}");
     assert!(
-        stdout.contains("omega_2 = [-dtheta1*s2, dtheta2, dtheta1*c2]\n"),
+        stdout.contains("omega_2 = [-dtheta1*sin(theta2), dtheta2, dtheta1*cos(theta2)]\n"),
         "{stdout}"
     );
     assert!(
-        stdout.contains("omega_3 = [-dtheta1*s2*c3 + dtheta2*s3, "),
+        stdout.contains("omega_3 = [-dtheta1*sin(theta2)*cos(theta3) + dtheta2*sin(theta3), "),
         "{stdout}"
     );
 }

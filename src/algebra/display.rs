@@ -309,13 +309,16 @@ pub fn write_factor(
                 out.write_char(letter(t))?;
                 write_subscript(out, j)
             }
+            // ASCII spells every sine and cosine as the call it is, so that SymPy, Octave
+            // and Maxima read the text as written.
             (Angle::Theta(j), Syntax::Ascii) => {
-                out.write_char(letter(t))?;
-                write_plain(out, j)
+                write!(out, "{}(theta", long(t))?;
+                write_plain(out, j)?;
+                out.write_char(')')
             }
             (Angle::Theta(j), Syntax::Latex) => write!(out, "{}_{{{j}}}", letter(t)),
             (Angle::Alpha(j), Syntax::Unicode) => write!(out, "{}α{}", letter(t), subscript(j)),
-            (Angle::Alpha(j), Syntax::Ascii) => write!(out, "{}alpha{j}", letter(t)),
+            (Angle::Alpha(j), Syntax::Ascii) => write!(out, "{}(alpha{j})", long(t)),
             (Angle::Alpha(j), Syntax::Latex) => write!(out, "{}_{{\\alpha_{{{j}}}}}", letter(t)),
             (Angle::Symbol(k), syntax) => {
                 let name = symbols.name(k).unwrap_or("?");
@@ -338,10 +341,11 @@ pub fn write_factor(
         (FactorView::ThetaSum(t, parts), Syntax::Ascii) => {
             let mut arg = String::new();
             for (n, (j, sign)) in parts.iter().enumerate() {
-                if *sign < 0 {
-                    arg.push('-');
-                } else if n > 0 {
-                    arg.push('+');
+                match (n, *sign < 0) {
+                    (0, true) => arg.push('-'),
+                    (0, false) => {}
+                    (_, true) => arg.push_str(" - "),
+                    (_, false) => arg.push_str(" + "),
                 }
                 arg += &format!("theta{j}");
             }

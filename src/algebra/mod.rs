@@ -84,7 +84,8 @@ pub enum Notation {
     Unicode,
     /// The common robotics style: `−q̇₁ S₂ C₃ + q̇₂ S₃`.
     UnicodeQ,
-    /// Plain names: `-dtheta1*s2*c3 + dtheta2*s3`.
+    /// Plain names that SymPy, Octave and Maxima read as written:
+    /// `-dtheta1*sin(theta2)*cos(theta3) + dtheta2*sin(theta3)`.
     Ascii,
     /// LaTeX in the paper's notation: `-\dot{\Theta}_{1} s_{2} c_{3}`.
     Latex,
@@ -227,7 +228,14 @@ mod tests {
     fn print_order_is_rate_index_then_trig_factors_in_joint_order() {
         let omega33 = p("Θ̇₂ s₃ - c₃ s₂ Θ̇₁");
         assert_eq!(text(&omega33), "−Θ̇₁ s₂ c₃ + Θ̇₂ s₃");
-        assert_eq!(ascii(&omega33), "-dtheta1*s2*c3 + dtheta2*s3");
+        assert_eq!(
+            ascii(&omega33),
+            "-dtheta1*sin(theta2)*cos(theta3) + dtheta2*sin(theta3)"
+        );
+        assert_eq!(
+            p("-dtheta1*sin(theta2)*cos(theta3) + dtheta2*sin(theta3)"),
+            omega33
+        );
         assert_eq!(text(&p("Θ̇₃ + c₂ Θ̇₁")), "Θ̇₁ c₂ + Θ̇₃");
         assert_eq!(text(&p("sα₂ s₂ Θ̇₁ + c₁")), "Θ̇₁ s₂ sα₂ + c₁");
     }

@@ -1,7 +1,7 @@
 //! A nom parser that reads polynomials back from the Unicode and ASCII notations.
 //!
 //! Both notations are accepted in one grammar, mixed freely:
-//! `-Θ̇₁ s₂ c₃ + Θ̇₂ s₃`, `-dtheta1*s2*c3 + dtheta2*s3`, `2 Θ̇₁ sα₂ c₂²`,
+//! `-Θ̇₁ s₂ c₃ + Θ̇₂ s₃`, `-dtheta1*sin(theta2)*cos(theta3)`, `2 Θ̇₁ sα₂ c₂²`,
 //! `1/2*dtheta1^2*sin(foo)`, `−Θ̇₁ sβ`.
 
 use std::fmt;
@@ -126,6 +126,21 @@ impl<'s> Grammar<'s> {
         )
             .parse(i)
         {
+            // `sin(theta2)`, `cos(alpha3)`: the ASCII spelling of the joint and twist atoms
+            // (names the loader reserves for them).
+            for (prefix, angle) in [
+                ("theta", Angle::Theta as fn(u32) -> Angle),
+                ("alpha", Angle::Alpha as fn(u32) -> Angle),
+            ] {
+                if let Some(digits) = name.strip_prefix(prefix)
+                    && !digits.is_empty()
+                    && digits.bytes().all(|b| b.is_ascii_digit())
+                    && (digits == "0" || !digits.starts_with('0'))
+                    && let Ok(j) = digits.parse::<u32>()
+                {
+                    return Ok((rest, Atom::Trig(t, angle(j))));
+                }
+            }
             return match self.symbols.index(name) {
                 Some(k) => Ok((rest, Atom::Trig(t, Angle::Symbol(k)))),
                 None => Err(nom::Err::Error(nom::error::Error::new(

@@ -640,12 +640,14 @@ fn position_sheet<'a>(
         mechanism: mech,
         quantity: "position",
         what: "positions: A_i = [B_i t_i; 0 1] link by link, R0_i of T_0,i, the origins p_i and the centres of mass p̄_i in the base frame",
+        what_ascii: "positions: A_i = [B_i t_i; 0 1] link by link, R0_i of T_0,i, the origins p_i and the centres of mass pc_i in the base frame",
         what_latex: "Positions: $A_i$ (its rotation block and its translation $t_i$) link by link, the rotation ${}^{0}R_i$ of $T_{0,i}$, the origins $p_i$ and the centres of mass $\\bar{p}_i$ in the base frame",
         sections: vec![
             Section {
                 key: "transforms",
                 heading: "A_i: its rotation block and its translation t_i (O_i in frame i − 1)",
                 heading_latex: "$A_i$: its rotation block and its translation $t_i$ ($O_i$ in frame $i-1$)",
+                heading_ascii: "A_i: its rotation block and its translation t_i (O_i in frame i-1)",
                 items: shown
                     .iter()
                     .flat_map(|p| {
@@ -660,6 +662,7 @@ fn position_sheet<'a>(
                 key: "base_rotations",
                 heading: "the rotation of T_0,i = A_1 ⋯ A_i",
                 heading_latex: "The rotation of $T_{0,i} = A_1 \\cdots A_i$",
+                heading_ascii: "the rotation of T_0,i = A_1 ... A_i",
                 items: shown
                     .iter()
                     .map(|p| item(Name::BaseRotation(p.link), Shape::Matrix(&p.base_rotation)))
@@ -669,6 +672,7 @@ fn position_sheet<'a>(
                 key: "origins",
                 heading: "the origin O_i in the base frame (the translation of T_0,i)",
                 heading_latex: "The origin $O_i$ in the base frame (the translation of $T_{0,i}$)",
+                heading_ascii: "the origin O_i in the base frame (the translation of T_0,i)",
                 items: shown
                     .iter()
                     .map(|p| item(Name::Origin(p.link), Shape::Vector(&p.origin)))
@@ -678,6 +682,7 @@ fn position_sheet<'a>(
                 key: "centres_of_mass",
                 heading: "the centre of mass of link i in the base frame",
                 heading_latex: "The centre of mass of link $i$ in the base frame",
+                heading_ascii: "the centre of mass of link i in the base frame",
                 items: shown
                     .iter()
                     .map(|p| item(Name::ComPosition(p.link), Shape::Vector(&p.com)))
@@ -705,6 +710,14 @@ fn velocity_sheet<'a>(
                 "linear velocities of the origin O_i (v_i) and the centre of mass (v̄_i) of link i in the base frame"
             }
         },
+        what_ascii: match frame {
+            Frame::Link => {
+                "linear velocities of the origin O_i (v_i) and the centre of mass (vc_i) of link i in its own frame"
+            }
+            Frame::Base => {
+                "linear velocities of the origin O_i (v0_i) and the centre of mass (vc0_i) of link i in the base frame"
+            }
+        },
         what_latex: match frame {
             Frame::Link => {
                 "Linear velocities of the origin $O_i$ ($v_{i,i}$) and the centre of mass ($\\bar{v}_{i,i}$) of link $i$ in its own frame"
@@ -718,6 +731,7 @@ fn velocity_sheet<'a>(
                 key: "origins",
                 heading: "the velocity of the frame origin O_i",
                 heading_latex: "The velocity of the frame origin $O_i$",
+                heading_ascii: "the velocity of the frame origin O_i",
                 items: shown
                     .iter()
                     .map(|(i, v, _)| Item {
@@ -730,6 +744,7 @@ fn velocity_sheet<'a>(
                 key: "centres_of_mass",
                 heading: "the velocity of the centre of mass",
                 heading_latex: "The velocity of the centre of mass",
+                heading_ascii: "the velocity of the centre of mass",
                 items: shown
                     .iter()
                     .map(|(i, _, c)| Item {
@@ -759,12 +774,14 @@ fn dynamics_sheet<'a>(
         mechanism: mech,
         quantity: "dynamics",
         what: "equations of motion by Lagrange's equations, τ = M(q) q̈ + C(q, q̇) q̇ + G(q)",
+        what_ascii: "equations of motion by Lagrange's equations, tau = M(q)*ddtheta + C(q, dtheta)*dtheta + G(q)",
         what_latex: "The equations of motion by Lagrange's equations, $\\tau = M(q)\\,\\ddot{q} + C(q, \\dot{q})\\,\\dot{q} + G(q)$",
         sections: vec![
             Section {
                 key: "energy",
                 heading: "kinetic energy T = ½ Σ (m_i v̄_iiᵀ v̄_ii + ω_iiᵀ I_i ω_ii) = ½ q̇ᵀ M q̇, potential energy V = −Σ m_i gᵀ p̄_i",
                 heading_latex: "The kinetic energy $T = \\tfrac{1}{2} \\sum_i (m_i \\bar{v}_{i,i}^{T} \\bar{v}_{i,i} + \\omega_{i,i}^{T} I_i \\omega_{i,i}) = \\tfrac{1}{2} \\dot{q}^{T} M \\dot{q}$ and the potential energy $V = -\\sum_i m_i g^{T} \\bar{p}_i$",
+                heading_ascii: "kinetic energy T = 1/2 sum_i (m_i vc_i^T vc_i + omega_i^T I_i omega_i) = 1/2 dtheta^T M dtheta, potential energy V = -sum_i m_i g^T pc_i",
                 items: vec![
                     scalar(Name::Kinetic, &d.kinetic),
                     scalar(Name::Potential, &d.potential),
@@ -774,6 +791,7 @@ fn dynamics_sheet<'a>(
                 key: "mass_matrix",
                 heading: "the mass matrix M(q), symmetric: entries j ≤ k",
                 heading_latex: "The mass matrix $M(q)$, symmetric: the entries $j \\le k$",
+                heading_ascii: "the mass matrix M(q), symmetric: entries j <= k",
                 items: rows
                     .iter()
                     .flat_map(|&j| (j..=n).map(move |k| (j, k)))
@@ -785,6 +803,7 @@ fn dynamics_sheet<'a>(
                 key: "coriolis",
                 heading: "the Coriolis matrix C(q, q̇), C_kj = Σ_i Γ_kji q̇_i with Γ_kji = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k)",
                 heading_latex: "The Coriolis matrix $C(q, \\dot{q})$, $C_{k,j} = \\sum_i \\Gamma_{kji} \\dot{q}_i$ with $\\Gamma_{kji} = \\tfrac{1}{2} (\\partial M_{k,j}/\\partial q_i + \\partial M_{k,i}/\\partial q_j - \\partial M_{i,j}/\\partial q_k)$",
+                heading_ascii: "the Coriolis matrix C(q, dtheta), C_kj = sum_i Gamma_kji dtheta_i with Gamma_kji = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)",
                 items: rows
                     .iter()
                     .flat_map(|&j| (1..=n).map(move |k| (j, k)))
@@ -796,6 +815,7 @@ fn dynamics_sheet<'a>(
                 key: "gravity",
                 heading: "the gravity vector G(q) = ∂V/∂q",
                 heading_latex: "The gravity vector $G(q) = \\partial V/\\partial q$",
+                heading_ascii: "the gravity vector G(q) = dV/dq",
                 items: rows
                     .iter()
                     .map(|&j| scalar(Name::Gravity(j), &d.gravity[j - 1]))
@@ -805,6 +825,7 @@ fn dynamics_sheet<'a>(
                 key: "torque",
                 heading: "the joint forces and torques τ = M q̈ + C q̇ + G",
                 heading_latex: "The joint forces and torques $\\tau = M \\ddot{q} + C \\dot{q} + G$",
+                heading_ascii: "the joint forces and torques tau = M*ddtheta + C*dtheta + G",
                 items: rows
                     .iter()
                     .map(|&j| scalar(Name::Torque(j), &d.torque[j - 1]))
@@ -825,11 +846,13 @@ fn regressor_sheet<'a>(
         mechanism: mech,
         quantity: "regressor",
         what: "the regressor Y(q, q̇, q̈) of τ = Y π, π the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m of every link",
+        what_ascii: "the regressor Y(q, dtheta, ddtheta) of tau = Y*pi, pi the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m of every link",
         what_latex: "The regressor $Y(q, \\dot{q}, \\ddot{q})$ of $\\tau = Y \\pi$, $\\pi$ the barycentric parameters $\\mathit{XX}$, $\\mathit{XY}$, $\\mathit{XZ}$, $\\mathit{YY}$, $\\mathit{YZ}$, $\\mathit{ZZ}$, $\\mathit{MX}$, $\\mathit{MY}$, $\\mathit{MZ}$, $m$ of every link",
         sections: vec![Section {
             key: "regressor",
             heading: "the non-zero entries Y_jc = ∂τ_j/∂π_c",
             heading_latex: "The non-zero entries $Y_{j,c} = \\partial\\tau_j/\\partial\\pi_c$",
+            heading_ascii: "the non-zero entries Y_jc = dtau_j/dpi_c",
             items: nonzero_entries(&r.y, links, |joint, c| Name::Regressor {
                 joint,
                 link: c / 10 + 1,
@@ -871,12 +894,14 @@ fn base_sheet<'a>(
         mechanism: mech,
         quantity: "base_parameters",
         what: "the base parameters β, the fewest combinations of the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m that τ depends on, and the base regressor of τ = Y_b β",
+        what_ascii: "the base parameters beta, the fewest combinations of the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m that tau depends on, and the base regressor of tau = Y_b*beta",
         what_latex: "The base parameters $\\beta$, the fewest combinations of the barycentric parameters that $\\tau$ depends on, and the base regressor of $\\tau = Y_b \\beta$",
         sections: vec![
             Section {
                 key: "base_parameters",
                 heading: "the base parameters, each regrouping the parameters that enter τ only with it",
                 heading_latex: "The base parameters, each regrouping the parameters that enter $\\tau$ only with it",
+                heading_ascii: "the base parameters, each regrouping the parameters that enter tau only with it",
                 items: b
                     .parameters
                     .iter()
@@ -891,6 +916,7 @@ fn base_sheet<'a>(
                 key: "base_regressor",
                 heading: "the non-zero entries of the base regressor Y_b,jk = ∂τ_j/∂β_k",
                 heading_latex: "The non-zero entries of the base regressor $Y_{b,jk} = \\partial\\tau_j/\\partial\\beta_k$",
+                heading_ascii: "the non-zero entries of the base regressor Y_b,jk = dtau_j/dbeta_k",
                 items: nonzero_entries(&b.y, links, |joint, k| Name::BaseRegressor {
                     joint,
                     base: k + 1,

@@ -13,10 +13,14 @@ use crate::mechanism::{InertiaValue, Mechanism};
 /// What the inertia atoms mean, and which components the file gave.
 fn inertia_legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
     let latex = notation.syntax() == Syntax::Latex;
+    let ascii = notation.syntax() == Syntax::Ascii;
     let mut lines = vec![if latex {
         "$I_{ab,i}$: link $i$'s inertia tensor about its own frame, $[[I_{xx}\\ I_{xy}\\ I_{xz}]\\ [I_{xy}\\ I_{yy}\\ I_{yz}]\\ [I_{xz}\\ I_{yz}\\ I_{zz}]]$; numbers from the file are inlined exactly".to_owned()
     } else {
-        "Iabᵢ: link i's inertia tensor about its own frame, [[Ixx Ixy Ixz] [Ixy Iyy Iyz] [Ixz Iyz Izz]]; numbers from the file are inlined exactly".to_owned()
+        format!(
+            "Iab{}: link i's inertia tensor about its own frame, [[Ixx Ixy Ixz] [Ixy Iyy Iyz] [Ixz Iyz Izz]]; numbers from the file are inlined exactly",
+            if ascii { "i" } else { "ᵢ" }
+        )
     }];
     for (n, link) in mech.links().iter().enumerate() {
         match &link.inertia {
@@ -32,13 +36,15 @@ fn inertia_legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
                     .filter_map(|(e, c)| {
                         let (sign, name) = match &e.value {
                             InertiaValue::Symbol(s) => ("", s),
-                            InertiaValue::Negated(s) => (if latex { "-" } else { "−" }, s),
+                            InertiaValue::Negated(s) => (if latex || ascii { "-" } else { "−" }, s),
                             InertiaValue::Exact(_) => return None,
                         };
                         // The entry and the user's name, spelled (and escaped) by the preset.
                         let p = Preset::new(notation);
                         let entry = if latex {
                             format!("I_{{{},{}}}", c.axes(), n + 1)
+                        } else if ascii {
+                            format!("I{}{}", c.axes(), n + 1)
                         } else {
                             format!("I{}{}", c.axes(), subscript(n as u32 + 1))
                         };
@@ -101,10 +107,11 @@ pub fn write(
         Format::Text | Format::Ascii => {
             writeln!(
                 out,
-                "{name}: rotational kinetic energy {} ({} DH, {}; M is symmetric, entries j ≤ k shown)\n",
+                "{name}: rotational kinetic energy {} ({} DH, {}; M is symmetric, entries j {} k shown)\n",
                 preset.energy_formula(),
                 mech.convention().name(),
-                super::links_phrase(mech.len())
+                super::links_phrase(mech.len()),
+                if format == Format::Ascii { "<=" } else { "≤" }
             )?;
             for (j, k, entry) in entries(report, m) {
                 write!(out, "{} = ", preset.mass_entry(j, k))?;

@@ -39,16 +39,31 @@ pub fn write(
         Format::Text | Format::Ascii => {
             writeln!(
                 out,
-                "{}: geometric Jacobians, {} ({} DH, {}, ω {})\n",
+                "{}: geometric Jacobians, {} ({} DH, {}, {} {})\n",
                 mech.name().unwrap_or("mechanism"),
                 preset.jacobian_relation(report.frame),
                 mech.convention().name(),
                 super::links_phrase(mech.len()),
+                if format == Format::Ascii {
+                    "omega"
+                } else {
+                    "ω"
+                },
                 derivation(report, preset.notation())
             )?;
             for (i, rows) in jacobians {
                 let cells: Vec<Vec<String>> =
                     rows.iter().map(|r| r.iter().map(text).collect()).collect();
+                if format == Format::Ascii {
+                    // A list of rows, which SymPy, Python and Maxima read as written.
+                    writeln!(
+                        out,
+                        "{} = {}\n",
+                        preset.jacobian(*i, report.frame),
+                        super::sheet::nested_list(&cells)
+                    )?;
+                    continue;
+                }
                 let lead = format!("{} = ", preset.jacobian(*i, report.frame));
                 let blank = " ".repeat(lead.chars().count());
                 let middle = cells.len() / 2;

@@ -76,14 +76,18 @@ pub fn legend_for(mech: &Mechanism, notation: Notation, motion: Motion) -> Vec<S
             }
         }
         let alpha = p.alpha(row);
-        let pair = p.trig_pair(&p.twist_arg(row), &alpha);
+        // ASCII writes sin(alpha2) itself; the other syntaxes name the atoms first.
+        let pair = match notation.syntax() {
+            Syntax::Ascii => String::new(),
+            _ => format!("{}, ", p.trig_pair(&p.twist_arg(row), &alpha)),
+        };
         match &link.alpha.value {
             AngleValue::Numeric(_) => {
                 let value = p.angle(&link.alpha, unit);
-                lines.push(format!("{pair}, {}", p.math(&format!("{alpha} = {value}"))));
+                lines.push(format!("{pair}{}", p.math(&format!("{alpha} = {value}"))));
             }
             AngleValue::Symbol(name) if *name == format!("alpha{row}") => {
-                lines.push(format!("{pair}, {} symbolic", p.math(&alpha)));
+                lines.push(format!("{pair}{} symbolic", p.math(&alpha)));
             }
             _ => {}
         }

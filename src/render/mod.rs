@@ -36,7 +36,7 @@ pub use steps::paper_notes;
 pub enum Format {
     /// The paper's notation in Unicode: ω₃₃ = [−Θ̇₁ s₂ c₃ + Θ̇₂ s₃, …]
     Text,
-    /// The same with plain names: -dtheta1*s2*c3 + dtheta2*s3
+    /// Plain names that SymPy, Octave and Maxima read as written: -dtheta1*sin(theta2)*cos(theta3)
     Ascii,
     /// A stable JSON schema for tools (see README)
     Json,

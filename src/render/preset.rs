@@ -252,8 +252,12 @@ impl Preset {
         )
     }
 
-    /// The legend's first line: the joint atoms and the rates.
+    /// The legend's first line: the joint atoms and the rates (ASCII has no atoms: it
+    /// writes `sin(theta2)` itself).
     pub fn joint_atoms(self) -> String {
+        if self.syntax() == Syntax::Ascii {
+            return format!("{}, the joint rates", self.rate_definition());
+        }
         let theta_j = format!("{}{}", self.greek("theta"), self.index_j());
         format!(
             "{}, {}",

@@ -92,6 +92,8 @@ pub struct Section<'a> {
     pub heading: &'static str,
     /// The same heading in LaTeX (text with inline math).
     pub heading_latex: &'static str,
+    /// The same heading in ASCII, in the names the ASCII formulas use.
+    pub heading_ascii: &'static str,
     pub items: Vec<Item<'a>>,
 }
 
@@ -105,6 +107,8 @@ pub struct Sheet<'a> {
     pub what: &'static str,
     /// The same in LaTeX, for a standalone document's introduction.
     pub what_latex: &'static str,
+    /// The same in ASCII.
+    pub what_ascii: &'static str,
     pub sections: Vec<Section<'a>>,
     pub style: Style,
 }
@@ -215,16 +219,22 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
     let preset = Preset::new(notation);
     let symbols = mech.symbols();
     let compact = sheet.style.compact();
+    let ascii = notation.syntax() == Syntax::Ascii;
     writeln!(
         out,
         "{}: {} ({} DH, {})",
         mech.name().unwrap_or("mechanism"),
-        sheet.what,
+        if ascii { sheet.what_ascii } else { sheet.what },
         mech.convention().name(),
         super::links_phrase(mech.len())
     )?;
     for section in &sheet.sections {
-        writeln!(out, "\n{}:", section.heading)?;
+        let heading = if ascii {
+            section.heading_ascii
+        } else {
+            section.heading
+        };
+        writeln!(out, "\n{heading}:")?;
         for item in &section.items {
             let label = preset.name(item.name);
             match item.shape {
@@ -241,6 +251,17 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
                         Shown::of(p, compact).write(out, notation, symbols)?;
                     }
                     out.write_char(']')?;
+                }
+                Shape::Matrix(m) if ascii => {
+                    let cells: Vec<Vec<String>> = m
+                        .iter()
+                        .map(|row| {
+                            row.iter()
+                                .map(|p| Shown::of(p, compact).text(notation, symbols))
+                                .collect()
+                        })
+                        .collect();
+                    write!(out, "{label} = {}", nested_list(&cells))?;
                 }
                 Shape::Matrix(m) => {
                     let lead = format!("{label} = [");
@@ -270,6 +291,16 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
     }
     out.write_char('\n')?;
     write_legend(out, &sheet_legend(sheet, notation))
+}
+
+/// A matrix as the list of its rows, `[[a, b], [c, d]]`: how ASCII writes matrices, so that
+/// SymPy, Python and Maxima read them as written.
+pub fn nested_list(cells: &[Vec<String>]) -> String {
+    let rows: Vec<String> = cells
+        .iter()
+        .map(|row| format!("[{}]", row.join(", ")))
+        .collect();
+    format!("[{}]", rows.join(", "))
 }
 
 /// The aligned LaTeX lines of one section.
@@ -404,7 +435,7 @@ fn regressor_legend(notation: Notation) -> String {
                 if latex {
                     p.math(&format!("\\mathit{{{n}}}_j"))
                 } else {
-                    format!("{n}ⱼ")
+                    format!("{n}{}", p.index_j())
                 }
             })
             .collect::<Vec<_>>()
@@ -414,8 +445,12 @@ fn regressor_legend(notation: Notation) -> String {
         "{}: link j's inertia about its frame origin, in frame j's axes; {}: its first moment of mass, its mass times its centre of mass; {}: its mass (Khalil's barycentric parameters, {})",
         names(&["XX", "XY", "XZ", "YY", "YZ", "ZZ"]),
         names(&["MX", "MY", "MZ"]),
-        p.math(if latex { "m_j" } else { "mⱼ" }),
-        p.math(if latex { "\\tau = Y \\pi" } else { "τ = Y π" })
+        p.math(&format!("m{}", p.index_j())),
+        p.math(match notation.syntax() {
+            Syntax::Latex => "\\tau = Y \\pi",
+            Syntax::Unicode => "τ = Y π",
+            Syntax::Ascii => "tau = Y*pi",
+        })
     )
 }
 
@@ -441,7 +476,7 @@ fn parameter_legend(mech: &Mechanism, notation: Notation, dynamics: bool) -> Vec
     if dynamics && !no_mass.is_empty() {
         lines.push(format!(
             "{}: link j's mass, symbolic where the file gives none (links {})",
-            p.math(if latex { "m_j" } else { "mⱼ" }),
+            p.math(&format!("m{}", p.index_j())),
             list(no_mass)
         ));
     }
@@ -449,10 +484,10 @@ fn parameter_legend(mech: &Mechanism, notation: Notation, dynamics: bool) -> Vec
     if !no_com.is_empty() {
         lines.push(format!(
             "{}: link j's centre of mass in frame j, symbolic where the file gives none (links {})",
-            p.math(if latex {
-                "\\bar{x}_j, \\bar{y}_j, \\bar{z}_j"
-            } else {
-                "x̄ⱼ, ȳⱼ, z̄ⱼ"
+            p.math(match notation.syntax() {
+                Syntax::Latex => "\\bar{x}_j, \\bar{y}_j, \\bar{z}_j",
+                Syntax::Unicode => "x̄ⱼ, ȳⱼ, z̄ⱼ",
+                Syntax::Ascii => "xcj, ycj, zcj",
             }),
             list(no_com)
         ));
@@ -465,7 +500,11 @@ fn parameter_legend(mech: &Mechanism, notation: Notation, dynamics: bool) -> Vec
         };
         lines.push(format!(
             "{}: link j's inertia tensor about {about}, in frame j's axes, symbolic where the file gives none (links {})",
-            p.math(if latex { "I_{ab,j}" } else { "Iabⱼ" }),
+            p.math(match notation.syntax() {
+                Syntax::Latex => "I_{ab,j}",
+                Syntax::Unicode => "Iabⱼ",
+                Syntax::Ascii => "Iabj",
+            }),
             list(no_inertia)
         ));
     }
@@ -474,7 +513,11 @@ fn parameter_legend(mech: &Mechanism, notation: Notation, dynamics: bool) -> Vec
             None => format!(
                 "{}: the magnitude of gravity, which acts along {}",
                 p.math("g"),
-                p.math(if latex { "-z_0" } else { "−z₀" })
+                p.math(match notation.syntax() {
+                    Syntax::Latex => "-z_0",
+                    Syntax::Unicode => "−z₀",
+                    Syntax::Ascii => "-z0",
+                })
             ),
             Some(g) => {
                 let text = g

@@ -147,6 +147,34 @@ pub fn consumer(program: &str, package: &str, check: &str) -> bool {
     false
 }
 
+/// Whether python3 can import `module` for the check `check`; missing, it says so as
+/// [`consumer`] does (and fails under DHOMEGA_REQUIRE_CONSUMERS=1).
+#[allow(dead_code)]
+pub fn python_module(module: &str, check: &str) -> bool {
+    use std::io::Write;
+    let found = std::process::Command::new("python3")
+        .args(["-c", &format!("import {module}")])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if found {
+        return true;
+    }
+    if std::env::var_os("DHOMEGA_REQUIRE_CONSUMERS").is_some_and(|v| v == "1") {
+        panic!(
+            "{check}: python3 cannot import {module} and DHOMEGA_REQUIRE_CONSUMERS=1 requires it \
+             (pip install {module}, as .ci/run does)"
+        );
+    }
+    let _ = writeln!(
+        std::io::stderr().lock(),
+        "\n*** NOT RUN: {check}: python3 cannot import {module}, so this check did not run. \
+         Install it (python3 -m pip install {module}, as .ci/run does) to run it. ***"
+    );
+    false
+}
+
 /// A factor of the JSON as a polynomial: an atom to a power, or sin/cos of an angle sum expanded.
 pub fn factor_of(factor: &Value, mech: &Mechanism) -> Poly {
     let pow = factor["pow"].as_u64().unwrap() as u32;
