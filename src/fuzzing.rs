@@ -229,7 +229,11 @@ pub fn eval_bytes(data: &[u8]) {
             .map(|l| (*l).to_owned())
             .collect(),
         accel,
-        json: data.len() % 2 == 0,
+        format: [
+            command::EvalFormat::Text,
+            command::EvalFormat::Ascii,
+            command::EvalFormat::Json,
+        ][data.len() % 3],
     };
     if let Ok(text) = command::eval(&mech, &options) {
         assert!(

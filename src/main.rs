@@ -5,8 +5,8 @@ use std::process::ExitCode;
 use clap::{ArgGroup, CommandFactory, Parser, Subcommand, ValueEnum};
 use dhomega::codegen::{Form as CodeForm, Lang};
 use dhomega::command::{
-    self, CodegenOptions, CodegenQuantity, DeriveOptions, Error, EvalOptions, Form, Quantity,
-    output,
+    self, CodegenOptions, CodegenQuantity, DeriveOptions, Error, EvalFormat, EvalOptions, Form,
+    Quantity, output,
 };
 use dhomega::derive::{DEFAULT_MAX_TERMS, Method};
 use dhomega::mechanism::Convention;
@@ -256,9 +256,10 @@ enum Command {
     Ops {
         /// A mechanism file whose nested form to count (optional).
         file: Option<String>,
-        /// Rows of the tables: links 1..=N (at most 100).
-        #[arg(long, value_name = "N", default_value_t = 10)]
-        links: usize,
+        /// Rows of Tables 1 and the measured counts, as derive's --links: 3, 2..5, 2.. or ..8
+        /// (inclusive, 1-based, at most 100) [default: 1..10].
+        #[arg(long, value_name = "RANGE")]
+        links: Option<String>,
         /// Output format.
         #[arg(short, long, value_enum, default_value_t = OpsFormat::Text)]
         format: OpsFormat,
@@ -303,9 +304,9 @@ enum Command {
             requires = "dynamics"
         )]
         accel: Option<String>,
-        /// Output format (JSON: numbers that read back to the same f64).
-        #[arg(short, long, value_enum, default_value_t = OpsFormat::Text)]
-        format: OpsFormat,
+        /// Output format.
+        #[arg(short, long, value_enum, default_value_t = EvalFormatArg::Text)]
+        format: EvalFormatArg,
         /// Write to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -341,6 +342,16 @@ impl DynFunction {
             DynFunction::VelocityTerms => Function::VelocityTerms,
         }
     }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum EvalFormatArg {
+    /// The paper's notation: ω₁₁ = [0, −1, 0]
+    Text,
+    /// Plain ASCII with ASCII minus signs: omega_1 = [0, -1, 0], M = [[…], …]
+    Ascii,
+    /// Numbers that read back to the same f64
+    Json,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -526,7 +537,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             let json = matches!(format, OpsFormat::Json);
             let text = match (&mech, dynamics) {
                 (Some(m), true) => command::ops_dynamics(m, max_terms, json)?,
-                _ => command::ops(mech.as_ref(), links, json)?,
+                _ => command::ops(mech.as_ref(), links.as_deref(), json)?,
             };
             output::emit_text(output.as_deref(), file.as_deref(), &text)?;
         }
@@ -548,7 +559,11 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                     rate,
                     set,
                     accel,
-                    json: matches!(format, OpsFormat::Json),
+                    format: match format {
+                        EvalFormatArg::Text => EvalFormat::Text,
+                        EvalFormatArg::Ascii => EvalFormat::Ascii,
+                        EvalFormatArg::Json => EvalFormat::Json,
+                    },
                 },
             )?;
             output::emit_text(output.as_deref(), Some(&file), &text)?;

@@ -296,7 +296,24 @@ fn ops_prints_table_2_and_refuses_bad_row_counts() {
     assert_eq!(out.status.code(), Some(2));
     assert_eq!(
         text(&out.stderr),
-        "error: invalid --links 0: ops prints tables for 1 to 100 links\n"
+        "error: invalid --links: row 0 does not exist, ops prints tables for links 1..100\n"
+    );
+    // --links takes derive's RANGE: rows 3 to 4 only.
+    let out = dhomega(&["ops", "--links", "3..4"]);
+    assert_eq!(out.status.code(), Some(0));
+    let stdout = text(&out.stdout);
+    let rows: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.trim_start().starts_with(|c: char| c.is_ascii_digit()))
+        .map(|l| l.split_whitespace().next().unwrap())
+        .collect();
+    assert!(
+        rows.iter().all(|i| ["3", "4", "5", "10"].contains(i)),
+        "{stdout}"
+    );
+    assert!(
+        rows.contains(&"3") && rows.contains(&"4") && !rows.contains(&"2"),
+        "{stdout}"
     );
 }
 
@@ -969,7 +986,7 @@ fn codegen_and_ops_dynamics_run_on_a_shipped_arm_and_refuse_what_makes_no_sense(
         ),
         (
             &["ops", "puma560", "--dynamics", "--links", "3"][..],
-            "error: the argument '--dynamics' cannot be used with '--links <N>'",
+            "error: the argument '--dynamics' cannot be used with '--links <RANGE>'",
         ),
     ] {
         let out = dhomega(args);
@@ -1202,4 +1219,35 @@ fn codegen_dynamics_functions_picks_the_functions_and_needs_dynamics() {
         "{}",
         text(&out.stderr)
     );
+}
+
+#[test]
+fn eval_format_ascii_prints_plain_names_and_ascii_minus_signs() {
+    let out = dhomega(&[
+        "eval", FIG1, "--theta", "0,90,0", "--rate", "1,-2,0.5", "--format", "ascii",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(text(&out.stderr), "");
+    assert_eq!(
+        text(&out.stdout),
+        "omega_1 = [0, -1, 0]\nomega_2 = [-1, -2, 0]\nomega_3 = [-1, -2, 0.5]\n"
+    );
+    let out = dhomega(&[
+        "eval",
+        "puma560",
+        "--theta",
+        "0,0,0,0,0,0",
+        "--rate",
+        "0,0,0,0,0,0",
+        "--dynamics",
+        "--accel",
+        "0,0,0,0,0,0",
+        "--format",
+        "ascii",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let stdout = text(&out.stdout);
+    assert!(stdout.is_ascii(), "{stdout}");
+    assert!(stdout.starts_with("tau = [0, 37.4"), "{stdout}");
+    assert!(stdout.contains("\nM = [["), "{stdout}");
 }

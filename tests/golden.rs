@@ -164,7 +164,7 @@ fn every_shipped_mechanism_matches_its_golden_base_frame_and_ops() {
     for path in common::shipped() {
         let mech = common::load_path(&path);
         let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
-        let ops = command::ops(Some(&mech), mech.len(), false).unwrap();
+        let ops = command::ops(Some(&mech), Some(&format!("..{}", mech.len())), false).unwrap();
         common::golden(
             &common::root().join(format!("tests/golden/{stem}.ops.txt")),
             &ops,

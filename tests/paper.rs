@@ -97,7 +97,7 @@ fn table3_layout_and_link_tables_give_the_same_model() {
 
 #[test]
 fn table2_is_reproduced_exactly_by_ops() {
-    let json = dhomega::command::ops(None, 10, true).unwrap();
+    let json = dhomega::command::ops(None, Some("1..10"), true).unwrap();
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     let rows = doc["paper_table2"].as_array().unwrap();
     let pick = |r: &serde_json::Value, route: &str| {

@@ -225,7 +225,7 @@ fn every_command_is_refused_at_its_bound_within_the_memory_ceiling() {
             ),
             case("chain at its largest", "chain 100000", None, 0),
             case("chain past its largest", "chain 100001", None, 2),
-            case("ops at its largest", "ops --links 100", None, 0),
+            case("ops at its largest", "ops --links 1..100", None, 0),
         ],
     );
 }

@@ -222,7 +222,7 @@ impl fmt::Display for LinksError {
             }
             LinksError::OpsRows { requested, max } => write!(
                 f,
-                "invalid --links {requested}: ops prints tables for 1 to {max} links"
+                "invalid --links: row {requested} does not exist, ops prints tables for links 1..{max}"
             ),
             LinksError::OutOfRange { requested, links } => write!(
                 f,

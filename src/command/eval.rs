@@ -16,8 +16,18 @@ pub struct EvalOptions {
     pub set: Vec<String>,
     /// `--dynamics --accel LIST`: τ, G, C q̇ and M at the point, from the nested programs.
     pub accel: Option<String>,
-    /// JSON (numbers a program reads back exactly) instead of text.
-    pub json: bool,
+    pub format: EvalFormat,
+}
+
+/// How `eval` prints its numbers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EvalFormat {
+    /// `ω₁₁ = [0, −1, 0]`, the paper's notation.
+    Text,
+    /// `omega_1 = [0, -1, 0]`: ASCII that Python, Octave and a calculator read.
+    Ascii,
+    /// Numbers a program reads back exactly.
+    Json,
 }
 
 #[derive(serde::Serialize)]
@@ -99,7 +109,7 @@ const MAX_RATE: f64 = 1e100;
 
 /// Formats a value for reading: at most 12 significant decimals, no `-0`, and scientific
 /// notation outside [1e-4, 1e15) so that a large rate never prints hundreds of digits.
-fn number(x: f64) -> String {
+fn number(x: f64, format: EvalFormat) -> String {
     if x.abs() < 1e-14 {
         return "0".to_owned();
     }
@@ -113,10 +123,10 @@ fn number(x: f64) -> String {
         let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
         format!("{mantissa}e{exponent}")
     };
-    if x < 0.0 {
-        format!("−{digits}")
-    } else {
-        digits
+    match (x < 0.0, format) {
+        (false, _) => digits,
+        (true, EvalFormat::Text) => format!("−{digits}"),
+        (true, _) => format!("-{digits}"),
     }
 }
 
@@ -234,14 +244,15 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
         }));
     }
     if dynamics {
-        return eval_dynamics(mech, &point, options.json);
+        return eval_dynamics(mech, &point, options.format);
     }
     let program = derive::nested(mech, mech.len()).map_err(|e| Error::Derive(e.into()))?;
     let omegas = program.eval(|atom| point.atom(mech, atom));
     if let Some(i) = omegas.iter().position(|w| w.iter().any(|x| !x.is_finite())) {
         return Err(Error::Eval(EvalError::Overflow { link: i + 1 }));
     }
-    if options.json {
+    let format = options.format;
+    if format == EvalFormat::Json {
         return Ok(json(&OmegaJson {
             dhomega: render::SCHEMA_VERSION,
             mechanism: mech.name(),
@@ -250,10 +261,14 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
     }
     let mut out = String::new();
     for (i, omega) in omegas.iter().enumerate() {
-        let values: Vec<String> = omega.iter().map(|x| number(*x)).collect();
+        let values: Vec<String> = omega.iter().map(|x| number(*x, format)).collect();
+        let notation = match format {
+            EvalFormat::Ascii => crate::algebra::Notation::Ascii,
+            _ => crate::algebra::Notation::Unicode,
+        };
         out += &format!(
             "{} = [{}]\n",
-            render::omega_label(i + 1, Frame::Link, crate::algebra::Notation::Unicode),
+            render::omega_label(i + 1, Frame::Link, notation),
             values.join(", ")
         );
     }
@@ -265,7 +280,7 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
 fn eval_dynamics(
     mech: &Mechanism,
     point: &crate::numeric::Point,
-    as_json: bool,
+    format: EvalFormat,
 ) -> Result<String, Error> {
     use derive::rnea::{Function, program};
     let n = mech.len();
@@ -278,7 +293,11 @@ fn eval_dynamics(
         if let Some(k) = xs.iter().position(|x| !x.is_finite()) {
             return Err(Error::Eval(EvalError::Overflow { link: k % n + 1 }));
         }
-        Ok(xs.iter().map(|x| number(*x)).collect::<Vec<_>>().join(", "))
+        Ok(xs
+            .iter()
+            .map(|x| number(*x, format))
+            .collect::<Vec<_>>()
+            .join(", "))
     };
     let (tau, gravity, cq, mass) = (
         run(Function::InverseDynamics)?,
@@ -286,7 +305,7 @@ fn eval_dynamics(
         run(Function::VelocityTerms)?,
         run(Function::MassMatrix)?,
     );
-    if as_json {
+    if format == EvalFormat::Json {
         for xs in [&tau, &gravity, &cq, &mass] {
             list(xs)?;
         }
@@ -300,6 +319,18 @@ fn eval_dynamics(
         }));
     }
     let mut out = String::new();
+    if format == EvalFormat::Ascii {
+        // Lists, and M as the list of its rows, as the ASCII formulas write them.
+        out += &format!("tau = [{}]\n", list(&tau)?);
+        out += &format!("G = [{}]\n", list(&gravity)?);
+        out += &format!("Cqd = [{}]\n", list(&cq)?);
+        let rows = mass
+            .chunks(n)
+            .map(|row| Ok(format!("[{}]", list(row)?)))
+            .collect::<Result<Vec<_>, Error>>()?;
+        out += &format!("M = [{}]\n", rows.join(", "));
+        return Ok(out);
+    }
     out += &format!("τ = [{}]\n", list(&tau)?);
     out += &format!("G = [{}]\n", list(&gravity)?);
     out += &format!("C q̇ = [{}]\n", list(&cq)?);
@@ -313,15 +344,18 @@ fn eval_dynamics(
 
 #[cfg(test)]
 mod tests {
-    use super::number;
+    use super::{EvalFormat, number};
 
     #[test]
     fn numbers_read_well_at_every_magnitude() {
-        assert_eq!(number(0.5), "0.5");
-        assert_eq!(number(-2.125), "−2.125");
-        assert_eq!(number(1e-20), "0");
-        assert_eq!(number(3.0e300), "3e300");
-        assert_eq!(number(-1.5e20), "−1.5e20");
-        assert_eq!(number(2.5e-7), "2.5e-7");
+        let text = |x| number(x, EvalFormat::Text);
+        assert_eq!(text(0.5), "0.5");
+        assert_eq!(text(-2.125), "−2.125");
+        assert_eq!(text(1e-20), "0");
+        assert_eq!(text(3.0e300), "3e300");
+        assert_eq!(text(-1.5e20), "−1.5e20");
+        assert_eq!(text(2.5e-7), "2.5e-7");
+        assert_eq!(number(-2.125, EvalFormat::Ascii), "-2.125");
+        assert_eq!(number(-1.5e20, EvalFormat::Ascii), "-1.5e20");
     }
 }

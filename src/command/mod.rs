@@ -29,7 +29,7 @@ pub use derive::{
     DEFAULT_MAX_BYTES, DeriveOptions, Form, Output, Quantity, Size, Stats, derive, derive_output,
 };
 pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure};
-pub use eval::{EvalOptions, eval};
+pub use eval::{EvalFormat, EvalOptions, eval};
 pub use mechanisms::{list_mechanisms, show};
 pub use ops::{MAX_OPS_LINKS, ops, ops_dynamics};
 pub use verify::{verify, verify_dynamics};

@@ -7,15 +7,25 @@ use crate::render;
 /// The most rows `ops --links` prints (the measured (13) route costs O(N³) to count).
 pub const MAX_OPS_LINKS: usize = 100;
 
+/// The rows `ops` prints without --links.
+const DEFAULT_OPS_LINKS: usize = 10;
+
 /// Runs `ops`: Tables 1 and 2, the measured counts for links 1..=`links`, and the
 /// nested form's counts of `mech` if given. `json` selects the format.
-pub fn ops(mech: Option<&Mechanism>, links: usize, json: bool) -> Result<String, Error> {
-    if links == 0 || links > MAX_OPS_LINKS {
-        return Err(Error::Links(LinksError::OpsRows {
-            requested: links,
-            max: MAX_OPS_LINKS,
-        }));
-    }
+pub fn ops(mech: Option<&Mechanism>, links: Option<&str>, json: bool) -> Result<String, Error> {
+    // The same RANGE as derive's --links, over the rows 1..=100 the tables can have.
+    let rows = match links {
+        None => 1..=DEFAULT_OPS_LINKS,
+        Some(spec) => super::parse_links(spec, MAX_OPS_LINKS).map_err(|e| {
+            Error::Links(match e {
+                LinksError::OutOfRange { requested, .. } => LinksError::OpsRows {
+                    requested,
+                    max: MAX_OPS_LINKS,
+                },
+                other => other,
+            })
+        })?,
+    };
     let nested = match mech {
         Some(m) => Some((
             m.name().unwrap_or("the mechanism"),
@@ -25,9 +35,12 @@ pub fn ops(mech: Option<&Mechanism>, links: usize, json: bool) -> Result<String,
         None => None,
     };
     let report = render::OpsReport {
-        paper: (1..=links as u64).map(crate::ops::paper_table1).collect(),
+        paper: rows
+            .clone()
+            .map(|i| crate::ops::paper_table1(i as u64))
+            .collect(),
         table2: [5, 10].map(crate::ops::paper_table1).to_vec(),
-        measured: (1..=links).map(crate::ops::measured).collect(),
+        measured: rows.map(crate::ops::measured).collect(),
         nested,
     };
     Ok(if json {
