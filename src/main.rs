@@ -10,7 +10,7 @@ use dhomega::command::{
 };
 use dhomega::derive::{DEFAULT_MAX_TERMS, Method};
 use dhomega::mechanism::Convention;
-use dhomega::render::{Document, Folding, Format, Frame, Letters, Style};
+use dhomega::render::{Document, Folding, Format, Frame, Letters, Style, Wrap};
 use dhomega::verify::VerifyOptions;
 
 /// Exact closed-form kinematics and dynamics of serial mechanisms.
@@ -44,6 +44,10 @@ enum Command {
         /// Links to print: 3, 2..3, 2.. or ..3 (inclusive, 1-based).
         #[arg(long, value_name = "RANGE")]
         links: Option<String>,
+        /// Wrap text output at N columns (0: never) [default: the terminal's width, or 100 when
+        /// standard output is not a terminal]. ASCII, LaTeX, Markdown and JSON never wrap.
+        #[arg(long, value_name = "N")]
+        width: Option<u16>,
         /// Write to FILE instead of standard output (atomically: nothing is left on error).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -374,6 +378,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             file,
             format,
             links,
+            width,
             output,
             max_terms,
             method,
@@ -436,6 +441,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                     } else {
                         Folding::Compact
                     },
+                    wrap: Wrap::columns(width.unwrap_or_else(|| text_width(output.is_some()))),
                 },
                 max_bytes,
             };
@@ -617,6 +623,36 @@ fn tune_allocator() {
 
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 fn tune_allocator() {}
+
+/// The width text wraps at without --width: the terminal's, when standard output is one and
+/// `-o` does not send the text elsewhere; else 100 columns.
+fn text_width(to_file: bool) -> u16 {
+    use std::io::IsTerminal;
+    const NOT_A_TERMINAL: u16 = 100;
+    if to_file || !std::io::stdout().is_terminal() {
+        return NOT_A_TERMINAL;
+    }
+    let from_env = std::env::var("COLUMNS")
+        .ok()
+        .and_then(|c| c.parse::<u16>().ok());
+    from_env
+        .or_else(terminal_columns)
+        .filter(|&c| c >= 20)
+        .unwrap_or(NOT_A_TERMINAL)
+}
+
+#[cfg(unix)]
+fn terminal_columns() -> Option<u16> {
+    // SAFETY: TIOCGWINSZ fills a winsize, which lives on this stack frame for the call.
+    let mut size: libc::winsize = unsafe { std::mem::zeroed() };
+    let ok = unsafe { libc::ioctl(libc::STDOUT_FILENO, libc::TIOCGWINSZ, &mut size) } == 0;
+    (ok && size.ws_col > 0).then_some(size.ws_col)
+}
+
+#[cfg(not(unix))]
+fn terminal_columns() -> Option<u16> {
+    None
+}
 
 fn main() -> ExitCode {
     tune_allocator();

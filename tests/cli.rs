@@ -648,6 +648,8 @@ fn a_closed_form_is_printed_as_the_library_renders_it_on_stdout_and_into_a_file(
                             } else {
                                 Folding::Expanded
                             },
+                            // What the binary wraps at when stdout is not a terminal.
+                            wrap: dhomega::render::Wrap::columns(100),
                             ..Style::default()
                         },
                         ..DeriveOptions::default()
@@ -1250,4 +1252,55 @@ fn eval_format_ascii_prints_plain_names_and_ascii_minus_signs() {
     assert!(stdout.is_ascii(), "{stdout}");
     assert!(stdout.starts_with("tau = [0, 37.4"), "{stdout}");
     assert!(stdout.contains("\nM = [["), "{stdout}");
+}
+
+/// Text wraps at 100 columns when standard output is not a terminal (`--width N` to choose,
+/// 0 never): every formula line fits, continuation lines start under the first term, and the
+/// wrapped text is the unwrapped text with line breaks. ASCII never wraps.
+#[test]
+fn text_wraps_at_the_width_and_says_the_same() {
+    let columns = |s: &str| {
+        s.chars()
+            .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+            .count()
+    };
+    for args in [
+        &["derive", "franka-panda"][..],
+        &["derive", "puma560", "--dynamics"][..],
+        &["derive", "puma560", "--energy"][..],
+        &["derive", "ur5", "--velocity"][..],
+    ] {
+        let whole = text(&dhomega(&[args, &["--width", "0"]].concat()).stdout);
+        for width in [None, Some("60")] {
+            let mut full = args.to_vec();
+            if let Some(w) = width {
+                full.extend(["--width", w]);
+            }
+            let out = dhomega(&full);
+            assert_eq!(out.status.code(), Some(0));
+            let wrapped = text(&out.stdout);
+            let limit: usize = width.map_or(100, |w| w.parse().unwrap());
+            let formulas = wrapped.split("\nwhere ").next().unwrap();
+            for line in formulas.lines().skip(1) {
+                // A term longer than the width (none here) would stand alone on its line.
+                assert!(columns(line) <= limit, "{full:?}: {line}");
+            }
+            assert_eq!(
+                wrapped.split_whitespace().collect::<Vec<_>>(),
+                whole.split_whitespace().collect::<Vec<_>>(),
+                "{full:?}"
+            );
+            assert!(wrapped.lines().count() > whole.lines().count(), "{full:?}");
+        }
+    }
+    let ascii = dhomega(&[
+        "derive",
+        "franka-panda",
+        "--format",
+        "ascii",
+        "--width",
+        "40",
+    ]);
+    let plain = dhomega(&["derive", "franka-panda", "--format", "ascii"]);
+    assert_eq!(ascii.stdout, plain.stdout);
 }

@@ -55,6 +55,7 @@ fn standalone_latex_of_every_shipped_mechanism_compiles() {
                 } else {
                     Folding::Compact
                 },
+                ..Default::default()
             };
             for steps in [false, true] {
                 let source = command::derive(

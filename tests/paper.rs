@@ -132,11 +132,11 @@ fn section4_steps_show_b_matrices_and_flag_both_misprints() {
     .unwrap();
     assert!(fig1.contains("  B₁ = ⎢ s₁   0   c₁ ⎥\n"), "{fig1}");
     assert!(
-        fig1.contains("  ω₂₂ᵀ = [0  −Θ̇₁  Θ̇₂] · B₂ = [−Θ̇₁ s₂  Θ̇₂  Θ̇₁ c₂]\n"),
+        fig1.contains("  ω₂₂ᵀ = [0, −Θ̇₁, Θ̇₂] · B₂ = [−Θ̇₁ s₂, Θ̇₂, Θ̇₁ c₂]\n"),
         "{fig1}"
     );
     assert!(
-        fig1.contains("the paper prints this result as [−Θ̇₂ s₂  Θ̇₂  Θ̇₁ c₂]"),
+        fig1.contains("the paper prints this result as [−Θ̇₂ s₂, Θ̇₂, Θ̇₁ c₂]"),
         "{fig1}"
     );
     assert!(fig1.contains("  B₃ = ⎢ s₃   c₃  0 ⎥\n"), "{fig1}");

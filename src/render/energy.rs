@@ -113,9 +113,19 @@ pub fn write(
                 super::links_phrase(mech.len()),
                 if format == Format::Ascii { "<=" } else { "≤" }
             )?;
+            let wrap = match format {
+                Format::Text => report.style.wrap,
+                _ => super::Wrap::Off,
+            };
             for (j, k, entry) in entries(report, m) {
-                write!(out, "{} = ", preset.mass_entry(j, k))?;
-                Shown::of(entry, compact).write(out, notation, symbols)?;
+                let label = preset.mass_entry(j, k);
+                if wrap == super::Wrap::Off {
+                    write!(out, "{label} = ")?;
+                    Shown::of(entry, compact).write(out, notation, symbols)?;
+                } else {
+                    let text = Shown::of(entry, compact).text(notation, symbols);
+                    out.write_str(&super::wrap::scalar(&label, &text, wrap))?;
+                }
                 out.write_char('\n')?;
             }
             out.write_char('\n')?;

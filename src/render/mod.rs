@@ -11,6 +11,7 @@ mod ops;
 mod preset;
 pub mod sheet;
 mod steps;
+mod wrap;
 
 use std::fmt;
 use std::io;
@@ -29,6 +30,7 @@ pub use ops::{OpsReport, dynamics_text as dynamics_ops_text, render_text as ops_
 pub use preset::Preset;
 pub use preset::{omega_label, symbol_name, written_angle};
 pub use steps::paper_notes;
+pub use wrap::Wrap;
 
 /// An output format of `derive`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -107,6 +109,8 @@ pub struct Style {
     pub letters: Letters,
     pub document: Document,
     pub folding: Folding,
+    /// Where Unicode text wraps (ASCII and the other formats never do).
+    pub wrap: Wrap,
 }
 
 /// The letters of the formulas.

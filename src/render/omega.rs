@@ -50,17 +50,27 @@ pub fn render_into(report: &Report<'_>, notation: Notation, out: &mut impl Write
         derivation(report, notation)
     )?;
     out.write_char('\n')?;
-    // Each component is written straight into the output: no string per component.
     let symbols = mech.symbols();
+    let wrap = report.style.wrap;
     for (i, components) in report.shown() {
-        write!(out, "{} = [", report.label(i, notation))?;
-        for (n, c) in components.iter().enumerate() {
-            if n > 0 {
-                out.write_str(", ")?;
+        if ascii || wrap == super::Wrap::Off {
+            // Each component straight into the output: no string per component.
+            write!(out, "{} = [", report.label(i, notation))?;
+            for (n, c) in components.iter().enumerate() {
+                if n > 0 {
+                    out.write_str(", ")?;
+                }
+                c.write(out, notation, symbols)?;
             }
-            c.write(out, notation, symbols)?;
+            out.write_str("]\n")?;
+        } else {
+            let texts: Vec<String> = components
+                .iter()
+                .map(|c| c.text(notation, symbols))
+                .collect();
+            let label = report.label(i, notation);
+            writeln!(out, "{}", super::wrap::vector(&label, &texts, wrap))?;
         }
-        out.write_str("]\n")?;
     }
     out.write_char('\n')?;
     super::preset::write_legend(out, &report_legend(report, notation))

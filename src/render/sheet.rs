@@ -220,6 +220,7 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
     let symbols = mech.symbols();
     let compact = sheet.style.compact();
     let ascii = notation.syntax() == Syntax::Ascii;
+    let wrap = sheet.style.wrap;
     writeln!(
         out,
         "{}: {} ({} DH, {})",
@@ -234,10 +235,26 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
         } else {
             section.heading
         };
-        writeln!(out, "\n{heading}:")?;
+        let heading = if ascii {
+            format!("{heading}:")
+        } else {
+            super::wrap::prose(&format!("{heading}:"), wrap)
+        };
+        writeln!(out, "\n{heading}")?;
         for item in &section.items {
             let label = preset.name(item.name);
             match item.shape {
+                Shape::Scalar(p) if !ascii && wrap != super::Wrap::Off => {
+                    let text = Shown::of(p, compact).text(notation, symbols);
+                    out.write_str(&super::wrap::scalar(&label, &text, wrap))?;
+                }
+                Shape::Vector(v) if !ascii && wrap != super::Wrap::Off => {
+                    let texts: Vec<String> = v
+                        .iter()
+                        .map(|p| Shown::of(p, compact).text(notation, symbols))
+                        .collect();
+                    out.write_str(&super::wrap::vector(&label, &texts, wrap))?;
+                }
                 Shape::Scalar(p) => {
                     write!(out, "{label} = ")?;
                     Shown::of(p, compact).write(out, notation, symbols)?;

@@ -65,7 +65,8 @@ fn show(p: &Poly, mech: &Mechanism, n: Notation) -> String {
 
 fn row_vector(v: &Vec3, mech: &Mechanism, n: Notation) -> String {
     let cells: Vec<String> = v.iter().map(|p| show(p, mech, n)).collect();
-    format!("[{}]", cells.join("  "))
+    // Components apart by a comma: a sum inside one has spaces of its own.
+    format!("[{}]", cells.join(", "))
 }
 
 /// Notes where the paper's printed Section 4 differs from what is computed here, for
@@ -82,8 +83,8 @@ pub fn paper_notes_latex(mech: &Mechanism, link: usize) -> Option<&'static str> 
 const NOTES: [(&[&str], &str); 3] = [
     (
         &[
-            "note: the paper prints this result as [−Θ̇₂ s₂  Θ̇₂  Θ̇₁ c₂]; the product gives −Θ̇₁ s₂,",
-            "      as does the paper's own i = 3 step, which starts from [−Θ̇₁ s₂  Θ̇₂  Θ̇₁ c₂ + Θ̇₃].",
+            "note: the paper prints this result as [−Θ̇₂ s₂, Θ̇₂, Θ̇₁ c₂]; the product gives −Θ̇₁ s₂,",
+            "      as does the paper's own i = 3 step, which starts from [−Θ̇₁ s₂, Θ̇₂, Θ̇₁ c₂ + Θ̇₃].",
         ],
         "Note: the paper prints this result as $[-\\dot{\\Theta}_2 s_2\\ \\dot{\\Theta}_2\\ \\dot{\\Theta}_1 c_2]$; the product gives $-\\dot{\\Theta}_1 s_2$, as does the paper's own $i = 3$ step, which starts from $[-\\dot{\\Theta}_1 s_2\\ \\dot{\\Theta}_2\\ \\dot{\\Theta}_1 c_2 + \\dot{\\Theta}_3]$.",
     ),
@@ -184,7 +185,7 @@ pub fn write(out: &mut impl Write, mech: &Mechanism, steps: &[Step], n: Notation
             writeln!(out, "  {prev}ᵀ = {row}")?;
             writeln!(
                 out,
-                "  {this}ᵀ = {row} · {name}{sub} + [0  0  Θ̇{sub}] = {result}"
+                "  {this}ᵀ = {row} · {name}{sub} + [0, 0, Θ̇{sub}] = {result}"
             )?;
         }
         for note in paper_notes(mech, i) {
