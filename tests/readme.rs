@@ -1,7 +1,8 @@
 //! README's examples, run (issue 14, item 8): every `dhomega` command of a ```sh block runs
 //! and succeeds, and wherever README shows what a command prints (a ```text block that starts
 //! with `$ dhomega …`, `# ` lines under a command, the text block right after a one-command sh
-//! block, an `error:` block quoting `arm.toml`) the real binary prints exactly that.
+//! block, an `error:` block quoting `arm.toml`, a Python excerpt headed by its command) the
+//! real binary prints exactly that.
 
 mod common;
 
@@ -168,6 +169,28 @@ fn every_readme_example_runs_and_prints_what_readme_shows() {
                     assert!(out.stdout.is_empty(), "{at}");
                     assert_eq!(text(&out.stderr).trim_end(), block.body.join("\n"), "{at}");
                 }
+            }
+            "python" => {
+                // `# dhomega codegen … (the body; …)`: the block is an excerpt of that output.
+                let Some(args) = block
+                    .body
+                    .first()
+                    .and_then(|l| l.strip_prefix("# "))
+                    .and_then(|l| arguments(l.split(" (").next().unwrap_or(l)))
+                else {
+                    continue;
+                };
+                let out = run(dir.path(), &args);
+                assert_eq!(out.status.code(), Some(0), "{at}");
+                let printed = text(&out.stdout);
+                let mut lines = printed.lines();
+                for line in block.body.iter().filter(|l| !l.starts_with('#')) {
+                    assert!(
+                        lines.any(|p| p == line),
+                        "{at}: `{line}` is not (in this order) in the output of dhomega {args:?}"
+                    );
+                }
+                outputs += 1;
             }
             _ => {}
         }
