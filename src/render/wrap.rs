@@ -31,31 +31,44 @@ impl Wrap {
 /// The columns `s` takes on a terminal: its characters, combining marks (the dot of Θ̇, the bar
 /// of x̄) taking none.
 pub fn columns(s: &str) -> usize {
-    s.chars()
-        .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+    // Counted on the bytes: one column per character's first byte, none for a combining mark
+    // (U+0300..U+036F begin with 0xCC or 0xCD; so do the rare U+0370..U+037F).
+    s.bytes()
+        .filter(|&b| (b & 0xC0) != 0x80 && b != 0xCC && b != 0xCD)
         .count()
 }
 
+/// [`columns`], but counting stops at `limit`.
+fn columns_upto(s: &str, limit: usize) -> usize {
+    if s.len() <= limit {
+        return columns(s);
+    }
+    let mut n = 0;
+    for (k, _) in s.char_indices() {
+        if n >= limit {
+            return n;
+        }
+        n += columns(&s[k..k + s[k..].chars().next().map_or(0, char::len_utf8)]);
+    }
+    n
+}
+
 /// The terms of a printed sum, each after the first with its operator: `a + b − c` gives
-/// `a`, `+ b`, `− c`. Text formulas put spaces around a sum's operators only.
+/// `a`, `+ b`, `− c`. Text formulas put spaces around a sum's operators only, so one pass
+/// over the bytes finds them (`−` is E2 88 92 in UTF-8).
 fn terms(text: &str) -> Vec<&str> {
+    let bytes = text.as_bytes();
     let mut out = Vec::new();
     let mut start = 0;
-    let bytes = text.as_bytes();
-    let mut k = 0;
-    while k < text.len() {
-        let rest = &text[k..];
-        let operator = rest.starts_with(" + ") || rest.starts_with(" − ");
-        if operator && k > start {
-            out.push(&text[start..k]);
-            start = k + 1;
-            k += 1;
-            continue;
+    let mut k = 1;
+    while k + 2 < bytes.len() {
+        let plus = bytes[k - 1] == b' ' && bytes[k] == b'+' && bytes[k + 1] == b' ';
+        let minus = bytes[k - 1] == b' ' && bytes[k..].starts_with(&[0xE2, 0x88, 0x92, b' ']);
+        if (plus || minus) && k - 1 > start {
+            out.push(&text[start..k - 1]);
+            start = k;
         }
         k += 1;
-        while k < bytes.len() && !text.is_char_boundary(k) {
-            k += 1;
-        }
     }
     out.push(&text[start..]);
     out
@@ -63,38 +76,62 @@ fn terms(text: &str) -> Vec<&str> {
 
 /// `label = [c₁, c₂, c₃]`, wrapped at `wrap` (no newline at the end).
 pub fn vector(label: &str, components: &[String], wrap: Wrap) -> String {
-    let line = format!("{label} = [{}]", components.join(", "));
-    let Some(width) = wrap.limit().filter(|w| columns(&line) > *w) else {
-        return line;
-    };
     let lead = format!("{label} = [");
-    let indent = " ".repeat(columns(&lead));
-    let mut out = String::new();
-    for (n, c) in components.iter().enumerate() {
-        let end = if n + 1 == components.len() { "]" } else { "," };
-        let start = if n == 0 {
-            lead.as_str()
-        } else {
-            indent.as_str()
-        };
-        if n > 0 {
-            out.push('\n');
+    let bytes: usize = components.iter().map(String::len).sum();
+    let mut out = String::with_capacity(lead.len() + bytes + 4 * components.len() + 1);
+    // Whether the one-line form is too wide, counted only as far as the width.
+    let too_wide = |width: usize| {
+        let mut used = columns(&lead) + 2 * components.len().saturating_sub(1) + 1;
+        components.iter().any(|c| {
+            used += columns_upto(c, width + 1 - used.min(width + 1));
+            used > width
+        })
+    };
+    match wrap.limit().filter(|&w| too_wide(w)) {
+        None => {
+            out.push_str(&lead);
+            for (n, c) in components.iter().enumerate() {
+                if n > 0 {
+                    out.push_str(", ");
+                }
+                out.push_str(c);
+            }
+            out.push(']');
         }
-        fill(&mut out, start, &indent, c, end, width);
+        Some(width) => {
+            let indent = " ".repeat(columns(&lead));
+            for (n, c) in components.iter().enumerate() {
+                let end = if n + 1 == components.len() { "]" } else { "," };
+                let start = if n == 0 {
+                    lead.as_str()
+                } else {
+                    indent.as_str()
+                };
+                if n > 0 {
+                    out.push('\n');
+                }
+                fill(&mut out, start, &indent, c, end, width);
+            }
+        }
     }
     out
 }
 
 /// `label = expression`, wrapped at `wrap` (no newline at the end).
 pub fn scalar(label: &str, expression: &str, wrap: Wrap) -> String {
-    let line = format!("{label} = {expression}");
-    let Some(width) = wrap.limit().filter(|w| columns(&line) > *w) else {
-        return line;
-    };
     let lead = format!("{label} = ");
-    let indent = " ".repeat(columns(&lead));
-    let mut out = String::new();
-    fill(&mut out, &lead, &indent, expression, "", width);
+    let mut out = String::with_capacity(lead.len() + expression.len() + 16);
+    match wrap.limit() {
+        None => {
+            out.push_str(&lead);
+            out.push_str(expression);
+        }
+        // A sum that fits stays on one line: fill breaks only where it must.
+        Some(width) => {
+            let indent = " ".repeat(columns(&lead));
+            fill(&mut out, &lead, &indent, expression, "", width);
+        }
+    }
     out
 }
 
@@ -126,21 +163,23 @@ fn fill(out: &mut String, start: &str, indent: &str, text: &str, end: &str, widt
     let terms = terms(text);
     out.push_str(start);
     let mut used = columns(start);
+    let (indent_columns, end_columns) = (columns(indent), columns(end));
     for (k, term) in terms.iter().enumerate() {
         let last = k + 1 == terms.len();
-        let need = columns(term) + if last { columns(end) } else { 0 };
+        let own = columns(term);
+        let need = own + if last { end_columns } else { 0 };
         if k > 0 {
             if used + 1 + need > width {
                 out.push('\n');
                 out.push_str(indent);
-                used = columns(indent);
+                used = indent_columns;
             } else {
                 out.push(' ');
                 used += 1;
             }
         }
         out.push_str(term);
-        used += columns(term);
+        used += own;
     }
     out.push_str(end);
 }
