@@ -234,11 +234,18 @@ enum Command {
     Completions {
         /// The shell.
         shell: clap_complete::Shell,
+        /// Write to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
     },
     /// Print the manual page (roff), generated from this help.
     ///
     /// Example: dhomega man > dhomega.1 && man ./dhomega.1
-    Man,
+    Man {
+        /// Write to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
     /// Print the mechanism file of a benchmark chain, so anyone can rerun the workload.
     ///
     /// Example: dhomega chain 25 > chain25.toml && dhomega derive chain25.toml --no-compact --stats
@@ -506,12 +513,12 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             let text = command::show(&name)?;
             output::emit_text(output.as_deref(), None, &text)?
         }
-        Command::Completions { shell } => {
+        Command::Completions { shell, output } => {
             let mut out = Vec::new();
             clap_complete::generate(shell, &mut Cli::command(), "dhomega", &mut out);
-            output::emit_text(None, None, &String::from_utf8_lossy(&out))?
+            output::emit_text(output.as_deref(), None, &String::from_utf8_lossy(&out))?
         }
-        Command::Man => {
+        Command::Man { output } => {
             let mut out = Vec::new();
             clap_mangen::Man::new(Cli::command())
                 .render(&mut out)
@@ -519,7 +526,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                     path: "standard output".into(),
                     error,
                 })?;
-            output::emit_text(None, None, &String::from_utf8_lossy(&out))?
+            output::emit_text(output.as_deref(), None, &String::from_utf8_lossy(&out))?
         }
         Command::Chain {
             n,

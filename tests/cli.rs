@@ -1069,7 +1069,7 @@ fn every_command_that_prints_writes_to_o_instead() {
     let file = |name: &str| dir.path().join(name).to_str().unwrap().to_owned();
     for (args, name) in [
         (vec!["chain", "3"], "chain.toml"),
-        (vec!["ops", "--links", "2"], "ops.txt"),
+        (vec!["ops", "--links", "2..3"], "ops.txt"),
         (vec!["ops", "puma560", "--dynamics"], "ops-dynamics.txt"),
         (
             vec!["eval", FIG1, "--theta", "0,90,0", "--rate", "1,2,3"],
@@ -1078,6 +1078,9 @@ fn every_command_that_prints_writes_to_o_instead() {
         (vec!["verify", FIG1, "-k", "3"], "verify.txt"),
         (vec!["mechanisms"], "mechanisms.txt"),
         (vec!["show", "scara"], "scara.toml"),
+        (vec!["completions", "bash"], "dhomega.bash"),
+        (vec!["man"], "dhomega.1"),
+        (vec!["derive", "puma560", "--energy"], "energy.txt"),
     ] {
         let path = file(name);
         let mut with_o = args.clone();
