@@ -13,7 +13,7 @@
 //! axis, its first moment.
 
 use super::inertial::{a_poly, d_poly, gravity, inertial};
-use super::{DeriveError, Mat3, Vec3};
+use super::{DeriveError, Mat3, Vec3, identity, mat_mul, mat_vec};
 use crate::algebra::{AlgebraError, Poly, Rational};
 use crate::derive::inertial::Barycentric;
 use crate::mechanism::{Convention, JointKind, Mechanism, Slot};
@@ -22,22 +22,6 @@ use crate::mechanism::{Convention, JointKind, Mechanism, Slot};
 struct Pose {
     r: Mat3,
     p: Vec3,
-}
-
-fn zero3() -> Vec3 {
-    [Poly::zero(), Poly::zero(), Poly::zero()]
-}
-
-fn zero33() -> Mat3 {
-    [zero3(), zero3(), zero3()]
-}
-
-fn identity() -> Mat3 {
-    let mut m = zero33();
-    for (k, row) in m.iter_mut().enumerate() {
-        row[k] = Poly::one();
-    }
-    m
 }
 
 fn rx(s: &Poly, c: &Poly) -> Result<Mat3, AlgebraError> {
@@ -56,35 +40,8 @@ fn rz(s: &Poly, c: &Poly) -> Result<Mat3, AlgebraError> {
     ])
 }
 
-fn mat_mul(a: &Mat3, b: &Mat3) -> Result<Mat3, AlgebraError> {
-    let mut out = zero33();
-    for r in 0..3 {
-        for c in 0..3 {
-            out[r][c] = Poly::sum_of_products(&[
-                (&a[r][0], &b[0][c]),
-                (&a[r][1], &b[1][c]),
-                (&a[r][2], &b[2][c]),
-            ])?;
-        }
-    }
-    Ok(out)
-}
-
 fn transpose(a: &Mat3) -> Mat3 {
-    let mut out = zero33();
-    for r in 0..3 {
-        for c in 0..3 {
-            out[r][c] = a[c][r].clone();
-        }
-    }
-    out
-}
-
-fn mat_vec(a: &Mat3, x: &Vec3) -> Result<Vec3, AlgebraError> {
-    let row = |r: usize| {
-        Poly::sum_of_products(&[(&a[r][0], &x[0]), (&a[r][1], &x[1]), (&a[r][2], &x[2])])
-    };
-    Ok([row(0)?, row(1)?, row(2)?])
+    std::array::from_fn(|r| std::array::from_fn(|c| a[c][r].clone()))
 }
 
 impl Pose {
@@ -107,7 +64,7 @@ fn moved(body: &Barycentric, pose: &Pose) -> Result<Barycentric, DeriveError> {
     let rj = mat_mul(&mat_mul(r, &body.about_origin)?, &transpose(r))?;
     let ph = Poly::sum_of_products(&[(&p[0], &h1[0]), (&p[1], &h1[1]), (&p[2], &h1[2])])?;
     let pp = Poly::sum_of_products(&[(&p[0], &p[0]), (&p[1], &p[1]), (&p[2], &p[2])])?;
-    let mut j = zero33();
+    let mut j = Mat3::default();
     for a in 0..3 {
         for b in 0..3 {
             let mut x =
@@ -119,7 +76,7 @@ fn moved(body: &Barycentric, pose: &Pose) -> Result<Barycentric, DeriveError> {
             j[a][b] = x.normal_form()?;
         }
     }
-    let mut h = zero3();
+    let mut h = Vec3::default();
     for k in 0..3 {
         h[k] = h1[k].add(&m.mul(&p[k])?)?.normal_form()?;
     }
@@ -130,25 +87,16 @@ fn moved(body: &Barycentric, pose: &Pose) -> Result<Barycentric, DeriveError> {
     })
 }
 
-fn plus(a: &Barycentric, b: &Barycentric) -> Result<Barycentric, AlgebraError> {
+/// `a + sign·b`, entry by entry.
+fn combine(a: &Barycentric, b: &Barycentric, sign: i64) -> Result<Barycentric, AlgebraError> {
+    let k = Rational::int(sign);
+    let add = |x: &Poly, y: &Poly| x.add(&y.scale(k)?);
     let mut out = a.clone();
-    out.mass = a.mass.add(&b.mass)?;
-    for k in 0..3 {
-        out.first_moment[k] = a.first_moment[k].add(&b.first_moment[k])?;
+    out.mass = add(&a.mass, &b.mass)?;
+    for r in 0..3 {
+        out.first_moment[r] = add(&a.first_moment[r], &b.first_moment[r])?;
         for c in 0..3 {
-            out.about_origin[k][c] = a.about_origin[k][c].add(&b.about_origin[k][c])?;
-        }
-    }
-    Ok(out)
-}
-
-fn minus(a: &Barycentric, b: &Barycentric) -> Result<Barycentric, AlgebraError> {
-    let mut out = a.clone();
-    out.mass = a.mass.sub(&b.mass)?;
-    for k in 0..3 {
-        out.first_moment[k] = a.first_moment[k].sub(&b.first_moment[k])?;
-        for c in 0..3 {
-            out.about_origin[k][c] = a.about_origin[k][c].sub(&b.about_origin[k][c])?;
+            out.about_origin[r][c] = add(&a.about_origin[r][c], &b.about_origin[r][c])?;
         }
     }
     Ok(out)
@@ -157,8 +105,8 @@ fn minus(a: &Barycentric, b: &Barycentric) -> Result<Barycentric, AlgebraError> 
 fn empty() -> Barycentric {
     Barycentric {
         mass: Poly::zero(),
-        first_moment: zero3(),
-        about_origin: zero33(),
+        first_moment: Vec3::default(),
+        about_origin: Mat3::default(),
     }
 }
 
@@ -222,7 +170,7 @@ pub fn grouped_from(
                 } else {
                     rz(&th.sin, &th.cos)?
                 },
-                p: zero3(),
+                p: Vec3::default(),
             };
             (to_f, before)
         } else {
@@ -239,12 +187,12 @@ pub fn grouped_from(
                 } else {
                     mat_mul(&r, &rz(&th.sin, &th.cos)?)?
                 },
-                p: if revolute { p } else { zero3() },
+                p: if revolute { p } else { Vec3::default() },
             };
             (
                 Pose {
                     r: identity(),
-                    p: zero3(),
+                    p: Vec3::default(),
                 },
                 before,
             )
@@ -255,15 +203,15 @@ pub fn grouped_from(
         } else {
             inertia_part(&in_f)
         };
-        let mut rest = minus(&in_f, &moving)?;
+        let mut rest = combine(&in_f, &moving, -1)?;
         if row > 1 {
             let carried = moved(&moving, &to_before)?;
-            params[row - 2] = plus(&params[row - 2], &carried)?;
+            params[row - 2] = combine(&params[row - 2], &carried, 1)?;
         } else if revolute {
             // The first link turns about one fixed axis: only ZZ moves it, and its first
             // moment only through gravity across that axis.
             let zz = rest.about_origin[2][2].clone();
-            rest.about_origin = zero33();
+            rest.about_origin = Mat3::default();
             rest.about_origin[2][2] = zz;
             let axis = mat_vec(&to_before.r, &[Poly::zero(), Poly::zero(), Poly::one()])?;
             let across = [
@@ -275,11 +223,11 @@ pub fn grouped_from(
                 .iter()
                 .all(|x| x.normal_form().is_ok_and(|x| x.is_zero()))
             {
-                rest.first_moment = zero3();
+                rest.first_moment = Vec3::default();
             }
         } else {
             // A first link that only slides: its inertia and first moment never act.
-            rest.first_moment = zero3();
+            rest.first_moment = Vec3::default();
         }
         params[row - 1] = moved(&rest, &to_f.inverse()?)?;
     }

@@ -282,11 +282,7 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
                 }
                 Shape::Matrix(m) => {
                     let lead = format!("{label} = [");
-                    let indent = " ".repeat(
-                        lead.chars()
-                            .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
-                            .count(),
-                    );
+                    let indent = " ".repeat(super::wrap::columns(&lead));
                     out.write_str(&lead)?;
                     for (r, row) in m.iter().enumerate() {
                         if r > 0 {

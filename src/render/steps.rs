@@ -10,12 +10,7 @@ use crate::algebra::{Notation, Poly, subscript};
 use crate::derive::{Step, Vec3};
 use crate::mechanism::{AngleValue, Convention, Mechanism};
 
-/// Columns as a terminal shows them: combining marks (the dot of Θ̇) take no room.
-fn width(s: &str) -> usize {
-    s.chars()
-        .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
-        .count()
-}
+use super::wrap::columns as width;
 
 fn pad_left(s: &str, w: usize) -> String {
     format!("{}{s}", " ".repeat(w.saturating_sub(width(s))))

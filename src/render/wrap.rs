@@ -32,10 +32,16 @@ impl Wrap {
 /// of x̄) taking none.
 pub fn columns(s: &str) -> usize {
     // Counted on the bytes: one column per character's first byte, none for a combining mark
-    // (U+0300..U+036F begin with 0xCC or 0xCD; so do the rare U+0370..U+037F).
-    s.bytes()
-        .filter(|&b| (b & 0xC0) != 0x80 && b != 0xCC && b != 0xCD)
-        .count()
+    // (U+0300..U+033F is 0xCC 0x80..0xBF, U+0340..U+036F is 0xCD 0x80..0xAF).
+    let bytes = s.as_bytes();
+    let mut n = 0;
+    for (k, &b) in bytes.iter().enumerate() {
+        let combining = b == 0xCC || (b == 0xCD && bytes.get(k + 1).is_some_and(|&x| x < 0xB0));
+        if (b & 0xC0) != 0x80 && !combining {
+            n += 1;
+        }
+    }
+    n
 }
 
 /// [`columns`], but counting stops at `limit`.
@@ -210,6 +216,14 @@ mod tests {
             vector("ω₃₃", &c, w(24)),
             "ω₃₃ = [−Θ̇₁ s₂ c₃ + Θ̇₂ s₃\n       − Θ̇₃ c₄,\n       Θ̇₁,\n       Θ̇₂ c₂ + Θ̇₃]"
         );
+    }
+
+    #[test]
+    fn combining_marks_take_no_column_and_other_characters_one() {
+        assert_eq!(columns("Θ̇₁ x̄₂"), 5);
+        assert_eq!(columns("abc"), 3);
+        // U+0370, a Greek letter after the combining block, takes a column.
+        assert_eq!(columns("\u{370}a"), 2);
     }
 
     #[test]

@@ -123,54 +123,52 @@ pub fn random_file(rng: &mut Rng) -> String {
 /// real standard error (past the test harness's capture), and with DHOMEGA_REQUIRE_CONSUMERS=1
 /// (as `.ci/run` sets) it fails instead.
 pub fn consumer(program: &str, package: &str, check: &str) -> bool {
-    use std::io::Write;
     let found = std::process::Command::new(program)
         .arg("--version")
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .status()
         .is_ok_and(|s| s.success());
-    if found {
-        return true;
-    }
-    if std::env::var_os("DHOMEGA_REQUIRE_CONSUMERS").is_some_and(|v| v == "1") {
-        panic!(
-            "{check}: `{program}` is not on the PATH and DHOMEGA_REQUIRE_CONSUMERS=1 requires it \
-             (install {package}, as .ci/run does)"
-        );
-    }
-    let _ = writeln!(
-        std::io::stderr().lock(),
-        "\n*** NOT RUN: {check}: `{program}` is not on the PATH, so this check did not run. \
-         Install {package} (as .ci/run does) to run it. ***"
-    );
-    false
+    present(
+        found,
+        check,
+        &format!("`{program}` is not on the PATH"),
+        &format!("install {package}"),
+    )
 }
 
 /// Whether python3 can import `module` for the check `check`; missing, it says so as
 /// [`consumer`] does (and fails under DHOMEGA_REQUIRE_CONSUMERS=1).
-#[allow(dead_code)]
 pub fn python_module(module: &str, check: &str) -> bool {
-    use std::io::Write;
     let found = std::process::Command::new("python3")
         .args(["-c", &format!("import {module}")])
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .status()
         .is_ok_and(|s| s.success());
+    present(
+        found,
+        check,
+        &format!("python3 cannot import {module}"),
+        &format!("python3 -m pip install {module}"),
+    )
+}
+
+/// A consumer that is `found`, or the loud skip (or, under DHOMEGA_REQUIRE_CONSUMERS=1, the
+/// failure) that says `why` and how to `install` it.
+fn present(found: bool, check: &str, why: &str, install: &str) -> bool {
+    use std::io::Write;
     if found {
         return true;
     }
     if std::env::var_os("DHOMEGA_REQUIRE_CONSUMERS").is_some_and(|v| v == "1") {
         panic!(
-            "{check}: python3 cannot import {module} and DHOMEGA_REQUIRE_CONSUMERS=1 requires it \
-             (pip install {module}, as .ci/run does)"
+            "{check}: {why} and DHOMEGA_REQUIRE_CONSUMERS=1 requires it ({install}, as .ci/run does)"
         );
     }
     let _ = writeln!(
         std::io::stderr().lock(),
-        "\n*** NOT RUN: {check}: python3 cannot import {module}, so this check did not run. \
-         Install it (python3 -m pip install {module}, as .ci/run does) to run it. ***"
+        "\n*** NOT RUN: {check}: {why}, so this check did not run. To run it: {install} (as .ci/run does). ***"
     );
     false
 }
