@@ -46,7 +46,7 @@ enum Command {
         links: Option<String>,
         /// Wrap text output at N columns (0: never) [default: the terminal's width, or 100 when
         /// standard output is not a terminal]. ASCII, LaTeX, Markdown and JSON never wrap.
-        #[arg(long, value_name = "N")]
+        #[arg(long, value_name = "N", value_parser = parse_width)]
         width: Option<u16>,
         /// Write to FILE instead of standard output (atomically: nothing is left on error).
         #[arg(short, long, value_name = "FILE")]
@@ -630,6 +630,14 @@ fn tune_allocator() {
 
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 fn tune_allocator() {}
+
+/// `--width`: 0 (never wrap) or a width a formula line can use, 20 to 65535 columns.
+fn parse_width(text: &str) -> Result<u16, String> {
+    match text.trim().parse::<u16>() {
+        Ok(n) if n == 0 || n >= 20 => Ok(n),
+        _ => Err("expected 0 (never wrap) or a number of columns from 20 to 65535".to_owned()),
+    }
+}
 
 /// The width text wraps at without --width: the terminal's, when standard output is one and
 /// `-o` does not send the text elsewhere; else 100 columns.

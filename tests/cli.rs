@@ -1306,4 +1306,14 @@ fn text_wraps_at_the_width_and_says_the_same() {
     ]);
     let plain = dhomega(&["derive", "franka-panda", "--format", "ascii"]);
     assert_eq!(ascii.stdout, plain.stdout);
+    let narrow = dhomega(&["derive", "puma560", "--width", "5"]);
+    assert_eq!(narrow.status.code(), Some(2));
+    assert!(narrow.stdout.is_empty());
+    assert!(
+        text(&narrow.stderr).starts_with(
+            "error: invalid value '5' for '--width <N>': expected 0 (never wrap) or a number of columns from 20 to 65535"
+        ),
+        "{}",
+        text(&narrow.stderr)
+    );
 }
