@@ -1,5 +1,5 @@
-//! Text from a mechanism file made safe for the place it is shown: a terminal, Markdown, or a
-//! comment in generated code. (LaTeX has its own, `render::latex::escape`.)
+//! Text from a mechanism file made safe for the place it is shown: a terminal, Markdown, XML
+//! (SVG), or a comment in generated code. (LaTeX has its own, `render::latex::escape`.)
 
 use std::borrow::Cow;
 
@@ -64,6 +64,29 @@ pub fn comment(text: &str) -> String {
     visible(text).replace("*/", "* /").replace("/*", "/ *")
 }
 
+/// `text` as XML character data or a quoted attribute value (SVG, HTML): the five markup
+/// characters become entities and invisible characters their `\u{..}` spelling (XML 1.0 forbids
+/// most controls outright), so no name can close an element or open a `<script>`.
+pub fn xml(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in visible(text).chars() {
+        match c {
+            '<' => out += "&lt;",
+            '>' => out += "&gt;",
+            '&' => out += "&amp;",
+            '"' => out += "&quot;",
+            '\'' => out += "&#39;",
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// `text` for a `%` comment line of LaTeX: visible, so a newline cannot end the comment.
+pub fn latex_comment(text: &str) -> String {
+    visible(text).into_owned()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -75,6 +98,14 @@ mod tests {
         assert_eq!(visible("a\u{202e}b"), "a\\u{202e}b");
         assert_eq!(visible("PUMA 560 (Corke)"), "PUMA 560 (Corke)");
         assert_eq!(comment("x */ int evil; /*"), "x * / int evil; / *");
+        assert_eq!(
+            xml("</title><script>alert('x')</script>&\u{1b}"),
+            "&lt;/title&gt;&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt;&amp;\\u{1b}"
+        );
+        assert_eq!(
+            latex_comment("a\n\\end{document}"),
+            "a\\u{a}\\end{document}"
+        );
         assert_eq!(
             markdown("<img src=x onerror=alert(1)> [a](javascript:x) *b*"),
             "&lt;img src=x onerror=alert(1)&gt; \\[a\\](javascript:x) \\*b\\*"

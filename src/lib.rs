@@ -7,6 +7,7 @@ pub mod codegen;
 pub mod command;
 pub mod convert;
 pub mod derive;
+pub mod draw;
 pub mod escape;
 pub mod fuzzing;
 pub mod library;

@@ -5,10 +5,11 @@ use std::process::ExitCode;
 use clap::{ArgGroup, CommandFactory, Parser, Subcommand, ValueEnum};
 use dhomega::codegen::{Form as CodeForm, Lang};
 use dhomega::command::{
-    self, CodegenOptions, CodegenQuantity, DeriveOptions, Error, EvalFormat, EvalOptions, Form,
-    Quantity, output,
+    self, CodegenOptions, CodegenQuantity, DeriveOptions, DrawFormat, DrawOptions, Error,
+    EvalFormat, EvalOptions, Form, Quantity, output,
 };
 use dhomega::derive::{DEFAULT_MAX_TERMS, Method};
+use dhomega::draw::{Axes, View};
 use dhomega::mechanism::Convention;
 use dhomega::render::{Document, Folding, Format, Frame, Letters, Style, Wrap};
 use dhomega::verify::VerifyOptions;
@@ -286,6 +287,36 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
     },
+    /// Draw the mechanism's DH frames at a configuration, as SVG or TikZ.
+    ///
+    /// Each link is a segment between frame origins; each frame shows its x and z axes (z_i is
+    /// a joint's axis), labelled, with the joints numbered. Symbolic lengths are drawn as 1 and
+    /// symbolic angles as 0 unless --set gives them; the legend says which.
+    ///
+    /// Example: dhomega draw puma560 --q 0,90,0,0,0,0 -o puma.svg
+    Draw {
+        /// The mechanism file (TOML), a shipped mechanism's name (see `dhomega mechanisms`), or - for standard input.
+        file: String,
+        /// Joint variables, one per joint, comma-separated, in the file's angle unit (offsets
+        /// are added; a prismatic joint's is its displacement) [default: all 0].
+        #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+        q: Option<String>,
+        /// The value of a symbol of the file (an angle in the file's unit, or a length).
+        #[arg(long, value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// The direction the mechanism is seen from (orthographic).
+        #[arg(long, value_enum, default_value_t = ViewArg::Isometric)]
+        view: ViewArg,
+        /// Draw each frame's y axis too.
+        #[arg(long)]
+        y_axes: bool,
+        /// Output format.
+        #[arg(short, long, value_enum, default_value_t = DrawFormatArg::Svg)]
+        format: DrawFormatArg,
+        /// Write to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
     /// Evaluate every ω_ii numerically, to check a hand calculation.
     ///
     /// Example: dhomega eval mechanisms/stepniewski-2001-fig1.toml --theta 0,90,0 --rate 1,0,0
@@ -353,6 +384,26 @@ impl DynFunction {
             DynFunction::VelocityTerms => Function::VelocityTerms,
         }
     }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ViewArg {
+    /// From (1, 1, 1): z₀ up, x₀ to the lower left, y₀ to the lower right
+    Isometric,
+    /// From −y₀: x₀ to the right, z₀ up
+    Front,
+    /// From +x₀: y₀ to the right, z₀ up
+    Side,
+    /// From +z₀: x₀ to the right, y₀ up
+    Top,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DrawFormatArg {
+    /// A standalone SVG file with a title and a legend
+    Svg,
+    /// A tikzpicture for \input into a LaTeX document (needs the tikz package only)
+    Tikz,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -553,6 +604,36 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 _ => command::ops(mech.as_ref(), links.as_deref(), json)?,
             };
             output::emit_text(output.as_deref(), file.as_deref(), &text)?;
+        }
+        Command::Draw {
+            file,
+            q,
+            set,
+            view,
+            y_axes,
+            format,
+            output,
+        } => {
+            let mech = command::load_mechanism(&file)?;
+            let text = command::draw(
+                &mech,
+                &DrawOptions {
+                    q,
+                    set,
+                    view: match view {
+                        ViewArg::Isometric => View::Isometric,
+                        ViewArg::Front => View::Front,
+                        ViewArg::Side => View::Side,
+                        ViewArg::Top => View::Top,
+                    },
+                    axes: if y_axes { Axes::XYZ } else { Axes::XZ },
+                    format: match format {
+                        DrawFormatArg::Svg => DrawFormat::Svg,
+                        DrawFormatArg::Tikz => DrawFormat::Tikz,
+                    },
+                },
+            )?;
+            output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
         Command::Eval {
             file,

@@ -1317,3 +1317,57 @@ fn text_wraps_at_the_width_and_says_the_same() {
         text(&narrow.stderr)
     );
 }
+
+#[test]
+fn draw_writes_a_figure_and_refuses_bad_values_with_usage_errors() {
+    let out = dhomega(&["draw", "puma560", "--q", "0,pi/2,-pi/2,0,0,0"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let svg = text(&out.stdout);
+    assert!(svg.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"));
+    assert!(svg.contains("<title>PUMA 560 (Corke): DH frames</title>"));
+    assert!(svg.contains("joint variables q = (0, pi/2, -pi/2, 0, 0, 0), angles in radians"));
+    let out = dhomega(&["draw", "stanford-arm", "--format", "tikz", "--view", "top"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("\\begin{tikzpicture}"));
+    for (args, stderr) in [
+        (
+            &["draw", FIG1, "--q", "0,90"][..],
+            "error: --q has 2 values but the mechanism has 3 joints: give one per joint, comma-separated\n",
+        ),
+        (
+            &["draw", FIG1, "--q", "0,ninety,0"],
+            "error: --q value 2 \"ninety\" is not a number or a numeric angle such as 90, \"pi/2\" or \"0.5rad\"\n",
+        ),
+        (
+            &["draw", "three-link-symbolic", "--set", "alpah1=90"],
+            "error: --set alpah1: the file has no symbol `alpah1`; did you mean `alpha1`?\n",
+        ),
+    ] {
+        let out = dhomega(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_eq!(out.stdout, b"", "{args:?}");
+        assert_eq!(text(&out.stderr), stderr, "{args:?}");
+    }
+    let long = dhomega::command::chain_toml(201, None);
+    let out = dhomega_stdin(&["draw", "-"], long.as_bytes());
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.stdout, b"");
+    assert_eq!(
+        text(&out.stderr),
+        "error: draw shows at most 200 links and this mechanism has 201: a figure of a longer chain is unreadable\n"
+    );
+}
+
+#[test]
+fn draw_states_the_values_it_gave_unset_symbols() {
+    let file = "[[link]]\nalpha = \"beta\"\nd = \"L1\"\n[[link]]\nalpha = 90\na = \"L2\"\n";
+    let out = dhomega_stdin(&["draw", "-", "--set", "L2=0.5"], file.as_bytes());
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let svg = text(&out.stdout);
+    assert!(
+        svg.contains(">drawn with unset symbols beta = 0, L1 = 1</text>"),
+        "{svg}"
+    );
+    let out = dhomega_stdin(&["draw", "-", "--format", "tikz"], file.as_bytes());
+    assert!(text(&out.stdout).contains("% drawn with unset symbols beta = 0, L1 = 1, L2 = 1\n"));
+}

@@ -30,6 +30,8 @@ pub enum Error {
     },
     /// `eval` got values it cannot use.
     Eval(EvalError),
+    /// `draw` cannot draw the mechanism (too long a chain, coordinates that overflow).
+    Draw(crate::draw::DrawError),
     /// Options that do not go together.
     Conflict(Conflict),
     /// An argument of `chain` out of its range.
@@ -133,7 +135,7 @@ impl fmt::Display for EvalError {
             } => write!(
                 f,
                 "{option} value {index} \"{text}\" is not {}",
-                if *option == "--theta" {
+                if matches!(*option, "--theta" | "--q") {
                     "a number or a numeric angle such as 90, \"pi/2\" or \"0.5rad\""
                 } else {
                     "a finite number of magnitude at most 1e100"
@@ -239,6 +241,7 @@ impl Error {
             Error::Load(_)
             | Error::Links(_)
             | Error::Eval(_)
+            | Error::Draw(_)
             | Error::Conflict(_)
             | Error::Chain(_)
             | Error::Output { .. }
@@ -294,6 +297,7 @@ impl fmt::Display for Error {
             Error::Links(e) => e.fmt(f),
             Error::Derive(e) | Error::Budget { error: e, .. } => e.fmt(f),
             Error::Eval(e) => e.fmt(f),
+            Error::Draw(e) => e.fmt(f),
             Error::Conflict(c) => c.fmt(f),
             Error::Chain(why) => write!(f, "chain: {why}"),
             Error::UnknownName(name) => write!(

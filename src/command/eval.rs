@@ -62,9 +62,9 @@ fn angle_values(option: &'static str, list: &str, mech: &Mechanism) -> Result<Ve
     values(option, list, mech, false)
 }
 
-/// The entries of `list`: rates and accelerations as numbers, joint values as angles in the
-/// file's unit, or (with `slides`) a prismatic joint's as a length.
-fn values(
+/// The entries of `list`: rates and accelerations as numbers, joint values (`--theta`, `--q`)
+/// as angles in the file's unit, or (with `slides`) a prismatic joint's as a length.
+pub(super) fn values(
     option: &'static str,
     list: &str,
     mech: &Mechanism,
@@ -88,7 +88,7 @@ fn values(
                 text: (*text).to_owned(),
             };
             let prismatic = mech.link(i + 1).joint == mechanism::JointKind::Prismatic;
-            if option != "--theta" || (slides && prismatic) {
+            if !joint_values(option) || (slides && prismatic) {
                 return text
                     .parse::<f64>()
                     .ok()
@@ -101,6 +101,11 @@ fn values(
                 .ok_or_else(bad)
         })
         .collect()
+}
+
+/// Whether `option` lists joint values, read as angles in the file's unit.
+pub(super) fn joint_values(option: &str) -> bool {
+    matches!(option, "--theta" | "--q")
 }
 
 /// The largest joint rate `eval` takes: ω is a sum of rates times sines and cosines, so
@@ -132,7 +137,7 @@ fn number(x: f64, format: EvalFormat) -> String {
 
 /// What a symbol of the file stands for, which decides how its `--set` value is read.
 #[derive(Clone, Copy, PartialEq, Eq)]
-enum SymbolKind {
+pub(super) enum SymbolKind {
     /// An angle, read in the file's unit; ω depends on it.
     Angle,
     /// A length or an inertia component: accepted, and unused by ω.
@@ -142,7 +147,7 @@ enum SymbolKind {
 /// Every symbol of the file with its kind, in first-use order; with `dynamics`, the masses',
 /// centres of mass' and gravity's symbols too, and the names of the parameters dhomega
 /// generates for what the file leaves out (`m3`, `xc3`, `Ixx3`, `g`).
-fn file_symbols(mech: &Mechanism, dynamics: bool) -> Vec<(String, SymbolKind)> {
+pub(super) fn file_symbols(mech: &Mechanism, dynamics: bool) -> Vec<(String, SymbolKind)> {
     let mut out: Vec<(String, SymbolKind)> = crate::numeric::angle_symbol_names(mech)
         .into_iter()
         .map(|n| (n, SymbolKind::Angle))
@@ -196,42 +201,7 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
         accels,
         ..Default::default()
     };
-    for item in &options.set {
-        let (name, value) = item
-            .split_once('=')
-            .ok_or_else(|| Error::Eval(EvalError::BadSet(item.clone())))?;
-        let name = name.trim();
-        let Some((_, kind)) = symbols.iter().find(|(n, _)| n == name) else {
-            let known: Vec<&str> = symbols.iter().map(|(n, _)| n.as_str()).collect();
-            return Err(Error::Eval(EvalError::UnknownSymbol {
-                name: name.to_owned(),
-                suggestion: known
-                    .iter()
-                    .map(|k| (strsim::osa_distance(name, k), *k))
-                    .filter(|(d, k)| *d <= 2.max(k.len() / 3))
-                    .min_by_key(|(d, _)| *d)
-                    .map(|(_, k)| k.to_owned()),
-                known: known.iter().map(|k| (*k).to_owned()).collect(),
-            }));
-        };
-        if point.symbols.contains_key(name) {
-            return Err(Error::Eval(EvalError::DuplicateSet(name.to_owned())));
-        }
-        let value = match kind {
-            SymbolKind::Angle => mechanism::parse_angle(value, mech.angle_unit())
-                .ok()
-                .and_then(|v| v.radians()),
-            SymbolKind::Other => value.trim().parse::<f64>().ok().filter(|x| x.is_finite()),
-        }
-        .ok_or_else(|| {
-            Error::Eval(EvalError::BadValue {
-                name: name.to_owned(),
-                text: value.to_owned(),
-                angle: *kind == SymbolKind::Angle,
-            })
-        })?;
-        point.symbols.insert(name.to_owned(), value);
-    }
+    apply_sets(mech, &mut point, &options.set, &symbols)?;
     if let Some((missing, _)) = symbols
         .iter()
         .find(|(n, k)| (dynamics || *k == SymbolKind::Angle) && !point.symbols.contains_key(n))
@@ -273,6 +243,52 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
         );
     }
     Ok(out)
+}
+
+/// Gives `point` the value of every `--set NAME=VALUE`: each name one of `symbols`, once.
+pub(super) fn apply_sets(
+    mech: &Mechanism,
+    point: &mut crate::numeric::Point,
+    set: &[String],
+    symbols: &[(String, SymbolKind)],
+) -> Result<(), Error> {
+    for item in set {
+        let (name, value) = item
+            .split_once('=')
+            .ok_or_else(|| Error::Eval(EvalError::BadSet(item.clone())))?;
+        let name = name.trim();
+        let Some((_, kind)) = symbols.iter().find(|(n, _)| n == name) else {
+            let known: Vec<&str> = symbols.iter().map(|(n, _)| n.as_str()).collect();
+            return Err(Error::Eval(EvalError::UnknownSymbol {
+                name: name.to_owned(),
+                suggestion: known
+                    .iter()
+                    .map(|k| (strsim::osa_distance(name, k), *k))
+                    .filter(|(d, k)| *d <= 2.max(k.len() / 3))
+                    .min_by_key(|(d, _)| *d)
+                    .map(|(_, k)| k.to_owned()),
+                known: known.iter().map(|k| (*k).to_owned()).collect(),
+            }));
+        };
+        if point.symbols.contains_key(name) {
+            return Err(Error::Eval(EvalError::DuplicateSet(name.to_owned())));
+        }
+        let value = match kind {
+            SymbolKind::Angle => mechanism::parse_angle(value, mech.angle_unit())
+                .ok()
+                .and_then(|v| v.radians()),
+            SymbolKind::Other => value.trim().parse::<f64>().ok().filter(|x| x.is_finite()),
+        }
+        .ok_or_else(|| {
+            Error::Eval(EvalError::BadValue {
+                name: name.to_owned(),
+                text: value.to_owned(),
+                angle: *kind == SymbolKind::Angle,
+            })
+        })?;
+        point.symbols.insert(name.to_owned(), value);
+    }
+    Ok(())
 }
 
 /// τ, G, C q̇ and M at `point`, from the nested Newton–Euler programs (no closed form is

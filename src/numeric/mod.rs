@@ -95,7 +95,7 @@ impl Point {
     }
 }
 
-pub(crate) fn mul(a: &Mat4, b: &Mat4) -> Mat4 {
+pub fn mul(a: &Mat4, b: &Mat4) -> Mat4 {
     let mut out = [[0.0; 4]; 4];
     for (i, row) in out.iter_mut().enumerate() {
         for (j, x) in row.iter_mut().enumerate() {

@@ -123,16 +123,34 @@ pub fn random_file(rng: &mut Rng) -> String {
 /// real standard error (past the test harness's capture), and with DHOMEGA_REQUIRE_CONSUMERS=1
 /// (as `.ci/run` sets) it fails instead.
 pub fn consumer(program: &str, package: &str, check: &str) -> bool {
-    let found = std::process::Command::new(program)
-        .arg("--version")
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
+    // Most programs answer --version; poppler's (pdftoppm) only -v.
+    let found = ["--version", "-v"].iter().any(|flag| {
+        std::process::Command::new(program)
+            .arg(flag)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success())
+    });
     present(
         found,
         check,
         &format!("`{program}` is not on the PATH"),
+        &format!("install {package}"),
+    )
+}
+
+/// Whether the TeX installation has `file` (e.g. `tikz.sty`) for the check `check`; missing,
+/// it says so as [`consumer`] does.
+pub fn tex_file(file: &str, package: &str, check: &str) -> bool {
+    let found = std::process::Command::new("kpsewhich")
+        .arg(file)
+        .output()
+        .is_ok_and(|o| o.status.success() && !o.stdout.is_empty());
+    present(
+        found,
+        check,
+        &format!("the TeX installation has no {file}"),
         &format!("install {package}"),
     )
 }
