@@ -67,6 +67,10 @@ enum Command {
         /// With --format latex: a complete document (title, DH table, every ω_ii, legend).
         #[arg(long)]
         standalone: bool,
+        /// With --standalone: a TikZ figure of the frames at q = 0 after the DH table (as
+        /// `dhomega draw FILE --format tikz` draws it; the document then needs tikz).
+        #[arg(long, requires = "standalone")]
+        figure: bool,
         /// Print every component fully expanded: no angle sums such as s₂₃ = sin(θ₂ + θ₃).
         #[arg(long)]
         no_compact: bool,
@@ -444,6 +448,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             steps,
             notation,
             standalone,
+            figure,
             no_compact,
             form,
             max_bytes,
@@ -489,10 +494,10 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                         NotationArg::Paper => Letters::Paper,
                         NotationArg::Q => Letters::Robotics,
                     },
-                    document: if standalone {
-                        Document::Standalone
-                    } else {
-                        Document::Equations
+                    document: match (standalone, figure) {
+                        (true, true) => Document::StandaloneWithFigure,
+                        (true, false) => Document::Standalone,
+                        (false, _) => Document::Equations,
                     },
                     folding: if no_compact {
                         Folding::Expanded

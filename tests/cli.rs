@@ -1356,6 +1356,26 @@ fn draw_writes_a_figure_and_refuses_bad_values_with_usage_errors() {
         text(&out.stderr),
         "error: draw shows at most 200 links and this mechanism has 201: a figure of a longer chain is unreadable\n"
     );
+    let args = [
+        "derive",
+        "-",
+        "--format",
+        "latex",
+        "--standalone",
+        "--figure",
+    ];
+    let out = dhomega_stdin(&args, long.as_bytes());
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.stdout, b"");
+    assert!(text(&out.stderr).starts_with("error: draw shows at most 200 links"));
+    let out = dhomega(&["derive", FIG1, "--format", "latex", "--figure"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr)
+            .contains("the following required arguments were not provided:\n  --standalone"),
+        "{}",
+        text(&out.stderr)
+    );
 }
 
 #[test]

@@ -279,3 +279,63 @@ fn the_standalone_latex_of_positions_velocities_and_dynamics_compiles() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn standalone_documents_with_the_frames_figure_compile_and_show_draws_figure() {
+    if !common::consumer(
+        "pdflatex",
+        "texlive-latex-base",
+        "the documents with a figure",
+    ) || !common::tex_file(
+        "tikz.sty",
+        "texlive-pictures",
+        "the documents with a figure",
+    ) {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let style = Style {
+        document: Document::StandaloneWithFigure,
+        ..Default::default()
+    };
+    for path in common::shipped() {
+        let mech = common::load_path(&path);
+        let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
+        let figure = command::draw(
+            &mech,
+            &command::DrawOptions {
+                q: None,
+                set: Vec::new(),
+                view: dhomega::draw::View::Isometric,
+                axes: dhomega::draw::Axes::XZ,
+                format: command::DrawFormat::Tikz,
+            },
+        )
+        .unwrap();
+        for (what, quantity, form) in [
+            ("omega", Quantity::AngularVelocity, Form::Closed),
+            ("steps", Quantity::AngularVelocity, Form::Steps),
+            ("position", Quantity::Position, Form::Closed),
+        ] {
+            let source = command::derive(
+                &mech,
+                &DeriveOptions {
+                    format: Format::Latex,
+                    style,
+                    quantity,
+                    form,
+                    ..DeriveOptions::default()
+                },
+            )
+            .unwrap();
+            assert!(source.contains("\\usepackage{tikz}\n"), "{stem} {what}");
+            assert!(
+                source.contains(&format!(
+                    "\\begin{{figure}}[ht]\n\\centering\n{figure}\\caption{{"
+                )),
+                "{stem} {what}: the document's figure is not `draw --format tikz`'s"
+            );
+            pdflatex(dir.path(), &format!("{stem}-{what}-figure"), &source);
+        }
+    }
+}

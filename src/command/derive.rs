@@ -8,7 +8,7 @@ use super::{Conflict, Error, NESTED_OR_MORE, budget, selected_links};
 use crate::algebra::Poly;
 use crate::derive::{self, DeriveError, Method, Vec3};
 use crate::mechanism::Mechanism;
-use crate::render::{self, Format, Frame, Report, Style, Vector};
+use crate::render::{self, Document, Format, Frame, Report, Style, Vector};
 
 /// What `derive` derives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -352,6 +352,10 @@ pub fn derive_output<'m>(
 ) -> Result<Output<'m>, Error> {
     options.check().map_err(Error::Conflict)?;
     let links = selected_links(options.links.as_deref(), mech)?;
+    if options.style.document == Document::StandaloneWithFigure {
+        // Refused here rather than left out of the document: a chain too long to draw.
+        crate::draw::figure_at_rest(mech).map_err(Error::Draw)?;
+    }
     let started = Instant::now();
     let report = |omegas, links: RangeInclusive<usize>, vector| Report {
         mechanism: mech,

@@ -1,9 +1,9 @@
 //! `draw`: the mechanism's DH frames at a configuration, as SVG or TikZ.
 
 use super::Error;
-use super::eval::{SymbolKind, apply_sets, file_symbols, values};
+use super::eval::{apply_sets, file_symbols, values};
 use crate::draw::{self, Axes, DrawError, MAX_DRAW_LINKS, View};
-use crate::mechanism::{AngleUnit, JointKind, Length, Mechanism};
+use crate::mechanism::{AngleUnit, JointKind, Mechanism};
 use crate::numeric::Point;
 
 /// What `draw` writes.
@@ -28,14 +28,6 @@ pub struct DrawOptions {
     pub format: DrawFormat,
 }
 
-/// The value an unset symbol is drawn with: a length 1 (in the file's unit), an angle 0.
-fn default_value(kind: SymbolKind) -> (f64, &'static str) {
-    match kind {
-        SymbolKind::Angle => (0.0, "0"),
-        SymbolKind::Other => (1.0, "1"),
-    }
-}
-
 /// The figure of `mech` as text in `options.format`.
 pub fn draw(mech: &Mechanism, options: &DrawOptions) -> Result<String, Error> {
     let layout = layout(mech, options)?;
@@ -45,8 +37,8 @@ pub fn draw(mech: &Mechanism, options: &DrawOptions) -> Result<String, Error> {
     })
 }
 
-/// The laid-out figure of `mech` (what [`draw`] prints; `derive --figure` uses it too).
-pub fn layout(mech: &Mechanism, options: &DrawOptions) -> Result<draw::Layout, Error> {
+/// The laid-out figure of `mech`: the point from `--q` and `--set`, defaults for the rest.
+fn layout(mech: &Mechanism, options: &DrawOptions) -> Result<draw::Layout, Error> {
     if mech.len() > MAX_DRAW_LINKS {
         return Err(Error::Draw(DrawError::TooManyLinks(mech.len())));
     }
@@ -59,29 +51,10 @@ pub fn layout(mech: &Mechanism, options: &DrawOptions) -> Result<draw::Layout, E
         rates: vec![0.0; mech.len()],
         ..Default::default()
     };
-    let symbols = file_symbols(mech, false);
-    apply_sets(mech, &mut point, &options.set, &symbols)?;
-    // Only the symbols that place a frame: angles and the table's lengths.
-    let lengths: Vec<&str> = mech
-        .links()
-        .iter()
-        .flat_map(|l| [&l.a.value, &l.d.value])
-        .filter_map(|v| match v {
-            Length::Symbol(s) => Some(s.as_str()),
-            Length::Number(_) => None,
-        })
-        .collect();
-    let mut defaults = Vec::new();
-    for (name, kind) in &symbols {
-        let placing = *kind == SymbolKind::Angle || lengths.contains(&name.as_str());
-        if placing && !point.symbols.contains_key(name) {
-            let (value, text) = default_value(*kind);
-            point.symbols.insert(name.clone(), value);
-            defaults.push((name.clone(), text.to_owned()));
-        }
-    }
+    apply_sets(mech, &mut point, &options.set, &file_symbols(mech, false))?;
+    let defaults = draw::fill_defaults(mech, &mut point);
     let configuration = match &options.q {
-        None => "joint variables q = 0 (the table's offsets)".to_owned(),
+        None => draw::AT_REST.to_owned(),
         Some(list) => {
             let entries: Vec<&str> = list.split(',').map(str::trim).collect();
             let unit = match mech.angle_unit() {

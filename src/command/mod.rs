@@ -29,7 +29,7 @@ pub use convert::convert;
 pub use derive::{
     DEFAULT_MAX_BYTES, DeriveOptions, Form, Output, Quantity, Size, Stats, derive, derive_output,
 };
-pub use draw::{DrawFormat, DrawOptions, draw, layout as draw_layout};
+pub use draw::{DrawFormat, DrawOptions, draw};
 pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure};
 pub use eval::{EvalFormat, EvalOptions, eval};
 pub use mechanisms::{list_mechanisms, show};

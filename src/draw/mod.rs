@@ -175,6 +175,52 @@ pub struct Scene<'a> {
     pub defaults: Vec<(String, String)>,
 }
 
+/// Gives every symbol that places a frame (an angle, a length of the table) and has no value
+/// in `point` the value it is drawn with, 0 for an angle and 1 for a length, and returns them
+/// as (name, value) for the legend.
+pub fn fill_defaults(mech: &Mechanism, point: &mut Point) -> Vec<(String, String)> {
+    let angles = crate::numeric::angle_symbol_names(mech);
+    let mut out = Vec::new();
+    for name in crate::numeric::symbol_names(mech) {
+        if !point.symbols.contains_key(&name) {
+            let (value, text) = if angles.contains(&name) {
+                (0.0, "0")
+            } else {
+                (1.0, "1")
+            };
+            point.symbols.insert(name.clone(), value);
+            out.push((name, text.to_owned()));
+        }
+    }
+    out
+}
+
+/// The TikZ figure a standalone LaTeX document shows: every joint variable 0 (the table's
+/// offsets), isometric, x and z axes, symbols drawn as [`fill_defaults`] says.
+pub fn figure_at_rest(mech: &Mechanism) -> Result<String, DrawError> {
+    if mech.len() > MAX_DRAW_LINKS {
+        return Err(DrawError::TooManyLinks(mech.len()));
+    }
+    let mut point = Point {
+        q: vec![0.0; mech.len()],
+        rates: vec![0.0; mech.len()],
+        ..Default::default()
+    };
+    let defaults = fill_defaults(mech, &mut point);
+    let layout = layout(&Scene {
+        mech,
+        point: &point,
+        view: View::Isometric,
+        axes: Axes::XZ,
+        configuration: AT_REST.to_owned(),
+        defaults,
+    })?;
+    Ok(tikz(&layout))
+}
+
+/// The configuration of a figure drawn without `--q`, in words.
+pub const AT_REST: &str = "joint variables q = 0 (the table's offsets)";
+
 /// A frame's axis length: a quarter of the span of the origins, or 1 when they coincide.
 fn axis_length(frames: &[Placed]) -> f64 {
     let mut span: f64 = 0.0;

@@ -4,7 +4,7 @@
 use std::fmt::{self, Write};
 
 use super::preset::{symbol_name, written_angle};
-use super::{Report, Shown};
+use super::{Document, Report, Shown};
 use crate::algebra::{Notation, Poly, Symbols, write_terms};
 use crate::mechanism::{Convention, JointKind, Length, Mechanism, Written};
 
@@ -167,12 +167,13 @@ const PREAMBLE: &str = "\\documentclass[11pt]{article}\n\\usepackage[margin=2cm]
 /// A complete LaTeX document around `body`: title, intro, the DH table, body, legend.
 pub(super) fn whole_document(
     mech: &Mechanism,
+    document: Document,
     legend: Vec<String>,
     intro: &str,
     body: &str,
 ) -> String {
     let mut out = String::new();
-    write_document(&mut out, mech, &legend, intro, body)
+    write_document(&mut out, mech, document, &legend, intro, body)
         .expect("writing into a String does not fail");
     out
 }
@@ -181,11 +182,15 @@ pub(super) fn whole_document(
 fn write_document(
     out: &mut impl Write,
     mech: &Mechanism,
+    document: Document,
     legend: &[String],
     intro: &str,
     body: &str,
 ) -> fmt::Result {
     out.write_str(PREAMBLE)?;
+    if document == Document::StandaloneWithFigure {
+        out.write_str("\\usepackage{tikz}\n")?;
+    }
     writeln!(
         out,
         "\\begin{{document}}\n\\section*{{{}}}\n",
@@ -211,6 +216,9 @@ fn write_document(
         writeln!(out, "{} \\\\", cells.join(" & "))?;
     }
     out.write_str("\\end{tabular}\n\\end{center}\n\n")?;
+    if document == Document::StandaloneWithFigure {
+        write_figure(out, mech)?;
+    }
     out.write_str(body)?;
     out.write_str("\n\\noindent where\n\\begin{itemize}\n")?;
     for line in legend {
@@ -238,7 +246,7 @@ pub(super) fn align(
         super::links_phrase(mech.len()),
         env!("CARGO_PKG_VERSION")
     );
-    whole_document(mech, legend(), &intro, &block)
+    whole_document(mech, report.style.document, legend(), &intro, &block)
 }
 
 pub(super) fn bmatrix(m: &[[Poly; 3]; 3], notation: Notation, symbols: &Symbols) -> String {
@@ -322,4 +330,29 @@ pub(super) fn write_markdown_table(out: &mut impl Write, mech: &Mechanism) -> fm
         )?;
     }
     Ok(())
+}
+
+/// The frames at q = 0 as a centred figure with a caption; a mechanism `draw` refuses (the
+/// command refuses `--figure` for it first) gets a comment saying why instead.
+fn write_figure(out: &mut impl Write, mech: &Mechanism) -> fmt::Result {
+    match crate::draw::figure_at_rest(mech) {
+        Ok(tikz) => {
+            out.write_str("\\begin{figure}[ht]\n\\centering\n")?;
+            out.write_str(&tikz)?;
+            writeln!(
+                out,
+                "\\caption{{{}: the Denavit--Hartenberg frames at $q = 0$ (the table's offsets), isometric view; $z_i$ is {}.}}\n\\end{{figure}}\n",
+                escape(&title(mech)),
+                match mech.convention() {
+                    Convention::Standard => "the axis of joint $i + 1$",
+                    Convention::Modified => "the axis of joint $i$",
+                }
+            )
+        }
+        Err(e) => writeln!(
+            out,
+            "% no figure: {}\n",
+            crate::escape::latex_comment(&e.to_string())
+        ),
+    }
 }

@@ -131,6 +131,8 @@ pub enum Document {
     Equations,
     /// A complete document: title, DH table, the equations, the legend.
     Standalone,
+    /// A complete document with a TikZ figure of the frames (`draw`'s, at q = 0) after the table.
+    StandaloneWithFigure,
 }
 
 /// Which math markup a LaTeX-flavoured document is written in.
@@ -152,13 +154,20 @@ pub enum Folding {
     Expanded,
 }
 
+impl Document {
+    /// Whether this is a whole document rather than the equations alone.
+    pub fn standalone(self) -> bool {
+        matches!(self, Document::Standalone | Document::StandaloneWithFigure)
+    }
+}
+
 impl Style {
     pub fn compact(self) -> bool {
         self.folding == Folding::Compact
     }
 
     pub fn standalone(self) -> bool {
-        self.document == Document::Standalone
+        self.document.standalone()
     }
 }
 

@@ -137,9 +137,10 @@ pub fn equations(report: &Report<'_>, notation: Notation) -> String {
 /// `--format latex`: the equations, or with `standalone` a whole document.
 pub fn latex(report: &Report<'_>, notation: Notation, document: Document) -> String {
     let body = equations(report, notation);
-    if document == Document::Standalone {
+    if document.standalone() {
         whole_document(
             report.mechanism,
+            document,
             report_legend(report, notation),
             &intro(report),
             &body,

@@ -390,6 +390,7 @@ fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> f
     );
     out.write_str(&whole_document(
         mech,
+        sheet.style.document,
         sheet_legend(sheet, notation),
         &intro,
         &body,

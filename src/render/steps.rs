@@ -286,8 +286,8 @@ pub fn latex(
         out += &body;
         return out;
     }
-    if document == Document::Standalone {
-        whole_document(mech, legend(mech, notation), &intro, &body)
+    if document.standalone() {
+        whole_document(mech, document, legend(mech, notation), &intro, &body)
     } else {
         body
     }
