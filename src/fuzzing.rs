@@ -111,7 +111,7 @@ pub fn every_quantity(data: &[u8]) {
     }
 }
 
-/// Generated code in one of the four languages, closed, nested or the energy (the input's last
+/// Generated code in one of the five languages, closed, nested or the energy (the input's last
 /// byte picks): it may not panic, and it must be well formed: brackets balance, C has exactly
 /// one block comment, and no identifier is declared twice in one function.
 pub fn codegen_bytes(data: &[u8]) {
@@ -120,8 +120,8 @@ pub fn codegen_bytes(data: &[u8]) {
     };
     let n = mech.len();
     let pick = choice(data);
-    let lang = Lang::ALL[pick % 4];
-    let code = match pick / 4 % 3 {
+    let lang = Lang::ALL[pick % Lang::ALL.len()];
+    let code = match pick / Lang::ALL.len() % 3 {
         0 => codegen::generate(&mech, lang, codegen::Form::Closed, 1..=n, MAX_TERMS),
         1 => codegen::generate(&mech, lang, codegen::Form::Nested, 1..=n, MAX_TERMS),
         _ => codegen::generate_energy(&mech, lang, MAX_TERMS),
@@ -136,7 +136,7 @@ fn well_formed(code: &str, lang: Lang) {
     let comment = match lang {
         Lang::C => "*",
         Lang::Python => "#",
-        Lang::Rust => "//",
+        Lang::Rust | Lang::JavaScript => "//",
         Lang::Matlab => "%",
     };
     let mut declared = std::collections::BTreeSet::new();
@@ -161,6 +161,9 @@ fn well_formed(code: &str, lang: Lang) {
         let declaration = match lang {
             Lang::C => body.strip_prefix("const double "),
             Lang::Rust => body.strip_prefix("let "),
+            Lang::JavaScript => body
+                .strip_prefix("const ")
+                .or_else(|| body.strip_prefix("let ")),
             _ => None,
         };
         if let Some(rest) = declaration {

@@ -150,7 +150,7 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
     },
-    /// Generate a function that returns every ω_ii, in C, Python, Rust or MATLAB/Octave.
+    /// Generate a function that returns every ω_ii, in C, Python, Rust, MATLAB/Octave or JavaScript.
     ///
     /// The function takes the joint variables q (radians; a prismatic joint's entry is
     /// unused) and rates qd, adds the file's offsets itself, and takes each symbol of the

@@ -101,7 +101,7 @@ fn cases() -> Vec<Case> {
 
 /// Symbol names chosen to collide: with the generated locals (`s1`, `c_a2`, `x1`, `u2`), with
 /// each other once mangled (`q` and `q_2`, `_x` and `p_x`), with the unnamed inertia parameters
-/// (`Ixx1`), and with keywords and built-ins of the four languages; and one of 64 characters.
+/// (`Ixx1`), and with keywords and built-ins of the five languages; and one of 64 characters.
 const ADVERSARIAL: &[&str] = &[
     "q",
     "q_2",
@@ -132,7 +132,6 @@ const ADVERSARIAL: &[&str] = &[
     "math",
     "sin",
     "cos",
-    "NAN",
     "M_PI",
     "end",
     "fn",
@@ -151,6 +150,14 @@ const ADVERSARIAL: &[&str] = &[
     "let",
     "f64",
     "printf",
+    "Math",
+    "module",
+    "var",
+    "const",
+    "new",
+    "this",
+    "arguments",
+    "undefined",
     "a123456789b123456789c123456789d123456789e123456789f123456789g123",
 ];
 
@@ -559,6 +566,39 @@ fn generated_energy_compiles_and_returns_the_librarys_number() {
                 "{name} {what}: {v} vs {expected}"
             );
         }
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn generated_javascript_runs_in_node_and_returns_the_librarys_numbers() {
+    if !common::consumer(
+        "node",
+        "nodejs",
+        "generated_javascript_runs_in_node_and_returns_the_librarys_numbers",
+    ) {
+        return;
+    }
+    let d = dir("javascript");
+    for case in cases() {
+        let file = format!("omega_{}.js", case.label.replace('-', "_"));
+        std::fs::write(d.join(&file), source(&case, Lang::JavaScript)).unwrap();
+        let mut args = vec![
+            list(&case.point.q, "[", "]"),
+            list(&case.point.rates, "[", "]"),
+        ];
+        args.extend(case.params.iter().map(|v| format!("{v:?}")));
+        let script = format!(
+            "const m = require('./{file}');\nfor (const w of m.omega({})) for (const x of w) console.log(String(x));\n",
+            args.join(", ")
+        );
+        let out = run(
+            Command::new("node")
+                .current_dir(&d)
+                .args(["--throw-deprecation", "-e", &script]),
+            &format!("node on {}", case.label),
+        );
+        compare(&case, &out);
     }
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -614,3 +614,42 @@ fn selected_dynamics_functions_alone_compile_and_return_the_librarys_numbers() {
     }
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn generated_dynamics_in_javascript_run_in_node_and_return_the_librarys_numbers() {
+    if !common::consumer(
+        "node",
+        "nodejs",
+        "generated_dynamics_in_javascript_run_in_node_and_return_the_librarys_numbers",
+    ) {
+        return;
+    }
+    let d = dir("javascript");
+    for case in cases() {
+        let file = format!("dyn_{}.js", case.label.replace('-', "_"));
+        std::fs::write(d.join(&file), source(&case, Lang::JavaScript)).unwrap();
+        let p = params(&case);
+        let q = [list(&case.point.q, "[", "]")];
+        let qd = [q[0].clone(), list(&case.point.rates, "[", "]")];
+        let all = [
+            qd[0].clone(),
+            qd[1].clone(),
+            list(&case.point.accels, "[", "]"),
+        ];
+        let script = format!(
+            "const m = require('./{file}');\nfor (const part of [m.inverse_dynamics({}), m.mass_matrix({}), m.gravity({}), m.coriolis({})]) for (const x of part.flat()) console.log(String(x));\n",
+            with(&all, &p, None),
+            with(&q, &p, None),
+            with(&q, &p, None),
+            with(&qd, &p, None),
+        );
+        let out = run(
+            Command::new("node")
+                .current_dir(&d)
+                .args(["--throw-deprecation", "-e", &script]),
+            &format!("node on {}", case.label),
+        );
+        compare(&case, &out);
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -492,6 +492,27 @@ pub fn generate_dynamics_of(
             }
             out += "  end\nend\n";
         }
+        Lang::JavaScript => {
+            out += &sx.comments(&lines);
+            out += "\"use strict\";\n";
+            for f in &g.functions {
+                let mut args: Vec<String> = f.reads.iter().map(|a| (*a).to_owned()).collect();
+                args.extend(params.iter().cloned());
+                let _ = writeln!(
+                    out,
+                    "\n// {}.\nfunction {}({}) {{",
+                    f.about,
+                    f.name,
+                    args.join(", ")
+                );
+                out += &preamble(f);
+                let list = nested_list(f, &sx, "return ");
+                out += list.trim_end();
+                out += ";\n}\n";
+            }
+            let names: Vec<&str> = g.functions.iter().map(|f| f.name).collect();
+            out += &super::js_exports(&names);
+        }
     }
     Ok(out)
 }

@@ -1,4 +1,4 @@
-//! Code generation: a function that returns every ω_ii, in C, Python, Rust or MATLAB/Octave,
+//! Code generation: a function that returns every ω_ii, in C, Python, Rust, MATLAB/Octave or JavaScript,
 //! from the closed or the nested form, with constants inlined and each sin/cos evaluated once.
 
 use std::collections::BTreeMap;
@@ -31,10 +31,19 @@ pub enum Lang {
     Rust,
     /// MATLAB / GNU Octave: function w = omega(q, qd, …), w is 3-by-k
     Matlab,
+    /// JavaScript (browsers and Node.js): function omega(q, qd, …) returning an array of [x, y, z]
+    #[cfg_attr(feature = "cli", value(name = "javascript", alias = "js"))]
+    JavaScript,
 }
 
 impl Lang {
-    pub const ALL: [Lang; 4] = [Lang::C, Lang::Python, Lang::Rust, Lang::Matlab];
+    pub const ALL: [Lang; 5] = [
+        Lang::C,
+        Lang::Python,
+        Lang::Rust,
+        Lang::Matlab,
+        Lang::JavaScript,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -42,6 +51,7 @@ impl Lang {
             Lang::Python => "python",
             Lang::Rust => "rust",
             Lang::Matlab => "matlab",
+            Lang::JavaScript => "javascript",
         }
     }
 
@@ -52,6 +62,7 @@ impl Lang {
             Lang::Python => "py",
             Lang::Rust => "rs",
             Lang::Matlab => "m",
+            Lang::JavaScript => "js",
         }
     }
 }
@@ -564,6 +575,15 @@ fn build<'m>(
     })
 }
 
+/// The lines that export `names` to Node.js (CommonJS) and leave a browser's classic
+/// `<script>` with plain global functions.
+pub(crate) fn js_exports(names: &[&str]) -> String {
+    format!(
+        "\nif (typeof module !== \"undefined\" && module.exports) {{\n    module.exports = {{ {} }};\n}}\n",
+        names.join(", ")
+    )
+}
+
 /// A float literal every target reads back exactly (shortest round-trip form).
 fn literal(x: f64) -> String {
     let s = format!("{x:?}");
@@ -601,6 +621,7 @@ impl Syntax<'_> {
         };
         match self.lang {
             Lang::Python => format!("math.{f}({arg})"),
+            Lang::JavaScript => format!("Math.{f}({arg})"),
             Lang::Rust => {
                 if arg
                     .chars()
@@ -696,6 +717,7 @@ impl Syntax<'_> {
             let line = match (n, self.lang, declare) {
                 (0, Lang::C, true) => format!("double {target} = {part};"),
                 (0, Lang::Rust, true) => format!("let mut {target} = {part};"),
+                (0, Lang::JavaScript, true) => format!("let {target} = {part};"),
                 (0, Lang::Python, _) => format!("{target} = {part}"),
                 (0, _, _) => format!("{target} = {part};"),
                 (_, Lang::Python, _) => format!("{target} += {part}"),
@@ -714,6 +736,7 @@ impl Syntax<'_> {
             Lang::Python => format!("    {name} = {value}\n"),
             Lang::Rust => format!("    let {name} = {value};\n"),
             Lang::Matlab => format!("  {name} = {value};\n"),
+            Lang::JavaScript => format!("    const {name} = {value};\n"),
         }
     }
 
@@ -730,7 +753,7 @@ impl Syntax<'_> {
         let lead = match self.lang {
             Lang::C => " * ",
             Lang::Python => "# ",
-            Lang::Rust => "// ",
+            Lang::Rust | Lang::JavaScript => "// ",
             Lang::Matlab => "% ",
         };
         let mut out = if self.lang == Lang::C {
@@ -943,6 +966,25 @@ pub fn generate_within(
             }
             out += "end\n";
         }
+        Lang::JavaScript => {
+            out += &sx.comments(&lines);
+            out += "// Returns an array of [x, y, z] arrays, one per returned link.\n\"use strict\";\n\n";
+            let mut params = vec!["q".to_owned(), "qd".to_owned()];
+            params.extend(idents.params.iter().cloned());
+            let _ = writeln!(out, "function omega({}) {{", params.join(", "));
+            out += &sx.trig_locals(&f.trig);
+            for (name, (_, e)) in idents.lets.iter().zip(&f.lets) {
+                let _ = writeln!(out, "    const {name} = {};", sx.expr(e));
+            }
+            out += &sums;
+            out += "    return [\n";
+            for slot in 0..k {
+                let comps: Vec<String> = (0..3).map(|c| component(slot, c)).collect();
+                let _ = writeln!(out, "        [{}],", comps.join(", "));
+            }
+            out += "    ];\n}\n";
+            out += &js_exports(&["omega"]);
+        }
     }
     Ok(out)
 }
@@ -1069,6 +1111,21 @@ pub fn generate_energy_within(
             } else {
                 let _ = writeln!(out, "  t = {body};\nend");
             }
+        }
+        Lang::JavaScript => {
+            out += &sx.comments(&about.iter().collect::<Vec<_>>());
+            out += "\"use strict\";\n\n";
+            let mut params = vec!["q".to_owned(), "qd".to_owned()];
+            params.extend(idents.params.iter().cloned());
+            let _ = writeln!(out, "function energy({}) {{", params.join(", "));
+            out += &sx.trig_locals(&b.trig);
+            if long {
+                out += &sx.accumulate(total, &e, true);
+                let _ = writeln!(out, "    return {total};\n}}");
+            } else {
+                let _ = writeln!(out, "    return {body};\n}}");
+            }
+            out += &js_exports(&["energy"]);
         }
     }
     Ok(out)
