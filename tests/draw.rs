@@ -434,3 +434,62 @@ fn readmes_picture_is_what_draw_prints_today() {
         &draw(&mech, &options).unwrap(),
     );
 }
+
+#[test]
+fn generated_frames_run_in_node_and_are_the_4x4_transforms() {
+    if !common::consumer(
+        "node",
+        "nodejs",
+        "generated_frames_run_in_node_and_are_the_4x4_transforms",
+    ) {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let cases = cases();
+    let mut script = String::new();
+    for (k, (_, mech, point)) in cases.iter().enumerate() {
+        let frames = dhomega::codegen::frames_javascript(mech).unwrap();
+        std::fs::write(dir.path().join(format!("f{k}.js")), &frames.code).unwrap();
+        let mut args = vec![format!("{:?}", point.q)];
+        args.extend(
+            frames
+                .params
+                .iter()
+                .map(|p| format!("{:?}", point.symbol(&p.symbol))),
+        );
+        script += &format!(
+            "console.log(JSON.stringify(require('./f{k}.js').frames({})));\n",
+            args.join(", ")
+        );
+    }
+    let out = Command::new("node")
+        .current_dir(dir.path())
+        .args(["-e", &script])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), cases.len());
+    for ((what, mech, point), line) in cases.iter().zip(lines) {
+        let got: Vec<Vec<f64>> = serde_json::from_str(line).unwrap();
+        let expected = reference(mech, point);
+        assert_eq!(got.len(), expected.len(), "{what}");
+        for (i, (g, t)) in got.iter().zip(&expected).enumerate() {
+            let want = [
+                t[0][0], t[0][1], t[0][2], t[1][0], t[1][1], t[1][2], t[2][0], t[2][1], t[2][2],
+                t[0][3], t[1][3], t[2][3],
+            ];
+            for (a, b) in g.iter().zip(want) {
+                assert!(
+                    (a - b).abs() < 1e-12 * (1.0 + b.abs()),
+                    "{what}: frame {i} from the generated JavaScript is {g:?}, the 4×4 transforms give {want:?}"
+                );
+            }
+        }
+    }
+}

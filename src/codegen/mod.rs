@@ -10,12 +10,14 @@ use crate::derive::{self, DeriveError, Operand, Program, Role, Value};
 use crate::mechanism::{AngleValue, Convention, JointKind, Mechanism};
 
 mod dynamics;
+mod frames;
 mod names;
 
 pub use dynamics::{
     ALL_FUNCTIONS, dynamics_parameters, dynamics_parameters_of, generate_dynamics,
     generate_dynamics_of,
 };
+pub use frames::{Frames, frames_javascript};
 
 /// A target language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
