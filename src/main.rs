@@ -321,6 +321,26 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
     },
+    /// Write the teaching page: one self-contained HTML file that works offline.
+    ///
+    /// It holds the DH table, a drawing of the frames with one slider per joint, every ω_ii and
+    /// the steps of dependence (20) as MathML, and a panel of ω_ii's numbers at the sliders'
+    /// configuration, computed by the code `codegen --lang javascript` generates.
+    ///
+    /// Example: dhomega page puma560 -o puma560.html
+    Page {
+        /// The mechanism file (TOML), a shipped mechanism's name (see `dhomega mechanisms`), or - for standard input.
+        file: String,
+        /// Links whose formulas to show: 3, 2..3, 2.. or ..3 (the drawing and the numbers show every link).
+        #[arg(long, value_name = "RANGE")]
+        links: Option<String>,
+        /// Stop when the page would take more than this many bytes.
+        #[arg(long, value_name = "N", default_value_t = dhomega::render::page::MAX_PAGE_BYTES)]
+        max_bytes: u64,
+        /// Write to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
     /// Evaluate every ω_ii numerically, to check a hand calculation.
     ///
     /// Example: dhomega eval mechanisms/stepniewski-2001-fig1.toml --theta 0,90,0 --rate 1,0,0
@@ -638,6 +658,16 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                     },
                 },
             )?;
+            output::emit_text(output.as_deref(), Some(&file), &text)?;
+        }
+        Command::Page {
+            file,
+            links,
+            max_bytes,
+            output,
+        } => {
+            let mech = command::load_mechanism(&file)?;
+            let text = command::page(&mech, links.as_deref(), max_bytes)?;
             output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
         Command::Eval {

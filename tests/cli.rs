@@ -1081,6 +1081,9 @@ fn every_command_that_prints_writes_to_o_instead() {
         (vec!["completions", "bash"], "dhomega.bash"),
         (vec!["man"], "dhomega.1"),
         (vec!["derive", "puma560", "--energy"], "energy.txt"),
+        (vec!["draw", "puma560"], "puma560.svg"),
+        (vec!["draw", "scara", "--format", "tikz"], "scara.tex"),
+        (vec!["page", "stanford-arm"], "stanford-arm.html"),
     ] {
         let path = file(name);
         let mut with_o = args.clone();
@@ -1390,4 +1393,31 @@ fn draw_states_the_values_it_gave_unset_symbols() {
     );
     let out = dhomega_stdin(&["draw", "-", "--format", "tikz"], file.as_bytes());
     assert!(text(&out.stdout).contains("% drawn with unset symbols beta = 0, L1 = 1, L2 = 1\n"));
+}
+
+#[test]
+fn page_refuses_what_it_cannot_show_before_writing_anything() {
+    let out = dhomega(&["page", "puma560", "--max-bytes", "1000"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.stdout, b"");
+    assert_eq!(
+        text(&out.stderr),
+        "error: the output would be about 61.5 KiB, past --max-bytes 1000 (1000 bytes)\n  = help: show fewer links' formulas with --links\n"
+    );
+    let out = dhomega(&["page", "puma560", "--links", "7"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        text(&out.stderr),
+        "error: invalid --links: link 7 does not exist, the mechanism has links 1..6\n"
+    );
+    let long = dhomega::command::chain_toml(16, None);
+    let out = dhomega_stdin(&["page", "-"], long.as_bytes());
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.stdout, b"");
+    assert!(text(&out.stderr).ends_with("  = help: show fewer links' formulas with --links\n"));
+    let out = dhomega_stdin(&["page", "-", "--links", "..3"], long.as_bytes());
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let html = text(&out.stdout);
+    assert!(html.contains("id=\"omega-3\"") && !html.contains("id=\"omega-4\""));
+    assert!(html.contains("id=\"w16x\""), "the numbers cover every link");
 }

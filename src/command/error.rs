@@ -55,6 +55,8 @@ pub enum Error {
     },
     /// A check that should never fail did (a bug to report).
     Internal(&'static str),
+    /// A formula of the teaching page has no MathML (a bug to report).
+    Page(crate::render::page::PageError),
 }
 
 /// Two options of `derive` or `codegen` that do not go together, named as the user typed them.
@@ -252,6 +254,7 @@ impl Error {
             | Error::Budget { .. }
             | Error::TooMuchOutput { .. }
             | Error::UnknownName(_)
+            | Error::Page(_)
             | Error::Internal(_) => 1,
         }
     }
@@ -298,6 +301,7 @@ impl fmt::Display for Error {
             Error::Derive(e) | Error::Budget { error: e, .. } => e.fmt(f),
             Error::Eval(e) => e.fmt(f),
             Error::Draw(e) => e.fmt(f),
+            Error::Page(e) => write!(f, "cannot write the page: {e} (please report this)"),
             Error::Conflict(c) => c.fmt(f),
             Error::Chain(why) => write!(f, "chain: {why}"),
             Error::UnknownName(name) => write!(

@@ -15,6 +15,7 @@ mod mechanisms;
 mod ops;
 #[cfg(feature = "cli")]
 pub mod output;
+mod page;
 mod verify;
 
 use std::io::Read;
@@ -34,6 +35,7 @@ pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure};
 pub use eval::{EvalFormat, EvalOptions, eval};
 pub use mechanisms::{list_mechanisms, show};
 pub use ops::{MAX_OPS_LINKS, ops, ops_dynamics};
+pub use page::page;
 pub use verify::{verify, verify_dynamics};
 
 /// The largest mechanism file read, in bytes: a 100 000-link table with every key fits in a

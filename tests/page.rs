@@ -1,0 +1,239 @@
+//! The teaching page in a real browser: headless Chromium loads it with a configuration in its
+//! query string, runs its scripts, and the numbers of its panel (from the generated `omega`)
+//! and the frame origins of its drawing (from the generated `frames`) must be the library's
+//! nested form and the 4×4 reference to 1e-12; every MathML formula must have been laid out;
+//! a screenshot of each page is kept in target/tmp/pages/.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::Rng;
+use dhomega::mechanism::{AngleUnit, JointKind, Mechanism};
+use dhomega::numeric::{self, Point};
+
+const CHROMIUM_FLAGS: &[&str] = &[
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--hide-scrollbars",
+];
+
+fn chromium(profile: &Path, args: &[&str]) -> String {
+    let out = Command::new("chromium")
+        .args(CHROMIUM_FLAGS)
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("chromium could not run: {e}"));
+    assert!(
+        out.status.success(),
+        "chromium {args:?} failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// The value of attribute `name` of the element with id `id` in the DOM.
+fn attribute<'d>(dom: &'d str, id: &str, name: &str) -> &'d str {
+    let open = format!("id=\"{id}\"");
+    let start = dom
+        .find(&open)
+        .unwrap_or_else(|| panic!("the page has no element #{id}"));
+    let element_start = dom[..start].rfind('<').unwrap();
+    let element = &dom[element_start..start + dom[start..].find('>').unwrap()];
+    let key = format!(" {name}=\"");
+    let at = element
+        .find(&key)
+        .unwrap_or_else(|| panic!("#{id} has no {name}: {element}"))
+        + key.len();
+    let len = element[at..].find('"').unwrap();
+    &element[at..at + len]
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * (1.0 + b.abs())
+}
+
+/// A configuration in the file's unit for the query string, and the same point for the library.
+fn configuration(mech: &Mechanism, rng: &mut Rng) -> (String, Point) {
+    let mut point = common::random_point(mech, rng);
+    let to_radians = match mech.angle_unit() {
+        AngleUnit::Degree => std::f64::consts::PI / 180.0,
+        AngleUnit::Radian => 1.0,
+    };
+    // The query gives angles in the file's unit; the point holds the radians the page uses.
+    let q_file: Vec<f64> = mech
+        .links()
+        .iter()
+        .zip(&point.q)
+        .map(|(l, x)| match l.joint {
+            JointKind::Revolute => x / to_radians,
+            JointKind::Prismatic => *x,
+        })
+        .collect();
+    for (x, (l, given)) in point.q.iter_mut().zip(mech.links().iter().zip(&q_file)) {
+        if l.joint == JointKind::Revolute {
+            *x = given * to_radians;
+        }
+    }
+    let angles = numeric::angle_symbol_names(mech);
+    let mut sets = Vec::new();
+    for name in numeric::symbol_names(mech) {
+        let file_value = point.symbol(&name);
+        if angles.contains(&name) {
+            let given = file_value / to_radians;
+            point.symbols.insert(name.clone(), given * to_radians);
+            sets.push(format!("{name}:{given:?}"));
+        } else {
+            sets.push(format!("{name}:{file_value:?}"));
+        }
+    }
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:?}"))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let query = format!(
+        "q={}&qd={}&set={}",
+        list(&q_file),
+        list(&point.rates),
+        sets.join(",")
+    );
+    (query, point)
+}
+
+fn shots() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("pages");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn the_page_in_chromium_shows_the_librarys_numbers_and_renders_every_formula() {
+    if !common::consumer("chromium", "chromium", "the teaching page in a browser") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let profile = dir.path().join("profile");
+    let mut rng = Rng(0x9a9e);
+    for path in common::shipped() {
+        let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
+        let mech = common::load_path(&path);
+        let html = dhomega::command::page(&mech, None, dhomega::render::page::MAX_PAGE_BYTES)
+            .unwrap_or_else(|e| panic!("{stem}: {e}"));
+        let file = dir.path().join(format!("{stem}.html"));
+        std::fs::write(&file, &html).unwrap();
+        let (query, point) = configuration(&mech, &mut rng);
+        let url = format!("file://{}?{query}", file.display());
+        let dom = chromium(&profile, &["--dump-dom", &url]);
+        assert_eq!(
+            attribute(&dom, "status", "data-ready"),
+            "1",
+            "{stem}: the scripts did not finish"
+        );
+        let total: usize = attribute(&dom, "status", "data-math-total")
+            .parse()
+            .unwrap();
+        let rendered: usize = attribute(&dom, "status", "data-math-rendered")
+            .parse()
+            .unwrap();
+        assert!(total >= 2 * mech.len(), "{stem}: only {total} formulas");
+        assert_eq!(
+            rendered,
+            total,
+            "{stem}: {} formulas were not laid out",
+            total - rendered
+        );
+        // The panel: the generated omega() against the library's nested form.
+        let program = dhomega::derive::nested(&mech, mech.len()).unwrap();
+        let expected = program.eval(|atom| point.atom(&mech, atom));
+        for (i, w) in expected.iter().enumerate() {
+            for (c, axis) in ["x", "y", "z"].iter().enumerate() {
+                let id = format!("w{}{axis}", i + 1);
+                let got: f64 = attribute(&dom, &id, "data-value").parse().unwrap();
+                assert!(
+                    close(got, w[c]),
+                    "{stem} at {query}: the page shows {got} for ω{}{axis}, the library {}",
+                    i + 1,
+                    w[c]
+                );
+            }
+        }
+        // The drawing: the generated frames() against the 4×4 products.
+        let mut t = [[0.0; 4]; 4];
+        for (k, row) in t.iter_mut().enumerate() {
+            row[k] = 1.0;
+        }
+        for i in 0..=mech.len() {
+            if i > 0 {
+                t = numeric::mul(&t, &numeric::transform(&mech, i, &point));
+            }
+            let got: Vec<f64> = attribute(&dom, &format!("O{i}"), "data-base")
+                .split(',')
+                .map(|x| x.parse().unwrap())
+                .collect();
+            for k in 0..3 {
+                assert!(
+                    close(got[k], t[k][3]),
+                    "{stem}: the drawing puts O{i} at {got:?}, the 4×4 transforms at {:?}",
+                    [t[0][3], t[1][3], t[2][3]]
+                );
+            }
+        }
+        let shot = shots().join(format!("{stem}.png"));
+        chromium(
+            &profile,
+            &[
+                "--window-size=1200,1600",
+                &format!("--screenshot={}", shot.display()),
+                &url,
+            ],
+        );
+        assert!(
+            std::fs::metadata(&shot).is_ok_and(|m| m.len() > 10_000),
+            "{stem}: no screenshot"
+        );
+    }
+}
+
+#[test]
+fn the_page_is_one_offline_file_and_a_hostile_name_stays_text() {
+    let text = "name = \"</title><script>alert(1)</script> & <!-- x\"\n\
+        [[link]]\nalpha = \"beta\"\nd = \"L1\"\n\
+        [[link]]\nalpha = 90\na = 2\ntheta = 0\njoint = \"prismatic\"\n";
+    let mech = common::load_str(text);
+    let html = dhomega::command::page(&mech, None, dhomega::render::page::MAX_PAGE_BYTES).unwrap();
+    // Three scripts: the configuration, the generated code and the glue; nothing else runs.
+    assert_eq!(html.matches("<script").count(), 3, "{html}");
+    assert_eq!(html.matches("</script>").count(), 3);
+    assert!(!html.contains("<script>alert"));
+    assert!(html.contains("<title>&lt;/title&gt;&lt;script&gt;alert(1)&lt;/script&gt; &amp; &lt;!-- x: angular velocities (dhomega)</title>"));
+    // Nothing is fetched: no source or link attributes, and no address but XML namespaces.
+    for attr in [" src=", " href=", "@import", "url("] {
+        assert!(!html.contains(attr), "the page fetches something: {attr}");
+    }
+    let addresses = html.matches("http").count();
+    let namespaces = html.matches("http://www.w3.org/2000/svg").count()
+        + html.matches("http://www.w3.org/1998/Math/MathML").count();
+    assert_eq!(addresses, namespaces, "the page names an address");
+    if !common::consumer("chromium", "chromium", "the teaching page in a browser") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("hostile.html");
+    std::fs::write(&file, &html).unwrap();
+    let dom = chromium(
+        &dir.path().join("profile"),
+        &["--dump-dom", &format!("file://{}", file.display())],
+    );
+    assert_eq!(attribute(&dom, "status", "data-ready"), "1");
+    assert!(dom.contains("&lt;/title&gt;&lt;script&gt;alert(1)&lt;/script&gt;"));
+}
