@@ -1402,7 +1402,7 @@ fn page_refuses_what_it_cannot_show_before_writing_anything() {
     assert_eq!(out.stdout, b"");
     assert_eq!(
         text(&out.stderr),
-        "error: the output would be about 61.5 KiB, past --max-bytes 1000 (1000 bytes)\n  = help: show fewer links' formulas with --links\n"
+        "error: the output would be about 67.6 KiB, past --max-bytes 1000 (1000 bytes)\n  = help: show fewer links' formulas with --links\n"
     );
     let out = dhomega(&["page", "puma560", "--links", "7"]);
     assert_eq!(out.status.code(), Some(2));

@@ -10,6 +10,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::Rng;
+use dhomega::derive::DEFAULT_MAX_TERMS;
+use dhomega::derive::rnea::{self, Function};
 use dhomega::mechanism::{AngleUnit, JointKind, Mechanism};
 use dhomega::numeric::{self, Point};
 
@@ -101,12 +103,21 @@ fn configuration(mech: &Mechanism, rng: &mut Rng) -> (String, Point) {
             .collect::<Vec<_>>()
             .join(",")
     };
-    let query = format!(
-        "q={}&qd={}&set={}",
-        list(&q_file),
-        list(&point.rates),
-        sets.join(",")
-    );
+    let mut query = format!("q={}&qd={}", list(&q_file), list(&point.rates));
+    if mech.has_inertial_data() {
+        point.accels = (0..mech.len()).map(|_| rng.uniform(-2.0, 2.0)).collect();
+        query += &format!("&qdd={}", list(&point.accels));
+        let which = [Function::InverseDynamics, Function::Gravity];
+        for p in dhomega::codegen::dynamics_parameters_of(mech, &which, DEFAULT_MAX_TERMS).unwrap()
+        {
+            if !point.symbols.contains_key(&p.symbol) {
+                let v = rng.uniform(0.5, 2.0);
+                point.symbols.insert(p.symbol.clone(), v);
+                sets.push(format!("{}:{v:?}", p.symbol));
+            }
+        }
+    }
+    query += &format!("&set={}", sets.join(","));
     (query, point)
 }
 
@@ -124,6 +135,7 @@ fn the_page_in_chromium_shows_the_librarys_numbers_and_renders_every_formula() {
     let dir = tempfile::tempdir().unwrap();
     let profile = dir.path().join("profile");
     let mut rng = Rng(0x9a9e);
+    let mut dynamics = 0;
     for path in common::shipped() {
         let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
         let mech = common::load_path(&path);
@@ -167,6 +179,25 @@ fn the_page_in_chromium_shows_the_librarys_numbers_and_renders_every_formula() {
                 );
             }
         }
+        // The dynamics panel: the generated Newton–Euler code against the library's programs.
+        if mech.has_inertial_data() {
+            for (f, id) in [(Function::InverseDynamics, "tau"), (Function::Gravity, "G")] {
+                let expected = rnea::program(&mech, f, DEFAULT_MAX_TERMS)
+                    .unwrap()
+                    .eval(|atom| point.atom(&mech, atom));
+                for (j, want) in expected.iter().enumerate() {
+                    let got: f64 = attribute(&dom, &format!("{id}{}", j + 1), "data-value")
+                        .parse()
+                        .unwrap();
+                    assert!(
+                        close(got, *want),
+                        "{stem} at {query}: the page shows {got} for {id}{}, the library {want}",
+                        j + 1
+                    );
+                }
+            }
+            dynamics += 1;
+        }
         // The drawing: the generated frames() against the 4×4 products.
         let mut t = [[0.0; 4]; 4];
         for (k, row) in t.iter_mut().enumerate() {
@@ -202,6 +233,10 @@ fn the_page_in_chromium_shows_the_librarys_numbers_and_renders_every_formula() {
             "{stem}: no screenshot"
         );
     }
+    assert!(
+        dynamics >= 2,
+        "the PUMA 560 and the Panda carry inertial data"
+    );
 }
 
 #[test]
@@ -236,4 +271,22 @@ fn the_page_is_one_offline_file_and_a_hostile_name_stays_text() {
     );
     assert_eq!(attribute(&dom, "status", "data-ready"), "1");
     assert!(dom.contains("&lt;/title&gt;&lt;script&gt;alert(1)&lt;/script&gt;"));
+}
+
+#[test]
+fn a_long_arms_page_keeps_the_numbers_of_g_when_its_formulas_pass_the_budget() {
+    let mut text = String::from("name = \"arm\"\ngravity = [0, 0, -9.81]\n");
+    for i in 0..12 {
+        let twist = [-90, 90, 90, 0][i % 4];
+        text += &format!(
+            "[[link]]\nalpha = {twist}\na = 0.25\nd = 0.5\nmass = 1\ncom = [0.1, 0, 0]\n\
+             inertia = {{ ixx = 0.1, iyy = 0.1, izz = 0.1, about = \"com\" }}\n"
+        );
+    }
+    let mech = common::load_str(&text);
+    let html =
+        dhomega::command::page(&mech, Some("..3"), dhomega::render::page::MAX_PAGE_BYTES).unwrap();
+    assert!(html.contains("Its closed form is too long to show here"));
+    assert!(!html.contains("id=\"gravity-1\""));
+    assert!(html.contains("id=\"tau12\"") && html.contains("id=\"G12\""));
 }

@@ -226,6 +226,11 @@ fn every_command_is_refused_at_its_bound_within_the_memory_ceiling() {
             case("chain at its largest", "chain 100000", None, 0),
             case("chain past its largest", "chain 100001", None, 2),
             case("ops at its largest", "ops --links 1..100", None, 0),
+            case("draw at its largest", "draw -", spatial(200), 0),
+            case("draw past its largest", "draw -", spatial(201), 2),
+            case("page past --max-bytes", "page -", spatial(16), 1),
+            case("page at its largest", "page - --links ..3", spatial(200), 0),
+            case("page past its largest", "page -", spatial(201), 2),
         ],
     );
 }

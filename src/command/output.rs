@@ -95,6 +95,10 @@ fn resolve(path: &Path) -> io::Result<PathBuf> {
 /// The temporary file being written, which an interrupt must not leave behind.
 static PENDING: Mutex<Option<PathBuf>> = Mutex::new(None);
 
+/// Set while the temporary file is being created and not yet in [`PENDING`]: an interrupt
+/// in that window waits for its name instead of leaving it behind.
+static CREATING: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 /// On SIGINT, SIGTERM or SIGHUP while `-o` writes, the temporary file is removed before the
 /// process ends with the usual 130, so a stopped run leaves nothing behind (the `ctrlc` crate
 /// waits for the signal on its own thread, where removing a file is safe).
@@ -103,6 +107,15 @@ fn remove_pending_on_interrupt() {
     INSTALL.call_once(|| {
         // Without a handler, an interrupt leaves the temporary file, as before.
         let _ = ctrlc::set_handler(|| {
+            use std::sync::atomic::Ordering;
+            // The main thread goes on while this one runs: it names the file in microseconds.
+            for _ in 0..1000 {
+                let named = PENDING.lock().map(|p| p.is_some()).unwrap_or(true);
+                if named || !CREATING.load(Ordering::SeqCst) {
+                    break;
+                }
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
             if let Ok(pending) = PENDING.lock()
                 && let Some(path) = pending.as_ref()
             {
@@ -173,8 +186,13 @@ pub fn write_atomically_with(
         builder.permissions(std::fs::Permissions::from_mode(0o666));
     }
     remove_pending_on_interrupt();
-    let temp = builder.tempfile_in(&dir).map_err(write_error)?;
-    set_pending(Some(temp.path().to_path_buf()));
+    CREATING.store(true, std::sync::atomic::Ordering::SeqCst);
+    let temp = builder.tempfile_in(&dir);
+    if let Ok(temp) = &temp {
+        set_pending(Some(temp.path().to_path_buf()));
+    }
+    CREATING.store(false, std::sync::atomic::Ordering::SeqCst);
+    let temp = temp.map_err(write_error)?;
     let result = (|| {
         let mut out = io::BufWriter::new(temp);
         write(&mut out)?;

@@ -5,7 +5,7 @@ use crate::codegen::{self, Form, Lang};
 use crate::derive::{self, DEFAULT_MAX_TERMS};
 use crate::mechanism::Mechanism;
 use crate::numeric::Point;
-use crate::render::page::{self, Page, PageError};
+use crate::render::page::{self, Page, PageDynamics, PageError};
 
 /// The page of `mech`, with the formulas of `links` (all by default) and the live drawing and
 /// numbers of every link.
@@ -74,6 +74,45 @@ pub fn page(mech: &Mechanism, links: Option<&str>, max_bytes: u64) -> Result<Str
     if !reach.is_finite() {
         return Err(Error::Draw(crate::draw::DrawError::Overflow));
     }
+    // The equations of motion, when the file gives inertial data: τ and G from the generated
+    // Newton–Euler programs, G(q) as formulas.
+    let which = [
+        derive::rnea::Function::InverseDynamics,
+        derive::rnea::Function::Gravity,
+    ];
+    let dynamics = if mech.has_inertial_data() {
+        let js = codegen::generate_dynamics_of(mech, Lang::JavaScript, &which, DEFAULT_MAX_TERMS)
+            .map_err(&budget)?;
+        let params: Vec<String> = codegen::dynamics_parameters_of(mech, &which, DEFAULT_MAX_TERMS)
+            .map_err(&budget)?
+            .into_iter()
+            .map(|p| p.symbol)
+            .collect();
+        // Past the budget the page shows G's numbers without its formulas.
+        let gravity = match derive::dynamics::lagrange(mech, DEFAULT_MAX_TERMS) {
+            Ok(d) => Some(d.gravity),
+            Err(derive::DeriveError::TooManyTerms { .. }) => None,
+            Err(e) => return Err(budget(e)),
+        };
+        Some((js, params, gravity))
+    } else {
+        None
+    };
+    if let Some((_, params, _)) = &dynamics {
+        // A parameter the file leaves out starts at 1 (g at 9.81).
+        for name in params {
+            if !symbols.iter().any(|(s, _, _)| s == name) {
+                let value = if point.symbols.contains_key(name) {
+                    point.symbol(name)
+                } else if name == "g" {
+                    9.81
+                } else {
+                    1.0
+                };
+                symbols.push((name.clone(), value, angles.contains(name)));
+            }
+        }
+    }
     let first = *range.start();
     page::page(&Page {
         mechanism: mech,
@@ -89,6 +128,11 @@ pub fn page(mech: &Mechanism, links: Option<&str>, max_bytes: u64) -> Result<Str
         axis_length: reach / 6.0,
         slide_range,
         max_bytes,
+        dynamics: dynamics.as_ref().map(|(js, params, gravity)| PageDynamics {
+            js,
+            params: params.clone(),
+            gravity: gravity.as_deref(),
+        }),
     })
     .map_err(|e| match e {
         PageError::TooLarge(bytes) => Error::TooMuchOutput {

@@ -10,10 +10,10 @@
   const toRadians = C.unit === "degree" ? Math.PI / 180 : 1;
   const sub = (n) => String(n).replace(/[0-9]/g, (d) => "₀₁₂₃₄₅₆₇₈₉"[d]);
 
-  // The query string sets the controls: ?q=0,90,0&qd=1,0,0&set=L1:0.5,beta:30
+  // The query string sets the controls: ?q=0,90,0&qd=1,0,0&qdd=0,0,0&set=L1:0.5,beta:30
   const query = new URLSearchParams(window.location.search);
   const list = (key) => (query.get(key) || "").split(",").filter((s) => s !== "").map(Number);
-  const given = { q: list("q"), qd: list("qd") };
+  const given = { q: list("q"), qd: list("qd"), qdd: list("qdd") };
   const sets = {};
   for (const item of (query.get("set") || "").split(",")) {
     const [name, value] = item.split(":");
@@ -25,6 +25,10 @@
     }
     if (j < given.qd.length && Number.isFinite(given.qd[j])) {
       document.getElementById("qd" + (j + 1)).value = String(given.qd[j]);
+    }
+    const qdd = document.getElementById("qdd" + (j + 1));
+    if (qdd && j < given.qdd.length && Number.isFinite(given.qdd[j])) {
+      qdd.value = String(given.qdd[j]);
     }
   }
   for (const s of C.symbols) {
@@ -125,9 +129,22 @@
       }
     });
     draw(frames(q, ...framesArgs));
+    if (C.dynamicsParams) {
+      const qdd = C.joints.map((_, j) => Number(document.getElementById("qdd" + (j + 1)).value));
+      const args = C.dynamicsParams.map((name) => symbols[name]);
+      const show = (id, x) => {
+        const cell = document.getElementById(id);
+        cell.dataset.value = String(x);
+        cell.textContent = Math.abs(x) < 1e-14 ? "0" : x.toPrecision(6);
+      };
+      const tau = inverse_dynamics(q, qd, qdd, ...args);
+      const G = gravity(q, ...args);
+      tau.forEach((x, j) => show("tau" + (j + 1), x));
+      G.forEach((x, j) => show("G" + (j + 1), x));
+    }
   }
 
-  for (const input of document.querySelectorAll("#controls input")) {
+  for (const input of document.querySelectorAll("#controls input, #dynamics input")) {
     input.addEventListener("input", update);
   }
   update();

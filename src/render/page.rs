@@ -41,6 +41,19 @@ pub struct Page<'a> {
     pub slide_range: f64,
     /// The most bytes the page may take.
     pub max_bytes: u64,
+    /// The equations of motion, when the file gives inertial data.
+    pub dynamics: Option<PageDynamics<'a>>,
+}
+
+/// The dynamics part of the page: G(q) as formulas, τ and G as numbers.
+pub struct PageDynamics<'a> {
+    /// The generated `inverse_dynamics(q, qd, qdd, …)` and `gravity(q, …)`.
+    pub js: &'a str,
+    /// The symbols of their parameters, in order.
+    pub params: Vec<String>,
+    /// G(q) = ∂V/∂q, one polynomial per joint; `None` when its closed form passes the budget
+    /// (the numbers are shown all the same).
+    pub gravity: Option<&'a [Poly]>,
 }
 
 /// Why the page could not be written.
@@ -87,8 +100,13 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
     let mech = p.mechanism;
     // Each ω is written three times (its formula, its step, the next step's input) at about
     // twice LaTeX's bytes: refused here before a huge page is built only to be refused.
-    let estimate =
-        super::estimated_bytes(super::Format::Latex, p.omegas.iter().flatten()).saturating_mul(6);
+    let gravity = p
+        .dynamics
+        .iter()
+        .flat_map(|d| d.gravity.into_iter().flatten());
+    let estimate = super::estimated_bytes(super::Format::Latex, p.omegas.iter().flatten())
+        .saturating_mul(6)
+        .saturating_add(super::estimated_bytes(super::Format::Latex, gravity).saturating_mul(2));
     if estimate > p.max_bytes {
         return Err(PageError::TooLarge(estimate));
     }
@@ -188,7 +206,18 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
             "<tr><th>{i}</th><td id=\"w{i}x\"></td><td id=\"w{i}y\"></td><td id=\"w{i}z\"></td></tr>"
         );
     }
-    out += "</table>\n</div>\n</div>\n";
+    out += "</table>\n";
+    if p.dynamics.is_some() {
+        out += "<table id=\"dynamics\">\n<caption>τ = M(q) q̈ + C(q, q̇) q̇ + G(q) at this configuration</caption>\n<tr><th>joint j</th><th>q̈<sub>j</sub></th><th>τ<sub>j</sub></th><th>G<sub>j</sub></th></tr>\n";
+        for j in 1..=n {
+            let _ = writeln!(
+                out,
+                "<tr><th>{j}</th><td><input type=\"number\" id=\"qdd{j}\" step=\"any\" value=\"0\"></td><td id=\"tau{j}\"></td><td id=\"G{j}\"></td></tr>"
+            );
+        }
+        out += "</table>\n";
+    }
+    out += "</div>\n</div>\n";
 
     // The formulas.
     out += "<h2>Angular velocities</h2>\n";
@@ -208,6 +237,26 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
             "<div class=\"formula\" id=\"omega-{i}\">{}</div>",
             mathml::block(&tex)?
         );
+    }
+    if let Some(d) = &p.dynamics {
+        out += "<h2>Gravity</h2>\n<p>G(q) = ∂V/∂q, the joint torques and forces that hold the arm against gravity (τ = G at rest).</p>\n";
+        if d.gravity.is_none() {
+            out +=
+                "<p>Its closed form is too long to show here; the panel above computes it.</p>\n";
+        }
+        for (k, g) in d.gravity.into_iter().flatten().enumerate() {
+            let tex = format!(
+                "G_{{{}}} = {}",
+                k + 1,
+                Shown::of(g, true).text(Notation::Latex, symbols)
+            );
+            let _ = writeln!(
+                out,
+                "<div class=\"formula\" id=\"gravity-{}\">{}</div>",
+                k + 1,
+                mathml::block(&tex)?
+            );
+        }
     }
     let standard = mech.convention() == Convention::Standard;
     let _ = writeln!(
@@ -281,6 +330,7 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
             "angle": angle,
         })).collect::<Vec<_>>(),
         "omegaParams": p.omega_params,
+        "dynamicsParams": p.dynamics.as_ref().map(|d| d.params.clone()),
         "framesParams": p.frames_params,
         "drawing": {
             "size": 520,
@@ -297,9 +347,13 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
     );
     let _ = writeln!(
         out,
-        "<script>\n{}\n{}\n</script>",
+        "<script>\n{}\n{}\n{}</script>",
         script_safe(p.omega_js),
-        script_safe(p.frames_js)
+        script_safe(p.frames_js),
+        p.dynamics
+            .as_ref()
+            .map(|d| script_safe(d.js) + "\n")
+            .unwrap_or_default()
     );
     let _ = writeln!(
         out,
