@@ -297,7 +297,7 @@ enum Command {
     /// a joint's axis), labelled, with the joints numbered. Symbolic lengths are drawn as 1 and
     /// symbolic angles as 0 unless --set gives them; the legend says which.
     ///
-    /// Example: dhomega draw puma560 --q 0,90,0,0,0,0 -o puma.svg
+    /// Example: dhomega draw puma560 --q 0,pi/2,-pi/2,0,0,0 -o puma.svg
     Draw {
         /// The mechanism file (TOML), a shipped mechanism's name (see `dhomega mechanisms`), or - for standard input.
         file: String,

@@ -221,22 +221,29 @@ fn legend(out: &mut String, layout: &Layout, top: f64) {
         c(x + 14.0),
         c(y)
     );
-    let _ = writeln!(
-        out,
-        "<circle cx=\"{}\" cy=\"{}\" r=\"7\" fill=\"none\" stroke=\"#222222\" stroke-width=\"1.5\"/><text x=\"{}\" y=\"{}\" dominant-baseline=\"central\">revolute joint</text>",
-        c(x + 174.0),
-        c(y),
-        c(x + 188.0),
-        c(y)
-    );
-    let _ = writeln!(
-        out,
-        "<rect x=\"{}\" y=\"{}\" width=\"14\" height=\"14\" fill=\"none\" stroke=\"#222222\" stroke-width=\"1.5\"/><text x=\"{}\" y=\"{}\" dominant-baseline=\"central\">prismatic joint (numbered)</text>",
-        c(x + 297.0),
-        c(y - 7.0),
-        c(x + 318.0),
-        c(y)
-    );
+    // Only the kinds of joint the mechanism has, each with its mark.
+    let mut at = x + 174.0;
+    if layout.joints.iter().any(|m| m.kind == JointKind::Revolute) {
+        let _ = writeln!(
+            out,
+            "<circle cx=\"{}\" cy=\"{}\" r=\"7\" fill=\"none\" stroke=\"#222222\" stroke-width=\"1.5\"/><text x=\"{}\" y=\"{}\" dominant-baseline=\"central\">revolute joint i</text>",
+            c(at),
+            c(y),
+            c(at + 14.0),
+            c(y)
+        );
+        at += 130.0;
+    }
+    if layout.joints.iter().any(|m| m.kind == JointKind::Prismatic) {
+        let _ = writeln!(
+            out,
+            "<rect x=\"{}\" y=\"{}\" width=\"14\" height=\"14\" fill=\"none\" stroke=\"#222222\" stroke-width=\"1.5\"/><text x=\"{}\" y=\"{}\" dominant-baseline=\"central\">prismatic joint i</text>",
+            c(at - 7.0),
+            c(y - 7.0),
+            c(at + 14.0),
+            c(y)
+        );
+    }
     for (k, line) in legend_lines(layout).iter().enumerate() {
         let _ = writeln!(
             out,
