@@ -184,3 +184,71 @@ fn compact_mass_matrix_entries_equal_the_expanded_ones() {
     // The folds do happen (sums and complements), so this test is not vacuous.
     assert!(folded > 100, "only {folded} terms folded");
 }
+
+/// Issue 14, item 4: `--steps` ends every link with the formula `derive` prints, after a line
+/// naming the identities that fold it; `--no-compact` keeps the steps expanded throughout.
+#[test]
+fn steps_end_each_link_with_derives_formula_after_the_compacting_identities() {
+    use dhomega::command::{self, DeriveOptions, Form};
+    use dhomega::render::{Folding, Format, Style};
+    let mut folded_links = 0;
+    for path in common::shipped() {
+        let mech = common::load_path(&path);
+        let run = |form, format, folding| {
+            command::derive(
+                &mech,
+                &DeriveOptions {
+                    form,
+                    format,
+                    style: Style {
+                        folding,
+                        ..Default::default()
+                    },
+                    ..DeriveOptions::default()
+                },
+            )
+            .unwrap()
+        };
+        let closed = run(Form::Closed, Format::Text, Folding::Compact);
+        let steps = run(Form::Steps, Format::Text, Folding::Compact);
+        let blocks: Vec<&str> = steps.split("\n\n").skip(1).collect();
+        assert_eq!(blocks.len(), mech.len(), "{}", path.display());
+        for (k, block) in blocks.iter().enumerate() {
+            let i = k + 1;
+            let label =
+                dhomega::render::omega_label(i, dhomega::render::Frame::Link, Notation::Unicode);
+            let want = closed
+                .lines()
+                .find_map(|l| l.strip_prefix(&format!("{label} = ")))
+                .unwrap_or_else(|| panic!("{}: no {label} in derive's output", path.display()));
+            let last = block
+                .lines()
+                .rev()
+                .find(|l| l.trim_start().starts_with(&format!("{label}ᵀ = ")))
+                .unwrap();
+            let got = last.rsplit(" = ").next().unwrap();
+            assert_eq!(
+                got,
+                want,
+                "{}: link {i}'s steps end elsewhere",
+                path.display()
+            );
+            let with = block.lines().any(|l| l.starts_with("  with "));
+            let expanded = !last.contains(" · ");
+            assert_eq!(with, expanded, "{}: link {i}", path.display());
+            folded_links += usize::from(with);
+        }
+        let plain = run(Form::Steps, Format::Text, Folding::Expanded);
+        assert!(!plain.contains("  with "), "{}", path.display());
+        for format in [Format::Latex, Format::Markdown] {
+            let doc = run(Form::Steps, format, Folding::Compact);
+            assert_eq!(
+                doc.matches("\\text{with }").count(),
+                steps.matches("  with ").count(),
+                "{} {format:?}",
+                path.display()
+            );
+        }
+    }
+    assert!(folded_links >= 10, "only {folded_links} links fold");
+}

@@ -101,7 +101,14 @@ fn inertia_numbers_are_exact_and_bad_ones_are_located_errors() {
     // print as the decimals they are.
     assert!(text.contains(" − 0.1 s₂ + 0.3 c₂\n"), "{text}");
     assert!(text.contains("M₂₂ = 3 + Iyy₃"), "{text}");
-    assert!(text.contains("link 1: Iyy₁ = J1"), "{text}");
+    // A component the file names prints as the user's symbol, J1 as J₁, and the legend says
+    // which component it is.
+    assert!(text.contains("link 1: Iyy₁ = J₁"), "{text}");
+    assert!(text.contains(" + J₁\n"), "{text}");
+    assert!(
+        !text.contains("Iyy₁ s") && !text.contains("Iyy₁ c"),
+        "{text}"
+    );
     for (bad, message) in [
         (
             "[[link]]\nalpha = 0\n[link.inertia]\nixx = 1\niyy = 1\n",
@@ -148,9 +155,11 @@ fn the_array_layout_takes_one_inertia_table_per_link() {
     };
     let m = energy(&rows);
     assert_eq!(m, energy(&tables));
-    // Link 2's ixy = 1/2 and link 3's numbers are inlined; link 1's iyy stays a symbol.
+    // Link 2's ixy = 1/2 and link 3's numbers are inlined; link 1's iyy is the symbol J2.
+    let j2 = rows.symbols().index("J2").unwrap();
+    assert!(m[0][0].atoms().contains(&Atom::Symbol(j2)));
     assert!(
-        m[0][0]
+        !m[0][0]
             .atoms()
             .contains(&Atom::Inertia(1, dhomega::algebra::InertiaComponent::Iyy))
     );
@@ -183,10 +192,66 @@ fn energy_and_jacobian_json_carry_what_it_takes_to_evaluate_them() {
             Some(30f64.to_radians()),
             "{quantity:?}"
         );
-        assert_eq!(json["symbols"], serde_json::json!(["beta"]), "{quantity:?}");
         if quantity == dhomega::command::Quantity::MassMatrix {
-            assert_eq!(json["inertia"]["Iyy1"], "J");
+            // The named component is the symbol J itself; the unnamed ones are atoms.
+            assert_eq!(json["symbols"], serde_json::json!(["beta", "J"]));
+            assert!(json["inertia"]["Iyy1"].is_null());
             assert!(json["inertia"]["Ixx2"].is_null());
+        } else {
+            assert_eq!(json["symbols"], serde_json::json!(["beta"]), "{quantity:?}");
         }
     }
+}
+
+/// Issue 14, item 6: symbols keep the names the user wrote, with their digits as the index
+/// (`L1` is L₁, `d_2` is d₂, `J2` is J₂), in text and LaTeX; ASCII and code keep them as
+/// written; a name that would print like a generated atom or another symbol stays literal.
+#[test]
+fn symbols_keep_the_names_the_user_wrote_in_every_format() {
+    use dhomega::command::{self, DeriveOptions, Quantity};
+    use dhomega::render::Format;
+    let mech = common::load_str(
+        "[[link]]\nalpha = 90\na = \"L1\"\nd = \"d_2\"\n[link.inertia]\nixx = 0.35\niyy = \"J2\"\nizz = 0.15\n\
+         [[link]]\nalpha = 0\na = \"L_1\"\n\
+         [[link]]\njoint = \"prismatic\"\ntheta = 0\nalpha = 0\nd = \"d_3\"\na = \"Lx12\"\n",
+    );
+    let run = |quantity, format| {
+        command::derive(
+            &mech,
+            &DeriveOptions {
+                quantity,
+                format,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let text = run(Quantity::Position, Format::Text);
+    // L1 and L_1 would both be L₁: both stay as written. Prismatic joint 3's variable is d₃
+    // (the file's d_3 is its offset, inside it).
+    assert!(text.contains("d₂") && text.contains("Lx₁₂"), "{text}");
+    assert!(
+        text.contains("L1") && text.contains("L_1") && !text.contains("L₁"),
+        "{text}"
+    );
+    assert!(text.contains("t₃ = [Lx₁₂, 0, d₃]"), "{text}");
+    let latex = run(Quantity::Position, Format::Latex);
+    assert!(
+        latex.contains("d_{2}") && latex.contains("\\mathit{Lx}_{12}"),
+        "{latex}"
+    );
+    assert!(
+        latex.contains("\\mathrm{L1}") && latex.contains("\\mathrm{L\\_1}"),
+        "{latex}"
+    );
+    let ascii = run(Quantity::Position, Format::Ascii);
+    assert!(ascii.contains("d_2") && ascii.contains("Lx12"), "{ascii}");
+    let energy = run(Quantity::MassMatrix, Format::Text);
+    assert!(
+        energy.contains("J₂") && !energy.contains("Iyy₁ c"),
+        "{energy}"
+    );
+    let code =
+        dhomega::codegen::generate_energy(&mech, dhomega::codegen::Lang::Python, 1 << 20).unwrap();
+    assert!(code.contains(", J2, ") && !code.contains("Iyy1"), "{code}");
 }

@@ -83,6 +83,23 @@ pub fn greek_name_of_char(c: char) -> Option<&'static str> {
     GREEK.iter().find(|(_, g)| *g == c).map(|(n, _)| *n)
 }
 
+/// `L1` → (`L`, `1`), `d_2` → (`d`, `2`): a name of ASCII letters, an optional `_` and digits.
+pub(crate) fn split_indexed(name: &str) -> Option<(&str, &str)> {
+    let letters_end = name.find(|c: char| !c.is_ascii_alphabetic())?;
+    let (letters, rest) = name.split_at(letters_end);
+    let digits = rest.strip_prefix('_').unwrap_or(rest);
+    (!letters.is_empty() && !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
+        .then_some((letters, digits))
+}
+
+/// ASCII digits as subscript digits.
+pub(crate) fn subscript_digits(digits: &str) -> String {
+    digits
+        .bytes()
+        .map(|b| SUBSCRIPTS[(b - b'0') as usize])
+        .collect()
+}
+
 /// `beta` → `β`, `alpha2` → `α₂`, `phi_1` → `φ₁`; `None` for other names.
 pub fn greek_name(name: &str) -> Option<String> {
     let letters_end = name
@@ -262,14 +279,7 @@ pub fn write_factor(
             }
         }
         (FactorView::Atom(Atom::Symbol(k)), syntax) => {
-            let name = symbols.name(k).unwrap_or("?");
-            match syntax {
-                Syntax::Unicode => {
-                    out.write_str(&greek_name(name).unwrap_or_else(|| name.to_owned()))
-                }
-                Syntax::Ascii => out.write_str(name),
-                Syntax::Latex => out.write_str(&latex_name(name)),
-            }
+            out.write_str(&symbols.quantity_name(symbols.name(k).unwrap_or("?"), syntax))
         }
         (FactorView::Atom(Atom::Rate(j)), Syntax::Unicode) => {
             out.write_str(if q { "q̇" } else { "Θ̇" })?;

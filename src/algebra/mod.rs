@@ -126,6 +126,9 @@ pub struct Symbols {
     index: BTreeMap<String, u32>,
     /// The prismatic joints, in increasing order.
     prismatic: Vec<u32>,
+    /// How many names share each indexed spelling (`L1` and `L_1` are both `L_1`): a spelling
+    /// two names share is not used, so no two symbols print alike.
+    indexed: BTreeMap<String, u32>,
 }
 
 impl Symbols {
@@ -149,6 +152,9 @@ impl Symbols {
                 let k = self.names.len() as u32;
                 self.names.push(name.to_owned());
                 self.index.insert(name.to_owned(), k);
+                if let Some((base, digits)) = display::split_indexed(name) {
+                    *self.indexed.entry(format!("{base}_{digits}")).or_default() += 1;
+                }
                 k
             }
         }
@@ -172,6 +178,50 @@ impl Symbols {
 
     pub fn iter(&self) -> impl Iterator<Item = &str> {
         self.names.iter().map(String::as_str)
+    }
+
+    /// A quantity symbol's name (a length, an inertial parameter, gravity) as the user wrote
+    /// it, in `syntax`: a name of letters and digits takes the digits as its index (`L1` is
+    /// L₁ and `L_{1}`, `J2` is J₂, `d_2` is d₂), a Greek one its letter; a name that would then
+    /// print like an atom dhomega generates (`s2` like s₂ = sin θ₂, `d3` like a prismatic
+    /// joint's d₃, `m2`, `Ixx1`) or like another symbol keeps its letters as written.
+    pub fn quantity_name(&self, name: &str, syntax: Syntax) -> String {
+        if syntax == Syntax::Ascii {
+            return name.to_owned();
+        }
+        if let Some(greek) = greek_name(name) {
+            return match syntax {
+                Syntax::Latex => latex_name(name),
+                _ => greek,
+            };
+        }
+        match display::split_indexed(name) {
+            Some((base, digits)) if self.indexes(base, digits) => match syntax {
+                Syntax::Latex if base.len() == 1 => format!("{base}_{{{digits}}}"),
+                Syntax::Latex => format!("\\mathit{{{base}}}_{{{digits}}}"),
+                _ => format!("{base}{}", display::subscript_digits(digits)),
+            },
+            _ => match syntax {
+                Syntax::Latex => latex_name(name),
+                _ => name.to_owned(),
+            },
+        }
+    }
+
+    /// Whether `base` with the index `digits` is free: no generated atom and no other name
+    /// prints so.
+    fn indexes(&self, base: &str, digits: &str) -> bool {
+        const GENERATED: &[&str] = &[
+            "s", "c", "S", "C", "m", "q", "g", "dd", "ddd", "dtheta", "ddtheta", "Ixx", "Iyy",
+            "Izz", "Ixy", "Ixz", "Iyz", "MX", "MY", "MZ", "XX", "YY", "ZZ", "XY", "XZ", "YZ",
+        ];
+        if GENERATED.contains(&base) {
+            return false;
+        }
+        if base == "d" && digits.parse::<u32>().is_ok_and(|j| self.is_prismatic(j)) {
+            return false;
+        }
+        self.indexed.get(&format!("{base}_{digits}")).copied() == Some(1)
     }
 }
 

@@ -186,8 +186,9 @@ pub fn inertial(mech: &Mechanism, row: usize) -> Result<Inertial, DeriveError> {
     let mut tensor: Mat3 = Default::default();
     for (k, comp) in InertiaComponent::ALL.iter().enumerate() {
         let value = match link.inertia.as_ref().map(|i| &i.entries[k].value) {
-            Some(InertiaValue::Exact(r)) => Poly::constant(*r),
-            _ => Poly::atom(Atom::Inertia(j, *comp))?,
+            // A component the file names is that symbol, printed and generated as written.
+            Some(named) => value_poly(mech, named)?,
+            None => Poly::atom(Atom::Inertia(j, *comp))?,
         };
         let (r, c) = comp.position();
         tensor[r][c] = value.clone();

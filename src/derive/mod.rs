@@ -490,12 +490,12 @@ pub fn jacobian(omega: &Vec3, joints: usize) -> Result<[Vec<Poly>; 3], DeriveErr
 /// (`Ixx₃`, …) for every symbolic or missing component.
 pub fn inertia_tensor(mech: &Mechanism, row: usize) -> Result<Mat3, DeriveError> {
     use crate::algebra::{Atom, InertiaComponent};
-    use crate::mechanism::InertiaValue;
     let mut tensor: Mat3 = Default::default();
     for (k, comp) in InertiaComponent::ALL.iter().enumerate() {
         let value = match mech.link(row).inertia.as_ref().map(|i| &i.entries[k].value) {
-            Some(InertiaValue::Exact(r)) => Poly::constant(*r),
-            _ => Poly::atom(Atom::Inertia(row as u32, *comp))?,
+            // A component the file names is that symbol, printed and generated as written.
+            Some(named) => inertial::value_poly(mech, named)?,
+            None => Poly::atom(Atom::Inertia(row as u32, *comp))?,
         };
         let (r, c) = comp.position();
         tensor[r][c] = value.clone();

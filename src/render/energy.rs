@@ -48,7 +48,8 @@ fn inertia_legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
                         } else {
                             format!("I{}{}", c.axes(), subscript(n as u32 + 1))
                         };
-                        Some(p.math(&format!("{entry} = {sign}{}", p.symbol(name))))
+                        let shown = mech.symbols().quantity_name(name, notation.syntax());
+                        Some(p.math(&format!("{entry} = {sign}{shown}")))
                     })
                     .collect();
                 if !named.is_empty() {

@@ -510,7 +510,8 @@ pub fn energy(report: &Report<'_>, m: &[Vec<Poly>]) -> String {
         dhomega: SCHEMA_VERSION,
         mechanism: MechanismInfo::of(mech),
         constants: constants(mech, shown()),
-        symbols: mech.angle_symbols().collect(),
+        // An inertia component the file names is that symbol (`J2`), listed here.
+        symbols: used_symbols(mech, shown()),
         inertia: Ordered(inertia_names(mech, shown())),
         compact: report.style.compact(),
         mass_matrix: entries,

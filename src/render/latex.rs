@@ -3,7 +3,7 @@
 
 use std::fmt::{self, Write};
 
-use super::preset::{symbol_name, written_angle};
+use super::preset::written_angle;
 use super::{Document, Report, Shown};
 use crate::algebra::{Notation, Poly, Symbols, write_terms};
 use crate::mechanism::{Convention, JointKind, Length, Mechanism, Written};
@@ -103,10 +103,10 @@ pub fn escape(text: &str) -> String {
     out
 }
 
-fn length_cell(length: &Written<Length>) -> String {
+fn length_cell(length: &Written<Length>, symbols: &Symbols) -> String {
     match &length.value {
         Length::Number(_) => length.text.clone(),
-        Length::Symbol(s) => symbol_name(s, Notation::Latex),
+        Length::Symbol(s) => symbols.quantity_name(s, crate::algebra::Syntax::Latex),
     }
 }
 
@@ -124,8 +124,8 @@ pub(super) fn dh_cells(mech: &Mechanism, notation: Notation) -> (Vec<String>, Ve
         .map(|(n, link)| {
             let j = n + 1;
             let alpha = written_angle(&link.alpha, unit, notation);
-            let a = length_cell(&link.a);
-            let mut d = length_cell(&link.d);
+            let a = length_cell(&link.a, mech.symbols());
+            let mut d = length_cell(&link.d, mech.symbols());
             let theta = match link.joint {
                 JointKind::Revolute if link.theta.value.is_zero() => format!("q_{{{j}}}"),
                 JointKind::Revolute => {
@@ -272,23 +272,31 @@ pub(super) fn vector_lines(
     notation: Notation,
     symbols: &Symbols,
 ) -> Vec<String> {
-    if v.iter().map(Poly::len).sum::<usize>() <= ROW_FORM_TERMS {
+    shown_vector_lines(label, &v.each_ref().map(Shown::Plain), notation, symbols)
+}
+
+/// [`vector_lines`] of components as printed (expanded or compact).
+pub(super) fn shown_vector_lines(
+    label: &str,
+    v: &[Shown<'_>; 3],
+    notation: Notation,
+    symbols: &Symbols,
+) -> Vec<String> {
+    if v.iter().map(Shown::len).sum::<usize>() <= ROW_FORM_TERMS {
+        let cells: Vec<String> = v.iter().map(|s| s.text(notation, symbols)).collect();
         return vec![format!(
-            "{label}^{{T}} &= {}",
-            row_bmatrix(v, notation, symbols)
+            "{label}^{{T}} &= \\begin{{bmatrix}} {} \\end{{bmatrix}}",
+            cells.join(" & ")
         )];
     }
     let mut lines = Vec::new();
-    for (c, p) in v.iter().enumerate() {
+    for (c, s) in v.iter().enumerate() {
         let comp = if label.starts_with('(') {
             format!("{label}_{{{}}}", AXES[c])
         } else {
             format!("({label})_{{{}}}", AXES[c])
         };
-        lines.extend(broken(
-            &comp,
-            &term_strings(&Shown::Plain(p), notation, symbols),
-        ));
+        lines.extend(broken(&comp, &term_strings(s, notation, symbols)));
     }
     lines
 }

@@ -444,13 +444,14 @@ pub fn render_steps(
 ) -> Option<String> {
     let notation = style.notation(format);
     match format {
-        Format::Text => Some(steps::text(mech, steps, notation)),
+        Format::Text => Some(steps::text(mech, steps, notation, style.folding)),
         Format::Latex => Some(steps::latex(
             mech,
             steps,
             notation,
             Markup::Latex,
             style.document,
+            style.folding,
         )),
         Format::Markdown => Some(steps::latex(
             mech,
@@ -458,6 +459,7 @@ pub fn render_steps(
             notation,
             Markup::Markdown,
             Document::Equations,
+            style.folding,
         )),
         Format::Ascii | Format::Json => None,
     }

@@ -2,11 +2,13 @@
 
 use std::fmt::{self, Write};
 
-use super::latex::{ROW_FORM_TERMS, bmatrix, row_bmatrix, title, vector_lines, whole_document};
+use super::latex::{
+    ROW_FORM_TERMS, bmatrix, row_bmatrix, shown_vector_lines, title, vector_lines, whole_document,
+};
 use super::legend::legend;
 use super::preset::{omega_label, written_angle};
-use super::{Document, Frame, Markup};
-use crate::algebra::{Notation, Poly, subscript};
+use super::{Document, Folding, Frame, Markup, Shown};
+use crate::algebra::{FactorView, Notation, Poly, Trig, expand_trig, subscript, write_factor};
 use crate::derive::{Step, Vec3};
 use crate::mechanism::{AngleValue, Convention, Mechanism};
 
@@ -52,6 +54,73 @@ pub fn matrix_lines(cells: &[[String; 3]; 3]) -> [String; 3] {
     let rows: Vec<Vec<String>> = cells.iter().map(|r| r.to_vec()).collect();
     let lines = matrix_rows(&rows);
     [lines[0].clone(), lines[1].clone(), lines[2].clone()]
+}
+
+/// ω_ii folded into the compact notation `derive` prints, with the identities that fold it:
+/// every angle sum it uses (s₂₃ = s₂ c₃ + c₂ s₃) and whether sin² + cos² = 1 took part.
+struct Folded<'a> {
+    shown: [Shown<'a>; 3],
+    sums: Vec<(Trig, Vec<(u32, i8)>)>,
+    pythagoras: bool,
+}
+
+/// `None` when the compact form is the expanded one (or `--no-compact` asks for that).
+fn folded(omega: &Vec3, folding: Folding) -> Option<Folded<'_>> {
+    if folding == Folding::Expanded {
+        return None;
+    }
+    let shown = omega.each_ref().map(|p| Shown::of(p, true));
+    let mut sums: Vec<(Trig, Vec<(u32, i8)>)> = Vec::new();
+    let mut pythagoras = false;
+    for (s, p) in shown.iter().zip(omega) {
+        if let Shown::Compact(c) = s {
+            for term in c.terms() {
+                for (f, _) in term.factors() {
+                    if let FactorView::ThetaSum(t, parts) = f
+                        && !sums.iter().any(|(u, q)| *u == t && q == parts)
+                    {
+                        sums.push((t, parts.to_vec()));
+                    }
+                }
+            }
+            if c.expand().ok().as_ref() != Some(p) {
+                pythagoras = true;
+            }
+        }
+    }
+    if sums.is_empty() && !pythagoras {
+        return None;
+    }
+    Some(Folded {
+        shown,
+        sums,
+        pythagoras,
+    })
+}
+
+impl Folded<'_> {
+    /// The identities, each as `lhs = rhs` in `n`: `s₂₃ = s₂ c₃ + c₂ s₃`, `sⱼ² + cⱼ² = 1`.
+    fn identities(&self, mech: &Mechanism, n: Notation) -> Vec<String> {
+        let mut out: Vec<String> = self
+            .sums
+            .iter()
+            .map(|(t, parts)| {
+                let mut lhs = String::new();
+                let _ = write_factor(&mut lhs, FactorView::ThetaSum(*t, parts), n, mech.symbols());
+                let rhs = expand_trig(*t, parts)
+                    .map(|p| show(&p, mech, n))
+                    .unwrap_or_default();
+                format!("{lhs} = {rhs}")
+            })
+            .collect();
+        if self.pythagoras {
+            out.push(match n.syntax() {
+                crate::algebra::Syntax::Latex => "s_{j}^{2} + c_{j}^{2} = 1".to_owned(),
+                _ => "sⱼ² + cⱼ² = 1".to_owned(),
+            });
+        }
+        out
+    }
 }
 
 fn show(p: &Poly, mech: &Mechanism, n: Notation) -> String {
@@ -117,14 +186,20 @@ fn paper_note_kind(mech: &Mechanism, link: usize) -> Option<usize> {
     }
 }
 
-pub fn text(mech: &Mechanism, steps: &[Step], n: Notation) -> String {
+pub fn text(mech: &Mechanism, steps: &[Step], n: Notation, folding: Folding) -> String {
     let mut out = String::new();
-    write(&mut out, mech, steps, n).expect("writing into a String does not fail");
+    write(&mut out, mech, steps, n, folding).expect("writing into a String does not fail");
     out
 }
 
 /// [`text`] into any writer.
-pub fn write(out: &mut impl Write, mech: &Mechanism, steps: &[Step], n: Notation) -> fmt::Result {
+pub fn write(
+    out: &mut impl Write,
+    mech: &Mechanism,
+    steps: &[Step],
+    n: Notation,
+    folding: Folding,
+) -> fmt::Result {
     let standard = mech.convention() == Convention::Standard;
     writeln!(
         out,
@@ -183,6 +258,12 @@ pub fn write(out: &mut impl Write, mech: &Mechanism, steps: &[Step], n: Notation
                 "  {this}ᵀ = {row} · {name}{sub} + [0, 0, Θ̇{sub}] = {result}"
             )?;
         }
+        // The compacting identities, then the formula `derive` prints.
+        if let Some(f) = folded(&step.omega, folding) {
+            writeln!(out, "  with {}:", f.identities(mech, n).join(", "))?;
+            let cells: Vec<String> = f.shown.iter().map(|s| s.text(n, mech.symbols())).collect();
+            writeln!(out, "  {this}ᵀ = [{}]", cells.join(", "))?;
+        }
         for note in paper_notes(mech, i) {
             writeln!(out, "  {note}")?;
         }
@@ -197,6 +278,7 @@ pub fn latex(
     notation: Notation,
     markup: Markup,
     document: Document,
+    folding: Folding,
 ) -> String {
     let markdown = markup == Markup::Markdown;
     let symbols = mech.symbols();
@@ -240,6 +322,13 @@ pub fn latex(
             } else {
                 lines.push(format!("{this}^{{T}} &= {product}"));
                 lines.extend(vector_lines(&this, &step.omega, notation, symbols));
+            }
+            if let Some(f) = folded(&step.omega, folding) {
+                lines.push(format!(
+                    "&\\text{{with }} {}",
+                    f.identities(mech, notation).join(",\\quad ")
+                ));
+                lines.extend(shown_vector_lines(&this, &f.shown, notation, symbols));
             }
             if markdown {
                 writeln!(body, "### i = {i}, $\\alpha_{{{i}}} = {alpha}$\n")?;
