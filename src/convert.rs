@@ -89,10 +89,12 @@ fn angle_text(
     to_row: usize,
 ) -> (String, Option<Renamed>) {
     // A twist named after its own row (`alpha2`) is the loader's atom of that row, so it
-    // follows the twist to its new row and takes that row's name.
+    // follows the twist to its new row. Going to a modified table it keeps its name, which is
+    // Craig's name for the twist there (standard row 1's `alpha1` is Craig's α₁ of row 2);
+    // coming from one, a row-named twist takes the standard row's name.
     if let AngleValue::Symbol(name) = &angle.value
         && *name == format!("alpha{from_row}")
-        && from_row != to_row
+        && to_row < from_row
     {
         let to = format!("alpha{to_row}");
         return (

@@ -722,27 +722,49 @@ fn a_reader_that_stops_early_ends_the_output_quietly() {
 
 #[test]
 fn convert_says_which_symbols_it_renamed() {
-    // Row 1's own twist alpha1 moves to row 2 of the modified table, whose own twist is alpha2.
+    // Row 1's own twist alpha1 moves to row 2 of the modified table, where alpha1 is Craig's
+    // name for it: nothing is renamed.
     let file = "[[link]]\nalpha = \"alpha1\"\n[[link]]\nalpha = \"beta\"\n";
     let out = dhomega_stdin(&["convert", "-", "--to", "modified"], file.as_bytes());
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stderr), "");
+    let toml = text(&out.stdout);
+    assert!(toml.ends_with("[[link]]\nalpha = \"alpha1\"\n"), "{toml}");
+    // Back from a modified table whose row 2 names its twist by its row (alpha2), the twist
+    // takes standard row 1's name.
+    let file = "convention = \"modified\"\n[[link]]\nalpha = 0\n[[link]]\nalpha = \"alpha2\"\n[[link]]\nalpha = \"beta\"\n";
+    let out = dhomega_stdin(&["convert", "-", "--to", "standard"], file.as_bytes());
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     assert_eq!(
         text(&out.stderr),
-        "note: `alpha1` is now `alpha2`: a twist named after its row takes its new row's name\n"
+        "note: `alpha2` is now `alpha1`: a twist named after its row takes its new row's name\n"
     );
     let toml = text(&out.stdout);
     assert!(
-        toml.contains(
-            "# that row's name: alpha1 is now alpha2. Give the values by the new names.\n"
-        ),
+        toml.contains("that row's name: alpha2 is now alpha1. Give the values by the new names.\n"),
         "{toml}"
     );
     assert!(
-        toml.contains("alpha = \"alpha2\"  # alpha1 in the original table\n"),
+        toml.contains("alpha = \"alpha1\"  # alpha2 in the original table\n"),
         "{toml}"
     );
     // A symbol of the user's own choosing keeps its name.
     assert!(!toml.contains("beta is now"), "{toml}");
+    // Craig's own names load in a modified table (alpha0 in row 1), and one name cannot be
+    // two rows' twists.
+    let craig =
+        "convention = \"modified\"\n[[link]]\nalpha = \"alpha0\"\n[[link]]\nalpha = \"alpha1\"\n";
+    let out = dhomega_stdin(&["derive", "-"], craig.as_bytes());
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("ω₂₂ = [Θ̇₁ s₂ sα₁, Θ̇₁ c₂ sα₁, Θ̇₁ cα₁ + Θ̇₂]"));
+    let twice =
+        "convention = \"modified\"\n[[link]]\nalpha = \"alpha1\"\n[[link]]\nalpha = \"alpha1\"\n";
+    let out = dhomega_stdin(&["derive", "-"], twice.as_bytes());
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr)
+            .starts_with("error: the name `alpha1` is reserved for the twist of row 1\n")
+    );
 }
 
 /// Hostile and careless command lines (issue 12's catalogue): each must be refused with its

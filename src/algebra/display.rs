@@ -327,9 +327,20 @@ pub fn write_factor(
                 out.write_char(')')
             }
             (Angle::Theta(j), Syntax::Latex) => write!(out, "{}_{{{j}}}", letter(t)),
-            (Angle::Alpha(j), Syntax::Unicode) => write!(out, "{}α{}", letter(t), subscript(j)),
+            // A modified table's twists print with Craig's index (row 2's is α₁); ASCII, JSON
+            // and code name it by its row, as the file's `alpha2` does.
+            (Angle::Alpha(j), Syntax::Unicode) => {
+                write!(out, "{}α{}", letter(t), subscript(symbols.twist_index(j)))
+            }
             (Angle::Alpha(j), Syntax::Ascii) => write!(out, "{}(alpha{j})", long(t)),
-            (Angle::Alpha(j), Syntax::Latex) => write!(out, "{}_{{\\alpha_{{{j}}}}}", letter(t)),
+            (Angle::Alpha(j), Syntax::Latex) => {
+                write!(
+                    out,
+                    "{}_{{\\alpha_{{{}}}}}",
+                    letter(t),
+                    symbols.twist_index(j)
+                )
+            }
             (Angle::Symbol(k), syntax) => {
                 let name = symbols.name(k).unwrap_or("?");
                 match (greek_name(name), syntax) {

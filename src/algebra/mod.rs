@@ -129,6 +129,8 @@ pub struct Symbols {
     /// How many names share each indexed spelling (`L1` and `L_1` are both `L_1`): a spelling
     /// two names share is not used, so no two symbols print alike.
     indexed: BTreeMap<String, u32>,
+    /// A modified (Craig) table: row j's twist prints with Craig's index, α_{j−1}.
+    craig: bool,
 }
 
 impl Symbols {
@@ -136,6 +138,20 @@ impl Symbols {
     pub fn set_prismatic(&mut self, j: u32) {
         if let Err(at) = self.prismatic.binary_search(&j) {
             self.prismatic.insert(at, j);
+        }
+    }
+
+    /// Row j's twist prints as Craig's α_{j−1} (a modified table).
+    pub fn set_craig(&mut self) {
+        self.craig = true;
+    }
+
+    /// The index a row's twist prints with: its row, or Craig's row − 1.
+    pub fn twist_index(&self, row: u32) -> u32 {
+        if self.craig {
+            row.saturating_sub(1)
+        } else {
+            row
         }
     }
 

@@ -173,10 +173,15 @@ fn generated_name(name: &str) -> Option<(&'static str, u64)> {
     None
 }
 
-/// `true` when a symbol named `name` in `slot` is that slot's own angle (`alpha2` as row 2's twist).
-fn is_own_name(name: &str, slot: Slot) -> bool {
+/// `true` when a symbol named `name` in `slot` is that slot's own angle (`alpha2` as row 2's
+/// twist); in a modified table Craig's name for it counts too (`alpha1` in row 2, `alpha0` in
+/// row 1).
+fn is_own_name(name: &str, slot: Slot, convention: Convention) -> bool {
     match slot {
-        Slot::Alpha(row) => name == format!("alpha{row}"),
+        Slot::Alpha(row) => {
+            name == format!("alpha{row}")
+                || (convention == Convention::Modified && name == format!("alpha{}", row - 1))
+        }
         Slot::Theta(row) => name == format!("theta{row}"),
     }
 }
@@ -202,7 +207,23 @@ impl Mechanism {
                     continue;
                 };
                 if let Some((class, j)) = generated_name(name) {
-                    if is_own_name(name, slot)
+                    // Craig's `alpha1` in row 2 cannot also be row 1's own `alpha1`.
+                    let taken = row >= 2
+                        && convention == Convention::Modified
+                        && matches!(slot, Slot::Alpha(_))
+                        && *name == format!("alpha{}", row - 1)
+                        && matches!(&links[row - 2].alpha.value, AngleValue::Symbol(n) if n == name);
+                    if taken {
+                        return Err((
+                            row,
+                            slot,
+                            NameError::Reserved {
+                                name: name.clone(),
+                                owner: format!("the twist of row {}", row - 1),
+                            },
+                        ));
+                    }
+                    if is_own_name(name, slot, convention)
                         && !(link.joint == JointKind::Revolute && matches!(slot, Slot::Theta(_)))
                     {
                         continue;
@@ -244,6 +265,9 @@ impl Mechanism {
             }
         }
         let angle_symbols = symbols.len();
+        if convention == Convention::Modified {
+            symbols.set_craig();
+        }
         for (i, link) in links.iter().enumerate() {
             if link.joint == JointKind::Prismatic {
                 symbols.set_prismatic(i as u32 + 1);
@@ -395,10 +419,12 @@ impl Mechanism {
                 Slot::Alpha(_) => Angle::Alpha(row as u32),
                 Slot::Theta(_) => Angle::Theta(row as u32),
             }),
-            AngleValue::Symbol(name) if is_own_name(name, slot) => Some(match slot {
-                Slot::Alpha(_) => Angle::Alpha(row as u32),
-                Slot::Theta(_) => Angle::Theta(row as u32),
-            }),
+            AngleValue::Symbol(name) if is_own_name(name, slot, self.convention) => {
+                Some(match slot {
+                    Slot::Alpha(_) => Angle::Alpha(row as u32),
+                    Slot::Theta(_) => Angle::Theta(row as u32),
+                })
+            }
             AngleValue::Symbol(name) => self.symbols.index(name).map(Angle::Symbol),
         }
     }
@@ -440,6 +466,12 @@ impl Mechanism {
             }
         }
         out
+    }
+
+    /// Whether `name` is row `row`'s own twist atom (`alpha2`, or Craig's `alpha1` in a
+    /// modified table) rather than a symbol.
+    pub fn is_own_twist(&self, row: usize, name: &str) -> bool {
+        is_own_name(name, Slot::Alpha(row), self.convention)
     }
 
     /// The name JSON and the legend use for an angle atom.

@@ -26,13 +26,23 @@ pub fn legend_for(mech: &Mechanism, notation: Notation, motion: Motion) -> Vec<S
     let p = Preset::new(notation);
     let unit = mech.angle_unit();
     let mut lines = vec![p.joint_atoms()];
-    if mech.convention() == Convention::Modified {
+    let modified = mech.convention() == Convention::Modified;
+    if modified {
         let (aj, craig) = p.craig_twist();
-        lines.push(format!(
-            "modified DH (Craig): {} is the twist written in row j, Craig's {}",
-            p.math(&aj),
-            p.math(&craig)
-        ));
+        lines.push(match notation.syntax() {
+            Syntax::Ascii => format!(
+                "modified DH (Craig): {aj} is the twist written in row j, Craig's {craig}"
+            ),
+            syntax => format!(
+                "modified DH (Craig): the twist written in row j is Craig's {} and prints so ({} in ASCII, JSON and code)",
+                p.math(&craig),
+                if syntax == Syntax::Latex {
+                    "\\texttt{alphaj}"
+                } else {
+                    "alphaj"
+                }
+            ),
+        });
     }
     for (n, link) in mech.links().iter().enumerate() {
         let row = n + 1;
@@ -75,18 +85,24 @@ pub fn legend_for(mech: &Mechanism, notation: Notation, motion: Motion) -> Vec<S
                 ));
             }
         }
-        let alpha = p.alpha(row);
+        // A modified table's row j twist is Craig's α_{j−1} (ASCII keeps the row's alphaj).
+        let shown_row = if modified && notation.syntax() != Syntax::Ascii {
+            row - 1
+        } else {
+            row
+        };
+        let alpha = p.alpha(shown_row);
         // ASCII writes sin(alpha2) itself; the other syntaxes name the atoms first.
         let pair = match notation.syntax() {
             Syntax::Ascii => String::new(),
-            _ => format!("{}, ", p.trig_pair(&p.twist_arg(row), &alpha)),
+            _ => format!("{}, ", p.trig_pair(&p.twist_arg(shown_row), &alpha)),
         };
         match &link.alpha.value {
             AngleValue::Numeric(_) => {
                 let value = p.angle(&link.alpha, unit);
                 lines.push(format!("{pair}{}", p.math(&format!("{alpha} = {value}"))));
             }
-            AngleValue::Symbol(name) if *name == format!("alpha{row}") => {
+            AngleValue::Symbol(name) if mech.is_own_twist(row, name) => {
                 lines.push(format!("{pair}{} symbolic", p.math(&alpha)));
             }
             _ => {}

@@ -209,7 +209,7 @@ pub fn write(
         if standard {
             "dependence (20): ω_iiᵀ = (ω_{i−1,i−1} + ω_{i,i−1})ᵀ · B_i, ω_{i,i−1} = [0 0 Θ̇_i]ᵀ"
         } else {
-            "ω_iiᵀ = ω_{i−1,i−1}ᵀ · R_i + [0 0 Θ̇_i], R_i = Rx(α_{i−1}) Rz(θ_i); αᵢ below is the twist in row i, Craig's α_{i−1}"
+            "ω_iiᵀ = ω_{i−1,i−1}ᵀ · R_i + [0 0 Θ̇_i], R_i = Rx(α_{i−1}) Rz(θ_i), α_{i−1} the twist in row i"
         }
     )?;
     for step in steps {
@@ -228,7 +228,9 @@ pub fn write(
         };
         let name = if standard { "B" } else { "R" };
         out.write_char('\n')?;
-        writeln!(out, "i = {i}, α{sub} = {alpha}:")?;
+        // Row i's twist: α_i, or Craig's α_{i−1} in a modified table.
+        let twist = subscript(mech.symbols().twist_index(i as u32));
+        writeln!(out, "i = {i}, α{twist} = {alpha}:")?;
         let cells: [[String; 3]; 3] =
             std::array::from_fn(|r| std::array::from_fn(|c| show(&step.block[r][c], mech, n)));
         let lines = matrix_lines(&cells);
@@ -330,8 +332,9 @@ pub fn latex(
                 ));
                 lines.extend(shown_vector_lines(&this, &f.shown, notation, symbols));
             }
+            let twist = mech.symbols().twist_index(i as u32);
             if markdown {
-                writeln!(body, "### i = {i}, $\\alpha_{{{i}}} = {alpha}$\n")?;
+                writeln!(body, "### i = {i}, $\\alpha_{{{twist}}} = {alpha}$\n")?;
                 writeln!(
                     body,
                     "$$\n\\begin{{aligned}}\n{}\n\\end{{aligned}}\n$$\n",
@@ -340,7 +343,7 @@ pub fn latex(
             } else {
                 writeln!(
                     body,
-                    "\\paragraph{{$i = {i}$, $\\alpha_{{{i}}} = {alpha}$.}}"
+                    "\\paragraph{{$i = {i}$, $\\alpha_{{{twist}}} = {alpha}$.}}"
                 )?;
                 writeln!(
                     body,
