@@ -339,3 +339,47 @@ fn standalone_documents_with_the_frames_figure_compile_and_show_draws_figure() {
         }
     }
 }
+
+/// Issue 14, item 1: one numbered `align` with a `\label` per link, one layout for every ω,
+/// and no lone term on a component's last line when the line before could give it one.
+#[test]
+fn omega_is_one_numbered_align_with_a_label_per_link_and_no_lone_terms() {
+    let terms = |line: &str| line.matches(" + ").count() + line.matches(" - ").count() + 1;
+    for path in common::shipped() {
+        let mech = common::load_path(&path);
+        let tex = command::derive(
+            &mech,
+            &DeriveOptions {
+                format: Format::Latex,
+                ..DeriveOptions::default()
+            },
+        )
+        .unwrap();
+        let name = path.display();
+        assert_eq!(tex.matches("\\begin{align}").count(), 1, "{name}");
+        assert!(!tex.contains("align*"), "{name}");
+        for i in 1..=mech.len() {
+            assert_eq!(
+                tex.matches(&format!("\\label{{eq:omega-{i}}}")).count(),
+                1,
+                "{name}: link {i}"
+            );
+        }
+        let lines: Vec<&str> = tex.lines().collect();
+        let rows = lines
+            .iter()
+            .filter(|l| l.contains("^{T} &= \\begin{bmatrix}"))
+            .count();
+        assert!(rows == 0 || rows == mech.len(), "{name}: two layouts");
+        for (k, line) in lines.iter().enumerate() {
+            let next_continues = lines.get(k + 1).is_some_and(|n| n.starts_with("&\\quad"));
+            if line.starts_with("&\\quad") && !next_continues {
+                let previous = lines[k - 1];
+                assert!(
+                    terms(line) > 1 || terms(previous) <= 2,
+                    "{name}: a lone term on its line: {line}"
+                );
+            }
+        }
+    }
+}

@@ -8,8 +8,66 @@ use super::{Document, Report, Shown};
 use crate::algebra::{Notation, Poly, Symbols, write_terms};
 use crate::mechanism::{Convention, JointKind, Length, Mechanism, Written};
 
-/// Terms per line when a component is broken over lines.
-const TERMS_PER_LINE: usize = 3;
+/// How wide a broken line's terms may be, in [`width`]'s units (about one glyph each): with
+/// the label and `&=`, a line of an 11-point article with 2 cm margins (`--standalone`).
+const LINE_WIDTH: f64 = 60.0;
+
+/// The printed width of LaTeX math, about one unit per glyph: letters, digits and symbols
+/// count 1, their subscripts and superscripts 0.7, accents and font commands nothing, spaces a
+/// little.
+pub(super) fn width(tex: &str) -> f64 {
+    let mut total = 0.0;
+    let mut depth: Vec<f64> = vec![1.0];
+    let mut script = false;
+    let mut chars = tex.chars().peekable();
+    while let Some(c) = chars.next() {
+        let scale = *depth.last().unwrap_or(&1.0);
+        match c {
+            '\\' => {
+                let mut name = String::new();
+                while let Some(&n) = chars.peek() {
+                    if n.is_ascii_alphabetic() {
+                        name.push(n);
+                        chars.next();
+                    } else {
+                        break;
+                    }
+                }
+                if name.is_empty() {
+                    chars.next();
+                    total += 0.3 * scale;
+                } else if !matches!(
+                    name.as_str(),
+                    "dot"
+                        | "ddot"
+                        | "bar"
+                        | "mathit"
+                        | "mathrm"
+                        | "left"
+                        | "right"
+                        | "begin"
+                        | "end"
+                ) {
+                    total += if name == "quad" { 1.0 } else { scale };
+                }
+            }
+            '_' | '^' => script = true,
+            '{' => {
+                depth.push(if script { scale * 0.7 } else { scale });
+                script = false;
+            }
+            '}' => {
+                depth.pop();
+            }
+            ' ' => total += 0.3 * scale,
+            _ => {
+                total += if script { scale * 0.7 } else { scale };
+                script = false;
+            }
+        }
+    }
+    total
+}
 /// A link whose three components hold at most this many terms in all prints as one row vector.
 pub(super) const ROW_FORM_TERMS: usize = 6;
 
@@ -39,15 +97,36 @@ fn inline(poly: &Poly, notation: Notation, symbols: &Symbols) -> String {
     poly.display(notation, symbols).to_string()
 }
 
-/// Lines of an `aligned` body for one component: `label &= t1 + t2 + t3 \\ &\quad + t4`.
+/// Lines of an `aligned` body for one component: `label &= t1 + t2 + t3 \\ &\quad + t4`,
+/// broken where the next term would pass [`LINE_WIDTH`], and never with a lone term on the
+/// last line when the line before can give it one.
 pub(super) fn broken(label: &str, terms: &[(bool, String)]) -> Vec<String> {
     if terms.is_empty() {
         return vec![format!("{label} &= 0")];
     }
+    // Each line's terms, by measured width (+ 1.5 for the sign between terms).
+    let mut runs: Vec<Vec<&(bool, String)>> = vec![Vec::new()];
+    let mut used = 0.0;
+    for term in terms {
+        let w = width(&term.1) + 1.5;
+        let run = runs.last_mut().expect("one run at least");
+        if !run.is_empty() && used + w > LINE_WIDTH {
+            runs.push(vec![term]);
+            used = w;
+        } else {
+            run.push(term);
+            used += w;
+        }
+    }
+    let k = runs.len();
+    if k >= 2 && runs[k - 1].len() == 1 && runs[k - 2].len() >= 3 {
+        let moved = runs[k - 2].pop().expect("three terms");
+        runs[k - 1].insert(0, moved);
+    }
     let mut lines = Vec::new();
-    for (n, chunk) in terms.chunks(TERMS_PER_LINE).enumerate() {
+    for (n, chunk) in runs.iter().enumerate() {
         let mut line = String::new();
-        for (k, (negative, body)) in chunk.iter().enumerate() {
+        for (k, (negative, body)) in chunk.iter().map(|t| (t.0, &t.1)).enumerate() {
             let first = n == 0 && k == 0;
             match (first, negative) {
                 (true, true) => line += &format!("-{body}"),

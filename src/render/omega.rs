@@ -91,13 +91,26 @@ fn intro(report: &Report<'_>) -> String {
     )
 }
 
-/// The aligned lines of one link: a row vector when short, else one component per line.
-/// LaTeX sets them in an `align*`, Markdown in an `aligned` block.
-fn link_lines(report: &Report<'_>, i: usize, omega: &[Shown<'_>; 3], notation: Notation) -> String {
+/// Whether every shown link fits a row vector: one layout for the whole document.
+fn row_form(report: &Report<'_>) -> bool {
+    report
+        .shown()
+        .iter()
+        .all(|(_, omega)| omega.iter().map(Shown::len).sum::<usize>() <= ROW_FORM_TERMS)
+}
+
+/// The aligned lines of one link: a row vector when every link's is short (`rows`), else one
+/// component per line. LaTeX sets them in one numbered `align`, Markdown in `aligned` blocks.
+fn link_lines(
+    report: &Report<'_>,
+    i: usize,
+    omega: &[Shown<'_>; 3],
+    notation: Notation,
+    rows: bool,
+) -> String {
     let symbols = report.mechanism.symbols();
     let label = report.label(i, notation);
-    let total: usize = omega.iter().map(Shown::len).sum();
-    if total <= ROW_FORM_TERMS {
+    if rows {
         let comps: Vec<String> = omega.iter().map(|p| p.text(notation, symbols)).collect();
         return format!(
             "{label}^{{T}} &= \\begin{{bmatrix}} {} \\end{{bmatrix}}",
@@ -112,26 +125,33 @@ fn link_lines(report: &Report<'_>, i: usize, omega: &[Shown<'_>; 3], notation: N
     lines.join(" \\\\\n")
 }
 
-/// The equations of one link in an `align*`.
-fn link_equations(
-    report: &Report<'_>,
-    i: usize,
-    omega: &[Shown<'_>; 3],
-    notation: Notation,
-) -> String {
-    format!(
-        "\\begin{{align*}}\n{}\n\\end{{align*}}\n",
-        link_lines(report, i, omega, notation)
-    )
-}
-
-/// The equations of every selected link, ready to paste into a paper (amsmath).
+/// The equations of every selected link in one numbered `align`, ready to paste into a
+/// paper (amsmath): one number per link, on its last line, with a label to `\eqref`
+/// (`eq:omega-3`, `eq:epsilon-3`; `eq:omega0-3` in the base frame).
 pub fn equations(report: &Report<'_>, notation: Notation) -> String {
-    let mut out = String::new();
+    let rows = row_form(report);
+    let stem = match (report.vector, report.frame) {
+        (Vector::AngularVelocity, Frame::Link) => "omega",
+        (Vector::AngularVelocity, Frame::Base) => "omega0",
+        (Vector::AngularAcceleration, Frame::Link) => "epsilon",
+        (Vector::AngularAcceleration, Frame::Base) => "epsilon0",
+    };
+    let mut lines: Vec<String> = Vec::new();
     for (i, omega) in report.shown() {
-        out += &link_equations(report, i, &omega, notation);
+        let group = link_lines(report, i, &omega, notation, rows);
+        let parts: Vec<&str> = group.split(" \\\\\n").collect();
+        for (k, part) in parts.iter().enumerate() {
+            if k + 1 == parts.len() {
+                lines.push(format!("{part} \\label{{eq:{stem}-{i}}}"));
+            } else {
+                lines.push(format!("{part} \\nonumber"));
+            }
+        }
     }
-    out
+    format!(
+        "\\begin{{align}}\n{}\n\\end{{align}}\n",
+        lines.join(" \\\\\n")
+    )
 }
 
 /// `--format latex`: the equations, or with `standalone` a whole document.
@@ -172,8 +192,9 @@ pub fn write_markdown(
     )?;
     write_markdown_table(out, mech)?;
     out.write_char('\n')?;
+    let rows = row_form(report);
     for (i, omega) in report.shown() {
-        let inner = link_lines(report, i, &omega, notation);
+        let inner = link_lines(report, i, &omega, notation, rows);
         writeln!(
             out,
             "$$\n\\begin{{aligned}}\n{inner}\n\\end{{aligned}}\n$$\n"
