@@ -275,6 +275,9 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
             AngleUnit::Radian => "radian",
         }
     );
+    if let Some(u) = mech.length_unit() {
+        let _ = writeln!(out, "length_unit = \"{u}\"");
+    }
     for (idx, (link, a, (alpha, rename))) in rows.iter().enumerate() {
         out += "\n[[link]]\n";
         if link.joint == JointKind::Prismatic {

@@ -1443,3 +1443,23 @@ fn page_refuses_what_it_cannot_show_before_writing_anything() {
     assert!(html.contains("id=\"omega-3\"") && !html.contains("id=\"omega-4\""));
     assert!(html.contains("id=\"w16x\""), "the numbers cover every link");
 }
+
+#[test]
+fn a_length_unit_reaches_the_table_headers_and_a_wrong_one_is_a_located_error() {
+    let file = "length_unit = \"mm\"\n[[link]]\nalpha = 90\na = 300\n";
+    let out = dhomega_stdin(&["derive", "-", "--format", "markdown"], file.as_bytes());
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("| $a_i\\,[\\mathrm{mm}]$ | $d_i\\,[\\mathrm{mm}]$ |"));
+    let out = dhomega_stdin(&["convert", "-", "--to", "modified"], file.as_bytes());
+    assert!(text(&out.stdout).contains("\nlength_unit = \"mm\"\n"));
+    let out = dhomega_stdin(
+        &["derive", "-"],
+        b"length_unit = \"meter\"\n[[link]]\nalpha = 0\n",
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.stdout, b"");
+    assert_eq!(
+        text(&out.stderr),
+        "error: unknown length_unit \"meter\": expected one of \"m\", \"cm\", \"mm\", \"in\", \"ft\"\n --> <stdin>:1:15\n  |\n1 | length_unit = \"meter\"\n  |               ^^^^^^^\n"
+    );
+}

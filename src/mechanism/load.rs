@@ -18,6 +18,7 @@ const TOP_KEYS: &[&str] = &[
     "name",
     "convention",
     "angle_unit",
+    "length_unit",
     "link",
     "joint",
     "alpha",
@@ -48,6 +49,8 @@ const GRAVITY_PATHS: [&str; 3] = ["gravity[x]", "gravity[y]", "gravity[z]"];
 const ABOUT: &[&str] = &["com", "origin"];
 const CONVENTIONS: &[&str] = &["standard", "modified"];
 const UNITS: &[&str] = &["degree", "radian"];
+/// The length units a table may name (`length_unit = "m"`), shown in its documents' headers.
+pub const LENGTH_UNITS: &[&str] = &["m", "cm", "mm", "in", "ft"];
 const JOINTS: &[&str] = &["revolute", "prismatic"];
 
 type Value<'i> = Spanned<DeValue<'i>>;
@@ -729,6 +732,7 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
     let mut name = None;
     let mut convention = Convention::Standard;
     let mut unit = AngleUnit::Degree;
+    let mut length_unit = None;
     let mut link_tables = None;
     let mut gravity = None;
     let mut arrays: Vec<(&'static str, Range<usize>, &Value<'_>)> = Vec::new();
@@ -778,6 +782,11 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
                     0 => AngleUnit::Degree,
                     _ => AngleUnit::Radian,
                 }
+            }
+            "length_unit" => {
+                length_unit = Some(
+                    LENGTH_UNITS[loader.word("length_unit", Place::Top, value, LENGTH_UNITS)?],
+                )
             }
             "link" => link_tables = Some((key.span(), value)),
             "gravity" => gravity = Some(value),
@@ -939,7 +948,7 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
         };
         LoadError::new(kind, span)
     })?;
-    Ok(mech.with_gravity(gravity))
+    Ok(mech.with_gravity(gravity).with_length_unit(length_unit))
 }
 
 /// The checks that need the whole file: every inertia tensor of a file with masses or

@@ -139,6 +139,8 @@ pub struct Mechanism {
     links: Vec<Link>,
     /// Gravity in the base frame, when the file gives it (else [0, 0, −g]).
     gravity: Option<[Written<InertiaValue>; 3]>,
+    /// The unit of the table's lengths, when the file names one (`length_unit = "m"`).
+    length_unit: Option<&'static str>,
     symbols: Symbols,
     /// How many of `symbols` appear inside sin/cos (they come first).
     angle_symbols: usize,
@@ -279,6 +281,7 @@ impl Mechanism {
             angle_unit,
             links,
             gravity: None,
+            length_unit: None,
             symbols,
             angle_symbols,
         };
@@ -301,6 +304,17 @@ impl Mechanism {
         }
         self.gravity = gravity;
         self
+    }
+
+    /// Sets the unit of the table's lengths.
+    pub(crate) fn with_length_unit(mut self, unit: Option<&'static str>) -> Mechanism {
+        self.length_unit = unit;
+        self
+    }
+
+    /// The unit of the table's lengths, when the file names one.
+    pub fn length_unit(&self) -> Option<&'static str> {
+        self.length_unit
     }
 
     /// Gravity in the base frame as the file gave it; `None` means [0, 0, −g].

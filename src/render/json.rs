@@ -31,6 +31,9 @@ struct MechanismInfo<'a> {
     name: Option<&'a str>,
     convention: &'static str,
     links: usize,
+    /// The unit of the table's lengths, when the file names one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    length_unit: Option<&'static str>,
 }
 
 impl<'a> MechanismInfo<'a> {
@@ -39,6 +42,7 @@ impl<'a> MechanismInfo<'a> {
             name: mech.name(),
             convention: mech.convention().name(),
             links: mech.len(),
+            length_unit: mech.length_unit(),
         }
     }
 }

@@ -147,6 +147,9 @@ pub(super) fn broken(label: &str, terms: &[(bool, String)]) -> Vec<String> {
 
 pub(super) const AXES: [&str; 3] = ["x", "y", "z"];
 
+/// What the DH table's $q_i$ is and how it meets the formulas' $\theta_j$ (LaTeX text with math).
+pub(super) const TABLE_NOTE: &str = "In the table, $q_i$ is joint $i$'s variable: the angle $\\theta_i$ of a revolute joint (with the offset shown), the length $d_i$ of a prismatic one. In the formulas, $s_j = \\sin\\theta_j$ and $c_j = \\cos\\theta_j$ of the whole angle $\\theta_j$ of the table's $\\theta$ column.";
+
 /// `label &= …` for one expression, broken over lines three terms at a time.
 pub fn broken_terms(
     label: &str,
@@ -233,7 +236,11 @@ pub(super) fn dh_cells(mech: &Mechanism, notation: Notation) -> (Vec<String>, Ve
         })
         .collect();
     let mut head = vec!["i".to_owned(), "joint".to_owned()];
-    head.extend(header.iter().map(|h| h.to_string()));
+    // The length columns carry the file's unit, when it names one.
+    head.extend(header.iter().map(|h| match mech.length_unit() {
+        Some(u) if h.starts_with("a_") || h.starts_with("d_") => format!("{h}\\,[\\mathrm{{{u}}}]"),
+        _ => h.to_string(),
+    }));
     (head, rows)
 }
 
@@ -295,6 +302,7 @@ fn write_document(
         writeln!(out, "{} \\\\", cells.join(" & "))?;
     }
     out.write_str("\\end{tabular}\n\\end{center}\n\n")?;
+    writeln!(out, "\\noindent {TABLE_NOTE}\n")?;
     if document == Document::StandaloneWithFigure {
         write_figure(out, mech)?;
     }
@@ -416,6 +424,7 @@ pub(super) fn write_markdown_table(out: &mut impl Write, mech: &Mechanism) -> fm
                 .join(" | ")
         )?;
     }
+    writeln!(out, "\n{TABLE_NOTE}")?;
     Ok(())
 }
 

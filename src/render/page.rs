@@ -144,6 +144,7 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
         out += "</tr>\n";
     }
     out += "</table>\n";
+    let _ = writeln!(out, "<p>{}</p>", legend_line(super::latex::TABLE_NOTE)?);
 
     // The live part: drawing, controls, numbers.
     out += "<h2>The mechanism at a configuration</h2>\n<div id=\"live\">\n";
