@@ -83,12 +83,32 @@ fn jacobian_prints_in_every_format() {
     assert_eq!(json["jacobian"][2]["rows"][0][0]["text"], "−s₂ c₃");
     assert_eq!(json["jacobian"][0]["linear"][2][0]["text"], "1");
     let latex = run(dhomega::render::Format::Latex);
-    assert!(latex.contains("(J_{3})_{4,1} &= -s_{2} c_{3}"), "{latex}");
+    // Issue 14, item 1: a Jacobian that fits the page is a matrix.
+    assert!(
+        latex.contains("J_{3} &= \\begin{bmatrix} c_{2} s_{3} - c_{23} + s_{3} & c_{3} & 0 \\\\ "),
+        "{latex}"
+    );
+    assert!(
+        latex.contains(" \\\\ -s_{2} c_{3} & s_{3} & 0 \\\\ "),
+        "{latex}"
+    );
     let md = run(dhomega::render::Format::Markdown);
     assert!(
-        md.contains("$$\n\\begin{aligned}\n(J_{1})_{3,1} &= 1 \\\\\n(J_{1})_{5,1} &= -1"),
+        md.contains("$$\n\\begin{aligned}\nJ_{1} &= \\begin{bmatrix} 0 & 0 & 0 \\\\ 0 & 0 & 0 \\\\ 1 & 0 & 0"),
         "{md}"
     );
+    // One too wide for the page lists its non-zero entries.
+    let panda = common::load_path(&common::root().join("mechanisms/franka-panda.toml"));
+    let wide = dhomega::command::derive(
+        &panda,
+        &dhomega::command::DeriveOptions {
+            format: dhomega::render::Format::Latex,
+            quantity: dhomega::command::Quantity::Jacobian,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(wide.contains("(J_{7})_{1,1} &= "), "{wide}");
 }
 
 /// The linear rows: J_v q̇ is the velocity of the frame origin, link and base frame, and the

@@ -135,7 +135,25 @@ pub fn write(
         Format::Latex | Format::Markdown | Format::Json => {
             let latex = Preset::new(Notation::Latex);
             let mut lines = vec!["T_{\\mathrm{rot}} &= \\tfrac{1}{2} \\sum_{j,k} M_{j,k} \\dot{\\Theta}_j \\dot{\\Theta}_k".to_owned()];
-            for (j, k, entry) in entries(report, m) {
+            // The whole matrix of the selected joints where it fits the page, else its entries.
+            let joints: Vec<usize> = report.links.clone().filter(|j| *j <= m.len()).collect();
+            let cells: Vec<Vec<String>> = joints
+                .iter()
+                .map(|&j| {
+                    joints
+                        .iter()
+                        .map(|&k| {
+                            let entry = &m[j.min(k) - 1][j.max(k) - 1];
+                            Shown::of(entry, compact).text(notation, symbols)
+                        })
+                        .collect()
+                })
+                .collect();
+            let matrix = super::latex::fitting_matrix("M", &cells);
+            if let Some(line) = &matrix {
+                lines.push(line.clone());
+            }
+            for (j, k, entry) in entries(report, m).filter(|_| matrix.is_none()) {
                 lines.extend(broken_terms(
                     &latex.mass_entry(j, k),
                     &Shown::of(entry, compact),

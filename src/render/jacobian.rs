@@ -80,6 +80,19 @@ pub fn write(
             let mut lines = Vec::new();
             for (i, rows) in jacobians {
                 let j = latex.jacobian(*i, report.frame);
+                // The whole matrix where it fits the page, else its non-zero entries.
+                let cells: Vec<Vec<String>> = rows
+                    .iter()
+                    .map(|row| {
+                        row.iter()
+                            .map(|e| Shown::of(e, compact).text(notation, symbols))
+                            .collect()
+                    })
+                    .collect();
+                if let Some(line) = super::latex::fitting_matrix(&j, &cells) {
+                    lines.push(line);
+                    continue;
+                }
                 for (r, row) in rows.iter().enumerate() {
                     for (c, entry) in row.iter().enumerate() {
                         if !entry.is_zero() {

@@ -147,6 +147,31 @@ pub(super) fn broken(label: &str, terms: &[(bool, String)]) -> Vec<String> {
 
 pub(super) const AXES: [&str; 3] = ["x", "y", "z"];
 
+/// `label &= \begin{bmatrix} … \end{bmatrix}` when the matrix fits the line: every column as
+/// wide as its widest entry, all of them within [`LINE_WIDTH`] (and at most amsmath's 10
+/// columns); `None` when it does not, for the caller to list the entries instead.
+pub(super) fn fitting_matrix(label: &str, cells: &[Vec<String>]) -> Option<String> {
+    let cols = cells.first()?.len();
+    if cols == 0 || cols > 10 {
+        return None;
+    }
+    let mut widths = vec![0.0f64; cols];
+    for row in cells {
+        for (c, entry) in row.iter().enumerate() {
+            widths[c] = widths[c].max(width(entry));
+        }
+    }
+    let total = widths.iter().sum::<f64>() + 2.0 * cols as f64 + width(label);
+    if total > LINE_WIDTH + 8.0 {
+        return None;
+    }
+    let rows: Vec<String> = cells.iter().map(|r| r.join(" & ")).collect();
+    Some(format!(
+        "{label} &= \\begin{{bmatrix}} {} \\end{{bmatrix}}",
+        rows.join(" \\\\ ")
+    ))
+}
+
 /// What the DH table's $q_i$ is and how it meets the formulas' $\theta_j$ (LaTeX text with math).
 pub(super) const TABLE_NOTE: &str = "In the table, $q_i$ is joint $i$'s variable: the angle $\\theta_i$ of a revolute joint (with the offset shown), the length $d_i$ of a prismatic one. In the formulas, $s_j = \\sin\\theta_j$ and $c_j = \\cos\\theta_j$ of the whole angle $\\theta_j$ of the table's $\\theta$ column.";
 
