@@ -383,3 +383,50 @@ fn omega_is_one_numbered_align_with_a_label_per_link_and_no_lone_terms() {
         }
     }
 }
+
+/// A document too big for one `align` (the Panda's whole dynamics: 7.7 MB, about 2 000 pages)
+/// compiles: its equations are split over `align`s of at most 120 lines, numbered on, each
+/// label once.
+#[test]
+fn the_pandas_whole_dynamics_compiles_in_bounded_aligns() {
+    if !common::consumer(
+        "pdflatex",
+        "texlive-latex-base",
+        "the Panda's dynamics document",
+    ) {
+        return;
+    }
+    let mech = common::load_path(&common::root().join("mechanisms/franka-panda.toml"));
+    let source = command::derive(
+        &mech,
+        &DeriveOptions {
+            quantity: Quantity::Dynamics,
+            format: Format::Latex,
+            style: Style {
+                document: Document::Standalone,
+                ..Style::default()
+            },
+            ..DeriveOptions::default()
+        },
+    )
+    .unwrap();
+    let mut labels = std::collections::BTreeSet::new();
+    for label in source.split("\\label{").skip(1) {
+        let name = label.split('}').next().unwrap();
+        assert!(labels.insert(name.to_owned()), "label {name} twice");
+    }
+    assert!(
+        labels.contains("eq:M-7-7") && labels.contains("eq:tau-7"),
+        "{labels:?}"
+    );
+    for block in source.split("\\begin{align}").skip(1) {
+        let body = block.split("\\end{align}").next().unwrap();
+        assert!(
+            body.lines().count() <= 122,
+            "an align of {} lines",
+            body.lines().count()
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    pdflatex(dir.path(), "panda-dynamics", &source);
+}

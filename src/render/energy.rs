@@ -174,6 +174,7 @@ pub fn write(
                     report,
                     &body,
                     "The rotational kinetic energy $T_{\\mathrm{rot}} = \\tfrac{1}{2} \\sum_i \\omega_{i,i}^{T} I_i \\omega_{i,i}$ as the rotational mass matrix $M$ (entries $j \\le k$ of the symmetric $M$)",
+                    super::latex::Numbering::Equations,
                     || legend_lines,
                 ))
             }

@@ -129,9 +129,13 @@ pub fn write(
                         "The non-zero entries of the geometric Jacobians $J^{0}_i$, $[v_i;\\ \\omega_i] = J^{0}_i \\dot{q}$ (rows 1 to 3 linear, 4 to 6 angular)"
                     }
                 };
-                out.write_str(&super::latex::align(report, &body, what, || {
-                    report_legend(report, notation)
-                }))?;
+                out.write_str(&super::latex::align(
+                    report,
+                    &body,
+                    what,
+                    super::latex::Numbering::Equations,
+                    || report_legend(report, notation),
+                ))?;
             }
         }
         Format::Json => return Ok(false),

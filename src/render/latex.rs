@@ -339,15 +339,107 @@ fn write_document(
     out.write_str("\\end{itemize}\n\\end{document}\n")
 }
 
+/// Whether a document's equations are numbered.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum Numbering {
+    /// One number and `\label` per equation: what a paper cites.
+    Equations,
+    /// None: the nested form's hundreds of intermediate lines.
+    Off,
+}
+
+/// `lines` of an `align` (an equation starts `lhs &= …`, continues `&\quad …`) with one number
+/// per equation on its last line, labelled from its left-hand side (`(J_{3})_{4,1}` is
+/// `eq:J-3-4-1`, `M_{1,2}` is `eq:M-1-2`), unique within `used`.
+pub(super) fn numbered(
+    lines: &[String],
+    used: &mut std::collections::BTreeSet<String>,
+) -> Vec<String> {
+    let mut out: Vec<String> = Vec::with_capacity(lines.len());
+    for (k, line) in lines.iter().enumerate() {
+        let ends = lines
+            .get(k + 1)
+            .is_none_or(|next| !next.starts_with("&\\quad"));
+        if !ends {
+            out.push(format!("{line} \\nonumber"));
+            continue;
+        }
+        // The equation's first line holds its left-hand side.
+        let start = (0..=k)
+            .rev()
+            .find(|&s| !lines[s].starts_with("&\\quad"))
+            .unwrap_or(k);
+        let lhs = lines[start].split("&=").next().unwrap_or("");
+        let mut key = String::new();
+        for c in lhs
+            .replace("\\mathrm", "")
+            .replace("\\mathit", "")
+            .replace("\\bar", "")
+            .chars()
+        {
+            if c.is_ascii_alphanumeric() {
+                key.push(c);
+            } else if !key.is_empty() && !key.ends_with('-') {
+                key.push('-');
+            }
+        }
+        let key = key.trim_end_matches('-').to_owned();
+        let mut label = format!("eq:{key}");
+        let mut n = 2;
+        while !used.insert(label.clone()) {
+            label = format!("eq:{key}-{n}");
+            n += 1;
+        }
+        out.push(format!("{line} \\label{{{label}}}"));
+    }
+    out
+}
+
+/// The most lines one `align` holds: TeX measures an `align` whole, and its main memory gives
+/// out on a few thousand long lines (the Panda's Coriolis matrix); the numbering runs on.
+const ALIGN_LINES: usize = 120;
+
+/// Numbered `lines` as `align` environments of at most [`ALIGN_LINES`] lines each; a long
+/// equation goes on in the next one with its `&\\quad` lines (only its last is numbered).
+pub(super) fn align_blocks(lines: &[String]) -> String {
+    let mut out = String::new();
+    let mut block: Vec<&str> = Vec::new();
+    for line in lines {
+        block.push(line);
+        if block.len() >= ALIGN_LINES {
+            out += &format!(
+                "\\begin{{align}}\n{}\n\\end{{align}}\n",
+                block.join(" \\\\\n")
+            );
+            block.clear();
+        }
+    }
+    if !block.is_empty() {
+        out += &format!(
+            "\\begin{{align}}\n{}\n\\end{{align}}\n",
+            block.join(" \\\\\n")
+        );
+    }
+    out
+}
+
 /// The LaTeX of the Jacobian, energy and nested forms: `lines` (already joined) in an
-/// `align*`; with `--standalone`, in a whole document introduced by `what`, with the legend after.
+/// `align` (numbered as `numbering` says); with `--standalone`, in a whole document introduced
+/// by `what`, with the legend after.
 pub(super) fn align(
     report: &Report<'_>,
     lines: &str,
     what: &str,
+    numbering: Numbering,
     legend: impl FnOnce() -> Vec<String>,
 ) -> String {
-    let block = format!("\\begin{{align*}}\n{lines}\n\\end{{align*}}\n");
+    let block = match numbering {
+        Numbering::Off => format!("\\begin{{align*}}\n{lines}\n\\end{{align*}}\n"),
+        Numbering::Equations => {
+            let split: Vec<String> = lines.split(" \\\\\n").map(str::to_owned).collect();
+            align_blocks(&numbered(&split, &mut std::collections::BTreeSet::new()))
+        }
+    };
     if !report.style.standalone() {
         return block;
     }

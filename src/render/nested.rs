@@ -179,9 +179,13 @@ pub fn write(
                 let what = format!(
                     "The nested form of $\\omega_{{i,i}}$, the angular velocity of link $i$ in its own frame: {muls} multiplications, {adds} additions"
                 );
-                out.write_str(&super::latex::align(report, &body, &what, || {
-                    legend(mech, notation)
-                }))
+                out.write_str(&super::latex::align(
+                    report,
+                    &body,
+                    &what,
+                    super::latex::Numbering::Off,
+                    || legend(mech, notation),
+                ))
             }
         }
         _ => {

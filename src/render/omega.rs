@@ -148,10 +148,7 @@ pub fn equations(report: &Report<'_>, notation: Notation) -> String {
             }
         }
     }
-    format!(
-        "\\begin{{align}}\n{}\n\\end{{align}}\n",
-        lines.join(" \\\\\n")
-    )
+    super::latex::align_blocks(&lines)
 }
 
 /// `--format latex`: the equations, or with `standalone` a whole document.

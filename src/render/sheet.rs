@@ -343,6 +343,19 @@ fn latex_lines(sheet: &Sheet<'_>, section: &Section<'_>, notation: Notation) -> 
                 }
             }
             Shape::Matrix(m) => {
+                // The whole matrix where it fits the page, else its entries one by one.
+                let cells: Vec<Vec<String>> = m
+                    .iter()
+                    .map(|row| {
+                        row.iter()
+                            .map(|p| Shown::of(p, compact).text(notation, symbols))
+                            .collect()
+                    })
+                    .collect();
+                if let Some(line) = super::latex::fitting_matrix(&label, &cells) {
+                    lines.push(line);
+                    continue;
+                }
                 for (r, row) in m.iter().enumerate() {
                     for (c, p) in row.iter().enumerate() {
                         lines.extend(broken_terms(
@@ -361,6 +374,8 @@ fn latex_lines(sheet: &Sheet<'_>, section: &Section<'_>, notation: Notation) -> 
 
 fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fmt::Result {
     let mut body = String::new();
+    // One number and label per equation, unique over the whole document.
+    let mut used = std::collections::BTreeSet::new();
     for section in &sheet.sections {
         let lines = latex_lines(sheet, section, notation);
         if lines.is_empty() {
@@ -371,11 +386,7 @@ fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> f
         } else {
             writeln!(body, "% {}", section.heading)?;
         }
-        writeln!(
-            body,
-            "\\begin{{align*}}\n{}\n\\end{{align*}}",
-            lines.join(" \\\\\n")
-        )?;
+        body += &super::latex::align_blocks(&super::latex::numbered(&lines, &mut used));
     }
     if !sheet.style.standalone() {
         return out.write_str(&body);
