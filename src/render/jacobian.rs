@@ -81,14 +81,7 @@ pub fn write(
             for (i, rows) in jacobians {
                 let j = latex.jacobian(*i, report.frame);
                 // The whole matrix where it fits the page, else its non-zero entries.
-                let cells: Vec<Vec<String>> = rows
-                    .iter()
-                    .map(|row| {
-                        row.iter()
-                            .map(|e| Shown::of(e, compact).text(notation, symbols))
-                            .collect()
-                    })
-                    .collect();
+                let cells = super::cell_texts(rows, compact, notation, symbols);
                 if let Some(line) = super::latex::fitting_matrix(&j, &cells) {
                     lines.push(line);
                     continue;

@@ -182,6 +182,23 @@ pub enum Shown<'a> {
     Compact(Compact),
 }
 
+/// A matrix's entries as printed (compact when `compact`), row by row.
+pub(crate) fn cell_texts<R: AsRef<[Poly]>>(
+    rows: &[R],
+    compact: bool,
+    notation: Notation,
+    symbols: &Symbols,
+) -> Vec<Vec<String>> {
+    rows.iter()
+        .map(|row| {
+            row.as_ref()
+                .iter()
+                .map(|p| Shown::of(p, compact).text(notation, symbols))
+                .collect()
+        })
+        .collect()
+}
+
 impl<'a> Shown<'a> {
     /// The compact form of `poly` when `compact` (and it is small enough to fold), else `poly`.
     pub fn of(poly: &'a Poly, compact: bool) -> Shown<'a> {

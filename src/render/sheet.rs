@@ -270,14 +270,7 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
                     out.write_char(']')?;
                 }
                 Shape::Matrix(m) if ascii => {
-                    let cells: Vec<Vec<String>> = m
-                        .iter()
-                        .map(|row| {
-                            row.iter()
-                                .map(|p| Shown::of(p, compact).text(notation, symbols))
-                                .collect()
-                        })
-                        .collect();
+                    let cells = super::cell_texts(m, compact, notation, symbols);
                     write!(out, "{label} = {}", nested_list(&cells))?;
                 }
                 Shape::Matrix(m) => {
@@ -344,14 +337,7 @@ fn latex_lines(sheet: &Sheet<'_>, section: &Section<'_>, notation: Notation) -> 
             }
             Shape::Matrix(m) => {
                 // The whole matrix where it fits the page, else its entries one by one.
-                let cells: Vec<Vec<String>> = m
-                    .iter()
-                    .map(|row| {
-                        row.iter()
-                            .map(|p| Shown::of(p, compact).text(notation, symbols))
-                            .collect()
-                    })
-                    .collect();
+                let cells = super::cell_texts(m, compact, notation, symbols);
                 if let Some(line) = super::latex::fitting_matrix(&label, &cells) {
                     lines.push(line);
                     continue;
