@@ -175,7 +175,7 @@ pub(super) fn fitting_matrix(label: &str, cells: &[Vec<String>]) -> Option<Strin
 /// What the DH table's $q_i$ is and how it meets the formulas' $\theta_j$ (LaTeX text with math).
 pub(super) const TABLE_NOTE: &str = "In the table, $q_i$ is joint $i$'s variable: the angle $\\theta_i$ of a revolute joint (with the offset shown), the length $d_i$ of a prismatic one. In the formulas, $s_j = \\sin\\theta_j$ and $c_j = \\cos\\theta_j$ of the whole angle $\\theta_j$ of the table's $\\theta$ column.";
 
-/// `label &= …` for one expression, broken over lines three terms at a time.
+/// `label &= …` for one expression, broken over lines by measured width ([`broken`]).
 pub fn broken_terms(
     label: &str,
     shown: &Shown<'_>,
