@@ -11,7 +11,7 @@ use dhomega::command::{
 use dhomega::derive::{DEFAULT_MAX_TERMS, Method};
 use dhomega::draw::{Axes, View};
 use dhomega::mechanism::Convention;
-use dhomega::render::{Document, Folding, Format, Frame, Letters, Style, Wrap};
+use dhomega::render::{Collect, Document, Folding, Format, Frame, Letters, Style, Wrap};
 use dhomega::verify::VerifyOptions;
 
 /// Exact closed-form kinematics and dynamics of serial mechanisms.
@@ -74,6 +74,10 @@ enum Command {
         /// Print every component fully expanded: no angle sums such as s₂₃ = sin(θ₂ + θ₃).
         #[arg(long)]
         no_compact: bool,
+        /// Print every term on its own: no gathered sums such as −(Θ̇₂ + Θ̇₃) s₄ (ASCII and
+        /// JSON never gather).
+        #[arg(long)]
+        no_collect: bool,
         /// The closed form (every component fully expanded), the nested form (the recursion
         /// as named intermediate quantities, linear in the number of links), or the steps.
         #[arg(long, value_enum, default_value_t = Form::Closed)]
@@ -470,6 +474,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             standalone,
             figure,
             no_compact,
+            no_collect,
             form,
             max_bytes,
             stats,
@@ -518,6 +523,11 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                         (true, true) => Document::StandaloneWithFigure,
                         (true, false) => Document::Standalone,
                         (false, _) => Document::Equations,
+                    },
+                    collect: if no_collect {
+                        Collect::Off
+                    } else {
+                        Collect::Rates
                     },
                     folding: if no_compact {
                         Folding::Expanded

@@ -209,6 +209,27 @@ fn steps_end_each_link_with_derives_formula_after_the_compacting_identities() {
             )
             .unwrap()
         };
+        for folding in [Folding::Expanded, Folding::Compact] {
+            let closed = run(Form::Closed, Format::Text, folding);
+            let steps = run(Form::Steps, Format::Text, folding);
+            for (k, block) in steps.split("\n\n").skip(1).enumerate() {
+                let label = dhomega::render::omega_label(
+                    k + 1,
+                    dhomega::render::Frame::Link,
+                    Notation::Unicode,
+                );
+                let want = closed
+                    .lines()
+                    .find_map(|l| l.strip_prefix(&format!("{label} = ")))
+                    .unwrap();
+                let last = block
+                    .lines()
+                    .rev()
+                    .find(|l| l.trim_start().starts_with(&format!("{label}ᵀ = ")))
+                    .unwrap();
+                assert_eq!(last.rsplit(" = ").next().unwrap(), want, "{folding:?}");
+            }
+        }
         let closed = run(Form::Closed, Format::Text, Folding::Compact);
         let steps = run(Form::Steps, Format::Text, Folding::Compact);
         let blocks: Vec<&str> = steps.split("\n\n").skip(1).collect();
@@ -234,8 +255,11 @@ fn steps_end_each_link_with_derives_formula_after_the_compacting_identities() {
                 path.display()
             );
             let with = block.lines().any(|l| l.starts_with("  with "));
-            let expanded = !last.contains(" · ");
-            assert_eq!(with, expanded, "{}: link {i}", path.display());
+            assert!(
+                !with || !last.contains(" · "),
+                "{}: link {i}",
+                path.display()
+            );
             folded_links += usize::from(with);
         }
         let plain = run(Form::Steps, Format::Text, Folding::Expanded);
@@ -251,4 +275,74 @@ fn steps_end_each_link_with_derives_formula_after_the_compacting_identities() {
         }
     }
     assert!(folded_links >= 10, "only {folded_links} links fold");
+}
+
+/// The polynomial a printed form stands for: every factor multiplied out, a gathered sum of
+/// rates and an angle sum expanded.
+fn expanded(shown: &dhomega::render::Shown<'_>) -> Poly {
+    use dhomega::algebra::{FactorView, expand_trig};
+    let mut total = Poly::zero();
+    for (coef, factors) in shown.iter_terms() {
+        let mut term = Poly::constant(coef);
+        for (factor, pow) in factors {
+            let p = match factor {
+                FactorView::Atom(a) => Poly::atom(a).unwrap(),
+                FactorView::ThetaSum(t, parts) => expand_trig(t, parts).unwrap(),
+                FactorView::Sum(inner) => inner.iter().fold(Poly::zero(), |acc, (c, a)| {
+                    acc.add(&Poly::atom(*a).unwrap().scale(*c).unwrap())
+                        .unwrap()
+                }),
+            };
+            for _ in 0..pow {
+                term = term.mul(&p).unwrap();
+            }
+        }
+        total = total.add(&term).unwrap();
+    }
+    total
+}
+
+/// Issue 14, item 2: the gathered sums (`−(Θ̇₂ + Θ̇₃) s₄`) are exact: every gathered form,
+/// compact or not, expands to the derived ω in normal form, on the shipped mechanisms and
+/// random ones; and the PUMA's ω₄₄ gathers as a textbook writes it.
+#[test]
+fn gathered_sums_expand_to_the_same_omega_in_normal_form() {
+    use dhomega::render::Shown;
+    let mut rng = Rng(0xc011);
+    let mut mechs: Vec<Mechanism> = common::shipped()
+        .iter()
+        .map(|p| common::load_path(p))
+        .collect();
+    for _ in 0..60 {
+        mechs.push(common::load_str(&common::random_file(&mut rng)));
+    }
+    let mut gathered = 0;
+    for mech in &mechs {
+        let omegas = derive::omegas(mech, mech.len(), DEFAULT_MAX_TERMS).unwrap();
+        for omega in &omegas {
+            for p in omega {
+                for compact in [false, true] {
+                    let shown = Shown::of(p, compact).collected();
+                    if matches!(shown, Shown::Collected(_)) {
+                        gathered += 1;
+                    }
+                    assert_eq!(
+                        expanded(&shown).normal_form().unwrap(),
+                        p.normal_form().unwrap(),
+                        "{}",
+                        shown.text(Notation::Unicode, mech.symbols())
+                    );
+                }
+            }
+        }
+    }
+    assert!(gathered >= 50, "only {gathered} components gather");
+    let puma = common::load_path(&common::root().join("mechanisms/puma560.toml"));
+    let omegas = derive::omegas(&puma, 4, DEFAULT_MAX_TERMS).unwrap();
+    assert_eq!(
+        Shown::of(&omegas[3][0], true)
+            .collected()
+            .text(Notation::Unicode, puma.symbols()),
+        "Θ̇₁ s₂₃ c₄ − (Θ̇₂ + Θ̇₃) s₄"
+    );
 }

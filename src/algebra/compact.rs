@@ -103,6 +103,14 @@ fn factor_key<'a>(f: &FactorView<'a>) -> FactorKey<'a> {
                 Angle::Symbol(k) => (2, *k, 0, func, NONE),
             }
         }
+        // A collected sum of rates stands where its rates would, first.
+        FactorView::Sum(inner) => (
+            0,
+            inner.first().map_or(0, |(_, a)| a.key().unwrap_or(0)),
+            0,
+            0,
+            NONE,
+        ),
         FactorView::ThetaSum(t, parts) => {
             let func = u8::from(*t == Trig::Cos);
             (

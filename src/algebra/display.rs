@@ -124,6 +124,9 @@ pub fn greek_name(name: &str) -> Option<String> {
 pub enum FactorView<'a> {
     Atom(Atom),
     ThetaSum(Trig, &'a [(u32, i8)]),
+    /// A parenthesised sum of rates a collected term shares (`(Θ̇₂ + Θ̇₃)` in `−(Θ̇₂ + Θ̇₃) s₄`),
+    /// which only the collected notation produces.
+    Sum(&'a [(Rational, Atom)]),
 }
 
 /// A polynomial paired with what it needs to print itself.
@@ -232,6 +235,18 @@ pub fn write_factor(
         Trig::Cos => "cos",
     };
     match (factor, notation.syntax()) {
+        (FactorView::Sum(inner), _) => {
+            out.write_char('(')?;
+            write_terms(
+                out,
+                inner
+                    .iter()
+                    .map(|(c, a)| (*c, std::iter::once((FactorView::Atom(*a), 1)))),
+                notation,
+                symbols,
+            )?;
+            out.write_char(')')
+        }
         // A prismatic joint's rate and acceleration: ḋ_j, d̈_j (q̇_j, q̈_j in the q style).
         (FactorView::Atom(Atom::Rate(j) | Atom::Accel(j)), syntax)
             if symbols.is_prismatic(j) && !(q && syntax != Syntax::Ascii) =>

@@ -143,7 +143,7 @@ fn arg_name(factor: &FactorView<'_>, mech: &Mechanism) -> String {
             }
             out
         }
-        FactorView::Atom(Atom::Rate(_) | Atom::Accel(_)) => String::new(),
+        FactorView::Atom(Atom::Rate(_) | Atom::Accel(_)) | FactorView::Sum(_) => String::new(),
         // A parameter or a user symbol: its ASCII name, as generated code calls it.
         FactorView::Atom(a) => crate::algebra::ascii_name(*a, mech.symbols()),
     }
@@ -154,6 +154,12 @@ fn factor_json(factor: FactorView<'_>, pow: u32, mech: &Mechanism) -> FactorJson
         FactorView::Atom(Atom::Rate(j)) => FactorJson::Rate {
             func: "rate",
             joint: j,
+            pow,
+        },
+        // JSON prints terms uncollected; a collected sum never reaches it.
+        FactorView::Sum(_) => FactorJson::Rate {
+            func: "rate",
+            joint: 0,
             pow,
         },
         FactorView::Atom(Atom::Accel(j)) => FactorJson::Rate {

@@ -20,7 +20,7 @@ use std::io;
 use std::ops::RangeInclusive;
 
 use crate::algebra::{
-    Compact, FactorView, MAX_COMPACT_TERMS, Notation, Poly, Rational, Symbols, write_terms,
+    Atom, Compact, FactorView, MAX_COMPACT_TERMS, Notation, Poly, Rational, Symbols, write_terms,
 };
 use crate::derive::{Method, Vec3};
 use crate::mechanism::Mechanism;
@@ -113,6 +113,8 @@ pub struct Style {
     pub folding: Folding,
     /// Where Unicode text wraps (ASCII and the other formats never do).
     pub wrap: Wrap,
+    /// Whether text, LaTeX and Markdown gather sums that share all but a rate.
+    pub collect: Collect,
 }
 
 /// The letters of the formulas.
@@ -176,10 +178,36 @@ impl Style {
 /// A printed term: its coefficient, and its factors with powers.
 pub type ShownTerm<'a> = (Rational, Vec<(FactorView<'a>, u32)>);
 
-/// One component as printed: the polynomial itself, or its compact form.
+/// One component as printed: the polynomial itself, or its compact form, or either with the
+/// terms that differ in one rate alone gathered (`−(Θ̇₂ + Θ̇₃) s₄`).
 pub enum Shown<'a> {
     Plain(&'a Poly),
     Compact(Compact),
+    Collected(Box<Collected<'a>>),
+}
+
+/// A component's terms gathered by what they share besides one rate: each printed term is
+/// a group of `base`'s terms, and a group of two or more prints as ±(its rates) · the rest.
+pub struct Collected<'a> {
+    base: Shown<'a>,
+    /// The base terms of each printed term, in print order.
+    groups: Vec<Vec<usize>>,
+    /// Per group: whether its sign was taken out, and its rates with their coefficients
+    /// (empty for a term left alone).
+    sums: Vec<(bool, Vec<(Rational, Atom)>)>,
+}
+
+/// A term's one rate and the factors besides it.
+type RateAndRest<'a> = (Atom, Vec<(FactorView<'a>, u32)>);
+
+/// Whether sums sharing everything but a rate are gathered (`−(Θ̇₂ + Θ̇₃) s₄`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Collect {
+    /// Gathered, in text, LaTeX, Markdown and the page: the default.
+    #[default]
+    Rates,
+    /// Every term on its own.
+    Off,
 }
 
 /// A matrix's entries as printed (compact when `compact`), row by row.
@@ -212,10 +240,83 @@ impl<'a> Shown<'a> {
         }
     }
 
+    /// The same terms with those that differ in one rate alone gathered; `self` when no two do.
+    pub fn collected(self) -> Shown<'a> {
+        let (groups, sums) = {
+            let terms: Vec<ShownTerm<'_>> = self.iter_terms().collect();
+            // Each term's one rate (to the first power) and the factors besides it.
+            let split: Vec<Option<RateAndRest<'_>>> = terms
+                .iter()
+                .map(|(_, factors)| {
+                    let rates: Vec<usize> = (0..factors.len())
+                        .filter(|&k| matches!(factors[k].0, FactorView::Atom(Atom::Rate(_))))
+                        .collect();
+                    match (rates.as_slice(), factors.len()) {
+                        ([k], n) if n > 1 && factors[*k].1 == 1 => {
+                            let FactorView::Atom(rate) = factors[*k].0 else {
+                                return None;
+                            };
+                            let mut rest = factors.clone();
+                            rest.remove(*k);
+                            Some((rate, rest))
+                        }
+                        _ => None,
+                    }
+                })
+                .collect();
+            let mut taken = vec![false; terms.len()];
+            let mut groups: Vec<Vec<usize>> = Vec::new();
+            for i in 0..terms.len() {
+                if taken[i] {
+                    continue;
+                }
+                taken[i] = true;
+                let mut group = vec![i];
+                if let Some((_, rest)) = &split[i] {
+                    for k in i + 1..terms.len() {
+                        if !taken[k] && split[k].as_ref().is_some_and(|(_, r)| r == rest) {
+                            taken[k] = true;
+                            group.push(k);
+                        }
+                    }
+                }
+                groups.push(group);
+            }
+            let sums: Vec<(bool, Vec<(Rational, Atom)>)> = groups
+                .iter()
+                .map(|group| {
+                    if group.len() < 2 {
+                        return (false, Vec::new());
+                    }
+                    let negative = group.iter().all(|&k| terms[k].0.is_negative());
+                    let inner = group
+                        .iter()
+                        .filter_map(|&k| {
+                            let rate = split[k].as_ref()?.0;
+                            let c = terms[k].0;
+                            Some((if negative { c.checked_neg().ok()? } else { c }, rate))
+                        })
+                        .collect();
+                    (negative, inner)
+                })
+                .collect();
+            (groups, sums)
+        };
+        if groups.iter().all(|g| g.len() == 1) {
+            return self;
+        }
+        Shown::Collected(Box::new(Collected {
+            base: self,
+            groups,
+            sums,
+        }))
+    }
+
     pub fn len(&self) -> usize {
         match self {
             Shown::Plain(p) => p.len(),
             Shown::Compact(c) => c.terms().len(),
+            Shown::Collected(c) => c.groups.len(),
         }
     }
 
@@ -236,6 +337,30 @@ impl<'a> Shown<'a> {
                 )
             })),
             Shown::Compact(c) => Box::new(c.terms().iter().map(|t| (t.coef, t.factors()))),
+            Shown::Collected(c) => {
+                let terms: Vec<ShownTerm<'_>> = c.base.iter_terms().collect();
+                let minus_one = Rational::ONE.checked_neg().unwrap_or(Rational::ONE);
+                let out: Vec<ShownTerm<'_>> = c
+                    .groups
+                    .iter()
+                    .zip(&c.sums)
+                    .map(|(group, (negative, inner))| {
+                        if group.len() < 2 {
+                            return terms[group[0]].clone();
+                        }
+                        let mut factors = vec![(FactorView::Sum(inner), 1)];
+                        factors.extend(
+                            terms[group[0]]
+                                .1
+                                .iter()
+                                .filter(|(f, _)| !matches!(f, FactorView::Atom(Atom::Rate(_))))
+                                .copied(),
+                        );
+                        (if *negative { minus_one } else { Rational::ONE }, factors)
+                    })
+                    .collect();
+                Box::new(out.into_iter())
+            }
         }
     }
 
@@ -244,10 +369,11 @@ impl<'a> Shown<'a> {
         match self {
             // A plain polynomial holds atoms only.
             Shown::Plain(_) => None,
+            Shown::Collected(c) => c.base.first_angle_sum(),
             Shown::Compact(c) => c.terms().iter().find_map(|t| {
                 t.factors().into_iter().find_map(|(f, _)| match f {
                     FactorView::ThetaSum(_, parts) => Some(parts.to_vec()),
-                    FactorView::Atom(_) => None,
+                    FactorView::Atom(_) | FactorView::Sum(_) => None,
                 })
             }),
         }
@@ -285,6 +411,7 @@ impl<'a> Shown<'a> {
                 notation,
                 symbols,
             ),
+            Shown::Collected(_) => write_terms(out, self.iter_terms(), notation, symbols),
         }
     }
 }
@@ -348,6 +475,16 @@ impl Report<'_> {
 
     fn selected(&self) -> impl Iterator<Item = (usize, &Vec3)> {
         self.links.clone().map(|i| (i, &self.omegas[i - 1]))
+    }
+
+    /// [`Report::shown`] with the sums that share all but a rate gathered when the style asks:
+    /// what text, LaTeX and Markdown print (JSON and ASCII print every term).
+    pub fn printed(&self) -> Vec<(usize, [Shown<'_>; 3])> {
+        let collect = self.style.collect == Collect::Rates;
+        self.shown()
+            .into_iter()
+            .map(|(i, c)| (i, if collect { c.map(Shown::collected) } else { c }))
+            .collect()
     }
 
     /// The components of every selected link as printed: compact when the style asks.
@@ -461,14 +598,14 @@ pub fn render_steps(
 ) -> Option<String> {
     let notation = style.notation(format);
     match format {
-        Format::Text => Some(steps::text(mech, steps, notation, style.folding)),
+        Format::Text => Some(steps::text(mech, steps, notation, style)),
         Format::Latex => Some(steps::latex(
             mech,
             steps,
             notation,
             Markup::Latex,
             style.document,
-            style.folding,
+            style,
         )),
         Format::Markdown => Some(steps::latex(
             mech,
@@ -476,7 +613,7 @@ pub fn render_steps(
             notation,
             Markup::Markdown,
             Document::Equations,
-            style.folding,
+            style,
         )),
         Format::Ascii | Format::Json => None,
     }

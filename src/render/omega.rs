@@ -52,7 +52,7 @@ pub fn render_into(report: &Report<'_>, notation: Notation, out: &mut impl Write
     out.write_char('\n')?;
     let symbols = mech.symbols();
     let wrap = report.style.wrap;
-    for (i, components) in report.shown() {
+    for (i, components) in report.printed() {
         if ascii || wrap == super::Wrap::Off {
             // Each component straight into the output: no string per component.
             write!(out, "{} = [", report.label(i, notation))?;
@@ -94,7 +94,7 @@ fn intro(report: &Report<'_>) -> String {
 /// Whether every shown link fits a row vector: one layout for the whole document.
 fn row_form(report: &Report<'_>) -> bool {
     report
-        .shown()
+        .printed()
         .iter()
         .all(|(_, omega)| omega.iter().map(Shown::len).sum::<usize>() <= ROW_FORM_TERMS)
 }
@@ -137,7 +137,7 @@ pub fn equations(report: &Report<'_>, notation: Notation) -> String {
         (Vector::AngularAcceleration, Frame::Base) => "epsilon0",
     };
     let mut lines: Vec<String> = Vec::new();
-    for (i, omega) in report.shown() {
+    for (i, omega) in report.printed() {
         let group = link_lines(report, i, &omega, notation, rows);
         let parts: Vec<&str> = group.split(" \\\\\n").collect();
         for (k, part) in parts.iter().enumerate() {
@@ -190,7 +190,7 @@ pub fn write_markdown(
     write_markdown_table(out, mech)?;
     out.write_char('\n')?;
     let rows = row_form(report);
-    for (i, omega) in report.shown() {
+    for (i, omega) in report.printed() {
         let inner = link_lines(report, i, &omega, notation, rows);
         writeln!(
             out,

@@ -226,7 +226,11 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
         let i = p.first + k;
         let components: Vec<String> = omega
             .iter()
-            .map(|c| Shown::of(c, true).text(Notation::Latex, symbols))
+            .map(|c| {
+                Shown::of(c, true)
+                    .collected()
+                    .text(Notation::Latex, symbols)
+            })
             .collect();
         let tex = format!(
             "{} = \\begin{{bmatrix}} {} \\end{{bmatrix}}",

@@ -7,7 +7,7 @@ use super::latex::{
 };
 use super::legend::legend;
 use super::preset::{omega_label, written_angle};
-use super::{Document, Folding, Frame, Markup, Shown};
+use super::{Collect, Document, Folding, Frame, Markup, Shown, Style};
 use crate::algebra::{FactorView, Notation, Poly, Trig, expand_trig, subscript, write_factor};
 use crate::derive::{Step, Vec3};
 use crate::mechanism::{AngleValue, Convention, Mechanism};
@@ -64,12 +64,11 @@ struct Folded<'a> {
     pythagoras: bool,
 }
 
-/// `None` when the compact form is the expanded one (or `--no-compact` asks for that).
-fn folded(omega: &Vec3, folding: Folding) -> Option<Folded<'_>> {
-    if folding == Folding::Expanded {
-        return None;
-    }
-    let shown = omega.each_ref().map(|p| Shown::of(p, true));
+/// `None` when what `derive` prints is the expanded product itself.
+fn folded(omega: &Vec3, folding: Folding, collect: Collect) -> Option<Folded<'_>> {
+    let shown = omega
+        .each_ref()
+        .map(|p| Shown::of(p, folding == Folding::Compact));
     let mut sums: Vec<(Trig, Vec<(u32, i8)>)> = Vec::new();
     let mut pythagoras = false;
     for (s, p) in shown.iter().zip(omega) {
@@ -88,7 +87,13 @@ fn folded(omega: &Vec3, folding: Folding) -> Option<Folded<'_>> {
             }
         }
     }
-    if sums.is_empty() && !pythagoras {
+    // The formula `derive` prints: with its sums gathered when it gathers them.
+    let shown = match collect {
+        Collect::Rates => shown.map(Shown::collected),
+        Collect::Off => shown,
+    };
+    let gathered = shown.iter().any(|s| matches!(s, Shown::Collected(_)));
+    if sums.is_empty() && !pythagoras && !gathered {
         return None;
     }
     Some(Folded {
@@ -186,9 +191,9 @@ fn paper_note_kind(mech: &Mechanism, link: usize) -> Option<usize> {
     }
 }
 
-pub fn text(mech: &Mechanism, steps: &[Step], n: Notation, folding: Folding) -> String {
+pub fn text(mech: &Mechanism, steps: &[Step], n: Notation, style: Style) -> String {
     let mut out = String::new();
-    write(&mut out, mech, steps, n, folding).expect("writing into a String does not fail");
+    write(&mut out, mech, steps, n, style).expect("writing into a String does not fail");
     out
 }
 
@@ -198,7 +203,7 @@ pub fn write(
     mech: &Mechanism,
     steps: &[Step],
     n: Notation,
-    folding: Folding,
+    style: Style,
 ) -> fmt::Result {
     let standard = mech.convention() == Convention::Standard;
     writeln!(
@@ -261,8 +266,11 @@ pub fn write(
             )?;
         }
         // The compacting identities, then the formula `derive` prints.
-        if let Some(f) = folded(&step.omega, folding) {
-            writeln!(out, "  with {}:", f.identities(mech, n).join(", "))?;
+        if let Some(f) = folded(&step.omega, style.folding, style.collect) {
+            let identities = f.identities(mech, n);
+            if !identities.is_empty() {
+                writeln!(out, "  with {}:", identities.join(", "))?;
+            }
             let cells: Vec<String> = f.shown.iter().map(|s| s.text(n, mech.symbols())).collect();
             writeln!(out, "  {this}ᵀ = [{}]", cells.join(", "))?;
         }
@@ -280,7 +288,7 @@ pub fn latex(
     notation: Notation,
     markup: Markup,
     document: Document,
-    folding: Folding,
+    style: Style,
 ) -> String {
     let markdown = markup == Markup::Markdown;
     let symbols = mech.symbols();
@@ -325,11 +333,11 @@ pub fn latex(
                 lines.push(format!("{this}^{{T}} &= {product}"));
                 lines.extend(vector_lines(&this, &step.omega, notation, symbols));
             }
-            if let Some(f) = folded(&step.omega, folding) {
-                lines.push(format!(
-                    "&\\text{{with }} {}",
-                    f.identities(mech, notation).join(",\\quad ")
-                ));
+            if let Some(f) = folded(&step.omega, style.folding, style.collect) {
+                let identities = f.identities(mech, notation);
+                if !identities.is_empty() {
+                    lines.push(format!("&\\text{{with }} {}", identities.join(",\\quad ")));
+                }
                 lines.extend(shown_vector_lines(&this, &f.shown, notation, symbols));
             }
             let twist = mech.symbols().twist_index(i as u32);

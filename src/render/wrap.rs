@@ -67,10 +67,17 @@ fn terms(text: &str) -> Vec<&str> {
     let mut out = Vec::new();
     let mut start = 0;
     let mut k = 1;
+    // A gathered sum, `(Θ̇₂ + Θ̇₃)`, is part of its term: no break inside parentheses.
+    let mut depth = usize::from(bytes.first() == Some(&b'('));
     while k + 2 < bytes.len() {
+        match bytes[k] {
+            b'(' => depth += 1,
+            b')' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
         let plus = bytes[k - 1] == b' ' && bytes[k] == b'+' && bytes[k + 1] == b' ';
         let minus = bytes[k - 1] == b' ' && bytes[k..].starts_with(&[0xE2, 0x88, 0x92, b' ']);
-        if (plus || minus) && k - 1 > start {
+        if (plus || minus) && depth == 0 && k - 1 > start {
             out.push(&text[start..k - 1]);
             start = k;
         }
