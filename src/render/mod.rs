@@ -240,8 +240,13 @@ impl<'a> Shown<'a> {
         }
     }
 
-    /// The same terms with those that differ in one rate alone gathered; `self` when no two do.
+    /// The same terms with those that differ in one rate alone gathered; `self` when no two do,
+    /// or when the component has more than [`MAX_COMPACT_TERMS`] terms (the grouping compares
+    /// terms pairwise, and a sum that long is read by no one).
     pub fn collected(self) -> Shown<'a> {
+        if self.len() > MAX_COMPACT_TERMS {
+            return self;
+        }
         let (groups, sums) = {
             let terms: Vec<ShownTerm<'_>> = self.iter_terms().collect();
             // Each term's one rate (to the first power) and the factors besides it.
