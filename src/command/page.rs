@@ -18,7 +18,7 @@ pub fn page(mech: &Mechanism, links: Option<&str>, max_bytes: u64) -> Result<Str
     let range = selected_links(links, mech)?;
     let n = mech.len();
     let budget = super::budget("show fewer links' formulas with --links");
-    let omegas = derive::omegas(mech, *range.end(), DEFAULT_MAX_TERMS).map_err(&budget)?;
+    // The steps hold each ω_ii: the formulas need no derivation of their own.
     let steps = derive::steps(mech, *range.end(), DEFAULT_MAX_TERMS).map_err(&budget)?;
     let steps: Vec<derive::Step> = steps
         .into_iter()
@@ -113,11 +113,8 @@ pub fn page(mech: &Mechanism, links: Option<&str>, max_bytes: u64) -> Result<Str
             }
         }
     }
-    let first = *range.start();
     page::page(&Page {
         mechanism: mech,
-        omegas: &omegas[first - 1..],
-        first,
         steps: &steps,
         omega_js: &omega_js,
         omega_params,

@@ -20,10 +20,7 @@ pub const MAX_PAGE_BYTES: u64 = 8 << 20;
 /// What the page shows besides the mechanism.
 pub struct Page<'a> {
     pub mechanism: &'a Mechanism,
-    /// ω_ii of the links shown as formulas (index i − 1 from `first`).
-    pub omegas: &'a [[Poly; 3]],
-    /// The first link of `omegas` and `steps`.
-    pub first: usize,
+    /// The steps of the links shown as formulas; each holds its ω_ii.
     pub steps: &'a [Step],
     /// The generated `omega(q, qd, …)` of every link and the symbols of its parameters.
     pub omega_js: &'a str,
@@ -104,9 +101,12 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
         .dynamics
         .iter()
         .flat_map(|d| d.gravity.into_iter().flatten());
-    let estimate = super::estimated_bytes(super::Format::Latex, p.omegas.iter().flatten())
-        .saturating_mul(6)
-        .saturating_add(super::estimated_bytes(super::Format::Latex, gravity).saturating_mul(2));
+    let estimate =
+        super::estimated_bytes(super::Format::Latex, p.steps.iter().flat_map(|s| &s.omega))
+            .saturating_mul(6)
+            .saturating_add(
+                super::estimated_bytes(super::Format::Latex, gravity).saturating_mul(2),
+            );
     if estimate > p.max_bytes {
         return Err(PageError::TooLarge(estimate));
     }
@@ -222,8 +222,8 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
 
     // The formulas.
     out += "<h2>Angular velocities</h2>\n";
-    for (k, omega) in p.omegas.iter().enumerate() {
-        let i = p.first + k;
+    for step in p.steps {
+        let (i, omega) = (step.link, &step.omega);
         let components: Vec<String> = omega
             .iter()
             .map(|c| {
