@@ -120,6 +120,34 @@ fn trig_poly() -> impl Strategy<Value = dhomega::algebra::Poly> {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
 
+    /// The normal form rewrites each cos^p x as cos^(p mod 2) x · (1 − sin² x)^(p div 2): the
+    /// same polynomial as those products give, term by term (powers up to 9, so that
+    /// (1 − s²)⁴ and several angles in one term are exercised).
+    #[test]
+    fn the_normal_form_is_cos_squared_rewritten_by_products(terms in prop::collection::vec((-5i64..=5, prop::collection::vec(0u32..=9, 4)), 0..8)) {
+        use dhomega::algebra::{Angle, Atom, Poly, Rational};
+        let atoms = [Atom::cos(Angle::Theta(1)), Atom::sin(Angle::Theta(1)), Atom::cos(Angle::Alpha(2)), Atom::cos(Angle::Theta(3))];
+        let mut p = Poly::zero();
+        let mut by_products = Poly::zero();
+        for (coef, pows) in terms {
+            let factors: Vec<(Atom, u32)> = atoms.iter().copied().zip(pows.iter().copied()).collect();
+            p = p.add(&Poly::monomial(Rational::int(coef), &factors).unwrap()).unwrap();
+            let mut term = Poly::monomial(Rational::int(coef), &[]).unwrap();
+            for (atom, pow) in factors {
+                match atom {
+                    Atom::Trig(_, angle) if atom == Atom::cos(angle) => {
+                        let one_minus = Poly::one().sub(&Poly::monomial(Rational::ONE, &[(Atom::sin(angle), 2)]).unwrap()).unwrap();
+                        term = term.mul(&Poly::monomial(Rational::ONE, &[(atom, pow % 2)]).unwrap()).unwrap();
+                        term = term.mul(&one_minus.pow(pow / 2).unwrap()).unwrap();
+                    }
+                    _ => term = term.mul(&Poly::monomial(Rational::ONE, &[(atom, pow)]).unwrap()).unwrap(),
+                }
+            }
+            by_products = by_products.add(&term).unwrap();
+        }
+        prop_assert_eq!(p.normal_form().unwrap(), by_products);
+    }
+
     /// The derivative taken straight into normal form is the derivative's normal form.
     #[test]
     fn the_normal_form_derivative_is_the_derivatives_normal_form(p in trig_poly(), j in 1u32..=3) {

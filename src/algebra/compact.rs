@@ -4,7 +4,7 @@
 //! texts write them; and the expansion back, to prove them exact.
 
 use std::cmp::Ordering;
-use std::collections::BTreeMap;
+use std::collections::HashMap;
 
 use super::AlgebraError;
 use super::atom::{Angle, Atom, Trig};
@@ -393,57 +393,71 @@ const IDENTITIES: [Identity; 2] = [
     },
 ];
 
-/// A term split at joints a and b: the powers of their sines and cosines, and the rest.
+/// A term split at joints a and b: what it holds besides their sines and cosines.
 struct Split {
-    powers: Powers,
     rest: Vec<(Atom, u32)>,
     trig: Vec<(Trig, Combo)>,
     signature: Signature,
 }
 
-/// The [`Powers`] of [`split`] alone, without building the rest.
-fn split_powers(t: &CompactTerm, a: u32, b: u32) -> Option<Powers> {
+/// A 64-bit mix (splitmix64's finalizer).
+fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// What [`split`] gives, without building it: the powers, and a hash of the signature, the
+/// sum of its factors' hashes (so that the order of the factors does not matter, as the
+/// signature sorts them). Equal signatures hash alike; equal hashes are confirmed on the split.
+fn split_key(t: &CompactTerm, a: u32, b: u32) -> Option<(Powers, u64)> {
     let slot = |f: Trig, j: u32| usize::from(f == Trig::Cos) + if j == a { 0 } else { 2 };
     let mut powers = [0u32; 4];
+    let mut hash = 0u64;
     for &(atom, p) in &t.rest {
-        if let Atom::Trig(f, Angle::Theta(j)) = atom
-            && (j == a || j == b)
-        {
-            powers[slot(f, j)] += p;
+        match atom {
+            Atom::Trig(f, Angle::Theta(j)) if j == a || j == b => powers[slot(f, j)] += p,
+            _ => {
+                let key = u64::from(atom.key().unwrap_or(u32::MAX));
+                hash = hash.wrapping_add(mix((key << 32) | u64::from(p)));
+            }
         }
     }
     for (f, c) in &t.trig {
         match c.as_slice() {
             [(j, 1)] if *j == a || *j == b => powers[slot(*f, *j)] += 1,
             _ if c.iter().any(|(j, _)| *j == a || *j == b) => return None,
-            _ => {}
+            _ => {
+                let mut h = mix(u64::from(*f == Trig::Cos) | 1 << 40);
+                for &(j, sign) in c {
+                    h = mix(h ^ (u64::from(j) << 8) ^ u64::from(sign as u8));
+                }
+                hash = hash.wrapping_add(h);
+            }
         }
     }
-    Some(powers)
+    Some((powers, hash))
 }
 
 /// `None` when a sum of angles mentions a or b (it cannot be taken apart).
 fn split(t: &CompactTerm, a: u32, b: u32) -> Option<Split> {
-    let slot = |f: Trig, j: u32| usize::from(f == Trig::Cos) + if j == a { 0 } else { 2 };
-    let mut powers = [0u32; 4];
-    let mut rest = Vec::new();
-    for &(atom, p) in &t.rest {
-        match atom {
-            Atom::Trig(f, Angle::Theta(j)) if j == a || j == b => powers[slot(f, j)] += p,
-            _ => rest.push((atom, p)),
-        }
-    }
+    let of = |j: u32| j == a || j == b;
+    let rest: Vec<(Atom, u32)> = t
+        .rest
+        .iter()
+        .copied()
+        .filter(|(atom, _)| !matches!(atom, Atom::Trig(_, Angle::Theta(j)) if of(*j)))
+        .collect();
     let mut trig = Vec::new();
     for (f, c) in &t.trig {
         match c.as_slice() {
-            [(j, 1)] if *j == a || *j == b => powers[slot(*f, *j)] += 1,
+            [(j, 1)] if of(*j) => {}
             _ if c.iter().any(|(j, _)| *j == a || *j == b) => return None,
             _ => trig.push((*f, c.clone())),
         }
     }
     let signature = (sorted_rest(&rest), sorted(&trig));
     Some(Split {
-        powers,
         rest,
         trig,
         signature,
@@ -513,27 +527,30 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
                     .iter()
                     .any(|(_, c)| c.iter().any(|(j, _)| *j == a || *j == b))
             };
+            // Each term's powers of a and b and a hash of the rest (its split's signature):
+            // no split is built until a hash and a coefficient match.
+            let keys: Vec<Option<(Powers, u64)>> = terms
+                .iter()
+                .map(|t| {
+                    if involves(t) {
+                        split_key(t, a, b)
+                    } else {
+                        None
+                    }
+                })
+                .collect();
             // Every identity starts from a term s_a² or s_a c_a with nothing else of a or b:
-            // without one, the pair is not split at all.
-            let starts = terms.iter().any(|t| {
-                involves(t)
-                    && matches!(split_powers(t, a, b), Some(p) if IDENTITIES.iter().any(|i| i.terms[0].2 == p))
-            });
+            // without one, the pair goes no further.
+            let starts = keys.iter().any(
+                |k| matches!(k, Some((p, _)) if IDENTITIES.iter().any(|i| i.terms[0].2 == *p)),
+            );
             if !starts {
                 continue;
             }
-            let splits: Vec<Option<Split>> = terms
-                .iter()
-                .map(|t| if involves(t) { split(t, a, b) } else { None })
-                .collect();
-            // Terms by (powers, the rest), for finding partners.
-            let mut by_shape: BTreeMap<(Powers, &Signature), Vec<usize>> = BTreeMap::new();
-            for (k, s) in splits.iter().enumerate() {
-                if let Some(s) = s {
-                    by_shape
-                        .entry((s.powers, &s.signature))
-                        .or_default()
-                        .push(k);
+            let mut by_shape: HashMap<(Powers, u64), Vec<usize>> = HashMap::new();
+            for (k, key) in keys.iter().enumerate() {
+                if let Some(key) = key {
+                    by_shape.entry(*key).or_default().push(k);
                 }
             }
             for identity in &IDENTITIES {
@@ -543,19 +560,27 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
                     };
                     // The first entry fixes k: k = coefficient of the term / its multiple.
                     let first = &identity.terms[0];
-                    for (x, s) in splits.iter().enumerate() {
-                        let Some(s) = s else { continue };
-                        if s.powers != first.2 {
+                    for (x, key) in keys.iter().enumerate() {
+                        let Some((powers, hash)) = *key else { continue };
+                        if powers != first.2 {
                             continue;
                         }
+                        let Some(s) = split(&terms[x], a, b) else {
+                            continue;
+                        };
                         let k = terms[x].coef.checked_div(coef_of(first))?;
                         let mut used = vec![x];
                         for entry in &identity.terms[1..] {
                             let want = k.checked_mul(coef_of(entry))?;
-                            let found = by_shape.get(&(entry.2, &s.signature)).and_then(|ks| {
-                                ks.iter()
-                                    .copied()
-                                    .find(|&y| !used.contains(&y) && terms[y].coef == want)
+                            // The first term of that shape, in order, with that coefficient
+                            // and the same rest (the hash only narrows the search).
+                            let found = by_shape.get(&(entry.2, hash)).and_then(|ks| {
+                                ks.iter().copied().find(|&y| {
+                                    !used.contains(&y)
+                                        && terms[y].coef == want
+                                        && split(&terms[y], a, b)
+                                            .is_some_and(|t| t.signature == s.signature)
+                                })
                             });
                             match found {
                                 Some(y) => used.push(y),

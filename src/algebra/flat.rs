@@ -41,7 +41,11 @@ pub(super) fn common_prefix(a: &[Factor], b: &[Factor]) -> usize {
 }
 
 /// Appends the product of two monomials (a merge of sorted factor runs) to `out`.
-fn push_product(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> Result<(), AlgebraError> {
+pub(super) fn push_product(
+    a: &[Factor],
+    b: &[Factor],
+    out: &mut Vec<Factor>,
+) -> Result<(), AlgebraError> {
     if b.len() == 1 {
         // One factor: find its place and copy the two halves around it.
         let key = b[0].atom_key();

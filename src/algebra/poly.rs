@@ -13,8 +13,10 @@ use std::cmp::Ordering;
 use super::AlgebraError;
 use super::atom::{Angle, Atom, Factor, Trig};
 use super::coefs::Coefs;
-use super::flat::{Builder, Flat, cmp_from, cmp_monomials, common_prefix, factors_of};
-use super::rational::Rational;
+use super::flat::{
+    Builder, Flat, cmp_from, cmp_monomials, common_prefix, factors_of, push_product,
+};
+use super::rational::{Overflow, Rational};
 
 /// A polynomial over the atoms with exact rational coefficients.
 ///
@@ -599,32 +601,58 @@ impl Poly {
         {
             return Ok(self.clone());
         }
-        // Every term's expansion goes into one raw list, sorted and combined once.
-        let mut raw = Builder::with_capacity(self.len(), self.factors.len());
-        for t in self.terms() {
-            let mut kept = Vec::with_capacity(t.factors.len());
-            let mut expansions = Vec::new();
-            for f in t.factors {
-                let atom = f.atom();
-                match atom {
+        // Every term's expansion goes into one raw list, sorted and combined once. A term's
+        // (1 − sin²x)^k is written out by the binomial theorem, Σ_i C(k, i) (−1)^i sin^(2i) x,
+        // one run for every choice of i per angle: no polynomial products.
+        let mut raw = Builder::with_capacity(2 * self.len(), 2 * self.factors.len());
+        let mut cursor = Cursor::new(self);
+        let (mut kept, mut sines, mut run) = (Vec::new(), Vec::new(), Vec::new());
+        // Per expanded angle: the key of its sine and k.
+        let mut halves: Vec<(u32, u32)> = Vec::new();
+        let mut picks: Vec<u32> = Vec::new();
+        while let Some(coef) = cursor.advance() {
+            kept.clear();
+            halves.clear();
+            for &f in &cursor.run {
+                match f.atom() {
                     Atom::Trig(Trig::Cos, angle) if f.pow() >= 2 => {
                         if f.pow() % 2 == 1 {
-                            kept.push((atom, 1));
+                            kept.push(Factor(f.atom_key() | 1));
                         }
-                        expansions.push((angle, f.pow() / 2));
+                        let sine = Atom::sin(angle)
+                            .key()
+                            .ok_or(AlgebraError::IndexOutOfRange)?;
+                        halves.push((sine, f.pow() / 2));
                     }
-                    _ => kept.push((atom, f.pow())),
+                    _ => kept.push(f),
                 }
             }
-            let mut term = Poly::monomial(t.coef, &kept)?;
-            for (angle, k) in expansions {
-                let one_minus_sin2 =
-                    Poly::one().sub(&Poly::monomial(Rational::ONE, &[(Atom::sin(angle), 2)])?)?;
-                term = term.mul(&one_minus_sin2.pow(k)?)?;
-            }
-            let mut cursor = Cursor::new(&term);
-            while let Some(coef) = cursor.advance() {
+            if halves.is_empty() {
                 raw.push(&cursor.run, coef)?;
+                continue;
+            }
+            picks.clear();
+            picks.resize(halves.len(), 0);
+            loop {
+                let mut c = coef;
+                sines.clear();
+                for (&(sine, k), &i) in halves.iter().zip(&picks) {
+                    if i > 0 {
+                        sines.push(Factor(sine | (2 * i)));
+                    }
+                    let b = binomial(k, i)?;
+                    c = c.checked_mul(if i % 2 == 1 { b.checked_neg()? } else { b })?;
+                }
+                sines.sort_unstable();
+                run.clear();
+                push_product(&kept, &sines, &mut run)?;
+                raw.push(&run, c)?;
+                // The next choice, the first angle's i counting fastest.
+                let Some(l) = (0..picks.len()).find(|&l| picks[l] < halves[l].1) else {
+                    break;
+                };
+                picks[..l].fill(0);
+                picks[l] += 1;
             }
         }
         Poly::encode(&raw.finish().canonical()?)
@@ -823,6 +851,13 @@ impl Poly {
         }
         sum
     }
+}
+
+/// C(k, i) = Π_j (k − j)/(j + 1), each step exact (the products cross-cancel).
+fn binomial(k: u32, i: u32) -> Result<Rational, Overflow> {
+    (0..i).try_fold(Rational::ONE, |c, j| {
+        c.checked_mul(Rational::new(i64::from(k - j), i64::from(j + 1))?)
+    })
 }
 
 fn is_cos(atom: Atom) -> bool {

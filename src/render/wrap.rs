@@ -59,32 +59,43 @@ fn columns_upto(s: &str, limit: usize) -> usize {
     n
 }
 
-/// The terms of a printed sum, each after the first with its operator: `a + b − c` gives
-/// `a`, `+ b`, `− c`. Text formulas put spaces around a sum's operators only, so one pass
-/// over the bytes finds them (`−` is E2 88 92 in UTF-8).
-fn terms(text: &str) -> Vec<&str> {
+/// Calls `each` with the terms of a printed sum and the columns each takes, each term after
+/// the first with its operator: `a + b − c` gives `a`, `+ b`, `− c`; the last call has `true`.
+/// Text formulas put spaces around a sum's operators only, so one pass over the bytes finds
+/// them (`−` is E2 88 92 in UTF-8) and counts the columns on the way, as [`columns`] does.
+fn each_term(text: &str, mut each: impl FnMut(&str, usize, bool)) {
     let bytes = text.as_bytes();
-    let mut out = Vec::new();
     let mut start = 0;
-    let mut k = 1;
+    let mut own = 0;
     // A gathered sum, `(Θ̇₂ + Θ̇₃)`, is part of its term: no break inside parentheses.
-    let mut depth = usize::from(bytes.first() == Some(&b'('));
-    while k + 2 < bytes.len() {
-        match bytes[k] {
+    let mut depth = 0usize;
+    let mut k = 0;
+    while k < bytes.len() {
+        let b = bytes[k];
+        match b {
             b'(' => depth += 1,
             b')' => depth = depth.saturating_sub(1),
+            // An operator at depth 0 after a term of its own, with a space on either side
+            // (and, for `+`, something after it).
+            b'+' | 0xE2 if depth == 0 && k > start + 1 && bytes[k - 1] == b' ' => {
+                let len = if b == b'+' { 1 } else { 3 };
+                let operator = b == b'+' || bytes[k..].starts_with(&[0xE2, 0x88, 0x92]);
+                if operator && k + 2 < bytes.len() && bytes.get(k + len) == Some(&b' ') {
+                    // The space before the operator is no part of either term.
+                    each(&text[start..k - 1], own - 1, false);
+                    start = k;
+                    own = 0;
+                }
+            }
             _ => {}
         }
-        let plus = bytes[k - 1] == b' ' && bytes[k] == b'+' && bytes[k + 1] == b' ';
-        let minus = bytes[k - 1] == b' ' && bytes[k..].starts_with(&[0xE2, 0x88, 0x92, b' ']);
-        if (plus || minus) && depth == 0 && k - 1 > start {
-            out.push(&text[start..k - 1]);
-            start = k;
+        let combining = b == 0xCC || (b == 0xCD && bytes.get(k + 1).is_some_and(|&x| x < 0xB0));
+        if (b & 0xC0) != 0x80 && !combining {
+            own += 1;
         }
         k += 1;
     }
-    out.push(&text[start..]);
-    out
+    each(&text[start..], own, true);
 }
 
 /// `label = [c₁, c₂, c₃]`, wrapped at `wrap` (no newline at the end).
@@ -173,15 +184,13 @@ pub fn prose(text: &str, wrap: Wrap) -> String {
 /// Appends `start` and the terms of `text`, as many a line as fit in `width` (at least one),
 /// continuation lines beginning with `indent`; `end` closes the last line.
 fn fill(out: &mut String, start: &str, indent: &str, text: &str, end: &str, width: usize) {
-    let terms = terms(text);
     out.push_str(start);
     let mut used = columns(start);
     let (indent_columns, end_columns) = (columns(indent), columns(end));
-    for (k, term) in terms.iter().enumerate() {
-        let last = k + 1 == terms.len();
-        let own = columns(term);
+    let mut first = true;
+    each_term(text, |term, own, last| {
         let need = own + if last { end_columns } else { 0 };
-        if k > 0 {
+        if !first {
             if used + 1 + need > width {
                 out.push('\n');
                 out.push_str(indent);
@@ -191,9 +200,10 @@ fn fill(out: &mut String, start: &str, indent: &str, text: &str, end: &str, widt
                 used += 1;
             }
         }
+        first = false;
         out.push_str(term);
         used += own;
-    }
+    });
     out.push_str(end);
 }
 
