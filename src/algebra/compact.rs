@@ -4,7 +4,7 @@
 //! texts write them; and the expansion back, to prove them exact.
 
 use std::cmp::Ordering;
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 use super::AlgebraError;
 use super::atom::{Angle, Atom, Trig};
@@ -410,6 +410,7 @@ fn mix(mut z: u64) -> u64 {
 /// What [`split`] gives, without building it: the powers, and a hash of the signature, the
 /// sum of its factors' hashes (so that the order of the factors does not matter, as the
 /// signature sorts them). Equal signatures hash alike; equal hashes are confirmed on the split.
+/// `None` also for a term that holds no sine or cosine of a or b.
 fn split_key(t: &CompactTerm, a: u32, b: u32) -> Option<(Powers, u64)> {
     let slot = |f: Trig, j: u32| usize::from(f == Trig::Cos) + if j == a { 0 } else { 2 };
     let mut powers = [0u32; 4];
@@ -436,7 +437,8 @@ fn split_key(t: &CompactTerm, a: u32, b: u32) -> Option<(Powers, u64)> {
             }
         }
     }
-    Some((powers, hash))
+    // A term with no sine or cosine of a or b is no entry of any identity.
+    (powers != [0; 4]).then_some((powers, hash))
 }
 
 /// `None` when a sum of angles mentions a or b (it cannot be taken apart).
@@ -464,52 +466,32 @@ fn split(t: &CompactTerm, a: u32, b: u32) -> Option<Split> {
     })
 }
 
-/// The joints whose own sine or cosine a term holds.
-fn joints_of(t: &CompactTerm) -> Vec<u32> {
-    let mut joints: Vec<u32> = t
-        .rest
-        .iter()
-        .filter_map(|(a, _)| match a {
-            Atom::Trig(_, Angle::Theta(j)) => Some(*j),
-            _ => None,
-        })
-        .chain(t.trig.iter().filter_map(|(_, c)| match c.as_slice() {
-            [(j, 1)] => Some(*j),
-            _ => None,
-        }))
-        .collect();
-    joints.sort_unstable();
-    joints.dedup();
-    joints
-}
-
 /// One application of an [`IDENTITIES`] entry: the indices of the terms it replaces and
 /// the folded term.
 fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTerm)>, AlgebraError> {
-    let mut joints: Vec<u32> = terms.iter().flat_map(joints_of).collect();
-    joints.sort_unstable();
-    joints.dedup();
-    // Each identity has a term s_a² and one s_b² (sin² of a sum), or one s_a c_a and one
-    // s_b c_b (sin·cos of a sum), with nothing else of a or b: joints with neither cannot
-    // pair, and the splits below are built only for pairs that can.
-    let square = |j: u32| {
-        terms.iter().any(|t| {
-            t.rest
-                .iter()
-                .any(|&(atom, p)| p == 2 && atom == Atom::sin(Angle::Theta(j)))
-        })
-    };
-    let product = |j: u32| {
-        terms.iter().any(|t| {
-            let single = |f: Trig| {
-                t.trig
-                    .iter()
-                    .any(|(g, c)| *g == f && c.as_slice() == [(j, 1)])
-            };
-            single(Trig::Sin) && single(Trig::Cos)
-        })
-    };
-    let shapes: Vec<(bool, bool)> = joints.iter().map(|&j| (square(j), product(j))).collect();
+    // The joints whose own sine or cosine some term holds. Each identity has a term s_a² and
+    // one s_b² (sin² of a sum), or one s_a c_a and one s_b c_b (sin·cos of a sum), with
+    // nothing else of a or b: per joint, whether some term holds s_j² or s_j c_j; joints with
+    // neither cannot pair, and the pairs below are looked at only where they can.
+    let mut shapes: BTreeMap<u32, (bool, bool)> = BTreeMap::new();
+    for t in terms {
+        for &(atom, p) in &t.rest {
+            if let Atom::Trig(f, Angle::Theta(j)) = atom {
+                shapes.entry(j).or_default().0 |= p == 2 && f == Trig::Sin;
+            }
+        }
+        for (f, c) in &t.trig {
+            if let [(j, 1)] = c.as_slice() {
+                let both = *f == Trig::Sin
+                    && t.trig
+                        .iter()
+                        .any(|(g, d)| *g == Trig::Cos && d.as_slice() == [(*j, 1)]);
+                shapes.entry(*j).or_default().1 |= both;
+            }
+        }
+    }
+    let joints: Vec<u32> = shapes.keys().copied().collect();
+    let shapes: Vec<(bool, bool)> = shapes.into_values().collect();
     for (n, &a) in joints.iter().enumerate() {
         for (m, &b) in joints.iter().enumerate().skip(n + 1) {
             let (sa, pa) = shapes[n];
@@ -517,28 +499,10 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
             if !(sa && sb || pa && pb) {
                 continue;
             }
-            // A term with no sine or cosine of a or b has powers [0, 0, 0, 0], which no
-            // identity's entry has: it is never a partner, and is not split.
-            let involves = |t: &CompactTerm| {
-                t.rest.iter().any(|(atom, _)| {
-                    matches!(atom, Atom::Trig(_, Angle::Theta(j)) if *j == a || *j == b)
-                }) || t
-                    .trig
-                    .iter()
-                    .any(|(_, c)| c.iter().any(|(j, _)| *j == a || *j == b))
-            };
             // Each term's powers of a and b and a hash of the rest (its split's signature):
             // no split is built until a hash and a coefficient match.
-            let keys: Vec<Option<(Powers, u64)>> = terms
-                .iter()
-                .map(|t| {
-                    if involves(t) {
-                        split_key(t, a, b)
-                    } else {
-                        None
-                    }
-                })
-                .collect();
+            let keys: Vec<Option<(Powers, u64)>> =
+                terms.iter().map(|t| split_key(t, a, b)).collect();
             // Every identity starts from a term s_a² or s_a c_a with nothing else of a or b:
             // without one, the pair goes no further.
             let starts = keys.iter().any(
@@ -547,12 +511,20 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
             if !starts {
                 continue;
             }
-            let mut by_shape: HashMap<(Powers, u64), Vec<usize>> = HashMap::new();
-            for (k, key) in keys.iter().enumerate() {
-                if let Some(key) = key {
-                    by_shape.entry(*key).or_default().push(k);
-                }
-            }
+            // The terms by key, each key's in term order.
+            let mut by_shape: Vec<((Powers, u64), usize)> = keys
+                .iter()
+                .enumerate()
+                .filter_map(|(k, key)| key.map(|key| (key, k)))
+                .collect();
+            by_shape.sort_unstable();
+            let of_shape = |key: (Powers, u64)| {
+                let from = by_shape.partition_point(|(k, _)| *k < key);
+                by_shape[from..]
+                    .iter()
+                    .take_while(move |(k, _)| *k == key)
+                    .map(|(_, y)| *y)
+            };
             for identity in &IDENTITIES {
                 for sign in [1i8, -1] {
                     let coef_of = |entry: &(i64, i64, Powers)| {
@@ -574,13 +546,11 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
                             let want = k.checked_mul(coef_of(entry))?;
                             // The first term of that shape, in order, with that coefficient
                             // and the same rest (the hash only narrows the search).
-                            let found = by_shape.get(&(entry.2, hash)).and_then(|ks| {
-                                ks.iter().copied().find(|&y| {
-                                    !used.contains(&y)
-                                        && terms[y].coef == want
-                                        && split(&terms[y], a, b)
-                                            .is_some_and(|t| t.signature == s.signature)
-                                })
+                            let found = of_shape((entry.2, hash)).find(|&y| {
+                                !used.contains(&y)
+                                    && terms[y].coef == want
+                                    && split(&terms[y], a, b)
+                                        .is_some_and(|t| t.signature == s.signature)
                             });
                             match found {
                                 Some(y) => used.push(y),
@@ -658,14 +628,48 @@ fn fold_complement_sum(
     }))
 }
 
-/// Hashes of a term's `rest` and of its `trig`, for skipping pairs that cannot fold.
-fn shape_hashes(t: &CompactTerm) -> (u64, u64) {
-    use std::hash::{Hash, Hasher};
-    let mut a = std::hash::DefaultHasher::new();
-    t.rest.hash(&mut a);
-    let mut b = std::hash::DefaultHasher::new();
-    t.trig.hash(&mut b);
-    (a.finish(), b.finish())
+/// What decides whether two terms can fold at all: hashes of `rest` and of `trig` (in order,
+/// as the folds compare them), their lengths, and the coefficient.
+struct Shape {
+    rest: u64,
+    trig: u64,
+    rest_len: usize,
+    trig_len: usize,
+    coef: Rational,
+}
+
+fn shape(t: &CompactTerm) -> Shape {
+    let rest = t.rest.iter().fold(0u64, |h, (atom, p)| {
+        let key = u64::from(atom.key().unwrap_or(u32::MAX));
+        mix(h ^ (key << 32) ^ u64::from(*p))
+    });
+    let trig = t.trig.iter().fold(0u64, |h, (f, c)| {
+        let h = mix(h ^ u64::from(*f == Trig::Cos) ^ 1 << 40);
+        c.iter().fold(h, |h, &(j, sign)| {
+            mix(h ^ (u64::from(j) << 8) ^ u64::from(sign as u8))
+        })
+    });
+    Shape {
+        rest,
+        trig,
+        rest_len: t.rest.len(),
+        trig_len: t.trig.len(),
+        coef: t.coef,
+    }
+}
+
+/// False only for a pair that no fold takes: every fold needs equal `rest` and `trig` of
+/// equal length or two longer (angle sums; sums' complements, opposite coefficients), or
+/// equal `trig` and `rest` of equal length or one longer (sin² + cos², equal coefficients;
+/// complements, opposite ones).
+fn may_fold(a: &Shape, b: &Shape) -> bool {
+    let opposite = || a.coef.checked_neg().is_ok_and(|n| n == b.coef);
+    let by_rest = a.rest == b.rest
+        && (a.trig_len == b.trig_len || a.trig_len.abs_diff(b.trig_len) == 2 && opposite());
+    by_rest
+        || a.trig == b.trig
+            && (a.rest_len == b.rest_len && a.coef == b.coef
+                || a.rest_len.abs_diff(b.rest_len) == 1 && opposite())
 }
 
 impl Compact {
@@ -716,47 +720,53 @@ impl Compact {
             };
             // The first pair (i, j), i < j, in order that merges is merged, until none does.
             // After a merge at (i, j) the term at i is new, and every other pair in the rows
-            // before it had failed already: those rows need checking against it alone. So
-            // each pass costs the rows from the new term on, not the whole triangle, and the
-            // result is the same as rescanning from (0, 1).
+            // before it had failed already: those rows need checking against it alone. A row
+            // after it whose every pair has failed stays failed (a merge there only removes
+            // terms, and a term changed after it is checked against it at once): it is
+            // skipped. So each pass looks at the new term's row and the rows not yet
+            // checked, and the result is the same as rescanning from (0, 1).
             //
-            // Every fold needs equal `rest` (angle sums, sums' complements) or equal `trig`
-            // (sin² + cos², complements): a pair whose hashes of both differ cannot merge and
-            // is skipped without calling the folds.
-            let mut hashes: Vec<(u64, u64)> = terms.iter().map(shape_hashes).collect();
-            let may_merge =
-                |h: &[(u64, u64)], i: usize, j: usize| h[i].0 == h[j].0 || h[i].1 == h[j].1;
+            // A pair that [`may_fold`] rules out is skipped without calling the folds.
+            let mut shapes: Vec<Shape> = terms.iter().map(shape).collect();
+            let mut failed = vec![false; terms.len()];
             let mut fresh: Option<usize> = None;
             'outer: loop {
                 if let Some(f) = fresh {
                     for i in 0..f {
-                        if !may_merge(&hashes, i, f) {
+                        if !may_fold(&shapes[i], &shapes[f]) {
                             continue;
                         }
                         if let Some(m) = merge(&terms[i], &terms[f])? {
                             terms.remove(f);
-                            hashes.remove(f);
-                            hashes[i] = shape_hashes(&m);
+                            shapes.remove(f);
+                            failed.remove(f);
+                            shapes[i] = shape(&m);
                             terms[i] = m;
+                            failed[i] = false;
                             fresh = Some(i);
                             continue 'outer;
                         }
                     }
                 }
                 for i in fresh.unwrap_or(0)..terms.len() {
+                    if failed[i] {
+                        continue;
+                    }
                     for j in i + 1..terms.len() {
-                        if !may_merge(&hashes, i, j) {
+                        if !may_fold(&shapes[i], &shapes[j]) {
                             continue;
                         }
                         if let Some(m) = merge(&terms[i], &terms[j])? {
                             terms.remove(j);
-                            hashes.remove(j);
-                            hashes[i] = shape_hashes(&m);
+                            shapes.remove(j);
+                            failed.remove(j);
+                            shapes[i] = shape(&m);
                             terms[i] = m;
                             fresh = Some(i);
                             continue 'outer;
                         }
                     }
+                    failed[i] = true;
                 }
                 break;
             }

@@ -402,6 +402,8 @@ pub fn write_atom(
 
 /// log2 of the slots of [`write_terms`]'s cache of atom texts.
 const CACHE_BITS: u32 = 8;
+/// The same for coefficients.
+const COEF_BITS: u32 = 6;
 
 /// `^pow` in the syntax, nothing for a first power.
 fn write_power(f: &mut impl Write, pow: u32, syntax: Syntax) -> fmt::Result {
@@ -415,6 +417,123 @@ fn write_power(f: &mut impl Write, pow: u32, syntax: Syntax) -> fmt::Result {
     Ok(())
 }
 
+/// A coefficient's magnitude, |numerator| and denominator.
+type Magnitude = (u128, i128);
+
+/// One sum being written: the syntax's signs, and texts written once and copied after (a long
+/// sum repeats a few dozen atoms to a power, and a few lengths, thousands of times).
+struct Printer<'s> {
+    notation: Notation,
+    symbols: &'s Symbols,
+    minus: char,
+    times: &'static str,
+    /// Keyed by the atom's packed key and the power; u64::MAX is no code (powers stay small).
+    atoms: Vec<(u64, String)>,
+    coefs: Vec<(Option<Magnitude>, String)>,
+    terms: usize,
+}
+
+impl<'s> Printer<'s> {
+    fn new(notation: Notation, symbols: &'s Symbols) -> Printer<'s> {
+        let syntax = notation.syntax();
+        Printer {
+            notation,
+            symbols,
+            minus: if syntax == Syntax::Unicode {
+                MINUS
+            } else {
+                '-'
+            },
+            times: if syntax == Syntax::Ascii { "*" } else { " " },
+            atoms: vec![(u64::MAX, String::new()); 1 << CACHE_BITS],
+            coefs: vec![(None, String::new()); 1 << COEF_BITS],
+            terms: 0,
+        }
+    }
+
+    /// A term's sign (or operator) and its coefficient, which a term of factors omits when it
+    /// is ±1; whether the coefficient was written.
+    fn start(
+        &mut self,
+        f: &mut impl Write,
+        coef: Rational,
+        factors: bool,
+    ) -> Result<bool, fmt::Error> {
+        let minus = self.minus;
+        match (self.terms, coef.is_negative()) {
+            (0, true) => f.write_char(minus)?,
+            (0, false) => {}
+            (_, true) => write!(f, " {minus} ")?,
+            (_, false) => f.write_str(" + ")?,
+        }
+        self.terms += 1;
+        let magnitude = (coef.numer().unsigned_abs(), coef.denom());
+        if magnitude == (1, 1) && factors {
+            return Ok(false);
+        }
+        // A direct-mapped cache: one slot per hash, a miss rewrites it (denominators are
+        // positive).
+        let code = magnitude.0.wrapping_mul(31) ^ magnitude.1.unsigned_abs();
+        let slot = ((code as u64 ^ (code >> 64) as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            >> (64 - COEF_BITS)) as usize;
+        let entry = &mut self.coefs[slot];
+        if entry.0 != Some(magnitude) {
+            entry.1.clear();
+            let text = &mut entry.1;
+            match (
+                magnitude.1,
+                decimal(magnitude.0, magnitude.1 as u128),
+                self.notation.syntax(),
+            ) {
+                (1, _, _) => write!(text, "{}", magnitude.0)?,
+                (_, Some(d), _) => text.push_str(&d),
+                (d, None, Syntax::Latex) => write!(text, "\\frac{{{}}}{{{d}}}", magnitude.0)?,
+                (d, None, _) => write!(text, "{}/{d}", magnitude.0)?,
+            }
+            entry.0 = Some(magnitude);
+        }
+        f.write_str(&entry.1)?;
+        Ok(true)
+    }
+
+    /// An atom to a power, by its packed key, from the cache.
+    fn packed(&mut self, f: &mut impl Write, key: u32, pow: u32, atom: Atom) -> fmt::Result {
+        let code = (u64::from(key) << 32) | u64::from(pow);
+        let slot = (code.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - CACHE_BITS)) as usize;
+        let entry = &mut self.atoms[slot];
+        if entry.0 != code {
+            entry.1.clear();
+            write_factor(
+                &mut entry.1,
+                FactorView::Atom(atom),
+                self.notation,
+                self.symbols,
+            )?;
+            write_power(&mut entry.1, pow, self.notation.syntax())?;
+            entry.0 = code;
+        }
+        f.write_str(&entry.1)
+    }
+
+    fn factor(&mut self, f: &mut impl Write, factor: FactorView<'_>, pow: u32) -> fmt::Result {
+        if let FactorView::Atom(atom) = factor
+            && let Some(key) = atom.key()
+        {
+            return self.packed(f, key, pow, atom);
+        }
+        write_factor(f, factor, self.notation, self.symbols)?;
+        write_power(f, pow, self.notation.syntax())
+    }
+
+    /// `0` for a sum of no terms.
+    fn finish(self, f: &mut impl Write) -> fmt::Result {
+        if self.terms == 0 {
+            f.write_char('0')?;
+        }
+        Ok(())
+    }
+}
+
 /// Writes a sum of terms `coef · Π factor^pow` in `notation`; `0` when there are none.
 pub fn write_terms<'f, F>(
     f: &mut impl Write,
@@ -426,86 +545,46 @@ where
     F: IntoIterator<Item = (FactorView<'f>, u32)>,
     F::IntoIter: ExactSizeIterator,
 {
-    let syntax = notation.syntax();
-    let minus = if syntax == Syntax::Unicode {
-        MINUS
-    } else {
-        '-'
-    };
-    let times = if syntax == Syntax::Ascii { "*" } else { " " };
-    let mut empty = true;
-    // Keyed by the atom's packed key and the power; u64::MAX is no code (powers stay small).
-    let mut cache: Vec<(u64, String)> = vec![(u64::MAX, String::new()); 1 << CACHE_BITS];
-    for (n, (coef, factors)) in terms.enumerate() {
-        empty = false;
-        match (n, coef.is_negative()) {
-            (0, true) => f.write_char(minus)?,
-            (0, false) => {}
-            (_, true) => write!(f, " {minus} ")?,
-            (_, false) => f.write_str(" + ")?,
-        }
+    let mut printer = Printer::new(notation, symbols);
+    for (coef, factors) in terms {
         let factors = factors.into_iter();
-        let magnitude = (coef.numer().unsigned_abs(), coef.denom());
-        let mut first = true;
-        if magnitude != (1, 1) || factors.len() == 0 {
-            match (
-                magnitude.1,
-                decimal(magnitude.0, magnitude.1 as u128),
-                syntax,
-            ) {
-                (1, _, _) => write!(f, "{}", magnitude.0)?,
-                (_, Some(d), _) => f.write_str(&d)?,
-                (d, None, Syntax::Latex) => write!(f, "\\frac{{{}}}{{{d}}}", magnitude.0)?,
-                (d, None, _) => write!(f, "{}/{d}", magnitude.0)?,
-            }
-            first = false;
-        }
+        let mut first = !printer.start(f, coef, factors.len() != 0)?;
         for (factor, pow) in factors {
             if !first {
-                f.write_str(times)?;
+                f.write_str(printer.times)?;
             }
             first = false;
-            // An atom to a power is written once per call and copied after: a long sum
-            // repeats a few dozen of them thousands of times.
-            if let FactorView::Atom(atom) = factor
-                && let Some(key) = atom.key()
-            {
-                // A direct-mapped cache: one slot per hash of (key, power), a miss rewrites it.
-                let code = (u64::from(key) << 32) | u64::from(pow);
-                let slot = (code.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - CACHE_BITS)) as usize;
-                let entry = &mut cache[slot];
-                if entry.0 != code {
-                    entry.1.clear();
-                    write_factor(&mut entry.1, FactorView::Atom(atom), notation, symbols)?;
-                    write_power(&mut entry.1, pow, syntax)?;
-                    entry.0 = code;
-                }
-                f.write_str(&entry.1)?;
-                continue;
-            }
-            write_factor(f, factor, notation, symbols)?;
-            write_power(f, pow, syntax)?;
+            printer.factor(f, factor, pow)?;
         }
     }
-    if empty {
-        f.write_char('0')?;
-    }
-    Ok(())
+    printer.finish(f)
+}
+
+/// [`write_terms`] of a polynomial's own terms, read in place (no term is copied out).
+pub fn write_poly(
+    f: &mut impl Write,
+    poly: &Poly,
+    notation: Notation,
+    symbols: &Symbols,
+) -> fmt::Result {
+    let mut printer = Printer::new(notation, symbols);
+    poly.try_for_each_run(|coef, run| {
+        let mut first = !printer.start(f, coef, !run.is_empty())?;
+        for factor in run {
+            if !first {
+                f.write_str(printer.times)?;
+            }
+            first = false;
+            printer.packed(f, factor.atom_key(), factor.pow(), factor.atom())?;
+        }
+        Ok(())
+    })?;
+    printer.finish(f)
 }
 
 impl fmt::Display for Display<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write_terms(
-            f,
-            self.poly.terms().map(|t| {
-                (
-                    t.coef(),
-                    t.into_factors().map(|(a, p)| (FactorView::Atom(a), p)),
-                )
-            }),
-            self.notation,
-            self.symbols,
-        )
+        write_poly(f, self.poly, self.notation, self.symbols)
     }
 }
 

@@ -329,6 +329,18 @@ impl Poly {
     }
 
     /// Terms in print order.
+    /// Calls `each` with every term's coefficient and factor run, in order, until it fails.
+    pub(crate) fn try_for_each_run<E>(
+        &self,
+        mut each: impl FnMut(Rational, &[Factor]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let mut cursor = Cursor::new(self);
+        while let Some(coef) = cursor.advance() {
+            each(coef, &cursor.run)?;
+        }
+        Ok(())
+    }
+
     pub fn terms(&self) -> Terms<'_> {
         Terms {
             cursor: Cursor::new(self),

@@ -20,7 +20,8 @@ use std::io;
 use std::ops::RangeInclusive;
 
 use crate::algebra::{
-    Atom, Compact, FactorView, MAX_COMPACT_TERMS, Notation, Poly, Rational, Symbols, write_terms,
+    Atom, Compact, FactorView, MAX_COMPACT_TERMS, Notation, Poly, Rational, Symbols, write_poly,
+    write_terms,
 };
 use crate::derive::{Method, Vec3};
 use crate::mechanism::Mechanism;
@@ -398,18 +399,7 @@ impl<'a> Shown<'a> {
         symbols: &Symbols,
     ) -> fmt::Result {
         match self {
-            Shown::Plain(p) => write_terms(
-                out,
-                p.terms().map(|t| {
-                    let coef = t.coef();
-                    (
-                        coef,
-                        t.into_factors().map(|(a, k)| (FactorView::Atom(a), k)),
-                    )
-                }),
-                notation,
-                symbols,
-            ),
+            Shown::Plain(p) => write_poly(out, p, notation, symbols),
             Shown::Compact(c) => write_terms(
                 out,
                 c.terms().iter().map(|t| (t.coef, t.factors())),
