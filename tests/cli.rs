@@ -1025,13 +1025,22 @@ fn codegen_and_ops_dynamics_run_on_a_shipped_arm_and_refuse_what_makes_no_sense(
 }
 
 #[test]
-fn base_parameters_are_refused_for_a_symbolic_length_with_its_name() {
-    let out = dhomega(&["derive", "puma560-craig", "--base-parameters"]);
+fn base_parameters_are_refused_for_a_symbolic_twist_with_its_name() {
+    let out = dhomega(&["derive", "three-link-symbolic", "--base-parameters"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(out.stdout.is_empty());
     assert_eq!(
         text(&out.stderr),
-        "error: the base parameters need every length a number and every twist a multiple of 90°: a2 is not, and a regrouping could depend on it\n"
+        "error: the base parameters need every twist a multiple of 90° and every angle a number (lengths may be symbols): sin(alpha1) is not, and a regrouping could depend on it\n"
+    );
+    // Symbolic lengths are taken in general position, and the heading says so.
+    let out = dhomega(&["derive", "puma560-craig", "--base-parameters"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        text(&out.stdout)
+            .contains("\nthe base parameters for symbolic lengths in general position"),
+        "{}",
+        text(&out.stdout)
     );
     let out = dhomega(&["derive", "puma560", "--base-parameters", "--frame", "base"]);
     assert_eq!(out.status.code(), Some(2));

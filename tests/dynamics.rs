@@ -727,8 +727,12 @@ fn the_counted_dense_newton_euler_baseline_computes_the_reference_tau() {
 fn numeric_rank(mech: &Mechanism, y: &[Vec<Poly>], points: usize, rng: &mut Rng) -> usize {
     let cols = y[0].len();
     let mut rows: Vec<Vec<f64>> = Vec::new();
+    // One value per symbol (a length, gravity) for all the points: the rank is that of one
+    // mechanism's regressor, over its configurations.
+    let symbols = random_dynamics_point(mech, rng).symbols;
     for _ in 0..points {
-        let point = random_dynamics_point(mech, rng);
+        let mut point = random_dynamics_point(mech, rng);
+        point.symbols = symbols.clone();
         for row in y {
             rows.push(row.iter().map(|p| eval(mech, p, &point)).collect());
         }
@@ -759,8 +763,9 @@ fn numeric_rank(mech: &Mechanism, y: &[Vec<Poly>], points: usize, rng: &mut Rng)
 
 /// The base parameters: Y_b β = τ exactly (τ derived with every barycentric parameter an
 /// atom), each β_k is its own column's parameter plus regrouped ones, there are as many as
-/// the numeric rank of the full regressor, and the counts known for the planar 3R (7) and
-/// the PUMA 560 (36) come out.
+/// the numeric rank of the full regressor (at random values of any symbolic length too), and
+/// the counts known for the planar 3R (7) and the PUMA 560 (36) come out, with numbers and
+/// with symbolic lengths.
 #[test]
 fn base_parameters_regroup_tau_exactly_and_are_as_many_as_the_regressors_rank() {
     use dhomega::derive::dynamics::{base_parameters, lagrange_with, regressor};
@@ -779,10 +784,21 @@ fn base_parameters_regroup_tau_exactly_and_are_as_many_as_the_regressors_rank() 
             common::load_path(&common::root().join("mechanisms/stanford-arm.toml")),
             None,
         ),
+        // Symbolic lengths: the planar 3R's L₁, L₂, L₃ and Craig's a₂, a₃, d₃, d₄.
+        (
+            "planar-3r, symbolic lengths".to_owned(),
+            common::load_path(&common::root().join("mechanisms/planar-3r.toml")),
+            Some(7),
+        ),
+        (
+            "puma560-craig, symbolic lengths".to_owned(),
+            common::load_path(&common::root().join("mechanisms/puma560-craig.toml")),
+            Some(36),
+        ),
     ];
     let mut rng = Rng(77);
     let mut refused = 0;
-    for k in 0..16 {
+    for k in 0..48 {
         let text = common::random_dynamic_file(&mut rng, 2 + k % 3);
         cases.push((
             format!("random {k}:\n{text}"),
@@ -791,6 +807,7 @@ fn base_parameters_regroup_tau_exactly_and_are_as_many_as_the_regressors_rank() 
         ));
     }
     let mut checked = 0;
+    let mut symbolic = 0;
     for (name, mech, count) in cases {
         let n = mech.len();
         let b = match base_parameters(&mech, MAX_TERMS) {
@@ -803,6 +820,9 @@ fn base_parameters_regroup_tau_exactly_and_are_as_many_as_the_regressors_rank() 
             Err(e) => panic!("{name}: {e}"),
         };
         checked += 1;
+        if !b.lengths.is_empty() {
+            symbolic += 1;
+        }
         if let Some(count) = count {
             assert_eq!(b.columns.len(), count, "{name}");
         }
@@ -844,8 +864,8 @@ fn base_parameters_regroup_tau_exactly_and_are_as_many_as_the_regressors_rank() 
         );
     }
     assert!(
-        checked >= 6 && refused >= 1,
-        "{checked} checked, {refused} refused"
+        checked >= 6 && refused >= 1 && symbolic >= 5,
+        "{checked} checked ({symbolic} with symbolic lengths), {refused} refused"
     );
 }
 

@@ -211,6 +211,29 @@ fn generated_code_matches_its_golden_files() {
     }
 }
 
+/// The PUMA 560's base parameters in Craig's table with his symbolic a₂, a₃, d₃, d₄: 36, as
+/// with the numbers, in the textbook's form (ZZ₁ + YY₂ + m₃ a₂² + …); README quotes β₂.
+#[test]
+fn the_craig_puma_560s_symbolic_base_parameters_match_their_golden() {
+    let mech = common::load_path(&common::root().join("mechanisms/puma560-craig.toml"));
+    let options = DeriveOptions {
+        quantity: command::Quantity::BaseParameters,
+        ..DeriveOptions::default()
+    };
+    let text = command::derive(&mech, &options).unwrap();
+    common::golden(
+        &common::root().join("tests/golden/puma560-craig.base-parameters.txt"),
+        &text,
+    );
+    assert_eq!(text.lines().filter(|l| l.starts_with('β')).count(), 36);
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    let beta2 = text.lines().find(|l| l.starts_with("β₂ = ")).unwrap();
+    assert!(
+        readme.contains(&format!("\n{beta2}\n")),
+        "README's β₂ is not {beta2}"
+    );
+}
+
 /// The PUMA 560's base parameters and base regressor, and their JSON's sections.
 #[test]
 fn the_puma_560s_base_parameters_match_their_golden() {

@@ -324,7 +324,7 @@ impl Poly {
         self.coefs.get(k).unwrap_or(Rational::ZERO)
     }
 
-    fn first_coef(&self) -> Rational {
+    pub(crate) fn first_coef(&self) -> Rational {
         self.coef(0)
     }
 
@@ -597,6 +597,37 @@ impl Poly {
             out = out.mul(self)?;
         }
         Ok(out)
+    }
+
+    /// `self / d` when `d` divides `self` exactly as polynomials (no sin² + cos² = 1 is
+    /// used), else `None`: the division algorithm on leading terms, which in a monomial order
+    /// goes through exactly when the quotient exists.
+    pub fn div_exact(&self, d: &Poly) -> Result<Option<Poly>, AlgebraError> {
+        if d.is_zero() {
+            return Ok(None);
+        }
+        if let Some(c) = d.as_constant() {
+            return Ok(Some(self.scale(Rational::ONE.checked_div(c)?)?));
+        }
+        let Some(lead) = d.terms().next() else {
+            return Ok(None);
+        };
+        let lead_factors: Vec<(Atom, u32)> = lead.factors().collect();
+        let mut rest = self.clone();
+        let mut quotient = Poly::zero();
+        while let Some(t) = rest.terms().next() {
+            let mut factors: Vec<(Atom, u32)> = t.factors().collect();
+            for &(atom, pow) in &lead_factors {
+                match factors.iter_mut().find(|(a, _)| *a == atom) {
+                    Some((_, p)) if *p >= pow => *p -= pow,
+                    _ => return Ok(None),
+                }
+            }
+            let step = Poly::monomial(t.coef().checked_div(lead.coef())?, &factors)?;
+            rest = rest.sub(&step.mul(d)?)?;
+            quotient = quotient.add(&step)?;
+        }
+        Ok(Some(quotient))
     }
 
     /// The normal form modulo sin²x + cos²x = 1 for every angle x: each
@@ -943,6 +974,21 @@ mod tests {
         .unwrap();
         // Re-sorting the product changes nothing: it was already canonical.
         assert_eq!(b, c);
+    }
+
+    #[test]
+    fn exact_division_gives_the_quotient_or_nothing() {
+        // As polynomials: s₁² − c₂² is (s₁ − c₂)(s₁ + c₂), and no sin² + cos² = 1 is used.
+        let q = p("s₁² − c₂²").div_exact(&p("s₁ − c₂")).unwrap();
+        assert_eq!(q, Some(p("s₁ + c₂")));
+        assert_eq!(p("s₁² + 1").div_exact(&p("s₁")).unwrap(), None);
+        assert_eq!(p("s₁² + c₁²").div_exact(&p("s₁")).unwrap(), None);
+        assert_eq!(
+            p("s₁ c₂ + s₁").div_exact(&p("c₂ + 1")).unwrap(),
+            Some(p("s₁"))
+        );
+        assert_eq!(p("3 s₁").div_exact(&p("6")).unwrap(), Some(p("1/2 s₁")));
+        assert_eq!(p("s₁").div_exact(&Poly::zero()).unwrap(), None);
     }
 
     /// A small deterministic generator, so the cases are the same on every run.

@@ -901,11 +901,24 @@ fn base_sheet<'a>(
         what_ascii: "the base parameters beta, the fewest combinations of the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m that tau depends on, and the base regressor of tau = Y_b*beta",
         what_latex: "The base parameters $\\beta$, the fewest combinations of the barycentric parameters that $\\tau$ depends on, and the base regressor of $\\tau = Y_b \\beta$",
         sections: vec![
+            // With symbolic lengths the elimination holds for lengths in general position.
             Section {
                 key: "base_parameters",
-                heading: "the base parameters, each regrouping the parameters that enter τ only with it",
-                heading_latex: "The base parameters, each regrouping the parameters that enter $\\tau$ only with it",
-                heading_ascii: "the base parameters, each regrouping the parameters that enter tau only with it",
+                heading: if b.lengths.is_empty() {
+                    "the base parameters, each regrouping the parameters that enter τ only with it"
+                } else {
+                    "the base parameters for symbolic lengths in general position (a length that is 0 may regroup more), each regrouping the parameters that enter τ only with it"
+                },
+                heading_latex: if b.lengths.is_empty() {
+                    "The base parameters, each regrouping the parameters that enter $\\tau$ only with it"
+                } else {
+                    "The base parameters for symbolic lengths in general position (a length that is 0 may regroup more), each regrouping the parameters that enter $\\tau$ only with it"
+                },
+                heading_ascii: if b.lengths.is_empty() {
+                    "the base parameters, each regrouping the parameters that enter tau only with it"
+                } else {
+                    "the base parameters for symbolic lengths in general position (a length that is 0 may regroup more), each regrouping the parameters that enter tau only with it"
+                },
                 items: b
                     .parameters
                     .iter()

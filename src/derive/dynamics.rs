@@ -245,6 +245,9 @@ pub struct BaseParameters {
     pub parameters: Vec<Poly>,
     /// The barycentric parameters absent from τ altogether.
     pub absent: Vec<Atom>,
+    /// The symbolic lengths, taken in general position: a value that makes one of them 0
+    /// (or equal to another) may regroup more.
+    pub lengths: Vec<Atom>,
     /// Y_b: `y[k][b]` = ∂τ_k/∂β_b.
     pub y: Vec<Vec<Poly>>,
 }
@@ -261,25 +264,41 @@ fn base_order(n: usize) -> Vec<usize> {
     order
 }
 
-/// A column of Y as a sparse vector over (joint, monomial).
-type Sparse = BTreeMap<(usize, Vec<(Atom, u32)>), Rational>;
+/// A column of Y as a sparse vector over (joint, monomial in the free atoms), each entry a
+/// polynomial in the symbolic lengths (a number when there are none).
+type Sparse = BTreeMap<(usize, Vec<(Atom, u32)>), Poly>;
 
-fn sparse(y: &[Vec<Poly>], c: usize) -> Sparse {
+fn sparse(
+    y: &[Vec<Poly>],
+    c: usize,
+    length: &impl Fn(Atom) -> bool,
+) -> Result<Sparse, AlgebraError> {
     let mut v = Sparse::new();
     for (k, row) in y.iter().enumerate() {
         for t in row[c].terms() {
-            v.insert((k, t.factors().collect()), t.coef());
+            type Factors = Vec<(Atom, u32)>;
+            let (lengths, key): (Factors, Factors) =
+                t.factors().partition(|&(atom, _)| length(atom));
+            let value = Poly::monomial(t.coef(), &lengths)?;
+            let entry = v.entry((k, key)).or_insert_with(Poly::zero);
+            *entry = entry.add(&value)?;
         }
     }
-    v
+    v.retain(|_, x| !x.is_zero());
+    Ok(v)
 }
 
-/// `v − f·w`, dropping zeros.
-fn subtract(v: &mut Sparse, f: Rational, w: &Sparse) -> Result<(), AlgebraError> {
-    for (key, x) in w {
-        let d = x.checked_mul(f)?;
-        let entry = v.entry(key.clone()).or_insert(Rational::ZERO);
-        *entry = entry.checked_sub(d)?;
+/// `p·v − x·w`, dropping zeros (`p` one is skipped).
+fn eliminate(v: &mut Sparse, p: &Poly, x: &Poly, w: &Sparse) -> Result<(), AlgebraError> {
+    if p.as_constant() != Some(Rational::ONE) {
+        for value in v.values_mut() {
+            *value = value.mul(p)?;
+        }
+    }
+    for (key, y) in w {
+        let d = y.mul(x)?;
+        let entry = v.entry(key.clone()).or_insert_with(Poly::zero);
+        *entry = entry.sub(&d)?;
         if entry.is_zero() {
             v.remove(key);
         }
@@ -287,17 +306,56 @@ fn subtract(v: &mut Sparse, f: Rational, w: &Sparse) -> Result<(), AlgebraError>
     Ok(())
 }
 
+/// A linear combination of the regressor's columns, with coefficients polynomial in the
+/// symbolic lengths.
+type Combination = Vec<(usize, Poly)>;
+
+/// `p·a − x·b`, dropping zeros.
+fn combine(a: &mut Combination, p: &Poly, x: &Poly, b: &Combination) -> Result<(), AlgebraError> {
+    if p.as_constant() != Some(Rational::ONE) {
+        for (_, k) in a.iter_mut() {
+            *k = k.mul(p)?;
+        }
+    }
+    for (col, k) in b {
+        let d = k.mul(x)?;
+        match a.iter_mut().find(|(c, _)| c == col) {
+            Some(e) => e.1 = e.1.sub(&d)?,
+            None => a.push((*col, d.neg()?)),
+        }
+    }
+    a.retain(|(_, k)| !k.is_zero());
+    Ok(())
+}
+
 /// The base parameters of `mech`, by exact Gaussian elimination over the columns of the
-/// regressor (each a vector of polynomials, compared term by term).
+/// regressor (each a vector of polynomials, compared term by term). With symbolic lengths the
+/// elimination runs over the fractions of polynomials in them (fraction-free: a pivot that is
+/// not a number multiplies the vector it reduces), so the base parameters are those of
+/// lengths in general position; each regrouping coefficient must come out a polynomial.
 pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParameters, DeriveError> {
     let n = mech.len();
     let r = regressor(mech, max_terms)?;
-    // Rates, accelerations, the joints' own sines and cosines, d_j and gravity are free; any
-    // other atom (a symbolic length, a twist's sine) could carry a regrouping of its own.
+    // Rates, accelerations, the joints' own sines and cosines, d_j and gravity are free; a
+    // symbolic length is a coefficient; any other atom (a twist's sine) could carry a
+    // regrouping of its own.
     let gravity_symbols: Vec<&str> = mech
         .gravity()
         .map(|g| g.iter().filter_map(|c| c.value.symbol()).collect())
         .unwrap_or_default();
+    let mut lengths: Vec<Atom> = Vec::new();
+    for row in 1..=n {
+        for p in [a_poly(mech, row)?, d_poly(mech, row)?] {
+            lengths.extend(
+                p.atoms()
+                    .into_iter()
+                    .filter(|a| matches!(a, Atom::Symbol(_))),
+            );
+        }
+    }
+    lengths.sort_by_key(|a| a.key());
+    lengths.dedup();
+    let length = |atom: Atom| lengths.contains(&atom);
     for row in &r.y {
         for p in row {
             for atom in p.atoms() {
@@ -311,7 +369,7 @@ pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParamet
                     }),
                     _ => false,
                 };
-                if !free {
+                if !free && !length(atom) {
                     return Err(DeriveError::BaseParametersNeedNumbers {
                         what: crate::algebra::ascii_name(atom, mech.symbols()),
                     });
@@ -323,35 +381,43 @@ pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParamet
         key: (usize, Vec<(Atom, u32)>),
         vector: Sparse,
         /// The vector as a combination of original columns.
-        combination: Vec<(usize, Rational)>,
+        combination: Combination,
     }
     let mut basis: Vec<Pivot> = Vec::new();
     let mut kept: Vec<usize> = Vec::new();
     // For each regrouped column d: col_d = Σ_b coef · col_b over kept columns b.
-    let mut regrouped: Vec<(usize, Vec<(usize, Rational)>)> = Vec::new();
+    let mut regrouped: Vec<(usize, Combination)> = Vec::new();
     let mut absent: Vec<usize> = Vec::new();
     for c in base_order(n) {
-        let mut v = sparse(&r.y, c);
+        let mut v = sparse(&r.y, c, &length)?;
         if v.is_empty() {
             absent.push(c);
             continue;
         }
-        let mut combination: Vec<(usize, Rational)> = vec![(c, Rational::ONE)];
+        let mut combination: Combination = vec![(c, Poly::one())];
         for b in &basis {
-            let Some(&x) = v.get(&b.key) else { continue };
-            let f = x.checked_div(b.vector[&b.key])?;
-            subtract(&mut v, f, &b.vector)?;
-            for &(col, k) in &b.combination {
-                let d = k.checked_mul(f)?;
-                match combination.iter_mut().find(|(cc, _)| *cc == col) {
-                    Some(e) => e.1 = e.1.checked_sub(d)?,
-                    None => combination.push((col, d.checked_neg()?)),
-                }
-            }
+            let Some(x) = v.get(&b.key).cloned() else {
+                continue;
+            };
+            let p = &b.vector[&b.key];
+            eliminate(&mut v, p, &x, &b.vector)?;
+            combine(&mut combination, p, &x, &b.combination)?;
         }
-        combination.retain(|(_, k)| !k.is_zero());
         match v.keys().next().cloned() {
             Some(key) => {
+                // A number as pivot is made one (so that numbers need no fraction-free
+                // steps); a polynomial keeps its value and leading coefficient one.
+                let pivot = &v[&key];
+                let lead = pivot.as_constant().unwrap_or_else(|| pivot.first_coef());
+                let inverse = Rational::ONE.checked_div(lead)?;
+                if inverse != Rational::ONE {
+                    for value in v.values_mut() {
+                        *value = value.scale(inverse)?;
+                    }
+                    for (_, k) in combination.iter_mut() {
+                        *k = k.scale(inverse)?;
+                    }
+                }
                 kept.push(c);
                 basis.push(Pivot {
                     key,
@@ -360,12 +426,22 @@ pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParamet
                 });
             }
             None => {
-                // 0 = col_c + Σ e_b col_b, so col_c = −Σ e_b col_b.
+                // 0 = e_c col_c + Σ e_b col_b, so col_c = −Σ (e_b / e_c) col_b.
+                let own = combination
+                    .iter()
+                    .find(|(col, _)| *col == c)
+                    .map(|(_, k)| k.clone())
+                    .ok_or(DeriveError::BaseParametersNotPolynomial)?;
                 let coefs = combination
                     .iter()
                     .filter(|(col, _)| *col != c)
-                    .map(|&(col, k)| Ok((col, k.checked_neg()?)))
-                    .collect::<Result<Vec<_>, AlgebraError>>()?;
+                    .map(|(col, k)| {
+                        let q = k
+                            .div_exact(&own)?
+                            .ok_or(DeriveError::BaseParametersNotPolynomial)?;
+                        Ok((*col, q.neg()?))
+                    })
+                    .collect::<Result<Combination, DeriveError>>()?;
                 regrouped.push((c, coefs));
             }
         }
@@ -378,8 +454,8 @@ pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParamet
         .map(|&b| {
             let mut beta = Poly::atom(r.columns[b])?;
             for (d, coefs) in &regrouped {
-                if let Some(&(_, k)) = coefs.iter().find(|(col, _)| *col == b) {
-                    beta = beta.add(&Poly::atom(r.columns[*d])?.scale(k)?)?;
+                if let Some((_, k)) = coefs.iter().find(|(col, _)| *col == b) {
+                    beta = beta.add(&Poly::atom(r.columns[*d])?.mul(k)?)?;
                 }
             }
             Ok(beta)
@@ -393,6 +469,7 @@ pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParamet
         columns: kept.iter().map(|&b| r.columns[b]).collect(),
         parameters,
         absent: absent.iter().map(|&a| r.columns[a]).collect(),
+        lengths,
         y,
     })
 }

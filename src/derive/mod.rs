@@ -53,11 +53,15 @@ pub enum DeriveError {
     NotLinearInRates,
     /// A term of τ holds no barycentric parameter, or two (it cannot: τ is linear in them).
     NotLinearInParameters,
-    /// The base parameters are found by exact linear algebra over the rationals, which
-    /// needs every length and twist a number: `what` names the first that is not.
+    /// The base parameters are found by exact linear algebra over polynomials in the
+    /// symbolic lengths, which needs every twist a multiple of 90° and every angle a number:
+    /// `what` names the first atom that is not.
     BaseParametersNeedNumbers {
         what: String,
     },
+    /// With symbolic lengths, a regrouping whose coefficient is a fraction of polynomials in
+    /// them, not a polynomial.
+    BaseParametersNotPolynomial,
     /// Dependence (13) and the classic route multiply whole blocks (and the classic route
     /// inverts their product), whose size grows much faster than (20)'s: they are bounded.
     RouteTooLong {
@@ -98,7 +102,10 @@ impl fmt::Display for DeriveError {
             ),
             DeriveError::BaseParametersNeedNumbers { what } => write!(
                 f,
-                "the base parameters need every length a number and every twist a multiple of 90°: {what} is not, and a regrouping could depend on it"
+                "the base parameters need every twist a multiple of 90° and every angle a number (lengths may be symbols): {what} is not, and a regrouping could depend on it"
+            ),
+            DeriveError::BaseParametersNotPolynomial => f.write_str(
+                "a base parameter would regroup others with a coefficient that is a fraction of the symbolic lengths; give the lengths numbers",
             ),
             DeriveError::NotLinearInParameters => f.write_str(
                 "a term of τ is not linear in the inertial parameters, so it has no regressor",
