@@ -729,17 +729,19 @@ impl Compact {
             // A pair that [`may_fold`] rules out is skipped without calling the folds.
             let mut shapes: Vec<Shape> = terms.iter().map(shape).collect();
             let mut failed = vec![false; terms.len()];
+            // A merged pair's second term is struck out, not removed, so that no merge moves
+            // the terms after it; the live ones, in order, are the list.
+            let mut live = vec![true; terms.len()];
+            let n = terms.len();
             let mut fresh: Option<usize> = None;
             'outer: loop {
                 if let Some(f) = fresh {
                     for i in 0..f {
-                        if !may_fold(&shapes[i], &shapes[f]) {
+                        if !live[i] || !may_fold(&shapes[i], &shapes[f]) {
                             continue;
                         }
                         if let Some(m) = merge(&terms[i], &terms[f])? {
-                            terms.remove(f);
-                            shapes.remove(f);
-                            failed.remove(f);
+                            live[f] = false;
                             shapes[i] = shape(&m);
                             terms[i] = m;
                             failed[i] = false;
@@ -748,18 +750,16 @@ impl Compact {
                         }
                     }
                 }
-                for i in fresh.unwrap_or(0)..terms.len() {
-                    if failed[i] {
+                for i in fresh.unwrap_or(0)..n {
+                    if !live[i] || failed[i] {
                         continue;
                     }
-                    for j in i + 1..terms.len() {
-                        if !may_fold(&shapes[i], &shapes[j]) {
+                    for j in i + 1..n {
+                        if !live[j] || !may_fold(&shapes[i], &shapes[j]) {
                             continue;
                         }
                         if let Some(m) = merge(&terms[i], &terms[j])? {
-                            terms.remove(j);
-                            shapes.remove(j);
-                            failed.remove(j);
+                            live[j] = false;
                             shapes[i] = shape(&m);
                             terms[i] = m;
                             fresh = Some(i);
@@ -770,6 +770,11 @@ impl Compact {
                 }
                 break;
             }
+            let mut k = 0;
+            terms.retain(|_| {
+                k += 1;
+                live[k - 1]
+            });
         }
         // Each term's key is built once (it allocates), not once per comparison.
         let keys: Vec<_> = terms.iter().map(CompactTerm::key).collect();

@@ -125,7 +125,7 @@ pub fn write(
                     Shown::of(entry, compact).write(out, notation, symbols)?;
                 } else {
                     let text = Shown::of(entry, compact).text(notation, symbols);
-                    out.write_str(&super::wrap::scalar(&label, &text, wrap))?;
+                    super::wrap::write_scalar(out, &label, &text, wrap)?;
                 }
                 out.write_char('\n')?;
             }

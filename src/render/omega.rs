@@ -69,7 +69,8 @@ pub fn render_into(report: &Report<'_>, notation: Notation, out: &mut impl Write
                 .map(|c| c.text(notation, symbols))
                 .collect();
             let label = report.label(i, notation);
-            writeln!(out, "{}", super::wrap::vector(&label, &texts, wrap))?;
+            super::wrap::write_vector(out, &label, &texts, wrap)?;
+            out.write_char('\n')?;
         }
     }
     out.write_char('\n')?;

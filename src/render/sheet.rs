@@ -246,14 +246,14 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
             match item.shape {
                 Shape::Scalar(p) if !ascii && wrap != super::Wrap::Off => {
                     let text = Shown::of(p, compact).text(notation, symbols);
-                    out.write_str(&super::wrap::scalar(&label, &text, wrap))?;
+                    super::wrap::write_scalar(out, &label, &text, wrap)?;
                 }
                 Shape::Vector(v) if !ascii && wrap != super::Wrap::Off => {
                     let texts: Vec<String> = v
                         .iter()
                         .map(|p| Shown::of(p, compact).text(notation, symbols))
                         .collect();
-                    out.write_str(&super::wrap::vector(&label, &texts, wrap))?;
+                    super::wrap::write_vector(out, &label, &texts, wrap)?;
                 }
                 Shape::Scalar(p) => {
                     write!(out, "{label} = ")?;

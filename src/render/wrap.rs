@@ -2,6 +2,7 @@
 //! component that does not fit continues on lines that start, operator first, under its first
 //! term. Only the Unicode text is wrapped; ASCII stays one line per quantity for pasting.
 
+use std::fmt::{self, Write};
 use std::num::NonZeroU16;
 
 /// Where text output wraps.
@@ -63,7 +64,7 @@ fn columns_upto(s: &str, limit: usize) -> usize {
 /// the first with its operator: `a + b − c` gives `a`, `+ b`, `− c`; the last call has `true`.
 /// Text formulas put spaces around a sum's operators only, so one pass over the bytes finds
 /// them (`−` is E2 88 92 in UTF-8) and counts the columns on the way, as [`columns`] does.
-fn each_term(text: &str, mut each: impl FnMut(&str, usize, bool)) {
+fn each_term(text: &str, mut each: impl FnMut(&str, usize, bool) -> fmt::Result) -> fmt::Result {
     let bytes = text.as_bytes();
     let mut start = 0;
     let mut own = 0;
@@ -71,6 +72,36 @@ fn each_term(text: &str, mut each: impl FnMut(&str, usize, bool)) {
     let mut depth = 0usize;
     let mut k = 0;
     while k < bytes.len() {
+        // Eight bytes at a time while none can matter but for its columns: no parenthesis,
+        // `+`, `−` after a space, or combining mark of the U+0340 block (0xCD).
+        if let Some(chunk) = bytes.get(k..k + 8) {
+            let x = u64::from_le_bytes(chunk.try_into().expect("eight bytes"));
+            let after_space = if k > 0 && bytes[k - 1] == b' ' {
+                0x80
+            } else {
+                0
+            };
+            let spaces = (equal_bytes(x, b' ') << 8) | after_space;
+            let special = equal_bytes(x, b'(')
+                | equal_bytes(x, b')')
+                | equal_bytes(x, b'+')
+                | equal_bytes(x, 0xCD)
+                | (equal_bytes(x, 0xE2) & spaces);
+            // The bytes before the first that matters count their columns alone:
+            // continuation bytes (10xxxxxx) and combining marks' 0xCC take none.
+            let plain = (special.trailing_zeros() / 8) as usize;
+            let mask = u64::MAX
+                .checked_shl(8 * plain as u32)
+                .map_or(u64::MAX, |m| !m);
+            let continuation = x & !(x << 1) & HIGH & mask;
+            own += plain
+                - continuation.count_ones() as usize
+                - (equal_bytes(x, 0xCC) & mask).count_ones() as usize;
+            k += plain;
+            if plain == 8 {
+                continue;
+            }
+        }
         let b = bytes[k];
         match b {
             b'(' => depth += 1,
@@ -82,7 +113,7 @@ fn each_term(text: &str, mut each: impl FnMut(&str, usize, bool)) {
                 let operator = b == b'+' || bytes[k..].starts_with(&[0xE2, 0x88, 0x92]);
                 if operator && k + 2 < bytes.len() && bytes.get(k + len) == Some(&b' ') {
                     // The space before the operator is no part of either term.
-                    each(&text[start..k - 1], own - 1, false);
+                    each(&text[start..k - 1], own - 1, false)?;
                     start = k;
                     own = 0;
                 }
@@ -95,14 +126,27 @@ fn each_term(text: &str, mut each: impl FnMut(&str, usize, bool)) {
         }
         k += 1;
     }
-    each(&text[start..], own, true);
+    each(&text[start..], own, true)
 }
 
-/// `label = [c₁, c₂, c₃]`, wrapped at `wrap` (no newline at the end).
-pub fn vector(label: &str, components: &[String], wrap: Wrap) -> String {
+/// The high bit of every byte.
+const HIGH: u64 = 0x8080_8080_8080_8080;
+
+/// 0x80 in each byte of `x` that is `b`, 0 in the others (exactly: no carry crosses a byte).
+fn equal_bytes(x: u64, b: u8) -> u64 {
+    const LOW: u64 = 0x7F7F_7F7F_7F7F_7F7F;
+    let y = x ^ (u64::from(b) * 0x0101_0101_0101_0101);
+    !(((y & LOW) + LOW) | y | LOW)
+}
+
+/// Writes `label = [c₁, c₂, c₃]`, wrapped at `wrap` (no newline at the end).
+pub fn write_vector(
+    out: &mut impl Write,
+    label: &str,
+    components: &[String],
+    wrap: Wrap,
+) -> fmt::Result {
     let lead = format!("{label} = [");
-    let bytes: usize = components.iter().map(String::len).sum();
-    let mut out = String::with_capacity(lead.len() + bytes + 4 * components.len() + 1);
     // Whether the one-line form is too wide, counted only as far as the width.
     let too_wide = |width: usize| {
         let mut used = columns(&lead) + 2 * components.len().saturating_sub(1) + 1;
@@ -113,14 +157,14 @@ pub fn vector(label: &str, components: &[String], wrap: Wrap) -> String {
     };
     match wrap.limit().filter(|&w| too_wide(w)) {
         None => {
-            out.push_str(&lead);
+            out.write_str(&lead)?;
             for (n, c) in components.iter().enumerate() {
                 if n > 0 {
-                    out.push_str(", ");
+                    out.write_str(", ")?;
                 }
-                out.push_str(c);
+                out.write_str(c)?;
             }
-            out.push(']');
+            out.write_char(']')
         }
         Some(width) => {
             let indent = " ".repeat(columns(&lead));
@@ -132,31 +176,34 @@ pub fn vector(label: &str, components: &[String], wrap: Wrap) -> String {
                     indent.as_str()
                 };
                 if n > 0 {
-                    out.push('\n');
+                    out.write_char('\n')?;
                 }
-                fill(&mut out, start, &indent, c, end, width);
+                fill(out, start, &indent, c, end, width)?;
             }
+            Ok(())
         }
     }
-    out
 }
 
-/// `label = expression`, wrapped at `wrap` (no newline at the end).
-pub fn scalar(label: &str, expression: &str, wrap: Wrap) -> String {
+/// Writes `label = expression`, wrapped at `wrap` (no newline at the end).
+pub fn write_scalar(
+    out: &mut impl Write,
+    label: &str,
+    expression: &str,
+    wrap: Wrap,
+) -> fmt::Result {
     let lead = format!("{label} = ");
-    let mut out = String::with_capacity(lead.len() + expression.len() + 16);
     match wrap.limit() {
         None => {
-            out.push_str(&lead);
-            out.push_str(expression);
+            out.write_str(&lead)?;
+            out.write_str(expression)
         }
         // A sum that fits stays on one line: fill breaks only where it must.
         Some(width) => {
             let indent = " ".repeat(columns(&lead));
-            fill(&mut out, &lead, &indent, expression, "", width);
+            fill(out, &lead, &indent, expression, "", width)
         }
     }
-    out
 }
 
 /// Running text (a heading) wrapped between words at `wrap`, continuation lines indented by
@@ -181,10 +228,17 @@ pub fn prose(text: &str, wrap: Wrap) -> String {
     out
 }
 
-/// Appends `start` and the terms of `text`, as many a line as fit in `width` (at least one),
+/// Writes `start` and the terms of `text`, as many a line as fit in `width` (at least one),
 /// continuation lines beginning with `indent`; `end` closes the last line.
-fn fill(out: &mut String, start: &str, indent: &str, text: &str, end: &str, width: usize) {
-    out.push_str(start);
+fn fill(
+    out: &mut impl Write,
+    start: &str,
+    indent: &str,
+    text: &str,
+    end: &str,
+    width: usize,
+) -> fmt::Result {
+    out.write_str(start)?;
     let mut used = columns(start);
     let (indent_columns, end_columns) = (columns(indent), columns(end));
     let mut first = true;
@@ -192,24 +246,37 @@ fn fill(out: &mut String, start: &str, indent: &str, text: &str, end: &str, widt
         let need = own + if last { end_columns } else { 0 };
         if !first {
             if used + 1 + need > width {
-                out.push('\n');
-                out.push_str(indent);
+                out.write_char('\n')?;
+                out.write_str(indent)?;
                 used = indent_columns;
             } else {
-                out.push(' ');
+                out.write_char(' ')?;
                 used += 1;
             }
         }
         first = false;
-        out.push_str(term);
+        out.write_str(term)?;
         used += own;
-    });
-    out.push_str(end);
+        Ok(())
+    })?;
+    out.write_str(end)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn vector(label: &str, components: &[String], wrap: Wrap) -> String {
+        let mut out = String::new();
+        write_vector(&mut out, label, components, wrap).unwrap();
+        out
+    }
+
+    fn scalar(label: &str, expression: &str, wrap: Wrap) -> String {
+        let mut out = String::new();
+        write_scalar(&mut out, label, expression, wrap).unwrap();
+        out
+    }
 
     fn w(n: u16) -> Wrap {
         Wrap::columns(n)
@@ -233,6 +300,56 @@ mod tests {
             vector("ω₃₃", &c, w(24)),
             "ω₃₃ = [−Θ̇₁ s₂ c₃ + Θ̇₂ s₃\n       − Θ̇₃ c₄,\n       Θ̇₁,\n       Θ̇₂ c₂ + Θ̇₃]"
         );
+    }
+
+    /// The eight-byte steps of `each_term` give the terms and columns of a byte-by-byte
+    /// scan, at every alignment and with every byte that matters at a chunk's edge.
+    #[test]
+    fn terms_and_columns_are_those_of_a_scan_byte_by_byte() {
+        let pieces = [
+            "Θ̇₁", " ", "+", " + ", " − ", "−", "(", ")", "x̄₂", "s₂₃", "a", "\u{341}", "\u{370}",
+            "2", "/", "Iyy₄", "²",
+        ];
+        let mut state = 12345u64;
+        for _ in 0..2000 {
+            let mut text = String::new();
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            for _ in 0..(state >> 40) % 40 {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                text.push_str(pieces[(state >> 33) as usize % pieces.len()]);
+            }
+            let mut got = Vec::new();
+            each_term(&text, |t, c, last| {
+                got.push((t.to_owned(), c, last));
+                Ok(())
+            })
+            .unwrap();
+            // The reference: split where a byte-by-byte scan splits, columns by `columns`.
+            let mut want = Vec::new();
+            let bytes = text.as_bytes();
+            let (mut start, mut depth) = (0, 0usize);
+            for k in 0..bytes.len() {
+                match bytes[k] {
+                    b'(' => depth += 1,
+                    b')' => depth = depth.saturating_sub(1),
+                    _ => {}
+                }
+                let spaced = k > 0 && bytes[k - 1] == b' ';
+                let plus = spaced && bytes[k..].starts_with(b"+ ") && k + 2 < bytes.len();
+                let minus = spaced && bytes[k..].starts_with(&[0xE2, 0x88, 0x92, b' ']);
+                if (plus || minus) && depth == 0 && k > start + 1 {
+                    let term = &text[start..k - 1];
+                    want.push((term.to_owned(), columns(term), false));
+                    start = k;
+                }
+            }
+            want.push((text[start..].to_owned(), columns(&text[start..]), true));
+            assert_eq!(got, want, "{text:?}");
+        }
     }
 
     #[test]
