@@ -401,7 +401,7 @@ pub fn write_atom(
 }
 
 /// log2 of the slots of [`write_terms`]'s cache of atom texts.
-const CACHE_BITS: u32 = 8;
+const CACHE_BITS: u32 = 10;
 /// The same for coefficients.
 const COEF_BITS: u32 = 6;
 
@@ -497,7 +497,13 @@ impl<'s> Printer<'s> {
     }
 
     /// An atom to a power, by its packed key, from the cache.
-    fn packed(&mut self, f: &mut impl Write, key: u32, pow: u32, atom: Atom) -> fmt::Result {
+    fn packed(
+        &mut self,
+        f: &mut impl Write,
+        key: u32,
+        pow: u32,
+        atom: impl FnOnce() -> Atom,
+    ) -> fmt::Result {
         let code = (u64::from(key) << 32) | u64::from(pow);
         let slot = (code.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - CACHE_BITS)) as usize;
         let entry = &mut self.atoms[slot];
@@ -505,7 +511,7 @@ impl<'s> Printer<'s> {
             entry.1.clear();
             write_factor(
                 &mut entry.1,
-                FactorView::Atom(atom),
+                FactorView::Atom(atom()),
                 self.notation,
                 self.symbols,
             )?;
@@ -519,7 +525,7 @@ impl<'s> Printer<'s> {
         if let FactorView::Atom(atom) = factor
             && let Some(key) = atom.key()
         {
-            return self.packed(f, key, pow, atom);
+            return self.packed(f, key, pow, || atom);
         }
         write_factor(f, factor, self.notation, self.symbols)?;
         write_power(f, pow, self.notation.syntax())
@@ -575,7 +581,7 @@ pub fn write_poly(
                 f.write_str(printer.times)?;
             }
             first = false;
-            printer.packed(f, factor.atom_key(), factor.pow(), factor.atom())?;
+            printer.packed(f, factor.atom_key(), factor.pow(), || factor.atom())?;
         }
         Ok(())
     })?;

@@ -100,6 +100,14 @@ impl Rational {
     }
 
     fn reduce(num: i128, den: i128) -> Result<Rational, Overflow> {
+        // An integer is reduced already (and the 128-bit divisions by 1 are slow).
+        if den == 1 {
+            return if num == i128::MIN {
+                Err(Overflow)
+            } else {
+                Ok(Rational { num, den })
+            };
+        }
         let (num, den) = if den < 0 {
             (
                 num.checked_neg().ok_or(Overflow)?,

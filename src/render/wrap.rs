@@ -82,9 +82,8 @@ fn each_term(text: &str, mut each: impl FnMut(&str, usize, bool) -> fmt::Result)
                 0
             };
             let spaces = (equal_bytes(x, b' ') << 8) | after_space;
-            let special = equal_bytes(x, b'(')
-                | equal_bytes(x, b')')
-                | equal_bytes(x, b'+')
+            // 0x28..=0x2B: `(`, `)`, `*`, `+` (the `*` only costs the byte-by-byte step).
+            let special = equal_bytes(x & 0xFCFC_FCFC_FCFC_FCFC, 0x28)
                 | equal_bytes(x, 0xCD)
                 | (equal_bytes(x, 0xE2) & spaces);
             // The bytes before the first that matters count their columns alone:
