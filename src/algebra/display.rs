@@ -400,7 +400,8 @@ pub fn write_atom(
     write_factor(out, FactorView::Atom(atom), notation, symbols)
 }
 
-/// log2 of the slots of [`write_terms`]'s cache of atom texts.
+/// log2 of the most slots of [`write_terms`]'s cache of atom texts (a short sum gets fewer:
+/// a slot per two factors it could hold, at least 16).
 const CACHE_BITS: u32 = 10;
 /// The same for coefficients.
 const COEF_BITS: u32 = 6;
@@ -429,13 +430,21 @@ struct Printer<'s> {
     times: &'static str,
     /// Keyed by the atom's packed key and the power; u64::MAX is no code (powers stay small).
     atoms: Vec<(u64, String)>,
+    /// log2 of the slots of `atoms`.
+    bits: u32,
     coefs: Vec<(Option<Magnitude>, String)>,
     terms: usize,
 }
 
 impl<'s> Printer<'s> {
-    fn new(notation: Notation, symbols: &'s Symbols) -> Printer<'s> {
+    /// A printer for a sum of about `terms` terms.
+    fn new(notation: Notation, symbols: &'s Symbols, terms: usize) -> Printer<'s> {
         let syntax = notation.syntax();
+        let bits = terms
+            .saturating_mul(8)
+            .next_power_of_two()
+            .trailing_zeros()
+            .clamp(4, CACHE_BITS);
         Printer {
             notation,
             symbols,
@@ -445,7 +454,8 @@ impl<'s> Printer<'s> {
                 '-'
             },
             times: if syntax == Syntax::Ascii { "*" } else { " " },
-            atoms: vec![(u64::MAX, String::new()); 1 << CACHE_BITS],
+            atoms: vec![(u64::MAX, String::new()); 1 << bits],
+            bits,
             coefs: vec![(None, String::new()); 1 << COEF_BITS],
             terms: 0,
         }
@@ -505,7 +515,7 @@ impl<'s> Printer<'s> {
         atom: impl FnOnce() -> Atom,
     ) -> fmt::Result {
         let code = (u64::from(key) << 32) | u64::from(pow);
-        let slot = (code.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - CACHE_BITS)) as usize;
+        let slot = (code.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - self.bits)) as usize;
         let entry = &mut self.atoms[slot];
         if entry.0 != code {
             entry.1.clear();
@@ -551,7 +561,7 @@ where
     F: IntoIterator<Item = (FactorView<'f>, u32)>,
     F::IntoIter: ExactSizeIterator,
 {
-    let mut printer = Printer::new(notation, symbols);
+    let mut printer = Printer::new(notation, symbols, terms.size_hint().0);
     for (coef, factors) in terms {
         let factors = factors.into_iter();
         let mut first = !printer.start(f, coef, factors.len() != 0)?;
@@ -573,7 +583,7 @@ pub fn write_poly(
     notation: Notation,
     symbols: &Symbols,
 ) -> fmt::Result {
-    let mut printer = Printer::new(notation, symbols);
+    let mut printer = Printer::new(notation, symbols, poly.len());
     poly.try_for_each_run(|coef, run| {
         let mut first = !printer.start(f, coef, !run.is_empty())?;
         for factor in run {
