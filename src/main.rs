@@ -119,7 +119,8 @@ enum Command {
         regressor: bool,
         /// Print the base parameters: the fewest combinations β of the barycentric parameters
         /// that τ depends on (found by exact elimination on the regressor's columns; needs
-        /// numeric lengths and twists in multiples of 90°), and the base regressor of τ = Y_b β.
+        /// twists in multiples of 90°; symbolic lengths are taken in general position), and the
+        /// base regressor of τ = Y_b β.
         #[arg(long)]
         base_parameters: bool,
         /// Show the recursion step by step, as the paper's Section 4 does: B_i, the row

@@ -250,7 +250,7 @@ fn the_standalone_latex_of_positions_velocities_and_dynamics_compiles() {
     }
     let dir = std::env::temp_dir().join(format!("dhomega-latex-dyn-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for stem in ["puma560", "stanford-arm", "kuka-kr16"] {
+    for stem in ["puma560", "stanford-arm", "kuka-kr16", "puma560-craig"] {
         let mech = common::load_path(&common::root().join(format!("mechanisms/{stem}.toml")));
         for (what, quantity, links, letters) in [
             ("dynamics", Quantity::Dynamics, Some("2"), Letters::Paper),
