@@ -50,21 +50,13 @@ enum SumKey<'a> {
     Many(&'a [(u32, i8)]),
 }
 
-impl SumKey<'_> {
-    fn parts(&self) -> std::borrow::Cow<'_, [(u32, i8)]> {
-        match self {
-            SumKey::One(j) => std::borrow::Cow::Owned(vec![(*j, 1)]),
-            SumKey::Many(p) => std::borrow::Cow::Borrowed(p),
-        }
-    }
-}
-
 impl Ord for SumKey<'_> {
     fn cmp(&self, other: &Self) -> Ordering {
         match (self, other) {
             (SumKey::One(a), SumKey::One(b)) => a.cmp(b),
             (SumKey::Many(a), SumKey::Many(b)) => a.cmp(b),
-            _ => self.parts().cmp(&other.parts()),
+            (SumKey::One(a), SumKey::Many(b)) => [(*a, 1i8)].as_slice().cmp(b),
+            (SumKey::Many(a), SumKey::One(b)) => (*a).cmp([(*b, 1i8)].as_slice()),
         }
     }
 }
@@ -676,26 +668,23 @@ impl Compact {
     /// The compact form of `poly`: exact folds only, applied until none applies.
     /// Components with more than [`MAX_COMPACT_TERMS`] terms are left expanded.
     pub fn new(poly: &Poly) -> Result<Compact, AlgebraError> {
-        let mut terms: Vec<CompactTerm> = poly
-            .terms()
-            .map(|t| {
-                let mut rest = Vec::new();
-                let mut trig = Vec::new();
-                for (atom, pow) in t.factors() {
-                    match atom {
-                        Atom::Trig(tr, Angle::Theta(j)) if pow == 1 => {
-                            trig.push((tr, vec![(j, 1)]))
-                        }
-                        _ => rest.push((atom, pow)),
-                    }
+        let mut terms: Vec<CompactTerm> = Vec::with_capacity(poly.len());
+        poly.try_for_each_run(|coef, run| -> Result<(), AlgebraError> {
+            let singles = run
+                .iter()
+                .filter(|f| f.pow() == 1 && matches!(f.atom(), Atom::Trig(_, Angle::Theta(_))))
+                .count();
+            let mut rest = Vec::with_capacity(run.len() - singles);
+            let mut trig = Vec::with_capacity(singles);
+            for f in run {
+                match (f.atom(), f.pow()) {
+                    (Atom::Trig(tr, Angle::Theta(j)), 1) => trig.push((tr, vec![(j, 1)])),
+                    (atom, pow) => rest.push((atom, pow)),
                 }
-                CompactTerm {
-                    coef: t.coef(),
-                    rest,
-                    trig,
-                }
-            })
-            .collect();
+            }
+            terms.push(CompactTerm { coef, rest, trig });
+            Ok(())
+        })?;
         if terms.len() <= MAX_COMPACT_TERMS {
             // Squares of angle sums first: their four terms are what the other folds would
             // otherwise pair up.
