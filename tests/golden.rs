@@ -226,6 +226,24 @@ fn the_craig_puma_560s_symbolic_base_parameters_match_their_golden() {
         &text,
     );
     assert_eq!(text.lines().filter(|l| l.starts_with('β')).count(), 36);
+    // JSON says what the text's heading says: the lengths are in general position.
+    let json = command::derive(
+        &mech,
+        &DeriveOptions {
+            format: Format::Json,
+            ..options
+        },
+    )
+    .unwrap();
+    let v: Value = serde_json::from_str(&json).unwrap();
+    assert!(
+        v["sections"][0]["heading"]
+            .as_str()
+            .unwrap()
+            .starts_with("the base parameters for symbolic lengths in general position"),
+        "{}",
+        v["sections"][0]["heading"]
+    );
     let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
     let beta2 = text.lines().find(|l| l.starts_with("β₂ = ")).unwrap();
     assert!(
@@ -258,6 +276,10 @@ fn the_puma_560s_base_parameters_match_their_golden() {
     let v: Value = serde_json::from_str(&json).unwrap();
     let sections = v["sections"].as_array().unwrap();
     assert_eq!(sections[0]["key"], "base_parameters");
+    assert_eq!(
+        sections[0]["heading"],
+        "the base parameters, each regrouping the parameters that enter tau only with it"
+    );
     assert_eq!(sections[0]["entries"].as_array().unwrap().len(), 36);
     assert_eq!(sections[1]["key"], "base_regressor");
     // README quotes β₁: it must be the golden's own line.

@@ -550,6 +550,9 @@ struct SheetEntry<'a> {
 #[derive(Serialize)]
 struct SheetSection<'a> {
     key: &'static str,
+    /// What the section holds, in the ASCII names (with what it assumes, such as symbolic
+    /// lengths in general position for the base parameters).
+    heading: &'static str,
     entries: Vec<SheetEntry<'a>>,
 }
 
@@ -583,6 +586,7 @@ pub fn sheet(sheet: &super::sheet::Sheet<'_>) -> String {
             .iter()
             .map(|s| SheetSection {
                 key: s.key,
+                heading: s.heading_ascii,
                 entries: s
                     .items
                     .iter()
