@@ -211,60 +211,21 @@ fn generated_code_matches_its_golden_files() {
     }
 }
 
-/// The PUMA 560's base parameters in Craig's table with his symbolic a₂, a₃, d₃, d₄: 36, as
-/// with the numbers, in the textbook's form (ZZ₁ + YY₂ + m₃ a₂² + …); README quotes β₂.
-#[test]
-fn the_craig_puma_560s_symbolic_base_parameters_match_their_golden() {
-    let mech = common::load_path(&common::root().join("mechanisms/puma560-craig.toml"));
+/// A shipped arm's base parameters and base regressor against `tests/golden/STEM.base-parameters.txt`;
+/// its JSON's sections (the first headed `heading…`, with `count` entries); and README quoting
+/// the golden's line that starts with `quoted`.
+fn base_parameters_match_their_golden(stem: &str, heading: &str, count: usize, quoted: &str) {
+    let mech = common::load_path(&common::root().join(format!("mechanisms/{stem}.toml")));
     let options = DeriveOptions {
         quantity: command::Quantity::BaseParameters,
         ..DeriveOptions::default()
     };
     let text = command::derive(&mech, &options).unwrap();
     common::golden(
-        &common::root().join("tests/golden/puma560-craig.base-parameters.txt"),
+        &common::root().join(format!("tests/golden/{stem}.base-parameters.txt")),
         &text,
     );
-    assert_eq!(text.lines().filter(|l| l.starts_with('β')).count(), 36);
-    // JSON says what the text's heading says: the lengths are in general position.
-    let json = command::derive(
-        &mech,
-        &DeriveOptions {
-            format: Format::Json,
-            ..options
-        },
-    )
-    .unwrap();
-    let v: Value = serde_json::from_str(&json).unwrap();
-    assert!(
-        v["sections"][0]["heading"]
-            .as_str()
-            .unwrap()
-            .starts_with("the base parameters for symbolic lengths in general position"),
-        "{}",
-        v["sections"][0]["heading"]
-    );
-    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
-    let beta2 = text.lines().find(|l| l.starts_with("β₂ = ")).unwrap();
-    assert!(
-        readme.contains(&format!("\n{beta2}\n")),
-        "README's β₂ is not {beta2}"
-    );
-}
-
-/// The PUMA 560's base parameters and base regressor, and their JSON's sections.
-#[test]
-fn the_puma_560s_base_parameters_match_their_golden() {
-    let mech = common::load_path(&common::root().join("mechanisms/puma560.toml"));
-    let options = DeriveOptions {
-        quantity: command::Quantity::BaseParameters,
-        ..DeriveOptions::default()
-    };
-    let text = command::derive(&mech, &options).unwrap();
-    common::golden(
-        &common::root().join("tests/golden/puma560.base-parameters.txt"),
-        &text,
-    );
+    assert_eq!(text.lines().filter(|l| l.starts_with('β')).count(), count);
     let json = command::derive(
         &mech,
         &DeriveOptions {
@@ -276,18 +237,39 @@ fn the_puma_560s_base_parameters_match_their_golden() {
     let v: Value = serde_json::from_str(&json).unwrap();
     let sections = v["sections"].as_array().unwrap();
     assert_eq!(sections[0]["key"], "base_parameters");
-    assert_eq!(
-        sections[0]["heading"],
-        "the base parameters, each regrouping the parameters that enter tau only with it"
-    );
-    assert_eq!(sections[0]["entries"].as_array().unwrap().len(), 36);
+    let said = sections[0]["heading"].as_str().unwrap();
+    assert!(said.starts_with(heading), "{stem}: {said}");
+    assert_eq!(sections[0]["entries"].as_array().unwrap().len(), count);
     assert_eq!(sections[1]["key"], "base_regressor");
-    // README quotes β₁: it must be the golden's own line.
     let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
-    let beta1 = text.lines().find(|l| l.starts_with("β₁ = ")).unwrap();
+    let line = text.lines().find(|l| l.starts_with(quoted)).unwrap();
     assert!(
-        readme.contains(&format!("\n{beta1}\n")),
-        "README's β₁ is not {beta1}"
+        readme.contains(&format!("\n{line}\n")),
+        "README's quote is not {line}"
+    );
+}
+
+/// The PUMA 560's 36 base parameters with Robotics Toolbox's numbers; README quotes β₁.
+#[test]
+fn the_puma_560s_base_parameters_match_their_golden() {
+    base_parameters_match_their_golden(
+        "puma560",
+        "the base parameters, each regrouping the parameters that enter tau only with it",
+        36,
+        "β₁ = ",
+    );
+}
+
+/// The PUMA 560's base parameters in Craig's table with his symbolic a₂, a₃, d₃, d₄: 36, as
+/// with the numbers, in the textbook's form (ZZ₁ + YY₂ + m₃ a₂² + …), the JSON saying, as the
+/// text does, that the lengths are in general position; README quotes β₂.
+#[test]
+fn the_craig_puma_560s_symbolic_base_parameters_match_their_golden() {
+    base_parameters_match_their_golden(
+        "puma560-craig",
+        "the base parameters for symbolic lengths in general position",
+        36,
+        "β₂ = ",
     );
 }
 
