@@ -325,6 +325,26 @@ impl Flat {
     pub(super) fn sum_of_monomial_products(
         streams: &[(&Flat, &[Factor], Rational)],
     ) -> Result<Flat, AlgebraError> {
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
+        /// A stream's head product, smallest first by the monomial order.
+        struct Head(Vec<Factor>, usize);
+        impl PartialEq for Head {
+            fn eq(&self, other: &Self) -> bool {
+                self.cmp(other) == Ordering::Equal
+            }
+        }
+        impl Eq for Head {}
+        impl PartialOrd for Head {
+            fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+                Some(self.cmp(other))
+            }
+        }
+        impl Ord for Head {
+            fn cmp(&self, other: &Self) -> Ordering {
+                cmp_monomials(&self.0, &other.0).then(self.1.cmp(&other.1))
+            }
+        }
         let terms: usize = streams.iter().map(|s| s.0.len()).sum();
         let factors: usize = streams
             .iter()
@@ -332,44 +352,46 @@ impl Flat {
             .sum();
         let mut out = Builder::with_capacity(terms, factors);
         let mut pos = vec![0usize; streams.len()];
-        let mut heads: Vec<Vec<Factor>> = vec![Vec::new(); streams.len()];
-        let fill =
-            |r: usize, pos: &[usize], heads: &mut [Vec<Factor>]| -> Result<bool, AlgebraError> {
-                let (p, run, _) = streams[r];
-                heads[r].clear();
-                if pos[r] >= p.len() {
-                    return Ok(false);
-                }
-                push_product(p.run(pos[r]), run, &mut heads[r])?;
-                Ok(true)
-            };
-        let mut live = (0..streams.len())
-            .map(|r| fill(r, &pos, &mut heads))
-            .collect::<Result<Vec<bool>, _>>()?;
-        loop {
-            let mut best: Option<usize> = None;
-            for r in 0..streams.len() {
-                if live[r] {
-                    best = match best {
-                        Some(b) if cmp_monomials(&heads[b], &heads[r]) != Ordering::Greater => {
-                            Some(b)
-                        }
-                        _ => Some(r),
-                    };
-                }
+        // The product of stream r's term k, into `run` (emptied first).
+        let product = |r: usize, k: usize, run: &mut Vec<Factor>| -> Result<(), AlgebraError> {
+            let (p, mult, _) = streams[r];
+            run.clear();
+            push_product(p.run(k), mult, run)
+        };
+        let mut heap: BinaryHeap<Reverse<Head>> = BinaryHeap::with_capacity(streams.len());
+        for (r, s) in streams.iter().enumerate() {
+            if s.0.len() > 0 {
+                let mut run = Vec::new();
+                product(r, 0, &mut run)?;
+                heap.push(Reverse(Head(run, r)));
             }
-            let Some(b) = best else { break };
-            // Copy the winner into the output first, then fold in every equal head.
+        }
+        // Takes stream r's head's coefficient and moves it on, back into the heap if it has
+        // more.
+        let take = |heap: &mut BinaryHeap<Reverse<Head>>,
+                    Head(mut run, r): Head,
+                    pos: &mut [usize]|
+         -> Result<Rational, AlgebraError> {
+            let (p, _, c) = streams[r];
+            let coef = p.coefs[pos[r]].checked_mul(c)?;
+            pos[r] += 1;
+            if pos[r] < p.len() {
+                product(r, pos[r], &mut run)?;
+                heap.push(Reverse(Head(run, r)));
+            }
+            Ok(coef)
+        };
+        while let Some(Reverse(head)) = heap.pop() {
+            // Copy the smallest into the output first, then fold in every equal head.
             let mark = out.flat.factors.len();
-            out.flat.factors.extend_from_slice(&heads[b]);
-            let mut coef = Rational::ZERO;
-            for r in 0..streams.len() {
-                if live[r] && (r == b || heads[r] == out.flat.factors[mark..]) {
-                    let (p, _, c) = streams[r];
-                    coef = coef.checked_add(p.coefs[pos[r]].checked_mul(c)?)?;
-                    pos[r] += 1;
-                    live[r] = fill(r, &pos, &mut heads)?;
-                }
+            out.flat.factors.extend_from_slice(&head.0);
+            let mut coef = take(&mut heap, head, &mut pos)?;
+            while heap
+                .peek()
+                .is_some_and(|Reverse(h)| h.0 == out.flat.factors[mark..])
+            {
+                let Some(Reverse(h)) = heap.pop() else { break };
+                coef = coef.checked_add(take(&mut heap, h, &mut pos)?)?;
             }
             if coef.is_zero() {
                 out.flat.factors.truncate(mark);
