@@ -427,18 +427,19 @@ pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParamet
             }
             None => {
                 // 0 = e_c col_c + Σ e_b col_b, so col_c = −Σ (e_b / e_c) col_b.
+                let not_polynomial = || DeriveError::BaseParametersNotPolynomial {
+                    what: crate::algebra::ascii_name(r.columns[c], mech.symbols()),
+                };
                 let own = combination
                     .iter()
                     .find(|(col, _)| *col == c)
                     .map(|(_, k)| k.clone())
-                    .ok_or(DeriveError::BaseParametersNotPolynomial)?;
+                    .ok_or_else(not_polynomial)?;
                 let coefs = combination
                     .iter()
                     .filter(|(col, _)| *col != c)
                     .map(|(col, k)| {
-                        let q = k
-                            .div_exact(&own)?
-                            .ok_or(DeriveError::BaseParametersNotPolynomial)?;
+                        let q = k.div_exact(&own)?.ok_or_else(not_polynomial)?;
                         Ok((*col, q.neg()?))
                     })
                     .collect::<Result<Combination, DeriveError>>()?;

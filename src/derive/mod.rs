@@ -59,9 +59,11 @@ pub enum DeriveError {
     BaseParametersNeedNumbers {
         what: String,
     },
-    /// With symbolic lengths, a regrouping whose coefficient is a fraction of polynomials in
-    /// them, not a polynomial.
-    BaseParametersNotPolynomial,
+    /// With symbolic lengths, the regrouping of the parameter `what` would take a coefficient
+    /// that is a fraction of polynomials in them, not a polynomial.
+    BaseParametersNotPolynomial {
+        what: String,
+    },
     /// Dependence (13) and the classic route multiply whole blocks (and the classic route
     /// inverts their product), whose size grows much faster than (20)'s: they are bounded.
     RouteTooLong {
@@ -104,8 +106,9 @@ impl fmt::Display for DeriveError {
                 f,
                 "the base parameters need every twist a multiple of 90° and every angle a number (lengths may be symbols): {what} is not, and a regrouping could depend on it"
             ),
-            DeriveError::BaseParametersNotPolynomial => f.write_str(
-                "a base parameter would regroup others with a coefficient that is a fraction of the symbolic lengths; give the lengths numbers",
+            DeriveError::BaseParametersNotPolynomial { what } => write!(
+                f,
+                "the base parameters would regroup {what} with a coefficient that is a fraction of the symbolic lengths, not a polynomial: give those lengths numbers"
             ),
             DeriveError::NotLinearInParameters => f.write_str(
                 "a term of τ is not linear in the inertial parameters, so it has no regressor",
