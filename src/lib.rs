@@ -14,5 +14,6 @@ pub mod library;
 pub mod mechanism;
 pub mod numeric;
 pub mod ops;
+pub mod par;
 pub mod render;
 pub mod verify;

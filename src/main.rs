@@ -758,6 +758,22 @@ fn tune_allocator() {
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 fn tune_allocator() {}
 
+/// `DHOMEGA_THREADS`: how many threads a derivation and its printing use (the output is the
+/// same bytes whatever the number); unset, as many as the cores this process may use.
+fn threads() -> Result<(), Error> {
+    let Some(value) = std::env::var_os("DHOMEGA_THREADS") else {
+        return Ok(());
+    };
+    let text = value.to_string_lossy();
+    match text.trim().parse::<std::num::NonZeroUsize>() {
+        Ok(n) if n.get() <= dhomega::par::MAX_THREADS => {
+            dhomega::par::set_threads(n);
+            Ok(())
+        }
+        _ => Err(Error::Threads(text.into_owned())),
+    }
+}
+
 /// `--width`: 0 (never wrap) or a width a formula line can use, 20 to 65535 columns.
 fn parse_width(text: &str) -> Result<u16, String> {
     match text.trim().parse::<u16>() {
@@ -798,7 +814,8 @@ fn terminal_columns() -> Option<u16> {
 
 fn main() -> ExitCode {
     tune_allocator();
-    match run(Cli::parse()) {
+    let cli = Cli::parse();
+    match threads().and_then(|()| run(cli)) {
         Ok(code) => code,
         Err(e) => {
             eprint!("{}", e.render());

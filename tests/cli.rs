@@ -1472,3 +1472,62 @@ fn a_length_unit_reaches_the_table_headers_and_a_wrong_one_is_a_located_error() 
         "error: unknown length_unit \"meter\": expected one of \"m\", \"cm\", \"mm\", \"in\", \"ft\"\n --> <stdin>:1:15\n  |\n1 | length_unit = \"meter\"\n  |               ^^^^^^^\n"
     );
 }
+
+/// Runs the binary with `DHOMEGA_THREADS` set to `threads`.
+fn dhomega_threads(threads: &str, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dhomega"))
+        .current_dir(common::root())
+        .env("DHOMEGA_THREADS", threads)
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn the_equations_of_motion_are_the_same_bytes_on_one_thread_or_several() {
+    // The UR5 with symbolic inertial parameters is large enough that its derivation and
+    // printing are spread over threads (a small mechanism stays on one).
+    for (format, threads) in [
+        ("text", &["2", "3"][..]),
+        ("latex", &["2"]),
+        ("json", &["2"]),
+    ] {
+        let args = [
+            "derive",
+            "mechanisms/ur5.toml",
+            "--dynamics",
+            "--format",
+            format,
+        ];
+        let one = dhomega_threads("1", &args);
+        assert_eq!(one.status.code(), Some(0), "{}", text(&one.stderr));
+        assert!(one.stdout.len() > 100_000, "{format}: {}", one.stdout.len());
+        for &threads in threads {
+            let many = dhomega_threads(threads, &args);
+            assert_eq!(many.status.code(), Some(0), "{}", text(&many.stderr));
+            assert!(
+                one.stdout == many.stdout,
+                "{format} on {threads} threads differs"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_bad_thread_count_is_a_usage_error_that_shows_the_value_escaped() {
+    for bad in ["0", "17", "two", "-1", "1\n\u{1b}[2J"] {
+        let out = dhomega_threads(bad, &["derive", "mechanisms/planar-3r.toml"]);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        assert_eq!(out.stdout, b"", "{bad:?}");
+        let err = text(&out.stderr);
+        assert!(
+            err.starts_with("error: DHOMEGA_THREADS is `")
+                && err.ends_with("`: expected a number of threads from 1 to 16\n"),
+            "{err}"
+        );
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(!err.contains('\u{1b}'), "{err}");
+    }
+    let out = dhomega_threads(" 2 ", &["derive", "mechanisms/planar-3r.toml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+}

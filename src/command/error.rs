@@ -57,6 +57,8 @@ pub enum Error {
     Internal(&'static str),
     /// A formula of the teaching page has no MathML (a bug to report).
     Page(crate::render::page::PageError),
+    /// `DHOMEGA_THREADS` is not a number of threads.
+    Threads(String),
 }
 
 /// Two options of `derive` or `codegen` that do not go together, named as the user typed them.
@@ -246,6 +248,7 @@ impl Error {
             | Error::Draw(_)
             | Error::Conflict(_)
             | Error::Chain(_)
+            | Error::Threads(_)
             | Error::Output { .. }
             | Error::TooLarge { .. } => 2,
             Error::Read { .. }
@@ -304,6 +307,12 @@ impl fmt::Display for Error {
             Error::Page(e) => write!(f, "cannot write the page: {e} (please report this)"),
             Error::Conflict(c) => c.fmt(f),
             Error::Chain(why) => write!(f, "chain: {why}"),
+            Error::Threads(value) => write!(
+                f,
+                "DHOMEGA_THREADS is `{}`: expected a number of threads from 1 to {}",
+                crate::escape::visible(value),
+                crate::par::MAX_THREADS
+            ),
             Error::UnknownName(name) => write!(
                 f,
                 "cannot read {name}: no such file, and no shipped mechanism has that name"

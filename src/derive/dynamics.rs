@@ -13,6 +13,7 @@ use std::collections::BTreeMap;
 
 use crate::algebra::{AlgebraError, Atom, Poly, Rational};
 use crate::mechanism::{Convention, JointKind, Mechanism, Slot};
+use crate::par;
 
 /// The equations of motion of a whole mechanism, every entry in normal form
 /// (sin² + cos² = 1 applied), so that `==` is equality of functions.
@@ -151,27 +152,44 @@ pub(crate) fn mass_matrix(
     if let Some(link) = first_over {
         budget.charge(link, needed)?;
     }
-    for ((cols_w, cols_o), p) in columns.iter().zip(params) {
-        let i = cols_w.len();
-        let iw: Vec<Vec3> = cols_w
+    let inertia_times: Vec<Vec<Vec3>> = columns
+        .iter()
+        .zip(params)
+        .map(|((cols_w, _), p)| cols_w.iter().map(|w| mat_vec(&p.about_origin, w)).collect())
+        .collect::<Result<_, _>>()?;
+    // Each entry M_jk (j ≤ k) sums the links i ≥ k on its own, so the entries are spread over
+    // the cores (in order: the sums are exact, whichever order their links are added in).
+    let upper: Vec<(usize, usize)> = (0..n).flat_map(|j| (j..n).map(move |k| (j, k))).collect();
+    let cost = |&(j, k): &(usize, usize)| -> usize {
+        columns[k..]
             .iter()
-            .map(|w| mat_vec(&p.about_origin, w))
-            .collect::<Result<_, _>>()?;
-        for j in 0..i {
-            for k in j..i {
-                let mut acc = p.mass.mul(&dot(&cols_o[j], &cols_o[k])?)?;
-                acc = acc.add(&dot(&p.first_moment, &cross(&cols_o[j], &cols_w[k])?)?)?;
-                acc = acc.add(&dot(&p.first_moment, &cross(&cols_o[k], &cols_w[j])?)?)?;
-                acc = acc.add(&dot(&cols_w[j], &iw[k])?)?;
-                m[j][k] = m[j][k].add(&acc)?;
-            }
+            .map(|(w, o)| size(&o[j]) * size(&o[k]) + size(&w[j]) * size(&w[k]))
+            .fold(0, usize::saturating_add)
+    };
+    let sums = par::map(&upper, cost, |&(j, k)| -> Result<Poly, AlgebraError> {
+        let mut sum = Poly::zero();
+        for (((cols_w, cols_o), p), iw) in columns.iter().zip(params).zip(&inertia_times).skip(k) {
+            let mut acc = p.mass.mul(&dot(&cols_o[j], &cols_o[k])?)?;
+            acc = acc.add(&dot(&p.first_moment, &cross(&cols_o[j], &cols_w[k])?)?)?;
+            acc = acc.add(&dot(&p.first_moment, &cross(&cols_o[k], &cols_w[j])?)?)?;
+            acc = acc.add(&dot(&cols_w[j], &iw[k])?)?;
+            sum = sum.add(&acc)?;
         }
+        Ok(sum)
+    });
+    let mut spent = 0usize;
+    for (&(j, k), sum) in upper.iter().zip(sums) {
+        m[j][k] = sum?;
+        spent = spent.saturating_add(m[j][k].len());
     }
-    budget.spend(m.iter().flatten().map(Poly::len).sum::<usize>());
-    for j in 0..n {
-        for k in j..n {
-            m[j][k] = m[j][k].normal_form()?;
-        }
+    budget.spend(spent);
+    let normal = par::map(
+        &upper,
+        |&(j, k)| m[j][k].len(),
+        |&(j, k)| m[j][k].normal_form(),
+    );
+    for (&(j, k), p) in upper.iter().zip(normal) {
+        m[j][k] = p?;
     }
     for j in 1..n {
         for k in 0..j {
@@ -514,38 +532,65 @@ pub fn lagrange_with(
     // C_kj = Σ_i Γ_kji q̇_i.
     let entries: usize = mass.iter().flatten().map(Poly::len).sum();
     budget.charge(n, entries.saturating_mul(n).saturating_mul(4))?;
+    // Each entry below is independent of the others of its kind: they are spread over the
+    // cores (in order, so the result is the same), each costed by the terms it reads.
+    let upper: Vec<(usize, usize, usize)> = (0..n)
+        .flat_map(|i| (0..n).flat_map(move |j| (j..n).map(move |k| (i, j, k))))
+        .collect();
+    let partials = par::map(
+        &upper,
+        |&(_, j, k)| mass[j][k].len(),
+        |&(i, j, k)| partial_normal(mech, &mass[j][k], i + 1),
+    );
     let mut d = vec![vec![vec![Poly::zero(); n]; n]; n];
-    for (i, di) in d.iter_mut().enumerate() {
-        for j in 0..n {
-            for k in j..n {
-                let p = partial_normal(mech, &mass[j][k], i + 1)?;
-                di[k][j] = p.clone();
-                di[j][k] = p;
-            }
-        }
+    for (&(i, j, k), p) in upper.iter().zip(partials) {
+        let p = p?;
+        d[i][k][j] = p.clone();
+        d[i][j][k] = p;
     }
     // Γ_kji summed first, so that C_kj is one stream per rate (and the streams, each
     // carrying its own q̇_i, are concatenated rather than merged).
-    let mut coriolis = vec![vec![Poly::zero(); n]; n];
-    for k in 0..n {
-        for j in 0..n {
+    let square: Vec<(usize, usize)> = (0..n).flat_map(|k| (0..n).map(move |j| (k, j))).collect();
+    let entries = par::map(
+        &square,
+        |&(k, j)| {
+            (0..n)
+                .map(|i| d[i][k][j].len() + d[j][k][i].len() + d[k][i][j].len())
+                .sum()
+        },
+        |&(k, j)| -> Result<Poly, AlgebraError> {
             let gammas: Vec<Poly> = (0..n)
                 .map(|i| d[i][k][j].add(&d[j][k][i])?.sub(&d[k][i][j]))
                 .collect::<Result<_, _>>()?;
             let pairs: Vec<(&Poly, &Poly)> = gammas.iter().zip(&rates).collect();
-            coriolis[k][j] = Poly::sum_of_products(&pairs)?.scale(half)?;
-        }
+            Poly::sum_of_products(&pairs)?.scale(half)
+        },
+    );
+    let mut coriolis = vec![vec![Poly::zero(); n]; n];
+    for (&(k, j), c) in square.iter().zip(entries) {
+        coriolis[k][j] = c?;
     }
-    let mut torque = Vec::with_capacity(n);
-    for k in 0..n {
-        let one = Poly::one();
-        let mut pairs: Vec<(&Poly, &Poly)> = vec![(&gravity[k], &one)];
-        for j in 0..n {
-            pairs.push((&mass[k][j], &accels[j]));
-            pairs.push((&coriolis[k][j], &rates[j]));
-        }
-        torque.push(Poly::sum_of_products(&pairs)?);
-    }
+    let rows: Vec<usize> = (0..n).collect();
+    let torque = par::map(
+        &rows,
+        |&k| {
+            gravity[k].len()
+                + (0..n)
+                    .map(|j| mass[k][j].len() + coriolis[k][j].len())
+                    .sum::<usize>()
+        },
+        |&k| {
+            let one = Poly::one();
+            let mut pairs: Vec<(&Poly, &Poly)> = vec![(&gravity[k], &one)];
+            for j in 0..n {
+                pairs.push((&mass[k][j], &accels[j]));
+                pairs.push((&coriolis[k][j], &rates[j]));
+            }
+            Poly::sum_of_products(&pairs)
+        },
+    )
+    .into_iter()
+    .collect::<Result<Vec<_>, _>>()?;
     Ok(Dynamics {
         kinetic,
         potential,

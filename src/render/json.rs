@@ -587,10 +587,10 @@ pub fn sheet(sheet: &super::sheet::Sheet<'_>) -> String {
             .map(|s| SheetSection {
                 key: s.key,
                 heading: s.heading_ascii,
-                entries: s
-                    .items
-                    .iter()
-                    .map(|item| SheetEntry {
+                entries: crate::par::map(
+                    &s.items,
+                    |item| item.cost(),
+                    |item| SheetEntry {
                         name: ascii.name(item.name),
                         value: match item.shape {
                             Shape::Scalar(p) => SheetValue::Scalar(expr(p, compact, mech)),
@@ -603,8 +603,8 @@ pub fn sheet(sheet: &super::sheet::Sheet<'_>) -> String {
                                     .collect(),
                             ),
                         },
-                    })
-                    .collect(),
+                    },
+                ),
             })
             .collect(),
     };

@@ -12,6 +12,7 @@ use super::{Format, Shown, Style};
 use crate::algebra::{Notation, Poly, Syntax, subscript, superscript};
 use crate::derive::{Mat3, Vec3};
 use crate::mechanism::Mechanism;
+use crate::par;
 
 /// What an entry of a sheet stands for, with its links and indices (1-based).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -111,6 +112,13 @@ pub struct Sheet<'a> {
     pub what_ascii: &'static str,
     pub sections: Vec<Section<'a>>,
     pub style: Style,
+}
+
+impl Item<'_> {
+    /// The terms an entry prints, the work of printing it.
+    pub(super) fn cost(&self) -> usize {
+        self.shape.polys().into_iter().map(Poly::len).sum()
+    }
 }
 
 impl Sheet<'_> {
@@ -216,9 +224,6 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 /// `label = expr` lines of a text or ASCII sheet.
 fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fmt::Result {
     let mech = sheet.mechanism;
-    let preset = Preset::new(notation);
-    let symbols = mech.symbols();
-    let compact = sheet.style.compact();
     let ascii = notation.syntax() == Syntax::Ascii;
     let wrap = sheet.style.wrap;
     writeln!(
@@ -229,6 +234,17 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
         mech.convention().name(),
         super::links_phrase(mech.len())
     )?;
+    // Every entry's lines at once, over the cores; written below in order.
+    let items: Vec<&Item<'_>> = sheet.sections.iter().flat_map(|s| &s.items).collect();
+    let mut texts = par::map(
+        &items,
+        |item| item.cost(),
+        |item| {
+            let mut text = String::new();
+            write_text_item(&mut text, sheet, item, notation).map(|()| text)
+        },
+    )
+    .into_iter();
     for section in &sheet.sections {
         let heading = if ascii {
             section.heading_ascii
@@ -241,62 +257,77 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
             super::wrap::prose(&format!("{heading}:"), wrap)
         };
         writeln!(out, "\n{heading}")?;
-        for item in &section.items {
-            let label = preset.name(item.name);
-            match item.shape {
-                Shape::Scalar(p) if !ascii && wrap != super::Wrap::Off => {
-                    let text = Shown::of(p, compact).text(notation, symbols);
-                    super::wrap::write_scalar(out, &label, &text, wrap)?;
-                }
-                Shape::Vector(v) if !ascii && wrap != super::Wrap::Off => {
-                    let texts: Vec<String> = v
-                        .iter()
-                        .map(|p| Shown::of(p, compact).text(notation, symbols))
-                        .collect();
-                    super::wrap::write_vector(out, &label, &texts, wrap)?;
-                }
-                Shape::Scalar(p) => {
-                    write!(out, "{label} = ")?;
-                    Shown::of(p, compact).write(out, notation, symbols)?;
-                }
-                Shape::Vector(v) => {
-                    write!(out, "{label} = [")?;
-                    for (c, p) in v.iter().enumerate() {
-                        if c > 0 {
-                            out.write_str(", ")?;
-                        }
-                        Shown::of(p, compact).write(out, notation, symbols)?;
-                    }
-                    out.write_char(']')?;
-                }
-                Shape::Matrix(m) if ascii => {
-                    let cells = super::cell_texts(m, compact, notation, symbols);
-                    write!(out, "{label} = {}", nested_list(&cells))?;
-                }
-                Shape::Matrix(m) => {
-                    let lead = format!("{label} = [");
-                    let indent = " ".repeat(super::wrap::columns(&lead));
-                    out.write_str(&lead)?;
-                    for (r, row) in m.iter().enumerate() {
-                        if r > 0 {
-                            out.write_str(";\n")?;
-                            out.write_str(&indent)?;
-                        }
-                        for (c, p) in row.iter().enumerate() {
-                            if c > 0 {
-                                out.write_str(", ")?;
-                            }
-                            Shown::of(p, compact).write(out, notation, symbols)?;
-                        }
-                    }
-                    out.write_char(']')?;
-                }
-            }
-            out.write_char('\n')?;
+        for _ in &section.items {
+            out.write_str(&texts.next().expect("one text an item")?)?;
         }
     }
     out.write_char('\n')?;
     write_legend(out, &sheet_legend(sheet, notation))
+}
+
+/// One entry's `label = expr` line (or lines, wrapped) of a text or ASCII sheet.
+fn write_text_item(
+    out: &mut impl Write,
+    sheet: &Sheet<'_>,
+    item: &Item<'_>,
+    notation: Notation,
+) -> fmt::Result {
+    let preset = Preset::new(notation);
+    let symbols = sheet.mechanism.symbols();
+    let compact = sheet.style.compact();
+    let ascii = notation.syntax() == Syntax::Ascii;
+    let wrap = sheet.style.wrap;
+    let label = preset.name(item.name);
+    match item.shape {
+        Shape::Scalar(p) if !ascii && wrap != super::Wrap::Off => {
+            let text = Shown::of(p, compact).text(notation, symbols);
+            super::wrap::write_scalar(out, &label, &text, wrap)?;
+        }
+        Shape::Vector(v) if !ascii && wrap != super::Wrap::Off => {
+            let texts: Vec<String> = v
+                .iter()
+                .map(|p| Shown::of(p, compact).text(notation, symbols))
+                .collect();
+            super::wrap::write_vector(out, &label, &texts, wrap)?;
+        }
+        Shape::Scalar(p) => {
+            write!(out, "{label} = ")?;
+            Shown::of(p, compact).write(out, notation, symbols)?;
+        }
+        Shape::Vector(v) => {
+            write!(out, "{label} = [")?;
+            for (c, p) in v.iter().enumerate() {
+                if c > 0 {
+                    out.write_str(", ")?;
+                }
+                Shown::of(p, compact).write(out, notation, symbols)?;
+            }
+            out.write_char(']')?;
+        }
+        Shape::Matrix(m) if ascii => {
+            let cells = super::cell_texts(m, compact, notation, symbols);
+            write!(out, "{label} = {}", nested_list(&cells))?;
+        }
+        Shape::Matrix(m) => {
+            let lead = format!("{label} = [");
+            let indent = " ".repeat(super::wrap::columns(&lead));
+            out.write_str(&lead)?;
+            for (r, row) in m.iter().enumerate() {
+                if r > 0 {
+                    out.write_str(";\n")?;
+                    out.write_str(&indent)?;
+                }
+                for (c, p) in row.iter().enumerate() {
+                    if c > 0 {
+                        out.write_str(", ")?;
+                    }
+                    Shown::of(p, compact).write(out, notation, symbols)?;
+                }
+            }
+            out.write_char(']')?;
+        }
+    }
+    out.write_char('\n')
 }
 
 /// A matrix as the list of its rows, `[[a, b], [c, d]]`: how ASCII writes matrices, so that
@@ -309,48 +340,55 @@ pub fn nested_list(cells: &[Vec<String>]) -> String {
     format!("[{}]", rows.join(", "))
 }
 
-/// The aligned LaTeX lines of one section.
+/// The aligned LaTeX lines of one section, its entries printed over the cores.
 fn latex_lines(sheet: &Sheet<'_>, section: &Section<'_>, notation: Notation) -> Vec<String> {
-    let mech = sheet.mechanism;
+    par::map(&section.items, Item::cost, |item| {
+        item_latex_lines(sheet, item, notation)
+    })
+    .into_iter()
+    .flatten()
+    .collect()
+}
+
+/// The aligned LaTeX lines of one entry.
+fn item_latex_lines(sheet: &Sheet<'_>, item: &Item<'_>, notation: Notation) -> Vec<String> {
     let preset = Preset::new(Notation::Latex);
-    let symbols = mech.symbols();
+    let symbols = sheet.mechanism.symbols();
     let compact = sheet.style.compact();
     let mut lines = Vec::new();
-    for item in &section.items {
-        let label = preset.name(item.name);
-        match item.shape {
-            Shape::Scalar(p) => lines.extend(broken_terms(
-                &label,
-                &Shown::of(p, compact),
-                notation,
-                symbols,
-            )),
-            Shape::Vector(v) => {
-                for (c, p) in v.iter().enumerate() {
+    let label = preset.name(item.name);
+    match item.shape {
+        Shape::Scalar(p) => lines.extend(broken_terms(
+            &label,
+            &Shown::of(p, compact),
+            notation,
+            symbols,
+        )),
+        Shape::Vector(v) => {
+            for (c, p) in v.iter().enumerate() {
+                lines.extend(broken_terms(
+                    &format!("({label})_{{{}}}", AXES[c]),
+                    &Shown::of(p, compact),
+                    notation,
+                    symbols,
+                ));
+            }
+        }
+        Shape::Matrix(m) => {
+            // The whole matrix where it fits the page, else its entries one by one.
+            let cells = super::cell_texts(m, compact, notation, symbols);
+            if let Some(line) = super::latex::fitting_matrix(&label, &cells) {
+                lines.push(line);
+                return lines;
+            }
+            for (r, row) in m.iter().enumerate() {
+                for (c, p) in row.iter().enumerate() {
                     lines.extend(broken_terms(
-                        &format!("({label})_{{{}}}", AXES[c]),
+                        &format!("({label})_{{{}{}}}", r + 1, c + 1),
                         &Shown::of(p, compact),
                         notation,
                         symbols,
                     ));
-                }
-            }
-            Shape::Matrix(m) => {
-                // The whole matrix where it fits the page, else its entries one by one.
-                let cells = super::cell_texts(m, compact, notation, symbols);
-                if let Some(line) = super::latex::fitting_matrix(&label, &cells) {
-                    lines.push(line);
-                    continue;
-                }
-                for (r, row) in m.iter().enumerate() {
-                    for (c, p) in row.iter().enumerate() {
-                        lines.extend(broken_terms(
-                            &format!("({label})_{{{}{}}}", r + 1, c + 1),
-                            &Shown::of(p, compact),
-                            notation,
-                            symbols,
-                        ));
-                    }
                 }
             }
         }
