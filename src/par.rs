@@ -10,7 +10,7 @@ use std::thread;
 
 /// Below this much estimated work (in terms) a map runs on the calling thread: starting a
 /// thread costs about what folding this many terms does.
-const PARALLEL_WORK: usize = 4_000;
+const PARALLEL_WORK: usize = 1_000;
 
 /// At most this many threads, whatever the machine has: each holds a piece of the result.
 pub const MAX_THREADS: usize = 16;

@@ -548,21 +548,33 @@ pub fn lagrange_with(
         d[i][k][j] = p.clone();
         d[i][j][k] = p;
     }
-    // Γ_kji summed first, so that C_kj is one stream per rate (and the streams, each
-    // carrying its own q̇_i, are concatenated rather than merged).
+    // E_kij = ∂_i M_kj + ∂_j M_ki − ∂_k M_ij, twice the Christoffel symbol Γ_kij: symmetric
+    // in i and j (M is), so each is formed once, for i ≤ j.
+    let triples: Vec<(usize, usize, usize)> = (0..n)
+        .flat_map(|k| (0..n).flat_map(move |i| (i..n).map(move |j| (k, i, j))))
+        .collect();
+    let christoffel = par::map(
+        &triples,
+        |&(k, i, j)| d[i][k][j].len() + d[j][k][i].len() + d[k][i][j].len(),
+        |&(k, i, j)| d[i][k][j].add(&d[j][k][i])?.sub(&d[k][i][j]),
+    )
+    .into_iter()
+    .collect::<Result<Vec<Poly>, _>>()?;
+    // E_kij's place in `christoffel`, for any order of i and j.
+    let e = |k: usize, i: usize, j: usize| -> &Poly {
+        let (i, j) = (i.min(j), i.max(j));
+        // Row i of a k's block starts after the rows t < i, of n − t entries each.
+        let row = i * n - i * i.saturating_sub(1) / 2;
+        &christoffel[k * n * (n + 1) / 2 + row + j - i]
+    };
+    // C_kj = ½ Σ_i E_kji q̇_i: one stream per rate (each carrying its own q̇_i), concatenated
+    // rather than merged.
     let square: Vec<(usize, usize)> = (0..n).flat_map(|k| (0..n).map(move |j| (k, j))).collect();
     let entries = par::map(
         &square,
-        |&(k, j)| {
-            (0..n)
-                .map(|i| d[i][k][j].len() + d[j][k][i].len() + d[k][i][j].len())
-                .sum()
-        },
+        |&(k, j)| (0..n).map(|i| e(k, j, i).len()).sum(),
         |&(k, j)| -> Result<Poly, AlgebraError> {
-            let gammas: Vec<Poly> = (0..n)
-                .map(|i| d[i][k][j].add(&d[j][k][i])?.sub(&d[k][i][j]))
-                .collect::<Result<_, _>>()?;
-            let pairs: Vec<(&Poly, &Poly)> = gammas.iter().zip(&rates).collect();
+            let pairs: Vec<(&Poly, &Poly)> = (0..n).map(|i| (e(k, j, i), &rates[i])).collect();
             Poly::sum_of_products(&pairs)?.scale(half)
         },
     );
@@ -570,13 +582,24 @@ pub fn lagrange_with(
     for (&(k, j), c) in square.iter().zip(entries) {
         coriolis[k][j] = c?;
     }
+    // τ_k = G_k + Σ_j M_kj q̈_j + Σ_{i<j} E_kij q̇_i q̇_j + Σ_i ½ E_kii q̇_i² (= C q̇): every
+    // stream carries its own rates, so none meets another and τ is their concatenation.
+    let mut rate_pairs: Vec<((usize, usize), Poly)> = Vec::with_capacity(n * (n + 1) / 2);
+    for i in 0..n {
+        for j in i..n {
+            let w = rates[i].mul(&rates[j])?;
+            rate_pairs.push(((i, j), if i == j { w.scale(half)? } else { w }));
+        }
+    }
     let rows: Vec<usize> = (0..n).collect();
     let torque = par::map(
         &rows,
         |&k| {
             gravity[k].len()
-                + (0..n)
-                    .map(|j| mass[k][j].len() + coriolis[k][j].len())
+                + (0..n).map(|j| mass[k][j].len()).sum::<usize>()
+                + rate_pairs
+                    .iter()
+                    .map(|((i, j), _)| e(k, *i, *j).len())
                     .sum::<usize>()
         },
         |&k| {
@@ -584,7 +607,9 @@ pub fn lagrange_with(
             let mut pairs: Vec<(&Poly, &Poly)> = vec![(&gravity[k], &one)];
             for j in 0..n {
                 pairs.push((&mass[k][j], &accels[j]));
-                pairs.push((&coriolis[k][j], &rates[j]));
+            }
+            for ((i, j), w) in &rate_pairs {
+                pairs.push((e(k, *i, *j), w));
             }
             Poly::sum_of_products(&pairs)
         },
