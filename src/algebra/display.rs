@@ -429,11 +429,58 @@ struct Printer<'s> {
     minus: char,
     times: &'static str,
     /// Keyed by the atom's packed key and the power; u64::MAX is no code (powers stay small).
-    atoms: Vec<(u64, String)>,
+    /// Each text with its columns.
+    atoms: Vec<(u64, String, usize)>,
     /// log2 of the slots of `atoms`.
     bits: u32,
-    coefs: Vec<(Option<Magnitude>, String)>,
+    coefs: Vec<(Option<Magnitude>, String, usize)>,
     terms: usize,
+    /// The bytes written so far, and the columns of the term being written.
+    bytes: usize,
+    columns: usize,
+    /// Each term's first byte and columns, when asked for ([`TermSpans`]).
+    spans: Option<Vec<(usize, usize)>>,
+}
+
+/// Where the terms of a printed sum are: each term's first byte (its operator; the space
+/// before it separates it from the term before and belongs to neither) and the columns it
+/// takes on a terminal. What wrapping a long sum needs, without reading the text again.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct TermSpans(Vec<(usize, usize)>);
+
+impl TermSpans {
+    /// Spans from each term's first byte and columns, as a test finds them in a text.
+    #[cfg(test)]
+    pub(crate) fn from_pairs(pairs: Vec<(usize, usize)>) -> TermSpans {
+        TermSpans(pairs)
+    }
+
+    /// Each term of `text` (printed with these spans) and its columns, in order.
+    pub fn terms<'t>(&'t self, text: &'t str) -> impl Iterator<Item = (&'t str, usize)> + 't {
+        self.0
+            .iter()
+            .enumerate()
+            .map(move |(n, &(start, columns))| {
+                let end = self.0.get(n + 1).map_or(text.len(), |next| next.0 - 1);
+                (&text[start..end], columns)
+            })
+    }
+}
+
+/// The columns `s` takes on a terminal: its characters, combining marks (the dot of Θ̇, the bar
+/// of x̄) taking none.
+pub fn columns(s: &str) -> usize {
+    // Counted on the bytes: one column per character's first byte, none for a combining mark
+    // (U+0300..U+033F is 0xCC 0x80..0xBF, U+0340..U+036F is 0xCD 0x80..0xAF).
+    let bytes = s.as_bytes();
+    let mut n = 0;
+    for (k, &b) in bytes.iter().enumerate() {
+        let combining = b == 0xCC || (b == 0xCD && bytes.get(k + 1).is_some_and(|&x| x < 0xB0));
+        if (b & 0xC0) != 0x80 && !combining {
+            n += 1;
+        }
+    }
+    n
 }
 
 impl<'s> Printer<'s> {
@@ -454,11 +501,34 @@ impl<'s> Printer<'s> {
                 '-'
             },
             times: if syntax == Syntax::Ascii { "*" } else { " " },
-            atoms: vec![(u64::MAX, String::new()); 1 << bits],
+            atoms: vec![(u64::MAX, String::new(), 0); 1 << bits],
             bits,
-            coefs: vec![(None, String::new()); 1 << COEF_BITS],
+            coefs: vec![(None, String::new(), 0); 1 << COEF_BITS],
             terms: 0,
+            bytes: 0,
+            columns: 0,
+            spans: None,
         }
+    }
+
+    /// Writes `text` of `columns` columns.
+    fn put(&mut self, f: &mut impl Write, text: &str, columns: usize) -> fmt::Result {
+        self.bytes += text.len();
+        self.columns += columns;
+        f.write_str(text)
+    }
+
+    /// Closes the term being written, whose columns are now known.
+    fn close_term(&mut self) {
+        if let Some(last) = self.spans.as_mut().and_then(|s| s.last_mut()) {
+            last.1 = self.columns;
+        }
+    }
+
+    /// The separator between a term's factors.
+    fn times(&mut self, f: &mut impl Write) -> fmt::Result {
+        let times = self.times;
+        self.put(f, times, times.len())
     }
 
     /// A term's sign (or operator) and its coefficient, which a term of factors omits when it
@@ -470,11 +540,24 @@ impl<'s> Printer<'s> {
         factors: bool,
     ) -> Result<bool, fmt::Error> {
         let minus = self.minus;
+        if self.terms > 0 {
+            self.close_term();
+            // The space before the operator belongs to neither term.
+            self.put(f, " ", 0)?;
+        }
+        if let Some(spans) = self.spans.as_mut() {
+            spans.push((self.bytes, 0));
+        }
+        self.columns = 0;
+        let mut sign = [0u8; 4];
         match (self.terms, coef.is_negative()) {
-            (0, true) => f.write_char(minus)?,
+            (0, true) => self.put(f, minus.encode_utf8(&mut sign), 1)?,
             (0, false) => {}
-            (_, true) => write!(f, " {minus} ")?,
-            (_, false) => f.write_str(" + ")?,
+            (_, true) => {
+                self.put(f, minus.encode_utf8(&mut sign), 1)?;
+                self.put(f, " ", 1)?;
+            }
+            (_, false) => self.put(f, "+ ", 2)?,
         }
         self.terms += 1;
         let magnitude = (coef.numer().unsigned_abs(), coef.denom());
@@ -488,6 +571,7 @@ impl<'s> Printer<'s> {
             >> (64 - COEF_BITS)) as usize;
         let entry = &mut self.coefs[slot];
         if entry.0 != Some(magnitude) {
+            entry.2 = usize::MAX;
             entry.1.clear();
             let text = &mut entry.1;
             match (
@@ -501,7 +585,10 @@ impl<'s> Printer<'s> {
                 (d, None, _) => write!(text, "{}/{d}", magnitude.0)?,
             }
             entry.0 = Some(magnitude);
+            entry.2 = columns(&entry.1);
         }
+        self.bytes += entry.1.len();
+        self.columns += entry.2;
         f.write_str(&entry.1)?;
         Ok(true)
     }
@@ -527,7 +614,10 @@ impl<'s> Printer<'s> {
             )?;
             write_power(&mut entry.1, pow, self.notation.syntax())?;
             entry.0 = code;
+            entry.2 = columns(&entry.1);
         }
+        self.bytes += entry.1.len();
+        self.columns += entry.2;
         f.write_str(&entry.1)
     }
 
@@ -537,16 +627,24 @@ impl<'s> Printer<'s> {
         {
             return self.packed(f, key, pow, || atom);
         }
-        write_factor(f, factor, self.notation, self.symbols)?;
-        write_power(f, pow, self.notation.syntax())
+        let mut text = String::new();
+        write_factor(&mut text, factor, self.notation, self.symbols)?;
+        write_power(&mut text, pow, self.notation.syntax())?;
+        let width = columns(&text);
+        self.put(f, &text, width)
     }
 
-    /// `0` for a sum of no terms.
-    fn finish(self, f: &mut impl Write) -> fmt::Result {
+    /// `0` for a sum of no terms; the spans, when asked for.
+    fn finish(mut self, f: &mut impl Write) -> Result<TermSpans, fmt::Error> {
         if self.terms == 0 {
-            f.write_char('0')?;
+            if let Some(spans) = self.spans.as_mut() {
+                spans.push((0, 0));
+            }
+            self.columns = 0;
+            self.put(f, "0", 1)?;
         }
-        Ok(())
+        self.close_term();
+        Ok(TermSpans(self.spans.unwrap_or_default()))
     }
 }
 
@@ -561,13 +659,31 @@ where
     F: IntoIterator<Item = (FactorView<'f>, u32)>,
     F::IntoIter: ExactSizeIterator,
 {
+    write_terms_spans(f, terms, notation, symbols, false).map(drop)
+}
+
+/// [`write_terms`], and where its terms are when `spans`.
+pub fn write_terms_spans<'f, F>(
+    f: &mut impl Write,
+    terms: impl Iterator<Item = (Rational, F)>,
+    notation: Notation,
+    symbols: &Symbols,
+    spans: bool,
+) -> Result<TermSpans, fmt::Error>
+where
+    F: IntoIterator<Item = (FactorView<'f>, u32)>,
+    F::IntoIter: ExactSizeIterator,
+{
     let mut printer = Printer::new(notation, symbols, terms.size_hint().0);
+    if spans {
+        printer.spans = Some(Vec::with_capacity(terms.size_hint().0.max(1)));
+    }
     for (coef, factors) in terms {
         let factors = factors.into_iter();
         let mut first = !printer.start(f, coef, factors.len() != 0)?;
         for (factor, pow) in factors {
             if !first {
-                f.write_str(printer.times)?;
+                printer.times(f)?;
             }
             first = false;
             printer.factor(f, factor, pow)?;
@@ -583,12 +699,26 @@ pub fn write_poly(
     notation: Notation,
     symbols: &Symbols,
 ) -> fmt::Result {
+    write_poly_spans(f, poly, notation, symbols, false).map(drop)
+}
+
+/// [`write_poly`], and where its terms are when `spans`.
+pub fn write_poly_spans(
+    f: &mut impl Write,
+    poly: &Poly,
+    notation: Notation,
+    symbols: &Symbols,
+    spans: bool,
+) -> Result<TermSpans, fmt::Error> {
     let mut printer = Printer::new(notation, symbols, poly.len());
+    if spans {
+        printer.spans = Some(Vec::with_capacity(poly.len().max(1)));
+    }
     poly.try_for_each_run(|coef, run| {
         let mut first = !printer.start(f, coef, !run.is_empty())?;
         for factor in run {
             if !first {
-                f.write_str(printer.times)?;
+                printer.times(f)?;
             }
             first = false;
             printer.packed(f, factor.atom_key(), factor.pow(), || factor.atom())?;

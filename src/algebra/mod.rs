@@ -21,8 +21,9 @@ use std::fmt;
 pub use atom::{Angle, Atom, Axis, InertiaComponent, MAX_INDEX, MAX_POW, Trig};
 pub use compact::{Combo, Compact, CompactTerm, MAX_COMPACT_TERMS, expand_trig};
 pub use display::{
-    Display, FactorView, MINUS, ascii_name, decimal, greek_name, greek_name_of_char, latex_name,
-    subscript, superscript, write_atom, write_factor, write_poly, write_terms,
+    Display, FactorView, MINUS, TermSpans, ascii_name, columns, decimal, greek_name,
+    greek_name_of_char, latex_name, subscript, superscript, write_atom, write_factor, write_poly,
+    write_poly_spans, write_terms, write_terms_spans,
 };
 pub use parse::{ParseError, parse_poly};
 pub use poly::{Poly, SinCos, Term, Terms};

@@ -124,8 +124,8 @@ pub fn write(
                     write!(out, "{label} = ")?;
                     Shown::of(entry, compact).write(out, notation, symbols)?;
                 } else {
-                    let text = Shown::of(entry, compact).text(notation, symbols);
-                    super::wrap::write_scalar(out, &label, &text, wrap)?;
+                    let (text, spans) = Shown::of(entry, compact).text_spans(notation, symbols);
+                    super::wrap::write_scalar_spans(out, &label, &text, &spans, wrap)?;
                 }
                 out.write_char('\n')?;
             }

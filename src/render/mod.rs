@@ -20,8 +20,8 @@ use std::io;
 use std::ops::RangeInclusive;
 
 use crate::algebra::{
-    Atom, Compact, FactorView, MAX_COMPACT_TERMS, Notation, Poly, Rational, Symbols, write_poly,
-    write_terms,
+    Atom, Compact, FactorView, MAX_COMPACT_TERMS, Notation, Poly, Rational, Symbols, TermSpans,
+    write_poly, write_poly_spans, write_terms, write_terms_spans,
 };
 use crate::derive::{Method, Vec3};
 use crate::mechanism::Mechanism;
@@ -383,6 +383,25 @@ impl<'a> Shown<'a> {
                 })
             }),
         }
+    }
+
+    /// The text, and where its terms are (for wrapping it).
+    pub fn text_spans(&self, notation: Notation, symbols: &Symbols) -> (String, TermSpans) {
+        let mut out = String::new();
+        let spans = match self {
+            Shown::Plain(p) => write_poly_spans(&mut out, p, notation, symbols, true),
+            Shown::Compact(c) => write_terms_spans(
+                &mut out,
+                c.terms().iter().map(|t| (t.coef, t.factors())),
+                notation,
+                symbols,
+                true,
+            ),
+            Shown::Collected(_) => {
+                write_terms_spans(&mut out, self.iter_terms(), notation, symbols, true)
+            }
+        };
+        (out, spans.unwrap_or_default())
     }
 
     pub fn text(&self, notation: Notation, symbols: &Symbols) -> String {

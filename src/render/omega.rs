@@ -64,12 +64,12 @@ pub fn render_into(report: &Report<'_>, notation: Notation, out: &mut impl Write
             }
             out.write_str("]\n")?;
         } else {
-            let texts: Vec<String> = components
+            let texts: Vec<_> = components
                 .iter()
-                .map(|c| c.text(notation, symbols))
+                .map(|c| c.text_spans(notation, symbols))
                 .collect();
             let label = report.label(i, notation);
-            super::wrap::write_vector(out, &label, &texts, wrap)?;
+            super::wrap::write_vector_spans(out, &label, &texts, wrap)?;
             out.write_char('\n')?;
         }
     }

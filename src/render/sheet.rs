@@ -280,15 +280,15 @@ fn write_text_item(
     let label = preset.name(item.name);
     match item.shape {
         Shape::Scalar(p) if !ascii && wrap != super::Wrap::Off => {
-            let text = Shown::of(p, compact).text(notation, symbols);
-            super::wrap::write_scalar(out, &label, &text, wrap)?;
+            let (text, spans) = Shown::of(p, compact).text_spans(notation, symbols);
+            super::wrap::write_scalar_spans(out, &label, &text, &spans, wrap)?;
         }
         Shape::Vector(v) if !ascii && wrap != super::Wrap::Off => {
-            let texts: Vec<String> = v
+            let texts: Vec<_> = v
                 .iter()
-                .map(|p| Shown::of(p, compact).text(notation, symbols))
+                .map(|p| Shown::of(p, compact).text_spans(notation, symbols))
                 .collect();
-            super::wrap::write_vector(out, &label, &texts, wrap)?;
+            super::wrap::write_vector_spans(out, &label, &texts, wrap)?;
         }
         Shape::Scalar(p) => {
             write!(out, "{label} = ")?;

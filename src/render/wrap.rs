@@ -5,6 +5,8 @@
 use std::fmt::{self, Write};
 use std::num::NonZeroU16;
 
+use crate::algebra::TermSpans;
+
 /// Where text output wraps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Wrap {
@@ -29,21 +31,7 @@ impl Wrap {
     }
 }
 
-/// The columns `s` takes on a terminal: its characters, combining marks (the dot of Θ̇, the bar
-/// of x̄) taking none.
-pub fn columns(s: &str) -> usize {
-    // Counted on the bytes: one column per character's first byte, none for a combining mark
-    // (U+0300..U+033F is 0xCC 0x80..0xBF, U+0340..U+036F is 0xCD 0x80..0xAF).
-    let bytes = s.as_bytes();
-    let mut n = 0;
-    for (k, &b) in bytes.iter().enumerate() {
-        let combining = b == 0xCC || (b == 0xCD && bytes.get(k + 1).is_some_and(|&x| x < 0xB0));
-        if (b & 0xC0) != 0x80 && !combining {
-            n += 1;
-        }
-    }
-    n
-}
+pub use crate::algebra::columns;
 
 /// [`columns`], but counting stops at `limit`.
 fn columns_upto(s: &str, limit: usize) -> usize {
@@ -60,96 +48,19 @@ fn columns_upto(s: &str, limit: usize) -> usize {
     n
 }
 
-/// Calls `each` with the terms of a printed sum and the columns each takes, each term after
-/// the first with its operator: `a + b − c` gives `a`, `+ b`, `− c`; the last call has `true`.
-/// Text formulas put spaces around a sum's operators only, so one pass over the bytes finds
-/// them (`−` is E2 88 92 in UTF-8) and counts the columns on the way, as [`columns`] does.
-fn each_term(text: &str, mut each: impl FnMut(&str, usize, bool) -> fmt::Result) -> fmt::Result {
-    let bytes = text.as_bytes();
-    let mut start = 0;
-    let mut own = 0;
-    // A gathered sum, `(Θ̇₂ + Θ̇₃)`, is part of its term: no break inside parentheses.
-    let mut depth = 0usize;
-    let mut k = 0;
-    while k < bytes.len() {
-        // Eight bytes at a time while none can matter but for its columns: no parenthesis,
-        // `+`, `−` after a space, or combining mark of the U+0340 block (0xCD).
-        if let Some(chunk) = bytes.get(k..k + 8) {
-            let x = u64::from_le_bytes(chunk.try_into().expect("eight bytes"));
-            let after_space = if k > 0 && bytes[k - 1] == b' ' {
-                0x80
-            } else {
-                0
-            };
-            let spaces = (equal_bytes(x, b' ') << 8) | after_space;
-            // 0x28..=0x2B: `(`, `)`, `*`, `+` (the `*` only costs the byte-by-byte step).
-            let special = equal_bytes(x & 0xFCFC_FCFC_FCFC_FCFC, 0x28)
-                | equal_bytes(x, 0xCD)
-                | (equal_bytes(x, 0xE2) & spaces);
-            // The bytes before the first that matters count their columns alone:
-            // continuation bytes (10xxxxxx) and combining marks' 0xCC take none.
-            let plain = (special.trailing_zeros() / 8) as usize;
-            let mask = u64::MAX
-                .checked_shl(8 * plain as u32)
-                .map_or(u64::MAX, |m| !m);
-            let continuation = x & !(x << 1) & HIGH & mask;
-            own += plain
-                - continuation.count_ones() as usize
-                - (equal_bytes(x, 0xCC) & mask).count_ones() as usize;
-            k += plain;
-            if plain == 8 {
-                continue;
-            }
-        }
-        let b = bytes[k];
-        match b {
-            b'(' => depth += 1,
-            b')' => depth = depth.saturating_sub(1),
-            // An operator at depth 0 after a term of its own, with a space on either side
-            // (and, for `+`, something after it).
-            b'+' | 0xE2 if depth == 0 && k > start + 1 && bytes[k - 1] == b' ' => {
-                let len = if b == b'+' { 1 } else { 3 };
-                let operator = b == b'+' || bytes[k..].starts_with(&[0xE2, 0x88, 0x92]);
-                if operator && k + 2 < bytes.len() && bytes.get(k + len) == Some(&b' ') {
-                    // The space before the operator is no part of either term.
-                    each(&text[start..k - 1], own - 1, false)?;
-                    start = k;
-                    own = 0;
-                }
-            }
-            _ => {}
-        }
-        let combining = b == 0xCC || (b == 0xCD && bytes.get(k + 1).is_some_and(|&x| x < 0xB0));
-        if (b & 0xC0) != 0x80 && !combining {
-            own += 1;
-        }
-        k += 1;
-    }
-    each(&text[start..], own, true)
-}
-
-/// The high bit of every byte.
-const HIGH: u64 = 0x8080_8080_8080_8080;
-
-/// 0x80 in each byte of `x` that is `b`, 0 in the others (exactly: no carry crosses a byte).
-fn equal_bytes(x: u64, b: u8) -> u64 {
-    const LOW: u64 = 0x7F7F_7F7F_7F7F_7F7F;
-    let y = x ^ (u64::from(b) * 0x0101_0101_0101_0101);
-    !(((y & LOW) + LOW) | y | LOW)
-}
-
-/// Writes `label = [c₁, c₂, c₃]`, wrapped at `wrap` (no newline at the end).
-pub fn write_vector(
+/// Writes `label = [c₁, c₂, c₃]` of components printed with their [`TermSpans`], wrapped at
+/// `wrap` (no newline at the end): a vector that does not fit gets a line per component.
+pub fn write_vector_spans(
     out: &mut impl Write,
     label: &str,
-    components: &[String],
+    components: &[(String, TermSpans)],
     wrap: Wrap,
 ) -> fmt::Result {
     let lead = format!("{label} = [");
     // Whether the one-line form is too wide, counted only as far as the width.
     let too_wide = |width: usize| {
         let mut used = columns(&lead) + 2 * components.len().saturating_sub(1) + 1;
-        components.iter().any(|c| {
+        components.iter().any(|(c, _)| {
             used += columns_upto(c, width + 1 - used.min(width + 1));
             used > width
         })
@@ -157,7 +68,7 @@ pub fn write_vector(
     match wrap.limit().filter(|&w| too_wide(w)) {
         None => {
             out.write_str(&lead)?;
-            for (n, c) in components.iter().enumerate() {
+            for (n, (c, _)) in components.iter().enumerate() {
                 if n > 0 {
                     out.write_str(", ")?;
                 }
@@ -177,18 +88,20 @@ pub fn write_vector(
                 if n > 0 {
                     out.write_char('\n')?;
                 }
-                fill(out, start, &indent, c, end, width)?;
+                fill(out, start, &indent, (&c.0, &c.1), end, width)?;
             }
             Ok(())
         }
     }
 }
 
-/// Writes `label = expression`, wrapped at `wrap` (no newline at the end).
-pub fn write_scalar(
+/// Writes `label = expression` for an expression printed with its [`TermSpans`], wrapped at
+/// `wrap` (no newline at the end): the terms, as many a line as fit, read off the spans.
+pub fn write_scalar_spans(
     out: &mut impl Write,
     label: &str,
     expression: &str,
+    spans: &TermSpans,
     wrap: Wrap,
 ) -> fmt::Result {
     let lead = format!("{label} = ");
@@ -200,7 +113,7 @@ pub fn write_scalar(
         // A sum that fits stays on one line: fill breaks only where it must.
         Some(width) => {
             let indent = " ".repeat(columns(&lead));
-            fill(out, &lead, &indent, expression, "", width)
+            fill(out, &lead, &indent, (expression, spans), "", width)
         }
     }
 }
@@ -233,47 +146,117 @@ fn fill(
     out: &mut impl Write,
     start: &str,
     indent: &str,
-    text: &str,
+    (text, spans): (&str, &TermSpans),
     end: &str,
     width: usize,
 ) -> fmt::Result {
-    out.write_str(start)?;
-    let mut used = columns(start);
-    let (indent_columns, end_columns) = (columns(indent), columns(end));
-    let mut first = true;
-    each_term(text, |term, own, last| {
-        let need = own + if last { end_columns } else { 0 };
-        if !first {
-            if used + 1 + need > width {
-                out.write_char('\n')?;
-                out.write_str(indent)?;
-                used = indent_columns;
+    let mut filler = Filler::new(out, start, indent, end, width)?;
+    let mut terms = spans.terms(text).peekable();
+    while let Some((term, own)) = terms.next() {
+        filler.term(term, own, terms.peek().is_none())?;
+    }
+    filler.end()
+}
+
+/// A line being filled with terms: [`fill`]'s state.
+struct Filler<'a, W: Write> {
+    out: &'a mut W,
+    indent: &'a str,
+    end: &'a str,
+    width: usize,
+    used: usize,
+    indent_columns: usize,
+    end_columns: usize,
+    first: bool,
+}
+
+impl<'a, W: Write> Filler<'a, W> {
+    fn new(
+        out: &'a mut W,
+        start: &str,
+        indent: &'a str,
+        end: &'a str,
+        width: usize,
+    ) -> Result<Self, fmt::Error> {
+        out.write_str(start)?;
+        Ok(Filler {
+            out,
+            indent,
+            end,
+            width,
+            used: columns(start),
+            indent_columns: columns(indent),
+            end_columns: columns(end),
+            first: true,
+        })
+    }
+
+    /// The next term, of `own` columns; `last` for the last one.
+    fn term(&mut self, term: &str, own: usize, last: bool) -> fmt::Result {
+        let need = own + if last { self.end_columns } else { 0 };
+        if !self.first {
+            if self.used + 1 + need > self.width {
+                self.out.write_char('\n')?;
+                self.out.write_str(self.indent)?;
+                self.used = self.indent_columns;
             } else {
-                out.write_char(' ')?;
-                used += 1;
+                self.out.write_char(' ')?;
+                self.used += 1;
             }
         }
-        first = false;
-        out.write_str(term)?;
-        used += own;
+        self.first = false;
+        self.out.write_str(term)?;
+        self.used += own;
         Ok(())
-    })?;
-    out.write_str(end)
+    }
+
+    fn end(self) -> fmt::Result {
+        self.out.write_str(self.end)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algebra::{Angle, Atom, Axis, InertiaComponent, Notation, Poly, Rational, Symbols};
+    use crate::render::Shown;
+
+    /// The terms of a printed sum as a byte-by-byte scan finds them: split before each `+` or
+    /// `−` that has a space on either side, outside parentheses, the space belonging to
+    /// neither term; columns by [`columns`]. What the printer's spans must be.
+    fn scanned(text: &str) -> TermSpans {
+        let bytes = text.as_bytes();
+        let mut spans = Vec::new();
+        let (mut start, mut depth) = (0, 0usize);
+        for k in 0..bytes.len() {
+            match bytes[k] {
+                b'(' => depth += 1,
+                b')' => depth = depth.saturating_sub(1),
+                _ => {}
+            }
+            let spaced = k > 0 && bytes[k - 1] == b' ';
+            let plus = spaced && bytes[k..].starts_with(b"+ ") && k + 2 < bytes.len();
+            let minus = spaced && bytes[k..].starts_with(&[0xE2, 0x88, 0x92, b' ']);
+            if (plus || minus) && depth == 0 && k > start + 1 {
+                spans.push((start, columns(&text[start..k - 1])));
+                start = k;
+            }
+        }
+        spans.push((start, columns(&text[start..])));
+        TermSpans::from_pairs(spans)
+    }
 
     fn vector(label: &str, components: &[String], wrap: Wrap) -> String {
+        let pieces: Vec<(String, TermSpans)> =
+            components.iter().map(|c| (c.clone(), scanned(c))).collect();
         let mut out = String::new();
-        write_vector(&mut out, label, components, wrap).unwrap();
+        write_vector_spans(&mut out, label, &pieces, wrap).unwrap();
         out
     }
 
     fn scalar(label: &str, expression: &str, wrap: Wrap) -> String {
         let mut out = String::new();
-        write_scalar(&mut out, label, expression, wrap).unwrap();
+        write_scalar_spans(&mut out, label, expression, &scanned(expression), wrap).unwrap();
         out
     }
 
@@ -301,54 +284,68 @@ mod tests {
         );
     }
 
-    /// The eight-byte steps of `each_term` give the terms and columns of a byte-by-byte
-    /// scan, at every alignment and with every byte that matters at a chunk's edge.
+    /// The printer counts each term's bytes and columns as it writes them (cached atoms and
+    /// coefficients carry their columns); on random sums, plain, compact and with rates
+    /// gathered, in both Unicode notations, its spans are those a scan of the text finds.
     #[test]
-    fn terms_and_columns_are_those_of_a_scan_byte_by_byte() {
-        let pieces = [
-            "Θ̇₁", " ", "+", " + ", " − ", "−", "(", ")", "x̄₂", "s₂₃", "a", "\u{341}", "\u{370}",
-            "2", "/", "Iyy₄", "²",
+    fn the_printers_term_spans_are_those_a_scan_of_its_text_finds() {
+        let mut symbols = Symbols::default();
+        let (l1, alpha) = (symbols.intern("L1"), symbols.intern("alpha"));
+        let atoms = [
+            Atom::Rate(1),
+            Atom::Rate(2),
+            Atom::Rate(3),
+            Atom::Accel(2),
+            Atom::sin(Angle::Theta(1)),
+            Atom::cos(Angle::Theta(2)),
+            Atom::sin(Angle::Theta(2)),
+            Atom::sin(Angle::Theta(3)),
+            Atom::cos(Angle::Theta(3)),
+            Atom::cos(Angle::Alpha(2)),
+            Atom::sin(Angle::Symbol(alpha)),
+            Atom::Mass(2),
+            Atom::Com(3, Axis::X),
+            Atom::Inertia(2, InertiaComponent::Ixy),
+            Atom::Symbol(l1),
+            Atom::Gravity,
         ];
-        let mut state = 12345u64;
-        for _ in 0..2000 {
-            let mut text = String::new();
+        let mut state = 2024u64;
+        let mut next = |n: u64| {
             state = state
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
-            for _ in 0..(state >> 40) % 40 {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                text.push_str(pieces[(state >> 33) as usize % pieces.len()]);
-            }
-            let mut got = Vec::new();
-            each_term(&text, |t, c, last| {
-                got.push((t.to_owned(), c, last));
-                Ok(())
-            })
-            .unwrap();
-            // The reference: split where a byte-by-byte scan splits, columns by `columns`.
-            let mut want = Vec::new();
-            let bytes = text.as_bytes();
-            let (mut start, mut depth) = (0, 0usize);
-            for k in 0..bytes.len() {
-                match bytes[k] {
-                    b'(' => depth += 1,
-                    b')' => depth = depth.saturating_sub(1),
-                    _ => {}
+            (state >> 33) % n
+        };
+        let mut checked = 0;
+        for _ in 0..400 {
+            let mut p = Poly::zero();
+            for _ in 0..1 + next(24) {
+                let num = next(41) as i64 - 20;
+                let den = [1, 2, 3, 4, 10, 100][next(6) as usize];
+                let Ok(coef) = Rational::new(if num == 0 { 7 } else { num }, den) else {
+                    continue;
+                };
+                let mut term = Poly::constant(coef);
+                for _ in 0..next(5) {
+                    let atom = Poly::atom(atoms[next(atoms.len() as u64) as usize]).unwrap();
+                    term = term.mul(&atom).unwrap();
                 }
-                let spaced = k > 0 && bytes[k - 1] == b' ';
-                let plus = spaced && bytes[k..].starts_with(b"+ ") && k + 2 < bytes.len();
-                let minus = spaced && bytes[k..].starts_with(&[0xE2, 0x88, 0x92, b' ']);
-                if (plus || minus) && depth == 0 && k > start + 1 {
-                    let term = &text[start..k - 1];
-                    want.push((term.to_owned(), columns(term), false));
-                    start = k;
+                p = p.add(&term).unwrap();
+            }
+            for shown in [
+                Shown::of(&p, false),
+                Shown::of(&p, true),
+                Shown::of(&p, true).collected(),
+            ] {
+                for notation in [Notation::Unicode, Notation::UnicodeQ] {
+                    let (text, spans) = shown.text_spans(notation, &symbols);
+                    assert_eq!(text, shown.text(notation, &symbols));
+                    assert_eq!(spans, scanned(&text), "{text}");
+                    checked += 1;
                 }
             }
-            want.push((text[start..].to_owned(), columns(&text[start..]), true));
-            assert_eq!(got, want, "{text:?}");
         }
+        assert_eq!(checked, 400 * 6);
     }
 
     #[test]
