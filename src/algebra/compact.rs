@@ -119,36 +119,40 @@ fn factor_key<'a>(f: &FactorView<'a>) -> FactorKey<'a> {
 impl CompactTerm {
     /// The factors in print order, with powers.
     pub fn factors(&self) -> Vec<(FactorView<'_>, u32)> {
-        let mut out: Vec<(FactorView<'_>, u32)> = self
-            .rest
-            .iter()
-            .map(|(a, p)| (FactorView::Atom(*a), *p))
-            .collect();
+        self.keyed().into_iter().map(|(_, f, p)| (f, p)).collect()
+    }
+
+    /// The factors in print order with their sort keys. Each factor's key is its own (no two
+    /// factors of a term share one), so the order does not depend on the sort's stability.
+    fn keyed(&self) -> Vec<(FactorKey<'_>, FactorView<'_>, u32)> {
+        let mut out: Vec<(FactorKey<'_>, FactorView<'_>, u32)> =
+            Vec::with_capacity(self.rest.len() + self.trig.len());
+        for (a, p) in &self.rest {
+            let f = FactorView::Atom(*a);
+            out.push((factor_key(&f), f, *p));
+        }
         for (t, combo) in &self.trig {
             let f = if combo.len() == 1 && combo[0].1 == 1 {
                 FactorView::Atom(Atom::Trig(*t, Angle::Theta(combo[0].0)))
             } else {
                 FactorView::ThetaSum(*t, combo)
             };
-            out.push((f, 1));
+            out.push((factor_key(&f), f, 1));
         }
-        out.sort_by(|a, b| factor_key(&a.0).cmp(&factor_key(&b.0)).then(a.1.cmp(&b.1)));
+        out.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.2.cmp(&b.2)));
         // A sine or cosine of a sum held twice is its square.
-        let mut merged: Vec<(FactorView<'_>, u32)> = Vec::with_capacity(out.len());
-        for (f, p) in out {
-            match merged.last_mut() {
-                Some((g, q)) if *g == f && matches!(f, FactorView::ThetaSum(..)) => *q += p,
-                _ => merged.push((f, p)),
+        out.dedup_by(|next, kept| {
+            let same = kept.1 == next.1 && matches!(next.1, FactorView::ThetaSum(..));
+            if same {
+                kept.2 += next.2;
             }
-        }
-        merged
+            same
+        });
+        out
     }
 
     fn key(&self) -> Vec<(FactorKey<'_>, u32)> {
-        self.factors()
-            .into_iter()
-            .map(|(f, p)| (factor_key(&f), p))
-            .collect()
+        self.keyed().into_iter().map(|(k, _, p)| (k, p)).collect()
     }
 }
 
@@ -529,21 +533,30 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
                         if powers != first.2 {
                             continue;
                         }
-                        let Some(s) = split(&terms[x], a, b) else {
-                            continue;
-                        };
                         let k = terms[x].coef.checked_div(coef_of(first))?;
                         let mut used = vec![x];
+                        // x's split, built only once a partner's shape and coefficient match.
+                        let mut sx: Option<Split> = None;
                         for entry in &identity.terms[1..] {
                             let want = k.checked_mul(coef_of(entry))?;
                             // The first term of that shape, in order, with that coefficient
                             // and the same rest (the hash only narrows the search).
-                            let found = of_shape((entry.2, hash)).find(|&y| {
-                                !used.contains(&y)
-                                    && terms[y].coef == want
-                                    && split(&terms[y], a, b)
-                                        .is_some_and(|t| t.signature == s.signature)
-                            });
+                            let mut found = None;
+                            for y in of_shape((entry.2, hash)) {
+                                if used.contains(&y) || terms[y].coef != want {
+                                    continue;
+                                }
+                                if sx.is_none() {
+                                    sx = split(&terms[x], a, b);
+                                }
+                                let Some(s) = sx.as_ref() else { break };
+                                if split(&terms[y], a, b)
+                                    .is_some_and(|t| t.signature == s.signature)
+                                {
+                                    found = Some(y);
+                                    break;
+                                }
+                            }
                             match found {
                                 Some(y) => used.push(y),
                                 None => break,
@@ -552,6 +565,7 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
                         if used.len() != identity.terms.len() {
                             continue;
                         }
+                        let Some(s) = sx else { continue };
                         let combo = vec![(a, 1), (b, sign)];
                         let mut trig = s.trig.clone();
                         for f in identity.result {
