@@ -187,6 +187,13 @@ impl Rational {
     }
 
     pub fn checked_mul(self, other: Rational) -> Result<Rational, Overflow> {
+        // Times one, the most common product of all (a stream's multiplier q̇_j, ∂ of s_j).
+        if other == Rational::ONE {
+            return Ok(self);
+        }
+        if self == Rational::ONE {
+            return Ok(other);
+        }
         if self.den == 1 && other.den == 1 {
             return Self::reduce(self.num.checked_mul(other.num).ok_or(Overflow)?, 1);
         }
