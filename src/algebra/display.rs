@@ -426,7 +426,8 @@ type Magnitude = (u128, i128);
 struct Printer<'s> {
     notation: Notation,
     symbols: &'s Symbols,
-    minus: char,
+    /// The minus operator, with its spaces: ` − ` (Unicode) or ` - `.
+    minus: &'static str,
     times: &'static str,
     /// Keyed by the atom's packed key and the power; u64::MAX is no code (powers stay small).
     /// Each text with its columns.
@@ -496,9 +497,9 @@ impl<'s> Printer<'s> {
             notation,
             symbols,
             minus: if syntax == Syntax::Unicode {
-                MINUS
+                " − "
             } else {
-                '-'
+                " - "
             },
             times: if syntax == Syntax::Ascii { "*" } else { " " },
             atoms: vec![(u64::MAX, String::new(), 0); 1 << bits],
@@ -539,26 +540,22 @@ impl<'s> Printer<'s> {
         coef: Rational,
         factors: bool,
     ) -> Result<bool, fmt::Error> {
-        let minus = self.minus;
         if self.terms > 0 {
             self.close_term();
-            // The space before the operator belongs to neither term.
-            self.put(f, " ", 0)?;
         }
+        // A term begins at its operator: the space before it belongs to neither term.
+        let first = usize::from(self.terms > 0);
         if let Some(spans) = self.spans.as_mut() {
-            spans.push((self.bytes, 0));
+            spans.push((self.bytes + first, 0));
         }
         self.columns = 0;
-        let mut sign = [0u8; 4];
-        match (self.terms, coef.is_negative()) {
-            (0, true) => self.put(f, minus.encode_utf8(&mut sign), 1)?,
-            (0, false) => {}
-            (_, true) => {
-                self.put(f, minus.encode_utf8(&mut sign), 1)?;
-                self.put(f, " ", 1)?;
-            }
-            (_, false) => self.put(f, "+ ", 2)?,
-        }
+        let (sign, width) = match (self.terms, coef.is_negative()) {
+            (0, true) => (&self.minus[1..self.minus.len() - 1], 1),
+            (0, false) => ("", 0),
+            (_, true) => (self.minus, 2),
+            (_, false) => (" + ", 2),
+        };
+        self.put(f, sign, width)?;
         self.terms += 1;
         let magnitude = (coef.numer().unsigned_abs(), coef.denom());
         if magnitude == (1, 1) && factors {
@@ -601,6 +598,21 @@ impl<'s> Printer<'s> {
         pow: u32,
         atom: impl FnOnce() -> Atom,
     ) -> fmt::Result {
+        let (text, width) = self.atom_text(key, pow, atom)?;
+        let len = text.len();
+        f.write_str(text)?;
+        self.bytes += len;
+        self.columns += width;
+        Ok(())
+    }
+
+    /// The text of an atom to a power and its columns, from the cache (written on a miss).
+    fn atom_text(
+        &mut self,
+        key: u32,
+        pow: u32,
+        atom: impl FnOnce() -> Atom,
+    ) -> Result<(&str, usize), fmt::Error> {
         let code = (u64::from(key) << 32) | u64::from(pow);
         let slot = (code.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - self.bits)) as usize;
         let entry = &mut self.atoms[slot];
@@ -616,9 +628,7 @@ impl<'s> Printer<'s> {
             entry.0 = code;
             entry.2 = columns(&entry.1);
         }
-        self.bytes += entry.1.len();
-        self.columns += entry.2;
-        f.write_str(&entry.1)
+        Ok((&entry.1, entry.2))
     }
 
     fn factor(&mut self, f: &mut impl Write, factor: FactorView<'_>, pow: u32) -> fmt::Result {
@@ -714,14 +724,33 @@ pub fn write_poly_spans(
     if spans {
         printer.spans = Some(Vec::with_capacity(poly.len().max(1)));
     }
-    poly.try_for_each_run(|coef, run| {
-        let mut first = !printer.start(f, coef, !run.is_empty())?;
-        for factor in run {
-            if !first {
+    // A term's factors are printed into `factors`, which keeps the text of the factors it
+    // shares with the next term (the polynomial is stored that way): each term writes only
+    // its own factors, then the whole run at once. `ends[i]` is where factor i's text ends
+    // in `factors`, in bytes and columns.
+    let mut factors = String::new();
+    let mut ends: Vec<(usize, usize)> = Vec::new();
+    let times = printer.times;
+    poly.try_for_each_stored(|coef, shared, own| {
+        ends.truncate(shared);
+        let (mut len, mut width) = ends.last().copied().unwrap_or((0, 0));
+        factors.truncate(len);
+        for factor in own {
+            if !ends.is_empty() {
+                factors.push_str(times);
+                (len, width) = (len + times.len(), width + times.len());
+            }
+            let (text, w) = printer.atom_text(factor.atom_key(), factor.pow(), || factor.atom())?;
+            factors.push_str(text);
+            (len, width) = (len + text.len(), width + w);
+            ends.push((len, width));
+        }
+        let wrote = printer.start(f, coef, !ends.is_empty())?;
+        if !ends.is_empty() {
+            if wrote {
                 printer.times(f)?;
             }
-            first = false;
-            printer.packed(f, factor.atom_key(), factor.pow(), || factor.atom())?;
+            printer.put(f, &factors, width)?;
         }
         Ok(())
     })?;

@@ -341,10 +341,37 @@ impl Poly {
         Ok(())
     }
 
+    /// Each term as it is stored: its coefficient, how many leading factors it shares with
+    /// the term before, and its own factors after those; no run is built.
+    pub(crate) fn try_for_each_stored<E>(
+        &self,
+        mut each: impl FnMut(Rational, usize, &[Factor]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        for (k, span) in self.spans.iter().enumerate() {
+            let coef = self.coefs.get(k).expect("a coefficient a term");
+            each(coef, span.shared as usize, self.suffix(k))?;
+        }
+        Ok(())
+    }
+
     pub fn terms(&self) -> Terms<'_> {
         Terms {
             cursor: Cursor::new(self),
         }
+    }
+
+    /// The factors of all terms together, Σ over terms of the atoms in each (with the shared
+    /// ones counted in every term that shares them), read off the spans.
+    pub fn factor_count(&self) -> usize {
+        let mut previous_end = 0;
+        self.spans
+            .iter()
+            .map(|span| {
+                let own = span.end - previous_end;
+                previous_end = span.end;
+                (span.shared + own) as usize
+            })
+            .sum()
     }
 
     /// Every distinct atom that occurs, in atom order.
@@ -974,6 +1001,20 @@ mod tests {
         .unwrap();
         // Re-sorting the product changes nothing: it was already canonical.
         assert_eq!(b, c);
+    }
+
+    #[test]
+    fn the_factor_count_is_every_terms_factors_shared_ones_included() {
+        for text in [
+            "0",
+            "1",
+            "Θ̇₁ s₂ c₃ + Θ̇₁ s₂ c₄ + Θ̇₁ s₂ + Θ̇₂ s₃² c₃ − 2",
+            "Θ̇₁ Θ̇₂ s₂ s₃ c₄ + Θ̇₁ Θ̇₂ s₂ s₃ c₅ + Θ̇₁ Θ̇₂ s₂ + Θ̇₂² c₁ + 1/2 s₁",
+        ] {
+            let poly = p(text);
+            let counted: usize = poly.terms().map(|t| t.factors().count()).sum();
+            assert_eq!(poly.factor_count(), counted, "{text}");
+        }
     }
 
     #[test]

@@ -90,9 +90,9 @@ pub fn estimated_bytes<'p>(format: Format, polys: impl IntoIterator<Item = &'p P
     };
     let mut bytes = 0u64;
     for p in polys {
-        for t in p.terms() {
-            bytes = bytes.saturating_add(per_term + per_factor * t.factors().len() as u64);
-        }
+        bytes = bytes
+            .saturating_add(per_term.saturating_mul(p.len() as u64))
+            .saturating_add(per_factor.saturating_mul(p.factor_count() as u64));
     }
     bytes
 }
@@ -387,7 +387,8 @@ impl<'a> Shown<'a> {
 
     /// The text, and where its terms are (for wrapping it).
     pub fn text_spans(&self, notation: Notation, symbols: &Symbols) -> (String, TermSpans) {
-        let mut out = String::new();
+        // About what a term prints, so that a long sum's text is not copied as it grows.
+        let mut out = String::with_capacity(self.len().saturating_mul(48).min(1 << 24));
         let spans = match self {
             Shown::Plain(p) => write_poly_spans(&mut out, p, notation, symbols, true),
             Shown::Compact(c) => write_terms_spans(

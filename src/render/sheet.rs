@@ -222,7 +222,7 @@ impl Preset {
 const AXES: [&str; 3] = ["x", "y", "z"];
 
 /// `label = expr` lines of a text or ASCII sheet.
-fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fmt::Result {
+fn write_text(out: &mut String, sheet: &Sheet<'_>, notation: Notation) -> fmt::Result {
     let mech = sheet.mechanism;
     let ascii = notation.syntax() == Syntax::Ascii;
     let wrap = sheet.style.wrap;
@@ -236,15 +236,19 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
     )?;
     // Every entry's lines at once, over the cores; written below in order.
     let items: Vec<&Item<'_>> = sheet.sections.iter().flat_map(|s| &s.items).collect();
-    let mut texts = par::map(
+    let texts = par::map(
         &items,
         |item| item.cost(),
         |item| {
-            let mut text = String::new();
+            // About what a term prints, line breaks included: no copy as the text grows.
+            let mut text = String::with_capacity(item.cost().saturating_mul(52).min(1 << 24));
             write_text_item(&mut text, sheet, item, notation).map(|()| text)
         },
     )
-    .into_iter();
+    .into_iter()
+    .collect::<Result<Vec<String>, fmt::Error>>()?;
+    out.reserve(texts.iter().map(String::len).sum());
+    let mut texts = texts.into_iter();
     for section in &sheet.sections {
         let heading = if ascii {
             section.heading_ascii
@@ -258,7 +262,7 @@ fn write_text(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fm
         };
         writeln!(out, "\n{heading}")?;
         for _ in &section.items {
-            out.write_str(&texts.next().expect("one text an item")?)?;
+            out.push_str(&texts.next().expect("one text an item"));
         }
     }
     out.write_char('\n')?;
