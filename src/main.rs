@@ -23,7 +23,12 @@ use dhomega::verify::VerifyOptions;
 /// positions, velocities, Jacobians and the equations of motion, as formulas,
 /// LaTeX, JSON or code.
 #[derive(Parser)]
-#[command(name = "dhomega", version, propagate_version = true)]
+#[command(
+    name = "dhomega",
+    version,
+    propagate_version = true,
+    after_help = "Environment:\n  DHOMEGA_THREADS=N  threads for a derivation and its printing, 1 to 16 (default: the cores\n                     this process may use); the output is the same bytes on any number"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -187,6 +187,8 @@ fn help_names_the_command_and_formats() {
     assert_eq!(out.status.code(), Some(0));
     let help = text(&out.stdout);
     assert!(help.contains("derive"), "{help}");
+    // The one environment variable that changes what a run does (not what it prints).
+    assert!(help.contains("DHOMEGA_THREADS=N"), "{help}");
     let out = dhomega(&["derive", "--help"]);
     let help = text(&out.stdout);
     for word in [
