@@ -836,7 +836,26 @@ impl Poly {
                 .iter()
                 .all(|f| !is_cos(f.atom()) || f.pow() < 2)
         );
-        let mut raw = Builder::with_capacity(self.len(), self.factors.len() + self.len());
+        // Three streams, each the terms it takes times one monomial (c/s; 1/(s c); s/c), so
+        // each is in order as the terms are (the order is a monomial order): their merge is
+        // the derivative, with no sort. Each stream checks its order as it grows, and a
+        // stream out of order (which the order's properties rule out) falls back to sorting.
+        let capacity = self.factors.len() + self.len();
+        let mut streams = [
+            Builder::with_capacity(self.len(), capacity),
+            Builder::with_capacity(self.len(), capacity),
+            Builder::with_capacity(self.len(), capacity),
+        ];
+        let mut last: [Vec<Factor>; 3] = Default::default();
+        let mut in_order = true;
+        let mut push =
+            |stream: usize, run: &[Factor], coef: Rational| -> Result<(), AlgebraError> {
+                in_order &=
+                    last[stream].is_empty() || cmp_monomials(&last[stream], run) == Ordering::Less;
+                last[stream].clear();
+                last[stream].extend_from_slice(run);
+                streams[stream].push(run, coef)
+            };
         let mut out: Vec<Factor> = Vec::new();
         // `run` with sin θ_j to the power `a` and cos θ_j to the power `c` in their place.
         let rebuild =
@@ -883,16 +902,28 @@ impl Poly {
             if has_cos {
                 if a > 0 {
                     rebuild(run, a - 1, 0, &mut out)?;
-                    raw.push(&out, coef.checked_mul(Rational::int(i64::from(a)))?)?;
+                    push(1, &out, coef.checked_mul(Rational::int(i64::from(a)))?)?;
                 }
                 rebuild(run, a + 1, 0, &mut out)?;
-                raw.push(&out, coef.checked_mul(Rational::int(-i64::from(a) - 1))?)?;
+                push(2, &out, coef.checked_mul(Rational::int(-i64::from(a) - 1))?)?;
             } else if a > 0 {
                 rebuild(run, a - 1, 1, &mut out)?;
-                raw.push(&out, coef.checked_mul(Rational::int(i64::from(a)))?)?;
+                push(0, &out, coef.checked_mul(Rational::int(i64::from(a)))?)?;
             }
         }
-        Poly::encode(&raw.finish().canonical()?)
+        let [first, second, third] = streams.map(Builder::finish);
+        debug_assert!(in_order, "a monomial times the terms in order is in order");
+        if in_order {
+            Poly::encode(&first.merge(&second, false)?.merge(&third, false)?)
+        } else {
+            let mut raw = Builder::with_capacity(self.len(), capacity);
+            for flat in [&first, &second, &third] {
+                for k in 0..flat.len() {
+                    raw.push(flat.run(k), flat.coefs[k])?;
+                }
+            }
+            Poly::encode(&raw.finish().canonical()?)
+        }
     }
 
     /// ∂/∂x for the atom `x`.
