@@ -452,6 +452,13 @@ impl Poly {
                 rest = rest.add(&p.mul(m)?)?;
             }
         }
+        if let Some(concatenated) = Poly::concatenated_prepended(&streams)? {
+            return if rest.is_zero() {
+                Ok(concatenated)
+            } else {
+                concatenated.add(&rest)
+            };
+        }
         // When every multiplier's atoms come after every atom of every stream (the new
         // row's sines and cosines in the recursion), a product is its run followed by the
         // multiplier: the merge runs on the front-coded form.
@@ -482,6 +489,58 @@ impl Poly {
         } else {
             merged.add(&rest)
         }
+    }
+
+    /// [`Poly::sum_of_products`] when every multiplier's atoms come before every atom of
+    /// every stream and no two multipliers are alike (τ = G + Σ M_kj q̈_j + Σ E_kij q̇_i q̇_j,
+    /// C_kj, T: the rates are the smallest atoms, and the streams hold none). Then a product
+    /// is the multiplier followed by the term's run, the products of one stream are in order
+    /// and together (their multiplier is the prefix no other stream's products have), and
+    /// the streams come in the order of their multipliers: the sum is their concatenation in
+    /// that order, written in the front-coded form as it is, with no term decoded. `None`
+    /// when the multipliers do not allow it.
+    fn concatenated_prepended(
+        streams: &[(&Poly, &[Factor], Rational)],
+    ) -> Result<Option<Poly>, AlgebraError> {
+        let first_atom = streams
+            .iter()
+            .filter_map(|s| s.0.factors.iter().map(|f| f.atom_key()).min())
+            .min();
+        let last_mult = streams
+            .iter()
+            .filter_map(|s| s.1.last().map(|f| f.atom_key()))
+            .max();
+        match (first_atom, last_mult) {
+            (Some(first), Some(last)) if last < first => {}
+            _ => return Ok(None),
+        }
+        let mut order: Vec<usize> = (0..streams.len()).collect();
+        order.sort_by(|&a, &b| cmp_monomials(streams[a].1, streams[b].1));
+        if order.windows(2).any(|w| streams[w[0]].1 == streams[w[1]].1) {
+            return Ok(None);
+        }
+        let terms: usize = streams.iter().map(|s| s.0.len()).sum();
+        let factors: usize = streams.iter().map(|s| s.0.factors.len() + s.1.len()).sum();
+        let mut out = Encoder::with_capacity(terms, factors);
+        let mut previous: Option<&[Factor]> = None;
+        for &r in &order {
+            let (poly, mult, c) = streams[r];
+            for (k, span) in poly.spans.iter().enumerate() {
+                let shared = if k == 0 {
+                    // Where the multiplier departs from the last one (the runs after them
+                    // start with atoms no multiplier holds).
+                    let shared = previous.map_or(0, |p| common_prefix(p, mult));
+                    out.poly.factors.extend_from_slice(&mult[shared..]);
+                    shared
+                } else {
+                    mult.len() + span.shared as usize
+                };
+                out.poly.factors.extend_from_slice(poly.suffix(k));
+                out.close(shared, poly.coef(k).checked_mul(c)?)?;
+            }
+            previous = Some(mult);
+        }
+        Ok(Some(out.finish()))
     }
 
     /// The appended case of [`Poly::sum_of_products`]; products compare as (run, multiplier).
@@ -1032,6 +1091,47 @@ mod tests {
         .unwrap();
         // Re-sorting the product changes nothing: it was already canonical.
         assert_eq!(b, c);
+    }
+
+    /// τ's and C's sums: streams free of rates times distinct rate monomials are concatenated
+    /// in the front-coded form; the sum equals the products added one by one, with equal
+    /// multipliers (no concatenation) too.
+    #[test]
+    fn a_sum_of_products_by_distinct_rate_monomials_is_their_sum() {
+        let streams = [
+            "s₂ c₃ + 2 s₂ − 1/2",
+            "s₂² c₃ − s₃ + 7",
+            "c₂ s₃ + s₂ s₃",
+            "3",
+            "s₁ s₂ s₃ c₄ + s₁ s₂ s₃ + s₁ s₂ + s₁ − 5",
+        ];
+        let multipliers = ["Θ̇₁ Θ̇₂", "Θ̇₁²", "1/2 Θ̇₁", "1", "Θ̇₂ Θ̈₃"];
+        for rotate in 0..multipliers.len() {
+            for repeat in [false, true] {
+                let pairs: Vec<(Poly, Poly)> = streams
+                    .iter()
+                    .enumerate()
+                    .map(|(n, t)| {
+                        let m = if repeat && n == 4 {
+                            multipliers[rotate % multipliers.len()]
+                        } else {
+                            multipliers[(n + rotate) % multipliers.len()]
+                        };
+                        (p(t), p(m))
+                    })
+                    .collect();
+                let refs: Vec<(&Poly, &Poly)> = pairs.iter().map(|(a, b)| (a, b)).collect();
+                let mut by_hand = Poly::zero();
+                for (a, b) in &pairs {
+                    by_hand = by_hand.add(&a.mul(b).unwrap()).unwrap();
+                }
+                assert_eq!(
+                    Poly::sum_of_products(&refs).unwrap(),
+                    by_hand,
+                    "{rotate} {repeat}"
+                );
+            }
+        }
     }
 
     #[test]
