@@ -584,27 +584,26 @@ pub fn sheet(sheet: &super::sheet::Sheet<'_>) -> String {
         sections: sheet
             .sections
             .iter()
-            .map(|s| SheetSection {
+            .zip(sheet.map_items(|item| {
+                SheetEntry {
+                    name: ascii.name(item.name),
+                    value: match item.shape {
+                        Shape::Scalar(p) => SheetValue::Scalar(expr(p, compact, mech)),
+                        Shape::Vector(v) => {
+                            SheetValue::Vector(v.iter().map(|p| expr(p, compact, mech)).collect())
+                        }
+                        Shape::Matrix(m) => SheetValue::Matrix(
+                            m.iter()
+                                .map(|row| row.iter().map(|p| expr(p, compact, mech)).collect())
+                                .collect(),
+                        ),
+                    },
+                }
+            }))
+            .map(|(s, entries)| SheetSection {
                 key: s.key,
                 heading: s.heading_ascii,
-                entries: crate::par::map(
-                    &s.items,
-                    |item| item.cost(),
-                    |item| SheetEntry {
-                        name: ascii.name(item.name),
-                        value: match item.shape {
-                            Shape::Scalar(p) => SheetValue::Scalar(expr(p, compact, mech)),
-                            Shape::Vector(v) => SheetValue::Vector(
-                                v.iter().map(|p| expr(p, compact, mech)).collect(),
-                            ),
-                            Shape::Matrix(m) => SheetValue::Matrix(
-                                m.iter()
-                                    .map(|row| row.iter().map(|p| expr(p, compact, mech)).collect())
-                                    .collect(),
-                            ),
-                        },
-                    },
-                ),
+                entries,
             })
             .collect(),
     };

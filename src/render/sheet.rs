@@ -116,12 +116,26 @@ pub struct Sheet<'a> {
 
 impl Item<'_> {
     /// The terms an entry prints, the work of printing it.
-    pub(super) fn cost(&self) -> usize {
+    fn cost(&self) -> usize {
         self.shape.polys().into_iter().map(Poly::len).sum()
     }
 }
 
-impl Sheet<'_> {
+impl<'a> Sheet<'a> {
+    /// `f` of every entry, the whole sheet's entries in one map over the cores (largest
+    /// first), grouped by section in order.
+    pub(super) fn map_items<'s, R: Send>(
+        &'s self,
+        f: impl Fn(&'s Item<'a>) -> R + Sync,
+    ) -> Vec<Vec<R>> {
+        let items: Vec<&'s Item<'a>> = self.sections.iter().flat_map(|s| &s.items).collect();
+        let mut done = par::map(&items, |item| item.cost(), |&item| f(item)).into_iter();
+        self.sections
+            .iter()
+            .map(|s| done.by_ref().take(s.items.len()).collect())
+            .collect()
+    }
+
     /// Every polynomial printed, for the size estimate.
     pub fn polys(&self) -> Vec<&Poly> {
         self.sections
@@ -235,21 +249,17 @@ fn write_text(out: &mut String, sheet: &Sheet<'_>, notation: Notation) -> fmt::R
         super::links_phrase(mech.len())
     )?;
     // Every entry's lines at once, over the cores; written below in order.
-    let items: Vec<&Item<'_>> = sheet.sections.iter().flat_map(|s| &s.items).collect();
-    let texts = par::map(
-        &items,
-        |item| item.cost(),
-        |item| {
-            // About what a term prints, line breaks included: no copy as the text grows.
-            let mut text = String::with_capacity(item.cost().saturating_mul(52).min(1 << 24));
-            write_text_item(&mut text, sheet, item, notation).map(|()| text)
-        },
-    )
-    .into_iter()
-    .collect::<Result<Vec<String>, fmt::Error>>()?;
-    out.reserve(texts.iter().map(String::len).sum());
-    let mut texts = texts.into_iter();
-    for section in &sheet.sections {
+    let texts = sheet.map_items(|item| {
+        // About what a term prints, line breaks included: no copy as the text grows.
+        let mut text = String::with_capacity(item.cost().saturating_mul(52).min(1 << 24));
+        write_text_item(&mut text, sheet, item, notation).map(|()| text)
+    });
+    let mut length = 0;
+    for text in texts.iter().flatten() {
+        length += text.as_ref().map_or(0, String::len);
+    }
+    out.reserve(length);
+    for (section, texts) in sheet.sections.iter().zip(texts) {
         let heading = if ascii {
             section.heading_ascii
         } else {
@@ -261,8 +271,8 @@ fn write_text(out: &mut String, sheet: &Sheet<'_>, notation: Notation) -> fmt::R
             super::wrap::prose(&format!("{heading}:"), wrap)
         };
         writeln!(out, "\n{heading}")?;
-        for _ in &section.items {
-            out.push_str(&texts.next().expect("one text an item"));
+        for text in texts {
+            out.push_str(&text?);
         }
     }
     out.write_char('\n')?;
@@ -344,14 +354,13 @@ pub fn nested_list(cells: &[Vec<String>]) -> String {
     format!("[{}]", rows.join(", "))
 }
 
-/// The aligned LaTeX lines of one section, its entries printed over the cores.
-fn latex_lines(sheet: &Sheet<'_>, section: &Section<'_>, notation: Notation) -> Vec<String> {
-    par::map(&section.items, Item::cost, |item| {
-        item_latex_lines(sheet, item, notation)
-    })
-    .into_iter()
-    .flatten()
-    .collect()
+/// The aligned LaTeX lines of every section, the entries printed over the cores.
+fn latex_lines(sheet: &Sheet<'_>, notation: Notation) -> Vec<Vec<String>> {
+    sheet
+        .map_items(|item| item_latex_lines(sheet, item, notation))
+        .into_iter()
+        .map(|lines| lines.into_iter().flatten().collect())
+        .collect()
 }
 
 /// The aligned LaTeX lines of one entry.
@@ -404,8 +413,7 @@ fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> f
     let mut body = String::new();
     // One number and label per equation, unique over the whole document.
     let mut used = std::collections::BTreeSet::new();
-    for section in &sheet.sections {
-        let lines = latex_lines(sheet, section, notation);
+    for (section, lines) in sheet.sections.iter().zip(latex_lines(sheet, notation)) {
         if lines.is_empty() {
             continue;
         }
@@ -444,8 +452,7 @@ fn write_markdown(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -
         crate::escape::markdown(mech.name().unwrap_or("mechanism")),
         crate::escape::markdown(sheet.what)
     )?;
-    for section in &sheet.sections {
-        let lines = latex_lines(sheet, section, notation);
+    for (section, lines) in sheet.sections.iter().zip(latex_lines(sheet, notation)) {
         if lines.is_empty() {
             continue;
         }
