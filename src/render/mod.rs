@@ -21,7 +21,7 @@ use std::ops::RangeInclusive;
 
 use crate::algebra::{
     Atom, Compact, FactorView, MAX_COMPACT_TERMS, Notation, Poly, Rational, Symbols, TermSpans,
-    write_poly, write_poly_spans, write_terms, write_terms_spans,
+    write_poly_spans, write_terms_spans,
 };
 use crate::derive::{Method, Vec3};
 use crate::mechanism::Mechanism;
@@ -389,19 +389,7 @@ impl<'a> Shown<'a> {
     pub fn text_spans(&self, notation: Notation, symbols: &Symbols) -> (String, TermSpans) {
         // About what a term prints, so that a long sum's text is not copied as it grows.
         let mut out = String::with_capacity(self.len().saturating_mul(48).min(1 << 24));
-        let spans = match self {
-            Shown::Plain(p) => write_poly_spans(&mut out, p, notation, symbols, true),
-            Shown::Compact(c) => write_terms_spans(
-                &mut out,
-                c.terms().iter().map(|t| (t.coef, t.factors())),
-                notation,
-                symbols,
-                true,
-            ),
-            Shown::Collected(_) => {
-                write_terms_spans(&mut out, self.iter_terms(), notation, symbols, true)
-            }
-        };
+        let spans = self.write_spans(&mut out, notation, symbols, true);
         (out, spans.unwrap_or_default())
     }
 
@@ -418,15 +406,29 @@ impl<'a> Shown<'a> {
         notation: Notation,
         symbols: &Symbols,
     ) -> fmt::Result {
+        self.write_spans(out, notation, symbols, false).map(drop)
+    }
+
+    /// [`Shown::write`], and where the terms are when `spans`.
+    fn write_spans(
+        &self,
+        out: &mut impl fmt::Write,
+        notation: Notation,
+        symbols: &Symbols,
+        spans: bool,
+    ) -> Result<TermSpans, fmt::Error> {
         match self {
-            Shown::Plain(p) => write_poly(out, p, notation, symbols),
-            Shown::Compact(c) => write_terms(
+            Shown::Plain(p) => write_poly_spans(out, p, notation, symbols, spans),
+            Shown::Compact(c) => write_terms_spans(
                 out,
                 c.terms().iter().map(|t| (t.coef, t.factors())),
                 notation,
                 symbols,
+                spans,
             ),
-            Shown::Collected(_) => write_terms(out, self.iter_terms(), notation, symbols),
+            Shown::Collected(_) => {
+                write_terms_spans(out, self.iter_terms(), notation, symbols, spans)
+            }
         }
     }
 }
