@@ -512,16 +512,21 @@ pub fn lagrange_with(
     // normal form a normal form (it has no cos² to rewrite): only derivatives need it again.
     // T = ½ q̇ᵀ M q̇ = Σ_j ½ M_jj q̇_j² + Σ_{j<k} M_jk q̇_j q̇_k.
     let half = Rational::new(1, 2).map_err(AlgebraError::from)?;
-    let mut weights: Vec<Poly> = Vec::with_capacity(n * (n + 1) / 2);
-    let mut entries: Vec<&Poly> = Vec::with_capacity(n * (n + 1) / 2);
-    for j in 0..n {
-        for k in j..n {
+    // The weights w_jk = q̇_j q̇_k (j ≤ k, halved on the diagonal) serve C q̇ in τ below too.
+    let rate_pairs: Vec<(usize, usize)> =
+        (0..n).flat_map(|j| (j..n).map(move |k| (j, k))).collect();
+    let weights: Vec<Poly> = rate_pairs
+        .iter()
+        .map(|&(j, k)| {
             let w = rates[j].mul(&rates[k])?;
-            weights.push(if j == k { w.scale(half)? } else { w });
-            entries.push(&mass[j][k]);
-        }
-    }
-    let pairs: Vec<(&Poly, &Poly)> = entries.iter().copied().zip(&weights).collect();
+            if j == k { w.scale(half) } else { Ok(w) }
+        })
+        .collect::<Result<_, _>>()?;
+    let pairs: Vec<(&Poly, &Poly)> = rate_pairs
+        .iter()
+        .map(|&(j, k)| &mass[j][k])
+        .zip(&weights)
+        .collect();
     let kinetic = Poly::sum_of_products(&pairs)?;
     let normal_potential = potential.normal_form()?;
     let gravity = (1..=n)
@@ -584,13 +589,6 @@ pub fn lagrange_with(
     }
     // τ_k = G_k + Σ_j M_kj q̈_j + Σ_{i<j} E_kij q̇_i q̇_j + Σ_i ½ E_kii q̇_i² (= C q̇): every
     // stream carries its own rates, so none meets another and τ is their concatenation.
-    let mut rate_pairs: Vec<((usize, usize), Poly)> = Vec::with_capacity(n * (n + 1) / 2);
-    for i in 0..n {
-        for j in i..n {
-            let w = rates[i].mul(&rates[j])?;
-            rate_pairs.push(((i, j), if i == j { w.scale(half)? } else { w }));
-        }
-    }
     let rows: Vec<usize> = (0..n).collect();
     let torque = par::map(
         &rows,
@@ -599,7 +597,7 @@ pub fn lagrange_with(
                 + (0..n).map(|j| mass[k][j].len()).sum::<usize>()
                 + rate_pairs
                     .iter()
-                    .map(|((i, j), _)| e(k, *i, *j).len())
+                    .map(|&(i, j)| e(k, i, j).len())
                     .sum::<usize>()
         },
         |&k| {
@@ -608,8 +606,8 @@ pub fn lagrange_with(
             for j in 0..n {
                 pairs.push((&mass[k][j], &accels[j]));
             }
-            for ((i, j), w) in &rate_pairs {
-                pairs.push((e(k, *i, *j), w));
+            for (&(i, j), w) in rate_pairs.iter().zip(&weights) {
+                pairs.push((e(k, i, j), w));
             }
             Poly::sum_of_products(&pairs)
         },
