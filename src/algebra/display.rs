@@ -441,6 +441,8 @@ struct Printer<'s> {
     columns: usize,
     /// Each term's first byte and columns, when asked for ([`TermSpans`]).
     spans: Option<Vec<(usize, usize)>>,
+    /// A factor the cache does not hold, written before it is measured.
+    scratch: String,
 }
 
 /// Where the terms of a printed sum are: each term's first byte (its operator; the space
@@ -509,6 +511,7 @@ impl<'s> Printer<'s> {
             bytes: 0,
             columns: 0,
             spans: None,
+            scratch: String::new(),
         }
     }
 
@@ -637,11 +640,15 @@ impl<'s> Printer<'s> {
         {
             return self.packed(f, key, pow, || atom);
         }
-        let mut text = String::new();
+        // Written aside first, for its columns; the buffer is the printer's, reused.
+        let mut text = std::mem::take(&mut self.scratch);
+        text.clear();
         write_factor(&mut text, factor, self.notation, self.symbols)?;
         write_power(&mut text, pow, self.notation.syntax())?;
         let width = columns(&text);
-        self.put(f, &text, width)
+        let written = self.put(f, &text, width);
+        self.scratch = text;
+        written
     }
 
     /// `0` for a sum of no terms; the spans, when asked for.
