@@ -189,6 +189,11 @@ fn help_names_the_command_and_formats() {
     assert!(help.contains("derive"), "{help}");
     // The one environment variable that changes what a run does (not what it prints).
     assert!(help.contains("DHOMEGA_THREADS=N"), "{help}");
+    let range = format!("1 to {}", dhomega::par::MAX_THREADS);
+    assert!(
+        help.contains(&range),
+        "the help's range is the library's: {help}"
+    );
     let out = dhomega(&["derive", "--help"]);
     let help = text(&out.stdout);
     for word in [
