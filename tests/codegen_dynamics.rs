@@ -19,8 +19,10 @@ struct Case {
     label: String,
     mech: Mechanism,
     point: Point,
-    /// The values of the functions' parameters after the arrays, in order.
+    /// The values of the file's parameters, in order.
     params: Vec<f64>,
+    /// Some(k): the functions take `par`, the k values `parameters(…)` returns.
+    setup: Option<usize>,
     /// τ, M (row by row), G, C (row by row), from the library's programs.
     expected: Vec<f64>,
 }
@@ -60,7 +62,7 @@ fn cases() -> Vec<Case> {
     mechs.push((
         "reserved_names".to_owned(),
         common::load_str(
-            "gravity = [\"G\", \"tau\", 0]\n[[link]]\nalpha = 90\na = \"M\"\nmass = \"coriolis\"\ncom = [\"C\", 0, 0.1]\ninertia = { ixx = 1, iyy = \"qdd\", izz = 2, about = \"com\" }\n[[link]]\njoint = \"prismatic\"\ntheta = 0\nd = \"inverse_dynamics\"\nalpha = -90\nmass = 2\ncom = [\"mass_matrix\", 0, 0]\ninertia = { ixx = 1, iyy = 1, izz = 1, about = \"com\" }\n",
+            "gravity = [\"G\", \"tau\", 0]\n[[link]]\nalpha = 90\na = \"M\"\nmass = \"coriolis\"\ncom = [\"C\", 0, 0.1]\ninertia = { ixx = 1, iyy = \"qdd\", izz = 2, about = \"com\" }\n[[link]]\njoint = \"prismatic\"\ntheta = 0\nd = \"inverse_dynamics\"\nalpha = -90\na = \"par\"\nmass = \"parameters\"\ncom = [\"mass_matrix\", 0, 0]\ninertia = { ixx = 1, iyy = 1, izz = 1, about = \"com\" }\n",
         ),
     ));
     let mut rng = Rng(1313);
@@ -73,8 +75,10 @@ fn cases() -> Vec<Case> {
         .map(|(label, mech)| {
             let point = random_dynamics_point(&mech, &mut rng);
             let p = programs(&mech, MAX_TERMS).unwrap();
-            let params = codegen::dynamics_parameters(&mech, MAX_TERMS)
-                .unwrap()
+            let signature =
+                codegen::dynamics_signature_of(&mech, &codegen::ALL_FUNCTIONS, MAX_TERMS).unwrap();
+            let params = signature
+                .parameters
                 .iter()
                 .map(|p| point.symbol(&p.symbol))
                 .collect();
@@ -84,6 +88,7 @@ fn cases() -> Vec<Case> {
                 mech,
                 point,
                 params,
+                setup: signature.setup,
                 expected,
             }
         })
@@ -160,9 +165,19 @@ fn list(values: &[f64], open: &str, close: &str) -> String {
     format!("{open}{}{close}", items.join(", "))
 }
 
-/// The arguments after the arrays.
-fn params(case: &Case) -> Vec<String> {
-    case.params.iter().map(|v| format!("{v:?}")).collect()
+/// The arguments after the arrays, and the statement that computes them first when the
+/// code has `parameters` (`setup` writes it from the file's parameters' values): the
+/// array `par` (`par_arg` as the functions take it), else the values themselves.
+fn params(
+    case: &Case,
+    par_arg: &str,
+    setup: impl Fn(&str, usize) -> String,
+) -> (String, Vec<String>) {
+    let values: Vec<String> = case.params.iter().map(|v| format!("{v:?}")).collect();
+    match case.setup {
+        Some(k) => (setup(&values.join(", "), k), vec![par_arg.to_owned()]),
+        None => (String::new(), values),
+    }
 }
 
 fn with(arrays: &[String], params: &[String], out: Option<&str>) -> String {
@@ -223,12 +238,14 @@ fn generated_dynamics_in_c_compile_without_warnings_and_return_the_librarys_numb
     let d = dir("c");
     for case in cases() {
         let n = case.mech.len();
-        let p = params(&case);
+        let (setup, p) = params(&case, "par", |v, k| {
+            format!("    double par[{k}];\n    parameters({v}, par);\n")
+        });
         let q = ["q".to_owned()];
         let qd = ["q".to_owned(), "qd".to_owned()];
         let all = ["q".to_owned(), "qd".to_owned(), "qdd".to_owned()];
         let main = format!(
-            "{}\n#include <stdio.h>\nint main(void)\n{{\n    const double q[] = {};\n    const double qd[] = {};\n    const double qdd[] = {};\n    double tau[{n}], M[{nn}], G[{n}], C[{nn}];\n    inverse_dynamics({});\n    mass_matrix({});\n    gravity({});\n    coriolis({});\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", tau[i]);\n    for (int i = 0; i < {nn}; i++) printf(\"%.17g\\n\", M[i]);\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", G[i]);\n    for (int i = 0; i < {nn}; i++) printf(\"%.17g\\n\", C[i]);\n    return 0;\n}}\n",
+            "{}\n#include <stdio.h>\nint main(void)\n{{\n    const double q[] = {};\n    const double qd[] = {};\n    const double qdd[] = {};\n    double tau[{n}], M[{nn}], G[{n}], C[{nn}];\n{setup}    inverse_dynamics({});\n    mass_matrix({});\n    gravity({});\n    coriolis({});\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", tau[i]);\n    for (int i = 0; i < {nn}; i++) printf(\"%.17g\\n\", M[i]);\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", G[i]);\n    for (int i = 0; i < {nn}; i++) printf(\"%.17g\\n\", C[i]);\n    return 0;\n}}\n",
             source(&case, Lang::C),
             list(&case.point.q, "{", "}"),
             list(&case.point.rates, "{", "}"),
@@ -258,7 +275,7 @@ fn generated_dynamics_in_python_run_under_w_error_and_return_the_librarys_number
     for case in cases() {
         let module = format!("dyn_{}", case.label.replace('-', "_"));
         std::fs::write(d.join(format!("{module}.py")), source(&case, Lang::Python)).unwrap();
-        let p = params(&case);
+        let (setup, p) = params(&case, "par", |v, _| format!("par = m.parameters({v})\n"));
         let q = [list(&case.point.q, "[", "]")];
         let qd = [q[0].clone(), list(&case.point.rates, "[", "]")];
         let all = [
@@ -267,7 +284,7 @@ fn generated_dynamics_in_python_run_under_w_error_and_return_the_librarys_number
             list(&case.point.accels, "[", "]"),
         ];
         let script = format!(
-            "import {module} as m\ndef flat(x):\n    for v in x:\n        if isinstance(v, list):\n            yield from v\n        else:\n            yield v\nfor part in (m.inverse_dynamics({}), m.mass_matrix({}), m.gravity({}), m.coriolis({})):\n    for x in flat(part):\n        print(repr(x))\n",
+            "import {module} as m\n{setup}def flat(x):\n    for v in x:\n        if isinstance(v, list):\n            yield from v\n        else:\n            yield v\nfor part in (m.inverse_dynamics({}), m.mass_matrix({}), m.gravity({}), m.coriolis({})):\n    for x in flat(part):\n        print(repr(x))\n",
             with(&all, &p, None),
             with(&q, &p, None),
             with(&q, &p, None),
@@ -297,7 +314,9 @@ fn generated_dynamics_in_rust_compile_with_deny_warnings_and_return_the_librarys
             "mod m{k} {{ include!({:?}); }}\n",
             file.display().to_string()
         );
-        let p = params(case);
+        let (setup, p) = params(case, "&par", |v, _| {
+            format!("    let par = m{k}::parameters({v});\n")
+        });
         let q = [list(&case.point.q, "&[", "]")];
         let qd = [q[0].clone(), list(&case.point.rates, "&[", "]")];
         let all = [
@@ -306,7 +325,7 @@ fn generated_dynamics_in_rust_compile_with_deny_warnings_and_return_the_librarys
             list(&case.point.accels, "&[", "]"),
         ];
         body += &format!(
-            "    println!(\"case {k}\");\n    for x in m{k}::inverse_dynamics({}) {{ println!(\"{{x:?}}\"); }}\n    for x in m{k}::mass_matrix({}).iter().flatten() {{ println!(\"{{x:?}}\"); }}\n    for x in m{k}::gravity({}) {{ println!(\"{{x:?}}\"); }}\n    for x in m{k}::coriolis({}).iter().flatten() {{ println!(\"{{x:?}}\"); }}\n",
+            "    println!(\"case {k}\");\n{setup}    for x in m{k}::inverse_dynamics({}) {{ println!(\"{{x:?}}\"); }}\n    for x in m{k}::mass_matrix({}).iter().flatten() {{ println!(\"{{x:?}}\"); }}\n    for x in m{k}::gravity({}) {{ println!(\"{{x:?}}\"); }}\n    for x in m{k}::coriolis({}).iter().flatten() {{ println!(\"{{x:?}}\"); }}\n",
             with(&all, &p, None),
             with(&q, &p, None),
             with(&q, &p, None),
@@ -353,7 +372,9 @@ fn generated_dynamics_in_matlab_run_in_octave_and_return_the_librarys_numbers() 
             1,
         );
         std::fs::write(d.join(format!("{class}.m")), code).unwrap();
-        let p = params(case);
+        let (setup, p) = params(case, "par", |v, _| {
+            format!("par = {class}.parameters({v}); ")
+        });
         let q = [list(&case.point.q, "[", "]")];
         let qd = [q[0].clone(), list(&case.point.rates, "[", "]")];
         let all = [
@@ -363,7 +384,7 @@ fn generated_dynamics_in_matlab_run_in_octave_and_return_the_librarys_numbers() 
         ];
         // Matrices print row by row, as the other targets store them.
         script += &format!(
-            "disp('case'); t = {class}.inverse_dynamics({}); M = {class}.mass_matrix({}); G = {class}.gravity({}); C = {class}.coriolis({}); printf('%.17g\\n', t(:), M'(:), G(:), C'(:));\n",
+            "disp('case'); {setup}t = {class}.inverse_dynamics({}); M = {class}.mass_matrix({}); G = {class}.gravity({}); C = {class}.coriolis({}); printf('%.17g\\n', t(:), M'(:), G(:), C'(:));\n",
             with(&all, &p, None),
             with(&q, &p, None),
             with(&q, &p, None),
@@ -417,13 +438,48 @@ fn the_dynamics_header_names_every_function_its_cost_and_the_parameters() {
         assert!(code.contains(f), "{f} missing");
     }
     let symbolic = common::load_str("[[link]]\nalpha = 90\n[[link]]\nalpha = 0\na = 1\n");
+    // Symbolic inertial parameters: `parameters` computes the grouped ones once, and the
+    // header counts it apart.
     let code = codegen::generate_dynamics(&symbolic, Lang::Python, MAX_TERMS).unwrap();
+    let signature =
+        codegen::dynamics_signature_of(&symbolic, &codegen::ALL_FUNCTIONS, MAX_TERMS).unwrap();
+    let k = signature
+        .setup
+        .expect("symbolic inertial parameters are grouped once");
     assert!(
-        code.contains("# Parameters after the arrays, in every function: "),
+        code.contains(&format!(
+            "# parameters: the {k} values fixed for a robot that the other functions read"
+        )),
+        "{code}"
+    );
+    let names: Vec<&str> = signature
+        .parameters
+        .iter()
+        .map(|p| p.ident.as_str())
+        .collect();
+    assert!(names.contains(&"g") && names.contains(&"m2"), "{names:?}");
+    assert!(
+        code.contains(&format!(
+            "# Parameters of parameters(): {}.",
+            names.join(", ")
+        )),
         "{code}"
     );
     assert!(
-        code.contains("def gravity(q, ") && code.contains(", g"),
+        code.contains(&format!("def parameters({}):", names.join(", ")))
+            && code.contains("def gravity(q, par):")
+            && code.contains("def inverse_dynamics(q, qd, qdd, par):"),
+        "{code}"
+    );
+    // The per-call cost in the header is the program's without its fixed lines.
+    let p = programs(&symbolic, MAX_TERMS).unwrap();
+    let cost = p.inverse_dynamics.cost(symbolic.len());
+    assert!(p.inverse_dynamics.setup() > 0);
+    assert!(
+        code.contains(&format!(
+            "the generalized forces; {} multiplications, {} additions.",
+            cost.mul, cost.add
+        )),
         "{code}"
     );
 }
@@ -437,6 +493,7 @@ fn symbols_named_like_the_generated_functions_become_distinct_parameters() {
         .find(|c| c.label == "reserved_names")
         .unwrap();
     let params = codegen::dynamics_parameters(&case.mech, MAX_TERMS).unwrap();
+    assert!(case.setup.is_some(), "the symbolic case has parameters()");
     let mut symbols: Vec<&str> = params.iter().map(|p| p.symbol.as_str()).collect();
     symbols.sort_unstable();
     assert_eq!(
@@ -448,6 +505,8 @@ fn symbols_named_like_the_generated_functions_become_distinct_parameters() {
             "coriolis",
             "inverse_dynamics",
             "mass_matrix",
+            "par",
+            "parameters",
             "qdd",
             "tau"
         ]
@@ -571,16 +630,27 @@ fn selected_dynamics_functions_alone_compile_and_return_the_librarys_numbers() {
     for case in &cases {
         let n = case.mech.len();
         let code = codegen::generate_dynamics_of(&case.mech, Lang::C, &which, MAX_TERMS).unwrap();
-        let params: Vec<String> = codegen::dynamics_parameters_of(&case.mech, &which, MAX_TERMS)
-            .unwrap()
+        let signature = codegen::dynamics_signature_of(&case.mech, &which, MAX_TERMS).unwrap();
+        let values: Vec<String> = signature
+            .parameters
             .iter()
             .map(|p| format!("{:?}", case.point.symbol(&p.symbol)))
             .collect();
+        let (setup, params) = match signature.setup {
+            Some(k) => (
+                format!(
+                    "    double par[{k}];\n    parameters({}, par);\n",
+                    values.join(", ")
+                ),
+                vec!["par".to_owned()],
+            ),
+            None => (String::new(), values),
+        };
         let q = list(&case.point.q, "{", "}");
         let qd = list(&case.point.rates, "{", "}");
         let qdd = list(&case.point.accels, "{", "}");
         let main = format!(
-            "{code}\n#include <stdio.h>\nint main(void)\n{{\n    const double q[] = {q};\n    const double qd[] = {qd};\n    const double qdd[] = {qdd};\n    double h[{n}], tau[{n}];\n    velocity_terms({});\n    inverse_dynamics({});\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", h[i]);\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", tau[i]);\n    return 0;\n}}\n",
+            "{code}\n#include <stdio.h>\nint main(void)\n{{\n    const double q[] = {q};\n    const double qd[] = {qd};\n    const double qdd[] = {qdd};\n    double h[{n}], tau[{n}];\n{setup}    velocity_terms({});\n    inverse_dynamics({});\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", h[i]);\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", tau[i]);\n    return 0;\n}}\n",
             with(&["q".to_owned(), "qd".to_owned()], &params, Some("h")),
             with(
                 &["q".to_owned(), "qd".to_owned(), "qdd".to_owned()],
@@ -628,7 +698,9 @@ fn generated_dynamics_in_javascript_run_in_node_and_return_the_librarys_numbers(
     for case in cases() {
         let file = format!("dyn_{}.js", case.label.replace('-', "_"));
         std::fs::write(d.join(&file), source(&case, Lang::JavaScript)).unwrap();
-        let p = params(&case);
+        let (setup, p) = params(&case, "par", |v, _| {
+            format!("const par = m.parameters({v});\n")
+        });
         let q = [list(&case.point.q, "[", "]")];
         let qd = [q[0].clone(), list(&case.point.rates, "[", "]")];
         let all = [
@@ -637,7 +709,7 @@ fn generated_dynamics_in_javascript_run_in_node_and_return_the_librarys_numbers(
             list(&case.point.accels, "[", "]"),
         ];
         let script = format!(
-            "const m = require('./{file}');\nfor (const part of [m.inverse_dynamics({}), m.mass_matrix({}), m.gravity({}), m.coriolis({})]) for (const x of part.flat()) console.log(String(x));\n",
+            "const m = require('./{file}');\n{setup}for (const part of [m.inverse_dynamics({}), m.mass_matrix({}), m.gravity({}), m.coriolis({})]) for (const x of part.flat()) console.log(String(x));\n",
             with(&all, &p, None),
             with(&q, &p, None),
             with(&q, &p, None),

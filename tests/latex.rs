@@ -122,13 +122,7 @@ fn standalone_jacobian_energy_and_nested_documents_compile() {
     }
     let dir = std::env::temp_dir().join(format!("dhomega-latex-more-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let mut mechs: Vec<(String, dhomega::mechanism::Mechanism)> = common::shipped()
-        .iter()
-        .map(|path| {
-            let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
-            (stem, common::load_path(path))
-        })
-        .collect();
+    let mut mechs = common::shipped_loaded();
     // The energy's legend names the file's inertia symbols, underscores and signs included.
     mechs.push((
         "named-inertia".to_owned(),

@@ -136,9 +136,27 @@ fn the_page_in_chromium_shows_the_librarys_numbers_and_renders_every_formula() {
     let profile = dir.path().join("profile");
     let mut rng = Rng(0x9a9e);
     let mut dynamics = 0;
-    for path in common::shipped() {
-        let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
-        let mech = common::load_path(&path);
+    let mut mechs = common::shipped_loaded();
+    // Symbolic inertial data: the page's script calls parameters() first.
+    mechs.push((
+        "symbolic-inertia".to_owned(),
+        common::load_str(
+            "[[link]]\nalpha = 90\nmass = \"m_a\"\ncom = [0, \"y_a\", 0]\ninertia = { ixx = \"Ja\", iyy = 1, izz = 2, about = \"com\" }\n[[link]]\nalpha = 0\na = 0.5\nmass = \"m_b\"\ncom = [\"x_b\", 0, 0]\ninertia = { ixx = 1, iyy = \"Jb\", izz = 2, ixy = \"Kb\", about = \"com\" }\n",
+        ),
+    ));
+    for (stem, mech) in mechs {
+        assert!(
+            stem != "symbolic-inertia"
+                || dhomega::codegen::dynamics_signature_of(
+                    &mech,
+                    &[Function::InverseDynamics, Function::Gravity],
+                    DEFAULT_MAX_TERMS
+                )
+                .unwrap()
+                .setup
+                .is_some(),
+            "the symbolic case is grouped once"
+        );
         let html = dhomega::command::page(&mech, None, dhomega::render::page::MAX_PAGE_BYTES)
             .unwrap_or_else(|e| panic!("{stem}: {e}"));
         let file = dir.path().join(format!("{stem}.html"));
@@ -234,8 +252,8 @@ fn the_page_in_chromium_shows_the_librarys_numbers_and_renders_every_formula() {
         );
     }
     assert!(
-        dynamics >= 2,
-        "the PUMA 560 and the Panda carry inertial data"
+        dynamics >= 3,
+        "the PUMA 560, the Panda and the symbolic case carry inertial data"
     );
 }
 

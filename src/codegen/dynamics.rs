@@ -29,6 +29,8 @@ struct Function {
     trig: BTreeSet<usize>,
     slides: BTreeSet<usize>,
     cost: rnea::Cost,
+    /// How many of its first lines are fixed for a robot ([`Program::setup`]).
+    setup: usize,
 }
 
 /// A generated function's name, what it returns, the arrays it reads, and its result.
@@ -134,8 +136,9 @@ impl Converter<'_> {
             trig: BTreeSet::new(),
             slides: BTreeSet::new(),
             cost: program.cost(links),
+            setup: program.setup(),
         };
-        for line in program.lines() {
+        for (k, line) in program.lines().iter().enumerate() {
             let mut terms = Vec::with_capacity(line.sum.len() + 1);
             for p in &line.sum {
                 let reads: Vec<Read> = std::iter::once(p.a).chain(p.b).collect();
@@ -144,7 +147,12 @@ impl Converter<'_> {
             if !line.constant.is_zero() {
                 terms.push((line.constant.to_f64(), Vec::new()));
             }
-            let want = want(line.quantity, line.link, line.component);
+            // A line fixed for a robot is a parameter of the link, whatever it was part of.
+            let want = if k < program.setup() {
+                want(Quantity::Parameter, line.link, None)
+            } else {
+                want(line.quantity, line.link, line.component)
+            };
             f.lets.push((want, Expr { terms }));
         }
         f.outputs = program
@@ -182,6 +190,184 @@ struct Generated {
     /// Identifiers of the prismatic displacement locals, and their expressions.
     slides: Vec<(usize, Expr, String)>,
     trig: Vec<super::TrigLocal>,
+    /// `parameters`, when some function reads a value fixed for a robot.
+    setup: Option<Setup>,
+}
+
+/// The function `parameters`: every value fixed for a robot that the other functions read
+/// (the grouped inertial parameters, the file's symbols, sines of constant angles), computed
+/// once from the file's parameters and passed to them as one array.
+struct Setup {
+    /// What each entry of the array is: a parameter, a sin/cos local or a line.
+    slots: Vec<Ref>,
+    /// The sin/cos locals it computes.
+    trig: BTreeSet<usize>,
+    /// The lines it computes (by their global index), reading canonical lines only.
+    lets: Vec<(usize, Expr)>,
+    /// For each function, the identifiers it unpacks from the array and their entries.
+    unpack: Vec<Vec<(String, usize)>>,
+    /// Multiplications and additions of `parameters`.
+    cost: (u64, u64),
+}
+
+/// The function that computes the values fixed for a robot, and the array it returns.
+const SETUP_NAME: &str = "parameters";
+const SETUP_ARRAY: &str = "par";
+const SETUP_ABOUT: &str =
+    "par, the values fixed for a robot that the other functions read, from the parameters";
+
+/// Every reference of `e`.
+fn refs(e: &Expr) -> impl Iterator<Item = &Ref> {
+    e.terms.iter().flat_map(|(_, r)| r.iter())
+}
+
+fn setup(
+    functions: &[Function],
+    trig: &[super::TrigLocal],
+    slides: &[(usize, Expr, String)],
+    idents: &Idents,
+) -> Option<Setup> {
+    let total: usize = functions.iter().map(|f| f.lets.len()).sum();
+    let mut hoisted = vec![false; total];
+    for f in functions {
+        hoisted[f.first..f.first + f.setup].fill(true);
+    }
+    let fixed_trig = |k: usize| matches!(trig[k].arg, super::TrigArg::Param(_));
+    // Equal lines of different functions are computed once: a line's key is its
+    // expression with the lines it reads replaced by their canonical ones.
+    let mut canon: Vec<usize> = (0..total).collect();
+    let mut seen: std::collections::BTreeMap<String, usize> = std::collections::BTreeMap::new();
+    let mut lets = Vec::new();
+    for f in functions {
+        for (k, (_, e)) in f.lets.iter().enumerate().take(f.setup) {
+            let i = f.first + k;
+            let e = Expr {
+                terms: e
+                    .terms
+                    .iter()
+                    .map(|(c, r)| {
+                        let r = r
+                            .iter()
+                            .map(|r| match r {
+                                Ref::Let(j) => Ref::Let(canon[*j]),
+                                other => *other,
+                            })
+                            .collect();
+                        (*c, r)
+                    })
+                    .collect(),
+            };
+            let key = format!("{:?}", e.terms);
+            match seen.get(&key) {
+                Some(&j) => canon[i] = j,
+                None => {
+                    seen.insert(key, i);
+                    lets.push((i, e));
+                }
+            }
+        }
+    }
+    // The order of the array's entries: parameters, sin/cos locals, lines.
+    let rank = |r: &Ref| match r {
+        Ref::Param(k) => (0, *k),
+        Ref::Trig(k) => (1, *k),
+        Ref::Let(k) => (2, *k),
+        _ => (3, 0),
+    };
+    // What each function reads at every call that is fixed for a robot.
+    let mut wanted: Vec<Vec<(Ref, Ref)>> = Vec::with_capacity(functions.len());
+    for f in functions {
+        let mut reads: Vec<Ref> = Vec::new();
+        for (_, e) in &f.lets[f.setup..] {
+            reads.extend(refs(e).copied());
+        }
+        for e in &f.outputs {
+            reads.extend(refs(e).copied());
+        }
+        for &k in &f.slides {
+            reads.extend(refs(&slides[k].1).copied());
+        }
+        for &k in &f.trig {
+            if let super::TrigArg::Joint {
+                offset: super::Offset::Param(p),
+                ..
+            } = trig[k].arg
+            {
+                reads.push(Ref::Param(p));
+            }
+        }
+        // (what the function names it, the array entry's value)
+        let mut mine: Vec<(Ref, Ref)> = Vec::new();
+        let mut had = BTreeSet::new();
+        for r in reads {
+            let entry = match r {
+                Ref::Param(_) => (r, r),
+                Ref::Trig(k) if fixed_trig(k) => (r, r),
+                Ref::Let(i) if hoisted[i] => (r, Ref::Let(canon[i])),
+                _ => continue,
+            };
+            if had.insert(rank(&entry.0)) {
+                mine.push(entry);
+            }
+        }
+        wanted.push(mine);
+    }
+    let mut slots: Vec<Ref> = wanted.iter().flatten().map(|(_, v)| *v).collect();
+    slots.sort_by_key(rank);
+    slots.dedup();
+    if slots.is_empty() {
+        return None;
+    }
+    let slot = |v: &Ref| {
+        slots
+            .binary_search_by_key(&rank(v), rank)
+            .expect("every entry is a slot")
+    };
+    let unpack = wanted
+        .iter()
+        .map(|mine| {
+            let mut out: Vec<(String, usize)> = mine
+                .iter()
+                .map(|(name, v)| {
+                    let ident = match name {
+                        Ref::Param(k) => idents.params[*k].clone(),
+                        Ref::Trig(k) => idents.trig[*k].clone(),
+                        Ref::Let(i) => idents.lets[*i].clone(),
+                        _ => unreachable!("only parameters, sin/cos locals and lines are entries"),
+                    };
+                    (ident, slot(v))
+                })
+                .collect();
+            out.sort_by_key(|(_, s)| *s);
+            out
+        })
+        .collect();
+    let mut trig_used = BTreeSet::new();
+    for (_, e) in &lets {
+        for r in refs(e) {
+            if let Ref::Trig(k) = r {
+                trig_used.insert(*k);
+            }
+        }
+    }
+    for v in &slots {
+        if let Ref::Trig(k) = v {
+            trig_used.insert(*k);
+        }
+    }
+    let mut cost = (0, 0);
+    for (_, e) in &lets {
+        let (m, a) = super::count(e);
+        cost.0 += m;
+        cost.1 += a;
+    }
+    Some(Setup {
+        slots,
+        trig: trig_used,
+        lets,
+        unpack,
+        cost,
+    })
 }
 
 /// What each generated function is: its name, what it returns, its arrays, its result.
@@ -265,16 +451,19 @@ fn generated(
         sums: Vec::new(),
         slides: slides.iter().map(|(_, _, name)| name.clone()).collect(),
     };
+    let setup = setup(&functions, &trig, &slides, &idents);
     Ok(Generated {
         functions,
         params,
         idents,
         slides,
         trig,
+        setup,
     })
 }
 
-/// The parameters every generated dynamics function takes after its arrays, in order.
+/// The file's parameters the generated dynamics functions take, in order (after their
+/// arrays, or through `parameters`: see [`dynamics_signature_of`]).
 pub fn dynamics_parameters(
     mech: &Mechanism,
     max_terms: usize,
@@ -282,7 +471,7 @@ pub fn dynamics_parameters(
     dynamics_parameters_of(mech, &ALL_FUNCTIONS, max_terms)
 }
 
-/// The parameters of [`generate_dynamics_of`]'s functions, in order.
+/// The file's parameters of [`generate_dynamics_of`]'s functions, in order.
 pub fn dynamics_parameters_of(
     mech: &Mechanism,
     which: &[rnea::Function],
@@ -290,6 +479,31 @@ pub fn dynamics_parameters_of(
 ) -> Result<Vec<Parameter>, DeriveError> {
     let g = generated(mech, which, max_terms)?;
     Ok(g.idents.parameters(&g.params))
+}
+
+/// How the generated dynamics functions are called.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DynamicsSignature {
+    /// The file's parameters, in order: what every function takes after its arrays, or,
+    /// with `setup`, what `parameters` takes.
+    pub parameters: Vec<Parameter>,
+    /// `Some(k)`: the code has a function `parameters(…)` that returns the k values fixed
+    /// for a robot (the grouped inertial parameters, say), and every other function takes
+    /// that array `par` after its own arrays instead of the parameters.
+    pub setup: Option<usize>,
+}
+
+/// The calling convention of [`generate_dynamics_of`]'s functions.
+pub fn dynamics_signature_of(
+    mech: &Mechanism,
+    which: &[rnea::Function],
+    max_terms: usize,
+) -> Result<DynamicsSignature, DeriveError> {
+    let g = generated(mech, which, max_terms)?;
+    Ok(DynamicsSignature {
+        parameters: g.idents.parameters(&g.params),
+        setup: g.setup.map(|s| s.slots.len()),
+    })
 }
 
 /// A function's result as Python and Rust write it: `[a, b]`, or a list of rows, after `lead`.
@@ -348,11 +562,24 @@ pub fn generate_dynamics_of(
             f.name, f.about, f.cost.mul, f.cost.add
         ));
     }
-    if !g.params.is_empty() {
-        about.push(format!(
+    match &g.setup {
+        Some(setup) => {
+            about.push(format!(
+                "parameters: the {} values fixed for a robot that the other functions read (the grouped inertial parameters and other constants); {} multiplications, {} additions. Call it once per robot and pass its result par after the arrays.",
+                setup.slots.len(),
+                setup.cost.0,
+                setup.cost.1
+            ));
+            about.push(format!(
+                "Parameters of parameters(): {}.",
+                g.idents.parameter_doc(&g.params)
+            ));
+        }
+        None if !g.params.is_empty() => about.push(format!(
             "Parameters after the arrays, in every function: {}.",
             g.idents.parameter_doc(&g.params)
-        ));
+        )),
+        None => {}
     }
     let takes_g = g.params.contains(&ParamKey::Generated("g".to_owned()));
     let gravity_note = match (mech.gravity(), takes_g) {
@@ -363,10 +590,23 @@ pub fn generate_dynamics_of(
     about.push(gravity_note.to_owned());
     let lines: Vec<&String> = about.iter().collect();
     let mut out = String::new();
-    let preamble = |f: &Function| -> String {
+    // An entry of the array `parameters` returns.
+    let entry = |slot: usize| match lang {
+        Lang::Matlab => format!("{SETUP_ARRAY}({})", slot + 1),
+        _ => format!("{SETUP_ARRAY}[{slot}]"),
+    };
+    let preamble = |index: usize, f: &Function| -> String {
         let mut body = String::new();
+        if let Some(setup) = &g.setup {
+            for (ident, slot) in &setup.unpack[index] {
+                body += &sx.local(ident, &entry(*slot));
+            }
+        }
         for k in &f.trig {
             let t = &g.trig[*k];
+            if g.setup.is_some() && matches!(t.arg, super::TrigArg::Param(_)) {
+                continue;
+            }
             body += &sx.local(&g.idents.trig[*k], &sx.call(t.trig, &sx.trig_arg(&t.arg)));
         }
         for k in &f.slides {
@@ -379,23 +619,63 @@ pub fn generate_dynamics_of(
             };
             body += &sx.local(ident, &value);
         }
-        for (k, (_, e)) in f.lets.iter().enumerate() {
+        let skip = if g.setup.is_some() { f.setup } else { 0 };
+        for (k, (_, e)) in f.lets.iter().enumerate().skip(skip) {
             body += &sx.local(&g.idents.lets[f.first + k], &sx.expr(e));
         }
         body
     };
-    let params = &g.idents.params;
+    // The body of `parameters` and the values it returns.
+    let setup_body = |setup: &Setup| -> (String, Vec<String>) {
+        let mut body = String::new();
+        for &k in &setup.trig {
+            let t = &g.trig[k];
+            body += &sx.local(&g.idents.trig[k], &sx.call(t.trig, &sx.trig_arg(&t.arg)));
+        }
+        for (i, e) in &setup.lets {
+            body += &sx.local(&g.idents.lets[*i], &sx.expr(e));
+        }
+        let values = setup.slots.iter().map(|r| sx.reference(r)).collect();
+        (body, values)
+    };
+    let all_params = &g.idents.params;
+    let par = [SETUP_ARRAY.to_owned()];
+    let params: &[String] = if g.setup.is_some() { &par } else { all_params };
     match lang {
         Lang::C => {
             out += &sx.comments(&lines);
             out += " */\n#include <math.h>\n";
-            for f in &g.functions {
+            if let Some(setup) = &g.setup {
+                let (body, values) = setup_body(setup);
+                let mut args: Vec<String> =
+                    all_params.iter().map(|p| format!("double {p}")).collect();
+                args.push(format!("double {SETUP_ARRAY}[{}]", setup.slots.len()));
+                let _ = writeln!(
+                    out,
+                    "\n/* {SETUP_ABOUT}. */\nvoid {SETUP_NAME}({})\n{{",
+                    args.join(", ")
+                );
+                for p in all_params {
+                    let _ = writeln!(out, "    (void){p};");
+                }
+                out += &body;
+                for (k, v) in values.iter().enumerate() {
+                    let _ = writeln!(out, "    {SETUP_ARRAY}[{k}] = {v};");
+                }
+                out += "}\n";
+            }
+            for (index, f) in g.functions.iter().enumerate() {
                 let mut args: Vec<String> = f
                     .reads
                     .iter()
                     .map(|a| format!("const double {a}[{n}]"))
                     .collect();
-                args.extend(params.iter().map(|p| format!("double {p}")));
+                match &g.setup {
+                    Some(setup) => {
+                        args.push(format!("const double {SETUP_ARRAY}[{}]", setup.slots.len()))
+                    }
+                    None => args.extend(params.iter().map(|p| format!("double {p}"))),
+                }
                 let (r, c) = f.shape;
                 args.push(format!("double {}[{}]", f.result, r * c));
                 let _ = writeln!(
@@ -411,7 +691,7 @@ pub fn generate_dynamics_of(
                 for p in params {
                     let _ = writeln!(out, "    (void){p};");
                 }
-                out += &preamble(f);
+                out += &preamble(index, f);
                 for (k, e) in f.outputs.iter().enumerate() {
                     let _ = writeln!(out, "    {}[{k}] = {};", f.result, sx.expr(e));
                 }
@@ -421,7 +701,17 @@ pub fn generate_dynamics_of(
         Lang::Python => {
             out += &sx.comments(&lines);
             out += "\nimport math\n";
-            for f in &g.functions {
+            if let Some(setup) = &g.setup {
+                let (body, values) = setup_body(setup);
+                let _ = writeln!(
+                    out,
+                    "\n\ndef {SETUP_NAME}({}):\n    \"\"\"{SETUP_ABOUT}.\"\"\"",
+                    all_params.join(", ")
+                );
+                out += &body;
+                let _ = writeln!(out, "    return [{}]", values.join(", "));
+            }
+            for (index, f) in g.functions.iter().enumerate() {
                 let mut args: Vec<String> = f.reads.iter().map(|a| (*a).to_owned()).collect();
                 args.extend(params.iter().cloned());
                 let _ = writeln!(
@@ -431,19 +721,36 @@ pub fn generate_dynamics_of(
                     args.join(", "),
                     f.about
                 );
-                out += &preamble(f);
+                out += &preamble(index, f);
                 out += &nested_list(f, &sx, "return ");
             }
         }
         Lang::Rust => {
             out += &sx.comments(&lines);
-            for f in &g.functions {
+            if let Some(setup) = &g.setup {
+                let (body, values) = setup_body(setup);
+                let args: Vec<String> = all_params.iter().map(|p| format!("{p}: f64")).collect();
+                let _ = writeln!(
+                    out,
+                    "\n/// {SETUP_ABOUT}.\n#[allow(clippy::all, non_snake_case, unused_variables)]\npub fn {SETUP_NAME}({}) -> [f64; {}] {{",
+                    args.join(", "),
+                    setup.slots.len()
+                );
+                out += &body;
+                let _ = writeln!(out, "    [{}]\n}}", values.join(", "));
+            }
+            for (index, f) in g.functions.iter().enumerate() {
                 let mut args: Vec<String> = f
                     .reads
                     .iter()
                     .map(|a| format!("{a}: &[f64; {n}]"))
                     .collect();
-                args.extend(params.iter().map(|p| format!("{p}: f64")));
+                match &g.setup {
+                    Some(setup) => {
+                        args.push(format!("{SETUP_ARRAY}: &[f64; {}]", setup.slots.len()))
+                    }
+                    None => args.extend(params.iter().map(|p| format!("{p}: f64"))),
+                }
                 let (r, c) = f.shape;
                 let ret = if c == 1 {
                     format!("[f64; {r}]")
@@ -457,7 +764,7 @@ pub fn generate_dynamics_of(
                     f.name,
                     args.join(", ")
                 );
-                out += &preamble(f);
+                out += &preamble(index, f);
                 out += &nested_list(f, &sx, "");
                 out += "}\n";
             }
@@ -471,7 +778,21 @@ pub fn generate_dynamics_of(
                 g.functions.first().map_or("inverse_dynamics", |f| f.name)
             );
             out += "  methods (Static)\n";
-            for f in &g.functions {
+            if let Some(setup) = &g.setup {
+                let (body, values) = setup_body(setup);
+                let _ = writeln!(
+                    out,
+                    "    function {SETUP_ARRAY} = {SETUP_NAME}({})\n      % {SETUP_ABOUT}.",
+                    all_params.join(", ")
+                );
+                out += &body;
+                let _ = writeln!(
+                    out,
+                    "      {SETUP_ARRAY} = [{}];\n    end",
+                    values.join(", ")
+                );
+            }
+            for (index, f) in g.functions.iter().enumerate() {
                 let mut args: Vec<String> = f.reads.iter().map(|a| (*a).to_owned()).collect();
                 args.extend(params.iter().cloned());
                 let _ = writeln!(
@@ -482,7 +803,7 @@ pub fn generate_dynamics_of(
                     args.join(", "),
                     f.about
                 );
-                out += &preamble(f);
+                out += &preamble(index, f);
                 let (r, c) = f.shape;
                 let items: Vec<String> = f.outputs.iter().map(|e| sx.expr(e)).collect();
                 let rows: Vec<String> = (0..r)
@@ -495,7 +816,17 @@ pub fn generate_dynamics_of(
         Lang::JavaScript => {
             out += &sx.comments(&lines);
             out += "\"use strict\";\n";
-            for f in &g.functions {
+            if let Some(setup) = &g.setup {
+                let (body, values) = setup_body(setup);
+                let _ = writeln!(
+                    out,
+                    "\n// {SETUP_ABOUT}.\nfunction {SETUP_NAME}({}) {{",
+                    all_params.join(", ")
+                );
+                out += &body;
+                let _ = writeln!(out, "    return [{}];\n}}", values.join(", "));
+            }
+            for (index, f) in g.functions.iter().enumerate() {
                 let mut args: Vec<String> = f.reads.iter().map(|a| (*a).to_owned()).collect();
                 args.extend(params.iter().cloned());
                 let _ = writeln!(
@@ -505,12 +836,16 @@ pub fn generate_dynamics_of(
                     f.name,
                     args.join(", ")
                 );
-                out += &preamble(f);
+                out += &preamble(index, f);
                 let list = nested_list(f, &sx, "return ");
                 out += list.trim_end();
                 out += ";\n}\n";
             }
-            let names: Vec<&str> = g.functions.iter().map(|f| f.name).collect();
+            let mut names: Vec<&str> = Vec::with_capacity(g.functions.len() + 1);
+            if g.setup.is_some() {
+                names.push(SETUP_NAME);
+            }
+            names.extend(g.functions.iter().map(|f| f.name));
             out += &super::js_exports(&names);
         }
     }

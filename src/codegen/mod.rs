@@ -14,8 +14,8 @@ mod frames;
 mod names;
 
 pub use dynamics::{
-    ALL_FUNCTIONS, dynamics_parameters, dynamics_parameters_of, generate_dynamics,
-    generate_dynamics_of,
+    ALL_FUNCTIONS, DynamicsSignature, dynamics_parameters, dynamics_parameters_of,
+    dynamics_signature_of, generate_dynamics, generate_dynamics_of,
 };
 pub use frames::{Frames, frames_javascript};
 

@@ -10,7 +10,7 @@ use std::collections::BTreeSet;
 
 /// Keywords and built-ins of C99 (with `<math.h>`'s object-like macros), Python 3, Rust and
 /// MATLAB/Octave, and the names the generated code itself uses (`q`, `qd`, `out`, `w`, `t`,
-/// `math`, `sin`, `cos`, `zeros`, the functions' own names). A user symbol of one of these names
+/// `math`, `sin`, `cos`, `zeros`, `par`, the functions' own names). A user symbol of one of these names
 /// becomes a parameter with a suffix.
 const RESERVED: &[&str] = &[
     // The generated code's own names.
@@ -34,6 +34,8 @@ const RESERVED: &[&str] = &[
     "coriolis",
     "velocity_terms",
     "cqd",
+    "parameters",
+    "par",
     "sin",
     "cos",
     "zeros",

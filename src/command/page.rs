@@ -83,22 +83,21 @@ pub fn page(mech: &Mechanism, links: Option<&str>, max_bytes: u64) -> Result<Str
     let dynamics = if mech.has_inertial_data() {
         let js = codegen::generate_dynamics_of(mech, Lang::JavaScript, &which, DEFAULT_MAX_TERMS)
             .map_err(&budget)?;
-        let params: Vec<String> = codegen::dynamics_parameters_of(mech, &which, DEFAULT_MAX_TERMS)
-            .map_err(&budget)?
-            .into_iter()
-            .map(|p| p.symbol)
-            .collect();
+        let signature =
+            codegen::dynamics_signature_of(mech, &which, DEFAULT_MAX_TERMS).map_err(&budget)?;
+        let setup = signature.setup.is_some();
+        let params: Vec<String> = signature.parameters.into_iter().map(|p| p.symbol).collect();
         // Past the budget the page shows G's numbers without its formulas.
         let gravity = match derive::dynamics::lagrange(mech, DEFAULT_MAX_TERMS) {
             Ok(d) => Some(d.gravity),
             Err(derive::DeriveError::TooManyTerms { .. }) => None,
             Err(e) => return Err(budget(e)),
         };
-        Some((js, params, gravity))
+        Some((js, params, setup, gravity))
     } else {
         None
     };
-    if let Some((_, params, _)) = &dynamics {
+    if let Some((_, params, _, _)) = &dynamics {
         // A parameter the file leaves out starts at 1 (g at 9.81).
         for name in params {
             if !symbols.iter().any(|(s, _, _)| s == name) {
@@ -125,11 +124,14 @@ pub fn page(mech: &Mechanism, links: Option<&str>, max_bytes: u64) -> Result<Str
         axis_length: reach / 6.0,
         slide_range,
         max_bytes,
-        dynamics: dynamics.as_ref().map(|(js, params, gravity)| PageDynamics {
-            js,
-            params: params.clone(),
-            gravity: gravity.as_deref(),
-        }),
+        dynamics: dynamics
+            .as_ref()
+            .map(|(js, params, setup, gravity)| PageDynamics {
+                js,
+                params: params.clone(),
+                setup: *setup,
+                gravity: gravity.as_deref(),
+            }),
     })
     .map_err(|e| match e {
         PageError::TooLarge(bytes) => Error::TooMuchOutput {

@@ -28,7 +28,7 @@ use std::collections::BTreeMap;
 use super::inertial::{Barycentric, a_poly, d_poly, gravity, inertial};
 use super::regroup::grouped;
 use super::{Budget, DeriveError};
-use crate::algebra::{AlgebraError, Atom, Poly, Rational};
+use crate::algebra::{AlgebraError, Angle, Atom, Poly, Rational};
 use crate::mechanism::{About, Convention, JointKind, Mechanism, Slot};
 
 /// What a line reads: an atom of the model (a joint variable's sine, a rate, a parameter) or
@@ -89,11 +89,14 @@ pub struct Line {
 
 /// One function of the dynamics: lines, then the returned values.
 ///
-/// Invariant: line j reads only lines k < j; the fields are private and the builder refers
-/// to a line only after pushing it.
+/// Invariants: line j reads only lines k < j; the first `setup` lines, and only they, read
+/// no joint variable, rate or acceleration (the grouped parameters and other values fixed
+/// for a robot, which generated code computes once). The fields are private and the builder
+/// refers to a line only after pushing it.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Program {
     lines: Vec<Line>,
+    setup: usize,
     outputs: Vec<Val>,
     /// Rows and columns of the returned values (n × 1 for a vector).
     shape: (usize, usize),
@@ -130,6 +133,15 @@ fn unit(c: Rational) -> bool {
     c == Rational::ONE || c == Rational::MINUS_ONE
 }
 
+fn line_cost(line: &Line) -> Cost {
+    let mut c = Cost::default();
+    for p in &line.sum {
+        c.mul += u64::from(p.b.is_some()) + u64::from(!unit(p.coef));
+    }
+    c.add += line.sum.len().saturating_sub(1) as u64 + u64::from(!line.constant.is_zero());
+    c
+}
+
 impl Program {
     pub fn lines(&self) -> &[Line] {
         &self.lines
@@ -145,16 +157,30 @@ impl Program {
         self.shape
     }
 
-    /// The cost of each link's lines (index 0 is link 1; parameter lines count for their
-    /// link), and of scaling the returned values, which counts for the last link.
+    /// How many leading lines are fixed for a robot: they read no joint variable, rate or
+    /// acceleration, only parameters, the sines and cosines of constant angles, and each
+    /// other.
+    pub fn setup(&self) -> usize {
+        self.setup
+    }
+
+    /// The cost of the lines fixed for a robot ([`Program::setup`]), which generated code
+    /// computes once.
+    pub fn setup_cost(&self) -> Cost {
+        let mut c = Cost::default();
+        for line in &self.lines[..self.setup] {
+            c += line_cost(line);
+        }
+        c
+    }
+
+    /// The cost of each link's lines run at every call (index 0 is link 1; the lines fixed
+    /// for a robot are not counted), and of scaling the returned values, which counts for
+    /// the last link.
     pub fn costs(&self, links: usize) -> Vec<Cost> {
         let mut out = vec![Cost::default(); links.max(1)];
-        for line in &self.lines {
-            let c = &mut out[line.link.clamp(1, links.max(1)) - 1];
-            for p in &line.sum {
-                c.mul += u64::from(p.b.is_some()) + u64::from(!unit(p.coef));
-            }
-            c.add += line.sum.len().saturating_sub(1) as u64 + u64::from(!line.constant.is_zero());
+        for line in &self.lines[self.setup..] {
+            out[line.link.clamp(1, links.max(1)) - 1] += line_cost(line);
         }
         let last = out.len() - 1;
         for v in &self.outputs {
@@ -589,7 +615,7 @@ fn model(mech: &Mechanism, b: &mut Builder) -> Result<Model, DeriveError> {
     let n = mech.len();
     let standard = mech.convention() == Convention::Standard;
     let mut links = Vec::with_capacity(n);
-    let grouped = grouped_numbers(mech);
+    let grouped = grouped_numeric_kinematics(mech);
     for row in 1..=n {
         b.link = row;
         let t = mech.sin_cos(Slot::Theta(row))?;
@@ -698,37 +724,42 @@ fn model(mech: &Mechanism, b: &mut Builder) -> Result<Model, DeriveError> {
     })
 }
 
-/// The grouped parameters ([`grouped`]) when every one of them is a number: the program then
-/// reads fewer constants and computes the same τ. With symbols they would cost lines of
-/// their own, and the file's parameters are read as they are.
-fn grouped_numbers(mech: &Mechanism) -> Option<Vec<Barycentric>> {
-    // Checked first: with symbols, the grouped parameters of long chains would grow with
-    // every link they pass.
+/// The longest chain whose symbolic inertial parameters are grouped: a link's grouped mass
+/// and first moments sum those of every link after it, so their terms grow as the square of
+/// the length (a few hundred thousand at 64 links).
+const GROUPED_SYMBOLIC_LINKS: usize = 64;
+
+/// The grouped parameters ([`grouped`]) when the kinematics is numeric (lengths, twists and
+/// prismatic joints' angles): the program then reads fewer parameters and computes the same
+/// τ. Each grouped parameter is then a linear combination of the file's (with symbolic
+/// inertial data, lines that depend on no joint and `codegen` computes once per robot). With
+/// symbolic lengths or twists they would grow with every link they pass (products of the
+/// lengths and of sin/cos of the twists), and the file's parameters are read as they are.
+fn grouped_numeric_kinematics(mech: &Mechanism) -> Option<Vec<Barycentric>> {
+    // Checked first, so that `grouped` never builds the growing polynomials.
     let number = |p: &Poly| p.as_constant().is_some();
+    if mech.len() > GROUPED_SYMBOLIC_LINKS {
+        let numeric = (1..=mech.len()).all(|row| {
+            inertial(mech, row).is_ok_and(|p| p.barycentric().values().iter().all(number))
+        });
+        if !numeric {
+            return None;
+        }
+    }
     for row in 1..=mech.len() {
-        let p = inertial(mech, row).ok()?.barycentric();
         let revolute = mech.link(row).joint == JointKind::Revolute;
         let al = mech.sin_cos(Slot::Alpha(row)).ok()?;
         let th = mech.sin_cos(Slot::Theta(row)).ok()?;
-        let lengths = number(&a_poly(mech, row).ok()?)
+        let numeric = number(&a_poly(mech, row).ok()?)
             && (!revolute || number(&d_poly(mech, row).ok()?))
             && number(&al.sin)
             && number(&al.cos)
             && (revolute || (number(&th.sin) && number(&th.cos)));
-        if !(lengths && p.values().iter().all(number)) {
+        if !numeric {
             return None;
         }
     }
-    let g = grouped(mech).ok()?;
-    let numbers = g.iter().all(|l| {
-        l.mass.as_constant().is_some()
-            && l.first_moment.iter().all(|x| x.as_constant().is_some())
-            && l.about_origin
-                .iter()
-                .flatten()
-                .all(|x| x.as_constant().is_some())
-    });
-    numbers.then_some(g)
+    grouped(mech).ok()
 }
 
 /// Rz(θ)ᵀ x.
@@ -1115,7 +1146,14 @@ fn atom(a: Atom) -> Val {
 
 /// The program of `outputs`: only the lines they read, directly or not, renumbered in order
 /// (the last link's moments about x and y, say, are never read by τ).
-fn finish(b: Builder, mut outputs: Vec<Val>, shape: (usize, usize)) -> Program {
+/// The program of the lines the outputs read, those fixed for a robot first: a line is
+/// fixed when it reads only atoms for which `per_call` is false and fixed lines.
+fn finish(
+    b: Builder,
+    mut outputs: Vec<Val>,
+    shape: (usize, usize),
+    per_call: &dyn Fn(Atom) -> bool,
+) -> Program {
     let mut used = vec![false; b.lines.len()];
     let mark = |v: &Val, used: &mut Vec<bool>| {
         if let Val::Ref(_, Read::Line(k)) = v {
@@ -1137,23 +1175,40 @@ fn finish(b: Builder, mut outputs: Vec<Val>, shape: (usize, usize)) -> Program {
             }
         }
     }
+    let mut fixed = vec![false; b.lines.len()];
+    for k in 0..b.lines.len() {
+        fixed[k] = b.lines[k].sum.iter().all(|p| {
+            std::iter::once(p.a).chain(p.b).all(|r| match r {
+                Read::Atom(a) => !per_call(a),
+                Read::Line(j) => fixed[j],
+            })
+        });
+    }
     let mut index = vec![usize::MAX; b.lines.len()];
     let mut lines = Vec::with_capacity(used.iter().filter(|u| **u).count());
     let renumber = |r: Read, index: &[usize]| match r {
         Read::Line(k) => Read::Line(index[k]),
         atom => atom,
     };
-    for (k, mut line) in b.lines.into_iter().enumerate() {
-        if !used[k] {
-            continue;
+    // Fixed lines read only fixed lines, so moving them first keeps every read backward.
+    let mut slots: Vec<Option<Line>> = b.lines.into_iter().map(Some).collect();
+    for pass_fixed in [true, false] {
+        for k in 0..slots.len() {
+            if !used[k] || fixed[k] != pass_fixed {
+                continue;
+            }
+            let Some(mut line) = slots[k].take() else {
+                continue;
+            };
+            for p in &mut line.sum {
+                p.a = renumber(p.a, &index);
+                p.b = p.b.map(|r| renumber(r, &index));
+            }
+            index[k] = lines.len();
+            lines.push(line);
         }
-        for p in &mut line.sum {
-            p.a = renumber(p.a, &index);
-            p.b = p.b.map(|r| renumber(r, &index));
-        }
-        index[k] = lines.len();
-        lines.push(line);
     }
+    let setup = (0..used.len()).filter(|&k| used[k] && fixed[k]).count();
     for v in &mut outputs {
         if let Val::Ref(c, r) = *v {
             *v = Val::Ref(c, renumber(r, &index));
@@ -1161,6 +1216,7 @@ fn finish(b: Builder, mut outputs: Vec<Val>, shape: (usize, usize)) -> Program {
     }
     Program {
         lines,
+        setup,
         outputs,
         shape,
     }
@@ -1251,6 +1307,13 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
     };
     let mut b = builder(max_terms);
     let m = model(mech, &mut b)?;
+    // What changes from call to call: the joints' variables, rates and accelerations (a
+    // revolute joint's angle through its sine and cosine, a prismatic one's length d).
+    let per_call = |a: Atom| match a {
+        Atom::Rate(_) | Atom::Accel(_) | Atom::Slide(_) => true,
+        Atom::Trig(_, Angle::Theta(j)) => mech.link(j as usize).joint == JointKind::Revolute,
+        _ => false,
+    };
     let run = |qd: &[Val], qdd: &[Val], gravity: bool, lowest: usize, b: &mut Builder| {
         recursion(
             b,
@@ -1266,15 +1329,15 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
     match f {
         Function::InverseDynamics => {
             let tau = run(&rates, &accels, true, 1, &mut b)?;
-            Ok(finish(b, tau, (n, 1)))
+            Ok(finish(b, tau, (n, 1), &per_call))
         }
         Function::Gravity => {
             let g = run(&zeros, &zeros, true, 1, &mut b)?;
-            Ok(finish(b, g, (n, 1)))
+            Ok(finish(b, g, (n, 1), &per_call))
         }
         Function::VelocityTerms => {
             let h = run(&rates, &zeros, false, 1, &mut b)?;
-            Ok(finish(b, h, (n, 1)))
+            Ok(finish(b, h, (n, 1), &per_call))
         }
         Function::MassMatrix => {
             let mut mass = vec![Val::Zero; n * n];
@@ -1286,7 +1349,7 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
                     mass[j * n + i] = v;
                 }
             }
-            Ok(finish(b, mass, (n, n)))
+            Ok(finish(b, mass, (n, n), &per_call))
         }
         Function::Coriolis => {
             // h(e_j) for every j, then Γ_ijk for j < k.
@@ -1332,7 +1395,7 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
                     coriolis[i * n + j] = b.sum(Quantity::Output, None, &items)?;
                 }
             }
-            Ok(finish(b, coriolis, (n, n)))
+            Ok(finish(b, coriolis, (n, n), &per_call))
         }
     }
 }

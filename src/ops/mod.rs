@@ -391,6 +391,10 @@ fn diff(after: Count, before: Count) -> Count {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct DynamicsCounts {
     pub inverse_dynamics: Vec<Count>,
+    /// inverse_dynamics' lines fixed for a robot (the grouped inertial parameters from
+    /// symbolic ones, say), which the generated `parameters` computes once: not in the
+    /// per-link counts.
+    pub setup: Count,
     pub dense: Vec<Count>,
     pub mass_matrix: Count,
     pub gravity: Count,
@@ -423,6 +427,7 @@ pub fn dynamics_counts(
             .into_iter()
             .map(count)
             .collect(),
+        setup: count(programs.inverse_dynamics.setup_cost()),
         dense,
         mass_matrix: count(programs.mass_matrix.cost(n)),
         gravity: count(programs.gravity.cost(n)),

@@ -354,6 +354,9 @@ struct DynamicsOpsJson<'a> {
     mechanism: &'a str,
     /// Per link: the nested form's inverse_dynamics and the general dense algorithm's.
     inverse_dynamics: Vec<DynamicsLinkJson>,
+    /// inverse_dynamics' values fixed for a robot, computed once by `parameters` (not in
+    /// the per-link counts).
+    setup: CountJson,
     gravity: CountJson,
     mass_matrix: CountJson,
     coriolis: CountJson,
@@ -383,6 +386,7 @@ pub fn dynamics_ops_json(name: &str, c: &crate::ops::DynamicsCounts) -> String {
                 dense: b.into(),
             })
             .collect(),
+        setup: (&c.setup).into(),
         gravity: (&c.gravity).into(),
         mass_matrix: (&c.mass_matrix).into(),
         coriolis: (&c.coriolis).into(),

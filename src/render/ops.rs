@@ -132,6 +132,13 @@ fn write_dynamics(out: &mut impl Write, name: &str, c: &DynamicsCounts) -> fmt::
         percent(a.mul, b.mul),
         c.sin_cos
     )?;
+    if c.setup.add + c.setup.mul > 0 {
+        writeln!(
+            out,
+            "Not counted above: {} for the values fixed for a robot (the grouped inertial\nparameters and the like), which the generated parameters() computes once.",
+            cell(&c.setup)
+        )?;
+    }
     out.write_str("\nThe other generated functions, in all:\n")?;
     for (what, k) in [
         ("gravity(q)", &c.gravity),

@@ -131,7 +131,9 @@
     draw(frames(q, ...framesArgs));
     if (C.dynamicsParams) {
       const qdd = C.joints.map((_, j) => Number(document.getElementById("qdd" + (j + 1)).value));
-      const args = C.dynamicsParams.map((name) => symbols[name]);
+      const values = C.dynamicsParams.map((name) => symbols[name]);
+      // Symbolic inertial data: the values fixed for a robot come from parameters().
+      const args = C.dynamicsSetup ? [parameters(...values)] : values;
       const show = (id, x) => {
         const cell = document.getElementById(id);
         cell.dataset.value = String(x);

@@ -48,6 +48,9 @@ pub struct PageDynamics<'a> {
     pub js: &'a str,
     /// The symbols of their parameters, in order.
     pub params: Vec<String>,
+    /// The code has `parameters(…)`, which turns `params` into the array `par` that
+    /// the functions take.
+    pub setup: bool,
     /// G(q) = ∂V/∂q, one polynomial per joint; `None` when its closed form passes the budget
     /// (the numbers are shown all the same).
     pub gravity: Option<&'a [Poly]>,
@@ -336,6 +339,7 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
         })).collect::<Vec<_>>(),
         "omegaParams": p.omega_params,
         "dynamicsParams": p.dynamics.as_ref().map(|d| d.params.clone()),
+        "dynamicsSetup": p.dynamics.as_ref().is_some_and(|d| d.setup),
         "framesParams": p.frames_params,
         "drawing": {
             "size": 520,

@@ -26,6 +26,17 @@ pub fn shipped() -> Vec<PathBuf> {
     files
 }
 
+/// Every shipped mechanism, loaded, by its file's stem.
+pub fn shipped_loaded() -> Vec<(String, Mechanism)> {
+    shipped()
+        .iter()
+        .map(|path| {
+            let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
+            (stem, load_path(path))
+        })
+        .collect()
+}
+
 pub fn load_path(path: &Path) -> Mechanism {
     let bytes = std::fs::read(path).expect("readable mechanism");
     mechanism::load(&bytes)

@@ -3,15 +3,54 @@
 // q: joint variables (radians for a revolute joint, the displacement for a prismatic one); qd: joint rates; qdd: joint accelerations.
 // Matrices are 3-by-3; C and Rust store them row by row (M[i*3 + j] in C).
 // inverse_dynamics: tau = M(q) qdd + C(q, qd) qd + G(q), the generalized forces; 53 multiplications, 41 additions.
-// mass_matrix: M(q), the mass matrix; 46 multiplications, 43 additions.
+// mass_matrix: M(q), the mass matrix; 33 multiplications, 33 additions.
 // gravity: G(q), the gravity forces; 0 multiplications, 0 additions.
-// coriolis: C(q, qd), the Coriolis matrix from the Christoffel symbols (C qd is the velocity term); 154 multiplications, 131 additions.
-// Parameters after the arrays, in every function: L1, yc1, xc1, m1, Izz1, L2, xc2, yc2, m2, Izz2, L3, xc3, yc3, m3, Izz3.
+// coriolis: C(q, qd), the Coriolis matrix from the Christoffel symbols (C qd is the velocity term); 141 multiplications, 124 additions.
+// parameters: the 27 values fixed for a robot that the other functions read (the grouped inertial parameters and other constants); 20 multiplications, 14 additions. Call it once per robot and pass its result par after the arrays.
+// Parameters of parameters(): L1, yc1, xc1, m1, Izz1, L2, xc2, yc2, m2, Izz2, L3, xc3, yc3, m3, Izz3.
 // Gravity is along -z0 and does not enter these equations.
+
+/// par, the values fixed for a robot that the other functions read, from the parameters.
+#[allow(clippy::all, non_snake_case, unused_variables)]
+pub fn parameters(L1: f64, yc1: f64, xc1: f64, m1: f64, Izz1: f64, L2: f64, xc2: f64, yc2: f64, m2: f64, Izz2: f64, L3: f64, xc3: f64, yc3: f64, m3: f64, Izz3: f64) -> [f64; 27] {
+    let k1 = xc1 + L1;
+    let k1_2 = m1*yc1;
+    let k1_3 = m1*k1;
+    let k1_4 = Izz1 + xc1*k1_3 + yc1*k1_2;
+    let k2 = xc2 + L2;
+    let k2_2 = m2*yc2;
+    let k2_3 = m2*k2;
+    let k2_4 = Izz2 + xc2*k2_3 + yc2*k2_2;
+    let k3 = xc3 + L3;
+    let k3_2 = m3*yc3;
+    let k3_3 = m3*k3;
+    let k3_4 = Izz3 + xc3*k3_3 + yc3*k3_2;
+    let k3_5 = L3*k3_3 + k3_4;
+    let k1_8 = xc1*k1_2 - yc1*k1_3;
+    let k2_8 = xc2*k2_2 - yc2*k2_3;
+    let k3_9 = xc3*k3_2 - yc3*k3_3;
+    let k3_10 = L3*k3_2 + k3_9;
+    [L1, yc1, xc1, m1, Izz1, L2, xc2, yc2, m2, Izz2, L3, xc3, yc3, m3, Izz3, k1_2, k1_3, k1_4, k2_2, k2_3, k2_4, k3_2, k3_3, k3_5, k1_8, k2_8, k3_10]
+}
 
 /// tau = M(q) qdd + C(q, qd) qd + G(q), the generalized forces.
 #[allow(clippy::all, non_snake_case, unused_variables)]
-pub fn inverse_dynamics(q: &[f64; 3], qd: &[f64; 3], qdd: &[f64; 3], L1: f64, yc1: f64, xc1: f64, m1: f64, Izz1: f64, L2: f64, xc2: f64, yc2: f64, m2: f64, Izz2: f64, L3: f64, xc3: f64, yc3: f64, m3: f64, Izz3: f64) -> [f64; 3] {
+pub fn inverse_dynamics(q: &[f64; 3], qd: &[f64; 3], qdd: &[f64; 3], par: &[f64; 27]) -> [f64; 3] {
+    let L1 = par[0];
+    let yc1 = par[1];
+    let xc1 = par[2];
+    let m1 = par[3];
+    let Izz1 = par[4];
+    let L2 = par[5];
+    let xc2 = par[6];
+    let yc2 = par[7];
+    let m2 = par[8];
+    let Izz2 = par[9];
+    let L3 = par[10];
+    let xc3 = par[11];
+    let yc3 = par[12];
+    let m3 = par[13];
+    let Izz3 = par[14];
     let s2 = q[1].sin();
     let c2 = q[1].cos();
     let s3 = q[2].sin();
@@ -64,15 +103,27 @@ pub fn inverse_dynamics(q: &[f64; 3], qd: &[f64; 3], qdd: &[f64; 3], L1: f64, yc
 
 /// M(q), the mass matrix.
 #[allow(clippy::all, non_snake_case, unused_variables)]
-pub fn mass_matrix(q: &[f64; 3], L1: f64, yc1: f64, xc1: f64, m1: f64, Izz1: f64, L2: f64, xc2: f64, yc2: f64, m2: f64, Izz2: f64, L3: f64, xc3: f64, yc3: f64, m3: f64, Izz3: f64) -> [[f64; 3]; 3] {
+pub fn mass_matrix(q: &[f64; 3], par: &[f64; 27]) -> [[f64; 3]; 3] {
+    let L1 = par[0];
+    let L2 = par[5];
+    let xc2 = par[6];
+    let yc2 = par[7];
+    let m2 = par[8];
+    let Izz2 = par[9];
+    let L3 = par[10];
+    let xc3 = par[11];
+    let yc3 = par[12];
+    let m3 = par[13];
+    let Izz3 = par[14];
+    let k1_3 = par[16];
+    let k1_4 = par[17];
+    let k2_3 = par[19];
+    let k2_4 = par[20];
+    let k3_5 = par[23];
     let s2 = q[1].sin();
     let c2 = q[1].cos();
     let s3 = q[2].sin();
     let c3 = q[2].cos();
-    let t1y_2 = xc1 + L1;
-    let f1x_2 = m1*yc1;
-    let f1y_3 = m1*t1y_2;
-    let n1z_4 = Izz1 + xc1*f1y_3 + yc1*f1x_2;
     let a2_3 = s2*L1;
     let a2_4 = c2*L1;
     let a2y_2 = L2 + a2_4;
@@ -97,13 +148,9 @@ pub fn mass_matrix(q: &[f64; 3], L1: f64, yc1: f64, xc1: f64, m1: f64, Izz1: f64
     let n2z_5 = n2z_4 + n3z_4;
     let n2z_6 = L2*f2y_4 + n2z_5;
     let f1_2 = s2*f2x_4 - c2*f2y_4;
-    let f1y_4 = f1y_3 - f1_2;
-    let n1z_5 = n1z_4 + n2z_6;
-    let n1z_6 = L1*f1y_4 + n1z_5;
-    let t2y_3 = xc2 + L2;
-    let f2x_5 = m2*yc2;
-    let f2y_5 = m2*t2y_3;
-    let n2z_7 = Izz2 + xc2*f2y_5 + yc2*f2x_5;
+    let f1y_3 = k1_3 - f1_2;
+    let n1z_4 = k1_4 + n2z_6;
+    let n1z_5 = L1*f1y_3 + n1z_4;
     let a3_5 = s3*L2;
     let a3_6 = c3*L2;
     let a3y_3 = L3 + a3_6;
@@ -114,180 +161,179 @@ pub fn mass_matrix(q: &[f64; 3], L1: f64, yc1: f64, xc1: f64, m1: f64, Izz1: f64
     let n3z_5 = Izz3 + xc3*f3y_3 + yc3*f3x_3;
     let n3z_6 = L3*f3y_3 + n3z_5;
     let f2_5 = s3*f3x_3 - c3*f3y_3;
-    let f2y_6 = f2y_5 - f2_5;
-    let n2z_8 = n2z_7 + n3z_6;
-    let n2z_9 = L2*f2y_6 + n2z_8;
-    let t3y_4 = xc3 + L3;
-    let f3x_4 = m3*yc3;
-    let f3y_4 = m3*t3y_4;
-    let n3z_7 = Izz3 + xc3*f3y_4 + yc3*f3x_4;
-    let n3z_8 = L3*f3y_4 + n3z_7;
+    let f2y_5 = k2_3 - f2_5;
+    let n2z_7 = k2_4 + n3z_6;
+    let n2z_8 = L2*f2y_5 + n2z_7;
     [
-        [n1z_6, n2z_6, n3z_4],
-        [n2z_6, n2z_9, n3z_6],
-        [n3z_4, n3z_6, n3z_8],
+        [n1z_5, n2z_6, n3z_4],
+        [n2z_6, n2z_8, n3z_6],
+        [n3z_4, n3z_6, k3_5],
     ]
 }
 
 /// G(q), the gravity forces.
 #[allow(clippy::all, non_snake_case, unused_variables)]
-pub fn gravity(q: &[f64; 3], L1: f64, yc1: f64, xc1: f64, m1: f64, Izz1: f64, L2: f64, xc2: f64, yc2: f64, m2: f64, Izz2: f64, L3: f64, xc3: f64, yc3: f64, m3: f64, Izz3: f64) -> [f64; 3] {
+pub fn gravity(q: &[f64; 3], par: &[f64; 27]) -> [f64; 3] {
     [0.0, 0.0, 0.0]
 }
 
 /// C(q, qd), the Coriolis matrix from the Christoffel symbols (C qd is the velocity term).
 #[allow(clippy::all, non_snake_case, unused_variables)]
-pub fn coriolis(q: &[f64; 3], qd: &[f64; 3], L1: f64, yc1: f64, xc1: f64, m1: f64, Izz1: f64, L2: f64, xc2: f64, yc2: f64, m2: f64, Izz2: f64, L3: f64, xc3: f64, yc3: f64, m3: f64, Izz3: f64) -> [[f64; 3]; 3] {
+pub fn coriolis(q: &[f64; 3], qd: &[f64; 3], par: &[f64; 27]) -> [[f64; 3]; 3] {
+    let L1 = par[0];
+    let L2 = par[5];
+    let xc2 = par[6];
+    let yc2 = par[7];
+    let m2 = par[8];
+    let L3 = par[10];
+    let xc3 = par[11];
+    let yc3 = par[12];
+    let m3 = par[13];
+    let k1_7 = par[15];
+    let k2_7 = par[18];
+    let k2_6 = par[19];
+    let k3_8 = par[21];
+    let k3_7 = par[22];
+    let k1_8 = par[24];
+    let k2_8 = par[25];
+    let k3_10 = par[26];
     let s2 = q[1].sin();
     let c2 = q[1].cos();
     let s3 = q[2].sin();
     let c3 = q[2].cos();
-    let t1x_2 = xc1 + L1;
-    let f1x_3 = m1*t1x_2;
-    let f1y_5 = m1*yc1;
-    let n1z_7 = xc1*f1y_5 - yc1*f1x_3;
     let a2_5 = c2*L1;
     let a2_6 = s2*L1;
     let a2x_2 = L2 + a2_5;
     let t2x_3 = xc2 + a2x_2;
-    let t2y_4 = yc2 - a2_6;
-    let f2x_6 = m2*t2x_3;
-    let f2y_7 = m2*t2y_4;
-    let n2z_10 = xc2*f2y_7 - yc2*f2x_6;
+    let t2y_3 = yc2 - a2_6;
+    let f2x_5 = m2*t2x_3;
+    let f2y_6 = m2*t2y_3;
+    let n2z_9 = xc2*f2y_6 - yc2*f2x_5;
     let a3_7 = s3*a2_6 - c3*a2x_2;
     let a3_8 = s3*a2x_2 + c3*a2_6;
     let a3x_2 = L3 - a3_7;
     let t3x_4 = xc3 + a3x_2;
-    let t3y_5 = yc3 - a3_8;
-    let f3x_5 = m3*t3x_4;
-    let f3y_5 = m3*t3y_5;
-    let n3z_9 = xc3*f3y_5 - yc3*f3x_5;
-    let n3z_10 = L3*f3y_5 + n3z_9;
-    let f2_6 = s3*f3y_5 - c3*f3x_5;
-    let f2_7 = s3*f3x_5 + c3*f3y_5;
-    let f2x_7 = f2x_6 - f2_6;
-    let f2y_8 = f2y_7 + f2_7;
-    let n2z_11 = n2z_10 + n3z_10;
-    let n2z_12 = L2*f2y_8 + n2z_11;
-    let f1_3 = s2*f2x_7 + c2*f2y_8;
-    let f1y_6 = f1y_5 + f1_3;
-    let n1z_8 = n1z_7 + n2z_12;
-    let n1z_9 = L1*f1y_6 + n1z_8;
-    let t2x_4 = xc2 + L2;
-    let f2x_8 = m2*t2x_4;
-    let f2y_9 = m2*yc2;
-    let n2z_13 = xc2*f2y_9 - yc2*f2x_8;
+    let t3y_4 = yc3 - a3_8;
+    let f3x_4 = m3*t3x_4;
+    let f3y_4 = m3*t3y_4;
+    let n3z_7 = xc3*f3y_4 - yc3*f3x_4;
+    let n3z_8 = L3*f3y_4 + n3z_7;
+    let f2_6 = s3*f3y_4 - c3*f3x_4;
+    let f2_7 = s3*f3x_4 + c3*f3y_4;
+    let f2x_6 = f2x_5 - f2_6;
+    let f2y_7 = f2y_6 + f2_7;
+    let n2z_10 = n2z_9 + n3z_8;
+    let n2z_11 = L2*f2y_7 + n2z_10;
+    let f1_3 = s2*f2x_6 + c2*f2y_7;
+    let f1y_4 = k1_7 + f1_3;
+    let n1z_6 = k1_8 + n2z_11;
+    let n1z_7 = L1*f1y_4 + n1z_6;
     let a3_9 = c3*L2;
     let a3_10 = s3*L2;
     let a3x_3 = L3 + a3_9;
     let t3x_5 = xc3 + a3x_3;
-    let t3y_6 = yc3 - a3_10;
-    let f3x_6 = m3*t3x_5;
-    let f3y_6 = m3*t3y_6;
-    let n3z_11 = xc3*f3y_6 - yc3*f3x_6;
-    let n3z_12 = L3*f3y_6 + n3z_11;
-    let f2_8 = s3*f3y_6 - c3*f3x_6;
-    let f2_9 = s3*f3x_6 + c3*f3y_6;
-    let f2x_9 = f2x_8 - f2_8;
-    let f2y_10 = f2y_9 + f2_9;
-    let n2z_14 = n2z_13 + n3z_12;
-    let n2z_15 = L2*f2y_10 + n2z_14;
-    let f1_4 = s2*f2x_9 + c2*f2y_10;
-    let n1z_10 = L1*f1_4 + n2z_15;
-    let t3x_6 = xc3 + L3;
-    let f3x_7 = m3*t3x_6;
-    let f3y_7 = m3*yc3;
-    let n3z_13 = xc3*f3y_7 - yc3*f3x_7;
-    let n3z_14 = L3*f3y_7 + n3z_13;
-    let f2_10 = s3*f3y_7 - c3*f3x_7;
-    let f2_11 = s3*f3x_7 + c3*f3y_7;
-    let n2z_16 = L2*f2_11 + n3z_14;
+    let t3y_5 = yc3 - a3_10;
+    let f3x_5 = m3*t3x_5;
+    let f3y_5 = m3*t3y_5;
+    let n3z_9 = xc3*f3y_5 - yc3*f3x_5;
+    let n3z_10 = L3*f3y_5 + n3z_9;
+    let f2_8 = s3*f3y_5 - c3*f3x_5;
+    let f2_9 = s3*f3x_5 + c3*f3y_5;
+    let f2x_7 = k2_6 - f2_8;
+    let f2y_8 = k2_7 + f2_9;
+    let n2z_12 = k2_8 + n3z_10;
+    let n2z_13 = L2*f2y_8 + n2z_12;
+    let f1_4 = s2*f2x_7 + c2*f2y_8;
+    let n1z_8 = L1*f1_4 + n2z_13;
+    let f2_10 = s3*k3_8 - c3*k3_7;
+    let f2_11 = s3*k3_7 + c3*k3_8;
+    let n2z_14 = L2*f2_11 + k3_10;
     let f1_5 = s2*f2_10 - c2*f2_11;
-    let n1z_11 = L1*f1_5 - n2z_16;
+    let n1z_9 = L1*f1_5 - n2z_14;
     let a2x_3 = 4.0*L2 + a2_5;
-    let t2x_5 = 4.0*xc2 + a2x_3;
-    let t2y_5 = 4.0*yc2 - a2_6;
-    let f2x_10 = m2*t2x_5;
-    let f2y_11 = m2*t2y_5;
-    let n2z_17 = xc2*f2y_11 - yc2*f2x_10;
+    let t2x_4 = 4.0*xc2 + a2x_3;
+    let t2y_4 = 4.0*yc2 - a2_6;
+    let f2x_8 = m2*t2x_4;
+    let f2y_9 = m2*t2y_4;
+    let n2z_15 = xc2*f2y_9 - yc2*f2x_8;
     let a3_11 = s3*a2_6 - c3*a2x_3;
     let a3_12 = s3*a2x_3 + c3*a2_6;
     let a3x_4 = 4.0*L3 - a3_11;
-    let t3x_7 = 4.0*xc3 + a3x_4;
-    let t3y_7 = 4.0*yc3 - a3_12;
-    let f3x_8 = m3*t3x_7;
-    let f3y_8 = m3*t3y_7;
+    let t3x_6 = 4.0*xc3 + a3x_4;
+    let t3y_6 = 4.0*yc3 - a3_12;
+    let f3x_6 = m3*t3x_6;
+    let f3y_6 = m3*t3y_6;
+    let n3z_11 = xc3*f3y_6 - yc3*f3x_6;
+    let n3z_12 = L3*f3y_6 + n3z_11;
+    let f2_12 = s3*f3y_6 - c3*f3x_6;
+    let f2_13 = s3*f3x_6 + c3*f3y_6;
+    let f2x_9 = f2x_8 - f2_12;
+    let f2y_10 = f2y_9 + f2_13;
+    let n2z_16 = n2z_15 + n3z_12;
+    let n2z_17 = L2*f2y_10 + n2z_16;
+    let f1_6 = s2*f2x_9 + c2*f2y_10;
+    let f1y_5 = k1_7 + f1_6;
+    let n1z_10 = k1_8 + n2z_17;
+    let n1z_11 = L1*f1y_5 + n1z_10;
+    let t1_2 = n1z_7 + n1z_8 - n1z_11;
+    let t2_2 = n2z_11 + n2z_13 - n2z_17;
+    let t3_2 = n3z_8 + n3z_10 - n3z_12;
+    let a3x_5 = 4.0*L3 - a3_7;
+    let t3x_7 = 4.0*xc3 + a3x_5;
+    let t3y_7 = 4.0*yc3 - a3_8;
+    let f3x_7 = m3*t3x_7;
+    let f3y_7 = m3*t3y_7;
+    let n3z_13 = xc3*f3y_7 - yc3*f3x_7;
+    let n3z_14 = L3*f3y_7 + n3z_13;
+    let f2_14 = s3*f3y_7 - c3*f3x_7;
+    let f2_15 = s3*f3x_7 + c3*f3y_7;
+    let f2x_10 = f2x_5 - f2_14;
+    let f2y_11 = f2y_6 + f2_15;
+    let n2z_18 = n2z_9 + n3z_14;
+    let n2z_19 = L2*f2y_11 + n2z_18;
+    let f1_7 = s2*f2x_10 + c2*f2y_11;
+    let f1y_6 = k1_7 + f1_7;
+    let n1z_12 = k1_8 + n2z_19;
+    let n1z_13 = L1*f1y_6 + n1z_12;
+    let t1_3 = n1z_7 - n1z_9 - n1z_13;
+    let t2_3 = n2z_11 + n2z_14 - n2z_19;
+    let t3_3 = n3z_8 + k3_10 - n3z_14;
+    let a3x_6 = 4.0*L3 + a3_9;
+    let t3x_8 = 4.0*xc3 + a3x_6;
+    let t3y_8 = 4.0*yc3 - a3_10;
+    let f3x_8 = m3*t3x_8;
+    let f3y_8 = m3*t3y_8;
     let n3z_15 = xc3*f3y_8 - yc3*f3x_8;
     let n3z_16 = L3*f3y_8 + n3z_15;
-    let f2_12 = s3*f3y_8 - c3*f3x_8;
-    let f2_13 = s3*f3x_8 + c3*f3y_8;
-    let f2x_11 = f2x_10 - f2_12;
-    let f2y_12 = f2y_11 + f2_13;
-    let n2z_18 = n2z_17 + n3z_16;
-    let n2z_19 = L2*f2y_12 + n2z_18;
-    let f1_6 = s2*f2x_11 + c2*f2y_12;
-    let f1y_7 = f1y_5 + f1_6;
-    let n1z_12 = n1z_7 + n2z_19;
-    let n1z_13 = L1*f1y_7 + n1z_12;
-    let t1_2 = n1z_9 + n1z_10 - n1z_13;
-    let t2_2 = n2z_12 + n2z_15 - n2z_19;
-    let t3_2 = n3z_10 + n3z_12 - n3z_16;
-    let a3x_5 = 4.0*L3 - a3_7;
-    let t3x_8 = 4.0*xc3 + a3x_5;
-    let t3y_8 = 4.0*yc3 - a3_8;
-    let f3x_9 = m3*t3x_8;
-    let f3y_9 = m3*t3y_8;
-    let n3z_17 = xc3*f3y_9 - yc3*f3x_9;
-    let n3z_18 = L3*f3y_9 + n3z_17;
-    let f2_14 = s3*f3y_9 - c3*f3x_9;
-    let f2_15 = s3*f3x_9 + c3*f3y_9;
-    let f2x_12 = f2x_6 - f2_14;
-    let f2y_13 = f2y_7 + f2_15;
-    let n2z_20 = n2z_10 + n3z_18;
-    let n2z_21 = L2*f2y_13 + n2z_20;
-    let f1_7 = s2*f2x_12 + c2*f2y_13;
-    let f1y_8 = f1y_5 + f1_7;
-    let n1z_14 = n1z_7 + n2z_21;
-    let n1z_15 = L1*f1y_8 + n1z_14;
-    let t1_3 = n1z_9 - n1z_11 - n1z_15;
-    let t2_3 = n2z_12 + n2z_16 - n2z_21;
-    let t3_3 = n3z_10 + n3z_14 - n3z_18;
-    let a3x_6 = 4.0*L3 + a3_9;
-    let t3x_9 = 4.0*xc3 + a3x_6;
-    let t3y_9 = 4.0*yc3 - a3_10;
-    let f3x_10 = m3*t3x_9;
-    let f3y_10 = m3*t3y_9;
-    let n3z_19 = xc3*f3y_10 - yc3*f3x_10;
-    let n3z_20 = L3*f3y_10 + n3z_19;
-    let f2_16 = s3*f3y_10 - c3*f3x_10;
-    let f2_17 = s3*f3x_10 + c3*f3y_10;
-    let f2x_13 = f2x_8 - f2_16;
-    let f2y_14 = f2y_9 + f2_17;
-    let n2z_22 = n2z_13 + n3z_20;
-    let n2z_23 = L2*f2y_14 + n2z_22;
-    let f1_8 = s2*f2x_13 + c2*f2y_14;
-    let n1z_16 = L1*f1_8 + n2z_23;
-    let t1_4 = n1z_10 - n1z_11 - n1z_16;
-    let t2_4 = n2z_15 + n2z_16 - n2z_23;
-    let t3_4 = n3z_12 + n3z_14 - n3z_20;
+    let f2_16 = s3*f3y_8 - c3*f3x_8;
+    let f2_17 = s3*f3x_8 + c3*f3y_8;
+    let f2x_11 = k2_6 - f2_16;
+    let f2y_12 = k2_7 + f2_17;
+    let n2z_20 = k2_8 + n3z_16;
+    let n2z_21 = L2*f2y_12 + n2z_20;
+    let f1_8 = s2*f2x_11 + c2*f2y_12;
+    let n1z_14 = L1*f1_8 + n2z_21;
+    let t1_4 = n1z_8 - n1z_9 - n1z_14;
+    let t2_4 = n2z_13 + n2z_14 - n2z_21;
+    let t3_4 = n3z_10 + k3_10 - n3z_16;
     let t1_5 = qd[1]*t1_2 + qd[2]*t1_3;
-    let o1 = qd[0]*n1z_9 - 0.5*t1_5;
+    let o1 = qd[0]*n1z_7 - 0.5*t1_5;
     let t1_6 = qd[0]*t1_2 + qd[2]*t1_4;
-    let o1_2 = qd[1]*n1z_10 - 0.5*t1_6;
+    let o1_2 = qd[1]*n1z_8 - 0.5*t1_6;
     let t1_7 = qd[0]*t1_3 + qd[1]*t1_4;
-    let o1_3 = qd[2]*n1z_11 + 0.5*t1_7;
+    let o1_3 = qd[2]*n1z_9 + 0.5*t1_7;
     let t2_5 = qd[1]*t2_2 + qd[2]*t2_3;
-    let o2 = qd[0]*n2z_12 - 0.5*t2_5;
+    let o2 = qd[0]*n2z_11 - 0.5*t2_5;
     let t2_6 = qd[0]*t2_2 + qd[2]*t2_4;
-    let o2_2 = qd[1]*n2z_15 - 0.5*t2_6;
+    let o2_2 = qd[1]*n2z_13 - 0.5*t2_6;
     let t2_7 = qd[0]*t2_3 + qd[1]*t2_4;
-    let o2_3 = qd[2]*n2z_16 - 0.5*t2_7;
+    let o2_3 = qd[2]*n2z_14 - 0.5*t2_7;
     let t3_5 = qd[1]*t3_2 + qd[2]*t3_3;
-    let o3 = qd[0]*n3z_10 - 0.5*t3_5;
+    let o3 = qd[0]*n3z_8 - 0.5*t3_5;
     let t3_6 = qd[0]*t3_2 + qd[2]*t3_4;
-    let o3_2 = qd[1]*n3z_12 - 0.5*t3_6;
+    let o3_2 = qd[1]*n3z_10 - 0.5*t3_6;
     let t3_7 = qd[0]*t3_3 + qd[1]*t3_4;
-    let o3_3 = qd[2]*n3z_14 - 0.5*t3_7;
+    let o3_3 = qd[2]*k3_10 - 0.5*t3_7;
     [
         [-o1, -o1_2, o1_3],
         [-o2, -o2_2, -o2_3],
