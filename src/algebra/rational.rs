@@ -55,6 +55,11 @@ fn gcd(a: u128, b: u128) -> u128 {
 }
 
 fn gcd64(a: u64, b: u64) -> u64 {
+    // A power of two on either side (1 included: an integer's denominator, a unit
+    // numerator, the ½ of the Christoffel symbols) needs no loop.
+    if b.is_power_of_two() || a.is_power_of_two() {
+        return 1 << a.trailing_zeros().min(b.trailing_zeros());
+    }
     let shift = (a | b).trailing_zeros();
     let (mut a, mut b) = (a >> a.trailing_zeros(), b);
     loop {
@@ -321,6 +326,11 @@ mod tests {
             };
             let (a, b) = if k % 97 == 0 { (0, b) } else { (a, b) };
             assert_eq!(gcd(a, b), euclid(a, b), "{a} {b}");
+            // Powers of two (1 among them) on either side, the shortcut's cases.
+            let p = 1u128 << (k % 64);
+            let small = a % (1 << 60);
+            assert_eq!(gcd(small, p), euclid(small, p), "{small} {p}");
+            assert_eq!(gcd(p, small), euclid(p, small), "{p} {small}");
         }
         for (a, b, c, d) in [(0, 3, 5, 7), (4, 9, 3, 8), (-6, 35, 14, 9), (7, 1, 0, 1)] {
             let p = Rational::new(a, b)

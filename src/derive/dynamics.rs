@@ -572,15 +572,19 @@ pub fn lagrange_with(
         let row = i * n - i * i.saturating_sub(1) / 2;
         &christoffel[k * n * (n + 1) / 2 + row + j - i]
     };
-    // C_kj = ½ Σ_i E_kji q̇_i: one stream per rate (each carrying its own q̇_i), concatenated
-    // rather than merged.
+    // C_kj = Σ_i E_kji (½ q̇_i): one stream per rate (each carrying its own q̇_i, and the ½),
+    // concatenated rather than merged.
+    let half_rates: Vec<Poly> = rates
+        .iter()
+        .map(|r| r.scale(half))
+        .collect::<Result<_, _>>()?;
     let square: Vec<(usize, usize)> = (0..n).flat_map(|k| (0..n).map(move |j| (k, j))).collect();
     let entries = par::map(
         &square,
         |&(k, j)| (0..n).map(|i| e(k, j, i).len()).sum(),
         |&(k, j)| -> Result<Poly, AlgebraError> {
-            let pairs: Vec<(&Poly, &Poly)> = (0..n).map(|i| (e(k, j, i), &rates[i])).collect();
-            Poly::sum_of_products(&pairs)?.scale(half)
+            let pairs: Vec<(&Poly, &Poly)> = (0..n).map(|i| (e(k, j, i), &half_rates[i])).collect();
+            Poly::sum_of_products(&pairs)
         },
     );
     let mut coriolis = vec![vec![Poly::zero(); n]; n];
