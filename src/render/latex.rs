@@ -5,7 +5,7 @@ use std::fmt::{self, Write};
 
 use super::preset::written_angle;
 use super::{Document, Report, Shown};
-use crate::algebra::{Notation, Poly, Symbols, write_terms};
+use crate::algebra::{Notation, Poly, Symbols};
 use crate::mechanism::{Convention, JointKind, Length, Mechanism, Written};
 
 /// How wide a broken line's terms may be, in [`width`]'s units (about one glyph each): with
@@ -16,51 +16,57 @@ const LINE_WIDTH: f64 = 60.0;
 /// count 1, their subscripts and superscripts 0.7, accents and font commands nothing, spaces a
 /// little.
 pub(super) fn width(tex: &str) -> f64 {
+    // On the bytes, without allocating: a command's name is a slice, the brace depth a
+    // stack of scales; every other character counts once (on its first byte).
+    let bytes = tex.as_bytes();
     let mut total = 0.0;
-    let mut depth: Vec<f64> = vec![1.0];
+    let mut depth: Vec<f64> = Vec::new();
     let mut script = false;
-    let mut chars = tex.chars().peekable();
-    while let Some(c) = chars.next() {
-        let scale = *depth.last().unwrap_or(&1.0);
-        match c {
-            '\\' => {
-                let mut name = String::new();
-                while let Some(&n) = chars.peek() {
-                    if n.is_ascii_alphabetic() {
-                        name.push(n);
-                        chars.next();
-                    } else {
-                        break;
-                    }
+    let mut k = 0;
+    while k < bytes.len() {
+        let scale = depth.last().copied().unwrap_or(1.0);
+        let b = bytes[k];
+        k += 1;
+        match b {
+            b'\\' => {
+                let start = k;
+                while k < bytes.len() && bytes[k].is_ascii_alphabetic() {
+                    k += 1;
                 }
+                let name = &bytes[start..k];
                 if name.is_empty() {
-                    chars.next();
+                    // A one-character command such as `\,`: skip that character.
+                    if k < bytes.len() {
+                        k += utf8_len(bytes[k]);
+                    }
                     total += 0.3 * scale;
                 } else if !matches!(
-                    name.as_str(),
-                    "dot"
-                        | "ddot"
-                        | "bar"
-                        | "mathit"
-                        | "mathrm"
-                        | "left"
-                        | "right"
-                        | "begin"
-                        | "end"
+                    name,
+                    b"dot"
+                        | b"ddot"
+                        | b"bar"
+                        | b"mathit"
+                        | b"mathrm"
+                        | b"left"
+                        | b"right"
+                        | b"begin"
+                        | b"end"
                 ) {
-                    total += if name == "quad" { 1.0 } else { scale };
+                    total += if name == b"quad" { 1.0 } else { scale };
                 }
             }
-            '_' | '^' => script = true,
-            '{' => {
+            b'_' | b'^' => script = true,
+            b'{' => {
                 depth.push(if script { scale * 0.7 } else { scale });
                 script = false;
             }
-            '}' => {
+            b'}' => {
                 depth.pop();
             }
-            ' ' => total += 0.3 * scale,
+            b' ' => total += 0.3 * scale,
             _ => {
+                // A character's continuation bytes are skipped with it.
+                k += utf8_len(b) - 1;
                 total += if script { scale * 0.7 } else { scale };
                 script = false;
             }
@@ -68,30 +74,19 @@ pub(super) fn width(tex: &str) -> f64 {
     }
     total
 }
+
+/// The length of the UTF-8 sequence that `first` begins.
+fn utf8_len(first: u8) -> usize {
+    match first {
+        0xF0.. => 4,
+        0xE0.. => 3,
+        0xC0.. => 2,
+        _ => 1,
+    }
+}
+
 /// A link whose three components hold at most this many terms in all prints as one row vector.
 pub(super) const ROW_FORM_TERMS: usize = 6;
-
-/// Each term of a component as (negative, LaTeX of its magnitude).
-pub(super) fn term_strings(
-    shown: &Shown<'_>,
-    notation: Notation,
-    symbols: &Symbols,
-) -> Vec<(bool, String)> {
-    shown
-        .iter_terms()
-        .map(|(coef, factors)| {
-            let mut s = String::new();
-            let magnitude = coef.abs().unwrap_or(coef);
-            let _ = write_terms(
-                &mut s,
-                std::iter::once((magnitude, factors)),
-                notation,
-                symbols,
-            );
-            (coef.is_negative(), s)
-        })
-        .collect()
-}
 
 fn inline(poly: &Poly, notation: Notation, symbols: &Symbols) -> String {
     poly.display(notation, symbols).to_string()
@@ -99,16 +94,17 @@ fn inline(poly: &Poly, notation: Notation, symbols: &Symbols) -> String {
 
 /// Lines of an `aligned` body for one component: `label &= t1 + t2 + t3 \\ &\quad + t4`,
 /// broken where the next term would pass [`LINE_WIDTH`], and never with a lone term on the
-/// last line when the line before can give it one.
-pub(super) fn broken(label: &str, terms: &[(bool, String)]) -> Vec<String> {
+/// last line when the line before can give it one. `terms` are (negative, LaTeX of the
+/// magnitude).
+fn broken(label: &str, terms: &[(bool, &str)]) -> Vec<String> {
     if terms.is_empty() {
         return vec![format!("{label} &= 0")];
     }
     // Each line's terms, by measured width (+ 1.5 for the sign between terms).
-    let mut runs: Vec<Vec<&(bool, String)>> = vec![Vec::new()];
+    let mut runs: Vec<Vec<(bool, &str)>> = vec![Vec::new()];
     let mut used = 0.0;
-    for term in terms {
-        let w = width(&term.1) + 1.5;
+    for &term in terms {
+        let w = width(term.1) + 1.5;
         let run = runs.last_mut().expect("one run at least");
         if !run.is_empty() && used + w > LINE_WIDTH {
             runs.push(vec![term]);
@@ -123,24 +119,27 @@ pub(super) fn broken(label: &str, terms: &[(bool, String)]) -> Vec<String> {
         let moved = runs[k - 2].pop().expect("three terms");
         runs[k - 1].insert(0, moved);
     }
-    let mut lines = Vec::new();
+    let mut lines = Vec::with_capacity(runs.len());
     for (n, chunk) in runs.iter().enumerate() {
-        let mut line = String::new();
-        for (k, (negative, body)) in chunk.iter().map(|t| (t.0, &t.1)).enumerate() {
-            let first = n == 0 && k == 0;
-            match (first, negative) {
-                (true, true) => line += &format!("-{body}"),
-                (true, false) => line += body,
-                (false, true) => line += &format!(" - {body}"),
-                (false, false) => line += &format!(" + {body}"),
-            }
+        let lead = if n == 0 { label } else { "&\\quad " };
+        let body: usize = chunk.iter().map(|t| t.1.len() + 3).sum();
+        let mut line = String::with_capacity(lead.len() + 4 + body);
+        line.push_str(lead);
+        if n == 0 {
+            line.push_str(" &= ");
         }
-        let lead = if n == 0 {
-            format!("{label} &= ")
-        } else {
-            "&\\quad ".to_owned()
-        };
-        lines.push(format!("{lead}{}", line.trim_start()));
+        for (k, &(negative, body)) in chunk.iter().enumerate() {
+            // The first term of a line has no space before its sign.
+            let sign = match (n == 0 && k == 0, negative) {
+                (true, true) => "-",
+                (true, false) => "",
+                (false, true) => " - ",
+                (false, false) => " + ",
+            };
+            line.push_str(if k == 0 { sign.trim_start() } else { sign });
+            line.push_str(body);
+        }
+        lines.push(line);
     }
     lines
 }
@@ -182,7 +181,23 @@ pub fn broken_terms(
     notation: Notation,
     symbols: &Symbols,
 ) -> Vec<String> {
-    broken(label, &term_strings(shown, notation, symbols))
+    if shown.is_empty() {
+        return broken(label, &[]);
+    }
+    // The whole sum through one printer (its caches serve every term), then cut at the
+    // terms: the first is `-body` or `body`, each other `- body` or `+ body`.
+    let (text, spans) = shown.text_spans(notation, symbols);
+    let terms: Vec<(bool, &str)> = spans
+        .terms(&text)
+        .enumerate()
+        .map(|(n, (term, _))| match (n, term.strip_prefix('-')) {
+            (0, Some(body)) => (true, body),
+            (0, None) => (false, term),
+            (_, Some(body)) => (true, body.strip_prefix(' ').unwrap_or(body)),
+            (_, None) => (false, term.strip_prefix("+ ").unwrap_or(term)),
+        })
+        .collect();
+    broken(label, &terms)
 }
 
 /// Escapes text for LaTeX, keeping Latin letters and mapping Greek ones to math.
@@ -500,7 +515,7 @@ pub(super) fn shown_vector_lines(
         } else {
             format!("({label})_{{{}}}", AXES[c])
         };
-        lines.extend(broken(&comp, &term_strings(s, notation, symbols)));
+        lines.extend(broken_terms(&comp, s, notation, symbols));
     }
     lines
 }

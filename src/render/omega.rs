@@ -4,7 +4,7 @@
 use std::fmt::{self, Write};
 
 use super::latex::{
-    AXES, ROW_FORM_TERMS, broken, term_strings, title, whole_document, write_markdown_table,
+    AXES, ROW_FORM_TERMS, broken_terms, title, whole_document, write_markdown_table,
 };
 use super::legend::{derivation, report_legend};
 use super::{Document, Frame, Report, Shown, Vector};
@@ -121,7 +121,7 @@ fn link_lines(
     let mut lines = Vec::new();
     for (c, p) in omega.iter().enumerate() {
         let comp_label = format!("({label})_{{{}}}", AXES[c]);
-        lines.extend(broken(&comp_label, &term_strings(p, notation, symbols)));
+        lines.extend(broken_terms(&comp_label, p, notation, symbols));
     }
     lines.join(" \\\\\n")
 }
