@@ -147,6 +147,73 @@ fn the_nested_newton_euler_programs_expand_to_lagranges_tau_m_g_and_c() {
     }
 }
 
+/// The lines fixed for a robot come first and are all of them: each of the first `setup`
+/// lines reads only parameters, sines of constant angles and earlier fixed lines, and each
+/// line after them reads a joint's variable, rate or acceleration, directly or through a
+/// line. So `parameters()` computes exactly what does not change between calls, and the
+/// per-call cost plus the setup cost is every line's.
+#[test]
+fn every_programs_lines_fixed_for_a_robot_come_first_and_are_all_of_them() {
+    use dhomega::algebra::{Angle, Atom, Rational};
+    use dhomega::derive::rnea::{Program, Read, Val};
+    use dhomega::mechanism::JointKind;
+    let mut with_setup = 0;
+    for (name, mech) in mechanisms() {
+        let per_call = |a: Atom| match a {
+            Atom::Rate(_) | Atom::Accel(_) | Atom::Slide(_) => true,
+            Atom::Trig(_, Angle::Theta(j)) => mech.link(j as usize).joint == JointKind::Revolute,
+            _ => false,
+        };
+        let p = dhomega::derive::rnea::programs(&mech, MAX_TERMS).unwrap();
+        let all: [(&str, &Program); 4] = [
+            ("τ", &p.inverse_dynamics),
+            ("M", &p.mass_matrix),
+            ("G", &p.gravity),
+            ("C", &p.coriolis),
+        ];
+        for (what, program) in all {
+            let setup = program.setup();
+            with_setup += usize::from(setup > 0);
+            for (k, line) in program.lines().iter().enumerate() {
+                let moves = line.sum.iter().any(|pr| {
+                    std::iter::once(pr.a).chain(pr.b).any(|r| match r {
+                        Read::Atom(a) => per_call(a),
+                        Read::Line(j) => j >= setup,
+                    })
+                });
+                assert_eq!(
+                    moves,
+                    k >= setup,
+                    "{name}: {what}'s line {k} of {} (setup {setup})",
+                    program.lines().len()
+                );
+            }
+            // Every line's products and sums, and the scaled outputs, counted here.
+            let unit = |c: Rational| c == Rational::ONE || c == Rational::MINUS_ONE;
+            let (mut mul, mut add) = (0u64, 0u64);
+            for line in program.lines() {
+                for pr in &line.sum {
+                    mul += u64::from(pr.b.is_some()) + u64::from(!unit(pr.coef));
+                }
+                add += line.sum.len().saturating_sub(1) as u64;
+                add += u64::from(!line.constant.is_zero());
+            }
+            for v in program.outputs() {
+                if let Val::Ref(c, _) = v {
+                    mul += u64::from(!unit(*c));
+                }
+            }
+            let (call, once) = (program.cost(mech.len()), program.setup_cost());
+            assert_eq!(
+                (call.mul + once.mul, call.add + once.add),
+                (mul, add),
+                "{name}: {what}'s costs"
+            );
+        }
+    }
+    assert!(with_setup > 0, "some mechanism has symbolic parameters");
+}
+
 #[test]
 fn kinetic_energy_from_the_velocities_equals_half_qdot_m_qdot() {
     for (name, mech) in mechanisms() {

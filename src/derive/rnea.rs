@@ -1144,10 +1144,10 @@ fn atom(a: Atom) -> Val {
     Val::Ref(Rational::ONE, Read::Atom(a))
 }
 
-/// The program of `outputs`: only the lines they read, directly or not, renumbered in order
-/// (the last link's moments about x and y, say, are never read by τ).
-/// The program of the lines the outputs read, those fixed for a robot first: a line is
-/// fixed when it reads only atoms for which `per_call` is false and fixed lines.
+/// The program of `outputs`: only the lines they read, directly or not (the last link's
+/// moments about x and y, say, are never read by τ), renumbered in order with the lines
+/// fixed for a robot first. A line is fixed when it reads only atoms for which `per_call` is
+/// false and fixed lines.
 fn finish(
     b: Builder,
     mut outputs: Vec<Val>,
