@@ -14,7 +14,8 @@ Workloads: the PUMA 560 with symbolic inertial parameters (m, c, I about the cen
 10 per link, plus g), and with Robotics Toolbox's numbers; the 7-axis Franka Emika Panda (its
 modified DH table, mechanisms/franka-panda.toml) with symbolic parameters (`--arms`). Each tool runs in its own child
 process, timed around the derivation; the median of --repeats runs is reported. dhomega is
-timed as a whole process (`derive --dynamics`, printing to /dev/null) and by `--stats`.
+timed as a whole process (`derive --dynamics`, its output read through a pipe) and by `--stats`, and
+as a whole process with `--no-compact` (every entry fully expanded, as the other tools give it).
 
 Tools: sympy and symengine (the Lagrangian above); sympy-ne and symengine-ne (the recursive
 Newton-Euler algorithm on their matrices, tau expanded, M, C qd and G read off it); skidy (its
@@ -311,7 +312,7 @@ def child(tool, numeric, timeout, arm="puma"):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def dhomega(binary, numeric, repeats, arm="puma"):
+def dhomega(binary, numeric, repeats, arm="puma", extra=()):
     with tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False) as f:
         shipped = "puma560.toml" if arm == "puma" else "franka-panda.toml"
         text = open(os.path.join(ROOT, "mechanisms", shipped)).read()
@@ -324,7 +325,7 @@ def dhomega(binary, numeric, repeats, arm="puma"):
     whole, stats = [], []
     for _ in range(repeats):
         start = time.perf_counter()
-        out = subprocess.run([binary, "derive", path, "--dynamics", "--stats"], capture_output=True, text=True)
+        out = subprocess.run([binary, "derive", path, "--dynamics", "--stats", *extra], capture_output=True, text=True)
         whole.append(time.perf_counter() - start)
         line = out.stderr.strip()
         stats.append(float(line.split("derived in ")[1].split()[0]))
@@ -340,8 +341,8 @@ def main():
     p.add_argument("--arms", default="puma")
     p.add_argument("--dhomega", default=os.path.join(ROOT, "target", "release", "dhomega"))
     args = p.parse_args()
-    print("| workload | dhomega (whole process) | dhomega (--stats) | " + " | ".join(args.tools.split(",")) + " |")
-    print("|---|---|---|" + "---|" * len(args.tools.split(",")))
+    print("| workload | dhomega (whole process) | dhomega (--stats) | dhomega --no-compact (whole process) | " + " | ".join(args.tools.split(",")) + " |")
+    print("|---|---|---|---|" + "---|" * len(args.tools.split(",")))
     workloads = []
     for arm in args.arms.split(","):
         # The 7-axis arm is the symbolic workload only.
@@ -349,6 +350,8 @@ def main():
     wrong = []
     for arm, numeric in workloads:
         whole, derived = dhomega(args.dhomega, numeric, max(args.repeats, 5), arm)
+        # Every entry fully expanded, as the other tools give it (no angle sums).
+        expanded, _ = dhomega(args.dhomega, numeric, max(args.repeats, 5), arm, ["--no-compact"])
         cells = []
         for tool in args.tools.split(","):
             runs = []
@@ -370,10 +373,10 @@ def main():
                     if not agrees:
                         wrong.append(f"{tool} on {arm}: τ differs from dhomega eval by {err:.3g}")
                 form = "unexpanded" if tool == "skidy" else "unreduced"
-                cells.append(f"{t:.2f} s ({t / whole:.0f}×, τ {runs[0][1]} terms {form}{agrees})")
+                cells.append(f"{t:.2f} s ({t / whole:.0f}×, {t / expanded:.0f}× --no-compact; τ {runs[0][1]} terms {form}{agrees})")
         arm_name = "PUMA 560" if arm == "puma" else "Panda (7 axes)"
         name = f"{arm_name}, numeric parameters" if numeric else f"{arm_name}, symbolic (10 per link + g)"
-        print(f"| {name} | {whole * 1000:.1f} ms | {derived * 1000:.1f} ms | " + " | ".join(cells) + " |", flush=True)
+        print(f"| {name} | {whole * 1000:.1f} ms | {derived * 1000:.1f} ms | {expanded * 1000:.1f} ms | " + " | ".join(cells) + " |", flush=True)
     for w in wrong:
         print(w, file=sys.stderr)
     sys.exit(1 if wrong else 0)
