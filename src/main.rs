@@ -192,7 +192,8 @@ enum Command {
         /// Generate the equations of motion instead of ω: inverse_dynamics(q, qd, qdd, …),
         /// mass_matrix(q, …), gravity(q, …) and coriolis(q, qd, …), from the recursive
         /// Newton–Euler algorithm as straight-line code (MATLAB: static methods of a
-        /// classdef `dynamics`).
+        /// classdef `dynamics`). With symbols in the file, parameters(…) computes once what
+        /// is fixed for a robot, and the functions take its result par after their arrays.
         #[arg(long, conflicts_with_all = ["energy", "form", "links"])]
         dynamics: bool,
         /// With --dynamics, only these functions, comma-separated, in this order (a long
