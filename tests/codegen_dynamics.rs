@@ -471,6 +471,21 @@ fn the_dynamics_header_names_every_function_its_cost_and_the_parameters() {
             && code.contains("def inverse_dynamics(q, qd, qdd, par):"),
         "{code}"
     );
+    // The grouped parameters go by Khalil's names, computed in parameters() and unpacked.
+    let puma = cases()
+        .into_iter()
+        .find(|c| c.label == "puma560_symbolic")
+        .unwrap();
+    let c = codegen::generate_dynamics(&puma.mech, Lang::C, MAX_TERMS).unwrap();
+    assert!(c.contains("are link 2's inertial parameters about its frame's origin"));
+    let setup = &c[c.find("void parameters(").unwrap()..c.find("void inverse_dynamics(").unwrap()];
+    for name in ["XX2", "XY2", "MX2", "MY2", "XX6", "MX6"] {
+        assert!(
+            setup.contains(&format!("    const double {name} = ")),
+            "{name} in {setup}"
+        );
+    }
+    assert!(c.contains("    const double XX2 = par["), "{c}");
     // The per-call cost in the header is the program's without its fixed lines.
     let p = programs(&symbolic, MAX_TERMS).unwrap();
     let cost = p.inverse_dynamics.cost(symbolic.len());

@@ -147,11 +147,12 @@ impl Converter<'_> {
             if !line.constant.is_zero() {
                 terms.push((line.constant.to_f64(), Vec::new()));
             }
-            // A line fixed for a robot is a parameter of the link, whatever it was part of.
-            let want = if k < program.setup() {
-                want(Quantity::Parameter, line.link, None)
-            } else {
-                want(line.quantity, line.link, line.component)
+            // A line fixed for a robot is a parameter of the link, whatever it was part of;
+            // a grouped inertial parameter goes by its name (XX2, MX3, M2).
+            let want = match line.inertial {
+                Some((what, link)) => format!("{}{link}", what.name()),
+                None if k < program.setup() => want(Quantity::Parameter, line.link, None),
+                None => want(line.quantity, line.link, line.component),
             };
             f.lets.push((want, Expr { terms }));
         }
@@ -192,6 +193,8 @@ struct Generated {
     trig: Vec<super::TrigLocal>,
     /// `parameters`, when some function reads a value fixed for a robot.
     setup: Option<Setup>,
+    /// Some line is a grouped inertial parameter (named XX2, MX3, M2, …).
+    grouped: bool,
 }
 
 /// The function `parameters`: every value fixed for a robot that the other functions read
@@ -452,6 +455,9 @@ fn generated(
         slides: slides.iter().map(|(_, _, name)| name.clone()).collect(),
     };
     let setup = setup(&functions, &trig, &slides, &idents);
+    let grouped = programs
+        .iter()
+        .any(|p| p.lines().iter().any(|l| l.inertial.is_some()));
     Ok(Generated {
         functions,
         params,
@@ -459,6 +465,7 @@ fn generated(
         slides,
         trig,
         setup,
+        grouped,
     })
 }
 
@@ -574,6 +581,9 @@ pub fn generate_dynamics_of(
                 "Parameters of parameters(): {}.",
                 g.idents.parameter_doc(&g.params)
             ));
+            if g.grouped {
+                about.push("XX2, XY2, ..., MX2, MY2, MZ2, M2 are link 2's inertial parameters about its frame's origin, in its frame, grouped by Khalil and Gautier's rules (the part its own joint cannot move carried to the link before); the same for every link.".to_owned());
+            }
         }
         None if !g.params.is_empty() => about.push(format!(
             "Parameters after the arrays, in every function: {}.",

@@ -85,6 +85,51 @@ pub struct Line {
     pub component: Option<u8>,
     pub sum: Vec<Product>,
     pub constant: Rational,
+    /// The grouped inertial parameter the line computes and its link, if it is one (so that
+    /// generated code can call it XX2 rather than a number; the line itself may have been
+    /// built for an earlier link, as a part of that link's parameters).
+    pub inertial: Option<(Inertial, usize)>,
+}
+
+/// A link's inertial parameter about its own origin, in Khalil's names: the inertia XX … ZZ,
+/// the first moment MX, MY, MZ, the mass M.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Inertial {
+    XX,
+    XY,
+    XZ,
+    YY,
+    YZ,
+    ZZ,
+    MX,
+    MY,
+    MZ,
+    M,
+}
+
+impl Inertial {
+    /// The inertia tensor's entry (r, c), r ≤ c.
+    const TENSOR: [[Inertial; 3]; 3] = [
+        [Inertial::XX, Inertial::XY, Inertial::XZ],
+        [Inertial::XY, Inertial::YY, Inertial::YZ],
+        [Inertial::XZ, Inertial::YZ, Inertial::ZZ],
+    ];
+    const MOMENT: [Inertial; 3] = [Inertial::MX, Inertial::MY, Inertial::MZ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Inertial::XX => "XX",
+            Inertial::XY => "XY",
+            Inertial::XZ => "XZ",
+            Inertial::YY => "YY",
+            Inertial::YZ => "YZ",
+            Inertial::ZZ => "ZZ",
+            Inertial::MX => "MX",
+            Inertial::MY => "MY",
+            Inertial::MZ => "MZ",
+            Inertial::M => "M",
+        }
+    }
 }
 
 /// One function of the dynamics: lines, then the returned values.
@@ -411,6 +456,7 @@ impl Builder {
             component,
             sum: products,
             constant,
+            inertial: None,
         });
         self.seen
             .entry(hash)
@@ -551,6 +597,19 @@ impl Builder {
         self.sum(Quantity::Parameter, None, &items)
     }
 
+    /// `p` as [`Builder::poly`] gives it, its line named as inertial parameter `what` when
+    /// it is a line of its own that no other name has claimed.
+    fn inertial(&mut self, p: &Poly, what: Inertial) -> Result<Val, DeriveError> {
+        let v = self.poly(p)?;
+        if let Val::Ref(c, Read::Line(k)) = v
+            && c == Rational::ONE
+            && self.lines[k].inertial.is_none()
+        {
+            self.lines[k].inertial = Some((what, self.link));
+        }
+        Ok(v)
+    }
+
     fn vector(&mut self, q: Quantity, items: [Vec<Item>; 3]) -> Result<V3, DeriveError> {
         let [x, y, z] = items;
         Ok([
@@ -650,10 +709,11 @@ fn model(mech: &Mechanism, b: &mut Builder) -> Result<Model, DeriveError> {
         let (mass, (about, tensor)) = if let Some(g) = &grouped {
             let g = &g[row - 1];
             let h = &g.first_moment;
+            let moment = |b: &mut Builder, k: usize| b.inertial(&h[k], Inertial::MOMENT[k]);
             (
-                b.poly(&g.mass)?,
+                b.inertial(&g.mass, Inertial::M)?,
                 (
-                    Point::Origin([b.poly(&h[0])?, b.poly(&h[1])?, b.poly(&h[2])?]),
+                    Point::Origin([moment(b, 0)?, moment(b, 1)?, moment(b, 2)?]),
                     &g.about_origin,
                 ),
             )
@@ -683,7 +743,7 @@ fn model(mech: &Mechanism, b: &mut Builder) -> Result<Model, DeriveError> {
         let mut inertia = [[Val::Zero; 3]; 3];
         for r in 0..3 {
             for c in r..3 {
-                let v = b.poly(&tensor[r][c])?;
+                let v = b.inertial(&tensor[r][c], Inertial::TENSOR[r][c])?;
                 inertia[r][c] = v;
                 inertia[c][r] = v;
             }
