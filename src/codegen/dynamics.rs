@@ -207,6 +207,9 @@ struct Setup {
     trig: BTreeSet<usize>,
     /// The lines it computes (by their global index), reading canonical lines only.
     lets: Vec<(usize, Expr)>,
+    /// The identifiers in its scope: the functions' own, with its lines named afresh (two
+    /// functions' lines may share a name, not in `parameters`).
+    idents: Idents,
     /// For each function, the identifiers it unpacks from the array and their entries.
     unpack: Vec<Vec<(String, usize)>>,
     /// Multiplications and additions of `parameters`.
@@ -229,6 +232,7 @@ fn setup(
     trig: &[super::TrigLocal],
     slides: &[(usize, Expr, String)],
     idents: &Idents,
+    names: &names::Names,
 ) -> Option<Setup> {
     let total: usize = functions.iter().map(|f| f.lets.len()).sum();
     let mut hoisted = vec![false; total];
@@ -364,10 +368,20 @@ fn setup(
         cost.0 += m;
         cost.1 += a;
     }
+    let mut scope = names.clone();
+    let mut own = idents.clone();
+    let mut wants = functions.iter().flat_map(|f| f.lets.iter().map(|(w, _)| w));
+    let mut next = 0;
+    for (i, _) in &lets {
+        let want = wants.nth(i - next).expect("a line of some function");
+        next = i + 1;
+        own.lets[*i] = scope.fresh(want);
+    }
     Some(Setup {
         slots,
         trig: trig_used,
         lets,
+        idents: own,
         unpack,
         cost,
     })
@@ -442,10 +456,17 @@ fn generated(
         .iter()
         .map(|(j, e)| (*j, e.clone(), names.fresh(&format!("d{j}"))))
         .collect();
+    // Each function's lines are named in its own scope (every function reads w2, not w2_3),
+    // after the parameters and locals every function shares.
     let lets: Vec<String> = functions
         .iter()
-        .flat_map(|f| f.lets.iter().map(|(w, _)| w.clone()).collect::<Vec<_>>())
-        .map(|w| names.fresh(&w))
+        .flat_map(|f| {
+            let mut scope = names.clone();
+            f.lets
+                .iter()
+                .map(|(w, _)| scope.fresh(w))
+                .collect::<Vec<_>>()
+        })
         .collect();
     let idents = Idents {
         params: param_idents,
@@ -454,7 +475,7 @@ fn generated(
         sums: Vec::new(),
         slides: slides.iter().map(|(_, _, name)| name.clone()).collect(),
     };
-    let setup = setup(&functions, &trig, &slides, &idents);
+    let setup = setup(&functions, &trig, &slides, &idents, &names);
     let grouped = programs
         .iter()
         .any(|p| p.lines().iter().any(|l| l.inertial.is_some()));
@@ -637,13 +658,17 @@ pub fn generate_dynamics_of(
     };
     // The body of `parameters` and the values it returns.
     let setup_body = |setup: &Setup| -> (String, Vec<String>) {
+        let sx = Syntax {
+            lang,
+            idents: &setup.idents,
+        };
         let mut body = String::new();
         for &k in &setup.trig {
             let t = &g.trig[k];
             body += &sx.local(&g.idents.trig[k], &sx.call(t.trig, &sx.trig_arg(&t.arg)));
         }
         for (i, e) in &setup.lets {
-            body += &sx.local(&g.idents.lets[*i], &sx.expr(e));
+            body += &sx.local(&setup.idents.lets[*i], &sx.expr(e));
         }
         let values = setup.slots.iter().map(|r| sx.reference(r)).collect();
         (body, values)

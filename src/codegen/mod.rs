@@ -209,6 +209,7 @@ impl Function<'_> {
 
 /// The identifiers of a function's parameters, sin/cos locals, intermediate quantities, and
 /// the accumulators of sums too long for one expression.
+#[derive(Clone)]
 struct Idents {
     params: Vec<String>,
     trig: Vec<String>,

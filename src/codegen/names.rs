@@ -308,6 +308,7 @@ const RESERVED: &[&str] = &[
 const MAX_LEN: usize = 63;
 
 /// Hands out identifiers, each at most once.
+#[derive(Clone)]
 pub(super) struct Names {
     taken: BTreeSet<String>,
     /// The next suffix to try for each stem, so that the k-th `t5` is found in one step.
