@@ -92,11 +92,13 @@ fn total(counts: &[Count]) -> Count {
     })
 }
 
+/// `part` as a share of `whole`, to a tenth of a percent (so that 248 of 495 reads 50.1%,
+/// not a rounded 50% that would pass for half).
 fn percent(part: u64, whole: u64) -> String {
     if whole == 0 {
         "-".to_owned()
     } else {
-        format!("{:.0}%", 100.0 * part as f64 / whole as f64)
+        format!("{:.1}%", 100.0 * part as f64 / whole as f64)
     }
 }
 
