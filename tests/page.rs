@@ -214,6 +214,26 @@ fn the_page_in_chromium_shows_the_librarys_numbers_and_renders_every_formula() {
                     );
                 }
             }
+            // M(q) as a table, for arms short enough to show it.
+            let shown = mech.len() <= dhomega::render::page::MASS_TABLE_LINKS;
+            assert_eq!(dom.contains("id=\"M1_1\""), shown, "{stem}: the mass table");
+            if shown {
+                let n = mech.len();
+                let m = rnea::program(&mech, Function::MassMatrix, DEFAULT_MAX_TERMS)
+                    .unwrap()
+                    .eval(|atom| point.atom(&mech, atom));
+                for i in 0..n {
+                    for j in 0..n {
+                        let id = format!("M{}_{}", i + 1, j + 1);
+                        let got: f64 = attribute(&dom, &id, "data-value").parse().unwrap();
+                        assert!(
+                            close(got, m[i * n + j]),
+                            "{stem} at {query}: the page shows {got} for {id}, the library {}",
+                            m[i * n + j]
+                        );
+                    }
+                }
+            }
             dynamics += 1;
         }
         // The drawing: the generated frames() against the 4×4 products.

@@ -74,12 +74,16 @@ pub fn page(mech: &Mechanism, links: Option<&str>, max_bytes: u64) -> Result<Str
     if !reach.is_finite() {
         return Err(Error::Draw(crate::draw::DrawError::Overflow));
     }
-    // The equations of motion, when the file gives inertial data: τ and G from the generated
-    // Newton–Euler programs, G(q) as formulas.
-    let which = [
+    // The equations of motion, when the file gives inertial data: τ, G and (for arms short
+    // enough to show it) M from the generated Newton–Euler programs, G(q) as formulas.
+    let mass = mech.len() <= page::MASS_TABLE_LINKS;
+    let mut which = vec![
         derive::rnea::Function::InverseDynamics,
         derive::rnea::Function::Gravity,
     ];
+    if mass {
+        which.push(derive::rnea::Function::MassMatrix);
+    }
     let dynamics = if mech.has_inertial_data() {
         let js = codegen::generate_dynamics_of(mech, Lang::JavaScript, &which, DEFAULT_MAX_TERMS)
             .map_err(&budget)?;
@@ -130,6 +134,7 @@ pub fn page(mech: &Mechanism, links: Option<&str>, max_bytes: u64) -> Result<Str
                 js,
                 params: params.clone(),
                 setup: *setup,
+                mass,
                 gravity: gravity.as_deref(),
             }),
     })

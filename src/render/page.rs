@@ -42,7 +42,10 @@ pub struct Page<'a> {
     pub dynamics: Option<PageDynamics<'a>>,
 }
 
-/// The dynamics part of the page: G(q) as formulas, τ and G as numbers.
+/// The most links whose mass matrix the page shows as a table of numbers.
+pub const MASS_TABLE_LINKS: usize = 12;
+
+/// The dynamics part of the page: G(q) as formulas, τ and G (and M) as numbers.
 pub struct PageDynamics<'a> {
     /// The generated `inverse_dynamics(q, qd, qdd, …)` and `gravity(q, …)`.
     pub js: &'a str,
@@ -51,6 +54,8 @@ pub struct PageDynamics<'a> {
     /// The code has `parameters(…)`, which turns `params` into the array `par` that
     /// the functions take.
     pub setup: bool,
+    /// The code has `mass_matrix(q, …)` too, and the page shows M(q) as a table.
+    pub mass: bool,
     /// G(q) = ∂V/∂q, one polynomial per joint; `None` when its closed form passes the budget
     /// (the numbers are shown all the same).
     pub gravity: Option<&'a [Poly]>,
@@ -221,6 +226,21 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
         }
         out += "</table>\n";
     }
+    if p.dynamics.as_ref().is_some_and(|d| d.mass) {
+        out += "<table id=\"mass\">\n<caption>M(q), the mass matrix at this configuration</caption>\n<tr><th></th>";
+        for j in 1..=n {
+            let _ = write!(out, "<th>{j}</th>");
+        }
+        out += "</tr>\n";
+        for i in 1..=n {
+            let _ = write!(out, "<tr><th>{i}</th>");
+            for j in 1..=n {
+                let _ = write!(out, "<td id=\"M{i}_{j}\"></td>");
+            }
+            out += "</tr>\n";
+        }
+        out += "</table>\n";
+    }
     out += "</div>\n</div>\n";
 
     // The formulas.
@@ -340,6 +360,7 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
         "omegaParams": p.omega_params,
         "dynamicsParams": p.dynamics.as_ref().map(|d| d.params.clone()),
         "dynamicsSetup": p.dynamics.as_ref().is_some_and(|d| d.setup),
+        "dynamicsMass": p.dynamics.as_ref().is_some_and(|d| d.mass),
         "framesParams": p.frames_params,
         "drawing": {
             "size": 520,
