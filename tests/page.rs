@@ -313,18 +313,26 @@ fn the_page_is_one_offline_file_and_a_hostile_name_stays_text() {
 
 #[test]
 fn a_long_arms_page_keeps_the_numbers_of_g_when_its_formulas_pass_the_budget() {
-    let mut text = String::from("name = \"arm\"\ngravity = [0, 0, -9.81]\n");
-    for i in 0..12 {
-        let twist = [-90, 90, 90, 0][i % 4];
-        text += &format!(
-            "[[link]]\nalpha = {twist}\na = 0.25\nd = 0.5\nmass = 1\ncom = [0.1, 0, 0]\n\
-             inertia = {{ ixx = 0.1, iyy = 0.1, izz = 0.1, about = \"com\" }}\n"
-        );
-    }
-    let mech = common::load_str(&text);
-    let html =
-        dhomega::command::page(&mech, Some("..3"), dhomega::render::page::MAX_PAGE_BYTES).unwrap();
+    let arm = |n: usize| {
+        let mut text = String::from("name = \"arm\"\ngravity = [0, 0, -9.81]\n");
+        for i in 0..n {
+            let twist = [-90, 90, 90, 0][i % 4];
+            text += &format!(
+                "[[link]]\nalpha = {twist}\na = 0.25\nd = 0.5\nmass = 1\ncom = [0.1, 0, 0]\n\
+                 inertia = {{ ixx = 0.1, iyy = 0.1, izz = 0.1, about = \"com\" }}\n"
+            );
+        }
+        let mech = common::load_str(&text);
+        dhomega::command::page(&mech, Some("..3"), dhomega::render::page::MAX_PAGE_BYTES).unwrap()
+    };
+    let html = arm(12);
     assert!(html.contains("Its closed form is too long to show here"));
     assert!(!html.contains("id=\"gravity-1\""));
     assert!(html.contains("id=\"tau12\"") && html.contains("id=\"G12\""));
+    // The mass matrix as a table up to 12 links, and not past them.
+    assert_eq!(dhomega::render::page::MASS_TABLE_LINKS, 12);
+    assert!(html.contains("id=\"M12_12\""));
+    let html = arm(13);
+    assert!(html.contains("id=\"tau13\"") && !html.contains("id=\"M1_1\""));
+    assert!(!html.contains("function mass_matrix("));
 }
