@@ -534,19 +534,153 @@ pub fn dynamics_signature_of(
     })
 }
 
-/// A function's result as Python and Rust write it: `[a, b]`, or a list of rows, after `lead`.
-fn nested_list(f: &Function, sx: &Syntax<'_>, lead: &str) -> String {
-    let (r, c) = f.shape;
-    let items: Vec<String> = f.outputs.iter().map(|e| sx.expr(e)).collect();
-    if c == 1 {
-        return format!("    {lead}[{}]\n", items.join(", "));
+/// An argument of a generated function: an array of n numbers (`q`, `par`) or a number.
+#[derive(Clone)]
+enum Arg {
+    Array(&'static str, usize),
+    Scalar(String),
+}
+
+impl Arg {
+    fn name(&self) -> &str {
+        match self {
+            Arg::Array(a, _) => a,
+            Arg::Scalar(p) => p,
+        }
     }
-    let mut out = format!("    {lead}[\n");
-    for row in items.chunks(c).take(r) {
-        out += &format!("        [{}],\n", row.join(", "));
+}
+
+/// One generated function, ready to print in any language: its arguments, the statements of
+/// its body, and the values it returns, row by row.
+struct Emitted {
+    name: &'static str,
+    about: &'static str,
+    args: Vec<Arg>,
+    result: &'static str,
+    /// Rows and columns of the result (n × 1 for a vector).
+    shape: (usize, usize),
+    body: String,
+    values: Vec<String>,
+}
+
+impl Emitted {
+    /// The result as Python, Rust and JavaScript write it: `[a, b]`, or a list of rows,
+    /// after `lead`.
+    fn list(&self, lead: &str) -> String {
+        let (r, c) = self.shape;
+        if c == 1 {
+            return format!("    {lead}[{}]\n", self.values.join(", "));
+        }
+        let mut out = format!("    {lead}[\n");
+        for row in self.values.chunks(c).take(r) {
+            out += &format!("        [{}],\n", row.join(", "));
+        }
+        out += "    ]\n";
+        out
     }
-    out += "    ]\n";
-    out
+
+    fn print(&self, lang: Lang) -> String {
+        let (r, c) = self.shape;
+        let names: Vec<&str> = self.args.iter().map(Arg::name).collect();
+        let mut out = String::new();
+        match lang {
+            Lang::C => {
+                let mut args: Vec<String> = self
+                    .args
+                    .iter()
+                    .map(|a| match a {
+                        Arg::Array(a, len) => format!("const double {a}[{len}]"),
+                        Arg::Scalar(p) => format!("double {p}"),
+                    })
+                    .collect();
+                args.push(format!("double {}[{}]", self.result, r * c));
+                let _ = writeln!(
+                    out,
+                    "\n/* {}. */\nvoid {}({})\n{{",
+                    self.about,
+                    self.name,
+                    args.join(", ")
+                );
+                for a in &names {
+                    let _ = writeln!(out, "    (void){a};");
+                }
+                out += &self.body;
+                for (k, v) in self.values.iter().enumerate() {
+                    let _ = writeln!(out, "    {}[{k}] = {v};", self.result);
+                }
+                out += "}\n";
+            }
+            Lang::Python => {
+                let _ = writeln!(
+                    out,
+                    "\n\ndef {}({}):\n    \"\"\"{}.\"\"\"",
+                    self.name,
+                    names.join(", "),
+                    self.about
+                );
+                out += &self.body;
+                out += &self.list("return ");
+            }
+            Lang::Rust => {
+                let args: Vec<String> = self
+                    .args
+                    .iter()
+                    .map(|a| match a {
+                        Arg::Array(a, len) => format!("{a}: &[f64; {len}]"),
+                        Arg::Scalar(p) => format!("{p}: f64"),
+                    })
+                    .collect();
+                let ret = if c == 1 {
+                    format!("[f64; {r}]")
+                } else {
+                    format!("[[f64; {c}]; {r}]")
+                };
+                let _ = writeln!(
+                    out,
+                    "\n/// {}.\n#[allow(clippy::all, non_snake_case, unused_variables)]\npub fn {}({}) -> {ret} {{",
+                    self.about,
+                    self.name,
+                    args.join(", ")
+                );
+                out += &self.body;
+                out += &self.list("");
+                out += "}\n";
+            }
+            Lang::Matlab => {
+                let _ = writeln!(
+                    out,
+                    "    function {} = {}({})\n      % {}.",
+                    self.result,
+                    self.name,
+                    names.join(", "),
+                    self.about
+                );
+                out += &self.body;
+                let rows: Vec<String> = (0..r)
+                    .map(|row| self.values[row * c..(row + 1) * c].join(", "))
+                    .collect();
+                let _ = writeln!(
+                    out,
+                    "      {} = [{}];\n    end",
+                    self.result,
+                    rows.join("; ")
+                );
+            }
+            Lang::JavaScript => {
+                let _ = writeln!(
+                    out,
+                    "\n// {}.\nfunction {}({}) {{",
+                    self.about,
+                    self.name,
+                    names.join(", ")
+                );
+                out += &self.body;
+                out += self.list("return ").trim_end();
+                out += ";\n}\n";
+            }
+        }
+        out
+    }
 }
 
 /// The source of the four functions; the header names the mechanism, dhomega's version,
@@ -674,136 +808,48 @@ pub fn generate_dynamics_of(
         (body, values)
     };
     let all_params = &g.idents.params;
-    let par = [SETUP_ARRAY.to_owned()];
-    let params: &[String] = if g.setup.is_some() { &par } else { all_params };
+    // What each function takes after its arrays: par, or the parameters themselves.
+    let setup_len = g.setup.as_ref().map(|s| s.slots.len());
+    let after: Vec<Arg> = match setup_len {
+        Some(k) => vec![Arg::Array(SETUP_ARRAY, k)],
+        None => all_params.iter().map(|p| Arg::Scalar(p.clone())).collect(),
+    };
+    let mut emitted: Vec<Emitted> = Vec::with_capacity(g.functions.len() + 1);
+    if let Some(setup) = &g.setup {
+        let (body, values) = setup_body(setup);
+        emitted.push(Emitted {
+            name: SETUP_NAME,
+            about: SETUP_ABOUT,
+            args: all_params.iter().map(|p| Arg::Scalar(p.clone())).collect(),
+            result: SETUP_ARRAY,
+            shape: (values.len(), 1),
+            body,
+            values,
+        });
+    }
+    for (index, f) in g.functions.iter().enumerate() {
+        let mut args: Vec<Arg> = f.reads.iter().map(|a| Arg::Array(a, n)).collect();
+        args.extend(after.iter().cloned());
+        emitted.push(Emitted {
+            name: f.name,
+            about: f.about,
+            args,
+            result: f.result,
+            shape: f.shape,
+            body: preamble(index, f),
+            values: f.outputs.iter().map(|e| sx.expr(e)).collect(),
+        });
+    }
     match lang {
         Lang::C => {
             out += &sx.comments(&lines);
             out += " */\n#include <math.h>\n";
-            if let Some(setup) = &g.setup {
-                let (body, values) = setup_body(setup);
-                let mut args: Vec<String> =
-                    all_params.iter().map(|p| format!("double {p}")).collect();
-                args.push(format!("double {SETUP_ARRAY}[{}]", setup.slots.len()));
-                let _ = writeln!(
-                    out,
-                    "\n/* {SETUP_ABOUT}. */\nvoid {SETUP_NAME}({})\n{{",
-                    args.join(", ")
-                );
-                for p in all_params {
-                    let _ = writeln!(out, "    (void){p};");
-                }
-                out += &body;
-                for (k, v) in values.iter().enumerate() {
-                    let _ = writeln!(out, "    {SETUP_ARRAY}[{k}] = {v};");
-                }
-                out += "}\n";
-            }
-            for (index, f) in g.functions.iter().enumerate() {
-                let mut args: Vec<String> = f
-                    .reads
-                    .iter()
-                    .map(|a| format!("const double {a}[{n}]"))
-                    .collect();
-                match &g.setup {
-                    Some(setup) => {
-                        args.push(format!("const double {SETUP_ARRAY}[{}]", setup.slots.len()))
-                    }
-                    None => args.extend(params.iter().map(|p| format!("double {p}"))),
-                }
-                let (r, c) = f.shape;
-                args.push(format!("double {}[{}]", f.result, r * c));
-                let _ = writeln!(
-                    out,
-                    "\n/* {}. */\nvoid {}({})\n{{",
-                    f.about,
-                    f.name,
-                    args.join(", ")
-                );
-                for a in f.reads {
-                    let _ = writeln!(out, "    (void){a};");
-                }
-                for p in params {
-                    let _ = writeln!(out, "    (void){p};");
-                }
-                out += &preamble(index, f);
-                for (k, e) in f.outputs.iter().enumerate() {
-                    let _ = writeln!(out, "    {}[{k}] = {};", f.result, sx.expr(e));
-                }
-                out += "}\n";
-            }
         }
         Lang::Python => {
             out += &sx.comments(&lines);
             out += "\nimport math\n";
-            if let Some(setup) = &g.setup {
-                let (body, values) = setup_body(setup);
-                let _ = writeln!(
-                    out,
-                    "\n\ndef {SETUP_NAME}({}):\n    \"\"\"{SETUP_ABOUT}.\"\"\"",
-                    all_params.join(", ")
-                );
-                out += &body;
-                let _ = writeln!(out, "    return [{}]", values.join(", "));
-            }
-            for (index, f) in g.functions.iter().enumerate() {
-                let mut args: Vec<String> = f.reads.iter().map(|a| (*a).to_owned()).collect();
-                args.extend(params.iter().cloned());
-                let _ = writeln!(
-                    out,
-                    "\n\ndef {}({}):\n    \"\"\"{}.\"\"\"",
-                    f.name,
-                    args.join(", "),
-                    f.about
-                );
-                out += &preamble(index, f);
-                out += &nested_list(f, &sx, "return ");
-            }
         }
-        Lang::Rust => {
-            out += &sx.comments(&lines);
-            if let Some(setup) = &g.setup {
-                let (body, values) = setup_body(setup);
-                let args: Vec<String> = all_params.iter().map(|p| format!("{p}: f64")).collect();
-                let _ = writeln!(
-                    out,
-                    "\n/// {SETUP_ABOUT}.\n#[allow(clippy::all, non_snake_case, unused_variables)]\npub fn {SETUP_NAME}({}) -> [f64; {}] {{",
-                    args.join(", "),
-                    setup.slots.len()
-                );
-                out += &body;
-                let _ = writeln!(out, "    [{}]\n}}", values.join(", "));
-            }
-            for (index, f) in g.functions.iter().enumerate() {
-                let mut args: Vec<String> = f
-                    .reads
-                    .iter()
-                    .map(|a| format!("{a}: &[f64; {n}]"))
-                    .collect();
-                match &g.setup {
-                    Some(setup) => {
-                        args.push(format!("{SETUP_ARRAY}: &[f64; {}]", setup.slots.len()))
-                    }
-                    None => args.extend(params.iter().map(|p| format!("{p}: f64"))),
-                }
-                let (r, c) = f.shape;
-                let ret = if c == 1 {
-                    format!("[f64; {r}]")
-                } else {
-                    format!("[[f64; {c}]; {r}]")
-                };
-                let _ = writeln!(
-                    out,
-                    "\n/// {}.\n#[allow(clippy::all, non_snake_case, unused_variables)]\npub fn {}({}) -> {ret} {{",
-                    f.about,
-                    f.name,
-                    args.join(", ")
-                );
-                out += &preamble(index, f);
-                out += &nested_list(f, &sx, "");
-                out += "}\n";
-            }
-        }
+        Lang::Rust => out += &sx.comments(&lines),
         Lang::Matlab => {
             out += "classdef dynamics\n";
             out += &sx.comments(&lines);
@@ -813,76 +859,22 @@ pub fn generate_dynamics_of(
                 g.functions.first().map_or("inverse_dynamics", |f| f.name)
             );
             out += "  methods (Static)\n";
-            if let Some(setup) = &g.setup {
-                let (body, values) = setup_body(setup);
-                let _ = writeln!(
-                    out,
-                    "    function {SETUP_ARRAY} = {SETUP_NAME}({})\n      % {SETUP_ABOUT}.",
-                    all_params.join(", ")
-                );
-                out += &body;
-                let _ = writeln!(
-                    out,
-                    "      {SETUP_ARRAY} = [{}];\n    end",
-                    values.join(", ")
-                );
-            }
-            for (index, f) in g.functions.iter().enumerate() {
-                let mut args: Vec<String> = f.reads.iter().map(|a| (*a).to_owned()).collect();
-                args.extend(params.iter().cloned());
-                let _ = writeln!(
-                    out,
-                    "    function {} = {}({})\n      % {}.",
-                    f.result,
-                    f.name,
-                    args.join(", "),
-                    f.about
-                );
-                out += &preamble(index, f);
-                let (r, c) = f.shape;
-                let items: Vec<String> = f.outputs.iter().map(|e| sx.expr(e)).collect();
-                let rows: Vec<String> = (0..r)
-                    .map(|row| items[row * c..(row + 1) * c].join(", "))
-                    .collect();
-                let _ = writeln!(out, "      {} = [{}];\n    end", f.result, rows.join("; "));
-            }
-            out += "  end\nend\n";
         }
         Lang::JavaScript => {
             out += &sx.comments(&lines);
             out += "\"use strict\";\n";
-            if let Some(setup) = &g.setup {
-                let (body, values) = setup_body(setup);
-                let _ = writeln!(
-                    out,
-                    "\n// {SETUP_ABOUT}.\nfunction {SETUP_NAME}({}) {{",
-                    all_params.join(", ")
-                );
-                out += &body;
-                let _ = writeln!(out, "    return [{}];\n}}", values.join(", "));
-            }
-            for (index, f) in g.functions.iter().enumerate() {
-                let mut args: Vec<String> = f.reads.iter().map(|a| (*a).to_owned()).collect();
-                args.extend(params.iter().cloned());
-                let _ = writeln!(
-                    out,
-                    "\n// {}.\nfunction {}({}) {{",
-                    f.about,
-                    f.name,
-                    args.join(", ")
-                );
-                out += &preamble(index, f);
-                let list = nested_list(f, &sx, "return ");
-                out += list.trim_end();
-                out += ";\n}\n";
-            }
-            let mut names: Vec<&str> = Vec::with_capacity(g.functions.len() + 1);
-            if g.setup.is_some() {
-                names.push(SETUP_NAME);
-            }
-            names.extend(g.functions.iter().map(|f| f.name));
+        }
+    }
+    for e in &emitted {
+        out += &e.print(lang);
+    }
+    match lang {
+        Lang::Matlab => out += "  end\nend\n",
+        Lang::JavaScript => {
+            let names: Vec<&str> = emitted.iter().map(|e| e.name).collect();
             out += &super::js_exports(&names);
         }
+        _ => {}
     }
     Ok(out)
 }

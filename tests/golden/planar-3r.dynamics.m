@@ -31,7 +31,7 @@ classdef dynamics
   k2_5 = xc2*k2_2 - yc2*k2_3;
   k3_6 = xc3*k3_2 - yc3*k3_3;
   k3_7 = L3*k3_2 + k3_6;
-      par = [L1, yc1, xc1, m1, Izz1, L2, xc2, yc2, m2, Izz2, L3, xc3, yc3, m3, Izz3, k1_2, k1_3, k1_4, k2_2, k2_3, k2_4, k3_2, k3_3, k3_5, k1_5, k2_5, k3_7];
+      par = [L1; yc1; xc1; m1; Izz1; L2; xc2; yc2; m2; Izz2; L3; xc3; yc3; m3; Izz3; k1_2; k1_3; k1_4; k2_2; k2_3; k2_4; k3_2; k3_3; k3_5; k1_5; k2_5; k3_7];
     end
     function tau = inverse_dynamics(q, qd, qdd, par)
       % tau = M(q) qdd + C(q, qd) qd + G(q), the generalized forces.
