@@ -1,5 +1,6 @@
 //! `codegen --dynamics`: inverse_dynamics, mass_matrix, gravity and coriolis, each the nested
-//! Newton–Euler program of `derive::rnea` printed line by line, in the four languages.
+//! Newton–Euler program of `derive::rnea` printed line by line in every language, and (with
+//! symbols) parameters(), the values fixed for a robot computed once.
 
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -245,8 +246,11 @@ fn setup(
     let mut canon: Vec<usize> = (0..total).collect();
     let mut seen: std::collections::BTreeMap<String, usize> = std::collections::BTreeMap::new();
     let mut lets = Vec::new();
+    // parameters() holds lines of several functions, so it names them in a scope of its own.
+    let mut scope = names.clone();
+    let mut own = idents.clone();
     for f in functions {
-        for (k, (_, e)) in f.lets.iter().enumerate().take(f.setup) {
+        for (k, (want, e)) in f.lets.iter().enumerate().take(f.setup) {
             let i = f.first + k;
             let e = Expr {
                 terms: e
@@ -269,6 +273,7 @@ fn setup(
                 Some(&j) => canon[i] = j,
                 None => {
                     seen.insert(key, i);
+                    own.lets[i] = scope.fresh(want);
                     lets.push((i, e));
                 }
             }
@@ -367,15 +372,6 @@ fn setup(
         let (m, a) = super::count(e);
         cost.0 += m;
         cost.1 += a;
-    }
-    let mut scope = names.clone();
-    let mut own = idents.clone();
-    let mut wants = functions.iter().flat_map(|f| f.lets.iter().map(|(w, _)| w));
-    let mut next = 0;
-    for (i, _) in &lets {
-        let want = wants.nth(i - next).expect("a line of some function");
-        next = i + 1;
-        own.lets[*i] = scope.fresh(want);
     }
     Some(Setup {
         slots,
