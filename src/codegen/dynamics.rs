@@ -501,8 +501,7 @@ pub fn dynamics_parameters_of(
     which: &[rnea::Function],
     max_terms: usize,
 ) -> Result<Vec<Parameter>, DeriveError> {
-    let g = generated(mech, which, max_terms)?;
-    Ok(g.idents.parameters(&g.params))
+    Ok(dynamics_signature_of(mech, which, max_terms)?.parameters)
 }
 
 /// How the generated dynamics functions are called.
@@ -523,11 +522,14 @@ pub fn dynamics_signature_of(
     which: &[rnea::Function],
     max_terms: usize,
 ) -> Result<DynamicsSignature, DeriveError> {
-    let g = generated(mech, which, max_terms)?;
-    Ok(DynamicsSignature {
+    Ok(signature(&generated(mech, which, max_terms)?))
+}
+
+fn signature(g: &Generated) -> DynamicsSignature {
+    DynamicsSignature {
         parameters: g.idents.parameters(&g.params),
-        setup: g.setup.map(|s| s.slots.len()),
-    })
+        setup: g.setup.as_ref().map(|s| s.slots.len()),
+    }
 }
 
 /// An argument of a generated function: an array of n numbers (`q`, `par`) or a number.
@@ -697,7 +699,22 @@ pub fn generate_dynamics_of(
     which: &[rnea::Function],
     max_terms: usize,
 ) -> Result<String, DeriveError> {
+    Ok(print(mech, lang, &generated(mech, which, max_terms)?))
+}
+
+/// [`generate_dynamics_of`] and [`dynamics_signature_of`] from one build of the programs.
+pub fn generate_dynamics_signed_of(
+    mech: &Mechanism,
+    lang: Lang,
+    which: &[rnea::Function],
+    max_terms: usize,
+) -> Result<(String, DynamicsSignature), DeriveError> {
     let g = generated(mech, which, max_terms)?;
+    Ok((print(mech, lang, &g), signature(&g)))
+}
+
+/// The source of the functions of `g`.
+fn print(mech: &Mechanism, lang: Lang, g: &Generated) -> String {
     let sx = Syntax {
         lang,
         idents: &g.idents,
@@ -872,5 +889,5 @@ pub fn generate_dynamics_of(
         }
         _ => {}
     }
-    Ok(out)
+    out
 }

@@ -15,7 +15,7 @@ mod names;
 
 pub use dynamics::{
     ALL_FUNCTIONS, DynamicsSignature, dynamics_parameters, dynamics_parameters_of,
-    dynamics_signature_of, generate_dynamics, generate_dynamics_of,
+    dynamics_signature_of, generate_dynamics, generate_dynamics_of, generate_dynamics_signed_of,
 };
 pub use frames::{Frames, frames_javascript};
 

@@ -85,10 +85,9 @@ pub fn page(mech: &Mechanism, links: Option<&str>, max_bytes: u64) -> Result<Str
         which.push(derive::rnea::Function::MassMatrix);
     }
     let dynamics = if mech.has_inertial_data() {
-        let js = codegen::generate_dynamics_of(mech, Lang::JavaScript, &which, DEFAULT_MAX_TERMS)
-            .map_err(&budget)?;
-        let signature =
-            codegen::dynamics_signature_of(mech, &which, DEFAULT_MAX_TERMS).map_err(&budget)?;
+        let (js, signature) =
+            codegen::generate_dynamics_signed_of(mech, Lang::JavaScript, &which, DEFAULT_MAX_TERMS)
+                .map_err(&budget)?;
         let setup = signature.setup.is_some();
         let params: Vec<String> = signature.parameters.into_iter().map(|p| p.symbol).collect();
         // Past the budget the page shows G's numbers without its formulas.
