@@ -947,18 +947,7 @@ fn grouped_parameters_give_lagranges_tau_and_are_as_many_as_the_base_parameters(
     use dhomega::derive::dynamics::{base_parameters, lagrange_with};
     use dhomega::derive::inertial::Barycentric;
     use dhomega::derive::regroup::{grouped, grouped_from};
-    let strip = |name: &str| -> Mechanism {
-        let text = std::fs::read_to_string(common::root().join("mechanisms").join(name)).unwrap();
-        let kept: Vec<&str> = text
-            .lines()
-            .filter(|l| {
-                !["mass", "com", "inertia", "gravity"]
-                    .iter()
-                    .any(|k| l.starts_with(k))
-            })
-            .collect();
-        common::load_str(&kept.join("\n"))
-    };
+    let strip = without_inertial_data;
     let mut cases: Vec<(String, Mechanism, bool)> = vec![
         (
             "puma560".to_owned(),
@@ -1059,4 +1048,47 @@ fn linear_rank(forms: &[Poly]) -> usize {
         }
     }
     basis.len()
+}
+
+/// A shipped mechanism with its inertial data and gravity left out: every inertial
+/// parameter a symbol (m1, xc1, Ixx1, …) and g symbolic.
+fn without_inertial_data(name: &str) -> Mechanism {
+    let text = std::fs::read_to_string(common::root().join("mechanisms").join(name)).unwrap();
+    let kept: Vec<&str> = text
+        .lines()
+        .filter(|l| {
+            !["mass", "com", "inertia", "gravity"]
+                .iter()
+                .any(|k| l.starts_with(k))
+        })
+        .collect();
+    common::load_str(&kept.join("\n"))
+}
+
+/// Issue 13's bound on the generated code: `inverse_dynamics` (the nested Newton–Euler
+/// program, what runs at every call) takes at most half the multiplications and half the
+/// additions of the general algorithm on dense rotations, vectors and inertias, counted the
+/// same way, for the PUMA 560 and the Panda, with their numbers and with symbols.
+#[test]
+fn generated_inverse_dynamics_takes_at_most_half_the_dense_algorithms_operations() {
+    for name in ["puma560.toml", "franka-panda.toml"] {
+        for symbolic in [false, true] {
+            let mech = if symbolic {
+                without_inertial_data(name)
+            } else {
+                common::load_path(&common::root().join("mechanisms").join(name))
+            };
+            let counts = dhomega::ops::dynamics_counts(&mech, MAX_TERMS).unwrap();
+            let total = |c: &[dhomega::ops::Count]| {
+                c.iter()
+                    .fold((0, 0), |(mul, add), c| (mul + c.mul, add + c.add))
+            };
+            let (mul, add) = total(&counts.inverse_dynamics);
+            let (dense_mul, dense_add) = total(&counts.dense);
+            assert!(
+                2 * mul <= dense_mul && 2 * add <= dense_add,
+                "{name} (symbolic: {symbolic}): {mul}/{add} against the dense {dense_mul}/{dense_add}"
+            );
+        }
+    }
 }

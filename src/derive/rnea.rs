@@ -352,8 +352,31 @@ struct Builder {
     lines: Vec<Line>,
     /// The lines of each hash (see [`key`]), for sharing equal lines.
     seen: std::collections::HashMap<u64, Vec<usize>>,
+    /// Sums known to equal a value already built (by a hash as `seen`): each is that value,
+    /// never a line of its own, so that every line reads one form of it.
+    aliases: std::collections::HashMap<u64, Vec<(Vec<Product>, Rational, Val)>>,
     link: usize,
     budget: Budget,
+}
+
+/// A sum as [`Builder::shape`] folds it.
+enum Shaped {
+    Val(Val),
+    Line {
+        products: Vec<Product>,
+        constant: Rational,
+        scale: Rational,
+        hash: u64,
+    },
+}
+
+/// `k · v`.
+fn scaled(k: Rational, v: Val) -> Result<Val, DeriveError> {
+    Ok(match v {
+        Val::Zero => Val::Zero,
+        Val::Const(c) => Val::Const(mul(k, c)?),
+        Val::Ref(c, r) => Val::Ref(mul(k, c)?, r),
+    })
 }
 
 /// One item of a sum: `coef · x · y`.
@@ -390,6 +413,74 @@ impl Builder {
         component: Option<u8>,
         items: &[Item],
     ) -> Result<Val, DeriveError> {
+        let (products, constant, scale, hash) = match self.shape(items)? {
+            Shaped::Val(v) => return Ok(v),
+            Shaped::Line {
+                products,
+                constant,
+                scale,
+                hash,
+            } => (products, constant, scale, hash),
+        };
+        if let Some(v) = self.aliases.get(&hash).and_then(|known| {
+            known
+                .iter()
+                .find(|(p, c, _)| *p == products && *c == constant)
+                .map(|(_, _, v)| *v)
+        }) {
+            return scaled(scale, v);
+        }
+        if let Some(&k) = self.seen.get(&hash).and_then(|ks| {
+            ks.iter()
+                .find(|&&k| self.lines[k].sum == products && self.lines[k].constant == constant)
+        }) {
+            return Ok(Val::Ref(scale, Read::Line(k)));
+        }
+        self.budget.charge(self.link, products.len())?;
+        self.budget.spend(products.len());
+        self.lines.push(Line {
+            link: self.link,
+            quantity,
+            component,
+            sum: products,
+            constant,
+            inertial: None,
+        });
+        self.seen
+            .entry(hash)
+            .or_default()
+            .push(self.lines.len() - 1);
+        Ok(Val::Ref(scale, Read::Line(self.lines.len() - 1)))
+    }
+
+    /// Records that the sum of `items` equals `value`: a later [`Builder::sum`] of the same
+    /// items gives `value` (an equal line already built is left as it is). A sum that is no
+    /// line (zero, a constant, one read) needs no record.
+    fn alias(&mut self, items: &[Item], value: Val) -> Result<(), DeriveError> {
+        if let Shaped::Line {
+            products,
+            constant,
+            scale,
+            hash,
+        } = self.shape(items)?
+        {
+            let value = scaled(
+                Rational::ONE
+                    .checked_div(scale)
+                    .map_err(AlgebraError::from)?,
+                value,
+            )?;
+            self.aliases
+                .entry(hash)
+                .or_default()
+                .push((products, constant, value));
+        }
+        Ok(())
+    }
+
+    /// The folded form of Σ items: a value when it needs no line, else the line's products
+    /// and constant, divided by `scale` (the line's value times `scale` is the sum).
+    fn shape(&mut self, items: &[Item]) -> Result<Shaped, DeriveError> {
         let mut constant = Rational::ZERO;
         let mut products: Vec<Product> = Vec::with_capacity(items.len());
         for &(k, x, y) in items {
@@ -415,9 +506,11 @@ impl Builder {
         let mut products = self.collect(products)?;
         products.sort_by_key(|p| (p.a, p.b));
         match products.as_slice() {
-            [] if constant.is_zero() => return Ok(Val::Zero),
-            [] => return Ok(Val::Const(constant)),
-            [p] if constant.is_zero() && p.b.is_none() => return Ok(Val::Ref(p.coef, p.a)),
+            [] if constant.is_zero() => return Ok(Shaped::Val(Val::Zero)),
+            [] => return Ok(Shaped::Val(Val::Const(constant))),
+            [p] if constant.is_zero() && p.b.is_none() => {
+                return Ok(Shaped::Val(Val::Ref(p.coef, p.a)));
+            }
             _ => {}
         }
         // The first coefficient moves to the reference when it divides every other one to ±1
@@ -442,27 +535,12 @@ impl Builder {
             constant = constant.checked_div(scale).map_err(AlgebraError::from)?;
         }
         let hash = key(&products, constant);
-        if let Some(&k) = self.seen.get(&hash).and_then(|ks| {
-            ks.iter()
-                .find(|&&k| self.lines[k].sum == products && self.lines[k].constant == constant)
-        }) {
-            return Ok(Val::Ref(scale, Read::Line(k)));
-        }
-        self.budget.charge(self.link, products.len())?;
-        self.budget.spend(products.len());
-        self.lines.push(Line {
-            link: self.link,
-            quantity,
-            component,
-            sum: products,
+        Ok(Shaped::Line {
+            products,
             constant,
-            inertial: None,
-        });
-        self.seen
-            .entry(hash)
-            .or_default()
-            .push(self.lines.len() - 1);
-        Ok(Val::Ref(scale, Read::Line(self.lines.len() - 1)))
+            scale,
+            hash,
+        })
     }
 
     /// Collects common factors, each saving multiplications: a read in several products
@@ -889,18 +967,48 @@ fn rot(b: &mut Builder, m: &Model, l: &LinkData, x: &V3, q: Quantity) -> Result<
 struct Motion {
     /// ω_a ω_b, symmetric.
     products: [V3; 3],
+    /// ω_i² + ω_j² for (i, j) = (k + 1, k + 2): U_kk = −sums[k].
+    sums: V3,
     u: [V3; 3],
+}
+
+/// Which of a link's [`Motion::sums`] its predecessor's gives for free, when the twist is a
+/// quarter turn: (the sum `k` of this link, the sum of the previous link it equals).
+///
+/// A rotation about z keeps ω_x² + ω_y², and a joint rate adds only to ω_z; a twist of 0 or
+/// π keeps that pair of axes, one of ±π/2 turns y into ∓z. Standard DH, ω_i = R_xᵀ R_zᵀ
+/// (ω_{i−1} + z Θ̇_i): link i's x, y (twist 0, π) or x, z (±π/2) sum is link i − 1's x, y.
+/// Modified DH, ω_i = R_zᵀ R_xᵀ ω_{i−1} + z Θ̇_i: link i's x, y sum is link i − 1's x, y
+/// (0, π) or x, z (±π/2). For the PUMA 560 this turns three additions into one
+/// multiplication (Θ̇₁², link 1 turning about its own axis only) and two shared lines.
+fn inherited_sum(standard: bool, l: &LinkData) -> Option<(usize, usize)> {
+    // Only a quarter turn makes sin α or cos α a structural zero (and the other ±1).
+    let turned = match (l.sa, l.ca) {
+        (Val::Zero, _) => false,
+        (_, Val::Zero) => true,
+        _ => return None,
+    };
+    let pair = if turned { 1 } else { 2 };
+    Some(if standard { (pair, 2) } else { (2, pair) })
 }
 
 impl Motion {
     fn rest() -> Motion {
         Motion {
             products: [[Val::Zero; 3]; 3],
+            sums: [Val::Zero; 3],
             u: [[Val::Zero; 3]; 3],
         }
     }
 
-    fn of(b: &mut Builder, w: V3, wd: V3) -> Result<Motion, DeriveError> {
+    /// The motion of ω and ω̇; `inherited` is a sum known from the previous link (its
+    /// index `k` in [`Motion::sums`] and its value), taken instead of forming it again.
+    fn of(
+        b: &mut Builder,
+        w: V3,
+        wd: V3,
+        inherited: Option<(usize, Val)>,
+    ) -> Result<Motion, DeriveError> {
         let mut products = [[Val::Zero; 3]; 3];
         for r in 0..3 {
             for c in r..3 {
@@ -909,18 +1017,27 @@ impl Motion {
                 products[c][r] = v;
             }
         }
+        let mut sums = [Val::Zero; 3];
+        for (k, sum) in sums.iter_mut().enumerate() {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            let items = [item(products[i][i]), item(products[j][j])];
+            *sum = match inherited {
+                // Only a sum that would cost an addition is replaced.
+                Some((at, value)) if at == k && matches!(b.shape(&items)?, Shaped::Line { .. }) => {
+                    // A constant (the Coriolis runs' unit rates) is no line to read instead.
+                    if let Val::Ref(..) = value {
+                        b.alias(&items, value)?;
+                    }
+                    value
+                }
+                _ => b.sum(Quantity::Temp, None, &items)?,
+            };
+        }
         let mut u = [[Val::Zero; 3]; 3];
         for k in 0..3 {
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
             // U_kk = −(ω_i² + ω_j²); U_ij = ω_i ω_j − ω̇_k, U_ji = ω_i ω_j + ω̇_k.
-            u[k][k] = b.sum(
-                Quantity::Temp,
-                None,
-                &[
-                    (Rational::MINUS_ONE, products[i][i], ONE),
-                    (Rational::MINUS_ONE, products[j][j], ONE),
-                ],
-            )?;
+            u[k][k] = b.sum(Quantity::Temp, None, &[(Rational::MINUS_ONE, sums[k], ONE)])?;
             u[i][j] = b.sum(
                 Quantity::Temp,
                 None,
@@ -928,7 +1045,7 @@ impl Motion {
             )?;
             u[j][i] = b.sum(Quantity::Temp, None, &[item(products[i][j]), item(wd[k])])?;
         }
-        Ok(Motion { products, u })
+        Ok(Motion { products, sums, u })
     }
 
     /// The items of component `k` of U x.
@@ -1021,7 +1138,8 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
             }
             let ra = rot_t(b, m, l, &a, Quantity::Accel)?;
             let r = &l.step;
-            motion = Motion::of(b, w_new, wd_new)?;
+            let inherited = inherited_sum(true, l).map(|(k, from)| (k, motion.sums[from]));
+            motion = Motion::of(b, w_new, wd_new, inherited)?;
             let mut extra: [Vec<Item>; 3] = Default::default();
             if !l.revolute {
                 // d̈ u + 2 ω × ḋ u.
@@ -1088,7 +1206,8 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
         wd = wd_new;
         a = a_new;
         if !m.standard {
-            motion = Motion::of(b, w, wd)?;
+            let inherited = inherited_sum(false, l).map(|(k, from)| (k, motion.sums[from]));
+            motion = Motion::of(b, w, wd, inherited)?;
         }
         // The link's wrench about O_i.
         let spin = [
@@ -1286,6 +1405,7 @@ fn builder(max_terms: usize) -> Builder {
     Builder {
         lines: Vec::new(),
         seen: std::collections::HashMap::new(),
+        aliases: std::collections::HashMap::new(),
         link: 1,
         budget: Budget::new(max_terms),
     }
