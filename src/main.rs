@@ -764,6 +764,40 @@ fn tune_allocator() {
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 fn tune_allocator() {}
 
+/// What each helper thread does first: leave the core of the thread that starts the helpers
+/// (the calling one), for the other cores this process may use. A new thread is queued on its parent's core, and an
+/// idle core of a virtual machine can take milliseconds to come back; without this a helper
+/// may share the main thread's core for a whole run (measured: one run in three on two
+/// cores), and the derivation is no faster than on one.
+#[cfg(target_os = "linux")]
+fn helper_start() -> Option<dhomega::par::Init> {
+    // SAFETY: sched_getcpu reads no memory of ours.
+    let home = usize::try_from(unsafe { libc::sched_getcpu() }).ok()?;
+    Some(Box::new(move || {
+        // SAFETY: the cpu_set_t lives on this stack frame for both calls, and CPU_ISSET and
+        // CPU_CLR are given a core below CPU_SETSIZE.
+        unsafe {
+            let mut set: libc::cpu_set_t = std::mem::zeroed();
+            let size = size_of::<libc::cpu_set_t>();
+            if home >= libc::CPU_SETSIZE as usize
+                || libc::sched_getaffinity(0, size, &mut set) != 0
+                || !libc::CPU_ISSET(home, &set)
+            {
+                return;
+            }
+            libc::CPU_CLR(home, &mut set);
+            if libc::CPU_COUNT(&set) > 0 {
+                libc::sched_setaffinity(0, size, &set);
+            }
+        }
+    }))
+}
+
+#[cfg(not(target_os = "linux"))]
+fn helper_start() -> Option<dhomega::par::Init> {
+    None
+}
+
 /// `DHOMEGA_THREADS`: how many threads a derivation and its printing use (the output is the
 /// same bytes whatever the number); unset, as many as the cores this process may use.
 fn threads() -> Result<(), Error> {
@@ -821,6 +855,7 @@ fn terminal_columns() -> Option<u16> {
 fn main() -> ExitCode {
     tune_allocator();
     let cli = Cli::parse();
+    dhomega::par::on_helper_start(helper_start);
     match threads().and_then(|()| run(cli)) {
         Ok(code) => code,
         Err(e) => {
