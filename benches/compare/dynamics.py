@@ -14,8 +14,9 @@ Workloads: the PUMA 560 with symbolic inertial parameters (m, c, I about the cen
 10 per link, plus g), and with Robotics Toolbox's numbers; the 7-axis Franka Emika Panda (its
 modified DH table, mechanisms/franka-panda.toml) with symbolic parameters (`--arms`). Each tool runs in its own child
 process, timed around the derivation; the median of --repeats runs is reported. dhomega is
-timed as a whole process (`derive --dynamics`, its output read through a pipe) and by `--stats`, and
-as a whole process with `--no-compact` (every entry fully expanded, as the other tools give it).
+timed as a whole process (`derive --dynamics`, its output written to /dev/null; the median of at
+least 21 runs) and by `--stats`, and as a whole process with `--no-compact` (every entry fully
+expanded, as the other tools give it).
 
 Tools: sympy and symengine (the Lagrangian above); sympy-ne and symengine-ne (the recursive
 Newton-Euler algorithm on their matrices, tau expanded, M, C qd and G read off it); skidy (its
@@ -324,8 +325,11 @@ def dhomega(binary, numeric, repeats, arm="puma", extra=()):
         path = f.name
     whole, stats = [], []
     for _ in range(repeats):
+        # The whole process, its output written to /dev/null: reading it through a pipe
+        # would time this script's decoding of a few megabytes too.
         start = time.perf_counter()
-        out = subprocess.run([binary, "derive", path, "--dynamics", "--stats", *extra], capture_output=True, text=True)
+        out = subprocess.run([binary, "derive", path, "--dynamics", "--stats", *extra],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, check=True)
         whole.append(time.perf_counter() - start)
         line = out.stderr.strip()
         stats.append(float(line.split("derived in ")[1].split()[0]))
@@ -349,9 +353,9 @@ def main():
         workloads += [(arm, False), (arm, True)] if arm == "puma" else [(arm, False)]
     wrong = []
     for arm, numeric in workloads:
-        whole, derived = dhomega(args.dhomega, numeric, max(args.repeats, 5), arm)
+        whole, derived = dhomega(args.dhomega, numeric, max(args.repeats, 21), arm)
         # Every entry fully expanded, as the other tools give it (no angle sums).
-        expanded, _ = dhomega(args.dhomega, numeric, max(args.repeats, 5), arm, ["--no-compact"])
+        expanded, _ = dhomega(args.dhomega, numeric, max(args.repeats, 21), arm, ["--no-compact"])
         cells = []
         for tool in args.tools.split(","):
             runs = []

@@ -176,15 +176,21 @@ fn plus(a: &Combo, b: &Combo, sign: i8) -> Combo {
 
 /// Tries to fold `a + b` into one term; `None` when no identity applies.
 fn fold(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTerm>, AlgebraError> {
-    if a.rest != b.rest || a.trig.len() != b.trig.len() || has_square(a) || has_square(b) {
+    // Every angle-sum identity pairs equal or opposite coefficients.
+    let same = a.coef == b.coef;
+    let opposite = a.coef == b.coef.checked_neg()?;
+    if !(same || opposite)
+        || a.rest != b.rest
+        || a.trig.len() != b.trig.len()
+        || has_square(a)
+        || has_square(b)
+    {
         return Ok(None);
     }
-    // sin²x · R + cos²x · R = R (in `rest`, with equal coefficients).
-    let only_a: Vec<&(Trig, Combo)> = a.trig.iter().filter(|f| !b.trig.contains(f)).collect();
-    let only_b: Vec<&(Trig, Combo)> = b.trig.iter().filter(|f| !a.trig.contains(f)).collect();
-    if only_a.len() != 2 || only_b.len() != 2 {
+    let (Some(only_a), Some(only_b)) = (two_not_in(&a.trig, &b.trig), two_not_in(&b.trig, &a.trig))
+    else {
         return Ok(None);
-    }
+    };
     let (x, y) = (&only_a[0].1, &only_a[1].1);
     let same_angles = |p: &Combo, q: &Combo| (p == x && q == y) || (p == y && q == x);
     if !same_angles(&only_b[0].1, &only_b[1].1) {
@@ -203,8 +209,6 @@ fn fold(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTerm>, Algebra
         return Ok(None);
     };
     use Trig::{Cos, Sin};
-    let same = a.coef == b.coef;
-    let opposite = a.coef == b.coef.checked_neg()?;
     // Let a = k·f(x)g(y) with the sine (if any) on x, and b its partner.
     let (result_trig, combo, coef) = match ((ax, ay), (bx, by)) {
         // sx cy + cx sy = s(x+y); sx cy − cx sy = s(x−y).
@@ -238,6 +242,25 @@ fn fold(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTerm>, Algebra
         rest: a.rest.clone(),
         trig,
     }))
+}
+
+/// The factors of `a` that `b` does not hold, when there are exactly two.
+fn two_not_in<'t>(a: &'t [(Trig, Combo)], b: &[(Trig, Combo)]) -> Option<[&'t (Trig, Combo); 2]> {
+    let mut found: [Option<&(Trig, Combo)>; 2] = [None, None];
+    let mut count = 0;
+    for f in a {
+        if !b.contains(f) {
+            if count == 2 {
+                return None;
+            }
+            found[count] = Some(f);
+            count += 1;
+        }
+    }
+    match found {
+        [Some(x), Some(y)] => Some([x, y]),
+        _ => None,
+    }
 }
 
 /// sin²x·R + cos²x·R = R, for a joint angle x held in `rest` with power 2.
@@ -403,17 +426,39 @@ fn mix(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// What [`split`] gives, without building it: the powers, and a hash of the signature, the
-/// sum of its factors' hashes (so that the order of the factors does not matter, as the
-/// signature sorts them). Equal signatures hash alike; equal hashes are confirmed on the split.
-/// `None` also for a term that holds no sine or cosine of a or b.
-fn split_key(t: &CompactTerm, a: u32, b: u32) -> Option<(Powers, u64)> {
+/// The powers of s_a, c_a, s_b, c_b in a term; `None` for a term that holds no sine or
+/// cosine of a or b, or a sum of angles that mentions one of them.
+fn split_powers(t: &CompactTerm, a: u32, b: u32) -> Option<Powers> {
     let slot = |f: Trig, j: u32| usize::from(f == Trig::Cos) + if j == a { 0 } else { 2 };
     let mut powers = [0u32; 4];
+    for &(atom, p) in &t.rest {
+        if let Atom::Trig(f, Angle::Theta(j)) = atom
+            && (j == a || j == b)
+        {
+            powers[slot(f, j)] += p;
+        }
+    }
+    for (f, c) in &t.trig {
+        match c.as_slice() {
+            [(j, 1)] if *j == a || *j == b => powers[slot(*f, *j)] += 1,
+            _ if c.iter().any(|(j, _)| *j == a || *j == b) => return None,
+            _ => {}
+        }
+    }
+    // A term with no sine or cosine of a or b is no entry of any identity.
+    (powers != [0; 4]).then_some(powers)
+}
+
+/// What [`split`] gives, without building it: the powers ([`split_powers`]), and a hash of
+/// the signature, the sum of its factors' hashes (so that the order of the factors does not
+/// matter, as the signature sorts them). Equal signatures hash alike; equal hashes are
+/// confirmed on the split.
+fn split_key(t: &CompactTerm, a: u32, b: u32) -> Option<(Powers, u64)> {
+    let powers = split_powers(t, a, b)?;
     let mut hash = 0u64;
     for &(atom, p) in &t.rest {
         match atom {
-            Atom::Trig(f, Angle::Theta(j)) if j == a || j == b => powers[slot(f, j)] += p,
+            Atom::Trig(_, Angle::Theta(j)) if j == a || j == b => {}
             _ => {
                 let key = u64::from(atom.key().unwrap_or(u32::MAX));
                 hash = hash.wrapping_add(mix((key << 32) | u64::from(p)));
@@ -421,20 +466,18 @@ fn split_key(t: &CompactTerm, a: u32, b: u32) -> Option<(Powers, u64)> {
         }
     }
     for (f, c) in &t.trig {
-        match c.as_slice() {
-            [(j, 1)] if *j == a || *j == b => powers[slot(*f, *j)] += 1,
-            _ if c.iter().any(|(j, _)| *j == a || *j == b) => return None,
-            _ => {
-                let mut h = mix(u64::from(*f == Trig::Cos) | 1 << 40);
-                for &(j, sign) in c {
-                    h = mix(h ^ (u64::from(j) << 8) ^ u64::from(sign as u8));
-                }
-                hash = hash.wrapping_add(h);
-            }
+        if let [(j, 1)] = c.as_slice()
+            && (*j == a || *j == b)
+        {
+            continue;
         }
+        let mut h = mix(u64::from(*f == Trig::Cos) | 1 << 40);
+        for &(j, sign) in c {
+            h = mix(h ^ (u64::from(j) << 8) ^ u64::from(sign as u8));
+        }
+        hash = hash.wrapping_add(h);
     }
-    // A term with no sine or cosine of a or b is no entry of any identity.
-    (powers != [0; 4]).then_some((powers, hash))
+    Some((powers, hash))
 }
 
 /// `None` when a sum of angles mentions a or b (it cannot be taken apart).
@@ -495,18 +538,27 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
             if !(sa && sb || pa && pb) {
                 continue;
             }
-            // Each term's powers of a and b and a hash of the rest (its split's signature):
-            // no split is built until a hash and a coefficient match.
-            let keys: Vec<Option<(Powers, u64)>> =
-                terms.iter().map(|t| split_key(t, a, b)).collect();
-            // Every identity starts from a term s_a² or s_a c_a with nothing else of a or b:
-            // without one, the pair goes no further.
-            let starts = keys.iter().any(
-                |k| matches!(k, Some((p, _)) if IDENTITIES.iter().any(|i| i.terms[0].2 == *p)),
-            );
-            if !starts {
+            // An identity needs a term of each of its four shapes (powers of s_a, c_a, s_b,
+            // c_b): without them all the pair goes no further, and no hash is formed.
+            // Only the terms of such a shape are looked at below.
+            let shaped = |p: &Powers| IDENTITIES.iter().any(|i| i.terms.iter().any(|e| e.2 == *p));
+            let powers: Vec<Option<Powers>> = terms
+                .iter()
+                .map(|t| split_powers(t, a, b).filter(shaped))
+                .collect();
+            let possible = IDENTITIES
+                .iter()
+                .any(|i| i.terms.iter().all(|entry| powers.contains(&Some(entry.2))));
+            if !possible {
                 continue;
             }
+            // Each term's powers of a and b and a hash of the rest (its split's signature):
+            // no split is built until a hash and a coefficient match.
+            let keys: Vec<Option<(Powers, u64)>> = terms
+                .iter()
+                .zip(&powers)
+                .map(|(t, p)| p.and_then(|_| split_key(t, a, b)))
+                .collect();
             // The terms by key, each key's in term order.
             let mut by_shape: Vec<((Powers, u64), usize)> = keys
                 .iter()
