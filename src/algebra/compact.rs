@@ -12,8 +12,9 @@ use super::display::FactorView;
 use super::poly::Poly;
 use super::rational::Rational;
 
-/// A signed sum of joint angles, e.g. θ₂ + θ₃ − θ₅: (joint, ±1), sorted by joint, the first positive.
-pub type Combo = Vec<(u32, i8)>;
+/// A signed sum of joint angles, e.g. θ₂ + θ₃ − θ₅: (joint, ±1), sorted by joint, the first
+/// positive. Most are one or two joints, held without an allocation of their own.
+pub type Combo = smallvec::SmallVec<[(u32, i8); 2]>;
 
 /// One term: `coef · Π rest · Π trig(combo)`; `rest` holds every factor not folded (rates,
 /// twists, symbols, powers above one), `trig` the sines and cosines of joint-angle sums.
@@ -618,7 +619,7 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
                             continue;
                         }
                         let Some(s) = sx else { continue };
-                        let combo = vec![(a, 1), (b, sign)];
+                        let combo: Combo = smallvec::smallvec![(a, 1), (b, sign)];
                         let mut trig = s.trig.clone();
                         for f in identity.result {
                             trig.push((f, combo.clone()));
@@ -744,7 +745,9 @@ impl Compact {
             let mut trig = Vec::with_capacity(singles);
             for f in run {
                 match (f.atom(), f.pow()) {
-                    (Atom::Trig(tr, Angle::Theta(j)), 1) => trig.push((tr, vec![(j, 1)])),
+                    (Atom::Trig(tr, Angle::Theta(j)), 1) => {
+                        trig.push((tr, smallvec::smallvec![(j, 1)]))
+                    }
                     (atom, pow) => rest.push((atom, pow)),
                 }
             }
