@@ -80,6 +80,17 @@ pub fn on_helper_start(make: fn() -> Option<Init>) -> bool {
     INIT.set(make).is_ok()
 }
 
+/// Starts the helpers now, when work that will be spread is about to begin (the equations of
+/// motion call it first): a new thread can take a millisecond or more to be running, and
+/// this gives it the derivation's first, serial steps to get there.
+pub fn warm() {
+    if threads() > 1
+        && let Some(pool) = helpers()
+    {
+        linger(pool);
+    }
+}
+
 fn helpers() -> Option<&'static rayon_core::ThreadPool> {
     HELPERS
         .get_or_init(|| {

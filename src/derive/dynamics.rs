@@ -500,6 +500,10 @@ pub fn lagrange_with(
     max_terms: usize,
 ) -> Result<Dynamics, DeriveError> {
     let n = mech.len();
+    // From about four links the maps below spread their work: the helpers start now.
+    if n >= 4 {
+        par::warm();
+    }
     let motions = velocities(mech, n, max_terms)?;
     let mut budget = Budget::new(max_terms);
     let mass = mass_matrix(mech, &motions, params, &mut budget)?;
