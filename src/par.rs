@@ -7,8 +7,8 @@
 //! queued on the spawning thread's core and starts only when that core blocks, a millisecond
 //! or more later, in about one run in three; a sleeping thread is woken on its waker's core
 //! and then shares it. So after a map each helper spins a while ([`LINGER`]) for the next,
-//! the calling thread spins rather than sleeps while the helpers finish, and the command line
-//! has each helper leave the calling thread's core ([`on_helper_start`]).
+//! the calling thread spins (as long) rather than sleeps while the helpers finish, and the
+//! command line has each helper leave the calling thread's core ([`on_helper_start`]).
 
 use std::cmp::Reverse;
 use std::num::NonZeroUsize;
@@ -182,7 +182,9 @@ pub fn map_on<T: Sync, R: Send>(
             });
         }
         let own = work();
-        while busy.load(Ordering::Acquire) > 0 {
+        // For a while: past it this thread waits asleep, as the scope does.
+        let since = Instant::now();
+        while busy.load(Ordering::Acquire) > 0 && since.elapsed() < LINGER {
             std::hint::spin_loop();
         }
         own
