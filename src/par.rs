@@ -84,9 +84,7 @@ pub fn on_helper_start(make: fn() -> Option<Init>) -> bool {
 /// motion call it first): a new thread can take a millisecond or more to be running, and
 /// this gives it the derivation's first, serial steps to get there.
 pub fn warm() {
-    if threads() > 1
-        && let Some(pool) = helpers()
-    {
+    if let Some(pool) = helpers() {
         linger(pool);
     }
 }

@@ -450,12 +450,11 @@ fn split_powers(t: &CompactTerm, a: u32, b: u32) -> Option<Powers> {
     (powers != [0; 4]).then_some(powers)
 }
 
-/// What [`split`] gives, without building it: the powers ([`split_powers`]), and a hash of
-/// the signature, the sum of its factors' hashes (so that the order of the factors does not
-/// matter, as the signature sorts them). Equal signatures hash alike; equal hashes are
-/// confirmed on the split.
-fn split_key(t: &CompactTerm, a: u32, b: u32) -> Option<(Powers, u64)> {
-    let powers = split_powers(t, a, b)?;
+/// What [`split`] gives as its signature, without building it, for a term that has
+/// [`split_powers`]: a hash, the sum of its factors' hashes (so that the order of the factors
+/// does not matter, as the signature sorts them). Equal signatures hash alike; equal hashes
+/// are confirmed on the split.
+fn split_hash(t: &CompactTerm, a: u32, b: u32) -> u64 {
     let mut hash = 0u64;
     for &(atom, p) in &t.rest {
         match atom {
@@ -478,7 +477,7 @@ fn split_key(t: &CompactTerm, a: u32, b: u32) -> Option<(Powers, u64)> {
         }
         hash = hash.wrapping_add(h);
     }
-    Some((powers, hash))
+    hash
 }
 
 /// `None` when a sum of angles mentions a or b (it cannot be taken apart).
@@ -558,7 +557,7 @@ fn find_identity(terms: &[CompactTerm]) -> Result<Option<(Vec<usize>, CompactTer
             let keys: Vec<Option<(Powers, u64)>> = terms
                 .iter()
                 .zip(&powers)
-                .map(|(t, p)| p.and_then(|_| split_key(t, a, b)))
+                .map(|(t, p)| p.map(|p| (p, split_hash(t, a, b))))
                 .collect();
             // The terms by key, each key's in term order.
             let mut by_shape: Vec<((Powers, u64), usize)> = keys

@@ -453,16 +453,16 @@ impl Builder {
         Ok(Val::Ref(scale, Read::Line(self.lines.len() - 1)))
     }
 
-    /// Records that the sum of `items` equals `value`: a later [`Builder::sum`] of the same
-    /// items gives `value` (an equal line already built is left as it is). A sum that is no
-    /// line (zero, a constant, one read) needs no record.
-    fn alias(&mut self, items: &[Item], value: Val) -> Result<(), DeriveError> {
+    /// Records that a sum, as [`Builder::shape`] gave it, equals `value`: a later
+    /// [`Builder::sum`] of the same items gives `value` (an equal line already built is left
+    /// as it is). A sum that is no line (zero, a constant, one read) needs no record.
+    fn alias(&mut self, shaped: Shaped, value: Val) -> Result<(), DeriveError> {
         if let Shaped::Line {
             products,
             constant,
             scale,
             hash,
-        } = self.shape(items)?
+        } = shaped
         {
             let value = scaled(
                 Rational::ONE
@@ -979,8 +979,8 @@ struct Motion {
 /// π keeps that pair of axes, one of ±π/2 turns y into ∓z. Standard DH, ω_i = R_xᵀ R_zᵀ
 /// (ω_{i−1} + z Θ̇_i): link i's x, y (twist 0, π) or x, z (±π/2) sum is link i − 1's x, y.
 /// Modified DH, ω_i = R_zᵀ R_xᵀ ω_{i−1} + z Θ̇_i: link i's x, y sum is link i − 1's x, y
-/// (0, π) or x, z (±π/2). For the PUMA 560 this turns three additions into one
-/// multiplication (Θ̇₁², link 1 turning about its own axis only) and two shared lines.
+/// (0, π) or x, z (±π/2). For the symbolic PUMA 560's τ this turns one addition into a
+/// multiplication (Θ̇₁², link 1 turning about its own axis only) and shares another.
 fn inherited_sum(standard: bool, l: &LinkData) -> Option<(usize, usize)> {
     // Only a quarter turn makes sin α or cos α a structural zero (and the other ±1).
     let turned = match (l.sa, l.ca) {
@@ -1022,14 +1022,17 @@ impl Motion {
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
             let items = [item(products[i][i]), item(products[j][j])];
             *sum = match inherited {
-                // Only a sum that would cost an addition is replaced.
-                Some((at, value)) if at == k && matches!(b.shape(&items)?, Shaped::Line { .. }) => {
-                    // A constant (the Coriolis runs' unit rates) is no line to read instead.
-                    if let Val::Ref(..) = value {
-                        b.alias(&items, value)?;
+                Some((at, value)) if at == k => match b.shape(&items)? {
+                    // Only a sum that would cost an addition is replaced. A constant (the
+                    // Coriolis runs' unit rates) is no line to read instead.
+                    shaped @ Shaped::Line { .. } => {
+                        if let Val::Ref(..) = value {
+                            b.alias(shaped, value)?;
+                        }
+                        value
                     }
-                    value
-                }
+                    Shaped::Val(v) => v,
+                },
                 _ => b.sum(Quantity::Temp, None, &items)?,
             };
         }
