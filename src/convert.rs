@@ -13,7 +13,7 @@ use crate::algebra::{AlgebraError, Poly, Rational};
 use crate::derive::{self, DeriveError, Mat3};
 use crate::mechanism::InertiaValue;
 use crate::mechanism::{
-    AngleUnit, AngleValue, Convention, JointKind, Length, Link, Mechanism, Written,
+    AngleUnit, AngleValue, Convention, JointKind, Length, Link, MAX_NAME_LEN, Mechanism, Written,
 };
 
 /// The fixed rotation that the other convention could not hold, if any.
@@ -234,12 +234,11 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
         );
     }
     if let Some(name) = mech.name() {
-        let suffix = if mech.convention() == to {
-            String::new()
-        } else {
-            format!(" ({} DH)", to.name())
-        };
-        let _ = writeln!(out, "name = {}", toml_string(&format!("{name}{suffix}")));
+        let _ = writeln!(
+            out,
+            "name = {}",
+            toml_string(&converted_name(name, mech.convention(), to))
+        );
     }
     let _ = writeln!(out, "convention = \"{}\"", to.name());
     if let Some(g) = mech.gravity() {
@@ -363,6 +362,25 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
 
 const COM_LEFT_OUT: &str = "# com left out: it is in this link's frame of the original convention, which\n# this convention turns by Rx(alpha) and moves by a, and the result is not exact\n# numbers (a symbolic or non-right twist, or a symbolic a); transform it before adding it here.\n";
 const INERTIA_LEFT_OUT: &str = "# [link.inertia] left out: it is in this link's frame of the original convention,\n# which this convention turns by Rx(alpha) and moves by a, and the result is not exact\n# numbers (a symbolic or non-right twist, or a tensor about the frame origin); transform it\n# before adding it here.\n";
+
+/// The converted file's name: the name with ` (modified DH)` (or standard) after it, so that
+/// both files can be told apart. A name that already ends with its own table's suffix got it
+/// from an earlier conversion and goes back to what it was (a round trip keeps the name); a
+/// suffix that would take the name past [`MAX_NAME_LEN`] characters is left off, since the
+/// file's `convention` says it anyway.
+fn converted_name(name: &str, from: Convention, to: Convention) -> String {
+    if from == to {
+        return name.to_owned();
+    }
+    if let Some(original) = name.strip_suffix(&format!(" ({} DH)", from.name())) {
+        return original.to_owned();
+    }
+    let suffixed = format!("{name} ({} DH)", to.name());
+    if suffixed.chars().count() > MAX_NAME_LEN {
+        return name.to_owned();
+    }
+    suffixed
+}
 
 /// `true` when the conversion's note names no base transform (the base frames coincide).
 fn note_is_base(note: &str) -> bool {

@@ -5,9 +5,13 @@ use std::borrow::Cow;
 
 /// Characters that change what a reader sees without being seen: C0 and C1 controls (ESC
 /// starts terminal escape sequences), line and paragraph separators, zero-width characters,
-/// bidirectional overrides and isolates ("Trojan Source"), and the byte-order mark.
+/// bidirectional overrides and isolates ("Trojan Source"), the byte-order mark, and the
+/// noncharacters (U+FDD0–U+FDEF and the last two code points of every plane: U+FFFE and
+/// U+FFFF are not XML 1.0 characters, so an SVG holding one is not XML).
 pub fn is_invisible(c: char) -> bool {
-    matches!(c,
+    let noncharacter = matches!(c, '\u{fdd0}'..='\u{fdef}') || u32::from(c) & 0xfffe == 0xfffe;
+    noncharacter
+        || matches!(c,
         '\u{0}'..='\u{1f}'
         | '\u{7f}'..='\u{9f}'
         | '\u{ad}'
@@ -33,6 +37,25 @@ pub fn visible(text: &str) -> Cow<'_, str> {
         } else {
             out.push(c);
         }
+    }
+    Cow::Owned(out)
+}
+
+/// `text` for a terminal, lines kept: every invisible character but the newline written as
+/// `\u{1b}`. Everything dhomega prints to standard error passes through it, so no path,
+/// argument or name can move the cursor, retitle the window or recolour the screen.
+pub fn terminal(text: &str) -> Cow<'_, str> {
+    if !text.chars().any(|c| is_invisible(c) && c != '\n') {
+        return Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for line in text.split_inclusive('\n') {
+        let (body, end) = match line.strip_suffix('\n') {
+            Some(body) => (body, "\n"),
+            None => (line, ""),
+        };
+        out += &visible(body);
+        out += end;
     }
     Cow::Owned(out)
 }

@@ -27,6 +27,9 @@ use dhomega::verify::VerifyOptions;
     name = "dhomega",
     version,
     propagate_version = true,
+    // Plain text, so that a usage error can be escaped for the terminal as a whole
+    // (`clap_exit`), the user's own words included.
+    styles = clap::builder::Styles::plain(),
     after_help = "Environment:\n  DHOMEGA_THREADS=N  threads for a derivation and its printing, 1 to 16 (default: the cores\n                     this process may use); the output is the same bytes on any number"
 )]
 struct Cli {
@@ -549,7 +552,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             let mech = command::load_mechanism(&file)?;
             let derived = command::derive_output(&mech, &options)?;
             if stats {
-                eprint!("{}", derived.stats().line());
+                warn(&derived.stats().line());
             }
             output::emit(output.as_deref(), Some(&file), |w| derived.write_to(w))?;
         }
@@ -595,7 +598,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             let converted = command::convert(&mech, to, max_terms)?;
             output::emit_text(output.as_deref(), Some(&file), &converted.toml)?;
             if let Some(note) = converted.rename_note() {
-                eprintln!("{note}");
+                warn(&format!("{note}\n"));
             }
         }
         Command::Mechanisms { format, output } => {
@@ -852,14 +855,86 @@ fn terminal_columns() -> Option<u16> {
     None
 }
 
+/// Whether the process started with its standard output closed (`dhomega … >&-`). Rust's
+/// runtime puts /dev/null on a closed standard descriptor before `main`, which would swallow
+/// the result with exit 0; this runs earlier, as the loader runs the `.init_array`, and sees
+/// the descriptor as the shell left it.
+#[cfg(target_os = "linux")]
+static STDOUT_CLOSED_AT_START: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
+#[cfg(target_os = "linux")]
+#[used]
+#[unsafe(link_section = ".init_array")]
+static RECORD_CLOSED_STDOUT: extern "C" fn() = {
+    extern "C" fn record() {
+        // SAFETY: F_GETFD reads the descriptor's flags and touches no memory of ours.
+        if unsafe { libc::fcntl(libc::STDOUT_FILENO, libc::F_GETFD) } == -1 {
+            STDOUT_CLOSED_AT_START.store(true, std::sync::atomic::Ordering::SeqCst);
+        }
+    }
+    record
+};
+
+/// Tells the output module that standard output was closed at the start, so that writing
+/// the result there fails with exit 1 instead of vanishing.
+fn guard_standard_streams() {
+    #[cfg(target_os = "linux")]
+    if STDOUT_CLOSED_AT_START.load(std::sync::atomic::Ordering::SeqCst) {
+        output::standard_output_was_closed();
+    }
+}
+
+/// Writes `text` to standard error as a terminal shows it safely ([`dhomega::escape::terminal`]).
+/// A standard error that cannot be written (`2>/dev/full`, closed) loses the message, never
+/// the exit code: nothing here panics.
+fn warn(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stderr()
+        .lock()
+        .write_all(dhomega::escape::terminal(text).as_bytes());
+}
+
 fn main() -> ExitCode {
     tune_allocator();
-    let cli = Cli::parse();
+    guard_standard_streams();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(e),
+    };
     dhomega::par::on_helper_start(helper_start);
     match threads().and_then(|()| run(cli)) {
         Ok(code) => code,
         Err(e) => {
-            eprint!("{}", e.render());
+            warn(&e.render());
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+/// What clap's own `exit` does, without its panics and raw echoes: `--help` and `--version`
+/// go to standard output (exit 0, or 1 with a message when it cannot be written); a usage
+/// error goes to standard error, escaped, with exit 2.
+fn clap_exit(e: clap::Error) -> ExitCode {
+    use std::io::Write;
+    let text = e.render().ansi().to_string();
+    if e.use_stderr() {
+        warn(&text);
+        return ExitCode::from(2);
+    }
+    let written = output::stdout_open().and_then(|()| {
+        let mut out = std::io::stdout().lock();
+        out.write_all(text.as_bytes()).and_then(|()| out.flush())
+    });
+    match written {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(error) => {
+            let e = Error::Write {
+                path: "standard output".into(),
+                error,
+            };
+            warn(&e.render());
             ExitCode::from(e.exit_code() as u8)
         }
     }

@@ -1538,3 +1538,225 @@ fn a_bad_thread_count_is_a_usage_error_that_shows_the_value_escaped() {
     let out = dhomega_threads(" 2 ", &["derive", "mechanisms/planar-3r.toml"]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
 }
+
+/// Issue 26, item 4: a standard error that cannot be written loses the message, never the
+/// exit code, and nothing panics (exit 101 was "failed printing to stderr").
+#[test]
+fn a_standard_error_that_cannot_be_written_keeps_the_exit_code() {
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap()
+    };
+    for (args, code) in [
+        (&["derive", "nonexist"][..], 1),
+        (&["derive", "puma560", "--stats"][..], 0),
+        (&["derive", "--bogus"][..], 2),
+        (
+            &["derive", "tests/errors/symbol-spelled-like-pi.toml"][..],
+            2,
+        ),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_dhomega"))
+            .current_dir(common::root())
+            .args(args)
+            .stdout(Stdio::null())
+            .stderr(full())
+            .status()
+            .unwrap();
+        assert_eq!(out.code(), Some(code), "{args:?}");
+    }
+}
+
+/// Issue 26, item 9: with standard output closed (`>&-`) every command fails with exit 1 and
+/// says so, as `>/dev/full` does, instead of exiting 0 with the output lost; `-o FILE` still
+/// writes its file.
+#[test]
+fn a_closed_standard_output_is_an_error_not_a_silent_loss() {
+    for args in [
+        "derive puma560",
+        "derive puma560 --dynamics --format json",
+        "verify puma560",
+        "ops puma560",
+        "eval puma560 --theta 0,0,0,0,0,0 --rate 1,1,1,1,1,1",
+        "convert puma560 --to modified",
+        "codegen puma560 --lang c",
+        "mechanisms",
+        "show puma560",
+        "completions bash",
+        "man",
+        "chain 3",
+        "draw puma560",
+        "page puma560",
+        "--version",
+        "derive --help",
+    ] {
+        let out = Command::new("sh")
+            .current_dir(common::root())
+            .arg("-c")
+            .arg(format!("exec \"$0\" {args} >&-"))
+            .arg(env!("CARGO_BIN_EXE_dhomega"))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{args}");
+        assert_eq!(
+            text(&out.stderr),
+            "error: cannot write standard output: it is closed\n",
+            "{args}"
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("fig1.txt");
+    let out = Command::new("sh")
+        .current_dir(common::root())
+        .arg("-c")
+        .arg("exec \"$0\" derive \"$1\" -o \"$2\" >&-")
+        .args([env!("CARGO_BIN_EXE_dhomega"), FIG1, path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(
+        std::fs::read(&path).unwrap(),
+        dhomega(&["derive", FIG1]).stdout
+    );
+}
+
+/// Issue 26, item 10: a path or an argument holding terminal escapes is shown, never obeyed,
+/// in every message on standard error (the program's own and the argument parser's).
+#[test]
+fn paths_and_arguments_with_terminal_escapes_are_shown_escaped() {
+    let out = dhomega(&["derive", "x\u{1b}[31mRED\u{1b}]0;pwned\u{7}.toml"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "error: cannot read x\\u{1b}[31mRED\\u{1b}]0;pwned\\u{7}.toml: no such file or directory\n"
+    );
+    let out = dhomega(&["derive", "--format", "\u{1b}]0;pwned\u{7}", FIG1]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        text(&out.stderr),
+        "error: invalid value '\\u{1b}]0;pwned\\u{7}' for '--format <FORMAT>'\n  [possible values: text, ascii, json, latex, markdown]\n\nFor more information, try '--help'.\n"
+    );
+    let out = dhomega(&["derive", "no\u{9b}such"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("no\\u{9b}such"),
+        "{}",
+        text(&out.stderr)
+    );
+    // A shipped name that is no name, with an escape: the suggestion line too.
+    let out = dhomega(&["derive", "puma\u{1b}[2J560"]);
+    assert!(!out.stderr.contains(&0x1b), "{}", text(&out.stderr));
+}
+
+/// Issue 26, item 11: stopped by SIGTERM or SIGHUP before it writes, dhomega ends as the
+/// signal's default does (the shell's 143, 129), as README says; during `-o`'s write it
+/// removes the temporary file and exits 130 (see `an_interrupted_write_…`).
+#[cfg(unix)]
+#[test]
+fn a_signal_before_the_output_ends_the_run_as_the_signal_does() {
+    use std::os::unix::process::ExitStatusExt;
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("chain.toml");
+    std::fs::write(
+        &input,
+        dhomega::command::chain_toml(23, Some(&[-90, 90, 90, 0])),
+    )
+    .unwrap();
+    for (signal, number) in [("-TERM", 15), ("-HUP", 1)] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_dhomega"))
+            .args(["derive", input.to_str().unwrap(), "--no-compact"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "finished before the signal"
+        );
+        let killed = Command::new("kill")
+            .arg(signal)
+            .arg(child.id().to_string())
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let out = child.wait_with_output().unwrap();
+        assert_eq!(out.status.signal(), Some(number), "{signal}");
+        assert!(out.stdout.is_empty(), "{signal}: wrote before the signal");
+    }
+}
+
+/// Issue 26, item 12: plain `eval` takes any finite number for a prismatic joint's `--theta`
+/// entry (ω does not read it), as `--dynamics` does; and a result that overflows f64 names
+/// the quantity and the entry that overflowed, not "ω of link 1".
+#[test]
+fn eval_takes_any_prismatic_entry_and_names_what_overflowed() {
+    let plain = dhomega(&[
+        "eval",
+        "stanford-arm",
+        "--theta",
+        "0,0,1e100,0,0,0",
+        "--rate",
+        "1,1,1,1,1,1",
+    ]);
+    assert_eq!(plain.status.code(), Some(0), "{}", text(&plain.stderr));
+    let zero = dhomega(&[
+        "eval",
+        "stanford-arm",
+        "--theta",
+        "0,0,0,0,0,0",
+        "--rate",
+        "1,1,1,1,1,1",
+    ]);
+    assert_eq!(plain.stdout, zero.stdout);
+    let file = "[[link]]\nalpha = 90\na = \"L1\"\nmass = 1\ncom = [0.5, 0, 0]\n\
+        inertia = { ixx = 1, iyy = 1, izz = 1, about = \"com\" }\n\
+        [[link]]\nalpha = 0\na = 1\nmass = \"mb\"\ncom = [0.5, 0, 0]\n\
+        inertia = { ixx = 1, iyy = 1, izz = 1, about = \"com\" }\n";
+    let args = |sets: &[&'static str]| {
+        let mut a = vec![
+            "eval",
+            "-",
+            "--dynamics",
+            "--accel",
+            "0,0",
+            "--theta",
+            "0,0",
+            "--rate",
+            "1e100,1e100",
+            "--set",
+            "g=9.81",
+        ];
+        for s in sets {
+            a.extend(["--set", s]);
+        }
+        a
+    };
+    let out = dhomega_stdin(&args(&["L1=1e200", "mb=1e300"]), file.as_bytes());
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        text(&out.stderr),
+        "error: τ overflows at entry 2: the values given are too large for floating point\n"
+    );
+    let out = dhomega_stdin(
+        &[
+            "eval",
+            "-",
+            "--theta",
+            "0,0",
+            "--rate",
+            "1e100,1e100",
+            "--set",
+            "L1=1e300",
+        ],
+        file.as_bytes(),
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "ω does not read L1: {}",
+        text(&out.stderr)
+    );
+}

@@ -114,3 +114,49 @@ fn inertia_is_not_carried_into_another_convention_silently() {
         same.toml
     );
 }
+
+/// Issue 26, item 8: a name of up to 200 characters converts (the suffix is left off where it
+/// would pass the limit), and a round trip gives back the name it started from instead of
+/// piling suffixes up.
+#[test]
+fn a_converted_name_fits_the_limit_and_a_round_trip_restores_it() {
+    let name_of = |toml: &str| {
+        mechanism::load(toml.as_bytes())
+            .unwrap()
+            .name()
+            .unwrap()
+            .to_owned()
+    };
+    for len in [1, 185, 186, 187, 199, 200] {
+        let name = "x".repeat(len);
+        let mech = common::load_str(&format!("name = \"{name}\"\n[[link]]\nalpha = 90\na = 1\n"));
+        let once = convert(&mech, Convention::Modified);
+        let converted = name_of(&once.toml);
+        assert!(
+            converted.chars().count() <= mechanism::MAX_NAME_LEN,
+            "{len}"
+        );
+        assert!(
+            converted == format!("{name} (modified DH)") || (len > 185 && converted == name),
+            "{len}: {converted}"
+        );
+        let back = convert(
+            &mechanism::load(once.toml.as_bytes()).unwrap(),
+            Convention::Standard,
+        );
+        assert_eq!(name_of(&back.toml), name, "{len}");
+    }
+    let puma = common::load_str(
+        &std::fs::read_to_string(common::root().join("mechanisms/puma560.toml")).unwrap(),
+    );
+    let mut toml = convert(&puma, Convention::Modified).toml;
+    assert_eq!(name_of(&toml), "PUMA 560 (Corke) (modified DH)");
+    for to in [
+        Convention::Standard,
+        Convention::Modified,
+        Convention::Standard,
+    ] {
+        toml = convert(&mechanism::load(toml.as_bytes()).unwrap(), to).toml;
+    }
+    assert_eq!(name_of(&toml), "PUMA 560 (Corke)");
+}

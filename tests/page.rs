@@ -65,7 +65,16 @@ fn close(a: f64, b: f64) -> bool {
 
 /// A configuration in the file's unit for the query string, and the same point for the library.
 fn configuration(mech: &Mechanism, rng: &mut Rng) -> (String, Point) {
+    configuration_scaled(mech, rng, 1.0)
+}
+
+/// [`configuration`] with every joint variable times `scale` (past the sliders' range when
+/// `scale` is large).
+fn configuration_scaled(mech: &Mechanism, rng: &mut Rng, scale: f64) -> (String, Point) {
     let mut point = common::random_point(mech, rng);
+    for q in &mut point.q {
+        *q *= scale;
+    }
     let to_radians = match mech.angle_unit() {
         AngleUnit::Degree => std::f64::consts::PI / 180.0,
         AngleUnit::Radian => 1.0,
@@ -157,119 +166,11 @@ fn the_page_in_chromium_shows_the_librarys_numbers_and_renders_every_formula() {
                 .is_some(),
             "the symbolic case is grouped once"
         );
-        let html = dhomega::command::page(&mech, None, dhomega::render::page::MAX_PAGE_BYTES)
-            .unwrap_or_else(|e| panic!("{stem}: {e}"));
-        let file = dir.path().join(format!("{stem}.html"));
-        std::fs::write(&file, &html).unwrap();
         let (query, point) = configuration(&mech, &mut rng);
-        let url = format!("file://{}?{query}", file.display());
-        let dom = chromium(&profile, &["--dump-dom", &url]);
-        assert_eq!(
-            attribute(&dom, "status", "data-ready"),
-            "1",
-            "{stem}: the scripts did not finish"
-        );
-        let total: usize = attribute(&dom, "status", "data-math-total")
-            .parse()
-            .unwrap();
-        let rendered: usize = attribute(&dom, "status", "data-math-rendered")
-            .parse()
-            .unwrap();
-        assert!(total >= 2 * mech.len(), "{stem}: only {total} formulas");
-        assert_eq!(
-            rendered,
-            total,
-            "{stem}: {} formulas were not laid out",
-            total - rendered
-        );
-        // The panel: the generated omega() against the library's nested form.
-        let program = dhomega::derive::nested(&mech, mech.len()).unwrap();
-        let expected = program.eval(|atom| point.atom(&mech, atom));
-        for (i, w) in expected.iter().enumerate() {
-            for (c, axis) in ["x", "y", "z"].iter().enumerate() {
-                let id = format!("w{}{axis}", i + 1);
-                let got: f64 = attribute(&dom, &id, "data-value").parse().unwrap();
-                assert!(
-                    close(got, w[c]),
-                    "{stem} at {query}: the page shows {got} for ω{}{axis}, the library {}",
-                    i + 1,
-                    w[c]
-                );
-            }
-        }
-        // The dynamics panel: the generated Newton–Euler code against the library's programs.
+        check_page(&profile, dir.path(), &stem, &mech, &query, &point);
         if mech.has_inertial_data() {
-            for (f, id) in [(Function::InverseDynamics, "tau"), (Function::Gravity, "G")] {
-                let expected = rnea::program(&mech, f, DEFAULT_MAX_TERMS)
-                    .unwrap()
-                    .eval(|atom| point.atom(&mech, atom));
-                for (j, want) in expected.iter().enumerate() {
-                    let got: f64 = attribute(&dom, &format!("{id}{}", j + 1), "data-value")
-                        .parse()
-                        .unwrap();
-                    assert!(
-                        close(got, *want),
-                        "{stem} at {query}: the page shows {got} for {id}{}, the library {want}",
-                        j + 1
-                    );
-                }
-            }
-            // M(q) as a table, for arms short enough to show it.
-            let shown = mech.len() <= dhomega::render::page::MASS_TABLE_LINKS;
-            assert_eq!(dom.contains("id=\"M1_1\""), shown, "{stem}: the mass table");
-            if shown {
-                let n = mech.len();
-                let m = rnea::program(&mech, Function::MassMatrix, DEFAULT_MAX_TERMS)
-                    .unwrap()
-                    .eval(|atom| point.atom(&mech, atom));
-                for i in 0..n {
-                    for j in 0..n {
-                        let id = format!("M{}_{}", i + 1, j + 1);
-                        let got: f64 = attribute(&dom, &id, "data-value").parse().unwrap();
-                        assert!(
-                            close(got, m[i * n + j]),
-                            "{stem} at {query}: the page shows {got} for {id}, the library {}",
-                            m[i * n + j]
-                        );
-                    }
-                }
-            }
             dynamics += 1;
         }
-        // The drawing: the generated frames() against the 4×4 products.
-        let mut t = [[0.0; 4]; 4];
-        for (k, row) in t.iter_mut().enumerate() {
-            row[k] = 1.0;
-        }
-        for i in 0..=mech.len() {
-            if i > 0 {
-                t = numeric::mul(&t, &numeric::transform(&mech, i, &point));
-            }
-            let got: Vec<f64> = attribute(&dom, &format!("O{i}"), "data-base")
-                .split(',')
-                .map(|x| x.parse().unwrap())
-                .collect();
-            for k in 0..3 {
-                assert!(
-                    close(got[k], t[k][3]),
-                    "{stem}: the drawing puts O{i} at {got:?}, the 4×4 transforms at {:?}",
-                    [t[0][3], t[1][3], t[2][3]]
-                );
-            }
-        }
-        let shot = shots().join(format!("{stem}.png"));
-        chromium(
-            &profile,
-            &[
-                "--window-size=1200,1600",
-                &format!("--screenshot={}", shot.display()),
-                &url,
-            ],
-        );
-        assert!(
-            std::fs::metadata(&shot).is_ok_and(|m| m.len() > 10_000),
-            "{stem}: no screenshot"
-        );
     }
     assert!(
         dynamics >= 3,
@@ -335,4 +236,168 @@ fn a_long_arms_page_keeps_the_numbers_of_g_when_its_formulas_pass_the_budget() {
     let html = arm(13);
     assert!(html.contains("id=\"tau13\"") && !html.contains("id=\"M1_1\""));
     assert!(!html.contains("function mass_matrix("));
+}
+
+/// Loads `mech`'s page at `query` in Chromium and checks what it shows against the library
+/// at `point`: ω, τ, G and M, every formula laid out, the drawing's origins; keeps a
+/// screenshot.
+fn check_page(
+    profile: &Path,
+    dir: &Path,
+    stem: &str,
+    mech: &Mechanism,
+    query: &str,
+    point: &Point,
+) {
+    let mech = mech.clone();
+    let point = point.clone();
+    let html = dhomega::command::page(&mech, None, dhomega::render::page::MAX_PAGE_BYTES)
+        .unwrap_or_else(|e| panic!("{stem}: {e}"));
+    let file = dir.join(format!("{stem}.html"));
+    std::fs::write(&file, &html).unwrap();
+    let url = format!("file://{}?{query}", file.display());
+    let dom = chromium(profile, &["--dump-dom", &url]);
+    assert_eq!(
+        attribute(&dom, "status", "data-ready"),
+        "1",
+        "{stem}: the scripts did not finish"
+    );
+    let total: usize = attribute(&dom, "status", "data-math-total")
+        .parse()
+        .unwrap();
+    let rendered: usize = attribute(&dom, "status", "data-math-rendered")
+        .parse()
+        .unwrap();
+    assert!(total >= 2 * mech.len(), "{stem}: only {total} formulas");
+    assert_eq!(
+        rendered,
+        total,
+        "{stem}: {} formulas were not laid out",
+        total - rendered
+    );
+    // The panel: the generated omega() against the library's nested form.
+    let program = dhomega::derive::nested(&mech, mech.len()).unwrap();
+    let expected = program.eval(|atom| point.atom(&mech, atom));
+    for (i, w) in expected.iter().enumerate() {
+        for (c, axis) in ["x", "y", "z"].iter().enumerate() {
+            let id = format!("w{}{axis}", i + 1);
+            let got: f64 = attribute(&dom, &id, "data-value").parse().unwrap();
+            assert!(
+                close(got, w[c]),
+                "{stem} at {query}: the page shows {got} for ω{}{axis}, the library {}",
+                i + 1,
+                w[c]
+            );
+        }
+    }
+    // The dynamics panel: the generated Newton–Euler code against the library's programs.
+    if mech.has_inertial_data() {
+        for (f, id) in [(Function::InverseDynamics, "tau"), (Function::Gravity, "G")] {
+            let expected = rnea::program(&mech, f, DEFAULT_MAX_TERMS)
+                .unwrap()
+                .eval(|atom| point.atom(&mech, atom));
+            for (j, want) in expected.iter().enumerate() {
+                let got: f64 = attribute(&dom, &format!("{id}{}", j + 1), "data-value")
+                    .parse()
+                    .unwrap();
+                assert!(
+                    close(got, *want),
+                    "{stem} at {query}: the page shows {got} for {id}{}, the library {want}",
+                    j + 1
+                );
+            }
+        }
+        // M(q) as a table, for arms short enough to show it.
+        let shown = mech.len() <= dhomega::render::page::MASS_TABLE_LINKS;
+        assert_eq!(dom.contains("id=\"M1_1\""), shown, "{stem}: the mass table");
+        if shown {
+            let n = mech.len();
+            let m = rnea::program(&mech, Function::MassMatrix, DEFAULT_MAX_TERMS)
+                .unwrap()
+                .eval(|atom| point.atom(&mech, atom));
+            for i in 0..n {
+                for j in 0..n {
+                    let id = format!("M{}_{}", i + 1, j + 1);
+                    let got: f64 = attribute(&dom, &id, "data-value").parse().unwrap();
+                    assert!(
+                        close(got, m[i * n + j]),
+                        "{stem} at {query}: the page shows {got} for {id}, the library {}",
+                        m[i * n + j]
+                    );
+                }
+            }
+        }
+    }
+    // The drawing: the generated frames() against the 4×4 products.
+    let mut t = [[0.0; 4]; 4];
+    for (k, row) in t.iter_mut().enumerate() {
+        row[k] = 1.0;
+    }
+    for i in 0..=mech.len() {
+        if i > 0 {
+            t = numeric::mul(&t, &numeric::transform(&mech, i, &point));
+        }
+        let got: Vec<f64> = attribute(&dom, &format!("O{i}"), "data-base")
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        for k in 0..3 {
+            assert!(
+                close(got[k], t[k][3]),
+                "{stem}: the drawing puts O{i} at {got:?}, the 4×4 transforms at {:?}",
+                [t[0][3], t[1][3], t[2][3]]
+            );
+        }
+    }
+    let shot = shots().join(format!("{stem}.png"));
+    chromium(
+        profile,
+        &[
+            "--window-size=1200,1600",
+            &format!("--screenshot={}", shot.display()),
+            &url,
+        ],
+    );
+    assert!(
+        std::fs::metadata(&shot).is_ok_and(|m| m.len() > 10_000),
+        "{stem}: no screenshot"
+    );
+}
+
+/// Issue 26, items 2 and 3: a symbol may be named like a property of every JavaScript object
+/// (`__proto__`, `constructor`, `toString`, `hasOwnProperty`) and the page still computes
+/// with its value; an address that asks for joint values past the sliders' range (q past ±π,
+/// a prismatic joint past its slider) gets exactly that configuration, the sliders widened.
+#[test]
+fn the_page_shows_the_configuration_its_address_asks_for_whatever_the_names() {
+    if !common::consumer("chromium", "chromium", "the teaching page in a browser") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let profile = dir.path().join("profile");
+    let mut rng = Rng(0x26);
+    let keys = common::load_str(
+        "[[link]]\nalpha = \"constructor\"\nd = \"toString\"\nmass = \"__proto__\"\n\
+         com = [\"hasOwnProperty\", 0, 0]\ninertia = { ixx = \"valueOf\", iyy = 1, izz = 2, about = \"com\" }\n\
+         [[link]]\nalpha = 90\na = \"__proto__\"\nmass = 1\ncom = [0.1, 0, 0]\n\
+         inertia = { ixx = 1, iyy = 1, izz = 1, about = \"com\" }\n",
+    );
+    let (query, point) = configuration(&keys, &mut rng);
+    assert!(query.contains("__proto__:"), "{query}");
+    check_page(&profile, dir.path(), "js-keys", &keys, &query, &point);
+    for (stem, scale) in [("puma560", 3.0), ("stanford-arm", 40.0)] {
+        let mech = common::load_str(
+            &std::fs::read_to_string(common::root().join(format!("mechanisms/{stem}.toml")))
+                .unwrap(),
+        );
+        let (query, point) = configuration_scaled(&mech, &mut rng, scale);
+        check_page(
+            &profile,
+            dir.path(),
+            &format!("{stem}-far"),
+            &mech,
+            &query,
+            &point,
+        );
+    }
 }

@@ -208,3 +208,105 @@ proptest! {
         }
     }
 }
+
+/// A symbol name from the alphabet of the names dhomega prints itself (theta, alpha, pi, s,
+/// c, q, qd, tau, G, M, m, omega, …) with an index written as the printers write one, and
+/// some plain or Greek names beside them.
+fn generated_alphabet_name() -> impl Strategy<Value = String> {
+    const HEADS: &[&str] = &[
+        "theta", "alpha", "pi", "s", "c", "S", "C", "q", "qd", "qdd", "tau", "G", "M", "T", "V",
+        "m", "xc", "yc", "zc", "Ixx", "Iyz", "MX", "XX", "YZ", "d", "dd", "ddd", "dtheta",
+        "ddtheta", "omega", "epsilon", "beta", "g", "phi", "L", "J", "Theta", "salpha",
+    ];
+    const INDEXES: &[&str] = &["", "1", "2", "3", "_1", "_2", "12", "1_2", "0_3", "_", "x"];
+    (0..HEADS.len(), 0..INDEXES.len()).prop_map(|(h, i)| format!("{}{}", HEADS[h], INDEXES[i]))
+}
+
+/// Every spelling dhomega gives an atom or a label of its own, for `links` joints, in
+/// `notation`: what a user symbol that prints bare must never print as.
+fn generated_spellings(mech: &Mechanism, notation: dhomega::algebra::Notation) -> Vec<String> {
+    use dhomega::algebra::{Angle, Atom, Axis, InertiaComponent, Trig, write_atom};
+    use dhomega::render::Preset;
+    use dhomega::render::sheet::Name;
+    let symbols = mech.symbols();
+    let preset = Preset::new(notation);
+    let n = mech.len() as u32;
+    let mut atoms = vec![Atom::Gravity];
+    for j in 1..=n {
+        atoms.extend([Atom::Rate(j), Atom::Accel(j), Atom::Mass(j)]);
+        if mech.link(j as usize).joint == mechanism::JointKind::Prismatic {
+            atoms.push(Atom::Slide(j));
+        }
+        for axis in Axis::ALL {
+            atoms.extend([Atom::Com(j, axis), Atom::FirstMoment(j, axis)]);
+        }
+        for c in InertiaComponent::ALL {
+            atoms.extend([Atom::Inertia(j, c), Atom::OriginInertia(j, c)]);
+        }
+        for t in [Trig::Sin, Trig::Cos] {
+            atoms.extend([
+                Atom::Trig(t, Angle::Theta(j)),
+                Atom::Trig(t, Angle::Alpha(j)),
+            ]);
+        }
+    }
+    let mut out: Vec<String> = atoms
+        .into_iter()
+        .map(|a| {
+            let mut s = String::new();
+            write_atom(&mut s, a, notation, symbols).unwrap();
+            s
+        })
+        .collect();
+    out.push(preset.greek("pi"));
+    for j in 1..=n as usize {
+        out.extend([preset.theta(j), preset.alpha(j), preset.rate(j)]);
+        out.extend([Name::Gravity(j), Name::Torque(j), Name::Base(j)].map(|x| preset.name(x)));
+        for k in 1..=n as usize {
+            out.extend([Name::Mass(j, k), Name::Coriolis(j, k)].map(|x| preset.name(x)));
+        }
+    }
+    out.extend([Name::Kinetic, Name::Potential].map(|x| preset.name(x)));
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// Issue 26, item 1: a symbol that stands for a quantity (a length, a mass, a centre of
+    /// mass, an inertia component) is either refused with a located error or, in every
+    /// notation, printed unlike every atom and label dhomega prints of its own.
+    #[test]
+    fn a_quantity_symbol_never_prints_as_a_generated_name(
+        names in prop::collection::vec(generated_alphabet_name(), 3),
+        prismatic: bool,
+    ) {
+        use dhomega::algebra::{Atom, Notation, write_atom};
+        let text = format!(
+            "[[link]]\nalpha = 90\na = \"{}\"\nmass = \"{}\"\ncom = [\"{}\", 0, 0]\n\
+             inertia = {{ ixx = 1, iyy = 1, izz = 1, about = \"com\" }}\n\
+             [[link]]\njoint = \"{}\"\nalpha = 0\ntheta = 0\na = 1\n",
+            names[0], names[1], names[2], if prismatic { "prismatic" } else { "revolute" },
+        );
+        let Ok(mech) = mechanism::load(text.as_bytes()) else {
+            return Ok(());
+        };
+        for notation in [Notation::Unicode, Notation::Ascii, Notation::Latex, Notation::UnicodeQ] {
+            let generated = generated_spellings(&mech, notation);
+            let mut seen: Vec<(String, &str)> = Vec::new();
+            for name in &names {
+                let k = mech.symbols().index(name).unwrap();
+                let mut printed = String::new();
+                write_atom(&mut printed, Atom::Symbol(k), notation, mech.symbols()).unwrap();
+                prop_assert!(
+                    !generated.contains(&printed),
+                    "`{}` prints as {} in {:?}, as dhomega's own name does", name, printed, notation
+                );
+                if let Some((_, other)) = seen.iter().find(|(p, o)| *p == printed && o != name) {
+                    prop_assert!(false, "`{}` and `{}` both print {} in {:?}", name, other, printed, notation);
+                }
+                seen.push((printed, name));
+            }
+        }
+    }
+}

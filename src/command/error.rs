@@ -117,8 +117,9 @@ pub enum EvalError {
         text: String,
         angle: bool,
     },
-    /// A component came out infinite or NaN.
-    Overflow { link: usize },
+    /// An entry came out infinite or NaN: which quantity (`ω₂₂`, `τ`, `M`) and which entry
+    /// of it (`y`, `3`, `(2, 3)`).
+    Overflow { quantity: String, entry: String },
 }
 
 impl fmt::Display for EvalError {
@@ -181,9 +182,9 @@ impl fmt::Display for EvalError {
                     "a finite number"
                 }
             ),
-            EvalError::Overflow { link } => write!(
+            EvalError::Overflow { quantity, entry } => write!(
                 f,
-                "ω of link {link} overflows: the values given are too large for floating point"
+                "{quantity} overflows at entry {entry}: the values given are too large for floating point"
             ),
         }
     }

@@ -88,6 +88,19 @@ pub(super) fn values(
                 text: (*text).to_owned(),
             };
             let prismatic = mech.link(i + 1).joint == mechanism::JointKind::Prismatic;
+            // ω does not read a prismatic joint's entry: any finite number stands there.
+            if joint_values(option) && prismatic && !slides {
+                return text
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .or_else(|| {
+                        mechanism::parse_angle(text, mech.angle_unit())
+                            .ok()?
+                            .radians()
+                    })
+                    .ok_or_else(bad);
+            }
             if !joint_values(option) || (slides && prismatic) {
                 return text
                     .parse::<f64>()
@@ -218,8 +231,17 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
     }
     let program = derive::nested(mech, mech.len()).map_err(|e| Error::Derive(e.into()))?;
     let omegas = program.eval(|atom| point.atom(mech, atom));
-    if let Some(i) = omegas.iter().position(|w| w.iter().any(|x| !x.is_finite())) {
-        return Err(Error::Eval(EvalError::Overflow { link: i + 1 }));
+    for (i, w) in omegas.iter().enumerate() {
+        if let Some(c) = w.iter().position(|x| !x.is_finite()) {
+            return Err(Error::Eval(EvalError::Overflow {
+                quantity: render::omega_label(
+                    i + 1,
+                    Frame::Link,
+                    crate::algebra::Notation::Unicode,
+                ),
+                entry: ["x", "y", "z"][c].to_owned(),
+            }));
+        }
     }
     let format = options.format;
     if format == EvalFormat::Json {
@@ -306,9 +328,6 @@ fn eval_dynamics(
         Ok(p.eval(|atom| point.atom(mech, atom)))
     };
     let list = |xs: &[f64]| -> Result<String, Error> {
-        if let Some(k) = xs.iter().position(|x| !x.is_finite()) {
-            return Err(Error::Eval(EvalError::Overflow { link: k % n + 1 }));
-        }
         Ok(xs
             .iter()
             .map(|x| number(*x, format))
@@ -321,10 +340,21 @@ fn eval_dynamics(
         run(Function::VelocityTerms)?,
         run(Function::MassMatrix)?,
     );
-    if format == EvalFormat::Json {
-        for xs in [&tau, &gravity, &cq, &mass] {
-            list(xs)?;
+    // The first entry that overflowed, named by its quantity and place, in the order printed.
+    for (quantity, xs) in [("τ", &tau), ("G", &gravity), ("C q̇", &cq), ("M", &mass)] {
+        if let Some(k) = xs.iter().position(|x| !x.is_finite()) {
+            let entry = if quantity == "M" {
+                format!("({}, {})", k / n + 1, k % n + 1)
+            } else {
+                (k + 1).to_string()
+            };
+            return Err(Error::Eval(EvalError::Overflow {
+                quantity: quantity.to_owned(),
+                entry,
+            }));
         }
+    }
+    if format == EvalFormat::Json {
         return Ok(json(&DynamicsJson {
             dhomega: render::SCHEMA_VERSION,
             mechanism: mech.name(),

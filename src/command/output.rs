@@ -25,10 +25,32 @@ pub fn emit(
             write_atomically_with(path, write)
         }
         None => {
+            stdout_open().map_err(|error| Error::Write {
+                path: "standard output".into(),
+                error,
+            })?;
             let mut stdout = io::BufWriter::new(io::stdout().lock());
             stdout_result(write(&mut stdout).and_then(|()| stdout.flush()))
         }
     }
+}
+
+/// Set when the process started with its standard output closed (`dhomega … >&-`).
+static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Records that the process started with its standard output closed: the command line
+/// found the descriptor closed and put /dev/null there, which would swallow the output.
+pub fn standard_output_was_closed() {
+    STDOUT_CLOSED.store(true, std::sync::atomic::Ordering::SeqCst);
+}
+
+/// `Ok` unless standard output was closed when the process started: then the error a
+/// write to a closed descriptor gives (EBADF), which Rust's standard library would hide.
+pub fn stdout_open() -> io::Result<()> {
+    if STDOUT_CLOSED.load(std::sync::atomic::Ordering::SeqCst) {
+        return Err(io::Error::other("it is closed"));
+    }
+    Ok(())
 }
 
 /// [`emit`] of a text that is already whole.

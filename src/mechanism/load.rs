@@ -5,7 +5,9 @@ use std::ops::Range;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use crate::algebra::Rational;
+use std::collections::BTreeMap;
+
+use crate::algebra::{Rational, greek_name};
 
 use super::angle::{AngleErrorKind, classify_degrees, classify_radians, parse_angle};
 use super::error::{LoadError, LoadErrorKind, Place, suggest};
@@ -988,6 +990,18 @@ fn check_inertial(
             Some(_) => {}
         }
     }
+    // Printed Greek form → the name that prints so (`phi1` and `phi_1` both print φ₁):
+    // the angles' first, which the model checks among themselves.
+    let mut printed: BTreeMap<String, &str> = BTreeMap::new();
+    for link in links {
+        for value in [&link.alpha.value, &link.theta.value] {
+            if let AngleValue::Symbol(name) = value
+                && let Some(greek) = greek_name(name)
+            {
+                printed.entry(greek).or_insert(name);
+            }
+        }
+    }
     for (name, span) in loader.quantities.borrow().iter() {
         if let Some(meaning) = generated_meaning(name, links, gravity_given) {
             return Err(LoadError::new(
@@ -998,26 +1012,74 @@ fn check_inertial(
                 span.clone(),
             ));
         }
+        if let Some(greek) = greek_name(name) {
+            match printed.get(&greek) {
+                Some(other) if other != name => {
+                    return Err(LoadError::new(
+                        LoadErrorKind::AmbiguousSymbol {
+                            name: name.clone(),
+                            other: (*other).to_owned(),
+                        },
+                        span.clone(),
+                    ));
+                }
+                Some(_) => {}
+                None => {
+                    printed.insert(greek, name);
+                }
+            }
+        }
     }
     Ok(())
 }
 
-/// What a name means when dhomega generates it (`m3`: link 3's mass), if it does.
+/// What a name means when dhomega prints it for something of its own, if it does: a name
+/// that a symbol standing for a quantity (printed bare, as a factor) may not take, since
+/// some output would print both alike (`theta2` is the joint angle in ASCII, θ₂ in text,
+/// `\theta_{2}` in LaTeX; `tau1` and `G1` are the labels of τ₁ and G₁; `M12` prints M₁₂).
+/// One rule for every output: the spelling is refused, whatever the document.
 fn generated_meaning(name: &str, links: &[Link], gravity_given: bool) -> Option<String> {
-    if name == "g" && !gravity_given {
-        return Some("the magnitude of gravity (the file gives no `gravity`)".into());
+    match name {
+        "g" if !gravity_given => {
+            return Some("the magnitude of gravity (the file gives no `gravity`)".into());
+        }
+        "pi" => return Some("the constant π".into()),
+        "T" => return Some("the kinetic energy T".into()),
+        "V" => return Some("the potential energy V".into()),
+        _ => {}
     }
-    let split = name.find(|c: char| c.is_ascii_digit())?;
-    let (head, digits) = name.split_at(split);
-    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+    let split = name.find(|c: char| !c.is_ascii_alphabetic())?;
+    let (head, index) = name.split_at(split);
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    // A Greek head prints as its letter with the index subscripted however the index is
+    // written (`theta2`, `theta_2`: θ₂), and so do G and M (G₁, M₁₂); a two-index label
+    // (`M1_2`, `C1_2`, `omega0_3`) is spelled so in ASCII. A Latin atom's name keeps its `_` when
+    // printed (`m_1` is not m₁), so only its plain spelling is dhomega's.
+    let loose = matches!(
+        head,
+        "theta" | "alpha" | "tau" | "omega" | "epsilon" | "beta" | "G" | "M" | "C"
+    );
+    let (first, second) = if loose {
+        let index = index.strip_prefix('_').unwrap_or(index);
+        match index.split_once('_') {
+            Some((a, b)) => (a, Some(b)),
+            None => (index, None),
+        }
+    } else {
+        (index, None)
+    };
+    if !digits(first) || second.is_some_and(|s| !digits(s)) {
         return None;
     }
-    let j: usize = digits.parse().ok()?;
+    let j: usize = first.parse().unwrap_or(usize::MAX);
+    // The link of a two-index label (`omega0_3`: ω of link 3 in frame 0).
+    let last: usize = second.map_or(j, |s| s.parse().unwrap_or(usize::MAX));
     let prismatic = j >= 1
         && links
             .get(j - 1)
             .is_some_and(|l| l.joint == JointKind::Prismatic);
     Some(match head {
+        "C" if second.is_some() => "an entry of the Coriolis matrix C".into(),
         "m" => format!("the mass of link {j}"),
         "xc" | "yc" | "zc" => format!("a coordinate of link {j}'s centre of mass"),
         "Ixx" | "Iyy" | "Izz" | "Ixy" | "Ixz" | "Iyz" => {
@@ -1031,6 +1093,14 @@ fn generated_meaning(name: &str, links: &[Link], gravity_given: bool) -> Option<
         "dtheta" | "ddtheta" => format!("the rate or acceleration of joint {j}"),
         "dd" | "ddd" => format!("the rate or acceleration of joint {j}"),
         "d" if prismatic => format!("the variable of prismatic joint {j}"),
+        "theta" => format!("joint angle {j}"),
+        "alpha" => format!("the twist of row {j}"),
+        "tau" => format!("the force or torque of joint {j}"),
+        "G" => format!("the gravity term of joint {j}"),
+        "M" => "an entry of the mass matrix M (or a grouped mass)".into(),
+        "omega" => format!("link {last}'s angular velocity"),
+        "epsilon" => format!("link {last}'s angular acceleration"),
+        "beta" => format!("base parameter {j}"),
         _ => return None,
     })
 }

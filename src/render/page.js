@@ -14,14 +14,21 @@
   const query = new URLSearchParams(window.location.search);
   const list = (key) => (query.get(key) || "").split(",").filter((s) => s !== "").map(Number);
   const given = { q: list("q"), qd: list("qd"), qdd: list("qdd") };
-  const sets = {};
+  // Maps, not plain objects: a symbol may be named __proto__, constructor or toString.
+  const sets = new Map();
   for (const item of (query.get("set") || "").split(",")) {
     const [name, value] = item.split(":");
-    if (name && value !== undefined) sets[name] = Number(value);
+    if (name && value !== undefined) sets.set(name, Number(value));
   }
   for (let j = 0; j < C.joints.length; j++) {
     if (j < given.q.length && Number.isFinite(given.q[j])) {
-      document.getElementById("q" + (j + 1)).value = String(given.q[j]);
+      // A slider clamps a value past its range: widen it, so the page shows the
+      // configuration the address asks for, never a nearby one.
+      const slider = document.getElementById("q" + (j + 1));
+      const v = given.q[j];
+      if (v < Number(slider.min)) slider.min = String(v);
+      if (v > Number(slider.max)) slider.max = String(v);
+      slider.value = String(v);
     }
     if (j < given.qd.length && Number.isFinite(given.qd[j])) {
       document.getElementById("qd" + (j + 1)).value = String(given.qd[j]);
@@ -32,8 +39,8 @@
     }
   }
   for (const s of C.symbols) {
-    if (s.name in sets && Number.isFinite(sets[s.name])) {
-      document.getElementById("symbol-" + s.index).value = String(sets[s.name]);
+    if (sets.has(s.name) && Number.isFinite(sets.get(s.name))) {
+      document.getElementById("symbol-" + s.index).value = String(sets.get(s.name));
     }
   }
 
@@ -43,10 +50,10 @@
       return joint.kind === "revolute" ? v * toRadians : v;
     });
     const qd = C.joints.map((_, j) => Number(document.getElementById("qd" + (j + 1)).value));
-    const symbols = {};
+    const symbols = new Map();
     for (const s of C.symbols) {
       const v = Number(document.getElementById("symbol-" + s.index).value);
-      symbols[s.name] = s.angle ? v * toRadians : v;
+      symbols.set(s.name, s.angle ? v * toRadians : v);
     }
     return { q, qd, symbols };
   }
@@ -118,8 +125,8 @@
       document.getElementById("q" + (j + 1) + "-value").textContent =
         document.getElementById("q" + (j + 1)).value;
     });
-    const omegaArgs = C.omegaParams.map((name) => symbols[name]);
-    const framesArgs = C.framesParams.map((name) => symbols[name]);
+    const omegaArgs = C.omegaParams.map((name) => symbols.get(name));
+    const framesArgs = C.framesParams.map((name) => symbols.get(name));
     const w = omega(q, qd, ...omegaArgs);
     w.forEach((v, i) => {
       for (let c = 0; c < 3; c++) {
@@ -131,7 +138,7 @@
     draw(frames(q, ...framesArgs));
     if (C.dynamicsParams) {
       const qdd = C.joints.map((_, j) => Number(document.getElementById("qdd" + (j + 1)).value));
-      const values = C.dynamicsParams.map((name) => symbols[name]);
+      const values = C.dynamicsParams.map((name) => symbols.get(name));
       // Symbolic inertial data: the values fixed for a robot come from parameters().
       const args = C.dynamicsSetup ? [parameters(...values)] : values;
       const show = (id, x) => {
