@@ -142,7 +142,7 @@ enum Command {
     Verify {
         /// The mechanism file (TOML), a shipped mechanism's name (see `dhomega mechanisms`), or - for standard input.
         file: String,
-        /// Random configurations for the numeric check (1 to 100000).
+        /// Random configurations for the numeric check (1 to 100000), within verify's time budget: K times the products evaluated at each configuration at most 5e9, about a minute; past it verify refuses at once and names the largest K that fits.
         #[arg(short = 'k', long, value_name = "K", default_value_t = 100,
               value_parser = clap::value_parser!(u32).range(1..=100_000))]
         samples: u32,
@@ -853,6 +853,98 @@ fn terminal_columns() -> Option<u16> {
 #[cfg(not(unix))]
 fn terminal_columns() -> Option<u16> {
     None
+}
+
+/// The system allocator, with one change: an allocation that fails ends the process with a
+/// message and exit 1 (the run needed more memory than the machine gives it, typically after
+/// `--max-terms` or `--max-bytes` was raised far past its default) instead of the abort
+/// (exit 134) Rust's default handler gives. A pending `-o` temporary file is removed first.
+#[cfg(unix)]
+struct OutOfMemoryExits;
+
+// SAFETY: every call is forwarded to `System` unchanged; only a null result is acted on, and
+// then the process ends without returning.
+#[cfg(unix)]
+unsafe impl std::alloc::GlobalAlloc for OutOfMemoryExits {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        // SAFETY: the caller's contract is System's.
+        let p = unsafe { std::alloc::System.alloc(layout) };
+        if p.is_null() {
+            out_of_memory(layout.size());
+        }
+        p
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
+        // SAFETY: as for alloc.
+        let p = unsafe { std::alloc::System.alloc_zeroed(layout) };
+        if p.is_null() {
+            out_of_memory(layout.size());
+        }
+        p
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        // SAFETY: `ptr` came from this allocator, that is from System, with `layout`.
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, size: usize) -> *mut u8 {
+        // SAFETY: as for dealloc.
+        let p = unsafe { std::alloc::System.realloc(ptr, layout, size) };
+        if p.is_null() {
+            out_of_memory(size);
+        }
+        p
+    }
+}
+
+#[cfg(unix)]
+#[global_allocator]
+static ALLOCATOR: OutOfMemoryExits = OutOfMemoryExits;
+
+/// Ends the process after an allocation of `size` bytes failed. It allocates nothing itself:
+/// the message is formatted into a buffer on the stack and written with one `write`.
+#[cfg(unix)]
+#[cold]
+fn out_of_memory(size: usize) -> ! {
+    use std::fmt::Write as _;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    static ENDING: AtomicBool = AtomicBool::new(false);
+    struct Buffer {
+        bytes: [u8; 400],
+        len: usize,
+    }
+    impl std::fmt::Write for Buffer {
+        fn write_str(&mut self, s: &str) -> std::fmt::Result {
+            let end = (self.len + s.len()).min(self.bytes.len());
+            self.bytes[self.len..end].copy_from_slice(&s.as_bytes()[..end - self.len]);
+            self.len = end;
+            Ok(())
+        }
+    }
+    if !ENDING.swap(true, Ordering::SeqCst) {
+        output::remove_pending();
+        let mut message = Buffer {
+            bytes: [0; 400],
+            len: 0,
+        };
+        let _ = write!(
+            message,
+            "error: out of memory: an allocation of {size} bytes ({:.1} GiB) failed; this job needs more memory than the machine gives it\n  = help: lower --max-terms or --max-bytes (at their defaults every command fits in 2 GiB), or print fewer links (--links)\n",
+            size as f64 / (1u64 << 30) as f64
+        );
+        // SAFETY: the buffer lives on this stack frame for the call.
+        unsafe {
+            libc::write(
+                libc::STDERR_FILENO,
+                message.bytes.as_ptr().cast(),
+                message.len,
+            );
+        }
+    }
+    // SAFETY: _exit ends the process at once, running nothing that could allocate.
+    unsafe { libc::_exit(1) }
 }
 
 /// Whether the process started with its standard output closed (`dhomega … >&-`). Rust's

@@ -80,6 +80,37 @@ fn relative(a: f64, b: f64) -> f64 {
     (a - b).abs() / (1.0 + b.abs())
 }
 
+/// The most products `verify`'s numeric check makes: `-k` times the factors of the closed
+/// forms it evaluates at each configuration, and its reference's share. At about 12 ns a
+/// factor (measured on the Panda's equations of motion, a 12-link symbolic chain's ω and an
+/// 8-link chain's dynamics, release build) that is about a minute. Past it the check is
+/// refused up front, with the largest `-k` that fits.
+pub const MAX_SAMPLE_WORK: usize = 5_000_000_000;
+
+/// About how long `work` products take, in whole seconds (12 ns each).
+pub fn seconds_for(work: usize) -> u64 {
+    (work as f64 * 12e-9).ceil() as u64
+}
+
+/// The numeric check's products at each configuration: every factor of `polys` (the
+/// evaluation walks each term's factors), and `reference` for the floating-point route.
+fn sample_work<'p>(polys: impl IntoIterator<Item = &'p Poly>, reference: usize) -> usize {
+    polys.into_iter().map(Poly::factor_count).sum::<usize>() + reference
+}
+
+/// Refuses `samples` configurations when `work` products at each would pass
+/// [`MAX_SAMPLE_WORK`].
+fn check_samples(samples: usize, work: usize) -> Result<(), DeriveError> {
+    if samples.saturating_mul(work) > MAX_SAMPLE_WORK {
+        return Err(DeriveError::TooManySamples {
+            samples,
+            work,
+            limit: MAX_SAMPLE_WORK,
+        });
+    }
+    Ok(())
+}
+
 /// Derives by (20), (13) and (1)+(2), compares them in normal form, checks the base
 /// frame by (6) against T_{1,i}·ω_ii, then compares with the 4×4 transforms numerically.
 pub fn verify(mech: &Mechanism, options: VerifyOptions) -> Result<Verification, DeriveError> {
@@ -124,6 +155,11 @@ pub fn verify(mech: &Mechanism, options: VerifyOptions) -> Result<Verification, 
             base_error: 0.0,
         });
     }
+    check_samples(
+        options.samples,
+        // The reference: n 4×4 products and inverses.
+        sample_work(by20.iter().chain(&base).flatten(), 64 * n * n),
+    )?;
     let mut rng = Rng(options.seed);
     for _ in 0..options.samples {
         let point = numeric::random_point(mech, &mut rng);
@@ -389,6 +425,17 @@ pub fn verify_dynamics(
             *entry = mdot.sub(&d.coriolis[j][k].scale(two)?)?;
         }
     }
+    // The numeric check evaluates τ, G, C and M at each configuration, and its reference
+    // differentiates M and V numerically: refused now, before the long work, when -k is
+    // too many for them.
+    let evaluated = d
+        .torque
+        .iter()
+        .chain(&d.gravity)
+        .chain(d.coriolis.iter().flatten())
+        .chain(d.mass.iter().flatten());
+    // The reference: geometric Jacobians, and M and V by central differences.
+    check_samples(options.samples, sample_work(evaluated, 8 * n.pow(4)))?;
     let programs = derive::rnea::programs(mech, options.max_terms)?;
     let tau = programs.inverse_dynamics.expand()?;
     let gravity = programs.gravity.expand()?;

@@ -1760,3 +1760,27 @@ fn eval_takes_any_prismatic_entry_and_names_what_overflowed() {
         text(&out.stderr)
     );
 }
+
+/// Issue 26, item 6: `verify -k` has a time budget, stated in `--help`: past it the check is
+/// refused before any configuration is evaluated, with the estimate and the largest K that
+/// fits; within it a large K still runs.
+#[test]
+fn verify_refuses_a_k_past_its_time_budget_up_front() {
+    let started = std::time::Instant::now();
+    let out = dhomega(&["verify", "franka-panda", "--dynamics", "-k", "100000"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    assert_eq!(
+        text(&out.stderr),
+        "error: -k 100000 would make 531472 products at each of 100000 random configurations, 5.3e10 in all (about 638 s), past verify's budget of 5.0e9 (about 60 s): use -k 9407 or fewer\n"
+    );
+    assert!(
+        started.elapsed().as_secs() < 60,
+        "refused only after {:?}",
+        started.elapsed()
+    );
+    let out = dhomega(&["verify", FIG1, "-k", "100000"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let help = text(&dhomega(&["verify", "--help"]).stdout);
+    assert!(help.contains("at most 5e9, about a minute"), "{help}");
+}

@@ -319,3 +319,57 @@ fn the_measurement_sees_what_a_child_allocates() {
     let r = run(bin, &["derive", "/dev/zero"], None);
     assert!(r.peak_kb > 60 * 1024, "peak {} KB", r.peak_kb);
 }
+
+/// Issue 26, item 5: a user who raises `--max-bytes` (or `--max-terms`) past what memory
+/// holds gets a clean error when an allocation fails, exit 1 with the size that could not be
+/// had, not an abort (exit 134); nothing reaches standard output, and `-o` leaves no file.
+#[test]
+fn memory_that_runs_out_after_a_raised_limit_is_a_clean_error() {
+    use std::os::unix::process::CommandExt;
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("chain-7.toml");
+    std::fs::write(&input, chain_toml(7, Some(&[-90, 90, 90, 0]))).unwrap();
+    let out_dir = dir.path().join("out");
+    std::fs::create_dir(&out_dir).unwrap();
+    let target = out_dir.join("tau.json");
+    for to_file in [false, true] {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_dhomega"));
+        command.args([
+            "derive",
+            input.to_str().unwrap(),
+            "--dynamics",
+            "--format",
+            "json",
+            "--max-bytes",
+            "100000000000",
+        ]);
+        if to_file {
+            command.arg("-o").arg(&target);
+        }
+        // SAFETY: setrlimit is async-signal-safe and touches only the struct on this frame.
+        unsafe {
+            command.pre_exec(|| {
+                let limit = libc::rlimit {
+                    rlim_cur: 400 << 20,
+                    rlim_max: 400 << 20,
+                };
+                if libc::setrlimit(libc::RLIMIT_AS, &limit) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let out = command.output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(out.stdout.is_empty());
+        assert!(
+            stderr.starts_with("error: out of memory: an allocation of ")
+                && stderr.contains(" bytes (")
+                && stderr.ends_with("or print fewer links (--links)\n"),
+            "{stderr}"
+        );
+        let left: Vec<_> = std::fs::read_dir(&out_dir).unwrap().collect();
+        assert!(left.is_empty(), "-o left {left:?}");
+    }
+}

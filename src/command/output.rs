@@ -148,6 +148,17 @@ fn remove_pending_on_interrupt() {
     });
 }
 
+/// Removes the temporary file `-o` is writing, if any: for the command line's last resort
+/// when memory runs out, which ends the process at once. It allocates nothing for a path
+/// shorter than a few hundred bytes, and does nothing if the lock is held.
+pub fn remove_pending() {
+    if let Ok(pending) = PENDING.try_lock()
+        && let Some(path) = pending.as_ref()
+    {
+        let _ = std::fs::remove_file(path);
+    }
+}
+
 fn set_pending(path: Option<PathBuf>) {
     if let Ok(mut pending) = PENDING.lock() {
         *pending = path;

@@ -45,6 +45,13 @@ pub enum DeriveError {
         estimate: usize,
         limit: usize,
     },
+    /// `verify`'s numeric check would make `work` products (its closed forms' factors and
+    /// its reference's share) at each of `samples` configurations, past `limit` in all.
+    TooManySamples {
+        samples: usize,
+        work: usize,
+        limit: usize,
+    },
     /// The classic route met a T_{1,i} whose determinant is not a non-zero constant.
     NotInvertible {
         link: usize,
@@ -90,6 +97,21 @@ impl fmt::Display for DeriveError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             DeriveError::Algebra(e) => e.fmt(f),
+            DeriveError::TooManySamples {
+                samples,
+                work,
+                limit,
+            } => {
+                let most = (limit / work.max(&1)).max(1);
+                write!(
+                    f,
+                    "-k {samples} would make {work} products at each of {samples} random configurations, {:.1e} in all (about {} s), past verify's budget of {:.1e} (about {} s): use -k {most} or fewer",
+                    (*samples as f64) * (*work as f64),
+                    crate::verify::seconds_for(samples.saturating_mul(*work)),
+                    *limit as f64,
+                    crate::verify::seconds_for(*limit),
+                )
+            }
             DeriveError::RouteTooLong { links, max } => write!(
                 f,
                 "dependence (13) and the classic route run on chains of at most {max} links, this one has {links}; dependence (20) has no such bound"
