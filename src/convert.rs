@@ -462,16 +462,16 @@ impl Step {
 
     /// A centre of mass in the other frame, as TOML values; `None` unless every entry is a number.
     fn point(&self, com: &[Written<InertiaValue>; 3]) -> Option<[String; 3]> {
-        let mut p = [Rational::ZERO; 3];
+        let mut p: [Rational; 3] = Default::default();
         for (x, c) in p.iter_mut().zip(com) {
-            *x = match c.value {
-                InertiaValue::Exact(r) => r,
+            *x = match &c.value {
+                InertiaValue::Exact(r) => r.clone(),
                 _ if self.is_identity() => return Some(com.clone().map(|c| value_text(&c.text))),
                 _ => return None,
             };
         }
         if self.direction == Direction::ToStandard {
-            p[0] = p[0].checked_sub(self.shift).ok()?;
+            p[0] = p[0].checked_sub(self.shift.clone()).ok()?;
         }
         let m = self.matrix();
         let mut out = [Rational::ZERO; 3];
@@ -483,7 +483,7 @@ impl Step {
             }
         }
         if self.direction == Direction::ToModified {
-            out[0] = out[0].checked_add(self.shift).ok()?;
+            out[0] = out[0].checked_add(self.shift.clone()).ok()?;
         }
         let [x, y, z] = out.map(number_text);
         Some([x?, y?, z?])
@@ -496,17 +496,17 @@ impl Step {
         if self.is_identity() {
             return Some(inertia.entries.clone().map(|e| value_text(&e.text)));
         }
-        let mut t = [[Rational::ZERO; 3]; 3];
+        let mut t: [[Rational; 3]; 3] = Default::default();
         for (k, comp) in InertiaComponent::ALL.iter().enumerate() {
-            let InertiaValue::Exact(v) = inertia.entries[k].value else {
+            let InertiaValue::Exact(v) = inertia.entries[k].value.clone() else {
                 return None;
             };
             let (r, c) = comp.position();
-            t[r][c] = v;
+            t[r][c] = v.clone();
             t[c][r] = v;
         }
         let m = self.matrix();
-        let mut out = [[Rational::ZERO; 3]; 3];
+        let mut out: [[Rational; 3]; 3] = Default::default();
         for i in 0..3 {
             for j in 0..3 {
                 for k in 0..3 {
@@ -523,7 +523,7 @@ impl Step {
         }
         let texts = InertiaComponent::ALL.map(|comp| {
             let (r, c) = comp.position();
-            number_text(out[r][c])
+            number_text(out[r][c].clone())
         });
         if texts.iter().any(Option::is_none) {
             return None;
@@ -630,5 +630,5 @@ fn rename_alpha_atoms(
             (t.coef(), factors)
         })
         .collect();
-    Poly::from_terms(terms.iter().map(|(c, f)| (*c, f.as_slice())))
+    Poly::from_terms(terms.iter().map(|(c, f)| (c.clone(), f.as_slice())))
 }

@@ -422,7 +422,7 @@ pub fn verify_dynamics(
                     mdot = mdot.add(&dm.mul(rate)?)?;
                 }
             }
-            *entry = mdot.sub(&d.coriolis[j][k].scale(two)?)?;
+            *entry = mdot.sub(&d.coriolis[j][k].scale(two.clone())?)?;
         }
     }
     // The numeric check evaluates τ, G, C and M at each configuration, and its reference

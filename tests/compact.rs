@@ -289,7 +289,7 @@ fn expanded(shown: &dhomega::render::Shown<'_>) -> Poly {
                 FactorView::Atom(a) => Poly::atom(a).unwrap(),
                 FactorView::ThetaSum(t, parts) => expand_trig(t, parts).unwrap(),
                 FactorView::Sum(inner) => inner.iter().fold(Poly::zero(), |acc, (c, a)| {
-                    acc.add(&Poly::atom(*a).unwrap().scale(*c).unwrap())
+                    acc.add(&Poly::atom(*a).unwrap().scale(c.clone()).unwrap())
                         .unwrap()
                 }),
             };

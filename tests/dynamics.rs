@@ -193,14 +193,14 @@ fn every_programs_lines_fixed_for_a_robot_come_first_and_are_all_of_them() {
             let (mut mul, mut add) = (0u64, 0u64);
             for line in program.lines() {
                 for pr in &line.sum {
-                    mul += u64::from(pr.b.is_some()) + u64::from(!unit(pr.coef));
+                    mul += u64::from(pr.b.is_some()) + u64::from(!unit(pr.coef.clone()));
                 }
                 add += line.sum.len().saturating_sub(1) as u64;
                 add += u64::from(!line.constant.is_zero());
             }
             for v in program.outputs() {
                 if let Val::Ref(c, _) = v {
-                    mul += u64::from(!unit(*c));
+                    mul += u64::from(!unit(c.clone()));
                 }
             }
             let (call, once) = (program.cost(mech.len()), program.setup_cost());
@@ -251,10 +251,10 @@ fn mdot_minus_two_c_is_skew_symmetric_and_m_is_symmetric() {
             for k in 0..n {
                 assert_eq!(d.mass[j][k], d.mass[k][j], "{name}: M is not symmetric");
                 let njk = mdot(j, k)
-                    .sub(&d.coriolis[j][k].scale(two).unwrap())
+                    .sub(&d.coriolis[j][k].scale(two.clone()).unwrap())
                     .unwrap();
                 let nkj = mdot(k, j)
-                    .sub(&d.coriolis[k][j].scale(two).unwrap())
+                    .sub(&d.coriolis[k][j].scale(two.clone()).unwrap())
                     .unwrap();
                 assert!(
                     njk.add(&nkj).unwrap().normal_form().unwrap().is_zero(),
@@ -1034,11 +1034,11 @@ fn linear_rank(forms: &[Poly]) -> usize {
             })
             .collect();
         for (pivot, w) in &basis {
-            if let Some(&x) = v.get(pivot) {
-                let k = x.checked_div(w[pivot]).unwrap();
+            if let Some(x) = v.get(pivot).cloned() {
+                let k = x.checked_div(w[pivot].clone()).unwrap();
                 for (a, y) in w {
                     let e = v.entry(*a).or_insert(Rational::ZERO);
-                    *e = e.checked_sub(y.checked_mul(k).unwrap()).unwrap();
+                    *e = e.checked_sub(y.checked_mul(&k).unwrap()).unwrap();
                 }
                 v.retain(|_, x| !x.is_zero());
             }

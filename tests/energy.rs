@@ -26,7 +26,7 @@ fn check(mech: &Mechanism, rng: &mut Rng, label: &str) {
     for j in 0..n {
         for k in 0..n {
             let rates = Poly::monomial(
-                half,
+                half.clone(),
                 &[(Atom::Rate(j as u32 + 1), 1), (Atom::Rate(k as u32 + 1), 1)],
             )
             .unwrap();

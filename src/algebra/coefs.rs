@@ -55,13 +55,13 @@ impl Coefs {
     pub(super) fn get(&self, k: usize) -> Option<Rational> {
         match self {
             Coefs::Small(v) => v.get(k).map(|&c| Rational::int(i64::from(c))),
-            Coefs::Exact(v) => v.get(k).copied(),
+            Coefs::Exact(v) => v.get(k).cloned(),
         }
     }
 
     #[inline]
     pub(super) fn push(&mut self, c: Rational) {
-        match (&mut *self, small(c)) {
+        match (&mut *self, small(c.clone())) {
             (Coefs::Small(v), Some(c)) => v.push(c),
             (Coefs::Exact(v), _) => v.push(c),
             (Coefs::Small(_), None) => self.widen(c),

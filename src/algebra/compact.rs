@@ -213,15 +213,15 @@ fn fold(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTerm>, Algebra
     // Let a = k·f(x)g(y) with the sine (if any) on x, and b its partner.
     let (result_trig, combo, coef) = match ((ax, ay), (bx, by)) {
         // sx cy + cx sy = s(x+y); sx cy − cx sy = s(x−y).
-        ((Sin, Cos), (Cos, Sin)) if same => (Sin, plus(x, y, 1), a.coef),
-        ((Sin, Cos), (Cos, Sin)) if opposite => (Sin, plus(x, y, -1), a.coef),
-        ((Cos, Sin), (Sin, Cos)) if same => (Sin, plus(x, y, 1), a.coef),
-        ((Cos, Sin), (Sin, Cos)) if opposite => (Sin, plus(y, x, -1), a.coef),
+        ((Sin, Cos), (Cos, Sin)) if same => (Sin, plus(x, y, 1), a.coef.clone()),
+        ((Sin, Cos), (Cos, Sin)) if opposite => (Sin, plus(x, y, -1), a.coef.clone()),
+        ((Cos, Sin), (Sin, Cos)) if same => (Sin, plus(x, y, 1), a.coef.clone()),
+        ((Cos, Sin), (Sin, Cos)) if opposite => (Sin, plus(y, x, -1), a.coef.clone()),
         // cx cy − sx sy = c(x+y); cx cy + sx sy = c(x−y).
-        ((Cos, Cos), (Sin, Sin)) if opposite => (Cos, plus(x, y, 1), a.coef),
-        ((Cos, Cos), (Sin, Sin)) if same => (Cos, plus(x, y, -1), a.coef),
-        ((Sin, Sin), (Cos, Cos)) if opposite => (Cos, plus(x, y, 1), b.coef),
-        ((Sin, Sin), (Cos, Cos)) if same => (Cos, plus(x, y, -1), a.coef),
+        ((Cos, Cos), (Sin, Sin)) if opposite => (Cos, plus(x, y, 1), a.coef.clone()),
+        ((Cos, Cos), (Sin, Sin)) if same => (Cos, plus(x, y, -1), a.coef.clone()),
+        ((Sin, Sin), (Cos, Cos)) if opposite => (Cos, plus(x, y, 1), b.coef.clone()),
+        ((Sin, Sin), (Cos, Cos)) if same => (Cos, plus(x, y, -1), a.coef.clone()),
         _ => return Ok(None),
     };
     let (flip, combo) = normalize(combo);
@@ -294,7 +294,7 @@ fn fold_pythagoras(a: &CompactTerm, b: &CompactTerm) -> Option<CompactTerm> {
     let mut rest = a.rest.clone();
     rest.remove(*k);
     Some(CompactTerm {
-        coef: a.coef,
+        coef: a.coef.clone(),
         rest,
         trig: a.trig.clone(),
     })
@@ -345,7 +345,7 @@ fn fold_complement(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTer
         })
         .collect();
     Ok(Some(CompactTerm {
-        coef: short.coef,
+        coef: short.coef.clone(),
         rest,
         trig: short.trig.clone(),
     }))
@@ -680,7 +680,7 @@ fn fold_complement_sum(
     trig.push((partner, c.clone()));
     sort_trig(&mut trig);
     Ok(Some(CompactTerm {
-        coef: short.coef,
+        coef: short.coef.clone(),
         rest: short.rest.clone(),
         trig,
     }))
@@ -712,7 +712,7 @@ fn shape(t: &CompactTerm) -> Shape {
         trig,
         rest_len: t.rest.len(),
         trig_len: t.trig.len(),
-        coef: t.coef,
+        coef: t.coef.clone(),
     }
 }
 
@@ -882,7 +882,7 @@ impl Compact {
     pub fn expand(&self) -> Result<Poly, AlgebraError> {
         let mut acc = Poly::zero();
         for t in &self.terms {
-            let mut term = Poly::monomial(t.coef, &t.rest)?;
+            let mut term = Poly::monomial(t.coef.clone(), &t.rest)?;
             for (trig, combo) in &t.trig {
                 term = term.mul(&expand_trig(*trig, combo)?)?;
             }

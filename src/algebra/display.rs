@@ -241,7 +241,7 @@ pub fn write_factor(
                 out,
                 inner
                     .iter()
-                    .map(|(c, a)| (*c, std::iter::once((FactorView::Atom(*a), 1)))),
+                    .map(|(c, a)| (c.clone(), std::iter::once((FactorView::Atom(*a), 1)))),
                 notation,
                 symbols,
             )?;

@@ -192,10 +192,10 @@ impl Flat {
         let mut k = 0;
         while k < order.len() {
             let run = self.run(order[k]);
-            let mut coef = self.coefs[order[k]];
+            let mut coef = self.coefs[order[k]].clone();
             let mut next = k + 1;
             while next < order.len() && self.run(order[next]) == run {
-                coef = coef.checked_add(self.coefs[order[next]])?;
+                coef = coef.checked_add(self.coefs[order[next]].clone())?;
                 next += 1;
             }
             if !coef.is_zero() {
@@ -218,15 +218,15 @@ impl Flat {
             let (a, b) = (self.run(i), other.run(j));
             match cmp_monomials(a, b) {
                 Ordering::Less => {
-                    out.push(a, self.coefs[i])?;
+                    out.push(a, self.coefs[i].clone())?;
                     i += 1;
                 }
                 Ordering::Greater => {
-                    out.push(b, sign(other.coefs[j])?)?;
+                    out.push(b, sign(other.coefs[j].clone())?)?;
                     j += 1;
                 }
                 Ordering::Equal => {
-                    let c = self.coefs[i].checked_add(sign(other.coefs[j])?)?;
+                    let c = self.coefs[i].checked_add(sign(other.coefs[j].clone())?)?;
                     if !c.is_zero() {
                         out.push(a, c)?;
                     }
@@ -236,10 +236,10 @@ impl Flat {
             }
         }
         for k in i..n {
-            out.push(self.run(k), self.coefs[k])?;
+            out.push(self.run(k), self.coefs[k].clone())?;
         }
         for k in j..m {
-            out.push(other.run(k), sign(other.coefs[k])?)?;
+            out.push(other.run(k), sign(other.coefs[k].clone())?)?;
         }
         Ok(out.finish())
     }
@@ -257,12 +257,12 @@ impl Flat {
         if small.len() == 1 {
             // The order is a monomial order: a product with one monomial stays sorted
             // and distinct, so this is one pass with no sort.
-            let (run, c) = (small.run(0), small.coefs[0]);
+            let (run, c) = (small.run(0), small.coefs[0].clone());
             let mut out =
                 Builder::with_capacity(big.len(), big.factors.len() + big.len() * run.len());
             for k in 0..big.len() {
                 push_product(big.run(k), run, out.factors())?;
-                out.close(big.coefs[k].checked_mul(c)?)?;
+                out.close(big.coefs[k].checked_mul(&c)?)?;
             }
             return Ok(out.finish());
         }
@@ -273,7 +273,7 @@ impl Flat {
         for i in 0..self.len() {
             for j in 0..other.len() {
                 push_product(self.run(i), other.run(j), raw.factors())?;
-                raw.close(self.coefs[i].checked_mul(other.coefs[j])?)?;
+                raw.close(self.coefs[i].checked_mul(other.coefs[j].clone())?)?;
             }
         }
         raw.finish().canonical()
@@ -313,7 +313,7 @@ impl Flat {
             .sum();
         let mut out = Builder::with_capacity(terms, factors);
         for (_, _, r) in &bounds {
-            let (p, run, c) = streams[*r];
+            let (p, run, c) = &streams[*r];
             for k in 0..p.len() {
                 push_product(p.run(k), run, out.factors())?;
                 out.close(p.coefs[k].checked_mul(c)?)?;
@@ -372,7 +372,7 @@ impl Flat {
                     Head(mut run, r): Head,
                     pos: &mut [usize]|
          -> Result<Rational, AlgebraError> {
-            let (p, _, c) = streams[r];
+            let (p, _, c) = &streams[r];
             let coef = p.coefs[pos[r]].checked_mul(c)?;
             pos[r] += 1;
             if pos[r] < p.len() {

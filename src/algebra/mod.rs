@@ -248,7 +248,7 @@ impl Compact {
         let mut out = String::new();
         let _ = write_terms(
             &mut out,
-            self.terms().iter().map(|t| (t.coef, t.factors())),
+            self.terms().iter().map(|t| (t.coef.clone(), t.factors())),
             notation,
             symbols,
         );
@@ -316,7 +316,7 @@ mod tests {
         assert_eq!(a.sub(&b).unwrap(), p("2 Θ̇₂"));
         assert_eq!(a.neg().unwrap(), p("−Θ̇₁ s₂ − Θ̇₂"));
         let half = Rational::new(1, 2).unwrap();
-        assert_eq!(a.scale(half).unwrap(), p("1/2 Θ̇₁ s₂ + 1/2 Θ̇₂"));
+        assert_eq!(a.scale(half.clone()).unwrap(), p("1/2 Θ̇₁ s₂ + 1/2 Θ̇₂"));
         assert_eq!(text(&a.scale(half).unwrap()), "1/2 Θ̇₁ s₂ + 1/2 Θ̇₂");
         assert_eq!(a.scale(Rational::ZERO).unwrap(), Poly::zero());
         assert_eq!(text(&Poly::zero()), "0");
@@ -367,7 +367,7 @@ mod tests {
         let two63 = Rational::int(1 << 62)
             .checked_mul(Rational::int(2))
             .unwrap();
-        let two126 = two63.checked_mul(two63).unwrap();
+        let two126 = two63.clone().checked_mul(two63).unwrap();
         let big = Poly::constant(two126);
         assert_eq!(big.add(&big), Err(AlgebraError::CoefficientOverflow));
         assert_eq!(big.mul(&p("2 Θ̇₁")), Err(AlgebraError::CoefficientOverflow));
@@ -451,7 +451,7 @@ mod tests {
             }
             terms.push((Rational::new(num, den).unwrap(), factors));
         }
-        Poly::from_terms(terms.iter().map(|(c, f)| (*c, f.as_slice()))).unwrap()
+        Poly::from_terms(terms.iter().map(|(c, f)| (c.clone(), f.as_slice()))).unwrap()
     }
 
     #[test]

@@ -300,7 +300,8 @@ pub fn parse_poly(text: &str, symbols: &Symbols) -> Result<Poly, ParseError> {
         }
         i = rest;
     }
-    Poly::from_terms(terms.iter().map(|(c, f)| (*c, f.as_slice()))).map_err(ParseError::Algebra)
+    Poly::from_terms(terms.iter().map(|(c, f)| (c.clone(), f.as_slice())))
+        .map_err(ParseError::Algebra)
 }
 
 impl std::str::FromStr for Poly {

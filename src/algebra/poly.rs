@@ -51,7 +51,7 @@ pub struct Term {
 
 impl Term {
     pub fn coef(&self) -> Rational {
-        self.coef
+        self.coef.clone()
     }
 
     /// The factors `(atom, power)` in print order.
@@ -268,7 +268,7 @@ impl Poly {
             let run = flat.run(k);
             let shared = common_prefix(prev, run);
             out.poly.factors.extend_from_slice(&run[shared..]);
-            out.close(shared, flat.coefs[k])?;
+            out.close(shared, flat.coefs[k].clone())?;
             prev = run;
         }
         Ok(out.finish())
@@ -415,7 +415,7 @@ impl Poly {
         }
         let mut coefs = Coefs::with_capacity(self.len());
         for c in self.coefs.iter() {
-            coefs.push(c.checked_mul(k)?);
+            coefs.push(c.checked_mul(&k)?);
         }
         Ok(Poly {
             coefs,
@@ -477,7 +477,7 @@ impl Poly {
             let flat_streams: Vec<(&Flat, &[Factor], Rational)> = flats
                 .iter()
                 .zip(&streams)
-                .map(|(f, s)| (f, s.1, s.2))
+                .map(|(f, s)| (f, s.1, s.2.clone()))
                 .collect();
             match Flat::concatenated_monomial_products(&flat_streams)? {
                 Some(flat) => Poly::encode(&flat)?,
@@ -524,7 +524,7 @@ impl Poly {
         let mut out = Encoder::with_capacity(terms, factors);
         let mut previous: Option<&[Factor]> = None;
         for &r in &order {
-            let (poly, mult, c) = streams[r];
+            let (poly, mult, c) = &streams[r];
             for (k, span) in poly.spans.iter().enumerate() {
                 let shared = if k == 0 {
                     // Where the multiplier departs from the last one (the runs after them
@@ -559,10 +559,10 @@ impl Poly {
         let mut out = Encoder::with_capacity(terms, factors);
         let mut heads: Vec<Head<'_>> = streams
             .iter()
-            .map(|&(poly, mult, coef)| Head {
+            .map(|(poly, mult, coef)| Head {
                 poly,
                 mult,
-                coef,
+                coef: coef.clone(),
                 k: 0,
                 run: poly.suffix(0).to_vec(),
                 common: 0,
@@ -627,7 +627,7 @@ impl Poly {
             let mut coef = Rational::ZERO;
             for h in &heads {
                 if h.taken {
-                    coef = coef.checked_add(h.poly.coef(h.k).checked_mul(h.coef)?)?;
+                    coef = coef.checked_add(h.poly.coef(h.k).checked_mul(h.coef.clone())?)?;
                 }
             }
             let (run_len, mult) = (heads[best].run.len(), heads[best].mult);
@@ -763,7 +763,7 @@ impl Poly {
             picks.clear();
             picks.resize(halves.len(), 0);
             loop {
-                let mut c = coef;
+                let mut c = coef.clone();
                 sines.clear();
                 for (&(sine, k), &i) in halves.iter().zip(&picks) {
                     if i > 0 {
@@ -978,7 +978,7 @@ impl Poly {
             let mut raw = Builder::with_capacity(self.len(), capacity);
             for flat in [&first, &second, &third] {
                 for k in 0..flat.len() {
-                    raw.push(flat.run(k), flat.coefs[k])?;
+                    raw.push(flat.run(k), flat.coefs[k].clone())?;
                 }
             }
             Poly::encode(&raw.finish().canonical()?)
@@ -1086,7 +1086,7 @@ mod tests {
                 .map(|t| (t.coef(), t.factors().collect::<Vec<_>>()))
                 .collect::<Vec<_>>()
                 .iter()
-                .map(|(c, f)| (*c, f.as_slice())),
+                .map(|(c, f)| (c.clone(), f.as_slice())),
         )
         .unwrap();
         // Re-sorting the product changes nothing: it was already canonical.
@@ -1193,7 +1193,7 @@ mod tests {
             }
             list.push((Rational::int(rng.below(5) as i64 - 2), factors));
         }
-        Poly::from_terms(list.iter().map(|(c, f)| (*c, f.as_slice()))).unwrap()
+        Poly::from_terms(list.iter().map(|(c, f)| (c.clone(), f.as_slice()))).unwrap()
     }
 
     #[test]
@@ -1211,7 +1211,7 @@ mod tests {
                     .map(|t| (t.coef(), t.factors().collect::<Vec<_>>()))
                     .collect::<Vec<_>>()
                     .iter()
-                    .map(|(c, f)| (*c, f.as_slice())),
+                    .map(|(c, f)| (c.clone(), f.as_slice())),
             )
             .unwrap();
             assert_eq!(rebuilt, a);
@@ -1232,8 +1232,14 @@ mod tests {
         for _ in 0..200 {
             let a = random_poly(&mut rng, 3, 20);
             // Through rational and wide coefficients and back: the same encoding.
-            assert_eq!(a.scale(half).unwrap().scale(Rational::int(2)).unwrap(), a);
-            let wide = a.scale(big).unwrap();
+            assert_eq!(
+                a.scale(half.clone())
+                    .unwrap()
+                    .scale(Rational::int(2))
+                    .unwrap(),
+                a
+            );
+            let wide = a.scale(big.clone()).unwrap();
             assert_eq!(
                 wide.scale(Rational::new(1, i64::from(i32::MAX) + 1).unwrap())
                     .unwrap(),
@@ -1248,7 +1254,9 @@ mod tests {
                 let first = wide.terms().next().map(|t| t.coef());
                 assert_eq!(
                     first,
-                    a.terms().next().map(|t| t.coef().checked_mul(big).unwrap())
+                    a.terms()
+                        .next()
+                        .map(|t| t.coef().checked_mul(&big).unwrap())
                 );
             }
         }

@@ -1,5 +1,6 @@
 //! Exact rational numbers on 128-bit integers that refuse to overflow silently.
 
+use std::borrow::Borrow;
 use std::cmp::Ordering;
 use std::fmt;
 
@@ -22,7 +23,7 @@ impl std::error::Error for Overflow {}
 ///
 /// The fields are private so that every value is canonical: `==` is numeric
 /// equality and `Hash`/`Ord` agree with it.
-#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Clone, PartialEq, Eq, Hash)]
 pub struct Rational {
     num: i128,
     den: i128,
@@ -132,46 +133,47 @@ impl Rational {
         })
     }
 
-    pub fn numer(self) -> i128 {
+    pub fn numer(&self) -> i128 {
         self.num
     }
 
-    pub fn denom(self) -> i128 {
+    pub fn denom(&self) -> i128 {
         self.den
     }
 
-    pub fn is_zero(self) -> bool {
+    pub fn is_zero(&self) -> bool {
         self.num == 0
     }
 
-    pub fn is_one(self) -> bool {
+    pub fn is_one(&self) -> bool {
         self.num == 1 && self.den == 1
     }
 
-    pub fn is_negative(self) -> bool {
+    pub fn is_negative(&self) -> bool {
         self.num < 0
     }
 
-    pub fn is_integer(self) -> bool {
+    pub fn is_integer(&self) -> bool {
         self.den == 1
     }
 
-    pub fn abs(self) -> Result<Rational, Overflow> {
+    pub fn abs(&self) -> Result<Rational, Overflow> {
         if self.num < 0 {
             self.checked_neg()
         } else {
-            Ok(self)
+            Ok(self.clone())
         }
     }
 
-    pub fn checked_neg(self) -> Result<Rational, Overflow> {
+    pub fn checked_neg(&self) -> Result<Rational, Overflow> {
         Ok(Rational {
             num: self.num.checked_neg().ok_or(Overflow)?,
             den: self.den,
         })
     }
 
-    pub fn checked_add(self, other: Rational) -> Result<Rational, Overflow> {
+    pub fn checked_add(&self, other: impl Borrow<Rational>) -> Result<Rational, Overflow> {
+        let other = other.borrow();
         if self.den == 1 && other.den == 1 {
             return Self::reduce(self.num.checked_add(other.num).ok_or(Overflow)?, 1);
         }
@@ -187,17 +189,18 @@ impl Rational {
         Self::reduce(num, den)
     }
 
-    pub fn checked_sub(self, other: Rational) -> Result<Rational, Overflow> {
-        self.checked_add(other.checked_neg()?)
+    pub fn checked_sub(&self, other: impl Borrow<Rational>) -> Result<Rational, Overflow> {
+        self.checked_add(other.borrow().checked_neg()?)
     }
 
-    pub fn checked_mul(self, other: Rational) -> Result<Rational, Overflow> {
+    pub fn checked_mul(&self, other: impl Borrow<Rational>) -> Result<Rational, Overflow> {
+        let other = other.borrow();
         // Times one, the most common product of all (a stream's multiplier q̇_j, ∂ of s_j).
-        if other == Rational::ONE {
-            return Ok(self);
+        if *other == Rational::ONE {
+            return Ok(self.clone());
         }
-        if self == Rational::ONE {
-            return Ok(other);
+        if *self == Rational::ONE {
+            return Ok(other.clone());
         }
         if self.den == 1 && other.den == 1 {
             return Self::reduce(self.num.checked_mul(other.num).ok_or(Overflow)?, 1);
@@ -238,7 +241,8 @@ impl Rational {
         Ok(Rational { num, den })
     }
 
-    pub fn checked_div(self, other: Rational) -> Result<Rational, Overflow> {
+    pub fn checked_div(&self, other: impl Borrow<Rational>) -> Result<Rational, Overflow> {
+        let other = other.borrow();
         if other.num == 0 {
             return Err(Overflow);
         }
@@ -246,8 +250,14 @@ impl Rational {
         self.checked_mul(inverse)
     }
 
-    pub fn to_f64(self) -> f64 {
+    pub fn to_f64(&self) -> f64 {
         self.num as f64 / self.den as f64
+    }
+}
+
+impl Default for Rational {
+    fn default() -> Rational {
+        Rational::ZERO
     }
 }
 
@@ -269,7 +279,7 @@ impl Ord for Rational {
                 .partial_cmp(&other.to_f64())
                 .unwrap_or(Ordering::Equal)
                 .then_with(|| {
-                    self.checked_sub(*other)
+                    self.checked_sub(other)
                         .map_or(Ordering::Equal, |d| d.num.signum().cmp(&0))
                 }),
         }
@@ -375,9 +385,9 @@ mod tests {
             .checked_mul(Rational::int(i64::MAX))
             .unwrap();
         let huge = big.checked_mul(Rational::int(2)).unwrap();
-        assert_eq!(huge.checked_add(huge), Err(Overflow));
+        assert_eq!(huge.checked_add(&huge), Err(Overflow));
         assert_eq!(huge.checked_mul(Rational::int(4)), Err(Overflow));
-        let tiny = Rational::ONE.checked_div(huge).unwrap();
+        let tiny = Rational::ONE.checked_div(&huge).unwrap();
         assert_eq!(tiny.checked_mul(r(1, 4)), Err(Overflow));
         assert_eq!(Rational::new(1, 0), Err(Overflow));
         assert_eq!(Rational::ONE.checked_div(Rational::ZERO), Err(Overflow));
@@ -390,7 +400,7 @@ mod tests {
             .checked_mul(r(1, 10_000_000_000))
             .unwrap();
         assert_eq!(
-            e.checked_add(e).unwrap(),
+            e.checked_add(&e).unwrap(),
             r(1, 5_000_000_000)
                 .checked_mul(r(1, 10_000_000_000))
                 .unwrap()
@@ -398,7 +408,7 @@ mod tests {
         assert_eq!(e.denom(), 100_000_000_000_000_000_000);
         // Cross-cancelling keeps products of large fractions exact.
         let x = r(1 << 62, 3);
-        assert_eq!(x.checked_add(x).unwrap().numer(), 1 << 63);
+        assert_eq!(x.clone().checked_add(x).unwrap().numer(), 1 << 63);
         assert!(e < r(1, 3) && r(-1, 3) < e);
         assert_eq!(huge_cmp(), Ordering::Less);
     }

@@ -118,7 +118,7 @@ impl Converter<'_> {
                 terms: vec![(c.to_f64(), Vec::new())],
             },
             Val::Ref(c, r) => Expr {
-                terms: vec![self.product(*c, &[*r], f)],
+                terms: vec![self.product(c.clone(), &[*r], f)],
             },
         }
     }
@@ -143,7 +143,7 @@ impl Converter<'_> {
             let mut terms = Vec::with_capacity(line.sum.len() + 1);
             for p in &line.sum {
                 let reads: Vec<Read> = std::iter::once(p.a).chain(p.b).collect();
-                terms.push(self.product(p.coef, &reads, &mut f));
+                terms.push(self.product(p.coef.clone(), &reads, &mut f));
             }
             if !line.constant.is_zero() {
                 terms.push((line.constant.to_f64(), Vec::new()));

@@ -245,7 +245,7 @@ pub fn regressor(mech: &Mechanism, max_terms: usize) -> Result<Regressor, Derive
         y.push(
             split
                 .iter()
-                .map(|terms| Poly::from_terms(terms.iter().map(|(k, f)| (*k, f.as_slice()))))
+                .map(|terms| Poly::from_terms(terms.iter().map(|(k, f)| (k.clone(), f.as_slice()))))
                 .collect::<Result<Vec<_>, _>>()?,
         );
     }
@@ -430,10 +430,10 @@ pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParamet
                 let inverse = Rational::ONE.checked_div(lead)?;
                 if inverse != Rational::ONE {
                     for value in v.values_mut() {
-                        *value = value.scale(inverse)?;
+                        *value = value.scale(inverse.clone())?;
                     }
                     for (_, k) in combination.iter_mut() {
-                        *k = k.scale(inverse)?;
+                        *k = k.scale(inverse.clone())?;
                     }
                 }
                 kept.push(c);
@@ -523,7 +523,7 @@ pub fn lagrange_with(
         .iter()
         .map(|&(j, k)| {
             let w = rates[j].mul(&rates[k])?;
-            if j == k { w.scale(half) } else { Ok(w) }
+            if j == k { w.scale(half.clone()) } else { Ok(w) }
         })
         .collect::<Result<_, _>>()?;
     let pairs: Vec<(&Poly, &Poly)> = rate_pairs
@@ -580,7 +580,7 @@ pub fn lagrange_with(
     // concatenated rather than merged.
     let half_rates: Vec<Poly> = rates
         .iter()
-        .map(|r| r.scale(half))
+        .map(|r| r.scale(half.clone()))
         .collect::<Result<_, _>>()?;
     let square: Vec<(usize, usize)> = (0..n).flat_map(|k| (0..n).map(move |j| (k, j))).collect();
     let entries = par::map(

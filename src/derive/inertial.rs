@@ -8,7 +8,7 @@ use crate::mechanism::{About, InertiaValue, JointKind, Length, Mechanism, Writte
 /// A parameter of the file as a polynomial: a number, a symbol, or a negated symbol.
 pub fn value_poly(mech: &Mechanism, value: &InertiaValue) -> Result<Poly, DeriveError> {
     Ok(match value {
-        InertiaValue::Exact(r) => Poly::constant(*r),
+        InertiaValue::Exact(r) => Poly::constant(r.clone()),
         InertiaValue::Symbol(name) => symbol(mech, name)?,
         InertiaValue::Negated(name) => symbol(mech, name)?.neg()?,
     })

@@ -512,7 +512,7 @@ pub fn jacobian(omega: &Vec3, joints: usize) -> Result<[Vec<Poly>; 3], DeriveErr
         }
         out[c] = columns
             .iter()
-            .map(|terms| Poly::from_terms(terms.iter().map(|(k, f)| (*k, f.as_slice()))))
+            .map(|terms| Poly::from_terms(terms.iter().map(|(k, f)| (k.clone(), f.as_slice()))))
             .collect::<Result<_, _>>()?;
     }
     Ok(out)

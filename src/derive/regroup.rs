@@ -90,7 +90,7 @@ fn moved(body: &Barycentric, pose: &Pose) -> Result<Barycentric, DeriveError> {
 /// `a + sign·b`, entry by entry.
 fn combine(a: &Barycentric, b: &Barycentric, sign: i64) -> Result<Barycentric, AlgebraError> {
     let k = Rational::int(sign);
-    let add = |x: &Poly, y: &Poly| x.add(&y.scale(k)?);
+    let add = |x: &Poly, y: &Poly| x.add(&y.scale(k.clone())?);
     let mut out = a.clone();
     out.mass = add(&a.mass, &b.mass)?;
     for r in 0..3 {

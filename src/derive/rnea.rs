@@ -40,15 +40,16 @@ pub enum Read {
 }
 
 /// A value while the program is built: a structural zero, a constant, or `coef · read`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub enum Val {
+    #[default]
     Zero,
     Const(Rational),
     Ref(Rational, Read),
 }
 
 /// One product of a line: `coef · a` or `coef · a · b`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Product {
     pub coef: Rational,
     pub a: Read,
@@ -181,7 +182,7 @@ fn unit(c: Rational) -> bool {
 fn line_cost(line: &Line) -> Cost {
     let mut c = Cost::default();
     for p in &line.sum {
-        c.mul += u64::from(p.b.is_some()) + u64::from(!unit(p.coef));
+        c.mul += u64::from(p.b.is_some()) + u64::from(!unit(p.coef.clone()));
     }
     c.add += line.sum.len().saturating_sub(1) as u64 + u64::from(!line.constant.is_zero());
     c
@@ -230,7 +231,7 @@ impl Program {
         let last = out.len() - 1;
         for v in &self.outputs {
             if let Val::Ref(c, _) = v {
-                out[last].mul += u64::from(!unit(*c));
+                out[last].mul += u64::from(!unit(c.clone()));
             }
         }
         out
@@ -275,11 +276,11 @@ impl Program {
                 let x = if p.coef == Rational::ONE {
                     x
                 } else {
-                    Cow::Owned(x.scale(p.coef)?)
+                    Cow::Owned(x.scale(p.coef.clone())?)
                 };
                 factors.push((x, y));
             }
-            let constant = Poly::constant(line.constant);
+            let constant = Poly::constant(line.constant.clone());
             if !line.constant.is_zero() {
                 factors.push((Cow::Borrowed(&constant), Cow::Borrowed(&one)));
             }
@@ -298,8 +299,8 @@ impl Program {
             .iter()
             .map(|v| match v {
                 Val::Zero => Ok(Poly::zero()),
-                Val::Const(c) => Ok(Poly::constant(*c)),
-                Val::Ref(c, r) => read(*r, &values)?.scale(*c),
+                Val::Const(c) => Ok(Poly::constant(c.clone())),
+                Val::Ref(c, r) => read(*r, &values)?.scale(c.clone()),
             })
             .collect()
     }
@@ -426,7 +427,7 @@ impl Builder {
             known
                 .iter()
                 .find(|(p, c, _)| *p == products && *c == constant)
-                .map(|(_, _, v)| *v)
+                .map(|(_, _, v)| v.clone())
         }) {
             return scaled(scale, v);
         }
@@ -483,7 +484,8 @@ impl Builder {
     fn shape(&mut self, items: &[Item]) -> Result<Shaped, DeriveError> {
         let mut constant = Rational::ZERO;
         let mut products: Vec<Product> = Vec::with_capacity(items.len());
-        for &(k, x, y) in items {
+        for (k, x, y) in items {
+            let (k, x, y) = (k.clone(), x.clone(), y.clone());
             let (coef, a, b) = match (x, y) {
                 (Val::Zero, _) | (_, Val::Zero) => continue,
                 (Val::Const(p), Val::Const(q)) => {
@@ -509,14 +511,14 @@ impl Builder {
             [] if constant.is_zero() => return Ok(Shaped::Val(Val::Zero)),
             [] => return Ok(Shaped::Val(Val::Const(constant))),
             [p] if constant.is_zero() && p.b.is_none() => {
-                return Ok(Shaped::Val(Val::Ref(p.coef, p.a)));
+                return Ok(Shaped::Val(Val::Ref(p.coef.clone(), p.a)));
             }
             _ => {}
         }
         // The first coefficient moves to the reference when it divides every other one to ±1
         // (c·x + c·y is c·(x + y)); otherwise only its sign does.
-        let first = products[0].coef;
-        let opposite = neg(first)?;
+        let first = products[0].coef.clone();
+        let opposite = neg(first.clone())?;
         let common = products
             .iter()
             .all(|p| p.coef == first || p.coef == opposite)
@@ -530,11 +532,11 @@ impl Builder {
         };
         if scale != Rational::ONE {
             for p in &mut products {
-                p.coef = p.coef.checked_div(scale).map_err(AlgebraError::from)?;
+                p.coef = p.coef.checked_div(&scale).map_err(AlgebraError::from)?;
             }
-            constant = constant.checked_div(scale).map_err(AlgebraError::from)?;
+            constant = constant.checked_div(&scale).map_err(AlgebraError::from)?;
         }
-        let hash = key(&products, constant);
+        let hash = key(&products, constant.clone());
         Ok(Shaped::Line {
             products,
             constant,
@@ -571,7 +573,7 @@ impl Builder {
                     .iter()
                     .map(|p| {
                         let other = if p.a == r { p.b.unwrap_or(p.a) } else { p.a };
-                        (p.coef, Val::Ref(Rational::ONE, other), ONE)
+                        (p.coef.clone(), Val::Ref(Rational::ONE, other), ONE)
                     })
                     .collect();
                 let inner = self.sum(Quantity::Temp, None, &inner)?;
@@ -600,13 +602,13 @@ impl Builder {
                 .iter()
                 .filter(|(_, n)| *n >= 2)
                 .max_by_key(|(_, n)| *n)
-                .copied()
+                .cloned()
             else {
                 return Ok(products);
             };
             let (with_c, rest): (Vec<Product>, Vec<Product>) = products
                 .into_iter()
-                .partition(|p| p.coef == c || p.coef == neg(c).unwrap_or(c));
+                .partition(|p| p.coef == c || p.coef == neg(c.clone()).unwrap_or(c.clone()));
             let inner: Vec<Item> = with_c
                 .iter()
                 .map(|p| {
@@ -679,11 +681,11 @@ impl Builder {
     /// it is a line of its own that no other name has claimed.
     fn inertial(&mut self, p: &Poly, what: Inertial) -> Result<Val, DeriveError> {
         let v = self.poly(p)?;
-        if let Val::Ref(c, Read::Line(k)) = v
-            && c == Rational::ONE
-            && self.lines[k].inertial.is_none()
+        if let Val::Ref(c, Read::Line(k)) = &v
+            && *c == Rational::ONE
+            && self.lines[*k].inertial.is_none()
         {
-            self.lines[k].inertial = Some((what, self.link));
+            self.lines[*k].inertial = Some((what, self.link));
         }
         Ok(v)
     }
@@ -703,12 +705,15 @@ type V3 = [Val; 3];
 /// The two products of component `k` of a × b.
 fn cross(a: &V3, b: &V3, k: usize) -> [Item; 2] {
     let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-    [times(a[i], b[j]), minus(a[j], b[i])]
+    [
+        times(a[i].clone(), b[j].clone()),
+        minus(a[j].clone(), b[i].clone()),
+    ]
 }
 
 /// Items of `x` plus further items, for component `k`.
 fn with(x: &V3, k: usize, more: &[Item]) -> Vec<Item> {
-    let mut v = vec![item(x[k])];
+    let mut v = vec![item(x[k].clone())];
     v.extend_from_slice(more);
     v
 }
@@ -735,7 +740,7 @@ struct LinkData {
     spread: V3,
 }
 
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 enum Point {
     CentreOfMass(V3),
     Origin(V3),
@@ -768,18 +773,18 @@ fn model(mech: &Mechanism, b: &mut Builder) -> Result<Model, DeriveError> {
         let step = if standard {
             [
                 a,
-                b.sum(Quantity::Parameter, None, &[times(d, sa)])?,
-                b.sum(Quantity::Parameter, None, &[times(d, ca)])?,
+                b.sum(Quantity::Parameter, None, &[times(d.clone(), sa.clone())])?,
+                b.sum(Quantity::Parameter, None, &[times(d, ca.clone())])?,
             ]
         } else {
             [
                 a,
-                b.sum(Quantity::Parameter, None, &[minus(d, sa)])?,
-                b.sum(Quantity::Parameter, None, &[times(d, ca)])?,
+                b.sum(Quantity::Parameter, None, &[minus(d.clone(), sa.clone())])?,
+                b.sum(Quantity::Parameter, None, &[times(d, ca.clone())])?,
             ]
         };
         let axis = if standard {
-            [Val::Zero, sa, ca]
+            [Val::Zero, sa.clone(), ca.clone()]
         } else {
             [Val::Zero, Val::Zero, ONE]
         };
@@ -818,23 +823,23 @@ fn model(mech: &Mechanism, b: &mut Builder) -> Result<Model, DeriveError> {
                 },
             )
         };
-        let mut inertia = [[Val::Zero; 3]; 3];
+        let mut inertia: [[Val; 3]; 3] = Default::default();
         for r in 0..3 {
             for c in r..3 {
                 let v = b.inertial(&tensor[r][c], Inertial::TENSOR[r][c])?;
-                inertia[r][c] = v;
+                inertia[r][c] = v.clone();
                 inertia[c][r] = v;
             }
         }
-        let mut spread = [Val::Zero; 3];
+        let mut spread: [Val; 3] = Default::default();
         for (k, slot) in spread.iter_mut().enumerate() {
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
             *slot = b.sum(
                 Quantity::Parameter,
                 None,
                 &[
-                    item(inertia[j][j]),
-                    (Rational::MINUS_ONE, inertia[i][i], ONE),
+                    item(inertia[j][j].clone()),
+                    (Rational::MINUS_ONE, inertia[i][i].clone(), ONE),
                 ],
             )?;
         }
@@ -905,9 +910,23 @@ fn rz_t(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity, last: bool) -> Resul
     // The first of the two stages is named after the quantity too, without a component.
     let c = |k: u8| if last { Some(k) } else { None };
     Ok([
-        b.sum(q, c(0), &[times(l.ct, x[0]), times(l.st, x[1])])?,
-        b.sum(q, c(1), &[minus(l.st, x[0]), times(l.ct, x[1])])?,
-        x[2],
+        b.sum(
+            q,
+            c(0),
+            &[
+                times(l.ct.clone(), x[0].clone()),
+                times(l.st.clone(), x[1].clone()),
+            ],
+        )?,
+        b.sum(
+            q,
+            c(1),
+            &[
+                minus(l.st.clone(), x[0].clone()),
+                times(l.ct.clone(), x[1].clone()),
+            ],
+        )?,
+        x[2].clone(),
     ])
 }
 
@@ -915,27 +934,69 @@ fn rz_t(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity, last: bool) -> Resul
 fn rx_t(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity, last: bool) -> Result<V3, DeriveError> {
     let c = |k: u8| if last { Some(k) } else { None };
     Ok([
-        x[0],
-        b.sum(q, c(1), &[times(l.ca, x[1]), times(l.sa, x[2])])?,
-        b.sum(q, c(2), &[minus(l.sa, x[1]), times(l.ca, x[2])])?,
+        x[0].clone(),
+        b.sum(
+            q,
+            c(1),
+            &[
+                times(l.ca.clone(), x[1].clone()),
+                times(l.sa.clone(), x[2].clone()),
+            ],
+        )?,
+        b.sum(
+            q,
+            c(2),
+            &[
+                minus(l.sa.clone(), x[1].clone()),
+                times(l.ca.clone(), x[2].clone()),
+            ],
+        )?,
     ])
 }
 
 /// Rz(θ) x.
 fn rz(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity) -> Result<V3, DeriveError> {
     Ok([
-        b.sum(q, None, &[times(l.ct, x[0]), minus(l.st, x[1])])?,
-        b.sum(q, None, &[times(l.st, x[0]), times(l.ct, x[1])])?,
-        x[2],
+        b.sum(
+            q,
+            None,
+            &[
+                times(l.ct.clone(), x[0].clone()),
+                minus(l.st.clone(), x[1].clone()),
+            ],
+        )?,
+        b.sum(
+            q,
+            None,
+            &[
+                times(l.st.clone(), x[0].clone()),
+                times(l.ct.clone(), x[1].clone()),
+            ],
+        )?,
+        x[2].clone(),
     ])
 }
 
 /// Rx(α) x.
 fn rx(b: &mut Builder, l: &LinkData, x: &V3, q: Quantity) -> Result<V3, DeriveError> {
     Ok([
-        x[0],
-        b.sum(q, None, &[times(l.ca, x[1]), minus(l.sa, x[2])])?,
-        b.sum(q, None, &[times(l.sa, x[1]), times(l.ca, x[2])])?,
+        x[0].clone(),
+        b.sum(
+            q,
+            None,
+            &[
+                times(l.ca.clone(), x[1].clone()),
+                minus(l.sa.clone(), x[2].clone()),
+            ],
+        )?,
+        b.sum(
+            q,
+            None,
+            &[
+                times(l.sa.clone(), x[1].clone()),
+                times(l.ca.clone(), x[2].clone()),
+            ],
+        )?,
     ])
 }
 
@@ -983,7 +1044,7 @@ struct Motion {
 /// multiplication (Θ̇₁², link 1 turning about its own axis only) and shares another.
 fn inherited_sum(standard: bool, l: &LinkData) -> Option<(usize, usize)> {
     // Only a quarter turn makes sin α or cos α a structural zero (and the other ±1).
-    let turned = match (l.sa, l.ca) {
+    let turned = match (l.sa.clone(), l.ca.clone()) {
         (Val::Zero, _) => false,
         (_, Val::Zero) => true,
         _ => return None,
@@ -995,9 +1056,9 @@ fn inherited_sum(standard: bool, l: &LinkData) -> Option<(usize, usize)> {
 impl Motion {
     fn rest() -> Motion {
         Motion {
-            products: [[Val::Zero; 3]; 3],
-            sums: [Val::Zero; 3],
-            u: [[Val::Zero; 3]; 3],
+            products: Default::default(),
+            sums: Default::default(),
+            u: Default::default(),
         }
     }
 
@@ -1009,51 +1070,64 @@ impl Motion {
         wd: V3,
         inherited: Option<(usize, Val)>,
     ) -> Result<Motion, DeriveError> {
-        let mut products = [[Val::Zero; 3]; 3];
+        let mut products: [[Val; 3]; 3] = Default::default();
         for r in 0..3 {
             for c in r..3 {
-                let v = b.sum(Quantity::Temp, None, &[times(w[r], w[c])])?;
-                products[r][c] = v;
+                let v = b.sum(Quantity::Temp, None, &[times(w[r].clone(), w[c].clone())])?;
+                products[r][c] = v.clone();
                 products[c][r] = v;
             }
         }
-        let mut sums = [Val::Zero; 3];
+        let mut sums: [Val; 3] = Default::default();
         for (k, sum) in sums.iter_mut().enumerate() {
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-            let items = [item(products[i][i]), item(products[j][j])];
-            *sum = match inherited {
-                Some((at, value)) if at == k => match b.shape(&items)? {
+            let items = [item(products[i][i].clone()), item(products[j][j].clone())];
+            *sum = match &inherited {
+                Some((at, value)) if *at == k => match b.shape(&items)? {
                     // Only a sum that would cost an addition is replaced. A constant (the
                     // Coriolis runs' unit rates) is no line to read instead.
                     shaped @ Shaped::Line { .. } => {
                         if let Val::Ref(..) = value {
-                            b.alias(shaped, value)?;
+                            b.alias(shaped, value.clone())?;
                         }
-                        value
+                        value.clone()
                     }
                     Shaped::Val(v) => v,
                 },
                 _ => b.sum(Quantity::Temp, None, &items)?,
             };
         }
-        let mut u = [[Val::Zero; 3]; 3];
+        let mut u: [[Val; 3]; 3] = Default::default();
         for k in 0..3 {
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
             // U_kk = −(ω_i² + ω_j²); U_ij = ω_i ω_j − ω̇_k, U_ji = ω_i ω_j + ω̇_k.
-            u[k][k] = b.sum(Quantity::Temp, None, &[(Rational::MINUS_ONE, sums[k], ONE)])?;
+            u[k][k] = b.sum(
+                Quantity::Temp,
+                None,
+                &[(Rational::MINUS_ONE, sums[k].clone(), ONE)],
+            )?;
             u[i][j] = b.sum(
                 Quantity::Temp,
                 None,
-                &[item(products[i][j]), (Rational::MINUS_ONE, wd[k], ONE)],
+                &[
+                    item(products[i][j].clone()),
+                    (Rational::MINUS_ONE, wd[k].clone(), ONE),
+                ],
             )?;
-            u[j][i] = b.sum(Quantity::Temp, None, &[item(products[i][j]), item(wd[k])])?;
+            u[j][i] = b.sum(
+                Quantity::Temp,
+                None,
+                &[item(products[i][j].clone()), item(wd[k].clone())],
+            )?;
         }
         Ok(Motion { products, sums, u })
     }
 
     /// The items of component `k` of U x.
     fn u_times(&self, x: &V3, k: usize) -> Vec<Item> {
-        (0..3).map(|j| times(self.u[k][j], x[j])).collect()
+        (0..3)
+            .map(|j| times(self.u[k][j].clone(), x[j].clone()))
+            .collect()
     }
 
     /// The items of component k of ω × I ω from the products:
@@ -1062,24 +1136,27 @@ impl Motion {
         let (i, j) = ((k + 1) % 3, (k + 2) % 3);
         let p = &self.products;
         let mut v = vec![
-            times(l.inertia[j][k], p[i][k]),
-            minus(l.inertia[i][k], p[j][k]),
-            times(l.spread[k], p[i][j]),
+            times(l.inertia[j][k].clone(), p[i][k].clone()),
+            minus(l.inertia[i][k].clone(), p[j][k].clone()),
+            times(l.spread[k].clone(), p[i][j].clone()),
         ];
         // I_ij (P_ii − P_jj), the difference formed first when I_ij is not a number.
-        match l.inertia[i][j] {
+        match &l.inertia[i][j] {
             Val::Zero => {}
             Val::Const(_) => {
-                v.push(times(l.inertia[i][j], p[i][i]));
-                v.push(minus(l.inertia[i][j], p[j][j]));
+                v.push(times(l.inertia[i][j].clone(), p[i][i].clone()));
+                v.push(minus(l.inertia[i][j].clone(), p[j][j].clone()));
             }
             iij => {
                 let diff = b.sum(
                     Quantity::Temp,
                     None,
-                    &[item(p[i][i]), (Rational::MINUS_ONE, p[j][j], ONE)],
+                    &[
+                        item(p[i][i].clone()),
+                        (Rational::MINUS_ONE, p[j][j].clone(), ONE),
+                    ],
                 )?;
-                v.push(times(iij, diff));
+                v.push(times(iij.clone(), diff));
             }
         }
         Ok(v)
@@ -1098,41 +1175,57 @@ struct Run<'a> {
 /// τ of rows `run.lowest..=n` (index 0 is row `lowest`).
 fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, DeriveError> {
     let n = m.links.len();
-    let zero = [Val::Zero; 3];
-    let mut w = zero;
-    let mut wd = zero;
+    let zero: [Val; 3] = Default::default();
+    let mut w = zero.clone();
+    let mut wd = zero.clone();
     let mut a = if run.gravity {
-        let mut a0 = zero;
+        let mut a0 = zero.clone();
         for k in 0..3 {
             a0[k] = b.sum(
                 Quantity::Accel,
                 Some(k as u8),
-                &[(Rational::MINUS_ONE, m.gravity[k], ONE)],
+                &[(Rational::MINUS_ONE, m.gravity[k].clone(), ONE)],
             )?;
         }
         a0
     } else {
-        zero
+        zero.clone()
     };
     let mut wrenches: Vec<(V3, V3)> = Vec::with_capacity(n);
     // The base does not move: its U is zero.
     let mut motion = Motion::rest();
     for (i, l) in m.links.iter().enumerate() {
         b.link = i + 1;
-        let (qd, qdd) = (run.qd[i], run.qdd[i]);
+        let (qd, qdd) = (run.qd[i].clone(), run.qdd[i].clone());
         let (w_new, wd_new, a_new);
         if m.standard {
             if l.revolute {
                 let v = [
-                    w[0],
-                    w[1],
-                    b.sum(Quantity::Omega, None, &[item(w[2]), item(qd)])?,
+                    w[0].clone(),
+                    w[1].clone(),
+                    b.sum(
+                        Quantity::Omega,
+                        None,
+                        &[item(w[2].clone()), item(qd.clone())],
+                    )?,
                 ];
                 w_new = rot_t(b, m, l, &v, Quantity::Omega)?;
                 let vd = [
-                    b.sum(Quantity::OmegaDot, None, &[item(wd[0]), times(w[1], qd)])?,
-                    b.sum(Quantity::OmegaDot, None, &[item(wd[1]), minus(w[0], qd)])?,
-                    b.sum(Quantity::OmegaDot, None, &[item(wd[2]), item(qdd)])?,
+                    b.sum(
+                        Quantity::OmegaDot,
+                        None,
+                        &[item(wd[0].clone()), times(w[1].clone(), qd.clone())],
+                    )?,
+                    b.sum(
+                        Quantity::OmegaDot,
+                        None,
+                        &[item(wd[1].clone()), minus(w[0].clone(), qd.clone())],
+                    )?,
+                    b.sum(
+                        Quantity::OmegaDot,
+                        None,
+                        &[item(wd[2].clone()), item(qdd.clone())],
+                    )?,
                 ];
                 wd_new = rot_t(b, m, l, &vd, Quantity::OmegaDot)?;
             } else {
@@ -1141,18 +1234,22 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
             }
             let ra = rot_t(b, m, l, &a, Quantity::Accel)?;
             let r = &l.step;
-            let inherited = inherited_sum(true, l).map(|(k, from)| (k, motion.sums[from]));
-            motion = Motion::of(b, w_new, wd_new, inherited)?;
+            let inherited = inherited_sum(true, l).map(|(k, from)| (k, motion.sums[from].clone()));
+            motion = Motion::of(b, w_new.clone(), wd_new.clone(), inherited)?;
             let mut extra: [Vec<Item>; 3] = Default::default();
             if !l.revolute {
                 // d̈ u + 2 ω × ḋ u.
                 let e: V3 = [
                     Val::Zero,
-                    b.sum(Quantity::Temp, None, &[times(qd, l.axis[1])])?,
-                    b.sum(Quantity::Temp, None, &[times(qd, l.axis[2])])?,
+                    b.sum(
+                        Quantity::Temp,
+                        None,
+                        &[times(qd.clone(), l.axis[1].clone())],
+                    )?,
+                    b.sum(Quantity::Temp, None, &[times(qd, l.axis[2].clone())])?,
                 ];
                 for (k, x) in extra.iter_mut().enumerate() {
-                    x.push(times(qdd, l.axis[k]));
+                    x.push(times(qdd.clone(), l.axis[k].clone()));
                     let [p, q] = cross(&w_new, &e, k);
                     x.push((Rational::int(2), p.1, p.2));
                     x.push((Rational::int(-2), q.1, q.2));
@@ -1162,7 +1259,7 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
                 Quantity::Accel,
                 [0, 1, 2].map(|k| {
                     let mut v = with(&ra, k, &motion.u_times(r, k));
-                    v.extend(extra[k].iter().copied());
+                    v.extend(extra[k].iter().cloned());
                     v
                 }),
             )?;
@@ -1177,17 +1274,21 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
             if l.revolute {
                 let w_rot = rot_t(b, m, l, &w, Quantity::Omega)?;
                 w_new = [
-                    w_rot[0],
-                    w_rot[1],
-                    b.sum(Quantity::Omega, Some(2), &[item(w_rot[2]), item(qd)])?,
+                    w_rot[0].clone(),
+                    w_rot[1].clone(),
+                    b.sum(
+                        Quantity::Omega,
+                        Some(2),
+                        &[item(w_rot[2].clone()), item(qd.clone())],
+                    )?,
                 ];
                 let wd_rot = rot_t(b, m, l, &wd, Quantity::OmegaDot)?;
                 wd_new = b.vector(
                     Quantity::OmegaDot,
                     [
-                        vec![item(wd_rot[0]), times(w_rot[1], qd)],
-                        vec![item(wd_rot[1]), minus(w_rot[0], qd)],
-                        vec![item(wd_rot[2]), item(qdd)],
+                        vec![item(wd_rot[0].clone()), times(w_rot[1].clone(), qd.clone())],
+                        vec![item(wd_rot[1].clone()), minus(w_rot[0].clone(), qd)],
+                        vec![item(wd_rot[2].clone()), item(qdd)],
                     ],
                 )?;
                 a_new = rotated;
@@ -1198,9 +1299,15 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
                 a_new = b.vector(
                     Quantity::Accel,
                     [
-                        vec![item(rotated[0]), (Rational::int(2), w_new[1], qd)],
-                        vec![item(rotated[1]), (Rational::int(-2), w_new[0], qd)],
-                        vec![item(rotated[2]), item(qdd)],
+                        vec![
+                            item(rotated[0].clone()),
+                            (Rational::int(2), w_new[1].clone(), qd.clone()),
+                        ],
+                        vec![
+                            item(rotated[1].clone()),
+                            (Rational::int(-2), w_new[0].clone(), qd),
+                        ],
+                        vec![item(rotated[2].clone()), item(qdd)],
                     ],
                 )?;
             }
@@ -1209,8 +1316,8 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
         wd = wd_new;
         a = a_new;
         if !m.standard {
-            let inherited = inherited_sum(false, l).map(|(k, from)| (k, motion.sums[from]));
-            motion = Motion::of(b, w, wd, inherited)?;
+            let inherited = inherited_sum(false, l).map(|(k, from)| (k, motion.sums[from].clone()));
+            motion = Motion::of(b, w.clone(), wd.clone(), inherited)?;
         }
         // The link's wrench about O_i.
         let spin = [
@@ -1218,24 +1325,25 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
             motion.w_iw(b, l, 1)?,
             motion.w_iw(b, l, 2)?,
         ];
-        let (force, moment) = match l.about {
+        let (force, moment) = match &l.about {
             Point::CentreOfMass(c) => {
                 // F = m (a + U c), N = I_c ω̇ + ω × I_c ω + c × F.
                 let ac = b.vector(
                     Quantity::Temp,
-                    [0, 1, 2].map(|k| with(&a, k, &motion.u_times(&c, k))),
+                    [0, 1, 2].map(|k| with(&a, k, &motion.u_times(c, k))),
                 )?;
                 let force = b.vector(
                     Quantity::Force,
-                    [0, 1, 2].map(|k| vec![times(l.mass, ac[k])]),
+                    [0, 1, 2].map(|k| vec![times(l.mass.clone(), ac[k].clone())]),
                 )?;
                 let moment = b.vector(
                     Quantity::Moment,
                     [0, 1, 2].map(|k| {
-                        let mut v: Vec<Item> =
-                            (0..3).map(|j| times(l.inertia[k][j], wd[j])).collect();
-                        v.extend(spin[k].iter().copied());
-                        v.extend(cross(&c, &force, k));
+                        let mut v: Vec<Item> = (0..3)
+                            .map(|j| times(l.inertia[k][j].clone(), wd[j].clone()))
+                            .collect();
+                        v.extend(spin[k].iter().cloned());
+                        v.extend(cross(c, &force, k));
                         v
                     }),
                 )?;
@@ -1246,18 +1354,19 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
                 let force = b.vector(
                     Quantity::Force,
                     [0, 1, 2].map(|k| {
-                        let mut v = vec![times(l.mass, a[k])];
-                        v.extend(motion.u_times(&h, k));
+                        let mut v = vec![times(l.mass.clone(), a[k].clone())];
+                        v.extend(motion.u_times(h, k));
                         v
                     }),
                 )?;
                 let moment = b.vector(
                     Quantity::Moment,
                     [0, 1, 2].map(|k| {
-                        let mut v: Vec<Item> =
-                            (0..3).map(|j| times(l.inertia[k][j], wd[j])).collect();
-                        v.extend(spin[k].iter().copied());
-                        v.extend(cross(&h, &a, k));
+                        let mut v: Vec<Item> = (0..3)
+                            .map(|j| times(l.inertia[k][j].clone(), wd[j].clone()))
+                            .collect();
+                        v.extend(spin[k].iter().cloned());
+                        v.extend(cross(h, &a, k));
                         v
                     }),
                 )?;
@@ -1267,8 +1376,8 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
         wrenches.push((force, moment));
     }
     // Backward, from the tip to row `lowest`.
-    let mut f = zero;
-    let mut nm = zero;
+    let mut f = zero.clone();
+    let mut nm = zero.clone();
     let mut torque = vec![Val::Zero; n + 1 - run.lowest];
     for i in (run.lowest - 1..n).rev() {
         b.link = i + 1;
@@ -1279,25 +1388,25 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
             (
                 rot(b, m, next, &f, Quantity::Force)?,
                 rot(b, m, next, &nm, Quantity::Moment)?,
-                next.step,
+                next.step.clone(),
             )
         } else {
-            (zero, zero, zero)
+            (zero.clone(), zero.clone(), zero.clone())
         };
         f = b.vector(
             Quantity::Force,
-            [0, 1, 2].map(|k| vec![item(force[k]), item(fr[k])]),
+            [0, 1, 2].map(|k| vec![item(force[k].clone()), item(fr[k].clone())]),
         )?;
         nm = if m.standard {
             b.vector(
                 Quantity::Moment,
-                [0, 1, 2].map(|k| vec![item(moment[k]), item(nr[k])]),
+                [0, 1, 2].map(|k| vec![item(moment[k].clone()), item(nr[k].clone())]),
             )?
         } else {
             b.vector(
                 Quantity::Moment,
                 [0, 1, 2].map(|k| {
-                    let mut v = vec![item(moment[k]), item(nr[k])];
+                    let mut v = vec![item(moment[k].clone()), item(nr[k].clone())];
                     v.extend(cross(&lever, &fr, k));
                     v
                 }),
@@ -1315,7 +1424,7 @@ fn recursion(b: &mut Builder, m: &Model, run: &Run<'_>) -> Result<Vec<Val>, Deri
             Quantity::Output,
             None,
             &(0..3)
-                .map(|k| times(along[k], l.axis[k]))
+                .map(|k| times(along[k].clone(), l.axis[k].clone()))
                 .collect::<Vec<_>>(),
         )?;
     }
@@ -1392,8 +1501,8 @@ fn finish(
     }
     let setup = (0..used.len()).filter(|&k| used[k] && fixed[k]).count();
     for v in &mut outputs {
-        if let Val::Ref(c, r) = *v {
-            *v = Val::Ref(c, renumber(r, &index));
+        if let Val::Ref(c, r) = &*v {
+            *v = Val::Ref(c.clone(), renumber(*r, &index));
         }
     }
     Program {
@@ -1528,7 +1637,7 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
                 let col = run(&zeros, &unit(j), false, j + 1, &mut b)?;
                 for (k, v) in col.into_iter().enumerate() {
                     let i = j + k;
-                    mass[i * n + j] = v;
+                    mass[i * n + j] = v.clone();
                     mass[j * n + i] = v;
                 }
             }
@@ -1541,12 +1650,12 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
                 single.push(run(&unit(j), &zeros, false, 1, &mut b)?);
             }
             let half = Rational::new(1, 2).map_err(AlgebraError::from)?;
-            let minus_half = neg(half)?;
+            let minus_half = neg(half.clone())?;
             // gamma[i][j][k], symmetric in j and k.
             let mut gamma = vec![vec![vec![Val::Zero; n]; n]; n];
             for j in 0..n {
                 for i in 0..n {
-                    gamma[i][j][j] = single[j][i];
+                    gamma[i][j][j] = single[j][i].clone();
                 }
                 for k in j + 1..n {
                     let mut both = zeros.clone();
@@ -1559,12 +1668,12 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
                             Quantity::Temp,
                             None,
                             &[
-                                (half, h[i], ONE),
-                                (minus_half, single[j][i], ONE),
-                                (minus_half, single[k][i], ONE),
+                                (half.clone(), h[i].clone(), ONE),
+                                (minus_half.clone(), single[j][i].clone(), ONE),
+                                (minus_half.clone(), single[k][i].clone(), ONE),
                             ],
                         )?;
-                        gamma[i][j][k] = v;
+                        gamma[i][j][k] = v.clone();
                         gamma[i][k][j] = v;
                     }
                 }
@@ -1573,8 +1682,9 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
             for i in 0..n {
                 b.link = i + 1;
                 for j in 0..n {
-                    let items: Vec<Item> =
-                        (0..n).map(|k| times(gamma[i][j][k], rates[k])).collect();
+                    let items: Vec<Item> = (0..n)
+                        .map(|k| times(gamma[i][j][k].clone(), rates[k].clone()))
+                        .collect();
                     coriolis[i * n + j] = b.sum(Quantity::Output, None, &items)?;
                 }
             }

@@ -237,7 +237,7 @@ fn inverse_block(block: &Mat3, link: usize) -> Result<Mat3, DeriveError> {
     let mut out: Mat3 = Default::default();
     for (r, row) in out.iter_mut().enumerate() {
         for (c, entry) in row.iter_mut().enumerate() {
-            *entry = adj[r][c].scale(inverse_det)?;
+            *entry = adj[r][c].scale(inverse_det.clone())?;
         }
     }
     Ok(out)

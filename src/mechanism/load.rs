@@ -1110,7 +1110,7 @@ fn generated_meaning(name: &str, links: &[Link], gravity_given: bool) -> Option<
 fn impossible_inertia(inertia: &Inertia) -> Option<String> {
     let mut v = [0.0f64; 6];
     for (x, e) in v.iter_mut().zip(&inertia.entries) {
-        match e.value {
+        match &e.value {
             InertiaValue::Exact(r) => *x = r.to_f64(),
             InertiaValue::Symbol(_) | InertiaValue::Negated(_) => return None,
         }

@@ -299,7 +299,7 @@ impl<'a> Shown<'a> {
                         .iter()
                         .filter_map(|&k| {
                             let rate = split[k].as_ref()?.0;
-                            let c = terms[k].0;
+                            let c = terms[k].0.clone();
                             Some((if negative { c.checked_neg().ok()? } else { c }, rate))
                         })
                         .collect();
@@ -342,7 +342,7 @@ impl<'a> Shown<'a> {
                         .collect(),
                 )
             })),
-            Shown::Compact(c) => Box::new(c.terms().iter().map(|t| (t.coef, t.factors()))),
+            Shown::Compact(c) => Box::new(c.terms().iter().map(|t| (t.coef.clone(), t.factors()))),
             Shown::Collected(c) => {
                 let terms: Vec<ShownTerm<'_>> = c.base.iter_terms().collect();
                 let minus_one = Rational::ONE.checked_neg().unwrap_or(Rational::ONE);
@@ -362,7 +362,14 @@ impl<'a> Shown<'a> {
                                 .filter(|(f, _)| !matches!(f, FactorView::Atom(Atom::Rate(_))))
                                 .copied(),
                         );
-                        (if *negative { minus_one } else { Rational::ONE }, factors)
+                        (
+                            if *negative {
+                                minus_one.clone()
+                            } else {
+                                Rational::ONE
+                            },
+                            factors,
+                        )
                     })
                     .collect();
                 Box::new(out.into_iter())
@@ -421,7 +428,7 @@ impl<'a> Shown<'a> {
             Shown::Plain(p) => write_poly_spans(out, p, notation, symbols, spans),
             Shown::Compact(c) => write_terms_spans(
                 out,
-                c.terms().iter().map(|t| (t.coef, t.factors())),
+                c.terms().iter().map(|t| (t.coef.clone(), t.factors())),
                 notation,
                 symbols,
                 spans,
