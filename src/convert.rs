@@ -535,13 +535,7 @@ impl Step {
 /// An exact rational as a TOML number, when it is a decimal (every value made from a file's
 /// decimals by right-angle turns and shifts is); `None` for one no decimal writes exactly.
 fn number_text(r: Rational) -> Option<String> {
-    let (num, den) = (r.numer(), r.denom());
-    if den == 1 {
-        return Some(num.to_string());
-    }
-    // ×10/10 lifts a small denominator (1/2) past the printer's threshold for decimals.
-    let d = crate::algebra::decimal(num.unsigned_abs().checked_mul(10)?, den as u128 * 10)?;
-    Some(if num < 0 { format!("-{d}") } else { d })
+    r.decimal_text()
 }
 
 /// Rx(α) as a block of exact or atomic entries (for the base-frame comparison).

@@ -866,6 +866,7 @@ struct OutOfMemoryExits;
 // then the process ends without returning.
 #[cfg(unix)]
 unsafe impl std::alloc::GlobalAlloc for OutOfMemoryExits {
+    #[inline]
     unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
         // SAFETY: the caller's contract is System's.
         let p = unsafe { std::alloc::System.alloc(layout) };
@@ -875,6 +876,7 @@ unsafe impl std::alloc::GlobalAlloc for OutOfMemoryExits {
         p
     }
 
+    #[inline]
     unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
         // SAFETY: as for alloc.
         let p = unsafe { std::alloc::System.alloc_zeroed(layout) };
@@ -884,11 +886,13 @@ unsafe impl std::alloc::GlobalAlloc for OutOfMemoryExits {
         p
     }
 
+    #[inline]
     unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
         // SAFETY: `ptr` came from this allocator, that is from System, with `layout`.
         unsafe { std::alloc::System.dealloc(ptr, layout) }
     }
 
+    #[inline]
     unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, size: usize) -> *mut u8 {
         // SAFETY: as for dealloc.
         let p = unsafe { std::alloc::System.realloc(ptr, layout, size) };

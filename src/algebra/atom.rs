@@ -256,6 +256,7 @@ impl Factor {
         self.0 & Self::ATOM_MASK
     }
 
+    #[inline]
     pub(crate) fn atom(self) -> Atom {
         Atom::from_key(self.0)
     }

@@ -22,10 +22,9 @@ impl Default for Coefs {
 
 #[inline]
 fn small(c: Rational) -> Option<i32> {
-    if c.is_integer() {
-        i32::try_from(c.numer()).ok()
-    } else {
-        None
+    match c.small_parts() {
+        Some((num, 1)) => i32::try_from(num).ok(),
+        _ => None,
     }
 }
 

@@ -179,7 +179,7 @@ fn plus(a: &Combo, b: &Combo, sign: i8) -> Combo {
 fn fold(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTerm>, AlgebraError> {
     // Every angle-sum identity pairs equal or opposite coefficients.
     let same = a.coef == b.coef;
-    let opposite = a.coef == b.coef.checked_neg()?;
+    let opposite = a.coef.is_negation_of(&b.coef);
     if !(same || opposite)
         || a.rest != b.rest
         || a.trig.len() != b.trig.len()
@@ -720,8 +720,9 @@ fn shape(t: &CompactTerm) -> Shape {
 /// equal length or two longer (angle sums; sums' complements, opposite coefficients), or
 /// equal `trig` and `rest` of equal length or one longer (sin² + cos², equal coefficients;
 /// complements, opposite ones).
+#[inline(always)]
 fn may_fold(a: &Shape, b: &Shape) -> bool {
-    let opposite = || a.coef.checked_neg().is_ok_and(|n| n == b.coef);
+    let opposite = || a.coef.is_negation_of(&b.coef);
     let by_rest = a.rest == b.rest
         && (a.trig_len == b.trig_len || a.trig_len.abs_diff(b.trig_len) == 2 && opposite());
     by_rest

@@ -217,6 +217,25 @@ pub fn decimal(num: u128, den: u128) -> Option<String> {
     Some(format!("{whole}.{}", digits.trim_end_matches('0')))
 }
 
+/// |coef| of a coefficient past 128 bits, in the printer's rules: an integer, a decimal
+/// where the denominator is 2ᵃ5ᵇ (and at least 10), a fraction otherwise.
+fn big_magnitude_text(coef: &Rational, syntax: Syntax) -> String {
+    let magnitude = coef.abs().unwrap_or_else(|_| coef.clone());
+    let (num, den) = magnitude.to_bigint_parts();
+    if den == 1.into() {
+        return num.to_string();
+    }
+    if den >= 10.into()
+        && let Some(d) = magnitude.decimal_text()
+    {
+        return d;
+    }
+    match syntax {
+        Syntax::Latex => format!("\\frac{{{num}}}{{{den}}}"),
+        _ => format!("{num}/{den}"),
+    }
+}
+
 /// Writes one factor, without its power.
 pub fn write_factor(
     out: &mut impl Write,
@@ -560,7 +579,14 @@ impl<'s> Printer<'s> {
         };
         self.put(f, sign, width)?;
         self.terms += 1;
-        let magnitude = (coef.numer().unsigned_abs(), coef.denom());
+        let Some((num, den)) = coef.small_parts() else {
+            // A coefficient past 128 bits: written out, not cached (each is long and rare).
+            let text = big_magnitude_text(&coef, self.notation.syntax());
+            self.bytes += text.len();
+            self.columns += text.len();
+            return f.write_str(&text).map(|()| true);
+        };
+        let magnitude = (num.unsigned_abs(), den);
         if magnitude == (1, 1) && factors {
             return Ok(false);
         }

@@ -362,15 +362,28 @@ mod tests {
     }
 
     #[test]
-    fn coefficient_overflow_is_an_error() {
-        // 2^126 + 2^126 = 2^127 is past i128.
+    fn coefficients_past_i128_stay_exact_up_to_the_bound_on_their_bits() {
+        // 2^126 + 2^126 = 2^127 is past i128: held in big integers, exact.
         let two63 = Rational::int(1 << 62)
             .checked_mul(Rational::int(2))
             .unwrap();
         let two126 = two63.clone().checked_mul(two63).unwrap();
         let big = Poly::constant(two126);
-        assert_eq!(big.add(&big), Err(AlgebraError::CoefficientOverflow));
-        assert_eq!(big.mul(&p("2 Θ̇₁")), Err(AlgebraError::CoefficientOverflow));
+        let sum = big.add(&big).unwrap();
+        assert_eq!(
+            sum.as_constant().unwrap().to_string(),
+            "170141183460469231731687303715884105728"
+        );
+        assert_eq!(sum.sub(&big).unwrap().sub(&big).unwrap(), Poly::zero());
+        assert_eq!(big.mul(&p("2 Θ̇₁")).unwrap(), sum.mul(&p("Θ̇₁")).unwrap());
+        // A coefficient of 2^65536 passes the bound on its bits: a clear error.
+        let mut x = Rational::int(1 << 62)
+            .checked_mul(Rational::int(4))
+            .unwrap();
+        for _ in 0..9 {
+            x = x.checked_mul(&x).unwrap();
+        }
+        assert_eq!(x.checked_mul(&x), Err(Overflow));
         let s = p("s₁");
         assert_eq!(s.pow(MAX_POW).unwrap().len(), 1);
         assert_eq!(s.pow(MAX_POW + 1), Err(AlgebraError::PowerOverflow));
@@ -508,7 +521,7 @@ mod overflow {
     use super::*;
 
     #[test]
-    fn coefficients_past_128_bits_are_an_error_and_below_them_exact() {
+    fn binomial_coefficients_are_exact_below_and_past_128_bits() {
         let x: Poly = "Θ̇₁ + Θ̇₂".parse().unwrap();
         // C(60, 30) = 118 264 581 564 861 424: the right answer.
         let p = x.pow(60).unwrap();
@@ -523,14 +536,24 @@ mod overflow {
             .terms()
             .find(|t| t.factors().any(|(a, k)| a == Atom::Rate(1) && k == 35))
             .unwrap();
-        assert_eq!(middle.coef().numer(), 112_186_277_816_662_845_432);
-        // C(130, 65) ≈ 9.5e37 fits; C(132, 66) ≈ 3.8e38 does not: a clear error, never a
-        // wrapped number.
-        assert!(x.pow(130).is_ok());
-        assert_eq!(x.pow(132), Err(AlgebraError::CoefficientOverflow));
+        assert_eq!(
+            middle.coef().small_parts(),
+            Some((112_186_277_816_662_845_432, 1))
+        );
+        // C(132, 66) ≈ 3.8e38 is past i128, and exact.
+        let p = x.pow(132).unwrap();
+        let middle = p
+            .terms()
+            .find(|t| t.factors().any(|(a, k)| a == Atom::Rate(1) && k == 66))
+            .unwrap();
+        assert!(middle.coef().is_big());
+        assert_eq!(
+            middle.coef().to_string(),
+            "377389666165540953244592352291892721700"
+        );
         assert_eq!(
             AlgebraError::CoefficientOverflow.to_string(),
-            "exact arithmetic overflowed: a coefficient does not fit in 128-bit integers"
+            "exact arithmetic stopped: a coefficient would pass 65 536 bits (about 19 700 digits)"
         );
     }
 }

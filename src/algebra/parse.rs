@@ -254,30 +254,25 @@ pub fn parse_poly(text: &str, symbols: &Symbols) -> Result<Poly, ParseError> {
         let mut factors = Vec::new();
         let (rest, coef) = match coefficient(after_sign) {
             Ok((rest, (whole, Some(fraction)))) if after_sign[whole.len()..].starts_with('.') => {
-                let digits = format!("{whole}{fraction}");
-                let num: i128 = digits
+                let digits: num_bigint::BigInt = format!("{whole}{fraction}")
                     .parse()
-                    .map_err(|_| ParseError::Algebra(AlgebraError::CoefficientOverflow))?;
-                let den = 10i128
-                    .checked_pow(fraction.len() as u32)
-                    .ok_or(ParseError::Algebra(AlgebraError::CoefficientOverflow))?;
-                let c = Rational::from_i128(num, den).map_err(|e| ParseError::Algebra(e.into()))?;
+                    .map_err(|_| syntax(after_sign))?;
+                let den = num_bigint::BigInt::from(10).pow(fraction.len() as u32);
+                let c = Rational::from_bigint(digits, den)
+                    .map_err(|e| ParseError::Algebra(e.into()))?;
                 (g.more_factors(rest, &mut factors), c)
             }
             Ok((rest, (num, den))) => {
-                let num: i64 = num
-                    .parse()
-                    .map_err(|_| ParseError::Algebra(AlgebraError::CoefficientOverflow))?;
-                let den: i64 = match den {
-                    Some(d) => d
-                        .parse()
-                        .map_err(|_| ParseError::Algebra(AlgebraError::CoefficientOverflow))?,
-                    None => 1,
+                let num: num_bigint::BigInt = num.parse().map_err(|_| syntax(after_sign))?;
+                let den: num_bigint::BigInt = match den {
+                    Some(d) => d.parse().map_err(|_| syntax(after_sign))?,
+                    None => 1.into(),
                 };
-                if den == 0 {
+                if den == 0.into() {
                     return Err(syntax(after_sign));
                 }
-                let c = Rational::new(num, den).map_err(|e| ParseError::Algebra(e.into()))?;
+                let c =
+                    Rational::from_bigint(num, den).map_err(|e| ParseError::Algebra(e.into()))?;
                 (g.more_factors(rest, &mut factors), c)
             }
             Err(_) => {

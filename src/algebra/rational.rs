@@ -1,19 +1,32 @@
-//! Exact rational numbers on 128-bit integers that refuse to overflow silently.
+//! Exact rational numbers of any size: two 128-bit integers while a value fits them (every
+//! operation's fast path), big integers only for a value that does not.
 
 use std::borrow::Borrow;
 use std::cmp::Ordering;
+use std::collections::HashMap;
 use std::fmt;
+use std::sync::{Arc, LazyLock, RwLock};
 
-/// Exact arithmetic left the range of 128-bit integers.
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+
+/// Exact arithmetic could not go on: a coefficient would pass [`MAX_BITS`] bits in its
+/// numerator or denominator (about 19 700 decimal digits), or a division by zero.
 ///
-/// Every operation that could overflow returns this instead of wrapping, so a
-/// printed coefficient is either exact or not printed at all.
+/// No value is ever rounded or wrapped: a printed coefficient is exact or not printed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Overflow;
 
+/// The most bits a coefficient's numerator or denominator may take: a bound on the digits
+/// alone (a million-digit numerator is refused), far past what a mechanism's decimals need.
+pub const MAX_BITS: u64 = 1 << 16;
+
 impl fmt::Display for Overflow {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("exact arithmetic overflowed: a coefficient does not fit in 128-bit integers")
+        f.write_str(
+            "exact arithmetic stopped: a coefficient would pass 65 536 bits (about 19 700 digits)",
+        )
     }
 }
 
@@ -21,12 +34,57 @@ impl std::error::Error for Overflow {}
 
 /// A rational number `num/den` in lowest terms with `den > 0`.
 ///
-/// The fields are private so that every value is canonical: `==` is numeric
-/// equality and `Hash`/`Ord` agree with it.
+/// The fields are private so that every value is canonical: a value that fits two i128
+/// (the numerator above `i128::MIN`) is held in them; any other is interned in [`ARENA`]
+/// and held as `den == 0` with `num` its index there. Interning gives an equal value the
+/// same index, so `==` is numeric equality and `Hash`/`Ord` agree with it; and a value is
+/// two integers, with nothing to drop, whatever its size: the small path costs what it
+/// did before big integers existed.
 #[derive(Clone, PartialEq, Eq, Hash)]
 pub struct Rational {
     num: i128,
     den: i128,
+}
+
+/// Every big value made so far, each once, for the life of the process: a value is an index.
+/// What a derivation leaves here is bounded by its terms (`--max-terms`) and each value by
+/// [`MAX_BITS`].
+struct Arena {
+    values: Vec<Arc<Big>>,
+    index: HashMap<Arc<Big>, usize>,
+}
+
+static ARENA: LazyLock<RwLock<Arena>> = LazyLock::new(|| {
+    RwLock::new(Arena {
+        values: Vec::new(),
+        index: HashMap::new(),
+    })
+});
+
+/// The interned value `big`.
+fn intern(big: Big) -> Rational {
+    let mut arena = ARENA.write().unwrap_or_else(|e| e.into_inner());
+    let at = match arena.index.get(&big) {
+        Some(&at) => at,
+        None => {
+            let at = arena.values.len();
+            let big = Arc::new(big);
+            arena.values.push(big.clone());
+            arena.index.insert(big, at);
+            at
+        }
+    };
+    Rational {
+        num: at as i128,
+        den: 0,
+    }
+}
+
+/// A value too large for [`Rational`]'s small fields, reduced, with `den > 0`.
+#[derive(PartialEq, Eq, Hash)]
+struct Big {
+    num: BigInt,
+    den: BigInt,
 }
 
 /// The greatest common divisor, by Stein's binary algorithm (shifts and subtractions: a
@@ -76,20 +134,28 @@ fn gcd64(a: u64, b: u64) -> u64 {
 }
 
 impl Rational {
-    pub const ZERO: Rational = Rational { num: 0, den: 1 };
-    pub const ONE: Rational = Rational { num: 1, den: 1 };
-    pub const MINUS_ONE: Rational = Rational { num: -1, den: 1 };
+    pub const ZERO: Rational = Rational::small(0, 1);
+    pub const ONE: Rational = Rational::small(1, 1);
+    pub const MINUS_ONE: Rational = Rational::small(-1, 1);
+
+    const fn small(num: i128, den: i128) -> Rational {
+        Rational { num, den }
+    }
+
+    /// The big value this is, if it is one.
+    fn big(&self) -> Option<Arc<Big>> {
+        (self.den == 0).then(|| {
+            let arena = ARENA.read().unwrap_or_else(|e| e.into_inner());
+            arena.values[self.num as usize].clone()
+        })
+    }
 
     /// The integer `n`.
     pub const fn int(n: i64) -> Rational {
-        Rational {
-            num: n as i128,
-            den: 1,
-        }
+        Rational::small(n as i128, 1)
     }
 
-    /// `num/den` reduced to lowest terms; an error when `den == 0` or the
-    /// reduced value does not fit (only `i64::MIN` can cause that).
+    /// `num/den` reduced to lowest terms; an error when `den == 0`.
     pub fn new(num: i64, den: i64) -> Result<Rational, Overflow> {
         if den == 0 {
             return Err(Overflow);
@@ -102,7 +168,56 @@ impl Rational {
         if den == 0 {
             return Err(Overflow);
         }
-        Self::reduce(num, den)
+        Self::reduce(num, den).or_else(|_| Self::from_big(BigInt::from(num), BigInt::from(den)))
+    }
+
+    /// `num/den` of any size, reduced; an error when `den == 0` or a part would pass
+    /// [`MAX_BITS`].
+    pub fn from_bigint(num: BigInt, den: BigInt) -> Result<Rational, Overflow> {
+        Self::from_big(num, den)
+    }
+
+    /// The canonical value of `num/den`: small when it fits.
+    fn from_big(num: BigInt, den: BigInt) -> Result<Rational, Overflow> {
+        if den.is_zero() {
+            return Err(Overflow);
+        }
+        let (mut num, mut den) = if den.is_negative() {
+            (-num, -den)
+        } else {
+            (num, den)
+        };
+        if num.is_zero() {
+            return Ok(Rational::ZERO);
+        }
+        let g = num.gcd(&den);
+        if !g.is_one() {
+            num /= &g;
+            den /= &g;
+        }
+        if let (Some(n), Some(d)) = (num.to_i128(), den.to_i128())
+            && n != i128::MIN
+        {
+            return Ok(Rational::small(n, d));
+        }
+        if num.bits() > MAX_BITS || den.bits() > MAX_BITS {
+            return Err(Overflow);
+        }
+        Ok(intern(Big { num, den }))
+    }
+
+    /// The numerator and denominator as big integers.
+    pub fn to_bigint_parts(&self) -> (BigInt, BigInt) {
+        match self.big() {
+            Some(b) => (b.num.clone(), b.den.clone()),
+            None => (BigInt::from(self.num), BigInt::from(self.den)),
+        }
+    }
+
+    /// The numerator and denominator when they fit 128-bit integers (the common case).
+    #[inline]
+    pub fn small_parts(&self) -> Option<(i128, i128)> {
+        (self.den != 0).then_some((self.num, self.den))
     }
 
     fn reduce(num: i128, den: i128) -> Result<Rational, Overflow> {
@@ -111,7 +226,7 @@ impl Rational {
             return if num == i128::MIN {
                 Err(Overflow)
             } else {
-                Ok(Rational { num, den })
+                Ok(Rational::small(num, den))
             };
         }
         let (num, den) = if den < 0 {
@@ -127,53 +242,106 @@ impl Rational {
             return Err(Overflow);
         }
         let g = gcd(num.unsigned_abs(), den.unsigned_abs()).max(1) as i128;
-        Ok(Rational {
-            num: num / g,
-            den: den / g,
-        })
+        Ok(Rational::small(num / g, den / g))
     }
 
-    pub fn numer(&self) -> i128 {
-        self.num
-    }
-
-    pub fn denom(&self) -> i128 {
-        self.den
-    }
-
+    #[inline]
     pub fn is_zero(&self) -> bool {
-        self.num == 0
+        self.num == 0 && self.den != 0
     }
 
+    #[inline]
     pub fn is_one(&self) -> bool {
         self.num == 1 && self.den == 1
     }
 
+    #[inline]
     pub fn is_negative(&self) -> bool {
-        self.num < 0
+        match self.den {
+            0 => self.big().is_some_and(|b| b.num.is_negative()),
+            _ => self.num < 0,
+        }
     }
 
+    #[inline]
     pub fn is_integer(&self) -> bool {
-        self.den == 1
+        match self.den {
+            0 => self.big().is_some_and(|b| b.den.is_one()),
+            d => d == 1,
+        }
+    }
+
+    /// Whether the value needed big integers (it does not fit two i128).
+    pub fn is_big(&self) -> bool {
+        self.den == 0
     }
 
     pub fn abs(&self) -> Result<Rational, Overflow> {
-        if self.num < 0 {
+        if self.is_negative() {
             self.checked_neg()
         } else {
             Ok(self.clone())
         }
     }
 
+    #[inline]
     pub fn checked_neg(&self) -> Result<Rational, Overflow> {
-        Ok(Rational {
-            num: self.num.checked_neg().ok_or(Overflow)?,
-            den: self.den,
+        match self.big() {
+            Some(b) => Ok(Self::neg_big(&b)),
+            // i128::MIN is never held, so the negation fits.
+            None => Ok(Rational::small(-self.num, self.den)),
+        }
+    }
+
+    /// Whether `self == −other`, without forming −other.
+    #[inline]
+    pub fn is_negation_of(&self, other: &Rational) -> bool {
+        match (self.den, other.den) {
+            // The negation of a small value is small and of a big one big (canonical forms).
+            (0, 0) => Self::negation_big(self, other),
+            (0, _) | (_, 0) => false,
+            _ => self.num == -other.num && self.den == other.den,
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn negation_big(a: &Rational, b: &Rational) -> bool {
+        let ((p, q), (r, t)) = (a.to_bigint_parts(), b.to_bigint_parts());
+        p == -r && q == t
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn neg_big(b: &Big) -> Rational {
+        intern(Big {
+            num: -&b.num,
+            den: b.den.clone(),
         })
     }
 
+    #[inline]
     pub fn checked_add(&self, other: impl Borrow<Rational>) -> Result<Rational, Overflow> {
         let other = other.borrow();
+        if self.den != 0
+            && other.den != 0
+            && let Ok(sum) = self.add_small(other)
+        {
+            return Ok(sum);
+        }
+        self.add_big(other)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn add_big(&self, other: &Rational) -> Result<Rational, Overflow> {
+        let ((a, b), (c, d)) = (self.to_bigint_parts(), other.to_bigint_parts());
+        Self::from_big(a * &d + c * &b, b * d)
+    }
+
+    /// The sum on 128-bit integers; `Err` when it does not fit them.
+    #[inline]
+    fn add_small(&self, other: &Rational) -> Result<Rational, Overflow> {
         if self.den == 1 && other.den == 1 {
             return Self::reduce(self.num.checked_add(other.num).ok_or(Overflow)?, 1);
         }
@@ -189,19 +357,43 @@ impl Rational {
         Self::reduce(num, den)
     }
 
+    #[inline]
     pub fn checked_sub(&self, other: impl Borrow<Rational>) -> Result<Rational, Overflow> {
         self.checked_add(other.borrow().checked_neg()?)
     }
 
+    #[inline]
     pub fn checked_mul(&self, other: impl Borrow<Rational>) -> Result<Rational, Overflow> {
         let other = other.borrow();
         // Times one, the most common product of all (a stream's multiplier q̇_j, ∂ of s_j).
-        if *other == Rational::ONE {
+        if other.is_one() {
             return Ok(self.clone());
         }
-        if *self == Rational::ONE {
+        if self.is_one() {
             return Ok(other.clone());
         }
+        if self.den != 0
+            && other.den != 0
+            && let Ok(product) = self.mul_small(other)
+        {
+            return Ok(product);
+        }
+        self.mul_big(other)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn mul_big(&self, other: &Rational) -> Result<Rational, Overflow> {
+        if self.is_zero() || other.is_zero() {
+            return Ok(Rational::ZERO);
+        }
+        let ((a, b), (c, d)) = (self.to_bigint_parts(), other.to_bigint_parts());
+        Self::from_big(a * c, b * d)
+    }
+
+    /// The product on 128-bit integers; `Err` when it does not fit them.
+    #[inline]
+    fn mul_small(&self, other: &Rational) -> Result<Rational, Overflow> {
         if self.den == 1 && other.den == 1 {
             return Self::reduce(self.num.checked_mul(other.num).ok_or(Overflow)?, 1);
         }
@@ -219,7 +411,7 @@ impl Rational {
             let g2 = gcd64(c.unsigned_abs(), b as u64) as i64;
             let num = i128::from(a / g1) * i128::from(c / g2);
             let den = i128::from(b / g2) * i128::from(d / g1);
-            return Ok(Rational { num, den });
+            return Ok(Rational::small(num, den));
         }
         // Cross-cancel first, so that the products stay as small as the result.
         let g1 = gcd(self.num.unsigned_abs(), other.den as u128).max(1) as i128;
@@ -238,21 +430,180 @@ impl Rational {
         if num == i128::MIN {
             return Err(Overflow);
         }
-        Ok(Rational { num, den })
+        Ok(Rational::small(num, den))
     }
 
     pub fn checked_div(&self, other: impl Borrow<Rational>) -> Result<Rational, Overflow> {
         let other = other.borrow();
-        if other.num == 0 {
+        if other.is_zero() {
             return Err(Overflow);
         }
-        let inverse = Self::reduce(other.den, other.num)?;
+        let inverse = match other.big() {
+            None => Self::reduce(other.den, other.num)
+                .or_else(|_| Self::from_big(BigInt::from(other.den), BigInt::from(other.num)))?,
+            Some(b) => Self::from_big(b.den.clone(), b.num.clone())?,
+        };
         self.checked_mul(inverse)
     }
 
+    /// The nearest double (ties to even), the value a generated program computes with; ±∞
+    /// past the doubles' range.
+    #[inline]
     pub fn to_f64(&self) -> f64 {
-        self.num as f64 / self.den as f64
+        const EXACT: u128 = 1 << 53;
+        if self.den != 0 && self.num.unsigned_abs() <= EXACT && (self.den as u128) <= EXACT {
+            // Both exact in a double: one division, correctly rounded.
+            return self.num as f64 / self.den as f64;
+        }
+        self.to_f64_exact()
     }
+
+    #[cold]
+    #[inline(never)]
+    fn to_f64_exact(&self) -> f64 {
+        if let Some((num, den)) = self.small_parts() {
+            let magnitude = nearest_f64_u128(num.unsigned_abs(), den as u128);
+            return if num < 0 { -magnitude } else { magnitude };
+        }
+        let (num, den) = self.to_bigint_parts();
+        let magnitude = nearest_f64(&num.magnitude().clone().into(), &den);
+        if num.is_negative() {
+            -magnitude
+        } else {
+            magnitude
+        }
+    }
+
+    /// The value as a decimal (`0.037871393278897186`, `-3`) when its denominator is 2ᵃ5ᵇ,
+    /// in as many digits as it takes; `None` otherwise.
+    pub fn decimal_text(&self) -> Option<String> {
+        let (num, den) = self.to_bigint_parts();
+        let (mut rest, mut twos, mut fives) = (den.clone(), 0u32, 0u32);
+        let (two, five) = (BigInt::from(2), BigInt::from(5));
+        while (&rest % &two).is_zero() {
+            rest /= &two;
+            twos += 1;
+        }
+        while (&rest % &five).is_zero() {
+            rest /= &five;
+            fives += 1;
+        }
+        if !rest.is_one() {
+            return None;
+        }
+        let places = twos.max(fives) as usize;
+        let scaled = num.magnitude() * (BigInt::from(10).pow(places as u32) / &den).magnitude();
+        let digits = scaled.to_string();
+        let sign = if num.is_negative() { "-" } else { "" };
+        if places == 0 {
+            return Some(format!("{sign}{digits}"));
+        }
+        let padded = format!("{digits:0>width$}", width = places + 1);
+        let (whole, fraction) = padded.split_at(padded.len() - places);
+        let fraction = fraction.trim_end_matches('0');
+        Some(if fraction.is_empty() {
+            format!("{sign}{whole}")
+        } else {
+            format!("{sign}{whole}.{fraction}")
+        })
+    }
+}
+
+/// [`nearest_f64`] on 128-bit integers (`den < 2^127`), without big integers: the quotient's
+/// bits one at a time after its integer part, the remainder as the sticky bit. Every such
+/// value is a normal double (between 2^-127 and 2^127).
+fn nearest_f64_u128(num: u128, den: u128) -> f64 {
+    if num == 0 {
+        return 0.0;
+    }
+    let (mut q, mut r) = (num / den, num % den);
+    let mut exponent: i32 = 0; // value = (q + r/den) · 2^exponent
+    let mut sticky = false;
+    // Drop integer bits past 54, into the sticky bit.
+    while q >> 54 != 0 {
+        sticky |= q & 1 == 1;
+        q >>= 1;
+        exponent += 1;
+    }
+    if q == 0 {
+        // Skip the quotient's leading zero bits at once: r < den, so r·2^k < den for the
+        // k that keeps r's top bit below den's.
+        let skip = (r.leading_zeros() as i32 - den.leading_zeros() as i32 - 1).max(0);
+        r <<= skip;
+        exponent -= skip;
+    }
+    // Then fraction bits until the quotient has 54 (53 of mantissa and a guard bit).
+    while q >> 53 == 0 {
+        // r < den < 2^127, so 2r fits.
+        r <<= 1;
+        q <<= 1;
+        if r >= den {
+            r -= den;
+            q |= 1;
+        }
+        exponent -= 1;
+    }
+    sticky |= r != 0;
+    let guard = q & 1 == 1;
+    let mut mantissa = (q >> 1) as u64;
+    exponent += 1;
+    if guard && (sticky || mantissa & 1 == 1) {
+        mantissa += 1;
+    }
+    mantissa as f64 * 2f64.powi(exponent)
+}
+
+/// The double nearest `num/den` (both positive; `num` may be 0), ties to even, by integer
+/// division on 54 quotient bits and a sticky remainder: exact, whatever the sizes.
+fn nearest_f64(num: &BigInt, den: &BigInt) -> f64 {
+    if num.is_zero() {
+        return 0.0;
+    }
+    // num/den lies in [2^(e−1), 2^(e+1)).
+    let e = num.bits() as i64 - den.bits() as i64;
+    // Scale so that the quotient has 54 or 55 bits: 53 of mantissa, a guard bit, maybe one more.
+    let shift = 54 - e;
+    let (n, d) = if shift >= 0 {
+        (num << shift as usize, den.clone())
+    } else {
+        (num.clone(), den << (-shift) as usize)
+    };
+    let (mut q, r) = n.div_rem(&d);
+    let mut sticky = !r.is_zero();
+    let mut exponent = -shift; // value ≈ q · 2^exponent
+    while q.bits() > 54 {
+        sticky |= q.is_odd();
+        q >>= 1;
+        exponent += 1;
+    }
+    // The value is in [2^(exponent+53), 2^(exponent+54)); a double's least exponent of its
+    // last mantissa bit is −1074 (subnormals): drop the bits below it into the sticky bit.
+    let lowest = -1074 - 1; // q's guard bit sits one below the last mantissa bit
+    while exponent < lowest {
+        sticky |= q.is_odd();
+        q >>= 1;
+        exponent += 1;
+    }
+    let guard = q.is_odd();
+    let mut mantissa = (&q >> 1usize).to_u64().unwrap_or(u64::MAX);
+    exponent += 1;
+    if guard && (sticky || mantissa & 1 == 1) {
+        mantissa += 1;
+    }
+    // mantissa · 2^exponent, with mantissa ≤ 2^54: scaled in steps that stay exact.
+    let mut x = mantissa as f64;
+    let mut k = exponent;
+    while k > 0 {
+        let step = k.min(1000);
+        x *= 2f64.powi(step as i32);
+        k -= step;
+    }
+    while k < 0 {
+        let step = k.max(-1000);
+        x *= 2f64.powi(step as i32);
+        k -= step;
+    }
+    x
 }
 
 impl Default for Rational {
@@ -263,27 +614,34 @@ impl Default for Rational {
 
 impl Ord for Rational {
     fn cmp(&self, other: &Self) -> Ordering {
-        // The sign decides first; equal signs compare by a/b − c/d, which a wide product
-        // would overflow on 128-bit numbers: compare as f64 and settle ties exactly.
-        match self.num.signum().cmp(&other.num.signum()) {
+        // The sign decides first.
+        let sign = |r: &Rational| match (r.is_negative(), r.is_zero()) {
+            (true, _) => -1,
+            (false, true) => 0,
+            (false, false) => 1,
+        };
+        match sign(self).cmp(&sign(other)) {
             Ordering::Equal => {}
             unequal => return unequal,
         }
-        match (
-            self.num.checked_mul(other.den),
-            other.num.checked_mul(self.den),
-        ) {
-            (Some(a), Some(b)) => a.cmp(&b),
-            _ => self
-                .to_f64()
-                .partial_cmp(&other.to_f64())
-                .unwrap_or(Ordering::Equal)
-                .then_with(|| {
-                    self.checked_sub(other)
-                        .map_or(Ordering::Equal, |d| d.num.signum().cmp(&0))
-                }),
+        if self.den != 0
+            && other.den != 0
+            && let (Some(a), Some(b)) = (
+                self.num.checked_mul(other.den),
+                other.num.checked_mul(self.den),
+            )
+        {
+            return a.cmp(&b);
         }
+        cmp_big(self, other)
     }
+}
+
+#[cold]
+#[inline(never)]
+fn cmp_big(x: &Rational, y: &Rational) -> Ordering {
+    let ((a, b), (c, d)) = (x.to_bigint_parts(), y.to_bigint_parts());
+    (a * d).cmp(&(c * b))
 }
 
 impl PartialOrd for Rational {
@@ -295,10 +653,11 @@ impl PartialOrd for Rational {
 /// `p` or `p/q`, the form JSON's `coef` uses.
 impl fmt::Display for Rational {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.den == 1 {
-            write!(f, "{}", self.num)
-        } else {
-            write!(f, "{}/{}", self.num, self.den)
+        match self.big() {
+            Some(b) if b.den.is_one() => write!(f, "{}", b.num),
+            Some(b) => write!(f, "{}/{}", b.num, b.den),
+            None if self.den == 1 => write!(f, "{}", self.num),
+            None => write!(f, "{}/{}", self.num, self.den),
         }
     }
 }
@@ -351,7 +710,7 @@ mod tests {
                 Rational::from_i128(i128::from(a) * i128::from(c), i128::from(b) * i128::from(d))
                     .unwrap();
             assert_eq!(p, q);
-            assert_eq!((p.numer(), p.denom()), (q.numer(), q.denom()));
+            assert_eq!(p.small_parts(), q.small_parts());
         }
     }
 
@@ -380,17 +739,123 @@ mod tests {
     }
 
     #[test]
-    fn overflow_is_an_error_not_a_wrap() {
+    fn past_128_bits_stays_exact_and_only_division_by_zero_fails() {
         let big = Rational::int(i64::MAX)
             .checked_mul(Rational::int(i64::MAX))
             .unwrap();
         let huge = big.checked_mul(Rational::int(2)).unwrap();
-        assert_eq!(huge.checked_add(&huge), Err(Overflow));
-        assert_eq!(huge.checked_mul(Rational::int(4)), Err(Overflow));
+        let m = BigInt::from(i64::MAX) * BigInt::from(i64::MAX) * 2;
+        let sum = huge.checked_add(&huge).unwrap();
+        assert!(sum.is_big());
+        assert_eq!(sum.to_bigint_parts(), (&m * 2, BigInt::from(1)));
+        assert_eq!(sum.checked_sub(&huge).unwrap(), huge);
+        assert!(!huge.checked_sub(&huge).unwrap().is_big());
         let tiny = Rational::ONE.checked_div(&huge).unwrap();
-        assert_eq!(tiny.checked_mul(r(1, 4)), Err(Overflow));
+        assert_eq!(tiny.checked_mul(&huge).unwrap(), Rational::ONE);
+        let quarter = tiny.checked_mul(r(1, 4)).unwrap();
+        assert_eq!(quarter.to_bigint_parts(), (BigInt::from(1), &m * 4));
+        assert!(quarter < tiny && quarter.checked_neg().unwrap() < tiny);
+        assert_eq!(quarter.to_string(), format!("1/{}", &m * 4));
         assert_eq!(Rational::new(1, 0), Err(Overflow));
         assert_eq!(Rational::ONE.checked_div(Rational::ZERO), Err(Overflow));
+        // i128::MIN itself is held in big integers, so negation never overflows.
+        let min = Rational::from_i128(i128::MIN, 1).unwrap();
+        assert!(min.is_big());
+        assert_eq!(min.checked_neg().unwrap().checked_neg().unwrap(), min);
+    }
+
+    #[test]
+    fn to_f64_is_the_nearest_double() {
+        // Parts past 2^53, where dividing two rounded doubles could be off by one ulp.
+        let cases: [(&str, &str); 5] = [
+            ("37871393278897186", "1000000000000000000"),
+            ("1", "3"),
+            ("9007199254740993", "1"),
+            ("123456789012345678901234567890", "7"),
+            ("1", "100000000000000000000000000000000000000000000000000"),
+        ];
+        for (n, d) in cases {
+            let x = Rational::from_bigint(n.parse().unwrap(), d.parse().unwrap()).unwrap();
+            // The reference: the decimal expansion to 80 places, read by Rust's correctly
+            // rounded parser (none of these values is within 1e-80 of a tie).
+            let (num, den) = x.to_bigint_parts();
+            let scaled = num * BigInt::from(10).pow(80) / den;
+            let text = format!("{scaled}e-80");
+            assert_eq!(x.to_f64(), text.parse::<f64>().unwrap(), "{n}/{d}");
+            assert_eq!(x.checked_neg().unwrap().to_f64(), -x.to_f64());
+        }
+        // Past the doubles: infinite; below them: zero or subnormal, never a wrong normal.
+        let two = Rational::int(2);
+        let mut x = Rational::ONE;
+        for _ in 0..1100 {
+            x = x.checked_mul(&two).unwrap();
+        }
+        assert_eq!(x.to_f64(), f64::INFINITY);
+        let inverse = Rational::ONE.checked_div(&x).unwrap();
+        assert_eq!(inverse.to_f64(), 0.0);
+        let mut y = Rational::ONE;
+        for _ in 0..1074 {
+            y = y.checked_div(&two).unwrap();
+        }
+        assert_eq!(y.to_f64(), f64::from_bits(1));
+        assert_eq!(y.checked_mul(r(3, 2)).unwrap().to_f64(), f64::from_bits(2));
+    }
+
+    proptest::proptest! {
+        /// The 128-bit conversion and the big-integer one agree, and both are the nearest
+        /// double (checked against Rust's correctly rounded parser of a long expansion).
+        #[test]
+        fn to_f64_on_128_bits_agrees_with_big_integers(num in 1u128..(1 << 126), den in 1u128..(1 << 126), shift in 0u32..60) {
+            let num = (num >> shift).max(1);
+            let fast = nearest_f64_u128(num, den);
+            let slow = nearest_f64(&BigInt::from(num), &BigInt::from(den));
+            proptest::prop_assert_eq!(fast.to_bits(), slow.to_bits());
+            let scaled = BigInt::from(num) * BigInt::from(10).pow(120) / BigInt::from(den);
+            let text = format!("{scaled}e-120");
+            proptest::prop_assert_eq!(fast, text.parse::<f64>().unwrap());
+        }
+    }
+
+    #[test]
+    fn decimal_text_is_exact_at_any_length() {
+        let x = Rational::from_bigint(
+            "-37871393278897186".parse().unwrap(),
+            BigInt::from(10).pow(18),
+        )
+        .unwrap();
+        assert_eq!(x.decimal_text().as_deref(), Some("-0.037871393278897186"));
+        assert_eq!(Rational::int(5).decimal_text().as_deref(), Some("5"));
+        assert_eq!(r(1, 8).decimal_text().as_deref(), Some("0.125"));
+        assert_eq!(r(1, 3).decimal_text(), None);
+    }
+
+    proptest::proptest! {
+        /// Big-integer arithmetic agrees with the i128 path wherever both fit: each
+        /// operation on small values, done again on their big-integer parts.
+        #[test]
+        fn big_arithmetic_agrees_with_the_128_bit_path(
+            a in -(1i64 << 40)..(1i64 << 40), b in 1i64..(1 << 40),
+            c in -(1i64 << 40)..(1i64 << 40), d in 1i64..(1 << 40),
+        ) {
+            let (x, y) = (r(a, b), r(c, d));
+            let via_big = |f: fn(BigInt, BigInt, BigInt, BigInt) -> (BigInt, BigInt)| {
+                let ((p, q), (s, t)) = (x.to_bigint_parts(), y.to_bigint_parts());
+                let (n, m) = f(p, q, s, t);
+                Rational::from_bigint(n, m).unwrap()
+            };
+            proptest::prop_assert_eq!(x.checked_add(&y).unwrap(), via_big(|p, q, s, t| (p * &t + s * &q, q * t)));
+            proptest::prop_assert_eq!(x.checked_mul(&y).unwrap(), via_big(|p, q, s, t| (p * s, q * t)));
+            if !y.is_zero() {
+                proptest::prop_assert_eq!(x.checked_div(&y).unwrap(), via_big(|p, q, s, t| (p * t, q * s)));
+            }
+            proptest::prop_assert_eq!(x.cmp(&y), (BigInt::from(a) * d).cmp(&(BigInt::from(c) * b)));
+            // And past i128: (x·2^100) op (y·2^100), scaled back, is x op y.
+            let scale = Rational::from_bigint(BigInt::from(1) << 100usize, BigInt::from(1)).unwrap();
+            let (xs, ys) = (x.checked_mul(&scale).unwrap(), y.checked_mul(&scale).unwrap());
+            proptest::prop_assert_eq!(xs.checked_add(&ys).unwrap().checked_div(&scale).unwrap(), x.checked_add(&y).unwrap());
+            proptest::prop_assert_eq!(xs.checked_mul(&ys).unwrap().checked_div(&scale).unwrap().checked_div(&scale).unwrap(), x.checked_mul(&y).unwrap());
+            proptest::prop_assert_eq!(xs.cmp(&ys), x.cmp(&y));
+        }
     }
 
     #[test]
@@ -405,10 +870,10 @@ mod tests {
                 .checked_mul(r(1, 10_000_000_000))
                 .unwrap()
         );
-        assert_eq!(e.denom(), 100_000_000_000_000_000_000);
+        assert_eq!(e.small_parts(), Some((1, 100_000_000_000_000_000_000)));
         // Cross-cancelling keeps products of large fractions exact.
         let x = r(1 << 62, 3);
-        assert_eq!(x.clone().checked_add(x).unwrap().numer(), 1 << 63);
+        assert_eq!(x.checked_add(&x).unwrap().small_parts(), Some((1 << 63, 3)));
         assert!(e < r(1, 3) && r(-1, 3) < e);
         assert_eq!(huge_cmp(), Ordering::Less);
     }

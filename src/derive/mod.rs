@@ -122,7 +122,7 @@ impl fmt::Display for DeriveError {
             ),
             DeriveError::Inexact { row, key, text } => write!(
                 f,
-                "`{key}` of row {row} is {text}, which dhomega cannot keep exact: decimals are held as 128-bit fractions (round it to 38 significant digits or fewer)"
+                "`{key}` of row {row} is {text}, which dhomega cannot keep exact: a number keeps every digit it is written with, up to 1000 significant digits and an exponent of ±1000"
             ),
             DeriveError::BaseParametersNeedNumbers { what } => write!(
                 f,

@@ -183,9 +183,11 @@ impl LoadError {
                 ..
             } => None,
             BadAngle { .. } => Some(ANGLE_FORMS.into()),
-            TooPrecise { .. } => Some(
-                "round it to 38 significant digits or fewer, with an exponent of at most ±38".into(),
-            ),
+            TooPrecise { .. } => Some(format!(
+                "a number keeps every digit it is written with, up to {} significant digits and an exponent of ±{}",
+                super::load::MAX_DECIMAL_DIGITS,
+                super::load::MAX_DECIMAL_DIGITS
+            )),
             ImpossibleInertia { .. } => Some(
                 "give the whole tensor [[Ixx Ixy Ixz] [Ixy Iyy Iyz] [Ixz Iyz Izz]] in the link frame's axes, in consistent units".into(),
             ),
@@ -422,7 +424,8 @@ impl fmt::Display for LoadError {
             NotFinite { key, place } => write!(f, "`{key}` {place} must be finite"),
             TooPrecise { key, place, text } => write!(
                 f,
-                "`{key}` {place} is {text}, which dhomega cannot keep exact: decimals are held as 128-bit fractions"
+                "`{key}` {place} is {}, more digits than dhomega keeps exact",
+                clip_number(text)
             ),
             ImpossibleInertia { place, why } => {
                 write!(
@@ -498,6 +501,19 @@ fn about_name(word: &str) -> &'static str {
         "com" => "centre of mass",
         _ => "frame origin",
     }
+}
+
+/// A number's text for a message: a long one shown by its ends and its length.
+fn clip_number(text: &str) -> String {
+    if text.len() <= 40 {
+        return text.to_owned();
+    }
+    format!(
+        "{}…{} ({} characters)",
+        &text[..16],
+        &text[text.len() - 8..],
+        text.len()
+    )
 }
 
 #[cfg(test)]

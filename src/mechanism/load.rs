@@ -326,8 +326,7 @@ impl<'s> Loader<'s> {
         };
         match value.get_ref() {
             DeValue::Integer(n) => {
-                let f =
-                    i64::from_str_radix(n.as_str(), n.radix()).map_or(f64::INFINITY, |i| i as f64);
+                let f = exact_integer(n.as_str(), n.radix()).map_or(f64::INFINITY, |r| r.to_f64());
                 number(n.as_str(), f)
             }
             DeValue::Float(x) => number(x.as_str(), x.as_str().parse().unwrap_or(f64::NAN)),
@@ -449,9 +448,18 @@ impl<'s> Loader<'s> {
         let bad = || LoadError::new(LoadErrorKind::BadInertia { key, place }, v.span());
         let written = match v.get_ref() {
             DeValue::Integer(n) => {
-                let int = i64::from_str_radix(n.as_str(), n.radix()).map_err(|_| bad())?;
+                let value = exact_integer(n.as_str(), n.radix()).ok_or_else(|| {
+                    LoadError::new(
+                        LoadErrorKind::TooPrecise {
+                            key,
+                            place,
+                            text: n.as_str().to_owned(),
+                        },
+                        v.span(),
+                    )
+                })?;
                 Written {
-                    value: InertiaValue::Exact(Rational::int(int)),
+                    value: InertiaValue::Exact(value),
                     text: n.as_str().to_owned(),
                 }
             }
@@ -509,7 +517,7 @@ impl<'s> Loader<'s> {
         };
         if sign == Sign::Positive
             && let InertiaValue::Exact(r) = &written.value
-            && r.numer() < 0
+            && r.is_negative()
         {
             return Err(LoadError::new(
                 LoadErrorKind::NotPositive { key, place },
@@ -644,12 +652,20 @@ fn is_identifier(s: &str) -> bool {
         && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
-/// A decimal literal (`0.35`, `-1.5e-3`) as the exact rational it denotes; `None` for
-/// inf, nan, or one too long for 128-bit integers.
+/// The most significant digits a number in a mechanism file may have, and the largest
+/// magnitude of its decimal exponent: far past a double's 17 digits and ±308, and a bound on
+/// what one number can cost (a million-digit numerator is refused where it is written).
+pub const MAX_DECIMAL_DIGITS: usize = 1000;
+
+/// A decimal literal (`0.35`, `-1.5e-3`, `3.7871393278897186e-2`, `1E-7`, `-0.0`) as the
+/// exact rational it denotes, of any size: the decimal written, not the nearest double.
+/// `None` for inf, nan, something else, or more than [`MAX_DECIMAL_DIGITS`] digits or
+/// exponent.
 pub(crate) fn exact_decimal(text: &str) -> Option<Rational> {
+    use num_bigint::BigInt;
     let text = text.replace('_', "");
     let (mantissa, exponent) = match text.find(['e', 'E']) {
-        Some(at) => (&text[..at], text[at + 1..].parse::<i32>().ok()?),
+        Some(at) => (&text[..at], text[at + 1..].parse::<i64>().ok()?),
         None => (text.as_str(), 0),
     };
     let (negative, mantissa) = match mantissa.strip_prefix('-') {
@@ -665,29 +681,61 @@ pub(crate) fn exact_decimal(text: &str) -> Option<Rational> {
     {
         return None;
     }
-    let digits: i128 = format!("{whole}{fraction}")
-        .trim_start_matches('0')
-        .parse::<i128>()
-        .or_else(|e| {
-            if format!("{whole}{fraction}").bytes().all(|b| b == b'0') {
-                Ok(0)
-            } else {
-                Err(e)
-            }
-        })
-        .ok()?;
-    let scale = exponent.checked_sub(i32::try_from(fraction.len()).ok()?)?;
-    let ten = |k: u32| 10i128.checked_pow(k);
-    let value = if scale >= 0 {
-        Rational::from_i128(digits.checked_mul(ten(scale as u32)?)?, 1).ok()?
-    } else {
-        Rational::from_i128(digits, ten(scale.unsigned_abs())?).ok()?
-    };
-    if negative {
-        value.checked_neg().ok()
-    } else {
-        Some(value)
+    let all = format!("{whole}{fraction}");
+    let significant = all.trim_start_matches('0');
+    if significant.len() > MAX_DECIMAL_DIGITS || exponent.unsigned_abs() > MAX_DECIMAL_DIGITS as u64
+    {
+        return None;
     }
+    let scale = exponent - fraction.len() as i64;
+    // The common case on 128 bits, without big integers.
+    if significant.len() <= 36 && scale.unsigned_abs() <= 36 {
+        let digits: i128 = if significant.is_empty() {
+            0
+        } else {
+            significant.parse().ok()?
+        };
+        let ten = 10i128.pow(scale.unsigned_abs() as u32);
+        let value = if scale >= 0 {
+            Rational::from_i128(digits.checked_mul(ten)?, 1).ok()?
+        } else {
+            Rational::from_i128(digits, ten).ok()?
+        };
+        return if negative {
+            value.checked_neg().ok()
+        } else {
+            Some(value)
+        };
+    }
+    let digits: BigInt = if significant.is_empty() {
+        BigInt::from(0)
+    } else {
+        significant.parse().ok()?
+    };
+    let ten = BigInt::from(10).pow(scale.unsigned_abs() as u32);
+    let digits = if negative { -digits } else { digits };
+    if scale >= 0 {
+        Rational::from_bigint(digits * ten, BigInt::from(1)).ok()
+    } else {
+        Rational::from_bigint(digits, ten).ok()
+    }
+}
+
+/// A TOML integer of any size (decimal, hexadecimal, octal or binary) as an exact rational.
+fn exact_integer(digits: &str, radix: u32) -> Option<Rational> {
+    let digits = digits.replace('_', "");
+    if digits.len() > MAX_DECIMAL_DIGITS {
+        return None;
+    }
+    let (negative, digits) = match digits.strip_prefix('-') {
+        Some(d) => (true, d),
+        None => (false, digits.strip_prefix('+').unwrap_or(&digits)),
+    };
+    if let Ok(n) = i64::from_str_radix(digits, radix) {
+        return Some(Rational::int(if negative { -n } else { n }));
+    }
+    let n = num_bigint::BigInt::parse_bytes(digits.as_bytes(), radix)?;
+    Rational::from_bigint(if negative { -n } else { n }, 1.into()).ok()
 }
 
 /// Reads a mechanism from the bytes of a TOML file.
