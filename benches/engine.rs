@@ -57,3 +57,27 @@ fn render_n20(bencher: divan::Bencher<'_, '_>, format: Format) {
     };
     bencher.bench(|| command::derive(&mech, &options).unwrap().len());
 }
+
+/// The shipped Panda and PUMA 560, and the same with every inertial value at full double
+/// precision (benches/workloads/): the equations of motion with coefficients past 128 bits.
+#[divan::bench(
+    args = ["franka-panda", "franka-panda-full-precision", "puma560", "puma560-full-precision"],
+    sample_count = 10
+)]
+fn dynamics(bencher: divan::Bencher<'_, '_>, name: &str) {
+    let text = match name {
+        "franka-panda" => include_str!("../mechanisms/franka-panda.toml"),
+        "puma560" => include_str!("../mechanisms/puma560.toml"),
+        "franka-panda-full-precision" => {
+            include_str!("workloads/franka-panda-full-precision.toml")
+        }
+        _ => include_str!("workloads/puma560-full-precision.toml"),
+    };
+    let mech = mechanism::load(text.as_bytes()).expect("a workload file is valid");
+    bencher.bench(|| {
+        derive::dynamics::lagrange(&mech, derive::DEFAULT_MAX_TERMS)
+            .unwrap()
+            .torque
+            .len()
+    });
+}

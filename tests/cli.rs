@@ -1784,3 +1784,74 @@ fn verify_refuses_a_k_past_its_time_budget_up_front() {
     let help = text(&dhomega(&["verify", "--help"]).stdout);
     assert!(help.contains("at most 5e9, about a minute"), "{help}");
 }
+
+/// Issue 27: inertial data as a CAD program writes it (17 significant digits) is taken
+/// exactly, as the decimals written: M₁₁ = 0.1 + 1.3759035 × 0.037871393278897186² to the
+/// last digit; `eval` and the generated C give its nearest double.
+#[test]
+fn cad_precision_values_are_exact_in_every_output() {
+    let file = "[[link]]\nalpha = 0\nmass = 1.3759035\ncom = [3.7871393278897186e-2, 0, 0]\n\
+        inertia = { ixx = 0.1, iyy = 0.1, izz = 1E-1, about = \"com\" }\n";
+    let out = dhomega_stdin(
+        &["derive", "-", "--dynamics", "--format", "ascii"],
+        file.as_bytes(),
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("M1_1 = 0.101973379177751233566556795889388171751486\n"),
+        "{stdout}"
+    );
+    let json = dhomega_stdin(
+        &["derive", "-", "--dynamics", "--format", "json"],
+        file.as_bytes(),
+    );
+    assert!(
+        text(&json.stdout).contains("\"0.101973379177751233566556795889388171751486\"")
+            || text(&json.stdout).contains("101973379177751233566556795889388171751486/"),
+        "{}",
+        text(&json.stdout)
+    );
+    let out = dhomega_stdin(
+        &["codegen", "-", "--dynamics", "--lang", "c"],
+        file.as_bytes(),
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains("M[0] = 0.10197337917775123;"),
+        "{}",
+        text(&out.stdout)
+    );
+    let out = dhomega_stdin(
+        &[
+            "eval",
+            "-",
+            "--dynamics",
+            "--theta",
+            "0",
+            "--rate",
+            "0",
+            "--accel",
+            "1",
+            "--set",
+            "g=9.81",
+            "--format",
+            "json",
+        ],
+        file.as_bytes(),
+    );
+    assert!(
+        text(&out.stdout).contains("0.10197337917775123"),
+        "{}",
+        text(&out.stdout)
+    );
+    // A number of 1001 significant digits is refused where it is written.
+    let long = format!("[[link]]\nalpha = 0\nmass = 1.{}\n", "7".repeat(1000));
+    let out = dhomega_stdin(&["derive", "-", "--dynamics"], long.as_bytes());
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("more digits than dhomega keeps exact\n --> <stdin>:3:8"),
+        "{}",
+        text(&out.stderr)
+    );
+}

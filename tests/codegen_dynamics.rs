@@ -70,6 +70,12 @@ fn cases() -> Vec<Case> {
         let text = common::random_dynamic_file(&mut rng, 2 + k % 3);
         mechs.push((format!("random{k}"), common::load_str(&text)));
     }
+    // Every number a 17-digit double (issue 27): coefficients past 128 bits, written in the
+    // code as their nearest doubles.
+    for k in 0..2 {
+        let text = common::random_full_precision_dynamic_file(&mut rng, 3 + k);
+        mechs.push((format!("full_precision{k}"), common::load_str(&text)));
+    }
     mechs
         .into_iter()
         .map(|(label, mech)| {
@@ -239,7 +245,12 @@ fn generated_dynamics_in_c_compile_without_warnings_and_return_the_librarys_numb
     for case in cases() {
         let n = case.mech.len();
         let (setup, p) = params(&case, "par", |v, k| {
-            format!("    double par[{k}];\n    parameters({v}, par);\n")
+            let args = if v.is_empty() {
+                "par".to_owned()
+            } else {
+                format!("{v}, par")
+            };
+            format!("    double par[{k}];\n    parameters({args});\n")
         });
         let q = ["q".to_owned()];
         let qd = ["q".to_owned(), "qd".to_owned()];

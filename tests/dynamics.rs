@@ -1092,3 +1092,86 @@ fn generated_inverse_dynamics_takes_at_most_half_the_dense_algorithms_operations
         }
     }
 }
+
+/// Issue 27: random arms of 2 to 5 links, standard and modified, prismatic joints, with
+/// every number a 17-digit double (CAD precision, past what 128-bit fractions hold): ω and
+/// M agree with the 4×4 reference to 1e-12, C, G and τ to its central differences; the
+/// nested Newton–Euler programs give Lagrange's τ, G and M to 1e-12; `verify --dynamics`
+/// passes.
+#[test]
+fn full_precision_arms_agree_with_the_floating_point_reference() {
+    use dhomega::derive::rnea::{Function, program};
+    let mut rng = Rng(1727);
+    let mut big = 0;
+    for links in [2u64, 3, 3, 4, 4, 5] {
+        let text = common::random_full_precision_dynamic_file(&mut rng, links);
+        let name = format!("full precision, {links} links:\n{text}");
+        let mech = common::load_str(&text);
+        let d = lagrange(&mech, MAX_TERMS).unwrap_or_else(|e| panic!("{name}: {e}"));
+        big += usize::from(
+            d.torque
+                .iter()
+                .any(|p| p.terms().any(|t| t.coef().is_big())),
+        );
+        check_against_reference(&name, &mech, &d, &mut rng);
+        let n = mech.len();
+        let point = random_dynamics_point(&mech, &mut rng);
+        let r = reference::inverse_dynamics(&mech, &point);
+        let scale = 1.0 + r.mass.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+        for j in 0..n {
+            for k in 0..n {
+                let got = eval(&mech, &d.mass[j][k], &point);
+                assert!(
+                    (got - r.mass[j][k]).abs() <= 1e-12 * scale,
+                    "{name}: M[{j}][{k}] = {got}, reference {}",
+                    r.mass[j][k]
+                );
+            }
+        }
+        let omegas = dhomega::derive::omegas(&mech, n, MAX_TERMS).unwrap();
+        let classic = dhomega::numeric::omegas_classic(&mech, &point);
+        for (w, c) in omegas.iter().zip(&classic) {
+            for k in 0..3 {
+                let got = eval(&mech, &w[k], &point);
+                assert!(
+                    (got - c[k]).abs() <= 1e-12 * (1.0 + c[k].abs()),
+                    "{name}: ω {got} vs {}",
+                    c[k]
+                );
+            }
+        }
+        for (f, closed) in [
+            (Function::InverseDynamics, d.torque.clone()),
+            (Function::Gravity, d.gravity.clone()),
+            (
+                Function::MassMatrix,
+                d.mass.iter().flatten().cloned().collect(),
+            ),
+        ] {
+            let nested = program(&mech, f, MAX_TERMS)
+                .unwrap()
+                .eval(|a| point.atom(&mech, a));
+            let tscale = 1.0 + nested.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (x, p) in nested.iter().zip(&closed) {
+                let y = eval(&mech, p, &point);
+                assert!(
+                    (x - y).abs() <= 1e-12 * tscale,
+                    "{name}: {f:?} nested {x}, closed {y}"
+                );
+            }
+        }
+        let v = dhomega::verify::verify_dynamics(
+            &mech,
+            dhomega::verify::VerifyOptions {
+                samples: 3,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert!(v.passed(), "{name}: verify --dynamics failed");
+    }
+    assert!(
+        big >= 5,
+        "only {big} arms needed coefficients past 128 bits"
+    );
+}

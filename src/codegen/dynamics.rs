@@ -745,10 +745,14 @@ fn print(mech: &Mechanism, lang: Lang, g: &Generated) -> String {
                 setup.cost.0,
                 setup.cost.1
             ));
-            about.push(format!(
-                "Parameters of parameters(): {}.",
-                g.idents.parameter_doc(&g.params)
-            ));
+            about.push(if g.params.is_empty() {
+                "parameters() takes no parameters: every value of the file is a number, and what it computes (sines and cosines of the numeric angles, their products) is fixed for the robot.".to_owned()
+            } else {
+                format!(
+                    "Parameters of parameters(): {}.",
+                    g.idents.parameter_doc(&g.params)
+                )
+            });
             if g.grouped {
                 about.push("XX2, XY2, ..., MX2, MY2, MZ2, M2 are link 2's inertial parameters about its frame's origin, in its frame, grouped by Khalil and Gautier's rules (the part its own joint cannot move carried to the link before); the same for every link.".to_owned());
             }

@@ -411,3 +411,55 @@ pub fn random_dynamic_file(rng: &mut Rng, links: u64) -> String {
     }
     text
 }
+
+/// A random mechanism with every number as a CAD program or a URDF writes it: a double in
+/// 17 significant digits (`3.7871393278897186e-2`), lengths, offsets, masses, centres of
+/// mass, inertia tensors and gravity alike; twists quarter turns or numeric.
+pub fn random_full_precision_dynamic_file(rng: &mut Rng, links: u64) -> String {
+    let digits = |rng: &mut Rng, lo: f64, hi: f64| format!("{:.16e}", rng.uniform(lo, hi));
+    let mut text = String::new();
+    if rng.below(2) == 0 {
+        text += "convention = \"modified\"\n";
+    }
+    text += &format!(
+        "gravity = [{}, {}, {}]\n",
+        digits(rng, -0.5, 0.5),
+        digits(rng, -0.5, 0.5),
+        digits(rng, -9.9, -9.7)
+    );
+    for _ in 1..=links {
+        text += "[[link]]\n";
+        if rng.below(4) == 0 {
+            text += &format!(
+                "joint = \"prismatic\"\ntheta = {}\n",
+                digits(rng, -3.0, 3.0)
+            );
+        }
+        match rng.below(3) {
+            0 => text += &format!("alpha = {}\n", digits(rng, -170.0, 170.0)),
+            _ => text += &format!("alpha = \"{}deg\"\n", 90 * (rng.below(5) as i64 - 2)),
+        }
+        text += &format!(
+            "a = {}\nd = {}\n",
+            digits(rng, -1.0, 1.0),
+            digits(rng, -1.0, 1.0)
+        );
+        text += &format!("mass = {}\n", digits(rng, 0.2, 5.0));
+        text += &format!(
+            "com = [{}, {}, {}]\n",
+            digits(rng, -0.2, 0.2),
+            digits(rng, -0.2, 0.2),
+            digits(rng, -0.2, 0.2)
+        );
+        text += &format!(
+            "inertia = {{ ixx = {}, iyy = {}, izz = {}, ixy = {}, ixz = {}, iyz = {}, about = \"com\" }}\n",
+            digits(rng, 0.5, 1.0),
+            digits(rng, 0.5, 1.0),
+            digits(rng, 0.5, 1.0),
+            digits(rng, -0.05, 0.05),
+            digits(rng, -0.05, 0.05),
+            digits(rng, -0.05, 0.05),
+        );
+    }
+    text
+}
