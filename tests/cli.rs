@@ -1855,3 +1855,30 @@ fn cad_precision_values_are_exact_in_every_output() {
         text(&out.stderr)
     );
 }
+
+/// Issue 27: a coefficient whose nearest double is infinite is refused by the code
+/// generator with the function it is in, never written as `inf`.
+#[test]
+fn codegen_refuses_a_coefficient_past_the_doubles() {
+    let file = "[[link]]\nalpha = 90\na = 1e200\nmass = 1e200\ncom = [1e150, 0, 0]\n\
+        inertia = { ixx = 1, iyy = 1, izz = 1, about = \"com\" }\n";
+    let out = dhomega_stdin(
+        &["codegen", "-", "--dynamics", "--lang", "c"],
+        file.as_bytes(),
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.starts_with(
+            "error: inverse_dynamics: a coefficient of the generated code, 100000000000…"
+        ) && stderr.contains("has no double"),
+        "{stderr}"
+    );
+    // The exact closed form still prints it.
+    let out = dhomega_stdin(
+        &["derive", "-", "--dynamics", "--format", "ascii"],
+        file.as_bytes(),
+    );
+    assert_eq!(out.status.code(), Some(0));
+}

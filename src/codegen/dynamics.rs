@@ -100,7 +100,7 @@ impl Converter<'_> {
     }
 
     fn product(&mut self, coef: Rational, reads: &[Read], f: &mut Function) -> (f64, Vec<Ref>) {
-        let mut c = coef.to_f64();
+        let mut c = self.b.double(&coef);
         let mut refs = Vec::with_capacity(reads.len());
         for r in reads {
             match self.read(*r, f) {
@@ -115,7 +115,7 @@ impl Converter<'_> {
         match v {
             Val::Zero => Expr::default(),
             Val::Const(c) => Expr {
-                terms: vec![(c.to_f64(), Vec::new())],
+                terms: vec![(self.b.double(c), Vec::new())],
             },
             Val::Ref(c, r) => Expr {
                 terms: vec![self.product(c.clone(), &[*r], f)],
@@ -146,7 +146,7 @@ impl Converter<'_> {
                 terms.push(self.product(p.coef.clone(), &reads, &mut f));
             }
             if !line.constant.is_zero() {
-                terms.push((line.constant.to_f64(), Vec::new()));
+                terms.push((self.b.double(&line.constant), Vec::new()));
             }
             // A line fixed for a robot is a parameter of the link, whatever it was part of;
             // a grouped inertial parameter goes by its name (XX2, MX3, M2).
@@ -436,6 +436,7 @@ fn generated(
     let mut first = 0;
     for (program, &f) in programs.iter().zip(which) {
         let f = conv.function(program, spec(f), first, n);
+        conv.b.check_doubles(f.name)?;
         first += f.lets.len();
         functions.push(f);
     }

@@ -279,6 +279,8 @@ struct Builder<'m> {
     param_index: BTreeMap<ParamKey, usize>,
     trig: Vec<TrigLocal>,
     seen: BTreeMap<(u8, Angle), usize>,
+    /// The first coefficient whose nearest double is infinite, or zero though it is not.
+    not_double: Option<String>,
 }
 
 impl<'m> Builder<'m> {
@@ -289,6 +291,38 @@ impl<'m> Builder<'m> {
             param_index: BTreeMap::new(),
             trig: Vec::new(),
             seen: BTreeMap::new(),
+            not_double: None,
+        }
+    }
+
+    /// `c` as the double the code writes (the nearest); one past the doubles' range (or
+    /// nonzero and below it) is noted, so that no code computes with ±∞ or a lost term.
+    fn double(&mut self, c: &crate::algebra::Rational) -> f64 {
+        let x = c.to_f64();
+        if (!x.is_finite() || (x == 0.0 && !c.is_zero())) && self.not_double.is_none() {
+            let text = c.to_string();
+            self.not_double = Some(if text.len() > 40 {
+                format!(
+                    "{}…{} ({} digits)",
+                    &text[..12],
+                    &text[text.len() - 8..],
+                    text.len()
+                )
+            } else {
+                text
+            });
+        }
+        x
+    }
+
+    /// Refuses the code of `function` when a coefficient of it has no double.
+    fn check_doubles(&mut self, function: &str) -> Result<(), DeriveError> {
+        match self.not_double.take() {
+            Some(value) => Err(DeriveError::NotADouble {
+                function: function.to_owned(),
+                value,
+            }),
+            None => Ok(()),
         }
     }
 
@@ -393,7 +427,7 @@ impl<'m> Builder<'m> {
         let mut trigs: BTreeMap<(bool, Angle), Ref> = BTreeMap::new();
         for t in p.terms() {
             let mut refs = Vec::new();
-            let mut coef = t.coef().to_f64();
+            let mut coef = self.double(&t.coef());
             for (atom, pow) in t.factors() {
                 let r = match atom {
                     Atom::Rate(j) => Ref::Rate(j),
@@ -499,6 +533,7 @@ fn build<'m>(
                     tally(&b.poly(p));
                 }
             }
+            b.check_doubles("omega")?;
             let kept = omegas.split_off(*links.start() - 1);
             Outputs::Closed(links.clone().zip(kept).collect())
         }

@@ -52,6 +52,12 @@ pub enum DeriveError {
         work: usize,
         limit: usize,
     },
+    /// Generated code would hold a coefficient (`value`, exact) whose nearest double is ±∞,
+    /// or 0 though it is not zero, in `function`.
+    NotADouble {
+        function: String,
+        value: String,
+    },
     /// The classic route met a T_{1,i} whose determinant is not a non-zero constant.
     NotInvertible {
         link: usize,
@@ -112,6 +118,10 @@ impl fmt::Display for DeriveError {
                     crate::verify::seconds_for(*limit),
                 )
             }
+            DeriveError::NotADouble { function, value } => write!(
+                f,
+                "{function}: a coefficient of the generated code, {value}, has no double (doubles reach about 1.8e308 and, above zero, 4.9e-324): the code would compute with infinity or lose the term; give the file's values in other units"
+            ),
             DeriveError::RouteTooLong { links, max } => write!(
                 f,
                 "dependence (13) and the classic route run on chains of at most {max} links, this one has {links}; dependence (20) has no such bound"
