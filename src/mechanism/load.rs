@@ -697,15 +697,20 @@ pub(crate) fn exact_decimal(text: &str) -> Option<Rational> {
         };
         let ten = 10i128.pow(scale.unsigned_abs() as u32);
         let value = if scale >= 0 {
-            Rational::from_i128(digits.checked_mul(ten)?, 1).ok()?
+            digits
+                .checked_mul(ten)
+                .and_then(|n| Rational::from_i128(n, 1).ok())
         } else {
-            Rational::from_i128(digits, ten).ok()?
+            Rational::from_i128(digits, ten).ok()
         };
-        return if negative {
-            value.checked_neg().ok()
-        } else {
-            Some(value)
-        };
+        // A product past i128 takes the big path below.
+        if let Some(value) = value {
+            return if negative {
+                value.checked_neg().ok()
+            } else {
+                Some(value)
+            };
+        }
     }
     let digits: BigInt = if significant.is_empty() {
         BigInt::from(0)
@@ -1220,5 +1225,40 @@ mod inertia_tests {
         for (got, want) in e.iter().zip([1.0, 2.0, 4.0]) {
             assert!((got - want).abs() < 1e-12, "{e:?}");
         }
+    }
+}
+
+#[cfg(test)]
+mod decimal_tests {
+    use super::exact_decimal;
+    use crate::algebra::Rational;
+
+    #[test]
+    fn decimals_are_exact_at_any_precision_and_bounded() {
+        let parts = |t: &str| exact_decimal(t).unwrap().to_bigint_parts();
+        let big = |t: &str| t.parse::<num_bigint::BigInt>().unwrap();
+        assert_eq!(
+            parts("0.037871393278897186"),
+            (big("18935696639448593"), big("500000000000000000"))
+        );
+        assert_eq!(
+            exact_decimal("3.7871393278897186e-2"),
+            exact_decimal("0.037871393278897186")
+        );
+        assert_eq!(exact_decimal("1E-7"), exact_decimal("0.0000001"));
+        assert_eq!(exact_decimal("-0.0"), Some(Rational::ZERO));
+        // 35 digits times 10^36: past i128, exact.
+        let n = format!("{}e36", "9".repeat(35));
+        assert_eq!(
+            parts(&n),
+            (
+                big(&format!("{}{}", "9".repeat(35), "0".repeat(36))),
+                big("1")
+            )
+        );
+        assert!(exact_decimal(&format!("1.{}", "3".repeat(999))).is_some());
+        assert!(exact_decimal(&format!("1.{}", "3".repeat(1000))).is_none());
+        assert!(exact_decimal("1e1001").is_none());
+        assert!(exact_decimal("1e1000").unwrap().is_big());
     }
 }
