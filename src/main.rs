@@ -928,7 +928,7 @@ fn out_of_memory(size: usize) -> ! {
         }
     }
     if !ENDING.swap(true, Ordering::SeqCst) {
-        output::remove_pending();
+        output::remove_pending_now();
         let mut message = Buffer {
             bytes: [0; 400],
             len: 0,
@@ -974,7 +974,7 @@ static RECORD_CLOSED_STDOUT: extern "C" fn() = {
 
 /// Tells the output module that standard output was closed at the start, so that writing
 /// the result there fails with exit 1 instead of vanishing.
-fn guard_standard_streams() {
+fn note_closed_stdout() {
     #[cfg(target_os = "linux")]
     if STDOUT_CLOSED_AT_START.load(std::sync::atomic::Ordering::SeqCst) {
         output::standard_output_was_closed();
@@ -993,7 +993,7 @@ fn warn(text: &str) {
 
 fn main() -> ExitCode {
     tune_allocator();
-    guard_standard_streams();
+    note_closed_stdout();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => return clap_exit(e),

@@ -168,17 +168,12 @@ impl Rational {
         if den == 0 {
             return Err(Overflow);
         }
-        Self::reduce(num, den).or_else(|_| Self::from_big(BigInt::from(num), BigInt::from(den)))
+        Self::reduce(num, den).or_else(|_| Self::from_bigint(BigInt::from(num), BigInt::from(den)))
     }
 
-    /// `num/den` of any size, reduced; an error when `den == 0` or a part would pass
-    /// [`MAX_BITS`].
+    /// `num/den` of any size, reduced to its canonical value (small when it fits); an error
+    /// when `den == 0` or a part would pass [`MAX_BITS`].
     pub fn from_bigint(num: BigInt, den: BigInt) -> Result<Rational, Overflow> {
-        Self::from_big(num, den)
-    }
-
-    /// The canonical value of `num/den`: small when it fits.
-    fn from_big(num: BigInt, den: BigInt) -> Result<Rational, Overflow> {
         if den.is_zero() {
             return Err(Overflow);
         }
@@ -336,7 +331,7 @@ impl Rational {
     #[inline(never)]
     fn add_big(&self, other: &Rational) -> Result<Rational, Overflow> {
         let ((a, b), (c, d)) = (self.to_bigint_parts(), other.to_bigint_parts());
-        Self::from_big(a * &d + c * &b, b * d)
+        Self::from_bigint(a * &d + c * &b, b * d)
     }
 
     /// The sum on 128-bit integers; `Err` when it does not fit them.
@@ -388,7 +383,7 @@ impl Rational {
             return Ok(Rational::ZERO);
         }
         let ((a, b), (c, d)) = (self.to_bigint_parts(), other.to_bigint_parts());
-        Self::from_big(a * c, b * d)
+        Self::from_bigint(a * c, b * d)
     }
 
     /// The product on 128-bit integers; `Err` when it does not fit them.
@@ -440,8 +435,8 @@ impl Rational {
         }
         let inverse = match other.big() {
             None => Self::reduce(other.den, other.num)
-                .or_else(|_| Self::from_big(BigInt::from(other.den), BigInt::from(other.num)))?,
-            Some(b) => Self::from_big(b.den.clone(), b.num.clone())?,
+                .or_else(|_| Self::from_bigint(BigInt::from(other.den), BigInt::from(other.num)))?,
+            Some(b) => Self::from_bigint(b.den.clone(), b.num.clone())?,
         };
         self.checked_mul(inverse)
     }

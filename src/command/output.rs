@@ -138,21 +138,22 @@ fn remove_pending_on_interrupt() {
                 }
                 std::thread::sleep(std::time::Duration::from_millis(1));
             }
-            if let Ok(pending) = PENDING.lock()
-                && let Some(path) = pending.as_ref()
-            {
-                let _ = std::fs::remove_file(path);
-            }
+            remove_pending(PENDING.lock());
             std::process::exit(130);
         });
     });
 }
 
-/// Removes the temporary file `-o` is writing, if any: for the command line's last resort
-/// when memory runs out, which ends the process at once. It allocates nothing for a path
+/// Removes the temporary file `-o` is writing, if any, for the command line's last resort
+/// when memory runs out, which ends the process at once: it allocates nothing for a path
 /// shorter than a few hundred bytes, and does nothing if the lock is held.
-pub fn remove_pending() {
-    if let Ok(pending) = PENDING.try_lock()
+pub fn remove_pending_now() {
+    remove_pending(PENDING.try_lock().map_err(|_| ()));
+}
+
+/// Removes the pending temporary file behind `lock`, if the lock was had.
+fn remove_pending<G: std::ops::Deref<Target = Option<PathBuf>>, E>(lock: Result<G, E>) {
+    if let Ok(pending) = lock
         && let Some(path) = pending.as_ref()
     {
         let _ = std::fs::remove_file(path);
