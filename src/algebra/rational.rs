@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use std::fmt;
 use std::sync::{Arc, LazyLock, RwLock};
 
-use num_bigint::BigInt;
+use num_bigint::{BigInt, BigUint};
 use num_integer::Integer;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 
@@ -99,6 +99,14 @@ fn gcd(a: u128, b: u128) -> u128 {
     if let (Ok(a), Ok(b)) = (u64::try_from(a), u64::try_from(b)) {
         return u128::from(gcd64(a, b));
     }
+    let (small, large) = if a < b { (a, b) } else { (b, a) };
+    if let Ok(word) = u64::try_from(small) {
+        // One remainder brings the wide side down to a word.
+        return match (large % small) as u64 {
+            0 => small,
+            rest => u128::from(gcd64(word, rest)),
+        };
+    }
     let shift = (a | b).trailing_zeros();
     let (mut a, mut b) = (a >> a.trailing_zeros(), b);
     loop {
@@ -109,6 +117,10 @@ fn gcd(a: u128, b: u128) -> u128 {
         b -= a;
         if b == 0 {
             return a << shift;
+        }
+        // Both odd parts in a word: finish on 64 bits.
+        if let (Ok(x), Ok(y)) = (u64::try_from(a), u64::try_from(b)) {
+            return u128::from(gcd64(x, y)) << shift;
         }
     }
 }
@@ -129,6 +141,56 @@ fn gcd64(a: u64, b: u64) -> u64 {
         b -= a;
         if b == 0 {
             return a << shift;
+        }
+    }
+}
+
+/// The greatest common divisor of big integers, by Lehmer's algorithm: Euclid's steps run on
+/// the leading 63 bits in machine words, and their cofactors are applied to the whole
+/// numbers once per run, so a step costs a few word multiplications per limb instead of a
+/// shift and a subtraction per bit (the binary algorithm). A divisor that fits 128 bits
+/// ends it in words; one much shorter than the dividend takes a plain division first.
+fn gcd_big(a: &BigUint, b: &BigUint) -> BigUint {
+    let (mut a, mut b) = if a >= b {
+        (a.clone(), b.clone())
+    } else {
+        (b.clone(), a.clone())
+    };
+    loop {
+        // a ≥ b throughout.
+        if let Some(small) = b.to_u128() {
+            if small == 0 {
+                return a;
+            }
+            let rest = (&a % &b).to_u128().unwrap_or(0);
+            return BigUint::from(gcd(small, rest));
+        }
+        let shift = a.bits() - 63;
+        let (mut x, mut y) = (
+            (&a >> shift).to_i128().unwrap_or(0),
+            (&b >> shift).to_i128().unwrap_or(0),
+        );
+        // Cofactors: a' = p·a + q·b, b' = r·a + t·b; Collins' condition keeps each quotient
+        // the true one (Knuth, TAOCP 4.5.2, Algorithm L).
+        let (mut p, mut q, mut r, mut t) = (1i128, 0i128, 0i128, 1i128);
+        while y + r != 0 && y + t != 0 {
+            let quotient = (x + p) / (y + r);
+            if quotient != (x + q) / (y + t) {
+                break;
+            }
+            (p, r) = (r, p - quotient * r);
+            (q, t) = (t, q - quotient * t);
+            (x, y) = (y, x - quotient * y);
+        }
+        if q == 0 {
+            // No word step was sure: one division of the whole numbers.
+            let rest = &a % &b;
+            (a, b) = (b, rest);
+        } else {
+            let (big_a, big_b) = (BigInt::from(a), BigInt::from(b));
+            let next_a = &big_a * p + &big_b * q;
+            let next_b = big_a * r + big_b * t;
+            (a, b) = (next_a.into_parts().1, next_b.into_parts().1);
         }
     }
 }
@@ -185,10 +247,19 @@ impl Rational {
         if num.is_zero() {
             return Ok(Rational::ZERO);
         }
-        let g = num.gcd(&den);
+        let g = gcd_big(num.magnitude(), den.magnitude());
         if !g.is_one() {
+            let g = BigInt::from(g);
             num /= &g;
             den /= &g;
+        }
+        Self::from_reduced(num, den)
+    }
+
+    /// `num/den` already in lowest terms with `den > 0`, held small when it fits.
+    fn from_reduced(num: BigInt, den: BigInt) -> Result<Rational, Overflow> {
+        if num.is_zero() {
+            return Ok(Rational::ZERO);
         }
         if let (Some(n), Some(d)) = (num.to_i128(), den.to_i128())
             && n != i128::MIN
@@ -331,7 +402,16 @@ impl Rational {
     #[inline(never)]
     fn add_big(&self, other: &Rational) -> Result<Rational, Overflow> {
         let ((a, b), (c, d)) = (self.to_bigint_parts(), other.to_bigint_parts());
-        Self::from_bigint(a * &d + c * &b, b * d)
+        // Henrici: over the least common denominator, and only the common factor g of the
+        // denominators can divide the sum's numerator, so the gcds are of the short parts.
+        let g = BigInt::from(gcd_big(b.magnitude(), d.magnitude()));
+        if g.is_one() {
+            return Self::from_reduced(a * &d + c * &b, b * d);
+        }
+        let (bg, dg) = (&b / &g, d / &g);
+        let sum = a * &dg + c * &bg;
+        let h = BigInt::from(gcd_big(sum.magnitude(), g.magnitude()));
+        Self::from_reduced(sum / &h, bg * (dg * (g / h)))
     }
 
     /// The sum on 128-bit integers; `Err` when it does not fit them.
@@ -383,7 +463,11 @@ impl Rational {
             return Ok(Rational::ZERO);
         }
         let ((a, b), (c, d)) = (self.to_bigint_parts(), other.to_bigint_parts());
-        Self::from_bigint(a * c, b * d)
+        // Cross-cancel: both factors are in lowest terms, so only a with d and c with b
+        // share factors, and those gcds are of half the product's length.
+        let g1 = BigInt::from(gcd_big(a.magnitude(), d.magnitude()));
+        let g2 = BigInt::from(gcd_big(c.magnitude(), b.magnitude()));
+        Self::from_reduced((a / &g1) * (c / &g2), (b / &g2) * (d / &g1))
     }
 
     /// The product on 128-bit integers; `Err` when it does not fit them.
@@ -411,12 +495,12 @@ impl Rational {
         // Cross-cancel first, so that the products stay as small as the result.
         let g1 = gcd(self.num.unsigned_abs(), other.den as u128).max(1) as i128;
         let g2 = gcd(other.num.unsigned_abs(), self.den as u128).max(1) as i128;
-        let num = (self.num / g1)
-            .checked_mul(other.num / g2)
-            .ok_or(Overflow)?;
-        let den = (self.den / g2)
-            .checked_mul(other.den / g1)
-            .ok_or(Overflow)?;
+        let (a, d) = (self.num / g1, other.den / g1);
+        let (c, b) = (other.num / g2, self.den / g2);
+        let (Some(num), Some(den)) = (a.checked_mul(c), b.checked_mul(d)) else {
+            // Past 128 bits: the cancelled parts are the product's, in lowest terms already.
+            return Self::product_past_128_bits([a, c, b, d]);
+        };
         // Both factors were in lowest terms and the cross factors are cancelled, so the
         // product is too; only i128::MIN stays refused, and zero is 0/1.
         if num == 0 {
@@ -426,6 +510,15 @@ impl Rational {
             return Err(Overflow);
         }
         Ok(Rational::small(num, den))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn product_past_128_bits([a, c, b, d]: [i128; 4]) -> Result<Rational, Overflow> {
+        Self::from_reduced(
+            BigInt::from(a) * BigInt::from(c),
+            BigInt::from(b) * BigInt::from(d),
+        )
     }
 
     pub fn checked_div(&self, other: impl Borrow<Rational>) -> Result<Rational, Overflow> {
@@ -473,21 +566,7 @@ impl Rational {
     /// in as many digits as it takes; `None` otherwise.
     pub fn decimal_text(&self) -> Option<String> {
         let (num, den) = self.to_bigint_parts();
-        let (mut rest, mut twos, mut fives) = (den.clone(), 0u32, 0u32);
-        let (two, five) = (BigInt::from(2), BigInt::from(5));
-        while (&rest % &two).is_zero() {
-            rest /= &two;
-            twos += 1;
-        }
-        while (&rest % &five).is_zero() {
-            rest /= &five;
-            fives += 1;
-        }
-        if !rest.is_one() {
-            return None;
-        }
-        let places = twos.max(fives) as usize;
-        let scaled = num.magnitude() * (BigInt::from(10).pow(places as u32) / &den).magnitude();
+        let (places, scaled) = decimal_digits(num.magnitude(), den.magnitude())?;
         let digits = scaled.to_string();
         let sign = if num.is_negative() { "-" } else { "" };
         if places == 0 {
@@ -502,6 +581,37 @@ impl Rational {
             format!("{sign}{whole}.{fraction}")
         })
     }
+}
+
+/// `num/den` as `digits · 10^-places` when `den` is 2ᵃ5ᵇ (places = max(a, b)); `None`
+/// otherwise. The twos are the trailing zero bits and the fives come off 5²⁷ at a time, so
+/// a denominator of hundreds of digits costs a few word divisions, not one per factor.
+fn decimal_digits(num: &BigUint, den: &BigUint) -> Option<(usize, BigUint)> {
+    const FIVE_27: u64 = 7_450_580_596_923_828_125;
+    let twos = den.trailing_zeros().unwrap_or(0);
+    let mut rest = den >> twos;
+    let mut fives = 0u64;
+    let chunk = BigUint::from(FIVE_27);
+    loop {
+        let (quotient, remainder) = rest.div_rem(&chunk);
+        if !remainder.is_zero() {
+            break;
+        }
+        rest = quotient;
+        fives += 27;
+    }
+    // What is left is 5^k with k < 27 (which fits a word), or the denominator is not 2ᵃ5ᵇ.
+    let mut rest = rest.to_u64()?;
+    while rest % 5 == 0 {
+        rest /= 5;
+        fives += 1;
+    }
+    if rest != 1 {
+        return None;
+    }
+    let places = twos.max(fives);
+    let scaled = (num << (places - twos)) * BigUint::from(5u32).pow((places - fives) as u32);
+    Some((usize::try_from(places).ok()?, scaled))
 }
 
 /// [`nearest_f64`] on 128-bit integers (`den < 2^127`), without big integers: the quotient's
@@ -690,6 +800,10 @@ mod tests {
             };
             let (a, b) = if k % 97 == 0 { (0, b) } else { (a, b) };
             assert_eq!(gcd(a, b), euclid(a, b), "{a} {b}");
+            // A wide multiple of a word: the remainder is zero.
+            let (word, wide) = ((a >> 64).max(1), (b >> 70).max(1));
+            assert_eq!(gcd(word * wide, word), word, "{word} {wide}");
+            assert_eq!(gcd(word, word * wide + 1), 1, "{word} {wide}");
             // Powers of two (1 among them) on either side, the shortcut's cases.
             let p = 1u128 << (k % 64);
             let small = a % (1 << 60);
@@ -822,6 +936,88 @@ mod tests {
         assert_eq!(Rational::int(5).decimal_text().as_deref(), Some("5"));
         assert_eq!(r(1, 8).decimal_text().as_deref(), Some("0.125"));
         assert_eq!(r(1, 3).decimal_text(), None);
+    }
+
+    proptest::proptest! {
+        /// Lehmer's gcd agrees with the binary one of num-integer on big integers of every
+        /// shape: random limbs of unequal lengths, shared factors (powers of 2, 5 and 10, a
+        /// random common part) and one side much shorter than the other.
+        #[test]
+        fn lehmer_gcd_agrees_with_the_binary_gcd(
+            x in proptest::collection::vec(proptest::num::u64::ANY, 0..12),
+            y in proptest::collection::vec(proptest::num::u64::ANY, 0..12),
+            common in proptest::collection::vec(proptest::num::u64::ANY, 0..4),
+            twos in 0usize..200, fives in 0u32..100,
+        ) {
+            let limbs = |v: &[u64]| v.iter().fold(BigUint::from(0u32), |n, &l| (n << 64usize) + l);
+            let shared = (limbs(&common) + 1u32) * (BigUint::from(1u32) << twos) * BigUint::from(5u32).pow(fives);
+            for (a, b) in [
+                (limbs(&x), limbs(&y)),
+                (limbs(&x) * &shared, limbs(&y) * &shared),
+                (limbs(&x) * &shared, shared.clone()),
+                (BigUint::from(10u32).pow(fives + 40), limbs(&y) * &shared),
+            ] {
+                proptest::prop_assert_eq!(gcd_big(&a, &b), a.gcd(&b), "{} {}", a, b);
+                proptest::prop_assert_eq!(gcd_big(&b, &a), a.gcd(&b));
+            }
+        }
+    }
+
+    proptest::proptest! {
+        /// The big paths (Henrici's sum, the cross-cancelled product) give the canonical value
+        /// the naive formula reduces to, on fractions past 128 bits whose denominators share
+        /// powers of ten and small factors, as a mechanism's decimals do.
+        #[test]
+        fn big_sums_and_products_are_canonical(
+            x in proptest::collection::vec(proptest::num::u64::ANY, 1..6),
+            y in proptest::collection::vec(proptest::num::u64::ANY, 1..6),
+            (k, l) in (0u32..60, 0u32..60), (s, t) in (1u32..40, 1u32..40), negative: bool,
+        ) {
+            let limbs = |v: &[u64]| -> BigInt { v.iter().fold(BigInt::from(0), |n, &l| (n << 64usize) + l) };
+            let (a, b) = (limbs(&x) + BigInt::from(1), BigInt::from(10).pow(k) * s);
+            let (c, d) = (if negative { -limbs(&y) } else { limbs(&y) }, BigInt::from(10).pow(l) * t);
+            let (p, q) = (Rational::from_bigint(a.clone(), b.clone()).unwrap(), Rational::from_bigint(c.clone(), d.clone()).unwrap());
+            let sum = Rational::from_bigint(&a * &d + &c * &b, &b * &d).unwrap();
+            let product = Rational::from_bigint(&a * &c, &b * &d).unwrap();
+            proptest::prop_assert_eq!(p.checked_add(&q).unwrap(), sum.clone());
+            proptest::prop_assert_eq!(p.checked_mul(&q).unwrap(), product);
+            proptest::prop_assert_eq!(sum.checked_sub(&q).unwrap(), p.clone());
+            // And every result is in lowest terms with a positive denominator.
+            for r in [p.checked_add(&q).unwrap(), p.checked_mul(&q).unwrap(), p.checked_sub(&p).unwrap()] {
+                let (n, m) = r.to_bigint_parts();
+                proptest::prop_assert!(m.is_positive() && n.gcd(&m).is_one(), "{}", r);
+            }
+        }
+    }
+
+    proptest::proptest! {
+        /// `decimal_text` gives the value exactly for a denominator 2ᵃ5ᵇ of any size (read back
+        /// as digits · 10^-places), and `None` for any other denominator.
+        #[test]
+        fn decimal_text_reads_back_as_the_value(
+            n in -(1i64 << 62)..(1i64 << 62), a in 0u32..200, b in 0u32..200, other in 1u32..4,
+        ) {
+            let den = (BigInt::from(1) << a as usize) * BigInt::from(5).pow(b) * BigInt::from(other);
+            let x = Rational::from_bigint(BigInt::from(n), den).unwrap();
+            let (num, den) = x.to_bigint_parts();
+            let is_decimal = {
+                let mut d = den.clone() >> den.trailing_zeros().unwrap_or(0) as usize;
+                while (&d % 5u32).is_zero() {
+                    d /= 5u32;
+                }
+                d.is_one()
+            };
+            match x.decimal_text() {
+                None => proptest::prop_assert!(!is_decimal, "{x} has a decimal"),
+                Some(text) => {
+                    proptest::prop_assert!(is_decimal, "{x} printed as {text}");
+                    let places = text.split_once('.').map_or(0, |(_, f)| f.len());
+                    let digits: BigInt = text.replace('.', "").parse().unwrap();
+                    proptest::prop_assert_eq!(digits * &den, num * BigInt::from(10).pow(places as u32));
+                    proptest::prop_assert!(!text.contains('.') || !text.ends_with('0'), "{text}");
+                }
+            }
+        }
     }
 
     proptest::proptest! {
