@@ -1093,85 +1093,263 @@ fn generated_inverse_dynamics_takes_at_most_half_the_dense_algorithms_operations
     }
 }
 
-/// Issue 27: random arms of 2 to 5 links, standard and modified, prismatic joints, with
-/// every number a 17-digit double (CAD precision, past what 128-bit fractions hold): ω and
-/// M agree with the 4×4 reference to 1e-12, C, G and τ to its central differences; the
-/// nested Newton–Euler programs give Lagrange's τ, G and M to 1e-12; `verify --dynamics`
-/// passes.
+/// The worst of |closed − reference| over pairs, relative to 1 + the largest reference value.
+fn worst_relative(pairs: &[(f64, f64)]) -> f64 {
+    let scale = 1.0 + pairs.iter().fold(0.0f64, |m, (_, r)| m.max(r.abs()));
+    pairs
+        .iter()
+        .fold(0.0f64, |m, (x, r)| m.max((x - r).abs() / scale))
+}
+
+/// One full-precision arm against the floating-point reference, quantity by quantity, at
+/// 1e-12 relative: positions (base rotation, origin, centre of mass) against the 4×4
+/// products; ω, v and v̄ (link and base frame) against the joint axes' Jacobians; M, C q̇,
+/// G, τ, T and V against Kane's equations; Y π and Y_b β against Kane's τ. Returns whether
+/// the base parameters were derived (they need quarter-turn twists).
+fn check_full_precision_arm(name: &str, mech: &Mechanism, rng: &mut Rng) -> bool {
+    use dhomega::derive::dynamics::{base_parameters, regressor};
+    use dhomega::derive::inertial::{Barycentric, inertial};
+    use dhomega::derive::kinematics::{base_velocities, placements, velocities};
+    const TOLERANCE: f64 = 1e-12;
+    let n = mech.len();
+    let d = lagrange(mech, MAX_TERMS).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let placed = placements(mech, n, MAX_TERMS).unwrap();
+    let motions = velocities(mech, n, MAX_TERMS).unwrap();
+    let base = base_velocities(mech, &motions, MAX_TERMS).unwrap();
+    let y = regressor(mech, MAX_TERMS).unwrap();
+    let pi: Vec<f64> = (1..=n)
+        .flat_map(|j| inertial(mech, j).unwrap().barycentric().values())
+        .map(|p| p.eval(|_| f64::NAN))
+        .collect();
+    let based = match base_parameters(mech, MAX_TERMS) {
+        Ok(b) => Some(b),
+        Err(dhomega::derive::DeriveError::BaseParametersNeedNumbers { .. }) => None,
+        Err(e) => panic!("{name}: {e}"),
+    };
+    // β in the file's barycentric values: each atom of Barycentric::atoms(j) is π's entry.
+    let atoms: Vec<dhomega::algebra::Atom> = (1..=n as u32)
+        .flat_map(|j| Barycentric::atoms(j).unwrap().values())
+        .map(|p| p.atoms()[0])
+        .collect();
+    let beta: Vec<f64> = based.as_ref().map_or_else(Vec::new, |b| {
+        b.parameters
+            .iter()
+            .map(|p| p.eval(|a| pi[atoms.iter().position(|&x| x == a).unwrap()]))
+            .collect()
+    });
+    let check = |what: &str, pairs: Vec<(f64, f64)>| {
+        let worst = worst_relative(&pairs);
+        assert!(
+            worst <= TOLERANCE,
+            "{name}: {what} off by {worst:e}: {pairs:?}"
+        );
+    };
+    for _ in 0..2 {
+        let point = random_dynamics_point(mech, rng);
+        let value = |p: &Poly| eval(mech, p, &point);
+        let frames = reference::frames(mech, &point);
+        let coms = reference::centres_of_mass(mech, &point);
+        let mut positions = Vec::new();
+        for (i, p) in placed.iter().enumerate() {
+            for r in 0..3 {
+                positions.push((value(&p.origin[r]), frames[i + 1][r][3]));
+                positions.push((value(&p.com[r]), coms[i][r]));
+                for (entry, reference) in p.base_rotation[r].iter().zip(&frames[i + 1][r]) {
+                    positions.push((value(entry), *reference));
+                }
+            }
+        }
+        check("positions", positions);
+        let moving = reference::link_velocities(mech, &point);
+        let (mut own, mut in_base) = (Vec::new(), Vec::new());
+        for (i, (m, (_, v, vc))) in motions.iter().zip(&base).enumerate() {
+            let r = &frames[i + 1];
+            // The reference's base-frame vectors in link frame i: R_{0,i}ᵀ x.
+            let own_frame = |x: [f64; 3]| -> [f64; 3] {
+                std::array::from_fn(|c| (0..3).map(|k| r[k][c] * x[k]).sum())
+            };
+            let (w, o, c) = (
+                own_frame(moving[i].omega),
+                own_frame(moving[i].origin),
+                own_frame(moving[i].com),
+            );
+            for k in 0..3 {
+                own.extend([
+                    (value(&m.omega[k]), w[k]),
+                    (value(&m.velocity[k]), o[k]),
+                    (value(&m.com_velocity[k]), c[k]),
+                ]);
+                in_base.extend([
+                    (value(&v[k]), moving[i].origin[k]),
+                    (value(&vc[k]), moving[i].com[k]),
+                ]);
+            }
+        }
+        check("ω, v and v̄ in the link frames", own);
+        check("v and v̄ in the base frame", in_base);
+        let r = reference::kane(mech, &point);
+        let mut dynamics = vec![
+            (value(&d.kinetic), r.kinetic),
+            (value(&d.potential), r.potential),
+        ];
+        for j in 0..n {
+            let cq: f64 = (0..n)
+                .map(|k| value(&d.coriolis[j][k]) * point.rates[k])
+                .sum();
+            dynamics.extend([
+                (value(&d.torque[j]), r.torque[j]),
+                (value(&d.gravity[j]), r.gravity[j]),
+                (cq, r.coriolis[j]),
+            ]);
+            dynamics.extend((0..n).map(|k| (value(&d.mass[j][k]), r.mass[j][k])));
+        }
+        check("M, C q̇, G, τ, T and V", dynamics);
+        let y_pi: Vec<(f64, f64)> = (0..n)
+            .map(|k| {
+                let row = y.y[k].iter().zip(&pi).map(|(p, x)| value(p) * x).sum();
+                (row, r.torque[k])
+            })
+            .collect();
+        check("Y π", y_pi);
+        if let Some(b) = &based {
+            let yb_beta: Vec<(f64, f64)> = (0..n)
+                .map(|k| {
+                    let row = b.y[k].iter().zip(&beta).map(|(p, x)| value(p) * x).sum();
+                    (row, r.torque[k])
+                })
+                .collect();
+            check("Y_b β", yb_beta);
+        }
+    }
+    if let Some(b) = &based {
+        assert_eq!(
+            numeric_rank(mech, &y.y, 8, rng),
+            b.columns.len(),
+            "{name}: the base parameters are as many as the regressor's rank"
+        );
+    }
+    // The nested Newton–Euler programs (what codegen writes) give Lagrange's τ, G and M.
+    use dhomega::derive::rnea::{Function, program};
+    let point = random_dynamics_point(mech, rng);
+    for (f, closed) in [
+        (Function::InverseDynamics, d.torque.clone()),
+        (Function::Gravity, d.gravity.clone()),
+        (
+            Function::MassMatrix,
+            d.mass.iter().flatten().cloned().collect(),
+        ),
+    ] {
+        let nested = program(mech, f, MAX_TERMS)
+            .unwrap()
+            .eval(|a| point.atom(mech, a));
+        let pairs: Vec<(f64, f64)> = closed
+            .iter()
+            .map(|p| eval(mech, p, &point))
+            .zip(nested)
+            .collect();
+        check(&format!("{f:?}, nested against closed"), pairs);
+    }
+    let v = dhomega::verify::verify_dynamics(
+        mech,
+        dhomega::verify::VerifyOptions {
+            samples: 2,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(v.passed(), "{name}: verify --dynamics failed");
+    based.is_some()
+}
+
+/// Issue 27: random arms of 2 to 7 links, standard and modified, prismatic joints, with
+/// every number a 17-digit double (CAD precision, far past what 128-bit fractions hold):
+/// positions, ω, v, v̄, M, C, G, τ, T, V, the regressor and the base parameters agree with
+/// the floating-point reference to 1e-12 ([`check_full_precision_arm`]), the nested
+/// programs with the closed forms, and `verify --dynamics` passes. Half the arms have
+/// quarter-turn twists, so that their base parameters are derived too (the 7-link one has
+/// only those: with general twists it takes minutes in the test profile).
 #[test]
 fn full_precision_arms_agree_with_the_floating_point_reference() {
-    use dhomega::derive::rnea::{Function, program};
     let mut rng = Rng(1727);
-    let mut big = 0;
-    for links in [2u64, 3, 3, 4, 4, 5] {
-        let text = common::random_full_precision_dynamic_file(&mut rng, links);
-        let name = format!("full precision, {links} links:\n{text}");
-        let mech = common::load_str(&text);
-        let d = lagrange(&mech, MAX_TERMS).unwrap_or_else(|e| panic!("{name}: {e}"));
-        big += usize::from(
-            d.torque
-                .iter()
-                .any(|p| p.terms().any(|t| t.coef().is_big())),
-        );
-        check_against_reference(&name, &mech, &d, &mut rng);
-        let n = mech.len();
-        let point = random_dynamics_point(&mech, &mut rng);
-        let r = reference::inverse_dynamics(&mech, &point);
-        let scale = 1.0 + r.mass.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
-        for j in 0..n {
-            for k in 0..n {
-                let got = eval(&mech, &d.mass[j][k], &point);
-                assert!(
-                    (got - r.mass[j][k]).abs() <= 1e-12 * scale,
-                    "{name}: M[{j}][{k}] = {got}, reference {}",
-                    r.mass[j][k]
-                );
-            }
+    let (mut big, mut based, mut arms) = (0, 0, 0);
+    for links in 2u64..=7 {
+        // A 7-link arm with general twists takes seconds in a release build but minutes
+        // in the test profile: the seventh link is tried with quarter turns only.
+        let kinds: &[bool] = if links == 7 { &[true] } else { &[false, true] };
+        for &quarter_turns in kinds {
+            let text = match quarter_turns {
+                false => common::random_full_precision_dynamic_file(&mut rng, links),
+                true => common::random_full_precision_quarter_turn_file(&mut rng, links),
+            };
+            let name = format!("full precision, {links} links:\n{text}");
+            let mech = common::load_str(&text);
+            let d = lagrange(&mech, MAX_TERMS).unwrap();
+            big += usize::from(
+                d.torque
+                    .iter()
+                    .any(|p| p.terms().any(|t| t.coef().is_big())),
+            );
+            based += usize::from(check_full_precision_arm(&name, &mech, &mut rng));
+            arms += 1;
         }
-        let omegas = dhomega::derive::omegas(&mech, n, MAX_TERMS).unwrap();
-        let classic = dhomega::numeric::omegas_classic(&mech, &point);
-        for (w, c) in omegas.iter().zip(&classic) {
-            for k in 0..3 {
-                let got = eval(&mech, &w[k], &point);
-                assert!(
-                    (got - c[k]).abs() <= 1e-12 * (1.0 + c[k].abs()),
-                    "{name}: ω {got} vs {}",
-                    c[k]
-                );
-            }
-        }
-        for (f, closed) in [
-            (Function::InverseDynamics, d.torque.clone()),
-            (Function::Gravity, d.gravity.clone()),
-            (
-                Function::MassMatrix,
-                d.mass.iter().flatten().cloned().collect(),
-            ),
-        ] {
-            let nested = program(&mech, f, MAX_TERMS)
-                .unwrap()
-                .eval(|a| point.atom(&mech, a));
-            let tscale = 1.0 + nested.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            for (x, p) in nested.iter().zip(&closed) {
-                let y = eval(&mech, p, &point);
-                assert!(
-                    (x - y).abs() <= 1e-12 * tscale,
-                    "{name}: {f:?} nested {x}, closed {y}"
-                );
-            }
-        }
-        let v = dhomega::verify::verify_dynamics(
-            &mech,
-            dhomega::verify::VerifyOptions {
-                samples: 3,
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        assert!(v.passed(), "{name}: verify --dynamics failed");
     }
     assert!(
-        big >= 5,
-        "only {big} arms needed coefficients past 128 bits"
+        big >= arms - 1 && based >= 6,
+        "{big} of {arms} arms needed coefficients past 128 bits, {based} had base parameters"
     );
+}
+
+/// The two routes of the floating-point reference agree: Kane's equations with the
+/// Jacobians' time derivatives (nothing differenced) give the central differences' C q̇, G
+/// and τ to their accuracy, and the closed forms' to 1e-12, on the shipped mechanisms and
+/// random ones (both conventions, prismatic joints, symbols and numbers).
+#[test]
+fn kanes_equations_give_the_differences_c_g_and_tau_and_the_closed_forms_to_rounding() {
+    let mut rng = Rng(2712);
+    for (name, mech) in mechanisms() {
+        let d = lagrange(&mech, MAX_TERMS).unwrap();
+        let n = mech.len();
+        for _ in 0..2 {
+            let point = random_dynamics_point(&mech, &mut rng);
+            let (exact, differences) = (
+                reference::kane(&mech, &point),
+                reference::inverse_dynamics(&mech, &point),
+            );
+            let scale = 1.0
+                + [&exact.torque, &exact.gravity, &exact.coriolis]
+                    .iter()
+                    .flat_map(|v| v.iter())
+                    .chain(exact.mass.iter().flatten())
+                    .fold(0.0f64, |m, x| m.max(x.abs()));
+            for j in 0..n {
+                let cq: f64 = (0..n)
+                    .map(|k| eval(&mech, &d.coriolis[j][k], &point) * point.rates[k])
+                    .sum();
+                for (what, closed, kane, differenced) in [
+                    (
+                        "τ",
+                        eval(&mech, &d.torque[j], &point),
+                        exact.torque[j],
+                        differences.torque[j],
+                    ),
+                    (
+                        "G",
+                        eval(&mech, &d.gravity[j], &point),
+                        exact.gravity[j],
+                        differences.gravity[j],
+                    ),
+                    ("C q̇", cq, exact.coriolis[j], differences.coriolis[j]),
+                ] {
+                    assert!(
+                        (closed - kane).abs() <= 1e-12 * scale,
+                        "{name}: {what}[{j}] closed {closed}, Kane {kane}"
+                    );
+                    assert!(
+                        (differenced - kane).abs() <= 1e-6 * scale,
+                        "{name}: {what}[{j}] differences {differenced}, Kane {kane}"
+                    );
+                }
+            }
+        }
+    }
 }

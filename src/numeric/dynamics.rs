@@ -1,7 +1,8 @@
 //! The floating-point reference of the dynamics, independent of the algebra: positions by
 //! products of the full 4×4 A_i, geometric Jacobians of the centres of mass from the joint
-//! axes, M from the Jacobians, C from central differences of M (Christoffel symbols), G from
-//! central differences of V, and τ = M q̈ + C q̇ + G.
+//! axes, M from the Jacobians; then two routes to C, G and τ: central differences of M
+//! (Christoffel symbols) and of V ([`inverse_dynamics`]), and Kane's equations with the
+//! Jacobians' time derivatives, exact to rounding ([`kane`]).
 
 // The loops run over the formulas' own subscripts (M_jk, Γ_kji), as the equations read.
 #![allow(clippy::needless_range_loop)]
@@ -244,4 +245,190 @@ pub struct Reference {
     pub torque: Vec<f64>,
     pub kinetic: f64,
     pub potential: f64,
+}
+
+/// The velocities of one link in the base frame, from the joint axes of the 4×4 frames: ω_i,
+/// the origin's velocity v_i and the centre of mass's v̄_i.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinkVelocity {
+    pub omega: V3,
+    pub origin: V3,
+    pub com: V3,
+}
+
+/// The joint axes of a configuration: joint j's unit axis z_j and a point o_j on it (the z
+/// axis and origin of T_{0,j−1} in standard DH, of T_{0,j} in modified), and the frames.
+struct Axes {
+    frames: Vec<Mat4>,
+    z: Vec<V3>,
+    o: Vec<V3>,
+    revolute: Vec<bool>,
+}
+
+impl Axes {
+    fn new(mech: &Mechanism, p: &Point) -> Axes {
+        let frames = frames(mech, p);
+        let at = |j: usize| match mech.convention() {
+            crate::mechanism::Convention::Standard => &frames[j - 1],
+            crate::mechanism::Convention::Modified => &frames[j],
+        };
+        let n = mech.len();
+        let z = (1..=n)
+            .map(|j| [at(j)[0][2], at(j)[1][2], at(j)[2][2]])
+            .collect();
+        let o = (1..=n)
+            .map(|j| [at(j)[0][3], at(j)[1][3], at(j)[2][3]])
+            .collect();
+        let revolute = (1..=n)
+            .map(|j| mech.link(j).joint == JointKind::Revolute)
+            .collect();
+        Axes {
+            frames,
+            z,
+            o,
+            revolute,
+        }
+    }
+
+    /// Column j (0-based) of the geometric Jacobian of a point r: z_j × (r − o_j), or z_j.
+    fn column(&self, j: usize, r: V3) -> V3 {
+        match self.revolute[j] {
+            true => cross(self.z[j], sub(r, self.o[j])),
+            false => self.z[j],
+        }
+    }
+
+    /// The velocity of a point r carried by link `link` (1-based; 0 is the base).
+    fn velocity(&self, link: usize, r: V3, rates: &[f64]) -> V3 {
+        (0..link).fold([0.0; 3], |v, j| add(v, scale(rates[j], self.column(j, r))))
+    }
+
+    /// ω of link `link` (1-based; 0 is the base): Σ z_j q̇_j over its revolute joints.
+    fn omega(&self, link: usize, rates: &[f64]) -> V3 {
+        (0..link)
+            .filter(|&j| self.revolute[j])
+            .fold([0.0; 3], |w, j| add(w, scale(rates[j], self.z[j])))
+    }
+
+    /// J̇ q̇ of a point r carried by link `link`: its acceleration at q̈ = 0. With ż_j = ω_{j−1} ×
+    /// z_j (the frame holding axis j turns with link j − 1, or about z_j itself on top):
+    /// d/dt [z_j × (r − o_j)] = ż_j × (r − o_j) + z_j × (ṙ − ȯ_j), and d/dt z_j = ż_j.
+    fn velocity_product(&self, link: usize, r: V3, rates: &[f64]) -> V3 {
+        let r_dot = self.velocity(link, r, rates);
+        (0..link).fold([0.0; 3], |a, j| {
+            let z_dot = cross(self.omega(j, rates), self.z[j]);
+            let term = match self.revolute[j] {
+                true => {
+                    let o_dot = self.velocity(j, self.o[j], rates);
+                    add(
+                        cross(z_dot, sub(r, self.o[j])),
+                        cross(self.z[j], sub(r_dot, o_dot)),
+                    )
+                }
+                false => z_dot,
+            };
+            add(a, scale(rates[j], term))
+        })
+    }
+
+    /// ω̇ of link `link` at q̈ = 0: Σ ż_j q̇_j over its revolute joints.
+    fn omega_product(&self, link: usize, rates: &[f64]) -> V3 {
+        (0..link)
+            .filter(|&j| self.revolute[j])
+            .fold([0.0; 3], |a, j| {
+                add(a, scale(rates[j], cross(self.omega(j, rates), self.z[j])))
+            })
+    }
+}
+
+fn add(a: V3, b: V3) -> V3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn sub(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn scale(k: f64, a: V3) -> V3 {
+    [k * a[0], k * a[1], k * a[2]]
+}
+
+fn mat_vec(m: &M3, v: V3) -> V3 {
+    std::array::from_fn(|i| dot(m[i], v))
+}
+
+/// ω_i, v_i and v̄_i of every link in the base frame, as sums of Jacobian columns times q̇.
+pub fn link_velocities(mech: &Mechanism, p: &Point) -> Vec<LinkVelocity> {
+    let axes = Axes::new(mech, p);
+    (1..=mech.len())
+        .map(|i| {
+            let t = &axes.frames[i];
+            let com = apply_point(t, parameters(mech, i, p).1);
+            LinkVelocity {
+                omega: axes.omega(i, &p.rates),
+                origin: axes.velocity(i, [t[0][3], t[1][3], t[2][3]], &p.rates),
+                com: axes.velocity(i, com, &p.rates),
+            }
+        })
+        .collect()
+}
+
+/// Kane's equations at a point, with nothing differenced: τ_k = Σ_i J_vi,kᵀ m_i (a_ci − g) +
+/// J_ωi,kᵀ (I_i α_i + ω_i × I_i ω_i), every quantity in the base frame from the 4×4 frames,
+/// a_ci = J_vi q̈ + J̇_vi q̇ and α_i = J_ωi q̈ + J̇_ωi q̇. C q̇ is τ at q̈ = 0 without gravity,
+/// G is τ at rest. Agrees with [`inverse_dynamics`] to its differences' accuracy and with the
+/// closed forms to rounding.
+pub fn kane(mech: &Mechanism, p: &Point) -> Reference {
+    let n = mech.len();
+    let axes = Axes::new(mech, p);
+    let g = gravity(mech, p);
+    let zero = vec![0.0; n];
+    let accels: Vec<f64> = (0..n)
+        .map(|j| p.accels.get(j).copied().unwrap_or(0.0))
+        .collect();
+    let torque = |rates: &[f64], accels: &[f64], gravity: V3| -> Vec<f64> {
+        let mut tau = vec![0.0; n];
+        for i in 1..=n {
+            let (mass, c, ic) = parameters(mech, i, p);
+            let t = &axes.frames[i];
+            let rc = apply_point(t, c);
+            let r = rotation(t);
+            let ib: M3 = std::array::from_fn(|a| {
+                std::array::from_fn(|b| {
+                    (0..3)
+                        .map(|k| (0..3).map(|l| r[a][k] * ic[k][l] * r[b][l]).sum::<f64>())
+                        .sum()
+                })
+            });
+            let a_c = add(
+                axes.velocity(i, rc, accels),
+                axes.velocity_product(i, rc, rates),
+            );
+            let w = axes.omega(i, rates);
+            let alpha = add(axes.omega(i, accels), axes.omega_product(i, rates));
+            let force = scale(mass, sub(a_c, gravity));
+            let moment = add(mat_vec(&ib, alpha), cross(w, mat_vec(&ib, w)));
+            for k in 0..i {
+                tau[k] += dot(axes.column(k, rc), force);
+                if axes.revolute[k] {
+                    tau[k] += dot(axes.z[k], moment);
+                }
+            }
+        }
+        tau
+    };
+    let m = mass_matrix(mech, p);
+    let qd = &p.rates;
+    let kinetic = 0.5
+        * (0..n)
+            .map(|j| (0..n).map(|k| m[j][k] * qd[j] * qd[k]).sum::<f64>())
+            .sum::<f64>();
+    Reference {
+        coriolis: torque(qd, &zero, [0.0; 3]),
+        gravity: torque(&zero, &zero, g),
+        torque: torque(qd, &accels, g),
+        mass: m,
+        kinetic,
+        potential: potential(mech, p),
+    }
 }

@@ -416,6 +416,22 @@ pub fn random_dynamic_file(rng: &mut Rng, links: u64) -> String {
 /// 17 significant digits (`3.7871393278897186e-2`), lengths, offsets, masses, centres of
 /// mass, inertia tensors and gravity alike; twists quarter turns or numeric.
 pub fn random_full_precision_dynamic_file(rng: &mut Rng, links: u64) -> String {
+    full_precision_file(rng, links, Twists::Any)
+}
+
+/// The same with every twist and every prismatic joint's angle a quarter turn, as an
+/// industrial arm's are (what `--base-parameters` needs).
+pub fn random_full_precision_quarter_turn_file(rng: &mut Rng, links: u64) -> String {
+    full_precision_file(rng, links, Twists::QuarterTurns)
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Twists {
+    Any,
+    QuarterTurns,
+}
+
+fn full_precision_file(rng: &mut Rng, links: u64, twists: Twists) -> String {
     let digits = |rng: &mut Rng, lo: f64, hi: f64| format!("{:.16e}", rng.uniform(lo, hi));
     let mut text = String::new();
     if rng.below(2) == 0 {
@@ -430,13 +446,16 @@ pub fn random_full_precision_dynamic_file(rng: &mut Rng, links: u64) -> String {
     for _ in 1..=links {
         text += "[[link]]\n";
         if rng.below(4) == 0 {
-            text += &format!(
-                "joint = \"prismatic\"\ntheta = {}\n",
-                digits(rng, -3.0, 3.0)
-            );
+            let theta = match twists {
+                Twists::Any => digits(rng, -3.0, 3.0),
+                Twists::QuarterTurns => format!("\"{}deg\"", 90 * (rng.below(4) as i64 - 1)),
+            };
+            text += &format!("joint = \"prismatic\"\ntheta = {theta}\n");
         }
         match rng.below(3) {
-            0 => text += &format!("alpha = {}\n", digits(rng, -170.0, 170.0)),
+            0 if twists == Twists::Any => {
+                text += &format!("alpha = {}\n", digits(rng, -170.0, 170.0))
+            }
             _ => text += &format!("alpha = \"{}deg\"\n", 90 * (rng.below(5) as i64 - 2)),
         }
         text += &format!(
