@@ -5,7 +5,8 @@ use std::borrow::Borrow;
 use std::cmp::Ordering;
 use std::collections::HashMap;
 use std::fmt;
-use std::sync::{Arc, LazyLock, RwLock};
+use std::sync::atomic::{AtomicUsize, Ordering as AtomicOrdering};
+use std::sync::{LazyLock, Mutex, OnceLock};
 
 use num_bigint::{BigInt, BigUint};
 use num_integer::Integer;
@@ -49,34 +50,100 @@ pub struct Rational {
 /// Every big value made so far, each once, for the life of the process: a value is an index.
 /// What a derivation leaves here is bounded by its terms (`--max-terms`) and each value by
 /// [`MAX_BITS`].
+///
+/// Reading a value takes no lock (the threads of a derivation read big values all the
+/// time): slot i lives in a chunk that is allocated once and never moves, and is written
+/// once, before its index is handed out. Interning locks one of [`SHARDS`] maps, chosen by
+/// the value's hash, so that threads making different values seldom wait for each other.
 struct Arena {
-    values: Vec<Arc<Big>>,
-    index: HashMap<Arc<Big>, usize>,
+    /// Chunk k holds `FIRST_CHUNK << k` slots, from index `FIRST_CHUNK · (2^k − 1)` on.
+    chunks: [OnceLock<Box<[OnceLock<Big>]>>; CHUNKS],
+    next: AtomicUsize,
+    shards: [Mutex<HashMap<&'static Big, usize>>; SHARDS],
 }
 
-static ARENA: LazyLock<RwLock<Arena>> = LazyLock::new(|| {
-    RwLock::new(Arena {
-        values: Vec::new(),
-        index: HashMap::new(),
-    })
+const FIRST_CHUNK: usize = 1024;
+/// Room for FIRST_CHUNK · (2⁴⁰ − 1) values: memory runs out long before.
+const CHUNKS: usize = 40;
+const SHARDS: usize = 16;
+
+static ARENA: LazyLock<Arena> = LazyLock::new(|| Arena {
+    chunks: std::array::from_fn(|_| OnceLock::new()),
+    next: AtomicUsize::new(0),
+    shards: std::array::from_fn(|_| Mutex::new(HashMap::new())),
 });
+
+impl Arena {
+    /// The slot of index `at`, its chunk allocated on first use.
+    fn slot(&'static self, at: usize) -> &'static OnceLock<Big> {
+        let run = at / FIRST_CHUNK + 1;
+        let k = (usize::BITS - 1 - run.leading_zeros()) as usize;
+        let offset = at - FIRST_CHUNK * ((1 << k) - 1);
+        let chunk = self.chunks[k].get_or_init(|| {
+            (0..FIRST_CHUNK << k)
+                .map(|_| OnceLock::new())
+                .collect::<Vec<_>>()
+                .into_boxed_slice()
+        });
+        &chunk[offset]
+    }
+}
 
 /// The interned value `big`.
 fn intern(big: Big) -> Rational {
-    let mut arena = ARENA.write().unwrap_or_else(|e| e.into_inner());
-    let at = match arena.index.get(&big) {
+    let arena: &'static Arena = &ARENA;
+    // The shard by the low words of the parts, mixed (the map hashes the whole value).
+    let low = |n: &BigInt| n.iter_u64_digits().next().unwrap_or(0);
+    let mixed = (low(&big.num) ^ low(&big.den).rotate_left(29)).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    let mut shard = arena.shards[(mixed >> 60) as usize % SHARDS]
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
+    let at = match shard.get(&big) {
         Some(&at) => at,
         None => {
-            let at = arena.values.len();
-            let big = Arc::new(big);
-            arena.values.push(big.clone());
-            arena.index.insert(big, at);
+            let at = arena.next.fetch_add(1, AtomicOrdering::Relaxed);
+            let slot = arena.slot(at);
+            // The index is new, so its slot is empty.
+            let _ = slot.set(big);
+            let stored = slot.get().expect("the slot was just set");
+            shard.insert(stored, at);
             at
         }
     };
     Rational {
         num: at as i128,
         den: 0,
+    }
+}
+
+/// A value's numerator and denominator as big integers, borrowed from the arena when it is
+/// big (no copy of its digits) and made when it is small.
+enum Parts {
+    Small(BigInt, BigInt),
+    Big(&'static Big),
+}
+
+impl Parts {
+    fn num(&self) -> &BigInt {
+        match self {
+            Parts::Small(n, _) => n,
+            Parts::Big(b) => &b.num,
+        }
+    }
+
+    fn den(&self) -> &BigInt {
+        match self {
+            Parts::Small(_, d) => d,
+            Parts::Big(b) => &b.den,
+        }
+    }
+}
+
+/// `n / g`, without a division (or a copy) when `g` is 1, as it mostly is.
+fn divided<'a>(n: &'a BigInt, g: &BigInt) -> std::borrow::Cow<'a, BigInt> {
+    match g.is_one() {
+        true => std::borrow::Cow::Borrowed(n),
+        false => std::borrow::Cow::Owned(n / g),
     }
 }
 
@@ -151,11 +218,17 @@ fn gcd64(a: u64, b: u64) -> u64 {
 /// shift and a subtraction per bit (the binary algorithm). A divisor that fits 128 bits
 /// ends it in words; one much shorter than the dividend takes a plain division first.
 fn gcd_big(a: &BigUint, b: &BigUint) -> BigUint {
-    let (mut a, mut b) = if a >= b {
-        (a.clone(), b.clone())
-    } else {
-        (b.clone(), a.clone())
-    };
+    let (a, b) = if a >= b { (a, b) } else { (b, a) };
+    // A short divisor (the common case: a small factor, a unit, a power of ten) needs no
+    // copy of the long side: one remainder, then words.
+    if let Some(small) = b.to_u64() {
+        if small == 0 {
+            return a.clone();
+        }
+        let rest = (a % small).to_u64().unwrap_or(0);
+        return BigUint::from(gcd(u128::from(small), u128::from(rest)));
+    }
+    let (mut a, mut b) = (a.clone(), b.clone());
     loop {
         // a ≥ b throughout.
         if let Some(small) = b.to_u128() {
@@ -205,10 +278,13 @@ impl Rational {
     }
 
     /// The big value this is, if it is one.
-    fn big(&self) -> Option<Arc<Big>> {
+    fn big(&self) -> Option<&'static Big> {
         (self.den == 0).then(|| {
-            let arena = ARENA.read().unwrap_or_else(|e| e.into_inner());
-            arena.values[self.num as usize].clone()
+            let arena: &'static Arena = &ARENA;
+            arena
+                .slot(self.num as usize)
+                .get()
+                .expect("an index is handed out after its slot is set")
         })
     }
 
@@ -270,6 +346,13 @@ impl Rational {
             return Err(Overflow);
         }
         Ok(intern(Big { num, den }))
+    }
+
+    fn parts(&self) -> Parts {
+        match self.big() {
+            Some(b) => Parts::Big(b),
+            None => Parts::Small(BigInt::from(self.num), BigInt::from(self.den)),
+        }
     }
 
     /// The numerator and denominator as big integers.
@@ -353,7 +436,7 @@ impl Rational {
     #[inline]
     pub fn checked_neg(&self) -> Result<Rational, Overflow> {
         match self.big() {
-            Some(b) => Ok(Self::neg_big(&b)),
+            Some(b) => Ok(Self::neg_big(b)),
             // i128::MIN is never held, so the negation fits.
             None => Ok(Rational::small(-self.num, self.den)),
         }
@@ -373,8 +456,10 @@ impl Rational {
     #[cold]
     #[inline(never)]
     fn negation_big(a: &Rational, b: &Rational) -> bool {
-        let ((p, q), (r, t)) = (a.to_bigint_parts(), b.to_bigint_parts());
-        p == -r && q == t
+        let (x, y) = (a.parts(), b.parts());
+        x.den() == y.den()
+            && x.num().magnitude() == y.num().magnitude()
+            && x.num().sign() != y.num().sign()
     }
 
     #[cold]
@@ -401,17 +486,21 @@ impl Rational {
     #[cold]
     #[inline(never)]
     fn add_big(&self, other: &Rational) -> Result<Rational, Overflow> {
-        let ((a, b), (c, d)) = (self.to_bigint_parts(), other.to_bigint_parts());
+        let (x, y) = (self.parts(), other.parts());
+        let ((a, b), (c, d)) = ((x.num(), x.den()), (y.num(), y.den()));
         // Henrici: over the least common denominator, and only the common factor g of the
         // denominators can divide the sum's numerator, so the gcds are of the short parts.
         let g = BigInt::from(gcd_big(b.magnitude(), d.magnitude()));
         if g.is_one() {
-            return Self::from_reduced(a * &d + c * &b, b * d);
+            return Self::from_reduced(a * d + c * b, b * d);
         }
-        let (bg, dg) = (&b / &g, d / &g);
+        let (bg, dg) = (b / &g, d / &g);
         let sum = a * &dg + c * &bg;
         let h = BigInt::from(gcd_big(sum.magnitude(), g.magnitude()));
-        Self::from_reduced(sum / &h, bg * (dg * (g / h)))
+        Self::from_reduced(
+            divided(&sum, &h).into_owned(),
+            bg * (dg * divided(&g, &h).as_ref()),
+        )
     }
 
     /// The sum on 128-bit integers; `Err` when it does not fit them.
@@ -462,12 +551,16 @@ impl Rational {
         if self.is_zero() || other.is_zero() {
             return Ok(Rational::ZERO);
         }
-        let ((a, b), (c, d)) = (self.to_bigint_parts(), other.to_bigint_parts());
+        let (x, y) = (self.parts(), other.parts());
+        let ((a, b), (c, d)) = ((x.num(), x.den()), (y.num(), y.den()));
         // Cross-cancel: both factors are in lowest terms, so only a with d and c with b
         // share factors, and those gcds are of half the product's length.
         let g1 = BigInt::from(gcd_big(a.magnitude(), d.magnitude()));
         let g2 = BigInt::from(gcd_big(c.magnitude(), b.magnitude()));
-        Self::from_reduced((a / &g1) * (c / &g2), (b / &g2) * (d / &g1))
+        Self::from_reduced(
+            divided(a, &g1).as_ref() * divided(c, &g2).as_ref(),
+            divided(b, &g2).as_ref() * divided(d, &g1).as_ref(),
+        )
     }
 
     /// The product on 128-bit integers; `Err` when it does not fit them.
@@ -745,8 +838,8 @@ impl Ord for Rational {
 #[cold]
 #[inline(never)]
 fn cmp_big(x: &Rational, y: &Rational) -> Ordering {
-    let ((a, b), (c, d)) = (x.to_bigint_parts(), y.to_bigint_parts());
-    (a * d).cmp(&(c * b))
+    let (x, y) = (x.parts(), y.parts());
+    (x.num() * y.den()).cmp(&(y.num() * x.den()))
 }
 
 impl PartialOrd for Rational {
@@ -1046,6 +1139,11 @@ mod tests {
             proptest::prop_assert_eq!(xs.checked_add(&ys).unwrap().checked_div(&scale).unwrap(), x.checked_add(&y).unwrap());
             proptest::prop_assert_eq!(xs.checked_mul(&ys).unwrap().checked_div(&scale).unwrap().checked_div(&scale).unwrap(), x.checked_mul(&y).unwrap());
             proptest::prop_assert_eq!(xs.cmp(&ys), x.cmp(&y));
+            // −x is recognised without forming it, big or small, and nothing else is.
+            let minus_xs = xs.checked_neg().unwrap();
+            proptest::prop_assert!(minus_xs.is_negation_of(&xs) && xs.is_negation_of(&minus_xs));
+            proptest::prop_assert_eq!(xs.is_negation_of(&ys), xs.checked_add(&ys).unwrap().is_zero());
+            proptest::prop_assert_eq!(x.is_negation_of(&y), x.checked_add(&y).unwrap().is_zero());
         }
     }
 
