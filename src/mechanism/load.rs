@@ -324,12 +324,31 @@ impl<'s> Loader<'s> {
                 ))
             }
         };
+        // A length is kept as written and read exactly where a formula needs it: one that
+        // cannot be read exactly is refused here, where the file says it.
+        let too_precise = |text: &str| {
+            LoadError::new(
+                LoadErrorKind::TooPrecise {
+                    key,
+                    place,
+                    text: text.to_owned(),
+                },
+                value.span(),
+            )
+        };
         match value.get_ref() {
             DeValue::Integer(n) => {
-                let f = exact_integer(n.as_str(), n.radix()).map_or(f64::INFINITY, |r| r.to_f64());
-                number(n.as_str(), f)
+                let exact =
+                    exact_integer(n.as_str(), n.radix()).ok_or_else(|| too_precise(n.as_str()))?;
+                number(n.as_str(), exact.to_f64())
             }
-            DeValue::Float(x) => number(x.as_str(), x.as_str().parse().unwrap_or(f64::NAN)),
+            DeValue::Float(x) => {
+                let f: f64 = x.as_str().replace('_', "").parse().unwrap_or(f64::NAN);
+                if f.is_finite() && exact_decimal(x.as_str()).is_none() {
+                    return Err(too_precise(x.as_str()));
+                }
+                number(x.as_str(), f)
+            }
             DeValue::String(s) => {
                 if super::angle::number_like(s).is_some() {
                     return Err(LoadError::new(
