@@ -16,4 +16,5 @@ pub mod numeric;
 pub mod ops;
 pub mod par;
 pub mod render;
+pub mod urdf;
 pub mod verify;

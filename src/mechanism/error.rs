@@ -244,10 +244,30 @@ impl LoadError {
     /// written as `\u{1b}`, a tab as four spaces (the caret stays under its column), and a long
     /// line is cut to a window around the error, so a 2 MB line prints a few hundred bytes.
     pub fn render(&self, path: &str, source: &[u8]) -> String {
-        let message = clip(&crate::escape::visible(&self.to_string()), MAX_MESSAGE);
+        render_diagnostic(
+            &self.to_string(),
+            self.help(),
+            self.span.clone(),
+            path,
+            source,
+        )
+    }
+}
+
+/// A located diagnostic as [`LoadError::render`] prints it, for any input file (the URDF
+/// reader's too): message, `path:line:col`, the source line, a caret under `span`, a hint.
+pub(crate) fn render_diagnostic(
+    message: &str,
+    help: Option<String>,
+    span: Option<Range<usize>>,
+    path: &str,
+    source: &[u8],
+) -> String {
+    {
+        let message = clip(&crate::escape::visible(message), MAX_MESSAGE);
         let mut out = format!("error: {message}\n");
-        let excerpt = self.span.is_some() && !source.is_empty();
-        let span = self.span.clone().unwrap_or(0..0);
+        let excerpt = span.is_some() && !source.is_empty();
+        let span = span.unwrap_or(0..0);
         // A span that cuts a character in two is widened to whole characters.
         let continuation = |i: usize| source.get(i).is_some_and(|b| b & 0xc0 == 0x80);
         let mut start = span.start.min(source.len());
@@ -308,8 +328,8 @@ impl LoadError {
                 );
             }
         }
-        if let Some(help) = self.help() {
-            let _ = writeln!(out, "{gutter} = help: {help}");
+        if let Some(help) = help {
+            let _ = writeln!(out, "{gutter} = help: {}", crate::escape::visible(&help));
         }
         out
     }

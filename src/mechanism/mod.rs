@@ -9,6 +9,7 @@ pub use angle::{
     ANGLE_FORMS, AngleError, AngleErrorKind, AngleUnit, AngleValue, MAX_ANGLE_RADIANS,
     SPECIAL_TOLERANCE, Spelling, parse_angle, spell_angle,
 };
+pub(crate) use error::render_diagnostic;
 pub use error::{LoadError, LoadErrorKind, Place};
 pub(crate) use load::exact_decimal;
 pub use load::load;

@@ -1,6 +1,7 @@
 //! Floating-point reference: ω_ii from the full 4×4 transforms by dependences (1) and (2), independent of the algebra.
 
 pub mod dynamics;
+pub mod urdf;
 
 use std::collections::BTreeMap;
 

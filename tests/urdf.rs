@@ -1,0 +1,290 @@
+//! The URDF reader (issue 28's first slice): a DH table written as a URDF has the DH frames
+//! by the URDF's own rule, and every malformed or unsupported description is a located error.
+
+mod common;
+
+use common::Rng;
+use dhomega::numeric::{self, Point};
+use dhomega::urdf::{self, UrdfError};
+
+/// A random standard-DH arm of numbers, as a mechanism file and as a URDF: per row a fixed
+/// joint for θ's offset, the moving joint about z, and a fixed joint for Tz(d) Tx(a) Rx(α).
+fn random_arm(rng: &mut Rng, links: usize) -> (String, String, Vec<bool>) {
+    let mut toml = String::from("angle_unit = \"radian\"\n");
+    let mut xml =
+        String::from("<?xml version=\"1.0\"?>\n<robot name=\"random\">\n  <link name=\"base\"/>\n");
+    let mut prismatic = Vec::new();
+    let mut parent = "base".to_owned();
+    for i in 1..=links {
+        let slides = rng.below(4) == 0;
+        let (theta, d, a, alpha) = (
+            rng.uniform(-3.0, 3.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-3.0, 3.0),
+        );
+        toml += &format!(
+            "[[link]]\n{}theta = {theta:e}\nd = {d:e}\na = {a:e}\nalpha = {alpha:e}\n",
+            if slides {
+                "joint = \"prismatic\"\n"
+            } else {
+                ""
+            }
+        );
+        let kind = if slides { "prismatic" } else { "revolute" };
+        xml += &format!(
+            "  <link name=\"pre{i}\"/>\n  <link name=\"moved{i}\"/>\n  <link name=\"end{i}\"/>\n\
+             \x20 <joint name=\"offset{i}\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"pre{i}\"/>\
+             <origin xyz=\"0 0 0\" rpy=\"0 0 {theta:e}\"/></joint>\n\
+             \x20 <joint name=\"q{i}\" type=\"{kind}\"><parent link=\"pre{i}\"/><child link=\"moved{i}\"/>\
+             <axis xyz=\"0 0 1\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>\n\
+             \x20 <joint name=\"fixed{i}\" type=\"fixed\"><parent link=\"moved{i}\"/><child link=\"end{i}\"/>\
+             <origin xyz=\"{a:e} 0 {d:e}\" rpy=\"{alpha:e} 0 0\"/></joint>\n"
+        );
+        prismatic.push(slides);
+        parent = format!("end{i}");
+    }
+    xml += "</robot>\n";
+    (toml, xml, prismatic)
+}
+
+#[test]
+fn a_dh_table_written_as_a_urdf_has_the_dh_frames_by_the_urdfs_own_rule() {
+    let mut rng = Rng(2028);
+    for links in 1..=7 {
+        let (toml, xml, _) = random_arm(&mut rng, links);
+        let mech = common::load_str(&toml);
+        let robot = urdf::parse(xml.as_bytes()).unwrap();
+        let chain = robot.chain(None, None).unwrap();
+        assert_eq!(
+            (chain.base, chain.tip),
+            ("base", format!("end{links}").as_str())
+        );
+        assert_eq!(chain.joints.len(), 3 * links);
+        assert_eq!(chain.moving().count(), links);
+        for _ in 0..3 {
+            let q: Vec<f64> = (0..links).map(|_| rng.uniform(-3.0, 3.0)).collect();
+            let point = Point {
+                q: q.clone(),
+                rates: vec![0.0; links],
+                ..Default::default()
+            };
+            let dh = numeric::dynamics::frames(&mech, &point);
+            let frames = numeric::urdf::frames(&chain, &q);
+            for i in 1..=links {
+                let (ours, theirs) = (&frames[3 * i - 1], &dh[i]);
+                for r in 0..4 {
+                    for c in 0..4 {
+                        assert!(
+                            (ours[r][c] - theirs[r][c]).abs() <= 1e-12,
+                            "{links} links, frame {i} [{r}][{c}]: URDF {} DH {}\n{xml}",
+                            ours[r][c],
+                            theirs[r][c]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+const ARM: &str = r#"<robot name="arm">
+  <link name="base"/>
+  <link name="upper">
+    <inertial>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <mass value="2.5"/>
+      <inertia ixx="0.1" iyy="0.1" izz="0.05" ixy="0" ixz="0" iyz="0"/>
+    </inertial>
+  </link>
+  <link name="fore"/>
+  <joint name="shoulder" type="revolute">
+    <parent link="base"/><child link="upper"/>
+    <origin xyz="0 0 0.089159" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-3.05" upper="3.05" effort="150" velocity="3.15"/>
+  </joint>
+  <joint name="elbow" type="continuous">
+    <parent link="upper"/><child link="fore"/>
+    <origin xyz="0.425 0 0" rpy="0 1.5707963267948966 0"/>
+    <axis xyz="0 1 0"/>
+  </joint>
+</robot>
+"#;
+
+#[test]
+fn a_urdf_is_read_with_its_origins_axes_limits_and_inertials() {
+    let robot = urdf::parse(ARM.as_bytes()).unwrap();
+    assert_eq!(robot.name, "arm");
+    let chain = robot.chain(None, None).unwrap();
+    let names: Vec<&str> = chain.joints.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(names, ["shoulder", "elbow"]);
+    let shoulder = chain.joints[0];
+    assert_eq!(shoulder.origin.xyz[2].text, "0.089159");
+    assert_eq!(shoulder.limit.as_ref().unwrap().upper.value, 3.05);
+    assert_eq!(chain.joints[1].kind, urdf::JointType::Continuous);
+    assert_eq!(chain.joints[1].origin.rpy[1].text, "1.5707963267948966");
+    let upper = robot.links.iter().find(|l| l.name == "upper").unwrap();
+    let inertial = upper.inertial.as_ref().unwrap();
+    assert_eq!(
+        (inertial.mass.value, inertial.inertia[2].value),
+        (2.5, 0.05)
+    );
+    // The elbow's frame: up 0.089159, along x 0.425, pitched a quarter turn.
+    let f = numeric::urdf::frames(&chain, &[0.0, 0.0]);
+    assert!((f[1][0][3] - 0.425).abs() < 1e-15 && (f[1][2][3] - 0.089159).abs() < 1e-15);
+    assert!((f[1][0][2] - 1.0).abs() < 1e-15 && f[1][2][0] + 1.0 < 1e-15);
+    // --base and --tip pick a sub-chain; a tip not below the base is refused.
+    let sub = robot.chain(Some("upper"), Some("fore")).unwrap();
+    assert_eq!(sub.joints.len(), 1);
+    let err = robot.chain(Some("fore"), Some("upper")).unwrap_err();
+    assert_eq!(err.to_string(), "link `upper` is not below link `fore`");
+    let err = robot.chain(None, Some("hand")).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "--tip names the link `hand`, which the file does not have"
+    );
+}
+
+/// Renders an error as the command line will, for the file `robot.urdf`.
+fn rendered(source: &str, err: &UrdfError) -> String {
+    err.render("robot.urdf", source.as_bytes())
+}
+
+fn refused(source: &str) -> String {
+    let err = urdf::parse(source.as_bytes())
+        .and_then(|robot| robot.chain(None, None).map(|_| ()))
+        .expect_err("refused");
+    rendered(source, &err)
+}
+
+/// Every malformed or unsupported description: its message, line and column, and hint.
+#[test]
+fn every_unsupported_or_malformed_urdf_is_a_located_error_with_a_way_out() {
+    let joint = |kind: &str, extra: &str| {
+        format!(
+            "<robot name=\"r\">\n<link name=\"a\"/>\n<link name=\"b\"/>\n<joint name=\"j\" type=\"{kind}\">\n<parent link=\"a\"/><child link=\"b\"/>{extra}\n</joint>\n</robot>\n"
+        )
+    };
+    let inertial = |mass: &str, tensor: &str| {
+        format!(
+            "<robot name=\"r\">\n<link name=\"a\">\n<inertial><mass value=\"{mass}\"/>\n<inertia {tensor}/></inertial>\n</link>\n</robot>\n"
+        )
+    };
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("not xml", "robot name=\"r\"".into(), "error: the file is not well-formed XML"),
+        ("unclosed", "<robot name=\"r\">\n<link name=\"a\">\n</robot>\n".into(), "error: the file is not well-formed XML: expected 'link' tag, not 'robot'\n --> robot.urdf:3:1"),
+        ("not urdf", "<sdf version=\"1.6\"/>\n".into(), "error: the file's root element is <sdf>, not <robot>: not a URDF"),
+        (
+            "xacro",
+            "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" name=\"r\">\n  <xacro:property name=\"l\" value=\"1\"/>\n</robot>\n".into(),
+            "error: <xacro:property> is a xacro macro, not URDF\n --> robot.urdf:2:3",
+        ),
+        ("xacro help", "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:macro/></robot>".into(), "= help: expand it with xacro first"),
+        ("floating", joint("floating", ""), "error: joint `j` is floating: a DH table holds revolute, continuous, prismatic and fixed joints only\n --> robot.urdf:4:23"),
+        ("planar", joint("planar", ""), "= help: take the serial chain that does not hold it, with --base and --tip"),
+        ("unknown type", joint("hinge", ""), "error: joint `j` has the unknown type \"hinge\""),
+        ("mimic", joint("revolute", "<mimic joint=\"k\"/>"), "error: joint `j` mimics another: every joint of a DH table moves on its own"),
+        ("zero axis", joint("revolute", "<axis xyz=\"0 0 0\"/>"), "error: joint `j` has an axis of length 0\n --> robot.urdf:5:47"),
+        ("axis of two", joint("revolute", "<axis xyz=\"0 1\"/>"), "error: `xyz` holds 2 numbers, where a URDF writes 3\n --> robot.urdf:5:47"),
+        ("axis not a number", joint("revolute", "<axis xyz=\"0 0 one\"/>"), "error: `xyz` holds \"one\", not a finite number"),
+        ("origin nan", joint("revolute", "<origin xyz=\"0 0 nan\"/>"), "error: `xyz` holds \"nan\", not a finite number"),
+        ("no parent", "<robot name=\"r\"><link name=\"a\"/><joint name=\"j\" type=\"fixed\"><child link=\"a\"/></joint></robot>".into(), "error: <joint> needs a <parent> element"),
+        ("no type", "<robot name=\"r\"><joint name=\"j\"/></robot>".into(), "error: <joint> needs the attribute `type`"),
+        ("unknown link", joint("revolute", "").replace("<link name=\"b\"/>\n", ""), "error: joint `j` names the link `b`, which the file does not have"),
+        ("duplicate link", "<robot name=\"r\">\n<link name=\"a\"/>\n<link name=\"a\"/>\n</robot>\n".into(), "error: two links are named `a`\n --> robot.urdf:3:1"),
+        (
+            "closed chain",
+            "<robot name=\"r\">\n<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"c\"/></joint>\n<joint name=\"k\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/></joint>\n</robot>\n".into(),
+            "error: link `c` is the child of two joints (`j` and this one): a closed chain, not a serial one\n --> robot.urdf:4:1",
+        ),
+        (
+            "loop",
+            "<robot name=\"r\">\n<link name=\"a\"/><link name=\"b\"/>\n<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n<joint name=\"k\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint>\n</robot>\n".into(),
+            "error: the joints form a loop through link `a`",
+        ),
+        (
+            "tree without a tip",
+            "<robot name=\"r\">\n<link name=\"a\"/><link name=\"left\"/><link name=\"right\"/>\n<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"left\"/><axis xyz=\"0 0 1\"/></joint>\n<joint name=\"k\" type=\"revolute\"><parent link=\"a\"/><child link=\"right\"/><axis xyz=\"0 0 1\"/></joint>\n</robot>\n".into(),
+            "error: the tree below `a` has 2 tips (`left`, `right`): say which with --tip",
+        ),
+        ("two roots", "<robot name=\"r\">\n<link name=\"a\"/>\n<link name=\"b\"/>\n</robot>\n".into(), "error: the links form 2 trees, with the roots `a`, `b`: a URDF has one root\n --> robot.urdf:3:1"),
+        ("no moving joint", joint("fixed", ""), "error: the chain from `a` to `b` has no moving joint"),
+        ("zero mass", inertial("0", "ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\""), "error: link `a` has the mass 0, not above 0\n --> robot.urdf:3:24"),
+        ("negative mass", inertial("-2.5", "ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\""), "= help: a link without mass has no <inertial> element"),
+        ("moment past the others", inertial("1", "ixx=\"1\" iyy=\"1\" izz=\"3\" ixy=\"0\" ixz=\"0\" iyz=\"0\""), "error: link `a` has an inertia no body can have: one moment exceeds the sum of the other two\n --> robot.urdf:4:1"),
+        ("products too large", inertial("1", "ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0.9\" ixz=\"0\" iyz=\"0\""), "its products of inertia are too large for its moments"),
+        ("negative moment", inertial("1", "ixx=\"-1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\""), "a moment of inertia below 0"),
+        ("missing component", inertial("1", "ixx=\"1\" iyy=\"1\" izz=\"1\""), "error: <inertia> needs the attribute `ixy`"),
+        (
+            "entity expansion",
+            "<?xml version=\"1.0\"?>\n<!DOCTYPE r [<!ENTITY a \"aaaa\">]>\n<robot name=\"&a;\"/>\n".into(),
+            "error: the file is not well-formed XML",
+        ),
+        ("a name with a newline and a bidi control", "<robot name=\"r\">\n<link name=\"a&#10;&#x202E;b\"/>\n<link name=\"a&#10;&#x202E;b\"/>\n</robot>\n".into(), "error: two links are named `a\\u{a}\\u{202e}b`"),
+    ];
+    let mut wrong = Vec::new();
+    for (what, source, expected) in cases {
+        let got = refused(&source);
+        if !got.contains(expected) || got.contains('\u{1b}') || got.contains('\u{202e}') {
+            wrong.push(format!("{what}: expected {expected:?} in\n{got}"));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+#[test]
+fn a_urdf_past_the_bounds_is_refused_without_reading_it_all() {
+    let huge = vec![b' '; urdf::MAX_URDF_BYTES + 1];
+    let err = urdf::parse(&huge).unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("the URDF is 16777217 bytes, past the 16777216"),
+        "{err}"
+    );
+    // Deep nesting is read without a stack overflow (the reader walks only <robot>'s own
+    // children), and past the node bound the file is refused, not parsed on.
+    let deep = format!(
+        "<robot>{}{}</robot>",
+        "<a>".repeat(100_000),
+        "</a>".repeat(100_000)
+    );
+    let robot = urdf::parse(deep.as_bytes()).unwrap();
+    assert!(robot.links.is_empty() && robot.joints.is_empty());
+    let many = format!("<robot name=\"r\">{}</robot>", "<x/>".repeat(2_100_000));
+    let err = urdf::parse(many.as_bytes()).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "the URDF holds more than 2000000 XML nodes, past what dhomega reads"
+    );
+    let not_text = [b'<', b'r', 0xff, b'>'];
+    assert_eq!(
+        urdf::parse(&not_text).unwrap_err().to_string(),
+        "the file is not UTF-8 text, so not a URDF"
+    );
+}
+
+/// Every prefix of a valid URDF, and the same with a byte changed at each position, is read
+/// or refused with a rendered error: never a panic.
+#[test]
+fn every_prefix_and_every_byte_change_of_a_urdf_is_read_or_refused_cleanly() {
+    let bytes = ARM.as_bytes();
+    let mut refusals = 0;
+    for end in 0..=bytes.len() {
+        for change in [None, Some(b'"'), Some(b'<'), Some(0xff)] {
+            let mut source = bytes[..end].to_vec();
+            if let (Some(c), Some(last)) = (change, source.last_mut()) {
+                *last = c;
+            }
+            match urdf::parse(&source).and_then(|r| r.chain(None, None).map(|c| c.joints.len())) {
+                Ok(n) => assert!(n <= 2),
+                Err(e) => {
+                    let text = e.render("robot.urdf", &source);
+                    assert!(text.starts_with("error: ") && text.contains("--> robot.urdf:"));
+                    refusals += 1;
+                }
+            }
+        }
+    }
+    assert!(refusals > 3 * bytes.len(), "{refusals}");
+}
