@@ -389,9 +389,10 @@ impl DynamicsVerification {
     }
 }
 
-/// The tolerance of the dynamics' numeric check: the reference differentiates M and V by
-/// central differences (step 1e-5), good to about 1e-9 relative.
-pub const DYNAMICS_TOLERANCE: f64 = 1e-6;
+/// The tolerance of the dynamics' numeric check, relative to the reference's largest entry:
+/// the reference is Kane's equations on the 4×4 frames (nothing differenced), which agree
+/// with a correct closed form to rounding, about 1e-14 on the shipped arms.
+pub const DYNAMICS_TOLERANCE: f64 = 1e-9;
 
 /// `verify --dynamics`: Lagrange's closed form against the Newton–Euler recursion and the
 /// identities (symbolically), and against the floating-point reference (numerically).
@@ -434,7 +435,7 @@ pub fn verify_dynamics(
         .chain(&d.gravity)
         .chain(d.coriolis.iter().flatten())
         .chain(d.mass.iter().flatten());
-    // The reference: geometric Jacobians, and M and V by central differences.
+    // The reference: geometric Jacobians and their time derivatives (Kane's equations).
     check_samples(options.samples, sample_work(evaluated, 8 * n.pow(4)))?;
     let programs = derive::rnea::programs(mech, options.max_terms)?;
     let tau = programs.inverse_dynamics.expand()?;
@@ -467,7 +468,7 @@ pub fn verify_dynamics(
     let mut rng = Rng(options.seed);
     for _ in 0..options.samples {
         let point = numeric::random_dynamics_point(mech, &mut rng);
-        let r = numeric::dynamics::inverse_dynamics(mech, &point);
+        let r = numeric::dynamics::kane(mech, &point);
         let value = |p: &Poly| p.eval(|atom| point.atom(mech, atom));
         let scale = 1.0
             + r.mass.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()))
@@ -511,7 +512,7 @@ pub fn render_dynamics(mech: &Mechanism, v: &DynamicsVerification) -> String {
     );
     out += "symbolic: τ by Lagrange's equations against the Newton–Euler recursion, τ, M, C, G against the nested programs that codegen --dynamics writes, Ṁ − 2C skew-symmetric, T = ½ q̇ᵀ M q̇ against ½ Σ (m v̄ᵀ v̄ + ωᵀ I ω), in normal form\n";
     out += &format!(
-        "numeric:  {} random configurations (seed {}) against M, C q̇, G and τ from the full 4×4 transforms, tolerance {:e}\n\n",
+        "numeric:  {} random configurations (seed {}) against M, C q̇, G and τ by Kane's equations on the full 4×4 transforms, tolerance {:e}\n\n",
         o.samples, o.seed, o.tolerance
     );
     out += &format!(
