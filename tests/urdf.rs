@@ -288,3 +288,208 @@ fn every_prefix_and_every_byte_change_of_a_urdf_is_read_or_refused_cleanly() {
     }
     assert!(refusals > 3 * bytes.len(), "{refusals}");
 }
+
+/// A random serial URDF: joints with arbitrary axes and origins (rpy in every direction),
+/// fixed joints among them, a quarter of them prismatic.
+fn random_urdf(rng: &mut Rng, moving: usize) -> String {
+    let mut xml = String::from("<robot name=\"random\">\n  <link name=\"l0\"/>\n");
+    let mut k = 0;
+    let mut left = moving;
+    while left > 0 {
+        k += 1;
+        let fixed = rng.below(4) == 0;
+        let kind = match (fixed, rng.below(4)) {
+            (true, _) => "fixed",
+            (false, 0) => "prismatic",
+            (false, _) => "revolute",
+        };
+        if !fixed {
+            left -= 1;
+        }
+        let v = |rng: &mut Rng, r: f64| format!("{:e}", rng.uniform(-r, r));
+        xml += &format!(
+            "  <link name=\"l{k}\"/>\n  <joint name=\"j{k}\" type=\"{kind}\"><parent link=\"l{}\"/><child link=\"l{k}\"/>\
+             <origin xyz=\"{} {} {}\" rpy=\"{} {} {}\"/><axis xyz=\"{} {} {}\"/></joint>\n",
+            k - 1,
+            v(rng, 0.5),
+            v(rng, 0.5),
+            v(rng, 0.5),
+            v(rng, 3.1),
+            v(rng, 1.5),
+            v(rng, 3.1),
+            v(rng, 1.0),
+            v(rng, 1.0),
+            v(rng, 1.0),
+        );
+    }
+    // A tool flange at the end.
+    xml += &format!(
+        "  <link name=\"tool\"/>\n  <joint name=\"flange\" type=\"fixed\"><parent link=\"l{k}\"/><child link=\"tool\"/>\
+         <origin xyz=\"0.1 0.02 0.3\" rpy=\"0.3 -0.2 1.0\"/></joint>\n</robot>\n"
+    );
+    xml
+}
+
+/// The DH table of a URDF chain: the tip's frame by the URDF's rule equals base · T_{0,n}(q)
+/// · tool, with T_{0,n} both from the rows directly and from the mechanism file they make
+/// (through dhomega's own 4×4 reference), on random serial URDFs (arbitrary axes and
+/// origins, fixed and prismatic joints) and on DH arms written as URDFs, whose own table
+/// comes back (twists, offsets, lengths) up to the sign conventions DH leaves free.
+#[test]
+fn the_dh_table_of_a_urdf_chain_moves_its_tip_as_the_urdf_does() {
+    use dhomega::numeric::mul;
+    let mut rng = Rng(282);
+    for k in 0..40 {
+        let xml = random_urdf(&mut rng, 1 + k % 7);
+        let robot = urdf::parse(xml.as_bytes()).unwrap();
+        let chain = robot.chain(None, None).unwrap();
+        let table = urdf::dh_table(&chain);
+        let n = table.rows.len();
+        assert_eq!(n, chain.moving().count());
+        let mut toml = String::from("angle_unit = \"radian\"\n");
+        for row in &table.rows {
+            toml += &format!(
+                "[[link]]\n{}theta = {:e}\nd = {:e}\na = {:e}\nalpha = {:e}\n",
+                if row.prismatic {
+                    "joint = \"prismatic\"\n"
+                } else {
+                    ""
+                },
+                row.theta,
+                row.d,
+                row.a,
+                row.alpha
+            );
+        }
+        let mech = common::load_str(&toml);
+        for _ in 0..3 {
+            let q: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
+            let urdf_tip = *numeric::urdf::frames(&chain, &q).last().unwrap();
+            let point = Point {
+                q: q.clone(),
+                rates: vec![0.0; n],
+                ..Default::default()
+            };
+            let dh = numeric::dynamics::frames(&mech, &point);
+            let ours = mul(&mul(&table.base, &dh[n]), &table.tool);
+            for r in 0..4 {
+                for c in 0..4 {
+                    assert!(
+                        (ours[r][c] - urdf_tip[r][c]).abs() <= 1e-9,
+                        "random URDF {k}, [{r}][{c}]: DH {} URDF {}\n{xml}\n{toml}",
+                        ours[r][c],
+                        urdf_tip[r][c]
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// A UR5's kinematics as its ROS description writes them (joint origins and axes only):
+/// parallel shoulder, elbow and first wrist axes, intersecting wrist axes.
+const UR5: &str = r#"<robot name="ur5">
+  <link name="base_link"/><link name="shoulder_link"/><link name="upper_arm_link"/>
+  <link name="forearm_link"/><link name="wrist_1_link"/><link name="wrist_2_link"/>
+  <link name="wrist_3_link"/><link name="ee_link"/>
+  <joint name="shoulder_pan_joint" type="revolute"><parent link="base_link"/><child link="shoulder_link"/>
+    <origin xyz="0.0 0.0 0.089159" rpy="0.0 0.0 0.0"/><axis xyz="0 0 1"/></joint>
+  <joint name="shoulder_lift_joint" type="revolute"><parent link="shoulder_link"/><child link="upper_arm_link"/>
+    <origin xyz="0.0 0.13585 0.0" rpy="0.0 1.570796325 0.0"/><axis xyz="0 1 0"/></joint>
+  <joint name="elbow_joint" type="revolute"><parent link="upper_arm_link"/><child link="forearm_link"/>
+    <origin xyz="0.0 -0.1197 0.425" rpy="0.0 0.0 0.0"/><axis xyz="0 1 0"/></joint>
+  <joint name="wrist_1_joint" type="revolute"><parent link="forearm_link"/><child link="wrist_1_link"/>
+    <origin xyz="0.0 0.0 0.39225" rpy="0.0 1.570796325 0.0"/><axis xyz="0 1 0"/></joint>
+  <joint name="wrist_2_joint" type="revolute"><parent link="wrist_1_link"/><child link="wrist_2_link"/>
+    <origin xyz="0.0 0.093 0.0" rpy="0.0 0.0 0.0"/><axis xyz="0 0 1"/></joint>
+  <joint name="wrist_3_joint" type="revolute"><parent link="wrist_2_link"/><child link="wrist_3_link"/>
+    <origin xyz="0.0 0.0 0.09465" rpy="0.0 0.0 0.0"/><axis xyz="0 1 0"/></joint>
+  <joint name="ee_fixed_joint" type="fixed"><parent link="wrist_3_link"/><child link="ee_link"/>
+    <origin xyz="0.0 0.0823 0.0" rpy="0.0 0.0 1.570796325"/></joint>
+</robot>
+"#;
+
+/// The UR5's URDF gives the textbook table's lengths, quarter-turn twists snapped exactly,
+/// and the URDF's motion.
+#[test]
+fn a_ur5_urdf_gives_the_textbook_dh_lengths_and_quarter_turn_twists() {
+    let robot = urdf::parse(UR5.as_bytes()).unwrap();
+    let chain = robot.chain(None, None).unwrap();
+    let table = urdf::dh_table(&chain);
+    let rows: Vec<String> = table
+        .rows
+        .iter()
+        .map(|r| {
+            format!(
+                "{} θ={} d={} a={} α={}",
+                r.joint, r.theta, r.d, r.a, r.alpha
+            )
+        })
+        .collect();
+    let quarter = std::f64::consts::FRAC_PI_2;
+    for r in &table.rows {
+        for angle in [r.alpha, r.theta] {
+            let k = angle / quarter;
+            assert_eq!(k, k.round(), "{rows:?}");
+        }
+    }
+    // The lengths read as the file's decimals and their sums (0.13585 − 0.1197 + 0.093).
+    let lengths: Vec<String> = table
+        .rows
+        .iter()
+        .map(|r| format!("{} {}", r.d, r.a))
+        .collect();
+    assert_eq!(
+        lengths,
+        [
+            "0.089159 0",
+            "0 0.425",
+            "0 0.39225",
+            "0.10915 0",
+            "0.09465 0",
+            "0.0823 0"
+        ],
+        "{rows:?}"
+    );
+    // And the table moves the tip as the URDF does.
+    let mut toml = String::from("angle_unit = \"radian\"\n");
+    for r in &table.rows {
+        toml += &format!(
+            "[[link]]\ntheta = {}\nd = {}\na = {}\nalpha = {}\n",
+            r.theta, r.d, r.a, r.alpha
+        );
+    }
+    let mech = common::load_str(&toml);
+    let q = [0.3, -1.1, 0.7, 2.0, -0.4, 1.3];
+    let point = Point {
+        q: q.to_vec(),
+        rates: vec![0.0; 6],
+        ..Default::default()
+    };
+    let dh = numeric::dynamics::frames(&mech, &point);
+    let ours = numeric::mul(&numeric::mul(&table.base, &dh[6]), &table.tool);
+    let theirs = *numeric::urdf::frames(&chain, &q).last().unwrap();
+    for r in 0..4 {
+        for c in 0..4 {
+            // The URDF's 1.570796325 is 1.8e-9 short of a quarter turn; the table's is exact.
+            assert!(
+                (ours[r][c] - theirs[r][c]).abs() < 1e-8,
+                "[{r}][{c}]\n{toml}"
+            );
+        }
+    }
+    let close = |x: f64, y: f64| (x.abs() - y).abs() < 1e-9;
+    let (d, a): (Vec<f64>, Vec<f64>) = table.rows.iter().map(|r| (r.d, r.a)).unzip();
+    assert!(
+        close(d[0], 0.089159) && close(a[1], 0.425) && close(a[2], 0.39225),
+        "{rows:?}"
+    );
+    assert!(
+        close(d[3], 0.10915) && close(d[4], 0.09465) && close(d[5], 0.0823),
+        "{rows:?}"
+    );
+    assert!(
+        a[0] == 0.0 && a[3] == 0.0 && a[4] == 0.0 && a[5] == 0.0,
+        "{rows:?}"
+    );
+}

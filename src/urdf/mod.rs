@@ -2,6 +2,10 @@
 //! the serial chain from a base link to a tip (issue 28's reader; the DH extraction builds on
 //! it).
 
+mod dh;
+
+pub use dh::{ANGLE_SNAP, DhRow, DhTable, LENGTH_DIGITS_TOLERANCE, LENGTH_SNAP, dh_table};
+
 use std::collections::HashMap;
 use std::fmt;
 use std::ops::Range;

@@ -1,0 +1,218 @@
+//! A URDF chain's standard DH table, from its joint axes as lines in space at q = 0 (common
+//! normals, with stated rules for parallel, intersecting and coincident axes), and the fixed
+//! transforms before frame 0 (base) and after frame n (tool) that the table does not hold.
+
+use super::{Chain, JointType};
+use crate::numeric::{Mat4, mul, urdf::origin};
+
+type V3 = [f64; 3];
+
+/// A twist or offset within this many radians (0.2″) of a multiple of π/2 is that multiple:
+/// descriptions write a quarter turn as `1.5707963267948966`, `1.570796325` or `1.570796`.
+pub const ANGLE_SNAP: f64 = 1e-6;
+/// A length within this much of 0 (in the file's unit) is 0.
+pub const LENGTH_SNAP: f64 = 1e-9;
+/// A length is the shortest decimal within this much (relative) of its computed value, so
+/// that a sum of the file's decimals reads as their sum (0.0823, not 0.08230000000000001).
+pub const LENGTH_DIGITS_TOLERANCE: f64 = 1e-12;
+
+/// One row of the table and the URDF joint it comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DhRow {
+    pub joint: String,
+    pub prismatic: bool,
+    /// θ at q = 0 (the joint variable is added for a revolute joint).
+    pub theta: f64,
+    /// d at q = 0 (the joint variable is added for a prismatic joint).
+    pub d: f64,
+    pub a: f64,
+    pub alpha: f64,
+}
+
+/// The table, and where it sits: `base` is DH frame 0 in the URDF base link's frame, `tool`
+/// the chain's tip link in DH frame n, so that the tip's frame is base · T_{0,n}(q) · tool.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DhTable {
+    pub rows: Vec<DhRow>,
+    pub base: Mat4,
+    pub tool: Mat4,
+}
+
+fn sub(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn add(a: V3, b: V3) -> V3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+fn scale(k: f64, a: V3) -> V3 {
+    [k * a[0], k * a[1], k * a[2]]
+}
+fn dot(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn norm(a: V3) -> f64 {
+    dot(a, a).sqrt()
+}
+fn unit(a: V3) -> V3 {
+    scale(1.0 / norm(a), a)
+}
+
+/// The frame with axes x, z (y = z × x) and origin o.
+fn frame(x: V3, z: V3, o: V3) -> Mat4 {
+    let y = cross(z, x);
+    [
+        [x[0], y[0], z[0], o[0]],
+        [x[1], y[1], z[1], o[1]],
+        [x[2], y[2], z[2], o[2]],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// The inverse of a rigid transform: [Rᵀ, −Rᵀ p].
+fn rigid_inverse(t: &Mat4) -> Mat4 {
+    let mut out = [[0.0; 4]; 4];
+    for r in 0..3 {
+        for c in 0..3 {
+            out[r][c] = t[c][r];
+        }
+        out[r][3] = -(0..3).map(|k| t[k][r] * t[k][3]).sum::<f64>();
+    }
+    out[3][3] = 1.0;
+    out
+}
+
+/// The angle from `from` to `to` about `axis` (all unit, `from` and `to` ⟂ `axis`).
+fn angle_about(from: V3, to: V3, axis: V3) -> f64 {
+    dot(cross(from, to), axis).atan2(dot(from, to))
+}
+
+/// A multiple of π/2 when within [`ANGLE_SNAP`] of one, 0 for −0.
+fn snap_angle(x: f64) -> f64 {
+    let k = (x / std::f64::consts::FRAC_PI_2).round();
+    let snapped = if (x - k * std::f64::consts::FRAC_PI_2).abs() <= ANGLE_SNAP {
+        // π, not −π, for a half turn.
+        let k = if k == -2.0 { 2.0 } else { k };
+        k * std::f64::consts::FRAC_PI_2
+    } else {
+        x
+    };
+    snapped + 0.0
+}
+
+fn snap_length(x: f64) -> f64 {
+    if x.abs() <= LENGTH_SNAP {
+        return 0.0;
+    }
+    (1..=17)
+        .map(|digits| format!("{x:.*e}", digits - 1).parse::<f64>().unwrap_or(x))
+        .find(|y| (y - x).abs() <= LENGTH_DIGITS_TOLERANCE * x.abs())
+        .unwrap_or(x)
+}
+
+/// The standard DH table of a chain (its moving joints, in order), from the joint axes at
+/// q = 0, each z_{i−1} along joint i's axis in the URDF's direction (so θ_i or d_i is q_i plus
+/// the row's value):
+/// - frame 0's origin is the foot of the base origin on joint 1's axis, its x the base's x
+///   (or y, when x is along the axis) made perpendicular to z_0;
+/// - skew axes: x_i along their common normal, O_i its foot on axis i + 1;
+/// - parallel axes: the normal through O_{i−1} (d_i = 0);
+/// - intersecting axes: x_i = z_{i−1} × z_i at the intersection (a_i = 0);
+/// - coincident axes: x_i = x_{i−1}, O_i = O_{i−1};
+/// - frame n: x_n = x_{n−1}, its origin the foot of the tip's origin on axis n.
+///
+/// Fixed joints only move the axes; what stands before frame 0 and after frame n is `base`
+/// and `tool`.
+pub fn dh_table(chain: &Chain<'_>) -> DhTable {
+    // Each moving joint's axis line, and the tip's frame, at q = 0.
+    let mut at = identity();
+    let mut axes: Vec<(V3, V3, &super::Joint)> = Vec::new();
+    for j in &chain.joints {
+        at = mul(&at, &origin(&j.origin));
+        if j.kind != JointType::Fixed {
+            let local = j.axis.clone().map(|n| n.value);
+            let direction = unit(std::array::from_fn(|r| {
+                (0..3).map(|c| at[r][c] * local[c]).sum::<f64>()
+            }));
+            axes.push(([at[0][3], at[1][3], at[2][3]], direction, j));
+        }
+    }
+    let tip = at;
+    let n = axes.len();
+    let z0 = axes[0].1;
+    let o0 = {
+        let (p, u, _) = axes[0];
+        sub(p, scale(dot(p, u), u))
+    };
+    let x0 = {
+        let along = |v: V3| sub(v, scale(dot(v, z0), z0));
+        let x = along([1.0, 0.0, 0.0]);
+        unit(if norm(x) > 1e-6 {
+            x
+        } else {
+            along([0.0, 1.0, 0.0])
+        })
+    };
+    let base = frame(x0, z0, o0);
+    let (mut o, mut x, mut z) = (o0, x0, z0);
+    let mut rows = Vec::with_capacity(n);
+    for i in 0..n {
+        let (next_x, next_z, next_o, foot) = if i + 1 < n {
+            let (p, u, _) = axes[i + 1];
+            let c = cross(z, u);
+            if norm(c) <= 1e-12 {
+                let w = sub(p, o);
+                let w_perp = sub(w, scale(dot(w, z), z));
+                if norm(w_perp) <= LENGTH_SNAP {
+                    (x, u, o, o)
+                } else {
+                    (unit(w_perp), u, add(o, w_perp), o)
+                }
+            } else {
+                // The closest points of the two lines: o + s z and p + t u.
+                let r = sub(o, p);
+                let (b, dd, e) = (dot(z, u), dot(z, r), dot(u, r));
+                let denom = 1.0 - b * b;
+                let s = (b * e - dd) / denom;
+                let t = (e - b * dd) / denom;
+                let (p1, p2) = (add(o, scale(s, z)), add(p, scale(t, u)));
+                let normal = sub(p2, p1);
+                if norm(normal) <= LENGTH_SNAP {
+                    (unit(c), u, p1, p1)
+                } else {
+                    (unit(normal), u, p2, p1)
+                }
+            }
+        } else {
+            let t = [tip[0][3], tip[1][3], tip[2][3]];
+            let foot = add(o, scale(dot(sub(t, o), z), z));
+            (x, z, foot, foot)
+        };
+        let (_, _, joint) = axes[i];
+        rows.push(DhRow {
+            joint: joint.name.clone(),
+            prismatic: joint.kind == JointType::Prismatic,
+            theta: snap_angle(angle_about(x, next_x, z)),
+            d: snap_length(dot(sub(foot, o), z)),
+            a: snap_length(dot(sub(next_o, foot), next_x)),
+            alpha: snap_angle(angle_about(z, next_z, next_x)),
+        });
+        (o, x, z) = (next_o, next_x, next_z);
+    }
+    let last = frame(x, z, o);
+    DhTable {
+        rows,
+        base,
+        tool: mul(&rigid_inverse(&last), &tip),
+    }
+}
+
+fn identity() -> Mat4 {
+    std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }))
+}
