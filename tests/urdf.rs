@@ -493,3 +493,208 @@ fn a_ur5_urdf_gives_the_textbook_dh_lengths_and_quarter_turn_twists() {
         "{rows:?}"
     );
 }
+
+/// A random standard-DH arm with inertial data, as a mechanism file and as a URDF whose
+/// `end{i}` link (DH frame i) carries the link's inertial; with `halves`, each body is split
+/// in two, the second half on a link fixed to it, so that the import must merge them.
+fn random_dynamic_arm(rng: &mut Rng, links: usize, halves: bool) -> (String, String) {
+    let (mut toml, mut xml, _) = random_arm(rng, links);
+    toml = format!("gravity = [0.5, -0.3, -9.81]\n{toml}");
+    let mut bodies = String::new();
+    let mut inertials = Vec::new();
+    for _ in 1..=links {
+        let m = rng.uniform(0.5, 5.0);
+        let c: [f64; 3] = std::array::from_fn(|_| rng.uniform(-0.2, 0.2));
+        let (ixx, iyy, izz) = (
+            rng.uniform(0.5, 1.0),
+            rng.uniform(0.5, 1.0),
+            rng.uniform(0.5, 1.0),
+        );
+        let (ixy, ixz, iyz) = (
+            rng.uniform(-0.05, 0.05),
+            rng.uniform(-0.05, 0.05),
+            rng.uniform(-0.05, 0.05),
+        );
+        inertials.push((m, c, [ixx, iyy, izz, ixy, ixz, iyz]));
+    }
+    // The file's own links, with `mass`, `com` and `inertia` inserted after each [[link]].
+    let mut out = String::new();
+    let mut k = 0;
+    for line in toml.lines() {
+        out += line;
+        out += "\n";
+        if line == "[[link]]" {
+            let (m, c, i) = inertials[k];
+            out += &format!(
+                "mass = {m:e}\ncom = [{:e}, {:e}, {:e}]\ninertia = {{ ixx = {:e}, iyy = {:e}, izz = {:e}, ixy = {:e}, ixz = {:e}, iyz = {:e}, about = \"com\" }}\n",
+                c[0], c[1], c[2], i[0], i[1], i[2], i[3], i[4], i[5]
+            );
+            k += 1;
+        }
+    }
+    for (j, (m, c, i)) in inertials.iter().enumerate() {
+        let link = j + 1;
+        let inertial = |m: f64, c: [f64; 3], i: [f64; 6]| {
+            format!(
+                "<inertial><origin xyz=\"{:e} {:e} {:e}\" rpy=\"0 0 0\"/><mass value=\"{m:e}\"/>\
+                 <inertia ixx=\"{:e}\" iyy=\"{:e}\" izz=\"{:e}\" ixy=\"{:e}\" ixz=\"{:e}\" iyz=\"{:e}\"/></inertial>",
+                c[0], c[1], c[2], i[0], i[1], i[2], i[3], i[4], i[5]
+            )
+        };
+        if halves {
+            // Halves at c ± δ, each with I/2 − (m/2)(δᵀδ E − δ δᵀ): together m, c and I.
+            let delta = [0.05, -0.02, 0.03];
+            let dd: f64 = delta.iter().map(|x| x * x).sum();
+            let shifted = |sign: f64| std::array::from_fn(|k| c[k] + sign * delta[k]);
+            let e = |a: usize, b: usize| if a == b { 1.0 } else { 0.0 };
+            let part = |a: usize, b: usize, v: f64| {
+                v / 2.0 - m / 2.0 * (dd * e(a, b) - delta[a] * delta[b])
+            };
+            let half = [
+                part(0, 0, i[0]),
+                part(1, 1, i[1]),
+                part(2, 2, i[2]),
+                part(0, 1, i[3]),
+                part(0, 2, i[4]),
+                part(1, 2, i[5]),
+            ];
+            bodies += &format!(
+                "  <link name=\"end{link}\">{}</link>\n  <link name=\"half{link}\">{}</link>\n\
+                 \x20 <joint name=\"glue{link}\" type=\"fixed\"><parent link=\"end{link}\"/><child link=\"half{link}\"/></joint>\n",
+                inertial(m / 2.0, shifted(1.0), half),
+                inertial(m / 2.0, shifted(-1.0), half),
+            );
+        } else {
+            bodies += &format!(
+                "  <link name=\"end{link}\">{}</link>\n",
+                inertial(*m, *c, *i)
+            );
+        }
+    }
+    for link in 1..=links {
+        xml = xml.replace(&format!("  <link name=\"end{link}\"/>\n"), "");
+    }
+    xml = xml.replace("</robot>\n", &format!("{bodies}</robot>\n"));
+    (out, xml)
+}
+
+/// The import's mechanism file, from the table: rows, inertials about the centre of mass in
+/// the DH frames, gravity turned into frame 0.
+fn imported(table: &urdf::DhTable, gravity: [f64; 3]) -> String {
+    let b = &table.base;
+    let g0: Vec<f64> = (0..3)
+        .map(|c| (0..3).map(|r| b[r][c] * gravity[r]).sum())
+        .collect();
+    let mut toml = format!(
+        "angle_unit = \"radian\"\ngravity = [{:e}, {:e}, {:e}]\n",
+        g0[0], g0[1], g0[2]
+    );
+    for (row, inertial) in table.rows.iter().zip(&table.inertials) {
+        toml += &format!(
+            "[[link]]\n{}theta = {:e}\nd = {:e}\na = {:e}\nalpha = {:e}\n",
+            if row.prismatic {
+                "joint = \"prismatic\"\n"
+            } else {
+                ""
+            },
+            row.theta,
+            row.d,
+            row.a,
+            row.alpha
+        );
+        let i = inertial.as_ref().expect("every link carries a body");
+        toml += &format!(
+            "mass = {:e}\ncom = [{:e}, {:e}, {:e}]\ninertia = {{ ixx = {:e}, iyy = {:e}, izz = {:e}, ixy = {:e}, ixz = {:e}, iyz = {:e}, about = \"com\" }}\n",
+            i.mass,
+            i.com[0],
+            i.com[1],
+            i.com[2],
+            i.inertia[0],
+            i.inertia[1],
+            i.inertia[2],
+            i.inertia[3],
+            i.inertia[4],
+            i.inertia[5]
+        );
+    }
+    toml
+}
+
+/// The inertials moved into the DH frames (merged across fixed joints by the parallel-axis
+/// theorem) give the original arm's M(q) and G(q), whatever frames the table chose.
+#[test]
+fn the_imported_inertials_give_the_original_mass_matrix_and_gravity() {
+    let mut rng = Rng(2829);
+    for k in 0..12 {
+        let links = 1 + k % 6;
+        let halves = k % 2 == 1;
+        let (original, xml) = random_dynamic_arm(&mut rng, links, halves);
+        let robot = urdf::parse(xml.as_bytes()).unwrap();
+        let chain = robot.chain(None, None).unwrap();
+        let table = urdf::dh_table(&chain);
+        // The last DH link carries its joint's child, the body, and the body's other half.
+        let last = table.carried.last().unwrap();
+        let mut expected = vec![format!("moved{links}"), format!("end{links}")];
+        if halves {
+            expected.push(format!("half{links}"));
+        }
+        assert_eq!(*last, expected);
+        assert!(table.off_chain.is_empty());
+        let toml = imported(&table, [0.5, -0.3, -9.81]);
+        let (a, b) = (common::load_str(&original), common::load_str(&toml));
+        for _ in 0..3 {
+            let q: Vec<f64> = (0..links).map(|_| rng.uniform(-3.0, 3.0)).collect();
+            let point = Point {
+                q,
+                rates: vec![0.0; links],
+                ..Default::default()
+            };
+            let (ra, rb) = (
+                numeric::dynamics::kane(&a, &point),
+                numeric::dynamics::kane(&b, &point),
+            );
+            for j in 0..links {
+                assert!(
+                    (ra.gravity[j] - rb.gravity[j]).abs() <= 1e-9 * (1.0 + ra.gravity[j].abs()),
+                    "arm {k}: G[{j}] {} vs {}\n{original}\n{toml}",
+                    ra.gravity[j],
+                    rb.gravity[j]
+                );
+                for c in 0..links {
+                    assert!(
+                        (ra.mass[j][c] - rb.mass[j][c]).abs() <= 1e-9 * (1.0 + ra.mass[j][c].abs()),
+                        "arm {k}: M[{j}][{c}] {} vs {}\n{original}\n{toml}",
+                        ra.mass[j][c],
+                        rb.mass[j][c]
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// What the chain leaves out is said: a finger that moves with a joint of its own beside the
+/// chain is not carried, and a camera and a flange fixed to the last link need --tip.
+#[test]
+fn parts_beside_the_chain_are_named_and_two_fixed_ends_need_a_tip() {
+    let xml = r#"<robot name="r">
+  <link name="base"/><link name="arm"/><link name="hand"/><link name="finger"/><link name="camera"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/></joint>
+  <joint name="wrist" type="fixed"><parent link="arm"/><child link="hand"/><origin xyz="0 0 0.1"/></joint>
+  <joint name="grip" type="prismatic"><parent link="hand"/><child link="finger"/><axis xyz="0 1 0"/></joint>
+  <joint name="eye" type="fixed"><parent link="hand"/><child link="camera"/></joint>
+</robot>"#;
+    let robot = urdf::parse(xml.as_bytes()).unwrap();
+    let chain = robot.chain(None, Some("hand")).unwrap();
+    let table = urdf::dh_table(&chain);
+    assert_eq!(table.carried, [["arm", "hand", "camera"]]);
+    assert_eq!(table.off_chain, ["finger"]);
+    let two_ends = xml
+        .replace("type=\"prismatic\"", "type=\"fixed\"")
+        .replace("<joint name=\"grip\"", "<joint name=\"flange\"");
+    let robot = urdf::parse(two_ends.as_bytes()).unwrap();
+    assert_eq!(
+        robot.chain(None, None).unwrap_err().to_string(),
+        "the tree below `base` has 2 tips (`finger`, `camera`): say which with --tip"
+    );
+}

@@ -36,6 +36,23 @@ pub struct DhTable {
     pub rows: Vec<DhRow>,
     pub base: Mat4,
     pub tool: Mat4,
+    /// Each DH link's inertial data in its own frame (`None` when none of its URDF links has
+    /// any): the URDF links it carries merged by the parallel-axis theorem.
+    pub inertials: Vec<Option<LinkInertial>>,
+    /// For each DH link, the URDF links it carries (the child of its joint, and every link
+    /// fixed to it, on the chain or beside it).
+    pub carried: Vec<Vec<String>>,
+    /// URDF links that move with a joint off the chain (a gripper's fingers): not carried.
+    pub off_chain: Vec<String>,
+}
+
+/// A DH link's mass, centre of mass and inertia about the centre of mass, in its frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkInertial {
+    pub mass: f64,
+    pub com: [f64; 3],
+    /// ixx, iyy, izz, ixy, ixz, iyz.
+    pub inertia: [f64; 6],
 }
 
 fn sub(a: V3, b: V3) -> V3 {
@@ -110,6 +127,11 @@ fn snap_length(x: f64) -> f64 {
     if x.abs() <= LENGTH_SNAP {
         return 0.0;
     }
+    shortest(x)
+}
+
+/// The shortest decimal within [`LENGTH_DIGITS_TOLERANCE`] (relative) of `x`.
+fn shortest(x: f64) -> f64 {
     (1..=17)
         .map(|digits| format!("{x:.*e}", digits - 1).parse::<f64>().unwrap_or(x))
         .find(|y| (y - x).abs() <= LENGTH_DIGITS_TOLERANCE * x.abs())
@@ -206,11 +228,166 @@ pub fn dh_table(chain: &Chain<'_>) -> DhTable {
         (o, x, z) = (next_o, next_x, next_z);
     }
     let last = frame(x, z, o);
+    let (inertials, carried, off_chain) = inertials(chain, &base, &rows);
     DhTable {
         rows,
         base,
         tool: mul(&rigid_inverse(&last), &tip),
+        inertials,
+        carried,
+        off_chain,
     }
+}
+
+/// The standard A_i at q = 0.
+fn dh_transform(row: &DhRow) -> Mat4 {
+    let (st, ct) = row.theta.sin_cos();
+    let (sa, ca) = row.alpha.sin_cos();
+    [
+        [ct, -st * ca, st * sa, row.a * ct],
+        [st, ct * ca, -ct * sa, row.a * st],
+        [0.0, sa, ca, row.d],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+type M3 = [[f64; 3]; 3];
+
+fn rotation_of(t: &Mat4) -> M3 {
+    std::array::from_fn(|r| std::array::from_fn(|c| t[r][c]))
+}
+
+/// R I Rᵀ.
+fn rotate(r: &M3, i: &M3) -> M3 {
+    std::array::from_fn(|a| {
+        std::array::from_fn(|b| {
+            (0..3)
+                .map(|k| (0..3).map(|l| r[a][k] * i[k][l] * r[b][l]).sum::<f64>())
+                .sum()
+        })
+    })
+}
+
+/// Each DH link's URDF links (the child of its moving joint and all fixed to it), their
+/// inertials in base coordinates at q = 0 merged and moved into the DH frame.
+fn inertials(
+    chain: &Chain<'_>,
+    base: &Mat4,
+    rows: &[DhRow],
+) -> (Vec<Option<LinkInertial>>, Vec<Vec<String>>, Vec<String>) {
+    let robot = chain.robot;
+    // Every link's frame at q = 0 in the chain base's frame, below the base.
+    let mut frames: Vec<(String, Mat4)> = vec![(chain.base.to_owned(), identity())];
+    let mut k = 0;
+    while k < frames.len() {
+        let (name, at) = frames[k].clone();
+        for j in robot.joints.iter().filter(|j| j.parent == name) {
+            frames.push((j.child.clone(), mul(&at, &origin(&j.origin))));
+        }
+        k += 1;
+    }
+    let frame_of = |name: &str| frames.iter().find(|(n, _)| n == name).map(|(_, t)| *t);
+    // The links that move with each moving joint of the chain: its child, and what is fixed
+    // to that, transitively.
+    let moving: Vec<&super::Joint> = chain.moving().collect();
+    let mut carried: Vec<Vec<String>> = Vec::with_capacity(moving.len());
+    for j in &moving {
+        let mut group = vec![j.child.clone()];
+        let mut at = 0;
+        while at < group.len() {
+            let name = group[at].clone();
+            for f in robot
+                .joints
+                .iter()
+                .filter(|f| f.parent == name && f.kind == JointType::Fixed)
+            {
+                group.push(f.child.clone());
+            }
+            at += 1;
+        }
+        carried.push(group);
+    }
+    let on_chain: Vec<&str> = std::iter::once(chain.base)
+        .chain(chain.joints.iter().map(|j| j.child.as_str()))
+        .collect();
+    let off_chain: Vec<String> = robot
+        .joints
+        .iter()
+        .filter(|j| j.kind.moves() && !chain.joints.iter().any(|c| c.name == j.name))
+        .filter(|j| {
+            carried.iter().flatten().any(|l| *l == j.parent)
+                || on_chain.contains(&j.parent.as_str())
+        })
+        .map(|j| j.child.clone())
+        .collect();
+    let mut dh_frame = *base;
+    let mut out = Vec::with_capacity(rows.len());
+    for (row, group) in rows.iter().zip(&carried) {
+        dh_frame = mul(&dh_frame, &dh_transform(row));
+        let to_dh = rigid_inverse(&dh_frame);
+        // Each carried inertial as (m, c, I about c) in the DH frame.
+        let parts: Vec<(f64, V3, M3)> = group
+            .iter()
+            .filter_map(|name| {
+                let link = robot.links.iter().find(|l| l.name == *name)?;
+                let inertial = link.inertial.as_ref()?;
+                let at = mul(&to_dh, &mul(&frame_of(name)?, &origin(&inertial.origin)));
+                let [xx, yy, zz, xy, xz, yz] = inertial.inertia.clone().map(|n| n.value);
+                let tensor = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
+                Some((
+                    inertial.mass.value,
+                    [at[0][3], at[1][3], at[2][3]],
+                    rotate(&rotation_of(&at), &tensor),
+                ))
+            })
+            .collect();
+        if parts.is_empty() {
+            out.push(None);
+            continue;
+        }
+        let mass: f64 = parts.iter().map(|p| p.0).sum();
+        let com: V3 =
+            std::array::from_fn(|k| parts.iter().map(|p| p.0 * p.1[k]).sum::<f64>() / mass);
+        let mut inertia = [[0.0; 3]; 3];
+        for (m, c, i) in &parts {
+            let r = sub(*c, com);
+            let rr = dot(r, r);
+            for a in 0..3 {
+                for b in 0..3 {
+                    let e = if a == b { 1.0 } else { 0.0 };
+                    inertia[a][b] += i[a][b] + m * (rr * e - r[a] * r[b]);
+                }
+            }
+        }
+        let scale = inertia[0][0]
+            .abs()
+            .max(inertia[1][1].abs())
+            .max(inertia[2][2].abs());
+        // Rounding noise off: a part 1e-12 of its kind's largest is 0, the rest the
+        // shortest decimals that are the computed values.
+        let clean = |x: f64, scale: f64| {
+            if x.abs() <= 1e-12 * scale {
+                0.0
+            } else {
+                shortest(x) + 0.0
+            }
+        };
+        let size = com.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        out.push(Some(LinkInertial {
+            mass: shortest(mass),
+            com: com.map(|x| clean(x, size)),
+            inertia: [
+                inertia[0][0],
+                inertia[1][1],
+                inertia[2][2],
+                inertia[0][1],
+                inertia[0][2],
+                inertia[1][2],
+            ]
+            .map(|x| clean(x, scale)),
+        }));
+    }
+    (out, carried, off_chain)
 }
 
 fn identity() -> Mat4 {

@@ -4,7 +4,9 @@
 
 mod dh;
 
-pub use dh::{ANGLE_SNAP, DhRow, DhTable, LENGTH_DIGITS_TOLERANCE, LENGTH_SNAP, dh_table};
+pub use dh::{
+    ANGLE_SNAP, DhRow, DhTable, LENGTH_DIGITS_TOLERANCE, LENGTH_SNAP, LinkInertial, dh_table,
+};
 
 use std::collections::HashMap;
 use std::fmt;
@@ -806,6 +808,7 @@ fn joint(node: &roxmltree::Node<'_, '_>) -> Result<Joint, UrdfError> {
 /// The serial chain from a base link to a tip: its joints in order, fixed ones included.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chain<'a> {
+    pub robot: &'a Robot,
     pub base: &'a str,
     pub tip: &'a str,
     pub joints: Vec<&'a Joint>,
@@ -850,8 +853,11 @@ impl Robot {
         Some(joints)
     }
 
-    /// The chain from `base` (the root by default) to `tip` (the one leaf below `base` by
-    /// default; several leaves are refused, listed).
+    /// The chain from `base` (the root by default) to `tip`. By default the tip is the leaf
+    /// below `base` with the most moving joints: a leaf whose moving joints all lead on to a
+    /// farther leaf (a part fixed to a link midway) is passed over, and two leaves with other
+    /// moving joints (a tree), or the same ones (a camera and a flange on the last link), are
+    /// refused, listed, for `--tip` to choose.
     pub fn chain(&self, base: Option<&str>, tip: Option<&str>) -> Result<Chain<'_>, UrdfError> {
         use UrdfErrorKind::*;
         let base: &str = match base {
@@ -877,11 +883,31 @@ impl Robot {
         let tip: &str = match tip {
             Some(t) => &self.link_named("--tip", t)?.name,
             None => {
-                let tips: Vec<&Link> = self
+                // The leaves below the base; one whose moving joints all lead on to another
+                // leaf (a sensor or a part fixed to a link midway) is not a tip of its own.
+                let moving_path = |l: &Link| -> Option<Vec<&str>> {
+                    Some(
+                        path_up(&l.name)?
+                            .into_iter()
+                            .filter(|j| j.kind.moves())
+                            .map(|j| j.name.as_str())
+                            .collect(),
+                    )
+                };
+                let leaves: Vec<(&Link, Vec<&str>)> = self
                     .links
                     .iter()
                     .filter(|l| !self.joints.iter().any(|j| j.parent == l.name))
-                    .filter(|l| path_up(&l.name).is_some())
+                    .filter_map(|l| Some((l, moving_path(l)?)))
+                    .collect();
+                let tips: Vec<&Link> = leaves
+                    .iter()
+                    .filter(|(_, path)| {
+                        !leaves
+                            .iter()
+                            .any(|(_, other)| other.len() > path.len() && other.starts_with(path))
+                    })
+                    .map(|(l, _)| *l)
                     .collect();
                 if tips.len() != 1 {
                     return Err(UrdfError::new(
@@ -913,6 +939,11 @@ impl Robot {
                 None,
             ));
         }
-        Ok(Chain { base, tip, joints })
+        Ok(Chain {
+            robot: self,
+            base,
+            tip,
+            joints,
+        })
     }
 }
