@@ -226,6 +226,23 @@ enum Command {
         #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_TERMS)]
         max_terms: usize,
     },
+    /// Read a URDF's serial chain as a mechanism file: its standard DH table and inertial
+    /// data, checked before it is printed (the tip moves as the URDF says).
+    ///
+    /// Example: dhomega import ur5.urdf -o ur5.toml
+    Import {
+        /// The URDF file, or - for standard input (expand a xacro file with xacro first).
+        file: String,
+        /// The chain's first link (default: the URDF's root).
+        #[arg(long, value_name = "LINK")]
+        base: Option<String>,
+        /// The chain's last link (default: the one tip below the base).
+        #[arg(long, value_name = "LINK")]
+        tip: Option<String>,
+        /// Write to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
     /// List the shipped mechanisms; a name works wherever a FILE does (a path wins).
     ///
     /// Example: dhomega derive puma560
@@ -600,6 +617,21 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             if let Some(note) = converted.rename_note() {
                 warn(&format!("{note}\n"));
             }
+        }
+        Command::Import {
+            file,
+            base,
+            tip,
+            output,
+        } => {
+            let source = command::read_input(&file)?;
+            let shown = if file == "-" {
+                "<stdin>"
+            } else {
+                file.as_str()
+            };
+            let text = command::import(shown, &source, &command::ImportOptions { base, tip })?;
+            output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
         Command::Mechanisms { format, output } => {
             let text = command::list_mechanisms(matches!(format, OpsFormat::Json))?;

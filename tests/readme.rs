@@ -83,6 +83,14 @@ fn every_readme_example_runs_and_prints_what_readme_shows() {
         dir.path().join("mechanisms"),
     )
     .unwrap();
+    // README's URDF examples read the test fixtures.
+    std::fs::create_dir(dir.path().join("tests")).unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(
+        common::root().join("tests/urdf"),
+        dir.path().join("tests/urdf"),
+    )
+    .unwrap();
     let all = blocks(&readme);
     let (mut commands, mut outputs) = (0, 0);
     for (k, block) in all.iter().enumerate() {

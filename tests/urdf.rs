@@ -698,3 +698,110 @@ fn parts_beside_the_chain_are_named_and_two_fixed_ends_need_a_tip() {
         "the tree below `base` has 2 tips (`finger`, `camera`): say which with --tip"
     );
 }
+
+fn dhomega(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_dhomega"))
+        .args(args)
+        .current_dir(common::root())
+        .output()
+        .unwrap()
+}
+
+/// `dhomega import`: the UR5's description gives its golden mechanism file, which every
+/// command reads; the heading says what was checked and where frame 0 and the tip are.
+#[test]
+fn import_prints_the_ur5s_mechanism_file_and_it_derives() {
+    let out = dhomega(&["import", "tests/urdf/ur5-kinematics.urdf"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stderr.is_empty());
+    let text = String::from_utf8(out.stdout).unwrap();
+    common::golden(
+        &common::root().join("tests/golden/ur5-kinematics.import.toml"),
+        &text,
+    );
+    let mech = common::load_str(&text);
+    assert_eq!(mech.len(), 6);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("ur5.toml");
+    let written = dhomega(&[
+        "import",
+        "tests/urdf/ur5-kinematics.urdf",
+        "-o",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(written.status.code(), Some(0));
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
+    let derived = dhomega(&["derive", path.to_str().unwrap()]);
+    assert_eq!(derived.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&derived.stdout).contains("ω₆₆ = "));
+}
+
+/// A refused URDF: exit 2, the located error on stderr, nothing on stdout or in `-o`'s file;
+/// a hostile name cannot open a line of its own in the mechanism file.
+#[test]
+fn import_refuses_with_the_urdfs_line_and_column_and_escapes_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("arm.urdf.xacro");
+    std::fs::write(
+        &bad,
+        "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" name=\"arm\">\n  <xacro:include filename=\"arm.xacro\"/>\n</robot>\n",
+    )
+    .unwrap();
+    let target = dir.path().join("out.toml");
+    let out = dhomega(&[
+        "import",
+        bad.to_str().unwrap(),
+        "-o",
+        target.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty() && !target.exists());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    let expected = format!(
+        "error: <xacro:include> is a xacro macro, not URDF\n --> {}:2:3\n  |\n2 |   <xacro:include filename=\"arm.xacro\"/>\n  |   {}\n  = help: expand it with xacro first: `xacro robot.urdf.xacro > robot.urdf`\n",
+        bad.display(),
+        "^".repeat("<xacro:include filename=\"arm.xacro\"/>".len())
+    );
+    assert_eq!(stderr, expected);
+    let unknown = dhomega(&["import", "tests/urdf/ur5-kinematics.urdf", "--tip", "hand"]);
+    assert_eq!(unknown.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&unknown.stderr)
+            .starts_with("error: --tip names the link `hand`, which the file does not have\n"),
+        "{}",
+        String::from_utf8_lossy(&unknown.stderr)
+    );
+    // Names with a newline, a quote and a bidi control, in the robot, a joint and a link.
+    let hostile = std::fs::read_to_string(common::root().join("tests/urdf/ur5-kinematics.urdf"))
+        .unwrap()
+        .replace(
+            "name=\"ur5\"",
+            "name=\"ur5&#10;[[link]]&#10;alpha = 0 &quot;\"",
+        )
+        .replace("\"elbow_joint\"", "\"elbow&#10;[[link]]&#x202E;\"")
+        .replace("\"forearm_link\"", "\"fore&#10;[[link]]\"");
+    let path = dir.path().join("hostile.urdf");
+    std::fs::write(&path, hostile).unwrap();
+    let out = dhomega(&["import", path.to_str().unwrap()]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(common::load_str(&text).len(), 6, "{text}");
+    assert!(
+        !text.contains('\u{202e}') && text.contains("elbow\\u{a}[[link]]\\u{202e}"),
+        "{text}"
+    );
+    assert!(
+        text.contains("name = \"ur5\\\\u{a}[[link]]\\\\u{a}alpha = 0 \\\"\""),
+        "{text}"
+    );
+}

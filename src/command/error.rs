@@ -10,6 +10,8 @@ use crate::mechanism::LoadError;
 pub enum Error {
     /// The mechanism file is malformed; rendered with its source line.
     Load(Box<LoadFailure>),
+    /// The URDF is malformed or holds what a DH table cannot; rendered with its source line.
+    Urdf(Box<UrdfFailure>),
     /// Reading the input failed.
     Read {
         path: String,
@@ -198,6 +200,14 @@ pub struct LoadFailure {
     pub error: LoadError,
 }
 
+/// A URDF that `import` refused, with its bytes for the excerpt.
+#[derive(Debug)]
+pub struct UrdfFailure {
+    pub path: String,
+    pub source: Vec<u8>,
+    pub error: crate::urdf::UrdfError,
+}
+
 /// Why a `--links` argument was refused.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum LinksError {
@@ -244,6 +254,7 @@ impl Error {
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Load(_)
+            | Error::Urdf(_)
             | Error::Links(_)
             | Error::Eval(_)
             | Error::Draw(_)
@@ -267,6 +278,7 @@ impl Error {
     pub fn render(&self) -> String {
         match self {
             Error::Load(f) => f.error.render(&f.path, &f.source),
+            Error::Urdf(f) => f.error.render(&f.path, &f.source),
             Error::Budget { error, help } => format!("error: {error}\n  = help: {help}\n"),
             Error::TooMuchOutput { help, .. } => format!("error: {self}\n  = help: {help}\n"),
             Error::UnknownName(name) => {
@@ -299,6 +311,7 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Load(failure) => write!(f, "{}: {}", failure.path, failure.error),
+            Error::Urdf(failure) => write!(f, "{}: {}", failure.path, failure.error),
             Error::Read { path, error } => write!(f, "cannot read {path}: {}", lower(error)),
             Error::Write { path, error } => write!(f, "cannot write {path}: {}", lower(error)),
             Error::Links(e) => e.fmt(f),

@@ -11,6 +11,7 @@ mod derive;
 mod draw;
 mod error;
 mod eval;
+mod import;
 mod mechanisms;
 mod ops;
 #[cfg(feature = "cli")]
@@ -31,8 +32,9 @@ pub use derive::{
     DEFAULT_MAX_BYTES, DeriveOptions, Form, Output, Quantity, Size, Stats, derive, derive_output,
 };
 pub use draw::{DrawFormat, DrawOptions, draw};
-pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure};
+pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure, UrdfFailure};
 pub use eval::{EvalFormat, EvalOptions, eval};
+pub use import::{IMPORT_CHECKS, IMPORT_TOLERANCE, ImportOptions, import};
 pub use mechanisms::{list_mechanisms, show};
 pub use ops::{MAX_OPS_LINKS, ops, ops_dynamics};
 pub use page::page;

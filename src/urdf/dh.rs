@@ -27,6 +27,8 @@ pub struct DhRow {
     pub d: f64,
     pub a: f64,
     pub alpha: f64,
+    /// What was snapped to a quarter turn (`"theta"`, `"alpha"`) and by how many radians.
+    pub snapped: Vec<(&'static str, f64)>,
 }
 
 /// The table, and where it sits: `base` is DH frame 0 in the URDF base link's frame, `tool`
@@ -123,6 +125,12 @@ fn snap_angle(x: f64) -> f64 {
     snapped + 0.0
 }
 
+/// An angle difference brought into (−π, π] (a half turn written as −π and as π differ by 2π).
+fn remainder(x: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    x - tau * (x / tau).round()
+}
+
 fn snap_length(x: f64) -> f64 {
     if x.abs() <= LENGTH_SNAP {
         return 0.0;
@@ -217,13 +225,25 @@ pub fn dh_table(chain: &Chain<'_>) -> DhTable {
             (x, z, foot, foot)
         };
         let (_, _, joint) = axes[i];
+        let (theta, alpha) = (angle_about(x, next_x, z), angle_about(z, next_z, next_x));
+        let (snapped_theta, snapped_alpha) = (snap_angle(theta), snap_angle(alpha));
+        let snapped = [
+            ("theta", theta, snapped_theta),
+            ("alpha", alpha, snapped_alpha),
+        ]
+        .into_iter()
+        .filter(|(_, x, y)| x != y && (x - y).abs() > 0.0)
+        .map(|(key, x, y)| (key, remainder(x - y)))
+        .filter(|(_, by)| by.abs() > 1e-12)
+        .collect();
         rows.push(DhRow {
             joint: joint.name.clone(),
             prismatic: joint.kind == JointType::Prismatic,
-            theta: snap_angle(angle_about(x, next_x, z)),
+            theta: snapped_theta,
             d: snap_length(dot(sub(foot, o), z)),
             a: snap_length(dot(sub(next_o, foot), next_x)),
-            alpha: snap_angle(angle_about(z, next_z, next_x)),
+            alpha: snapped_alpha,
+            snapped,
         });
         (o, x, z) = (next_o, next_x, next_z);
     }
@@ -277,16 +297,17 @@ fn inertials(
 ) -> (Vec<Option<LinkInertial>>, Vec<Vec<String>>, Vec<String>) {
     let robot = chain.robot;
     // Every link's frame at q = 0 in the chain base's frame, below the base.
-    let mut frames: Vec<(String, Mat4)> = vec![(chain.base.to_owned(), identity())];
+    let mut order: Vec<(String, Mat4)> = vec![(chain.base.to_owned(), identity())];
     let mut k = 0;
-    while k < frames.len() {
-        let (name, at) = frames[k].clone();
-        for j in robot.joints.iter().filter(|j| j.parent == name) {
-            frames.push((j.child.clone(), mul(&at, &origin(&j.origin))));
+    while k < order.len() {
+        let (name, at) = order[k].clone();
+        for j in robot.child_joints(&name) {
+            order.push((j.child.clone(), mul(&at, &origin(&j.origin))));
         }
         k += 1;
     }
-    let frame_of = |name: &str| frames.iter().find(|(n, _)| n == name).map(|(_, t)| *t);
+    let frames: std::collections::HashMap<String, Mat4> = order.into_iter().collect();
+    let frame_of = |name: &str| frames.get(name).copied();
     // The links that move with each moving joint of the chain: its child, and what is fixed
     // to that, transitively.
     let moving: Vec<&super::Joint> = chain.moving().collect();
@@ -297,9 +318,8 @@ fn inertials(
         while at < group.len() {
             let name = group[at].clone();
             for f in robot
-                .joints
-                .iter()
-                .filter(|f| f.parent == name && f.kind == JointType::Fixed)
+                .child_joints(&name)
+                .filter(|f| f.kind == JointType::Fixed)
             {
                 group.push(f.child.clone());
             }
@@ -307,19 +327,24 @@ fn inertials(
         }
         carried.push(group);
     }
-    let on_chain: Vec<&str> = std::iter::once(chain.base)
+    let in_chain: std::collections::HashSet<&str> =
+        chain.joints.iter().map(|j| j.name.as_str()).collect();
+    let beside: std::collections::HashSet<&str> = std::iter::once(chain.base)
         .chain(chain.joints.iter().map(|j| j.child.as_str()))
+        .chain(carried.iter().flatten().map(String::as_str))
         .collect();
     let off_chain: Vec<String> = robot
         .joints
         .iter()
-        .filter(|j| j.kind.moves() && !chain.joints.iter().any(|c| c.name == j.name))
-        .filter(|j| {
-            carried.iter().flatten().any(|l| *l == j.parent)
-                || on_chain.contains(&j.parent.as_str())
-        })
+        .filter(|j| j.kind.moves() && !in_chain.contains(j.name.as_str()))
+        .filter(|j| beside.contains(j.parent.as_str()))
         .map(|j| j.child.clone())
         .collect();
+    let chain_size: f64 = chain
+        .joints
+        .iter()
+        .map(|j| j.origin.xyz.iter().map(|x| x.value.abs()).sum::<f64>())
+        .sum();
     let mut dh_frame = *base;
     let mut out = Vec::with_capacity(rows.len());
     for (row, group) in rows.iter().zip(&carried) {
@@ -329,7 +354,7 @@ fn inertials(
         let parts: Vec<(f64, V3, M3)> = group
             .iter()
             .filter_map(|name| {
-                let link = robot.links.iter().find(|l| l.name == *name)?;
+                let link = robot.link(name)?;
                 let inertial = link.inertial.as_ref()?;
                 let at = mul(&to_dh, &mul(&frame_of(name)?, &origin(&inertial.origin)));
                 let [xx, yy, zz, xy, xz, yz] = inertial.inertia.clone().map(|n| n.value);
@@ -372,7 +397,8 @@ fn inertials(
                 shortest(x) + 0.0
             }
         };
-        let size = com.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        // The centre of mass against the chain's own lengths, whose rounding it carries.
+        let size = 1.0 + chain_size;
         out.push(Some(LinkInertial {
             mass: shortest(mass),
             com: com.map(|x| clean(x, size)),

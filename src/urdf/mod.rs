@@ -3,10 +3,12 @@
 //! it).
 
 mod dh;
+mod file;
 
 pub use dh::{
     ANGLE_SNAP, DhRow, DhTable, LENGTH_DIGITS_TOLERANCE, LENGTH_SNAP, LinkInertial, dh_table,
 };
+pub use file::{WORLD_GRAVITY, mechanism_file};
 
 use std::collections::HashMap;
 use std::fmt;
@@ -118,6 +120,10 @@ pub struct Robot {
     pub name: String,
     pub links: Vec<Link>,
     pub joints: Vec<Joint>,
+    /// Indexes, so that a walk up or down the tree costs its length.
+    link_index: HashMap<String, usize>,
+    parent_of: HashMap<String, usize>,
+    children_of: HashMap<String, Vec<usize>>,
 }
 
 /// What is wrong with a URDF, with the byte range it concerns.
@@ -484,21 +490,49 @@ pub fn parse(source: &[u8]) -> Result<Robot, UrdfError> {
             ));
         }
     }
+    let link_index = links
+        .iter()
+        .enumerate()
+        .map(|(k, l)| (l.name.clone(), k))
+        .collect();
+    let parent_of = joints
+        .iter()
+        .enumerate()
+        .map(|(k, j)| (j.child.clone(), k))
+        .collect();
+    let mut children_of: HashMap<String, Vec<usize>> = HashMap::new();
+    for (k, j) in joints.iter().enumerate() {
+        children_of.entry(j.parent.clone()).or_default().push(k);
+    }
     let robot = Robot {
         name,
         links,
         joints,
+        link_index,
+        parent_of,
+        children_of,
     };
-    // Every link's way up ends at a root: no loops.
+    // Every link's way up ends at a root: no loops. Each link is walked once (a link whose
+    // way up is known to end is not walked again).
+    let mut ends: HashMap<&str, ()> = HashMap::new();
     for l in &robot.links {
+        let mut walked = Vec::new();
         let mut at = l.name.as_str();
-        for _ in 0..=robot.joints.len() {
+        // A link has one parent at most, so a walk longer than the joints goes round a loop.
+        let looped = loop {
+            if ends.contains_key(at) {
+                break false;
+            }
+            walked.push(at);
+            if walked.len() > robot.joints.len() + 1 {
+                break true;
+            }
             match robot.parent_joint(at) {
                 Some(j) => at = &j.parent,
-                None => break,
+                None => break false,
             }
-        }
-        if robot.parent_joint(at).is_some() {
+        };
+        if looped {
             return Err(UrdfError::new(
                 Cycle {
                     link: l.name.clone(),
@@ -506,6 +540,7 @@ pub fn parse(source: &[u8]) -> Result<Robot, UrdfError> {
                 l.span.clone(),
             ));
         }
+        ends.extend(walked.into_iter().map(|w| (w, ())));
     }
     Ok(robot)
 }
@@ -824,11 +859,24 @@ impl<'a> Chain<'a> {
 impl Robot {
     /// The joint whose child `link` is.
     pub fn parent_joint(&self, link: &str) -> Option<&Joint> {
-        self.joints.iter().find(|j| j.child == link)
+        self.parent_of.get(link).map(|&k| &self.joints[k])
+    }
+
+    /// The joints whose parent `link` is, in file order.
+    pub fn child_joints(&self, link: &str) -> impl Iterator<Item = &Joint> {
+        self.children_of
+            .get(link)
+            .into_iter()
+            .flatten()
+            .map(|&k| &self.joints[k])
+    }
+
+    fn link(&self, name: &str) -> Option<&Link> {
+        self.link_index.get(name).map(|&k| &self.links[k])
     }
 
     fn link_named(&self, option: &'static str, name: &str) -> Result<&Link, UrdfError> {
-        self.links.iter().find(|l| l.name == name).ok_or_else(|| {
+        self.link(name).ok_or_else(|| {
             UrdfError::new(
                 UrdfErrorKind::NoSuchLink {
                     option,
@@ -843,7 +891,7 @@ impl Robot {
     /// link's way up ends at a root, since [`parse`] refused loops.
     fn path_up(&self, base: &str, link: &str) -> Option<Vec<&Joint>> {
         let mut joints = Vec::new();
-        let mut at = self.links.iter().find(|l| l.name == link)?.name.as_str();
+        let mut at = self.link(link)?.name.as_str();
         while at != base {
             let j = self.parent_joint(at)?;
             joints.push(j);
@@ -897,7 +945,7 @@ impl Robot {
                 let leaves: Vec<(&Link, Vec<&str>)> = self
                     .links
                     .iter()
-                    .filter(|l| !self.joints.iter().any(|j| j.parent == l.name))
+                    .filter(|l| self.child_joints(&l.name).next().is_none())
                     .filter_map(|l| Some((l, moving_path(l)?)))
                     .collect();
                 let tips: Vec<&Link> = leaves

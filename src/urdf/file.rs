@@ -1,0 +1,169 @@
+//! The mechanism file of an imported URDF chain: its DH table and inertials as TOML that
+//! every command reads, with comments naming each row's URDF joint and links and what the
+//! table does not hold (the base and tool transforms).
+
+use super::{Chain, DhTable};
+use crate::escape;
+use crate::numeric::Mat4;
+
+/// The gravity of the URDF's world, in the base link's frame (URDF leaves it to the user:
+/// this is ROS's and Gazebo's).
+pub const WORLD_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
+
+/// A number as the file writes it: the shortest decimal that reads back as the same double.
+fn number(x: f64) -> String {
+    format!("{}", x + 0.0)
+}
+
+/// An angle: a multiple of 90° as degrees (exact in every output), otherwise radians.
+fn angle(x: f64) -> String {
+    let k = x / std::f64::consts::FRAC_PI_2;
+    if k == k.round() && k.abs() <= 8.0 {
+        format!("\"{}deg\"", (k as i64) * 90)
+    } else {
+        number(x)
+    }
+}
+
+fn toml_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out += "\\\"",
+            '\\' => out += "\\\\",
+            '\n' => out += "\\n",
+            '\t' => out += "\\t",
+            c if c.is_control() || escape::is_invisible(c) => {
+                out += &format!("\\u{:04x}", c as u32)
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// `name` for a `#` comment: on one line, every invisible character spelled out.
+fn shown(name: &str) -> String {
+    escape::visible(name).into_owned()
+}
+
+fn transform(t: &Mat4) -> String {
+    let row = |r: usize| {
+        format!(
+            "[{}, {}, {}]",
+            number(t[r][0]),
+            number(t[r][1]),
+            number(t[r][2])
+        )
+    };
+    format!(
+        "rotation [{}, {}, {}], origin [{}, {}, {}]",
+        row(0),
+        row(1),
+        row(2),
+        number(t[0][3]),
+        number(t[1][3]),
+        number(t[2][3])
+    )
+}
+
+/// The mechanism file; `heading` is the check's line, written after the first.
+pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str, heading: &str) -> String {
+    let robot = chain.robot;
+    let b = &table.base;
+    // Gravity in frame 0: Bᵀ g.
+    let g0: Vec<String> = (0..3)
+        .map(|c| {
+            let x: f64 = (0..3).map(|r| b[r][c] * WORLD_GRAVITY[r]).sum();
+            number(if x.abs() <= 1e-12 { 0.0 } else { x })
+        })
+        .collect();
+    let mut out = format!(
+        "# dhomega import of the URDF {} ({}), the chain from link {} to link {}, standard DH.\n",
+        shown(source),
+        shown(&robot.name),
+        shown(chain.base),
+        shown(chain.tip)
+    );
+    out += &format!("# {heading}\n");
+    out += &format!(
+        "# DH frame 0 in the frame of link {}: {}.\n",
+        shown(chain.base),
+        transform(&table.base)
+    );
+    out += &format!(
+        "# Link {} in DH frame {}: {}.\n",
+        shown(chain.tip),
+        table.rows.len(),
+        transform(&table.tool)
+    );
+    out += "# Positions and base-frame quantities are in DH frame 0; gravity is the URDF world's\n";
+    out += "# [0, 0, -9.81] turned into it. Twists and offsets within 1e-6 rad of a quarter turn\n";
+    out += "# are that quarter turn; each link's inertial data is that of the URDF links it\n";
+    out += "# carries, merged, in its DH frame.\n";
+    for part in &table.off_chain {
+        out += &format!(
+            "# Not carried: link {}, moved by a joint beside the chain.\n",
+            shown(part)
+        );
+    }
+    // A mechanism's name is one line of visible text: invisible characters spelled out.
+    let name: String = shown(&robot.name)
+        .chars()
+        .take(crate::mechanism::MAX_NAME_LEN)
+        .collect();
+    if !name.is_empty() {
+        out += &format!("\nname = {}\n", toml_string(&name));
+    }
+    out += "angle_unit = \"radian\"\n";
+    out += &format!("gravity = [{}, {}, {}]\n", g0[0], g0[1], g0[2]);
+    for (i, ((row, inertial), carried)) in table
+        .rows
+        .iter()
+        .zip(&table.inertials)
+        .zip(&table.carried)
+        .enumerate()
+    {
+        let links: Vec<String> = carried.iter().map(|l| shown(l)).collect();
+        out += &format!(
+            "\n# joint {}: URDF joint {}, carrying link {}\n[[link]]\n",
+            i + 1,
+            shown(&row.joint),
+            links.join(", ")
+        );
+        for (key, by) in &row.snapped {
+            out += &format!("# {key} snapped to a quarter turn, by {by:.1e} rad\n");
+        }
+        if row.prismatic {
+            out += "joint = \"prismatic\"\n";
+        }
+        out += &format!(
+            "theta = {}\nd = {}\na = {}\nalpha = {}\n",
+            angle(row.theta),
+            number(row.d),
+            number(row.a),
+            angle(row.alpha)
+        );
+        match inertial {
+            Some(p) => {
+                out += &format!(
+                    "mass = {}\ncom = [{}, {}, {}]\n",
+                    number(p.mass),
+                    number(p.com[0]),
+                    number(p.com[1]),
+                    number(p.com[2])
+                );
+                let [xx, yy, zz, xy, xz, yz] = p.inertia.map(number);
+                out += &format!(
+                    "inertia = {{ ixx = {xx}, iyy = {yy}, izz = {zz}, ixy = {xy}, ixz = {xz}, iyz = {yz}, about = \"com\" }}\n"
+                );
+            }
+            None => {
+                out += "# no <inertial> on its links: no mass\nmass = 0\ncom = [0, 0, 0]\n";
+                out += "inertia = { ixx = 0, iyy = 0, izz = 0, about = \"com\" }\n";
+            }
+        }
+    }
+    out
+}
