@@ -184,6 +184,8 @@ fn every_unsupported_or_malformed_urdf_is_a_located_error_with_a_way_out() {
         ("floating", joint("floating", ""), "error: joint `j` is floating: a DH table holds revolute, continuous, prismatic and fixed joints only\n --> robot.urdf:4:23"),
         ("planar", joint("planar", ""), "= help: take the serial chain that does not hold it, with --base and --tip"),
         ("unknown type", joint("hinge", ""), "error: joint `j` has the unknown type \"hinge\""),
+        ("unknown type's help", joint("revolut", ""), "= help: a joint's type is revolute, continuous, prismatic or fixed"),
+        ("a mechanism file", "# PUMA 560\n[[link]]\nalpha = 90\n".into(), "= help: a URDF is XML: <robot name=\"…\"> holding <link> and <joint> elements; a mechanism file (TOML) needs no import"),
         ("mimic", joint("revolute", "<mimic joint=\"k\"/>"), "error: joint `j` mimics another: every joint of a DH table moves on its own"),
         ("zero axis", joint("revolute", "<axis xyz=\"0 0 0\"/>"), "error: joint `j` has an axis of length 0\n --> robot.urdf:5:47"),
         ("axis of two", joint("revolute", "<axis xyz=\"0 1\"/>"), "error: `xyz` holds 2 numbers, where a URDF writes 3\n --> robot.urdf:5:47"),

@@ -65,7 +65,11 @@ pub fn import(shown: &str, source: &[u8], options: &ImportOptions) -> Result<Str
         for (a, b) in ours.iter().flatten().zip(urdf_tip.iter().flatten()) {
             // f64::max would pass over a NaN: a frame that is not finite fails the check.
             let d = (a - b).abs() / size;
-            worst = if d.is_nan() { f64::INFINITY } else { worst.max(d) };
+            worst = if d.is_nan() {
+                f64::INFINITY
+            } else {
+                worst.max(d)
+            };
         }
     }
     // A snapped quarter turn moves the tip by up to its angle times the chain's size.

@@ -349,6 +349,12 @@ impl UrdfError {
                 Some("take the serial chain that does not hold it, with --base and --tip".into())
             }
             Tips { tips, .. } => tips.first().map(|t| format!("for instance --tip {t}")),
+            Xml(_) | NotUrdf { .. } => Some(
+                "a URDF is XML: <robot name=\"…\"> holding <link> and <joint> elements; a mechanism file (TOML) needs no import".into(),
+            ),
+            UnknownJointType { .. } => {
+                Some("a joint's type is revolute, continuous, prismatic or fixed".into())
+            }
             NonPositiveMass { .. } => Some("a link without mass has no <inertial> element".into()),
             ImpossibleInertia { .. } => Some(
                 "the inertia is about the centre of mass, in the axes of <inertial>'s <origin>"
