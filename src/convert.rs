@@ -11,6 +11,7 @@ use std::fmt::Write;
 
 use crate::algebra::{AlgebraError, Poly, Rational};
 use crate::derive::{self, DeriveError, Mat3};
+use crate::escape;
 use crate::mechanism::InertiaValue;
 use crate::mechanism::{
     AngleUnit, AngleValue, Convention, JointKind, Length, Link, MAX_NAME_LEN, Mechanism, Written,
@@ -57,28 +58,12 @@ pub struct Renamed {
     pub to: String,
 }
 
-fn toml_string(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out += "\\\"",
-            '\\' => out += "\\\\",
-            '\n' => out += "\\n",
-            '\t' => out += "\\t",
-            c if c.is_control() => out += &format!("\\u{:04x}", c as u32),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
 /// A parameter as TOML: a bare number stays a number, anything else a string.
 fn value_text(text: &str) -> String {
     if text.parse::<f64>().is_ok() {
         text.to_owned()
     } else {
-        toml_string(text)
+        escape::toml_string(text)
     }
 }
 
@@ -98,7 +83,7 @@ fn angle_text(
     {
         let to = format!("alpha{to_row}");
         return (
-            toml_string(&to),
+            escape::toml_string(&to),
             Some(Renamed {
                 from: name.clone(),
                 to,
@@ -111,7 +96,7 @@ fn angle_text(
 fn length_text(length: &Written<Length>) -> String {
     match &length.value {
         Length::Number(_) => length.text.clone(),
-        Length::Symbol(s) => toml_string(s),
+        Length::Symbol(s) => escape::toml_string(s),
     }
 }
 
@@ -237,7 +222,7 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
         let _ = writeln!(
             out,
             "name = {}",
-            toml_string(&converted_name(name, mech.convention(), to))
+            escape::toml_string(&converted_name(name, mech.convention(), to))
         );
     }
     let _ = writeln!(out, "convention = \"{}\"", to.name());

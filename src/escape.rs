@@ -135,3 +135,51 @@ mod tests {
         );
     }
 }
+
+/// `text` as a TOML basic string, quotes included: `"` and `\` escaped, and every control
+/// or invisible character written as its `\uXXXX` (or `\UXXXXXXXX`) escape, so that no name
+/// can end the string or the line.
+pub fn toml_string(text: &str) -> String {
+    let mut out = String::from("\"");
+    for c in text.chars() {
+        match c {
+            '"' => out += "\\\"",
+            '\\' => out += "\\\\",
+            '\n' => out += "\\n",
+            '\t' => out += "\\t",
+            c if (c.is_control() || is_invisible(c)) && (c as u32) <= 0xffff => {
+                out += &format!("\\u{:04x}", c as u32)
+            }
+            c if c.is_control() || is_invisible(c) => out += &format!("\\U{:08x}", c as u32),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+#[cfg(test)]
+mod toml_tests {
+    /// Every string, escaped, reads back through the toml crate as itself.
+    #[test]
+    fn toml_strings_read_back_as_written() {
+        for text in [
+            "ur5",
+            "a \"quoted\" \\ name",
+            "two\nlines\tand a tab",
+            "bidi \u{202e} and zero width \u{200b}",
+            "a tag \u{e0001} past the BMP",
+            "nul \u{0} and escape \u{1b}[31m",
+        ] {
+            let document = format!("name = {}\n", super::toml_string(text));
+            let table =
+                toml::de::DeTable::parse(&document).unwrap_or_else(|e| panic!("{document}: {e}"));
+            let value = table.get_ref().get("name").map(|v| v.get_ref());
+            match value {
+                Some(toml::de::DeValue::String(s)) => assert_eq!(s.as_ref(), text, "{document}"),
+                other => panic!("{document}: {other:?}"),
+            }
+            assert!(!document.trim_end().contains('\n'), "{document}");
+        }
+    }
+}

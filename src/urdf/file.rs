@@ -25,24 +25,6 @@ fn angle(x: f64) -> String {
     }
 }
 
-fn toml_string(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out += "\\\"",
-            '\\' => out += "\\\\",
-            '\n' => out += "\\n",
-            '\t' => out += "\\t",
-            c if c.is_control() || escape::is_invisible(c) => {
-                out += &format!("\\u{:04x}", c as u32)
-            }
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
 /// `name` for a `#` comment: on one line, every invisible character spelled out.
 fn shown(name: &str) -> String {
     escape::visible(name).into_owned()
@@ -114,7 +96,7 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str, heading:
         .take(crate::mechanism::MAX_NAME_LEN)
         .collect();
     if !name.is_empty() {
-        out += &format!("\nname = {}\n", toml_string(&name));
+        out += &format!("\nname = {}\n", escape::toml_string(&name));
     }
     out += "angle_unit = \"radian\"\n";
     out += &format!("gravity = [{}, {}, {}]\n", g0[0], g0[1], g0[2]);
