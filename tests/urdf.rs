@@ -807,3 +807,41 @@ fn import_refuses_with_the_urdfs_line_and_column_and_escapes_names() {
         "{text}"
     );
 }
+
+/// Axes a rounding away from parallel (a URDF's `3.141592653` for π, as the Lynxmotion AL5D's
+/// description writes it) are parallel: no far-off common normal, no 0/0, a quarter-turn
+/// twist, and `import` checks the motion.
+#[test]
+fn axes_a_rounding_away_from_parallel_are_parallel() {
+    for pitch in ["3.141592653", "3.141592653589793", "1e-9", "0"] {
+        let xml = format!(
+            r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+  <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/></joint>
+  <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><origin xyz="0.3 0 0" rpy="0 {pitch} 0"/><axis xyz="0 0 1"/></joint>
+</robot>"#
+        );
+        let robot = urdf::parse(xml.as_bytes()).unwrap();
+        let table = urdf::dh_table(&robot.chain(None, None).unwrap());
+        let alpha = table.rows[0].alpha.abs();
+        assert!(
+            alpha == 0.0 || alpha == std::f64::consts::PI,
+            "{pitch}: {:?}",
+            table.rows
+        );
+        assert!(
+            (table.rows[0].a - 0.3).abs() < 1e-12,
+            "{pitch}: {:?}",
+            table.rows
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.urdf");
+        std::fs::write(&path, &xml).unwrap();
+        let out = dhomega(&["import", path.to_str().unwrap()]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{pitch}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}

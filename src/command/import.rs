@@ -33,6 +33,25 @@ pub fn import(shown: &str, source: &[u8], options: &ImportOptions) -> Result<Str
         .chain(options.base.as_deref(), options.tip.as_deref())
         .map_err(fail)?;
     let table = urdf::dh_table(&chain);
+    let finite =
+        table
+            .rows
+            .iter()
+            .all(|r| [r.theta, r.d, r.a, r.alpha].iter().all(|x| x.is_finite()))
+            && table.inertials.iter().flatten().all(|i| {
+                i.mass.is_finite() && i.com.iter().chain(&i.inertia).all(|x| x.is_finite())
+            })
+            && table
+                .base
+                .iter()
+                .chain(&table.tool)
+                .flatten()
+                .all(|x| x.is_finite());
+    if !finite {
+        return Err(Error::Internal(
+            "import: the table holds a value that is not a number (degenerate axes): a bug to report, with the file",
+        ));
+    }
     let unchecked = urdf::mechanism_file(&chain, &table, shown, "");
     let mech = crate::mechanism::load(unchecked.as_bytes()).map_err(|error| {
         Error::Load(Box::new(LoadFailure {

@@ -27,7 +27,8 @@ pub struct DhRow {
     pub d: f64,
     pub a: f64,
     pub alpha: f64,
-    /// What was snapped to a quarter turn (`"theta"`, `"alpha"`) and by how many radians.
+    /// What was snapped to a quarter turn (`"theta"`, `"alpha"`), or the next joint's axis
+    /// made parallel to this one's, and by how many radians.
     pub snapped: Vec<(&'static str, f64)>,
 }
 
@@ -193,10 +194,16 @@ pub fn dh_table(chain: &Chain<'_>) -> DhTable {
     let (mut o, mut x, mut z) = (o0, x0, z0);
     let mut rows = Vec::with_capacity(n);
     for i in 0..n {
+        let mut made_parallel = 0.0;
         let (next_x, next_z, next_o, foot) = if i + 1 < n {
             let (p, u, _) = axes[i + 1];
             let c = cross(z, u);
-            if norm(c) <= 1e-12 {
+            // Axes within ANGLE_SNAP of parallel are made parallel (z_i = ±z_{i−1}, along
+            // the URDF's axis): the common normal of nearly parallel lines is far off and
+            // ill-conditioned, and 0/0 when they are exactly so.
+            if norm(c) <= ANGLE_SNAP {
+                made_parallel = norm(c).asin();
+                let u = if dot(z, u) < 0.0 { scale(-1.0, z) } else { z };
                 let w = sub(p, o);
                 let w_perp = sub(w, scale(dot(w, z), z));
                 if norm(w_perp) <= LENGTH_SNAP {
@@ -235,6 +242,7 @@ pub fn dh_table(chain: &Chain<'_>) -> DhTable {
         .filter(|(_, x, y)| x != y && (x - y).abs() > 0.0)
         .map(|(key, x, y)| (key, remainder(x - y)))
         .filter(|(_, by)| by.abs() > 1e-12)
+        .chain((made_parallel > 1e-12).then_some(("the next axis, made parallel", made_parallel)))
         .collect();
         rows.push(DhRow {
             joint: joint.name.clone(),

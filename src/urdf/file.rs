@@ -115,7 +115,12 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str, heading:
             links.join(", ")
         );
         for (key, by) in &row.snapped {
-            out += &format!("# {key} snapped to a quarter turn, by {by:.1e} rad\n");
+            match *key {
+                "theta" | "alpha" => {
+                    out += &format!("# {key} snapped to a quarter turn, by {by:.1e} rad\n")
+                }
+                other => out += &format!("# {other}, by {by:.1e} rad\n"),
+            }
         }
         if row.prismatic {
             out += "joint = \"prismatic\"\n";
