@@ -220,15 +220,17 @@ pub fn decimal(num: u128, den: u128) -> Option<String> {
 /// |coef| of a coefficient past 128 bits, in the printer's rules: an integer, a decimal
 /// where the denominator is 2ᵃ5ᵇ (and at least 10), a fraction otherwise.
 fn big_magnitude_text(coef: &Rational, syntax: Syntax) -> String {
-    let magnitude = coef.abs().unwrap_or_else(|_| coef.clone());
-    let (num, den) = magnitude.to_bigint_parts();
+    // The magnitude from the parts, not |coef| as a value: that would intern a new big
+    // value in the arena for every negative coefficient printed.
+    let (num, den) = coef.to_bigint_parts();
+    let num = num.magnitude();
     if den == 1.into() {
         return num.to_string();
     }
     if den >= 10.into()
-        && let Some(d) = magnitude.decimal_text()
+        && let Some(d) = coef.decimal_text()
     {
-        return d;
+        return d.trim_start_matches('-').to_owned();
     }
     match syntax {
         Syntax::Latex => format!("\\frac{{{num}}}{{{den}}}"),

@@ -658,10 +658,10 @@ impl Rational {
     /// The value as a decimal (`0.037871393278897186`, `-3`) when its denominator is 2ᵃ5ᵇ,
     /// in as many digits as it takes; `None` otherwise.
     pub fn decimal_text(&self) -> Option<String> {
-        let (num, den) = self.to_bigint_parts();
-        let (places, scaled) = decimal_digits(num.magnitude(), den.magnitude())?;
+        let parts = self.parts();
+        let (places, scaled) = decimal_digits(parts.num().magnitude(), parts.den().magnitude())?;
         let digits = scaled.to_string();
-        let sign = if num.is_negative() { "-" } else { "" };
+        let sign = if parts.num().is_negative() { "-" } else { "" };
         if places == 0 {
             return Some(format!("{sign}{digits}"));
         }
