@@ -48,6 +48,41 @@ fn random_arm(rng: &mut Rng, links: usize) -> (String, String, Vec<bool>) {
     (toml, xml, prismatic)
 }
 
+/// Asserts that two transforms agree entry by entry within `tolerance`.
+fn assert_close(
+    ours: &numeric::Mat4,
+    theirs: &numeric::Mat4,
+    tolerance: f64,
+    what: &dyn Fn() -> String,
+) {
+    for r in 0..4 {
+        for c in 0..4 {
+            assert!(
+                (ours[r][c] - theirs[r][c]).abs() <= tolerance,
+                "{} [{r}][{c}]: {} against {}",
+                what(),
+                ours[r][c],
+                theirs[r][c]
+            );
+        }
+    }
+}
+
+/// The tip's frame base · T_0n(q) · tool by a table, with T_0n from the mechanism file that
+/// `import` writes of it (read back through the loader and dhomega's 4×4 reference).
+fn table_tip(chain: &urdf::Chain<'_>, table: &urdf::DhTable, q: &[f64]) -> (numeric::Mat4, String) {
+    let toml = urdf::mechanism_file(chain, table, "test.urdf");
+    let mech = common::load_str(&toml);
+    let point = Point {
+        q: q.to_vec(),
+        rates: vec![0.0; q.len()],
+        ..Default::default()
+    };
+    let dh = numeric::dynamics::frames(&mech, &point);
+    let tip = numeric::mul(&numeric::mul(&table.base, &dh[q.len()]), &table.tool);
+    (tip, toml)
+}
+
 #[test]
 fn a_dh_table_written_as_a_urdf_has_the_dh_frames_by_the_urdfs_own_rule() {
     let mut rng = Rng(2028);
@@ -72,17 +107,9 @@ fn a_dh_table_written_as_a_urdf_has_the_dh_frames_by_the_urdfs_own_rule() {
             let dh = numeric::dynamics::frames(&mech, &point);
             let frames = numeric::urdf::frames(&chain, &q);
             for i in 1..=links {
-                let (ours, theirs) = (&frames[3 * i - 1], &dh[i]);
-                for r in 0..4 {
-                    for c in 0..4 {
-                        assert!(
-                            (ours[r][c] - theirs[r][c]).abs() <= 1e-12,
-                            "{links} links, frame {i} [{r}][{c}]: URDF {} DH {}\n{xml}",
-                            ours[r][c],
-                            theirs[r][c]
-                        );
-                    }
-                }
+                assert_close(&frames[3 * i - 1], &dh[i], 1e-12, &|| {
+                    format!("{links} links, frame {i} (URDF against DH)\n{xml}")
+                });
             }
         }
     }
@@ -339,7 +366,6 @@ fn random_urdf(rng: &mut Rng, moving: usize) -> String {
 /// comes back (twists, offsets, lengths) up to the sign conventions DH leaves free.
 #[test]
 fn the_dh_table_of_a_urdf_chain_moves_its_tip_as_the_urdf_does() {
-    use dhomega::numeric::mul;
     let mut rng = Rng(282);
     for k in 0..40 {
         let xml = random_urdf(&mut rng, 1 + k % 7);
@@ -348,42 +374,13 @@ fn the_dh_table_of_a_urdf_chain_moves_its_tip_as_the_urdf_does() {
         let table = urdf::dh_table(&chain);
         let n = table.rows.len();
         assert_eq!(n, chain.moving().count());
-        let mut toml = String::from("angle_unit = \"radian\"\n");
-        for row in &table.rows {
-            toml += &format!(
-                "[[link]]\n{}theta = {:e}\nd = {:e}\na = {:e}\nalpha = {:e}\n",
-                if row.prismatic {
-                    "joint = \"prismatic\"\n"
-                } else {
-                    ""
-                },
-                row.theta,
-                row.d,
-                row.a,
-                row.alpha
-            );
-        }
-        let mech = common::load_str(&toml);
         for _ in 0..3 {
             let q: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
             let urdf_tip = *numeric::urdf::frames(&chain, &q).last().unwrap();
-            let point = Point {
-                q: q.clone(),
-                rates: vec![0.0; n],
-                ..Default::default()
-            };
-            let dh = numeric::dynamics::frames(&mech, &point);
-            let ours = mul(&mul(&table.base, &dh[n]), &table.tool);
-            for r in 0..4 {
-                for c in 0..4 {
-                    assert!(
-                        (ours[r][c] - urdf_tip[r][c]).abs() <= 1e-9,
-                        "random URDF {k}, [{r}][{c}]: DH {} URDF {}\n{xml}\n{toml}",
-                        ours[r][c],
-                        urdf_tip[r][c]
-                    );
-                }
-            }
+            let (ours, toml) = table_tip(&chain, &table, &q);
+            assert_close(&ours, &urdf_tip, 1e-9, &|| {
+                format!("random URDF {k} (DH against URDF)\n{xml}\n{toml}")
+            });
         }
     }
 }
@@ -453,33 +450,12 @@ fn a_ur5_urdf_gives_the_textbook_dh_lengths_and_quarter_turn_twists() {
         ],
         "{rows:?}"
     );
-    // And the table moves the tip as the URDF does.
-    let mut toml = String::from("angle_unit = \"radian\"\n");
-    for r in &table.rows {
-        toml += &format!(
-            "[[link]]\ntheta = {}\nd = {}\na = {}\nalpha = {}\n",
-            r.theta, r.d, r.a, r.alpha
-        );
-    }
-    let mech = common::load_str(&toml);
+    // And the table moves the tip as the URDF does (the URDF's 1.570796325 is 1.8e-9 short
+    // of a quarter turn; the table's is exact).
     let q = [0.3, -1.1, 0.7, 2.0, -0.4, 1.3];
-    let point = Point {
-        q: q.to_vec(),
-        rates: vec![0.0; 6],
-        ..Default::default()
-    };
-    let dh = numeric::dynamics::frames(&mech, &point);
-    let ours = numeric::mul(&numeric::mul(&table.base, &dh[6]), &table.tool);
     let theirs = *numeric::urdf::frames(&chain, &q).last().unwrap();
-    for r in 0..4 {
-        for c in 0..4 {
-            // The URDF's 1.570796325 is 1.8e-9 short of a quarter turn; the table's is exact.
-            assert!(
-                (ours[r][c] - theirs[r][c]).abs() < 1e-8,
-                "[{r}][{c}]\n{toml}"
-            );
-        }
-    }
+    let (ours, toml) = table_tip(&chain, &table, &q);
+    assert_close(&ours, &theirs, 1e-8, &|| toml.clone());
     let close = |x: f64, y: f64| (x.abs() - y).abs() < 1e-9;
     let (d, a): (Vec<f64>, Vec<f64>) = table.rows.iter().map(|r| (r.d, r.a)).unzip();
     assert!(

@@ -52,21 +52,16 @@ pub fn import(shown: &str, source: &[u8], options: &ImportOptions) -> Result<Str
             "import: the table holds a value that is not a number (degenerate axes): a bug to report, with the file",
         ));
     }
-    let unchecked = urdf::mechanism_file(&chain, &table, shown, "");
-    let mech = crate::mechanism::load(unchecked.as_bytes()).map_err(|error| {
+    let mut file = urdf::mechanism_file(&chain, &table, shown);
+    let mech = crate::mechanism::load(file.as_bytes()).map_err(|error| {
         Error::Load(Box::new(LoadFailure {
             path: "the imported table".to_owned(),
-            source: unchecked.as_bytes().to_vec(),
+            source: file.as_bytes().to_vec(),
             error,
         }))
     })?;
     let n = mech.len();
-    let size = 1.0
-        + chain
-            .joints
-            .iter()
-            .map(|j| j.origin.xyz.iter().map(|x| x.value.abs()).sum::<f64>())
-            .sum::<f64>();
+    let size = chain.size();
     let mut rng = numeric::Rng(2028);
     let mut worst = 0.0f64;
     for _ in 0..IMPORT_CHECKS {
@@ -106,5 +101,8 @@ pub fn import(shown: &str, source: &[u8], options: &ImportOptions) -> Result<Str
     let heading = format!(
         "Checked: at {IMPORT_CHECKS} seeded random configurations the tip's frame by the URDF's own rule equals base · T_0,{n}(q) · tool (largest difference {worst:.1e} of the chain's size)."
     );
-    Ok(urdf::mechanism_file(&chain, &table, shown, &heading))
+    // The check's line goes under the file's first (a comment: the table is unchanged).
+    let second_line = file.find('\n').map_or(file.len(), |at| at + 1);
+    file.insert_str(second_line, &format!("# {heading}\n"));
+    Ok(file)
 }

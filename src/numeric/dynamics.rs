@@ -11,8 +11,10 @@ use super::{Mat4, Point, mul, transform};
 use crate::algebra::{Axis, InertiaComponent};
 use crate::mechanism::{About, InertiaValue, JointKind, Mechanism};
 
-type V3 = [f64; 3];
-type M3 = [[f64; 3]; 3];
+use super::geometry::{
+    M3, V3, add, apply_point, cross, dot, identity, mat_vec, origin_of, rotate, rotation, scale,
+    sub,
+};
 
 /// One link's mass, centre of mass (own frame) and inertia about the centre of mass (own
 /// axes), at a point: the file's numbers, or the point's values of its symbols.
@@ -66,10 +68,6 @@ pub fn gravity(mech: &Mechanism, p: &Point) -> V3 {
     }
 }
 
-fn identity() -> Mat4 {
-    std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }))
-}
-
 /// T_{0,i} for i = 0..=n (T_{0,0} the identity), by products of the full A_i.
 pub fn frames(mech: &Mechanism, p: &Point) -> Vec<Mat4> {
     let mut out = vec![identity()];
@@ -81,26 +79,6 @@ pub fn frames(mech: &Mechanism, p: &Point) -> Vec<Mat4> {
         out.push(next);
     }
     out
-}
-
-fn apply_point(t: &Mat4, v: V3) -> V3 {
-    std::array::from_fn(|i| t[i][0] * v[0] + t[i][1] * v[1] + t[i][2] * v[2] + t[i][3])
-}
-
-fn rotation(t: &Mat4) -> M3 {
-    std::array::from_fn(|i| std::array::from_fn(|j| t[i][j]))
-}
-
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// The base-frame centres of mass r_ci.
@@ -136,13 +114,7 @@ pub fn mass_matrix(mech: &Mechanism, p: &Point) -> Vec<Vec<f64>> {
         let rc = apply_point(&t[i], c);
         let r = rotation(&t[i]);
         // I in the base frame: R I Rᵀ.
-        let ib: M3 = std::array::from_fn(|a| {
-            std::array::from_fn(|b| {
-                (0..3)
-                    .map(|k| (0..3).map(|l| r[a][k] * ic[k][l] * r[b][l]).sum::<f64>())
-                    .sum()
-            })
-        });
+        let ib = rotate(&r, &ic);
         let mut jv = vec![[0.0; 3]; n];
         let mut jw = vec![[0.0; 3]; n];
         for j in 1..=i {
@@ -276,9 +248,7 @@ impl Axes {
         let z = (1..=n)
             .map(|j| [at(j)[0][2], at(j)[1][2], at(j)[2][2]])
             .collect();
-        let o = (1..=n)
-            .map(|j| [at(j)[0][3], at(j)[1][3], at(j)[2][3]])
-            .collect();
+        let o = (1..=n).map(|j| origin_of(at(j))).collect();
         let revolute = (1..=n)
             .map(|j| mech.link(j).joint == JointKind::Revolute)
             .collect();
@@ -341,22 +311,6 @@ impl Axes {
     }
 }
 
-fn add(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn scale(k: f64, a: V3) -> V3 {
-    [k * a[0], k * a[1], k * a[2]]
-}
-
-fn mat_vec(m: &M3, v: V3) -> V3 {
-    std::array::from_fn(|i| dot(m[i], v))
-}
-
 /// ω_i, v_i and v̄_i of every link in the base frame, as sums of Jacobian columns times q̇.
 pub fn link_velocities(mech: &Mechanism, p: &Point) -> Vec<LinkVelocity> {
     let axes = Axes::new(mech, p);
@@ -366,7 +320,7 @@ pub fn link_velocities(mech: &Mechanism, p: &Point) -> Vec<LinkVelocity> {
             let com = apply_point(t, parameters(mech, i, p).1);
             LinkVelocity {
                 omega: axes.omega(i, &p.rates),
-                origin: axes.velocity(i, [t[0][3], t[1][3], t[2][3]], &p.rates),
+                origin: axes.velocity(i, origin_of(t), &p.rates),
                 com: axes.velocity(i, com, &p.rates),
             }
         })
@@ -393,13 +347,7 @@ pub fn kane(mech: &Mechanism, p: &Point) -> Reference {
             let t = &axes.frames[i];
             let rc = apply_point(t, c);
             let r = rotation(t);
-            let ib: M3 = std::array::from_fn(|a| {
-                std::array::from_fn(|b| {
-                    (0..3)
-                        .map(|k| (0..3).map(|l| r[a][k] * ic[k][l] * r[b][l]).sum::<f64>())
-                        .sum()
-                })
-            });
+            let ib = rotate(&r, &ic);
             let a_c = add(
                 axes.velocity(i, rc, accels),
                 axes.velocity_product(i, rc, rates),

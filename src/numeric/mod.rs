@@ -1,6 +1,7 @@
 //! Floating-point reference: ω_ii from the full 4×4 transforms by dependences (1) and (2), independent of the algebra.
 
 pub mod dynamics;
+pub mod geometry;
 pub mod urdf;
 
 use std::collections::BTreeMap;
@@ -106,13 +107,7 @@ pub fn mul(a: &Mat4, b: &Mat4) -> Mat4 {
     out
 }
 
-fn identity() -> Mat4 {
-    let mut m = [[0.0; 4]; 4];
-    for (i, row) in m.iter_mut().enumerate() {
-        row[i] = 1.0;
-    }
-    m
-}
+use geometry::identity;
 
 fn rot_z(t: f64) -> Mat4 {
     let (s, c) = t.sin_cos();
@@ -135,11 +130,7 @@ fn rot_x(t: f64) -> Mat4 {
 }
 
 fn trans(x: f64, y: f64, z: f64) -> Mat4 {
-    let mut m = identity();
-    m[0][3] = x;
-    m[1][3] = y;
-    m[2][3] = z;
-    m
+    geometry::translation([x, y, z])
 }
 
 /// The full transform A_i of row `row`, lengths included.

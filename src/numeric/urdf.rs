@@ -1,12 +1,9 @@
 //! The floating-point reference of a URDF chain, independent of DH: each link's frame by the
 //! URDF's own rule, child = parent · origin · motion(axis, q), with 4×4 products.
 
+use super::geometry::{identity, translation};
 use super::{Mat4, mul};
 use crate::urdf::{Chain, JointType, Origin};
-
-fn identity() -> Mat4 {
-    std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }))
-}
 
 /// The rotation by `angle` about the unit vector `u` (Rodrigues).
 fn rotation(u: [f64; 3], angle: f64) -> Mat4 {
@@ -19,14 +16,6 @@ fn rotation(u: [f64; 3], angle: f64) -> Mat4 {
         [t * x * z - s * y, t * y * z + s * x, t * z * z + c, 0.0],
         [0.0, 0.0, 0.0, 1.0],
     ]
-}
-
-fn translation(v: [f64; 3]) -> Mat4 {
-    let mut m = identity();
-    for (k, x) in v.iter().enumerate() {
-        m[k][3] = *x;
-    }
-    m
 }
 
 /// `<origin xyz rpy>`: translate, then R = Rz(yaw) Ry(pitch) Rx(roll).

@@ -3,9 +3,11 @@
 //! transforms before frame 0 (base) and after frame n (tool) that the table does not hold.
 
 use super::{Chain, JointType};
+use crate::numeric::geometry::{
+    M3, V3, add, cross, dot, identity, norm, origin_of, rigid_inverse, rotate, rotation, scale,
+    sub, unit,
+};
 use crate::numeric::{Mat4, mul, urdf::origin};
-
-type V3 = [f64; 3];
 
 /// A twist or offset within this many radians (0.2″) of a multiple of π/2 is that multiple:
 /// descriptions write a quarter turn as `1.5707963267948966`, `1.570796325` or `1.570796`.
@@ -58,32 +60,6 @@ pub struct LinkInertial {
     pub inertia: [f64; 6],
 }
 
-fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn add(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-fn scale(k: f64, a: V3) -> V3 {
-    [k * a[0], k * a[1], k * a[2]]
-}
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
-}
-fn unit(a: V3) -> V3 {
-    scale(1.0 / norm(a), a)
-}
-
 /// The frame with axes x, z (y = z × x) and origin o.
 fn frame(x: V3, z: V3, o: V3) -> Mat4 {
     let y = cross(z, x);
@@ -93,19 +69,6 @@ fn frame(x: V3, z: V3, o: V3) -> Mat4 {
         [x[2], y[2], z[2], o[2]],
         [0.0, 0.0, 0.0, 1.0],
     ]
-}
-
-/// The inverse of a rigid transform: [Rᵀ, −Rᵀ p].
-fn rigid_inverse(t: &Mat4) -> Mat4 {
-    let mut out = [[0.0; 4]; 4];
-    for r in 0..3 {
-        for c in 0..3 {
-            out[r][c] = t[c][r];
-        }
-        out[r][3] = -(0..3).map(|k| t[k][r] * t[k][3]).sum::<f64>();
-    }
-    out[3][3] = 1.0;
-    out
 }
 
 /// The angle from `from` to `to` about `axis` (all unit, `from` and `to` ⟂ `axis`).
@@ -171,7 +134,7 @@ pub fn dh_table(chain: &Chain<'_>) -> DhTable {
             let direction = unit(std::array::from_fn(|r| {
                 (0..3).map(|c| at[r][c] * local[c]).sum::<f64>()
             }));
-            axes.push(([at[0][3], at[1][3], at[2][3]], direction, j));
+            axes.push((origin_of(&at), direction, j));
         }
     }
     let tip = at;
@@ -227,7 +190,7 @@ pub fn dh_table(chain: &Chain<'_>) -> DhTable {
                 }
             }
         } else {
-            let t = [tip[0][3], tip[1][3], tip[2][3]];
+            let t = origin_of(&tip);
             let foot = add(o, scale(dot(sub(t, o), z), z));
             (x, z, foot, foot)
         };
@@ -277,23 +240,6 @@ fn dh_transform(row: &DhRow) -> Mat4 {
         [0.0, sa, ca, row.d],
         [0.0, 0.0, 0.0, 1.0],
     ]
-}
-
-type M3 = [[f64; 3]; 3];
-
-fn rotation_of(t: &Mat4) -> M3 {
-    std::array::from_fn(|r| std::array::from_fn(|c| t[r][c]))
-}
-
-/// R I Rᵀ.
-fn rotate(r: &M3, i: &M3) -> M3 {
-    std::array::from_fn(|a| {
-        std::array::from_fn(|b| {
-            (0..3)
-                .map(|k| (0..3).map(|l| r[a][k] * i[k][l] * r[b][l]).sum::<f64>())
-                .sum()
-        })
-    })
 }
 
 /// Each DH link's URDF links (the child of its moving joint and all fixed to it), their
@@ -348,11 +294,6 @@ fn inertials(
         .filter(|j| beside.contains(j.parent.as_str()))
         .map(|j| j.child.clone())
         .collect();
-    let chain_size: f64 = chain
-        .joints
-        .iter()
-        .map(|j| j.origin.xyz.iter().map(|x| x.value.abs()).sum::<f64>())
-        .sum();
     let mut dh_frame = *base;
     let mut out = Vec::with_capacity(rows.len());
     for (row, group) in rows.iter().zip(&carried) {
@@ -369,8 +310,8 @@ fn inertials(
                 let tensor = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
                 Some((
                     inertial.mass.value,
-                    [at[0][3], at[1][3], at[2][3]],
-                    rotate(&rotation_of(&at), &tensor),
+                    origin_of(&at),
+                    rotate(&rotation(&at), &tensor),
                 ))
             })
             .collect();
@@ -406,7 +347,7 @@ fn inertials(
             }
         };
         // The centre of mass against the chain's own lengths, whose rounding it carries.
-        let size = 1.0 + chain_size;
+        let size = chain.size();
         out.push(Some(LinkInertial {
             mass: shortest(mass),
             com: com.map(|x| clean(x, size)),
@@ -422,8 +363,4 @@ fn inertials(
         }));
     }
     (out, carried, off_chain)
-}
-
-fn identity() -> Mat4 {
-    std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }))
 }

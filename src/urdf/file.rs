@@ -50,8 +50,8 @@ fn transform(t: &Mat4) -> String {
     )
 }
 
-/// The mechanism file; `heading` is the check's line, written after the first.
-pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str, heading: &str) -> String {
+/// The mechanism file of `table`, from the URDF shown as `source`.
+pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> String {
     let robot = chain.robot;
     let b = &table.base;
     // Gravity in frame 0: Bᵀ g.
@@ -68,7 +68,6 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str, heading:
         shown(chain.base),
         shown(chain.tip)
     );
-    out += &format!("# {heading}\n");
     out += &format!(
         "# DH frame 0 in the frame of link {}: {}.\n",
         shown(chain.base),

@@ -10,7 +10,7 @@ pub use dh::{
 };
 pub use file::{WORLD_GRAVITY, mechanism_file};
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::fmt;
 use std::ops::Range;
 
@@ -226,12 +226,18 @@ pub enum UrdfErrorKind {
     },
 }
 
+/// Names as a list, the first ten of them (a tree may have thousands of tips).
 fn names(items: &[String]) -> String {
-    items
+    let mut list = items
         .iter()
+        .take(10)
         .map(|n| format!("`{n}`"))
         .collect::<Vec<_>>()
-        .join(", ")
+        .join(", ");
+    if items.len() > 10 {
+        list += &format!(" and {} more", items.len() - 10);
+    }
+    list
 }
 
 impl fmt::Display for UrdfError {
@@ -364,8 +370,20 @@ impl UrdfError {
         }
     }
 
-    /// The diagnostic with the file's line, column and excerpt, as the loader prints its own.
+    /// The diagnostic with the file's line, column and excerpt, as the loader prints its own;
+    /// an error of the chain's options (`--tip`, `--base`) or of the whole tree names the file
+    /// alone, with no line it could point at.
     pub fn render(&self, path: &str, source: &[u8]) -> String {
+        if self.span.is_none() {
+            let mut out = format!(
+                "error: {}\n --> {path}\n",
+                crate::escape::visible(&self.to_string())
+            );
+            if let Some(help) = self.help() {
+                out += &format!("  = help: {}\n", crate::escape::visible(&help));
+            }
+            return out;
+        }
         crate::mechanism::render_diagnostic(
             &self.to_string(),
             self.help(),
@@ -451,9 +469,9 @@ pub fn parse(source: &[u8]) -> Result<Robot, UrdfError> {
             return Err(UrdfError::new(TooManyParts { what, count }, node.range()));
         }
     }
-    let mut seen: HashMap<&str, ()> = HashMap::new();
+    let mut seen: HashSet<&str> = HashSet::new();
     for l in &links {
-        if seen.insert(&l.name, ()).is_some() {
+        if !seen.insert(&l.name) {
             return Err(UrdfError::new(
                 Duplicate {
                     what: "link",
@@ -464,9 +482,9 @@ pub fn parse(source: &[u8]) -> Result<Robot, UrdfError> {
         }
     }
     let mut parent_joint: HashMap<&str, &str> = HashMap::new();
-    let mut joint_names: HashMap<&str, ()> = HashMap::new();
+    let mut joint_names: HashSet<&str> = HashSet::new();
     for j in &joints {
-        if joint_names.insert(&j.name, ()).is_some() {
+        if !joint_names.insert(&j.name) {
             return Err(UrdfError::new(
                 Duplicate {
                     what: "joint",
@@ -476,7 +494,7 @@ pub fn parse(source: &[u8]) -> Result<Robot, UrdfError> {
             ));
         }
         for end in [&j.parent, &j.child] {
-            if !seen.contains_key(end.as_str()) {
+            if !seen.contains(end.as_str()) {
                 return Err(UrdfError::new(
                     UnknownLink {
                         joint: j.name.clone(),
@@ -520,13 +538,13 @@ pub fn parse(source: &[u8]) -> Result<Robot, UrdfError> {
     };
     // Every link's way up ends at a root: no loops. Each link is walked once (a link whose
     // way up is known to end is not walked again).
-    let mut ends: HashMap<&str, ()> = HashMap::new();
+    let mut ends: HashSet<&str> = HashSet::new();
     for l in &robot.links {
         let mut walked = Vec::new();
         let mut at = l.name.as_str();
         // A link has one parent at most, so a walk longer than the joints goes round a loop.
         let looped = loop {
-            if ends.contains_key(at) {
+            if ends.contains(at) {
                 break false;
             }
             walked.push(at);
@@ -546,7 +564,7 @@ pub fn parse(source: &[u8]) -> Result<Robot, UrdfError> {
                 l.span.clone(),
             ));
         }
-        ends.extend(walked.into_iter().map(|w| (w, ())));
+        ends.extend(walked);
     }
     Ok(robot)
 }
@@ -856,6 +874,16 @@ pub struct Chain<'a> {
 }
 
 impl<'a> Chain<'a> {
+    /// The chain's length scale: 1 plus the sum of its joints' offsets (|x| + |y| + |z| of
+    /// each origin), against which the import's rounding is measured.
+    pub fn size(&self) -> f64 {
+        1.0 + self
+            .joints
+            .iter()
+            .map(|j| j.origin.xyz.iter().map(|x| x.value.abs()).sum::<f64>())
+            .sum::<f64>()
+    }
+
     /// The moving joints, in order: the DH table's rows.
     pub fn moving(&self) -> impl Iterator<Item = &'a Joint> + '_ {
         self.joints.iter().copied().filter(|j| j.kind.moves())
