@@ -154,8 +154,19 @@ enum Command {
         max_terms: usize,
         /// Check the equations of motion instead of ω: τ by Lagrange against Newton–Euler,
         /// Ṁ − 2C skew, and M, C q̇, G, τ against the full 4×4 transforms.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "urdf")]
         dynamics: bool,
+        /// FILE is a URDF: check its import (the table `dhomega import` writes) against the
+        /// URDF itself: the tip's frame by the URDF's transforms, M, G, C q̇ and τ by composite
+        /// rigid bodies and Newton–Euler on its frames and inertias.
+        #[arg(long)]
+        urdf: bool,
+        /// With --urdf: the chain's first link (default: the URDF's root).
+        #[arg(long, value_name = "LINK", requires = "urdf")]
+        base: Option<String>,
+        /// With --urdf: the chain's last link (default: the one tip below the base).
+        #[arg(long, value_name = "LINK", requires = "urdf")]
+        tip: Option<String>,
         /// Output format.
         #[arg(short, long, value_enum, default_value_t = OpsFormat::Text)]
         format: OpsFormat,
@@ -755,21 +766,41 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             seed,
             max_terms,
             dynamics,
+            urdf,
+            base,
+            tip,
             format,
             output,
         } => {
             let json = matches!(format, OpsFormat::Json);
-            let mech = command::load_mechanism(&file)?;
-            let options = VerifyOptions {
-                samples: samples as usize,
-                seed,
-                max_terms,
-                ..VerifyOptions::default()
-            };
-            let (text, passed) = if dynamics {
-                command::verify_dynamics(&mech, options, json)?
+            let (text, passed) = if urdf {
+                let source = command::read_input(&file)?;
+                let shown = if file == "-" {
+                    "<stdin>"
+                } else {
+                    file.as_str()
+                };
+                command::verify_import(
+                    shown,
+                    &source,
+                    &command::ImportOptions { base, tip },
+                    samples as usize,
+                    seed,
+                    json,
+                )?
             } else {
-                command::verify(&mech, options, json)?
+                let mech = command::load_mechanism(&file)?;
+                let options = VerifyOptions {
+                    samples: samples as usize,
+                    seed,
+                    max_terms,
+                    ..VerifyOptions::default()
+                };
+                if dynamics {
+                    command::verify_dynamics(&mech, options, json)?
+                } else {
+                    command::verify(&mech, options, json)?
+                }
             };
             output::emit_text(output.as_deref(), Some(&file), &text)?;
             if !passed {

@@ -1228,7 +1228,8 @@ fn check_full_precision_arm(name: &str, mech: &Mechanism, rng: &mut Rng) -> bool
             "{name}: the base parameters are as many as the regressor's rank"
         );
     }
-    // The nested Newton–Euler programs (what codegen writes) give Lagrange's τ, G and M.
+    // The nested Newton–Euler programs (what codegen writes) give Lagrange's τ, G and M,
+    // and compiled to doubles the same numbers.
     use dhomega::derive::rnea::{Function, program};
     let point = random_dynamics_point(mech, rng);
     for (f, closed) in [
@@ -1239,9 +1240,16 @@ fn check_full_precision_arm(name: &str, mech: &Mechanism, rng: &mut Rng) -> bool
             d.mass.iter().flatten().cloned().collect(),
         ),
     ] {
-        let nested = program(mech, f, MAX_TERMS)
-            .unwrap()
-            .eval(|a| point.atom(mech, a));
+        let p = program(mech, f, MAX_TERMS).unwrap();
+        let nested = p.eval(|a| point.atom(mech, a));
+        // Compiled once for many points, it computes the same doubles.
+        let compiled = p.compile();
+        let atoms: Vec<f64> = compiled
+            .atoms()
+            .iter()
+            .map(|&a| point.atom(mech, a))
+            .collect();
+        assert_eq!(compiled.eval(&atoms), nested, "{name}: {f:?} compiled");
         let pairs: Vec<(f64, f64)> = closed
             .iter()
             .map(|p| eval(mech, p, &point))

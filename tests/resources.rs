@@ -130,6 +130,22 @@ fn arm(n: usize) -> Option<String> {
     Some(text)
 }
 
+/// A URDF chain of `n` revolute joints, each child with an inertial, the axes skew.
+fn urdf_chain(n: usize) -> Option<String> {
+    let mut xml = String::from("<robot name=\"long\"><link name=\"l0\"/>\n");
+    for k in 1..=n {
+        xml += &format!(
+            "<link name=\"l{k}\"><inertial><origin xyz=\"0.01 0.02 0.03\"/><mass value=\"1.5\"/>\
+             <inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\
+             <joint name=\"j{k}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{k}\"/>\
+             <origin xyz=\"0.1 0.05 0.1\" rpy=\"0.{} 0 0\"/><axis xyz=\"0 0 1\"/></joint>\n",
+            k - 1,
+            k % 9 + 1
+        );
+    }
+    Some(xml + "</robot>\n")
+}
+
 #[test]
 fn every_command_is_refused_at_its_bound_within_the_memory_ceiling() {
     let bin = env!("CARGO_BIN_EXE_dhomega");
@@ -231,6 +247,13 @@ fn every_command_is_refused_at_its_bound_within_the_memory_ceiling() {
             case("page past --max-bytes", "page -", spatial(16), 1),
             case("page at its largest", "page - --links ..3", spatial(200), 0),
             case("page past its largest", "page -", spatial(201), 2),
+            case("import past 1000 joints", "import -", urdf_chain(1001), 2),
+            case(
+                "verify --urdf past its budget",
+                "verify --urdf - -k 100000",
+                urdf_chain(200),
+                1,
+            ),
         ],
     );
 }
@@ -301,6 +324,7 @@ fn the_largest_accepted_inputs_stay_within_the_memory_ceiling() {
             ),
             case("positions of 20 links", "derive - --position", arm(20), 0),
             case("velocities of 20 links", "derive - --velocity", arm(20), 0),
+            case("import of 1000 joints", "import -", urdf_chain(1000), 0),
             case(
                 "eval of 30 000 links",
                 &format!("eval - --theta {many} --rate {many}"),

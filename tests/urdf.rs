@@ -651,6 +651,101 @@ fn the_imported_inertials_give_the_original_mass_matrix_and_gravity() {
     }
 }
 
+/// The URDF's own equations of motion (composite rigid bodies for M, Newton–Euler for τ, G
+/// and C q̇, on the URDF's frames and spatial inertias) equal Kane's equations on the 4×4
+/// frames of the DH arm the URDF was written from, bodies split in halves across fixed
+/// joints included: the two references share nothing but the geometry helpers.
+#[test]
+fn the_urdf_reference_equals_kanes_equations_on_the_dh_arm_it_describes() {
+    let mut rng = Rng(2830);
+    for k in 0..12 {
+        let links = 1 + k % 6;
+        let (original, xml) = random_dynamic_arm(&mut rng, links, k % 2 == 1);
+        let robot = urdf::parse(xml.as_bytes()).unwrap();
+        let chain = robot.chain(None, None).unwrap();
+        let mech = common::load_str(&original);
+        for _ in 0..3 {
+            let mut draw =
+                |lo, hi| -> Vec<f64> { (0..links).map(|_| rng.uniform(lo, hi)).collect() };
+            let point = Point {
+                q: draw(-3.0, 3.0),
+                rates: draw(-2.0, 2.0),
+                accels: draw(-2.0, 2.0),
+                ..Default::default()
+            };
+            let kane = numeric::dynamics::kane(&mech, &point);
+            let ours = numeric::urdf::dynamics(
+                &chain,
+                &point.q,
+                &point.rates,
+                &point.accels,
+                [0.5, -0.3, -9.81],
+            );
+            let pairs = [
+                ("M", kane.mass.concat(), ours.mass.concat()),
+                ("G", kane.gravity.clone(), ours.gravity.clone()),
+                ("C q̇", kane.coriolis.clone(), ours.velocity_terms.clone()),
+                ("τ", kane.torque.clone(), ours.torque.clone()),
+            ];
+            for (name, a, b) in pairs {
+                let scale = 1.0 + a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                for (x, y) in a.iter().zip(&b) {
+                    assert!(
+                        (x - y).abs() <= 1e-12 * scale,
+                        "arm {k}: {name} {a:?} vs {b:?}\n{xml}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The import's proof fails when the table is wrong: a mass off by a thousandth fails M, G
+/// and τ, a length off by a micrometre fails the tip's frame, on random URDFs whose true
+/// tables pass.
+#[test]
+fn the_import_proof_fails_on_a_wrong_mass_or_length() {
+    use dhomega::verify::{UrdfQuantity, verify_urdf};
+    let mut rng = Rng(2831);
+    for k in 0..6 {
+        let links = 2 + k % 5;
+        let (_, xml) = random_dynamic_arm(&mut rng, links, k % 2 == 0);
+        let robot = urdf::parse(xml.as_bytes()).unwrap();
+        let chain = robot.chain(None, None).unwrap();
+        let table = urdf::dh_table(&chain);
+        let file = urdf::mechanism_file(&chain, &table, "random.urdf");
+        let check = |file: &str| {
+            let mech = common::load_str(file);
+            verify_urdf(&chain, &table, &mech, 20, 7, 1 << 22).unwrap()
+        };
+        let v = check(&file);
+        assert!(v.passed(), "arm {k}: {v:?}\n{file}");
+        // The first link's mass, a thousandth heavier.
+        let at = file.find("\nmass = ").unwrap() + 8;
+        let end = at + file[at..].find('\n').unwrap();
+        let mass: f64 = file[at..end].parse().unwrap();
+        let heavier = format!("{}{}{}", &file[..at], mass * 1.001, &file[end..]);
+        let v = check(&heavier);
+        assert!(!v.passed());
+        let failed = |q| v.check(q).unwrap().error > v.tolerance;
+        assert!(
+            failed(UrdfQuantity::MassMatrix) && failed(UrdfQuantity::Torque),
+            "arm {k}: {v:?}"
+        );
+        assert!(!failed(UrdfQuantity::Tip));
+        // The last row's d, a micrometre longer.
+        let at = file.rfind("\nd = ").unwrap() + 5;
+        let end = at + file[at..].find('\n').unwrap();
+        let d: f64 = file[at..end].parse().unwrap();
+        let longer = format!("{}{:e}{}", &file[..at], d + 1e-6, &file[end..]);
+        let v = check(&longer);
+        assert!(
+            v.check(UrdfQuantity::Tip).unwrap().error > v.tolerance,
+            "arm {k}: {v:?}"
+        );
+    }
+}
+
 /// What the chain leaves out is said: a finger that moves with a joint of its own beside the
 /// chain is not carried, and a camera and a flange fixed to the last link need --tip.
 #[test]
@@ -820,4 +915,71 @@ fn axes_a_rounding_away_from_parallel_are_parallel() {
             String::from_utf8_lossy(&out.stderr)
         );
     }
+}
+
+/// `verify --urdf`: the import's check on demand, at `-k` configurations, as a report (each
+/// quantity's largest difference, the verdict) or JSON; `--base` and `--tip` need `--urdf`,
+/// and a chain past the joints an import checks is refused with a way out.
+#[test]
+fn verify_urdf_reports_the_imports_check() {
+    let out = dhomega(&[
+        "verify",
+        "--urdf",
+        "tests/urdf/ur5-kinematics.urdf",
+        "-k",
+        "20",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    common::golden(
+        &common::root().join("tests/golden/ur5-kinematics.verify-urdf.txt"),
+        &text,
+    );
+    let out = dhomega(&[
+        "verify",
+        "--urdf",
+        "tests/urdf/ur5-kinematics.urdf",
+        "--tip",
+        "wrist_3_link",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["check"], "urdf");
+    assert_eq!(json["passed"], true);
+    assert_eq!(json["samples"], 100);
+    let quantities: Vec<&str> = json["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["quantity"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        quantities,
+        ["tip", "mass_matrix", "gravity", "coriolis_qd", "tau"]
+    );
+    let out = dhomega(&["verify", "planar-3r", "--tip", "x"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--urdf"));
+    let mut xml = String::from("<robot name=\"long\"><link name=\"l0\"/>");
+    for k in 1..=1001 {
+        xml += &format!(
+            "<link name=\"l{k}\"/><joint name=\"j{k}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{k}\"/><origin xyz=\"0.1 0 0\"/><axis xyz=\"0 0 1\"/></joint>",
+            k - 1
+        );
+    }
+    xml += "</robot>";
+    let robot = urdf::parse(xml.as_bytes()).unwrap();
+    let err = robot.chain(None, None).unwrap_err();
+    assert_eq!(
+        err.render("long.urdf", xml.as_bytes()),
+        "error: the chain from `l0` to `l1001` has 1001 moving joints, past the 1000 an import checks\n --> long.urdf\n  = help: take a shorter chain, with --base and --tip\n"
+    );
+    assert!(robot.chain(None, Some("l1000")).is_ok());
 }

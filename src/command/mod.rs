@@ -34,7 +34,7 @@ pub use derive::{
 pub use draw::{DrawFormat, DrawOptions, draw};
 pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure, UrdfFailure};
 pub use eval::{EvalFormat, EvalOptions, eval};
-pub use import::{IMPORT_CHECKS, IMPORT_TOLERANCE, ImportOptions, import};
+pub use import::{IMPORT_CHECKS, IMPORT_SEED, ImportOptions, import, verify_import};
 pub use mechanisms::{list_mechanisms, show};
 pub use ops::{MAX_OPS_LINKS, ops, ops_dynamics};
 pub use page::page;

@@ -334,6 +334,116 @@ impl Program {
     }
 }
 
+/// Where a compiled product reads a value: nothing (a product of one factor), an atom's
+/// value or an earlier line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Src {
+    One,
+    Atom(u32),
+    Line(u32),
+}
+
+/// A [`Program`] ready to run at many points: its coefficients as their nearest doubles and
+/// its atoms numbered, so that a point is one slice of values and a run does no conversion.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Compiled {
+    atoms: Vec<Atom>,
+    /// Each line's constant and the end of its products.
+    lines: Vec<(f64, usize)>,
+    products: Vec<(f64, Src, Src)>,
+    outputs: Vec<(f64, Src)>,
+}
+
+impl Program {
+    /// The program with doubles for coefficients, for [`Compiled::eval`].
+    pub fn compile(&self) -> Compiled {
+        let mut index = BTreeMap::new();
+        let mut atoms = Vec::new();
+        let mut src = |r: Read| match r {
+            Read::Line(k) => Src::Line(k as u32),
+            Read::Atom(a) => Src::Atom(*index.entry(a).or_insert_with(|| {
+                atoms.push(a);
+                atoms.len() as u32 - 1
+            })),
+        };
+        let mut products = Vec::new();
+        let mut lines = Vec::with_capacity(self.lines.len());
+        for line in &self.lines {
+            for p in &line.sum {
+                let b = p.b.map_or(Src::One, &mut src);
+                products.push((p.coef.to_f64(), src(p.a), b));
+            }
+            lines.push((line.constant.to_f64(), products.len()));
+        }
+        let outputs = self
+            .outputs
+            .iter()
+            .map(|v| match v {
+                Val::Zero => (0.0, Src::One),
+                Val::Const(c) => (c.to_f64(), Src::One),
+                Val::Ref(c, r) => (c.to_f64(), src(*r)),
+            })
+            .collect();
+        Compiled {
+            atoms,
+            lines,
+            products,
+            outputs,
+        }
+    }
+}
+
+impl Compiled {
+    /// Its lines and products: the work of one run.
+    pub fn len(&self) -> usize {
+        self.lines.len() + self.products.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.lines.is_empty()
+    }
+
+    /// The atoms the program reads, in the order [`Compiled::eval`] takes their values.
+    pub fn atoms(&self) -> &[Atom] {
+        &self.atoms
+    }
+
+    /// Every returned value, row-major, with `values[k]` the value of `atoms()[k]`: the same
+    /// numbers as [`Program::eval`] (the same operations in the same order).
+    pub fn eval(&self, values: &[f64]) -> Vec<f64> {
+        assert_eq!(values.len(), self.atoms.len(), "one value per atom");
+        let mut lines: Vec<f64> = Vec::with_capacity(self.lines.len());
+        let read = |s: Src, lines: &[f64]| match s {
+            Src::One => 1.0,
+            Src::Atom(k) => values[k as usize],
+            Src::Line(k) => lines[k as usize],
+        };
+        let mut start = 0;
+        for &(constant, end) in &self.lines {
+            let mut acc = constant;
+            for &(coef, a, b) in &self.products[start..end] {
+                let mut term = read(a, &lines);
+                if b != Src::One {
+                    term *= read(b, &lines);
+                }
+                acc += coef * term;
+            }
+            lines.push(acc);
+            start = end;
+        }
+        self.outputs
+            .iter()
+            .map(|&(c, s)| {
+                if s == Src::One {
+                    c
+                } else {
+                    c * read(s, &lines)
+                }
+            })
+            .collect()
+    }
+}
+
 /// A hash of a line's products and constant: lines with the same hash are compared whole.
 fn key(products: &[Product], constant: Rational) -> u64 {
     use std::hash::{Hash, Hasher};

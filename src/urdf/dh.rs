@@ -104,9 +104,14 @@ fn snap_length(x: f64) -> f64 {
 
 /// The shortest decimal within [`LENGTH_DIGITS_TOLERANCE`] (relative) of `x`.
 fn shortest(x: f64) -> f64 {
+    shortest_within(x, LENGTH_DIGITS_TOLERANCE * x.abs())
+}
+
+/// The shortest decimal within `tolerance` of `x`.
+fn shortest_within(x: f64, tolerance: f64) -> f64 {
     (1..=17)
         .map(|digits| format!("{x:.*e}", digits - 1).parse::<f64>().unwrap_or(x))
-        .find(|y| (y - x).abs() <= LENGTH_DIGITS_TOLERANCE * x.abs())
+        .find(|y| (y - x).abs() <= tolerance)
         .unwrap_or(x)
 }
 
@@ -338,12 +343,13 @@ fn inertials(
             .max(inertia[1][1].abs())
             .max(inertia[2][2].abs());
         // Rounding noise off: a part 1e-12 of its kind's largest is 0, the rest the
-        // shortest decimals that are the computed values.
+        // shortest decimals within 1e-12 of that scale (the centre of mass carries the
+        // rounding of the chain's lengths, the inertia that of its largest moment).
         let clean = |x: f64, scale: f64| {
             if x.abs() <= 1e-12 * scale {
                 0.0
             } else {
-                shortest(x) + 0.0
+                shortest_within(x, LENGTH_DIGITS_TOLERANCE * scale.max(x.abs())) + 0.0
             }
         };
         // The centre of mass against the chain's own lengths, whose rounding it carries.

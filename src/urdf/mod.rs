@@ -20,6 +20,9 @@ pub const MAX_URDF_BYTES: usize = 16 << 20;
 pub const MAX_NODES: u32 = 2_000_000;
 /// The most links and joints, each.
 pub const MAX_PARTS: usize = 100_000;
+/// The most moving joints in a chain: its check (M in full at each configuration) grows as
+/// the square of their number, and no arm comes near it.
+pub const MAX_CHAIN_JOINTS: usize = 1000;
 
 /// A number as the file writes it, and its value.
 #[derive(Clone, Debug, PartialEq)]
@@ -224,6 +227,11 @@ pub enum UrdfErrorKind {
         what: &'static str,
         count: usize,
     },
+    LongChain {
+        base: String,
+        tip: String,
+        joints: usize,
+    },
 }
 
 /// Names as a list, the first ten of them (a tree may have thousands of tips).
@@ -330,6 +338,10 @@ impl fmt::Display for UrdfError {
                 f,
                 "the file has {count} {what}s, past the {MAX_PARTS} dhomega reads"
             ),
+            LongChain { base, tip, joints } => write!(
+                f,
+                "the chain from `{base}` to `{tip}` has {joints} moving joints, past the {MAX_CHAIN_JOINTS} an import checks"
+            ),
         }
     }
 }
@@ -355,6 +367,7 @@ impl UrdfError {
                 Some("take the serial chain that does not hold it, with --base and --tip".into())
             }
             Tips { tips, .. } => tips.first().map(|t| format!("for instance --tip {t}")),
+            LongChain { .. } => Some("take a shorter chain, with --base and --tip".into()),
             Xml(_) | NotUrdf { .. } => Some(
                 "a URDF is XML: <robot name=\"…\"> holding <link> and <joint> elements; a mechanism file (TOML) needs no import".into(),
             ),
@@ -905,7 +918,8 @@ impl Robot {
             .map(|&k| &self.joints[k])
     }
 
-    fn link(&self, name: &str) -> Option<&Link> {
+    /// The link named `name`.
+    pub fn link(&self, name: &str) -> Option<&Link> {
         self.link_index.get(name).map(|&k| &self.links[k])
     }
 
@@ -1012,7 +1026,18 @@ impl Robot {
                 None,
             )
         })?;
-        if !joints.iter().any(|j| j.kind.moves()) {
+        let moving = joints.iter().filter(|j| j.kind.moves()).count();
+        if moving > MAX_CHAIN_JOINTS {
+            return Err(UrdfError::new(
+                LongChain {
+                    base: base.to_owned(),
+                    tip: tip.to_owned(),
+                    joints: moving,
+                },
+                None,
+            ));
+        }
+        if moving == 0 {
             return Err(UrdfError::new(
                 NoMovingJoint {
                     base: base.to_owned(),

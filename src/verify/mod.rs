@@ -672,3 +672,9 @@ pub fn render_dynamics_json(mech: &Mechanism, v: &DynamicsVerification) -> Strin
         passed: v.passed(),
     })
 }
+
+mod urdf;
+pub use urdf::{
+    URDF_TOLERANCE, UrdfCheck, UrdfQuantity, UrdfVerification, render_urdf, render_urdf_json,
+    verify_urdf,
+};
