@@ -983,3 +983,110 @@ fn verify_urdf_reports_the_imports_check() {
     );
     assert!(robot.chain(None, Some("l1000")).is_ok());
 }
+
+/// Issue 28's real arms: the UR5 and the KUKA KR 16-2 (with their inertials) and the Panda
+/// (kinematics only), as their makers' ROS packages describe them (`tests/urdf/README.md`
+/// names the sources and licences). Each import has a golden, passes `verify --urdf`, and
+/// turns as the shipped hand-written table does: every link's |ω| equal at random
+/// configurations and rates (the two tables' link frames differ by fixed rotations). The
+/// shipped KR 16 table counts joint 3 from KUKA's A3 − 90°, which the comparison adds.
+#[test]
+fn real_arms_import_to_their_goldens_and_turn_as_the_shipped_tables() {
+    use std::f64::consts::FRAC_PI_2;
+    /// A URDF in tests/urdf, its --tip, its golden, the shipped table, and what that table
+    /// adds to each joint variable.
+    struct Case {
+        file: &'static str,
+        tip: Option<&'static str>,
+        golden: &'static str,
+        shipped: &'static str,
+        offsets: [f64; 7],
+    }
+    let cases = [
+        Case {
+            file: "ur5",
+            tip: Some("tool0"),
+            golden: "ur5",
+            shipped: "ur5",
+            offsets: [0.0; 7],
+        },
+        Case {
+            file: "panda_arm",
+            tip: None,
+            golden: "panda-arm",
+            shipped: "franka-panda",
+            offsets: [0.0; 7],
+        },
+        Case {
+            file: "kr16_2",
+            tip: None,
+            golden: "kr16-2",
+            shipped: "kuka-kr16",
+            offsets: [0.0, 0.0, -FRAC_PI_2, 0.0, 0.0, 0.0, 0.0],
+        },
+    ];
+    let mut rng = Rng(2832);
+    for Case {
+        file,
+        tip,
+        golden,
+        shipped,
+        offsets,
+    } in cases
+    {
+        let path = format!("tests/urdf/{file}.urdf");
+        let mut args = vec!["import", path.as_str()];
+        if let Some(t) = tip {
+            args.extend(["--tip", t]);
+        }
+        let out = dhomega(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{file}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        common::golden(
+            &common::root().join(format!("tests/golden/{golden}.import.toml")),
+            &text,
+        );
+        args[0] = "verify";
+        args.insert(1, "--urdf");
+        let out = dhomega(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{file}: {}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+        let imported = common::load_str(&text);
+        let table = common::load_str(dhomega::library::find(shipped).unwrap().text);
+        let n = imported.len();
+        assert_eq!(n, table.len(), "{file}");
+        for _ in 0..5 {
+            let q: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
+            let rates: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let at = |q: Vec<f64>| Point {
+                q,
+                rates: rates.clone(),
+                ..Default::default()
+            };
+            let ours = numeric::classic(&imported, &at(q.clone()));
+            let theirs = numeric::classic(
+                &table,
+                &at(q.iter().zip(offsets).map(|(x, o)| x + o).collect()),
+            );
+            for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+                let norm = |w: [f64; 3]| w.iter().map(|x| x * x).sum::<f64>().sqrt();
+                assert!(
+                    (norm(a.local) - norm(b.local)).abs() < 1e-12,
+                    "{file}: |ω| of link {} {:?} against {shipped}'s {:?}",
+                    i + 1,
+                    a.local,
+                    b.local
+                );
+            }
+        }
+    }
+}

@@ -108,7 +108,7 @@ fn shortest(x: f64) -> f64 {
 }
 
 /// The shortest decimal within `tolerance` of `x`.
-fn shortest_within(x: f64, tolerance: f64) -> f64 {
+pub(super) fn shortest_within(x: f64, tolerance: f64) -> f64 {
     (1..=17)
         .map(|digits| format!("{x:.*e}", digits - 1).parse::<f64>().unwrap_or(x))
         .find(|y| (y - x).abs() <= tolerance)

@@ -30,13 +30,21 @@ fn shown(name: &str) -> String {
     escape::visible(name).into_owned()
 }
 
+/// A transform for a comment, its float noise off: an entry within 1e-15 of 0 or ±1 is that,
+/// and every other the shortest decimal within 1e-15 of it.
 fn transform(t: &Mat4) -> String {
+    let entry = |x: f64| {
+        let near = [0.0, 1.0, -1.0]
+            .into_iter()
+            .find(|k| (x - k).abs() <= 1e-15);
+        number(near.unwrap_or_else(|| super::dh::shortest_within(x, 1e-15)))
+    };
     let row = |r: usize| {
         format!(
             "[{}, {}, {}]",
-            number(t[r][0]),
-            number(t[r][1]),
-            number(t[r][2])
+            entry(t[r][0]),
+            entry(t[r][1]),
+            entry(t[r][2])
         )
     };
     format!(
@@ -44,9 +52,9 @@ fn transform(t: &Mat4) -> String {
         row(0),
         row(1),
         row(2),
-        number(t[0][3]),
-        number(t[1][3]),
-        number(t[2][3])
+        entry(t[0][3]),
+        entry(t[1][3]),
+        entry(t[2][3])
     )
 }
 
