@@ -199,6 +199,40 @@ pub fn convert_bytes(data: &[u8]) {
     }
 }
 
+/// `import` of arbitrary bytes as a URDF (the chain to the one tip, or to the link the last
+/// byte picks): it may not panic, its error must render, and what it returns must load as a
+/// mechanism of as many links as the chain has moving joints.
+pub fn import_bytes(data: &[u8]) {
+    let tip = crate::urdf::parse(data).ok().and_then(|robot| {
+        let links = &robot.links;
+        (choice(data) % 2 == 1 && !links.is_empty())
+            .then(|| links[choice(data) % links.len()].name.clone())
+    });
+    let options = command::ImportOptions { base: None, tip };
+    match command::import("fuzz.urdf", data, &options) {
+        Ok(text) => {
+            mechanism::load(text.as_bytes())
+                .expect("an imported table loads again (import checked it)");
+        }
+        Err(e) => {
+            let _ = e.render();
+        }
+    }
+}
+
+/// `export` of a mechanism as a URDF: it may not panic, and what it returns must read back
+/// as a URDF with a joint per row.
+pub fn export_bytes(data: &[u8]) {
+    let Some(mech) = small_mechanism(data) else {
+        return;
+    };
+    if let Ok(xml) = command::export(&mech, "fuzz.toml", command::ExportFormat::Urdf) {
+        let robot = crate::urdf::parse(xml.as_bytes()).expect("an exported URDF reads back");
+        let moving = robot.joints.iter().filter(|j| j.kind.moves()).count();
+        assert_eq!(moving, mech.len());
+    }
+}
+
 /// `eval` on a mechanism (the bytes before the first NUL) with arguments taken from the
 /// bytes after it: `--theta`, `--rate` and `--set` lines (and `accel LIST` for the
 /// dynamics of a chain of up to four links). None may panic, and every number

@@ -254,6 +254,21 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
     },
+    /// Write a mechanism as a URDF (the ROS robot description that Pinocchio, RViz and
+    /// Robotics Toolbox read): a link and a joint per DH row, the file's inertial data, lengths
+    /// in metres; read back and checked against the table before it is printed.
+    ///
+    /// Example: dhomega export puma560 -o puma560.urdf
+    Export {
+        /// The mechanism file (TOML), a shipped mechanism's name, or - for standard input.
+        file: String,
+        /// Output format.
+        #[arg(short, long, value_enum, default_value_t = ExportFormatArg::Urdf)]
+        format: ExportFormatArg,
+        /// Write to FILE instead of standard output (atomically).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<String>,
+    },
     /// List the shipped mechanisms; a name works wherever a FILE does (a path wins).
     ///
     /// Example: dhomega derive puma560
@@ -483,6 +498,12 @@ enum EvalFormatArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum ExportFormatArg {
+    /// URDF, the ROS robot description (XML)
+    Urdf,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum OpsFormat {
     Text,
     Json,
@@ -628,6 +649,21 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             if let Some(note) = converted.rename_note() {
                 warn(&format!("{note}\n"));
             }
+        }
+        Command::Export {
+            file,
+            format,
+            output,
+        } => {
+            let mech = command::load_mechanism(&file)?;
+            let shown = if file == "-" {
+                "<stdin>"
+            } else {
+                file.as_str()
+            };
+            let ExportFormatArg::Urdf = format;
+            let text = command::export(&mech, shown, command::ExportFormat::Urdf)?;
+            output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
         Command::Import {
             file,

@@ -101,3 +101,13 @@ fn eval_survives_mutated_files_and_arguments() {
 fn the_output_writer_leaves_one_whole_file_or_nothing() {
     smoke("output", dhomega::fuzzing::output_bytes, 1_000);
 }
+
+#[test]
+fn import_survives_mutated_urdfs_and_its_output_loads() {
+    smoke("import", dhomega::fuzzing::import_bytes, 1_500);
+}
+
+#[test]
+fn export_survives_mutated_files_and_its_urdf_reads_back() {
+    smoke("derive", dhomega::fuzzing::export_bytes, 1_000);
+}

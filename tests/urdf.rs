@@ -239,10 +239,9 @@ fn every_unsupported_or_malformed_urdf_is_a_located_error_with_a_way_out() {
         ),
         ("two roots", "<robot name=\"r\">\n<link name=\"a\"/>\n<link name=\"b\"/>\n</robot>\n".into(), "error: the links form 2 trees, with the roots `a`, `b`: a URDF has one root\n --> robot.urdf:3:1"),
         ("no moving joint", joint("fixed", ""), "error: the chain from `a` to `b` has no moving joint"),
-        ("zero mass", inertial("0", "ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\""), "error: link `a` has the mass 0, not above 0\n --> robot.urdf:3:24"),
+        ("zero mass", inertial("0", "ixx=\"0\" iyy=\"0\" izz=\"0\" ixy=\"0\" ixz=\"0\" iyz=\"0\""), "error: link `a` has the mass 0, not above 0 (and no massless inertia)\n --> robot.urdf:3:24"),
         ("negative mass", inertial("-2.5", "ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\""), "= help: a link without mass has no <inertial> element"),
-        ("moment past the others", inertial("1", "ixx=\"1\" iyy=\"1\" izz=\"3\" ixy=\"0\" ixz=\"0\" iyz=\"0\""), "error: link `a` has an inertia no body can have: one moment exceeds the sum of the other two\n --> robot.urdf:4:1"),
-        ("products too large", inertial("1", "ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0.9\" ixz=\"0\" iyz=\"0\""), "its products of inertia are too large for its moments"),
+        ("products too large", inertial("1", "ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"1.5\" ixz=\"0\" iyz=\"0\""), "error: link `a` has an inertia no body can have: its products of inertia are too large for its moments\n --> robot.urdf:4:1"),
         ("negative moment", inertial("1", "ixx=\"-1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\""), "a moment of inertia below 0"),
         ("missing component", inertial("1", "ixx=\"1\" iyy=\"1\" izz=\"1\""), "error: <inertia> needs the attribute `ixy`"),
         (
@@ -1089,4 +1088,340 @@ fn real_arms_import_to_their_goldens_and_turn_as_the_shipped_tables() {
             }
         }
     }
+}
+
+/// A random arm of numbers for `export`: standard or modified, prismatic joints, general
+/// and quarter-turn angles, lengths, and inertial data about the centre of mass or the
+/// origin (made so that the tensor about the centre of mass is a body's), in metres and
+/// with gravity [0, 0, -9.81] or another.
+fn random_export_file(rng: &mut Rng, links: usize) -> String {
+    let mut text = String::from("angle_unit = \"radian\"\n");
+    if rng.below(2) == 0 {
+        text += "convention = \"modified\"\n";
+    }
+    if rng.below(2) == 0 {
+        text += "gravity = [0, 0, -9.81]\n";
+    } else {
+        text += "gravity = [1.5, -2, -9]\n";
+    }
+    let about = if rng.below(2) == 0 { "com" } else { "origin" };
+    for _ in 0..links {
+        text += "[[link]]\n";
+        let angle = |rng: &mut Rng| {
+            if rng.below(2) == 0 {
+                format!("\"{}deg\"", 90 * (rng.below(5) as i64 - 2))
+            } else {
+                format!("{:e}", rng.uniform(-3.0, 3.0))
+            }
+        };
+        if rng.below(4) == 0 {
+            text += "joint = \"prismatic\"\n";
+        }
+        text += &format!("theta = {}\nalpha = {}\n", angle(rng), angle(rng));
+        text += &format!(
+            "a = {:e}\nd = {:e}\n",
+            rng.uniform(-0.5, 0.5),
+            rng.uniform(-0.5, 0.5)
+        );
+        let m = rng.uniform(0.5, 3.0);
+        let c: [f64; 3] = std::array::from_fn(|_| rng.uniform(-0.2, 0.2));
+        let mut i = [
+            rng.uniform(0.5, 1.0),
+            rng.uniform(0.5, 1.0),
+            rng.uniform(0.5, 1.0),
+            rng.uniform(-0.05, 0.05),
+            rng.uniform(-0.05, 0.05),
+            rng.uniform(-0.05, 0.05),
+        ];
+        if about == "origin" {
+            // I_O = I_c + m (cᵀc E − c cᵀ).
+            let cc = c.iter().map(|x| x * x).sum::<f64>();
+            let shift = [
+                cc - c[0] * c[0],
+                cc - c[1] * c[1],
+                cc - c[2] * c[2],
+                -c[0] * c[1],
+                -c[0] * c[2],
+                -c[1] * c[2],
+            ];
+            for (t, s) in i.iter_mut().zip(shift) {
+                *t += m * s;
+            }
+        }
+        text += &format!(
+            "mass = {m:e}\ncom = [{:e}, {:e}, {:e}]\ninertia = {{ ixx = {:e}, iyy = {:e}, izz = {:e}, ixy = {:e}, ixz = {:e}, iyz = {:e}, about = \"{about}\" }}\n",
+            c[0], c[1], c[2], i[0], i[1], i[2], i[3], i[4], i[5]
+        );
+    }
+    text
+}
+
+/// Every shipped mechanism of numbers and random arms, exported and imported back: the tip
+/// frame (the import's base · T_0,n · tool against the original's T_0,n, in metres), every
+/// link's |ω|, and M, C q̇, G and τ are the same at random states (G where the original's
+/// gravity is the [0, 0, −9.81] a URDF's tools assume). The tables themselves may differ by
+/// DH's own freedom (the direction of x_i: θ + 180° with −a, the last row's α in the tool).
+#[test]
+fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
+    use dhomega::command::{ExportFormat, ImportOptions, export, import};
+    let mut files: Vec<(String, String)> = common::shipped_loaded()
+        .into_iter()
+        .filter_map(|(name, _)| {
+            let text =
+                std::fs::read_to_string(common::root().join(format!("mechanisms/{name}.toml")))
+                    .ok()?;
+            Some((name, text))
+        })
+        .collect();
+    let mut rng = Rng(2833);
+    for k in 0..12 {
+        files.push((
+            format!("random {k}"),
+            random_export_file(&mut rng, 1 + k % 7),
+        ));
+    }
+    let mut exported = 0;
+    for (name, text) in &files {
+        let mech = common::load_str(text);
+        let xml = match export(&mech, name, ExportFormat::Urdf) {
+            Ok(xml) => xml,
+            Err(e) => {
+                // Only a symbol stops an export of a shipped mechanism.
+                assert!(e.to_string().contains("is the symbol"), "{name}: {e}");
+                continue;
+            }
+        };
+        exported += 1;
+        let n = mech.len();
+        let tip = match mech.convention() {
+            dhomega::mechanism::Convention::Standard => format!("frame{n}"),
+            dhomega::mechanism::Convention::Modified => format!("link{n}"),
+        };
+        let options = ImportOptions {
+            base: None,
+            tip: Some(tip.clone()),
+        };
+        let toml = import("x.urdf", xml.as_bytes(), &options)
+            .unwrap_or_else(|e| panic!("{name}: {e}\n{xml}"));
+        let back = common::load_str(&toml);
+        let robot = urdf::parse(xml.as_bytes()).unwrap();
+        let table = urdf::dh_table(&robot.chain(None, Some(&tip)).unwrap());
+        let scale = urdf::metres(mech.length_unit());
+        let g = [("g".to_owned(), 9.81)]
+            .into_iter()
+            .collect::<std::collections::BTreeMap<_, _>>();
+        for _ in 0..4 {
+            let draw = |rng: &mut Rng, r: f64| -> Vec<f64> {
+                (0..n).map(|_| rng.uniform(-r, r)).collect()
+            };
+            let q = draw(&mut rng, 3.0);
+            let point = Point {
+                q: q.clone(),
+                rates: draw(&mut rng, 1.0),
+                accels: draw(&mut rng, 1.0),
+                symbols: g.clone(),
+            };
+            // A prismatic joint's variable, in metres.
+            let back_point = Point {
+                q: (0..n)
+                    .map(|j| match mech.link(j + 1).joint {
+                        dhomega::mechanism::JointKind::Prismatic => q[j] * scale,
+                        dhomega::mechanism::JointKind::Revolute => q[j],
+                    })
+                    .collect(),
+                rates: point
+                    .rates
+                    .iter()
+                    .enumerate()
+                    .map(|(j, r)| match mech.link(j + 1).joint {
+                        dhomega::mechanism::JointKind::Prismatic => r * scale,
+                        dhomega::mechanism::JointKind::Revolute => *r,
+                    })
+                    .collect(),
+                ..point.clone()
+            };
+            let ours = numeric::dynamics::frames(&mech, &point)[n];
+            let theirs = numeric::mul(
+                &numeric::mul(
+                    &table.base,
+                    &numeric::dynamics::frames(&back, &back_point)[n],
+                ),
+                &table.tool,
+            );
+            for r in 0..3 {
+                for c in 0..4 {
+                    let unit = if c == 3 { scale } else { 1.0 };
+                    assert!(
+                        (ours[r][c] * unit - theirs[r][c]).abs() < 1e-9,
+                        "{name}: tip {ours:?} against {theirs:?}\n{toml}"
+                    );
+                }
+            }
+            let (a, b) = (
+                numeric::classic(&mech, &point),
+                numeric::classic(&back, &back_point),
+            );
+            for (x, y) in a.iter().zip(&b) {
+                let norm = |w: [f64; 3]| w.iter().map(|v| v * v).sum::<f64>().sqrt();
+                assert!(
+                    (norm(x.local) - norm(y.local)).abs() < 1e-9,
+                    "{name}: |ω|\n{toml}"
+                );
+            }
+            if scale != 1.0 || !mech.has_inertial_data() {
+                continue;
+            }
+            let (ra, rb) = (
+                numeric::dynamics::kane(&mech, &point),
+                numeric::dynamics::kane(&back, &point),
+            );
+            let same_gravity = numeric::dynamics::gravity(&mech, &point) == [0.0, 0.0, -9.81];
+            let pairs = [
+                ("M", ra.mass.concat(), rb.mass.concat(), true),
+                ("C q̇", ra.coriolis.clone(), rb.coriolis.clone(), true),
+                ("G", ra.gravity.clone(), rb.gravity.clone(), same_gravity),
+                ("τ", ra.torque.clone(), rb.torque.clone(), same_gravity),
+            ];
+            for (what, x, y, compared) in pairs {
+                if !compared {
+                    continue;
+                }
+                let s = 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for (u, v) in x.iter().zip(&y) {
+                    assert!(
+                        (u - v).abs() <= 1e-9 * s,
+                        "{name}: {what} {x:?} against {y:?}\n{text}\n{toml}"
+                    );
+                }
+            }
+        }
+    }
+    assert!(exported >= 15, "{exported} exported");
+}
+
+/// `dhomega export`: the shipped PUMA 560 (standard, a massless inertia on link 1) and Panda
+/// (modified) as URDFs, pinned; a symbolic table is refused, naming the symbol, exit 2.
+#[test]
+fn export_writes_the_shipped_arms_as_urdf_and_refuses_symbols() {
+    for name in ["puma560", "franka-panda"] {
+        let out = dhomega(&["export", name]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        common::golden(
+            &common::root().join(format!("tests/golden/{name}.export.urdf")),
+            &String::from_utf8(out.stdout).unwrap(),
+        );
+    }
+    let out = dhomega(&["export", "planar-3r", "--format", "urdf"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "error: planar-3r: link 1's a is the symbol `L1`, and a URDF holds numbers only\n  = help: give it a number in the file (or in a copy of it for the export)\n"
+    );
+}
+
+/// The exported URDFs in their real consumer: Pinocchio loads each (shipped arms with
+/// inertial data and random ones, standard and modified, prismatic joints), and its
+/// composite-rigid-body M, Newton–Euler τ and gravity, with the file's gravity, equal the
+/// numbers of dhomega's own nested programs (those `codegen --dynamics` writes).
+#[test]
+fn pinocchio_reads_the_exported_urdfs_with_dhomegas_dynamics() {
+    use dhomega::command::{ExportFormat, export};
+    use dhomega::derive::rnea::{Function, program};
+    if !common::python_package("pinocchio", "pin", "exported URDFs read by Pinocchio") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut files: Vec<(String, String)> = ["puma560", "franka-panda", "stanford-arm"]
+        .iter()
+        .map(|n| {
+            (
+                n.to_string(),
+                dhomega::library::find(n).unwrap().text.to_owned(),
+            )
+        })
+        .collect();
+    let mut rng = Rng(2834);
+    for k in 0..8 {
+        files.push((
+            format!("random{k}"),
+            random_export_file(&mut rng, 2 + k % 6),
+        ));
+    }
+    let mut cases = Vec::new();
+    for (name, text) in &files {
+        let mech = common::load_str(text);
+        let xml = export(&mech, name, ExportFormat::Urdf).unwrap();
+        let path = dir.path().join(format!("{name}.urdf"));
+        std::fs::write(&path, &xml).unwrap();
+        let n = mech.len();
+        let draw =
+            |rng: &mut Rng, r: f64| -> Vec<f64> { (0..n).map(|_| rng.uniform(-r, r)).collect() };
+        let point = Point {
+            q: draw(&mut rng, 3.0),
+            rates: draw(&mut rng, 1.0),
+            accels: draw(&mut rng, 1.0),
+            ..Default::default()
+        };
+        let run = |f| {
+            program(&mech, f, 1 << 22)
+                .unwrap()
+                .eval(|a| point.atom(&mech, a))
+        };
+        let g = numeric::dynamics::gravity(&mech, &point);
+        cases.push(serde_json::json!({
+            "name": name,
+            "urdf": path.to_str().unwrap(),
+            "q": point.q, "v": point.rates, "a": point.accels, "g": g,
+            "tau": run(Function::InverseDynamics),
+            "mass": run(Function::MassMatrix),
+            "gravity": run(Function::Gravity),
+        }));
+    }
+    let cases_path = dir.path().join("cases.json");
+    std::fs::write(&cases_path, serde_json::to_string(&cases).unwrap()).unwrap();
+    let script = r#"
+import json, sys
+import numpy as np
+import pinocchio as pin
+worst = 0.0
+for case in json.load(open(sys.argv[1])):
+    model = pin.buildModelFromUrdf(case["urdf"])
+    data = model.createData()
+    model.gravity.linear = np.array(case["g"])
+    q = pin.integrate(model, pin.neutral(model), np.array(case["q"]))
+    v, a = np.array(case["v"]), np.array(case["a"])
+    n = model.nv
+    assert n == len(case["q"]), (case["name"], n)
+    tau = pin.rnea(model, data, q, v, a)
+    mass = pin.crba(model, data, q)
+    mass = np.triu(mass) + np.triu(mass, 1).T
+    gravity = pin.computeGeneralizedGravity(model, data, q)
+    for key, ours in (("tau", tau), ("mass", mass.reshape(-1)), ("gravity", gravity)):
+        theirs = np.array(case[key])
+        scale = 1.0 + np.max(np.abs(theirs))
+        error = float(np.max(np.abs(ours - theirs)) / scale)
+        if not error <= 1e-9:
+            print("MISMATCH", case["name"], key, list(ours), list(theirs))
+            sys.exit(1)
+        worst = max(worst, error)
+print("pinocchio", pin.__version__, "cases", len(json.load(open(sys.argv[1]))), "worst", worst)
+"#;
+    let out = std::process::Command::new("python3")
+        .args(["-c", script, cases_path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(said.contains("cases 11"), "{said}");
 }

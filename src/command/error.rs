@@ -12,6 +12,11 @@ pub enum Error {
     Load(Box<LoadFailure>),
     /// The URDF is malformed or holds what a DH table cannot; rendered with its source line.
     Urdf(Box<UrdfFailure>),
+    /// The mechanism has no URDF (a symbol where a URDF needs a number).
+    Export {
+        path: String,
+        error: crate::urdf::ExportError,
+    },
     /// Reading the input failed.
     Read {
         path: String,
@@ -255,6 +260,7 @@ impl Error {
         match self {
             Error::Load(_)
             | Error::Urdf(_)
+            | Error::Export { .. }
             | Error::Links(_)
             | Error::Eval(_)
             | Error::Draw(_)
@@ -280,6 +286,12 @@ impl Error {
             Error::Load(f) => f.error.render(&f.path, &f.source),
             Error::Urdf(f) => f.error.render(&f.path, &f.source),
             Error::Budget { error, help } => format!("error: {error}\n  = help: {help}\n"),
+            Error::Export {
+                error: crate::urdf::ExportError::Symbol { .. },
+                ..
+            } => format!(
+                "error: {self}\n  = help: give it a number in the file (or in a copy of it for the export)\n"
+            ),
             Error::TooMuchOutput { help, .. } => format!("error: {self}\n  = help: {help}\n"),
             Error::UnknownName(name) => {
                 let names: Vec<&str> = crate::library::SHIPPED.iter().map(|s| s.name).collect();
@@ -312,6 +324,7 @@ impl fmt::Display for Error {
         match self {
             Error::Load(failure) => write!(f, "{}: {}", failure.path, failure.error),
             Error::Urdf(failure) => write!(f, "{}: {}", failure.path, failure.error),
+            Error::Export { path, error } => write!(f, "{path}: {error}"),
             Error::Read { path, error } => write!(f, "cannot read {path}: {}", lower(error)),
             Error::Write { path, error } => write!(f, "cannot write {path}: {}", lower(error)),
             Error::Links(e) => e.fmt(f),

@@ -63,7 +63,7 @@ fn with_import<T>(
                 .all(|x| x.is_finite());
     if !finite {
         return Err(Error::Internal(
-            "import: the table holds a value that is not a number (degenerate axes): a bug to report, with the file",
+            "import: the table holds a value that is not a number (degenerate axes)",
         ));
     }
     let file = urdf::mechanism_file(&chain, &table, shown);
@@ -102,7 +102,7 @@ pub fn import(shown: &str, source: &[u8], options: &ImportOptions) -> Result<Str
         let v = check(&imported, IMPORT_CHECKS, IMPORT_SEED)?;
         if !v.passed() {
             return Err(Error::Internal(
-                "import: the table does not move or weigh as the URDF does (a bug to report, with the file; dhomega verify --urdf FILE shows where)",
+                "import: the table does not move or weigh as the URDF does (dhomega verify --urdf FILE shows where)",
             ));
         }
         let n = imported.mech.len();

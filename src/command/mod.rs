@@ -11,6 +11,7 @@ mod derive;
 mod draw;
 mod error;
 mod eval;
+mod export;
 mod import;
 mod mechanisms;
 mod ops;
@@ -34,6 +35,7 @@ pub use derive::{
 pub use draw::{DrawFormat, DrawOptions, draw};
 pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure, UrdfFailure};
 pub use eval::{EvalFormat, EvalOptions, eval};
+pub use export::{EXPORT_CHECKS, ExportFormat, export};
 pub use import::{IMPORT_CHECKS, IMPORT_SEED, ImportOptions, import, verify_import};
 pub use mechanisms::{list_mechanisms, show};
 pub use ops::{MAX_OPS_LINKS, ops, ops_dynamics};

@@ -325,8 +325,12 @@ fn inertials(
             continue;
         }
         let mass: f64 = parts.iter().map(|p| p.0).sum();
-        let com: V3 =
-            std::array::from_fn(|k| parts.iter().map(|p| p.0 * p.1[k]).sum::<f64>() / mass);
+        // A massless inertia (a rotor's share) has its tensor alone: no centre to move to.
+        let com: V3 = if mass == 0.0 {
+            [0.0; 3]
+        } else {
+            std::array::from_fn(|k| parts.iter().map(|p| p.0 * p.1[k]).sum::<f64>() / mass)
+        };
         let mut inertia = [[0.0; 3]; 3];
         for (m, c, i) in &parts {
             let r = sub(*c, com);

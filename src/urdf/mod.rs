@@ -1,13 +1,15 @@
 //! URDF robot descriptions: the XML read into links and joints, each located in the file, and
-//! the serial chain from a base link to a tip (issue 28's reader; the DH extraction builds on
-//! it).
+//! the serial chain from a base link to a tip; its DH table (`dh`), the mechanism file of it
+//! (`file`), and a mechanism written as a URDF (`export`).
 
 mod dh;
+mod export;
 mod file;
 
 pub use dh::{
     ANGLE_SNAP, DhRow, DhTable, LENGTH_DIGITS_TOLERANCE, LENGTH_SNAP, LinkInertial, dh_table,
 };
+pub use export::{ExportError, metres, urdf as export};
 pub use file::{WORLD_GRAVITY, mechanism_file};
 
 use std::collections::{HashMap, HashSet};
@@ -300,7 +302,10 @@ impl fmt::Display for UrdfError {
             ),
             ZeroAxis { joint } => write!(f, "joint `{joint}` has an axis of length 0"),
             NonPositiveMass { link, text } => {
-                write!(f, "link `{link}` has the mass {text}, not above 0")
+                write!(
+                    f,
+                    "link `{link}` has the mass {text}, not above 0 (and no massless inertia)"
+                )
             }
             ImpossibleInertia { link, why } => {
                 write!(f, "link `{link}` has an inertia no body can have: {why}")
@@ -710,15 +715,6 @@ fn link(node: &roxmltree::Node<'_, '_>) -> Result<Link, UrdfError> {
                 )
             })?;
             let mass = number(&mass_node, "value", required(&mass_node, "mass", "value")?)?;
-            if mass.value <= 0.0 {
-                return Err(UrdfError::new(
-                    UrdfErrorKind::NonPositiveMass {
-                        link: name,
-                        text: mass.text,
-                    },
-                    value_span(&mass_node, "value"),
-                ));
-            }
             let tensor = child(&i, "inertia").ok_or_else(|| {
                 UrdfError::new(
                     UrdfErrorKind::MissingElement {
@@ -733,6 +729,18 @@ fn link(node: &roxmltree::Node<'_, '_>) -> Result<Link, UrdfError> {
                 inertia.push(number(&tensor, key, required(&tensor, "inertia", key)?)?);
             }
             let inertia: [Number; 6] = inertia.try_into().expect("six components");
+            // A mass of 0 is refused, but for a massless inertia (Robotics Toolbox's PUMA 560
+            // link 1: m = 0, Iyy = 0.35, a rotor's share), which its models give and
+            // `export` writes.
+            if mass.value < 0.0 || (mass.value == 0.0 && inertia.iter().all(|n| n.value == 0.0)) {
+                return Err(UrdfError::new(
+                    UrdfErrorKind::NonPositiveMass {
+                        link: name,
+                        text: mass.text,
+                    },
+                    value_span(&mass_node, "value"),
+                ));
+            }
             if let Some(why) = impossible(&inertia.clone().map(|n| n.value)) {
                 return Err(UrdfError::new(
                     UrdfErrorKind::ImpossibleInertia { link: name, why },
@@ -753,33 +761,23 @@ fn link(node: &roxmltree::Node<'_, '_>) -> Result<Link, UrdfError> {
     })
 }
 
-/// Why a tensor about the centre of mass (ixx, iyy, izz, ixy, ixz, iyz) belongs to no body,
-/// if it does not: ½ tr(I) E − I = Σ m r rᵀ must be positive semidefinite (its principal
-/// minors not below 0, to a relative 1e-12 for the file's rounding).
-fn impossible(i: &[f64; 6]) -> Option<&'static str> {
+/// Why a tensor about the centre of mass (ixx, iyy, izz, ixy, ixz, iyz) belongs to no
+/// distribution of mass, if it does not: it must be positive semidefinite (its principal
+/// minors not below 0, to a relative 1e-12 for the file's rounding). A rigid body's moments
+/// also obey the triangle inequality, but published identified models break it (Robotics
+/// Toolbox's PUMA 560 link 3), and the mechanism loader takes such a tensor as given: so does
+/// the import, for `export` and `import` to round-trip every shipped mechanism.
+pub(crate) fn impossible(i: &[f64; 6]) -> Option<&'static str> {
     let [xx, yy, zz, xy, xz, yz] = *i;
     let scale = xx.abs().max(yy.abs()).max(zz.abs()).max(f64::MIN_POSITIVE);
     let tol = 1e-12 * scale;
-    let half = (xx + yy + zz) / 2.0;
-    // J = ½ tr(I) E − I.
-    let j = [
-        [half - xx, -xy, -xz],
-        [-xy, half - yy, -yz],
-        [-xz, -yz, half - zz],
-    ];
     if xx < -tol || yy < -tol || zz < -tol {
         return Some("a moment of inertia below 0");
     }
-    if j[0][0] < -tol || j[1][1] < -tol || j[2][2] < -tol {
-        return Some("one moment exceeds the sum of the other two");
-    }
-    let minor = |a: usize, b: usize| j[a][a] * j[b][b] - j[a][b] * j[a][b];
-    let det = j[0][0] * (j[1][1] * j[2][2] - j[1][2] * j[2][1])
-        - j[0][1] * (j[1][0] * j[2][2] - j[1][2] * j[2][0])
-        + j[0][2] * (j[1][0] * j[2][1] - j[1][1] * j[2][0]);
-    if minor(0, 1) < -tol * scale
-        || minor(0, 2) < -tol * scale
-        || minor(1, 2) < -tol * scale
+    let det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
+    if xx * yy - xy * xy < -tol * scale
+        || xx * zz - xz * xz < -tol * scale
+        || yy * zz - yz * yz < -tol * scale
         || det < -tol * scale * scale
     {
         return Some("its products of inertia are too large for its moments");

@@ -1,0 +1,406 @@
+//! A mechanism as a URDF: one link and one joint per DH row, the rows' constant parts as the
+//! joints' origins and the file's inertial data as each link's `<inertial>`, so that the
+//! URDF's own rule (origin, then motion about the axis) gives the table's frames.
+
+use std::fmt::{self, Write};
+
+use crate::escape;
+use crate::mechanism::{
+    About, AngleValue, Convention, InertiaValue, JointKind, Length, Mechanism, Written,
+};
+
+/// Why a mechanism has no URDF.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ExportError {
+    /// A URDF holds numbers: `key` of row `row` (1-based; 0 for the file's top level) is the
+    /// symbol `name`.
+    Symbol {
+        row: usize,
+        key: &'static str,
+        name: String,
+    },
+    /// Row `row`'s tensor, about its centre of mass, belongs to no body (`why`).
+    Inertia { row: usize, why: &'static str },
+}
+
+impl fmt::Display for ExportError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ExportError::Symbol { row, key, name } => {
+                let at = if *row == 0 {
+                    "the file's".to_owned()
+                } else {
+                    format!("link {row}'s")
+                };
+                write!(
+                    f,
+                    "{at} {key} is the symbol `{}`, and a URDF holds numbers only",
+                    escape::visible(name)
+                )
+            }
+            ExportError::Inertia { row, why } => write!(
+                f,
+                "link {row}'s inertia about its centre of mass belongs to no body: {why}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ExportError {}
+
+/// A mechanism file's length unit in metres (a URDF's unit; a file without one is in metres).
+pub fn metres(unit: Option<&str>) -> f64 {
+    match unit {
+        Some("cm") => 0.01,
+        Some("mm") => 0.001,
+        Some("in") => 0.0254,
+        Some("ft") => 0.3048,
+        _ => 1.0,
+    }
+}
+
+/// sin and cos of an angle, exact for quarter turns.
+fn sin_cos(angle: &AngleValue) -> Option<(f64, f64)> {
+    match angle {
+        AngleValue::QuarterTurns(k) => Some(match k.rem_euclid(4) {
+            0 => (0.0, 1.0),
+            1 => (1.0, 0.0),
+            2 => (0.0, -1.0),
+            _ => (-1.0, 0.0),
+        }),
+        AngleValue::Numeric(x) => Some(x.sin_cos()),
+        AngleValue::Symbol(_) => None,
+    }
+}
+
+/// A number as a URDF writes it: the shortest decimal that reads back as the same double, and
+/// no negative zero.
+fn number(x: f64) -> String {
+    format!("{}", x + 0.0)
+}
+
+/// A sum the export computed (a centre of mass moved into the URDF link's frame): the
+/// shortest decimal within 1e-15 of it, so that 0.4318 + 0.019 is 0.4508.
+fn computed(x: f64) -> f64 {
+    super::dh::shortest_within(x, 1e-15 * x.abs())
+}
+
+/// One row's numbers.
+struct Row {
+    revolute: bool,
+    theta: AngleValue,
+    alpha: AngleValue,
+    a: f64,
+    d: f64,
+}
+
+type M3 = [[f64; 3]; 3];
+
+fn mul3(a: &M3, b: &M3) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+fn apply(r: &M3, v: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|i| (0..3).map(|k| r[i][k] * v[k]).sum())
+}
+
+fn rot_x((s, c): (f64, f64)) -> M3 {
+    [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
+}
+
+fn rot_z((s, c): (f64, f64)) -> M3 {
+    [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+}
+
+/// URDF's roll, pitch and yaw of a rotation (R = Rz(yaw) Ry(pitch) Rx(roll)); at pitch ±90°
+/// the yaw is 0.
+fn rpy(r: &M3) -> [f64; 3] {
+    let cos_pitch = r[0][0].hypot(r[1][0]);
+    let pitch = (-r[2][0]).atan2(cos_pitch);
+    if cos_pitch <= 1e-12 {
+        return [(-r[1][2]).atan2(r[1][1]), pitch, 0.0];
+    }
+    [r[2][1].atan2(r[2][2]), pitch, r[1][0].atan2(r[0][0])]
+}
+
+/// A placement: a translation, then a rotation, as `<origin>` writes it.
+#[derive(Clone, Copy, Debug)]
+struct Placement {
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+}
+
+impl Placement {
+    fn origin(&self) -> String {
+        let [x, y, z] = self.xyz.map(number);
+        let [r, p, w] = self.rpy.map(number);
+        format!("<origin xyz=\"{x} {y} {z}\" rpy=\"{r} {p} {w}\"/>")
+    }
+}
+
+/// The constant part of a standard row, Rz(θ₀) Tz(d) Tx(a) Rx(α): the rpy of Rz(θ₀) Rx(α) is
+/// (α, 0, θ₀) exactly.
+fn standard_constant(row: &Row) -> Option<(Placement, M3)> {
+    let (st, ct) = sin_cos(&row.theta)?;
+    let sa_ca = sin_cos(&row.alpha)?;
+    let rotation = mul3(&rot_z((st, ct)), &rot_x(sa_ca));
+    Some((
+        Placement {
+            xyz: [row.a * ct + 0.0, row.a * st + 0.0, row.d],
+            rpy: [row.alpha.radians()?, 0.0, row.theta.radians()?],
+        },
+        rotation,
+    ))
+}
+
+/// The constant part of a modified row, Rx(α) Tx(a) Rz(θ₀) Tz(d).
+fn modified_constant(row: &Row) -> Option<(Placement, M3)> {
+    let (sa, ca) = sin_cos(&row.alpha)?;
+    let st_ct = sin_cos(&row.theta)?;
+    let rotation = mul3(&rot_x((sa, ca)), &rot_z(st_ct));
+    Some((
+        Placement {
+            xyz: [row.a, -sa * row.d + 0.0, ca * row.d],
+            rpy: rpy(&rotation),
+        },
+        rotation,
+    ))
+}
+
+fn value(v: &Written<InertiaValue>, row: usize, key: &'static str) -> Result<f64, ExportError> {
+    match &v.value {
+        InertiaValue::Exact(r) => Ok(r.to_f64()),
+        InertiaValue::Symbol(name) | InertiaValue::Negated(name) => Err(ExportError::Symbol {
+            row,
+            key,
+            name: name.clone(),
+        }),
+    }
+}
+
+/// A link's inertial data in its DH frame, in SI units: mass, centre of mass, and the tensor
+/// about the centre of mass (ixx, iyy, izz, ixy, ixz, iyz).
+type Inertial = (f64, [f64; 3], [f64; 6]);
+
+/// A link's [`Inertial`]; none without a mass, or with a mass of 0 and no tensor.
+fn inertial(mech: &Mechanism, row: usize, scale: f64) -> Result<Option<Inertial>, ExportError> {
+    let link = mech.link(row);
+    let Some(mass) = &link.mass else {
+        return Ok(None);
+    };
+    let mass = value(mass, row, "mass")?;
+    let com = match &link.com {
+        Some(c) => [
+            value(&c[0], row, "com")? * scale,
+            value(&c[1], row, "com")? * scale,
+            value(&c[2], row, "com")? * scale,
+        ],
+        None => [0.0; 3],
+    };
+    let mut tensor = [0.0; 6];
+    if let Some(inertia) = &link.inertia {
+        for (k, entry) in inertia.entries.iter().enumerate() {
+            tensor[k] = value(entry, row, "inertia")? * scale * scale;
+        }
+        if inertia.about == About::Origin {
+            // About the centre of mass: I_c = I_O − m (cᵀc E − c cᵀ).
+            let [x, y, z] = com;
+            let cc = x * x + y * y + z * z;
+            let shift = [cc - x * x, cc - y * y, cc - z * z, -x * y, -x * z, -y * z];
+            for (t, s) in tensor.iter_mut().zip(shift) {
+                *t -= mass * s;
+            }
+        }
+    }
+    if let Some(why) = super::impossible(&tensor) {
+        return Err(ExportError::Inertia { row, why });
+    }
+    // A URDF link without mass has no <inertial>; a massless inertia (a rotor's share, as
+    // Robotics Toolbox's PUMA 560 link 1 gives) keeps its tensor.
+    if mass < 0.0 || (mass == 0.0 && tensor.iter().all(|t| *t == 0.0)) {
+        return Ok(None);
+    }
+    Ok(Some((mass, com, tensor)))
+}
+
+fn angle(
+    v: &Written<AngleValue>,
+    row: usize,
+    key: &'static str,
+) -> Result<AngleValue, ExportError> {
+    match &v.value {
+        AngleValue::Symbol(name) => Err(ExportError::Symbol {
+            row,
+            key,
+            name: name.clone(),
+        }),
+        other => Ok(other.clone()),
+    }
+}
+
+fn length(v: &Written<Length>, row: usize, key: &'static str) -> Result<f64, ExportError> {
+    match &v.value {
+        Length::Number(x) => Ok(*x),
+        Length::Symbol(name) => Err(ExportError::Symbol {
+            row,
+            key,
+            name: name.clone(),
+        }),
+    }
+}
+
+/// `text` for an XML comment: visible, on one line, with no `--` (which would end it).
+fn comment(text: &str) -> String {
+    let mut out = escape::visible(text).replace("--", "- -");
+    if out.ends_with('-') {
+        out.push(' ');
+    }
+    out
+}
+
+/// The URDF of `mech`, read from the file shown as `source`.
+///
+/// Standard rows: link i's frame is DH frame i − 1 moved by joint i (Rz(q_i) or Tz(q_i)), joint
+/// i + 1's origin is row i's constant part Rz(θ₀) Tz(d) Tx(a) Rx(α), and a fixed joint places
+/// DH frame n, the link `frame<n>`. Modified rows: link i's frame is DH frame i, and joint i's
+/// origin is Rx(α) Tx(a) Rz(θ₀) Tz(d). Revolute joints are `continuous` (a mechanism file
+/// gives no limits), prismatic ones have a zero range. Lengths are turned into metres.
+pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
+    let n = mech.len();
+    let scale = metres(mech.length_unit());
+    let rows: Vec<Row> = (1..=n)
+        .map(|j| {
+            let link = mech.link(j);
+            Ok(Row {
+                revolute: link.joint == JointKind::Revolute,
+                theta: angle(&link.theta, j, "theta")?,
+                alpha: angle(&link.alpha, j, "alpha")?,
+                a: length(&link.a, j, "a")? * scale,
+                d: length(&link.d, j, "d")? * scale,
+            })
+        })
+        .collect::<Result<_, ExportError>>()?;
+    let inertials: Vec<_> = (1..=n)
+        .map(|j| inertial(mech, j, scale))
+        .collect::<Result<_, _>>()?;
+    let gravity: Option<[f64; 3]> = match mech.gravity() {
+        Some(g) => Some([
+            value(&g[0], 0, "gravity")?,
+            value(&g[1], 0, "gravity")?,
+            value(&g[2], 0, "gravity")?,
+        ]),
+        None => None,
+    };
+    let constant = |row: &Row| match mech.convention() {
+        Convention::Standard => standard_constant(row),
+        Convention::Modified => modified_constant(row),
+    };
+    let name = mech.name().unwrap_or("mechanism");
+    let mut out = String::from("<?xml version=\"1.0\"?>\n");
+    let _ = writeln!(
+        out,
+        "<!-- dhomega export of {} ({}), {} DH, {n} joint{}: link i moves with joint i;",
+        comment(source),
+        comment(name),
+        mech.convention().name(),
+        if n == 1 { "" } else { "s" }
+    );
+    let _ = match mech.convention() {
+        Convention::Standard => writeln!(
+            out,
+            "     link0 is DH frame 0, link i is DH frame i - 1 turned (or slid) by joint i, and frame{n} is DH frame {n}."
+        ),
+        Convention::Modified => writeln!(out, "     link i is DH frame i."),
+    };
+    let unit = match mech.length_unit() {
+        Some(u) if scale != 1.0 => format!("the file's {u} turned into metres"),
+        _ => "in metres".to_owned(),
+    };
+    let _ = writeln!(
+        out,
+        "     Lengths {unit}; revolute joints are continuous and prismatic ones have a zero range: the file gives no limits."
+    );
+    let _ = match gravity {
+        Some([0.0, 0.0, -9.81]) => writeln!(
+            out,
+            "     Gravity [0, 0, -9.81] in link0's frame, as the file gives it (what URDF tools assume). -->"
+        ),
+        Some(g) => writeln!(
+            out,
+            "     The file's gravity, [{}, {}, {}] in DH frame 0, is not in the URDF (tools assume [0, 0, -9.81] in link0's frame). -->",
+            number(g[0]),
+            number(g[1]),
+            number(g[2])
+        ),
+        None => writeln!(
+            out,
+            "     The file gives no gravity (g along -z0, symbolic); tools assume [0, 0, -9.81] in link0's frame. -->"
+        ),
+    };
+    let _ = writeln!(out, "<robot name=\"{}\">", escape::xml(name));
+    out += "  <link name=\"link0\"/>\n";
+    const IDENTITY: M3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let mut previous: Option<Placement> = None;
+    for (i, (row, inertial)) in rows.iter().zip(&inertials).enumerate() {
+        let j = i + 1;
+        // Numbers only (symbols were refused above), so the constant part exists.
+        let (placement, rotation) = constant(row).expect("a numeric row");
+        // Standard: joint j sits where row j − 1's constant part ends, and the link's DH frame
+        // is this row's constant part on from it. Modified: joint j's origin is this row's
+        // constant part, and the link's frame is its DH frame.
+        let (joint_origin, frame) = match mech.convention() {
+            Convention::Standard => (previous.replace(placement), (placement, rotation)),
+            Convention::Modified => (
+                Some(placement),
+                (
+                    Placement {
+                        xyz: [0.0; 3],
+                        rpy: [0.0; 3],
+                    },
+                    IDENTITY,
+                ),
+            ),
+        };
+        let _ = write!(out, "  <link name=\"link{j}\">");
+        if let Some((mass, com, tensor)) = inertial {
+            let (at, axes) = frame;
+            let moved = apply(&axes, *com);
+            let xyz: [f64; 3] = std::array::from_fn(|k| computed(at.xyz[k] + moved[k]));
+            let [xx, yy, zz, xy, xz, yz] = tensor.map(number);
+            let _ = write!(
+                out,
+                "\n    <inertial>{}<mass value=\"{}\"/>\
+                 <inertia ixx=\"{xx}\" iyy=\"{yy}\" izz=\"{zz}\" ixy=\"{xy}\" ixz=\"{xz}\" iyz=\"{yz}\"/></inertial>\n  ",
+                Placement { xyz, rpy: at.rpy }.origin(),
+                number(*mass)
+            );
+        }
+        out += "</link>\n";
+        let kind = if row.revolute {
+            "continuous"
+        } else {
+            "prismatic"
+        };
+        let _ = write!(
+            out,
+            "  <joint name=\"joint{j}\" type=\"{kind}\"><parent link=\"link{i}\"/><child link=\"link{j}\"/>"
+        );
+        if let Some(o) = &joint_origin {
+            out += &o.origin();
+        }
+        out += "<axis xyz=\"0 0 1\"/>";
+        if !row.revolute {
+            out += "<limit lower=\"0\" upper=\"0\" effort=\"0\" velocity=\"0\"/>";
+        }
+        out += "</joint>\n";
+    }
+    if let Some(last) = previous {
+        let _ = writeln!(
+            out,
+            "  <link name=\"frame{n}\"/>\n  <joint name=\"frame{n}_fixed\" type=\"fixed\"><parent link=\"link{n}\"/><child link=\"frame{n}\"/>{}</joint>",
+            last.origin()
+        );
+    }
+    out += "</robot>\n";
+    Ok(out)
+}
