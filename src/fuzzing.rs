@@ -200,7 +200,7 @@ pub fn convert_bytes(data: &[u8]) {
 }
 
 /// `import` of arbitrary bytes as a URDF (the chain to the one tip, or to the link the last
-/// byte picks): it may not panic, its error must render, and what it returns must load as a
+/// byte picks, in the convention it picks): it may not panic, its error must render, and what it returns must load as a
 /// mechanism of as many links as the chain has moving joints.
 pub fn import_bytes(data: &[u8]) {
     let tip = crate::urdf::parse(data).ok().and_then(|robot| {
@@ -208,7 +208,12 @@ pub fn import_bytes(data: &[u8]) {
         (choice(data) % 2 == 1 && !links.is_empty())
             .then(|| links[choice(data) % links.len()].name.clone())
     });
-    let options = command::ImportOptions { base: None, tip };
+    let convention = [Convention::Standard, Convention::Modified][choice(data) / 2 % 2];
+    let options = command::ImportOptions {
+        base: None,
+        tip,
+        convention,
+    };
     match command::import("fuzz.urdf", data, &options) {
         Ok(text) => {
             mechanism::load(text.as_bytes())

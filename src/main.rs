@@ -167,6 +167,9 @@ enum Command {
         /// With --urdf: the chain's last link (default: the one tip below the base).
         #[arg(long, value_name = "LINK", requires = "urdf")]
         tip: Option<String>,
+        /// With --urdf: the imported table's convention.
+        #[arg(long, value_enum, value_name = "CONVENTION", requires = "urdf")]
+        convention: Option<Convention>,
         /// Output format.
         #[arg(short, long, value_enum, default_value_t = OpsFormat::Text)]
         format: OpsFormat,
@@ -250,6 +253,9 @@ enum Command {
         /// The chain's last link (default: the one tip below the base).
         #[arg(long, value_name = "LINK")]
         tip: Option<String>,
+        /// The table's convention: standard (Rz Tz Tx Rx) or modified (Craig's Rx Tx Rz Tz).
+        #[arg(long, value_enum, default_value_t = Convention::Standard)]
+        convention: Convention,
         /// Write to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -669,6 +675,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             file,
             base,
             tip,
+            convention,
             output,
         } => {
             let source = command::read_input(&file)?;
@@ -677,7 +684,12 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             } else {
                 file.as_str()
             };
-            let text = command::import(shown, &source, &command::ImportOptions { base, tip })?;
+            let options = command::ImportOptions {
+                base,
+                tip,
+                convention,
+            };
+            let text = command::import(shown, &source, &options)?;
             output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
         Command::Mechanisms { format, output } => {
@@ -805,6 +817,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             urdf,
             base,
             tip,
+            convention,
             format,
             output,
         } => {
@@ -819,7 +832,11 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 command::verify_import(
                     shown,
                     &source,
-                    &command::ImportOptions { base, tip },
+                    &command::ImportOptions {
+                        base,
+                        tip,
+                        convention: convention.unwrap_or_default(),
+                    },
                     samples as usize,
                     seed,
                     json,

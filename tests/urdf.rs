@@ -988,7 +988,8 @@ fn verify_urdf_reports_the_imports_check() {
 /// names the sources and licences). Each import has a golden, passes `verify --urdf`, and
 /// turns as the shipped hand-written table does: every link's |ω| equal at random
 /// configurations and rates (the two tables' link frames differ by fixed rotations). The
-/// shipped KR 16 table counts joint 3 from KUKA's A3 − 90°, which the comparison adds.
+/// shipped KR 16 table counts joint 3 from KUKA's A3 − 90°, which the comparison adds. The
+/// Panda imported in the modified convention to its link 7 is Franka's published table.
 #[test]
 fn real_arms_import_to_their_goldens_and_turn_as_the_shipped_tables() {
     use std::f64::consts::FRAC_PI_2;
@@ -1061,6 +1062,36 @@ fn real_arms_import_to_their_goldens_and_turn_as_the_shipped_tables() {
         );
         let imported = common::load_str(&text);
         let table = common::load_str(dhomega::library::find(shipped).unwrap().text);
+        if shipped == "franka-panda" {
+            // Franka's own table (modified, without the flange) is the import's, row for row.
+            let out = dhomega(&[
+                "import",
+                &path,
+                "--convention",
+                "modified",
+                "--tip",
+                "panda_link7",
+            ]);
+            let modified = common::load_str(&String::from_utf8(out.stdout).unwrap());
+            for j in 1..=table.len() {
+                let (x, y) = (table.link(j), modified.link(j));
+                assert_eq!(
+                    (
+                        x.alpha.value.radians(),
+                        x.theta.value.radians(),
+                        &x.a.value,
+                        &x.d.value
+                    ),
+                    (
+                        y.alpha.value.radians(),
+                        y.theta.value.radians(),
+                        &y.a.value,
+                        &y.d.value
+                    ),
+                    "{file}: row {j}"
+                );
+            }
+        }
         let n = imported.len();
         assert_eq!(n, table.len(), "{file}");
         for _ in 0..5 {
@@ -1159,8 +1190,9 @@ fn random_export_file(rng: &mut Rng, links: usize) -> String {
 /// Every shipped mechanism of numbers and random arms, exported and imported back: the tip
 /// frame (the import's base · T_0,n · tool against the original's T_0,n, in metres), every
 /// link's |ω|, and M, C q̇, G and τ are the same at random states (G where the original's
-/// gravity is the [0, 0, −9.81] a URDF's tools assume). The tables themselves may differ by
-/// DH's own freedom (the direction of x_i: θ + 180° with −a, the last row's α in the tool).
+/// gravity is the [0, 0, −9.81] a URDF's tools assume). The PUMA 560's, the UR5's and the
+/// Panda's tables come back row for row; others may differ by DH's own freedom (the
+/// direction of x_i where θ_i is ±90°, the last row's α in the tool).
 #[test]
 fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
     use dhomega::command::{ExportFormat, ImportOptions, export, import};
@@ -1200,12 +1232,36 @@ fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
         let options = ImportOptions {
             base: None,
             tip: Some(tip.clone()),
+            convention: mech.convention(),
         };
         let toml = import("x.urdf", xml.as_bytes(), &options)
             .unwrap_or_else(|e| panic!("{name}: {e}\n{xml}"));
         let back = common::load_str(&toml);
+        // Tables the import's rules reproduce (zero offsets, x_i's direction from them) come
+        // back row for row.
+        if ["puma560", "ur5", "franka-panda"].contains(&name.as_str()) {
+            for j in 1..=n {
+                let (x, y) = (mech.link(j), back.link(j));
+                let length = |l: &dhomega::mechanism::Length| match l {
+                    dhomega::mechanism::Length::Number(v) => *v,
+                    dhomega::mechanism::Length::Symbol(_) => f64::NAN,
+                };
+                let pairs = [
+                    (x.theta.value.radians(), y.theta.value.radians()),
+                    (x.alpha.value.radians(), y.alpha.value.radians()),
+                    (Some(length(&x.a.value)), Some(length(&y.a.value))),
+                    (Some(length(&x.d.value)), Some(length(&y.d.value))),
+                ];
+                for (u, v) in pairs {
+                    assert!(
+                        (u.unwrap() - v.unwrap()).abs() < 1e-12,
+                        "{name}: row {j}\n{toml}"
+                    );
+                }
+            }
+        }
         let robot = urdf::parse(xml.as_bytes()).unwrap();
-        let table = urdf::dh_table(&robot.chain(None, Some(&tip)).unwrap());
+        let table = urdf::dh_table_in(&robot.chain(None, Some(&tip)).unwrap(), mech.convention());
         let scale = urdf::metres(mech.length_unit());
         let g = [("g".to_owned(), 9.81)]
             .into_iter()
@@ -1424,4 +1480,52 @@ print("pinocchio", pin.__version__, "cases", len(json.load(open(sys.argv[1]))), 
     );
     let said = String::from_utf8_lossy(&out.stdout);
     assert!(said.contains("cases 11"), "{said}");
+}
+
+/// `import --convention modified`: on random URDFs (arbitrary axes and origins, prismatic
+/// and fixed joints, an inertial on every link) the modified table passes the import's proof
+/// as the standard one does (tip frame, M, G, C q̇, τ), and it is the standard table with α
+/// and a one row later.
+#[test]
+fn the_modified_import_is_proven_as_the_standard_one() {
+    use dhomega::mechanism::Convention;
+    use dhomega::verify::verify_urdf;
+    let mut rng = Rng(2835);
+    for k in 0..10 {
+        let mut xml = random_urdf(&mut rng, 1 + k % 6);
+        for l in 1..=20 {
+            let inertial = format!(
+                "<link name=\"l{l}\"><inertial><origin xyz=\"{:e} {:e} {:e}\" rpy=\"{:e} {:e} {:e}\"/><mass value=\"{:e}\"/>\
+                 <inertia ixx=\"0.8\" iyy=\"0.6\" izz=\"0.5\" ixy=\"0.01\" ixz=\"-0.02\" iyz=\"0.03\"/></inertial></link>",
+                rng.uniform(-0.2, 0.2),
+                rng.uniform(-0.2, 0.2),
+                rng.uniform(-0.2, 0.2),
+                rng.uniform(-3.0, 3.0),
+                rng.uniform(-1.5, 1.5),
+                rng.uniform(-3.0, 3.0),
+                rng.uniform(0.5, 3.0),
+            );
+            xml = xml.replace(&format!("<link name=\"l{l}\"/>"), &inertial);
+        }
+        let robot = urdf::parse(xml.as_bytes()).unwrap();
+        let chain = robot.chain(None, None).unwrap();
+        let standard = urdf::dh_table(&chain);
+        let modified = urdf::dh_table_in(&chain, Convention::Modified);
+        for (j, row) in modified.rows.iter().enumerate() {
+            let before = j.checked_sub(1).map(|i| &standard.rows[i]);
+            assert_eq!(row.alpha, before.map_or(0.0, |b| b.alpha), "{xml}");
+            assert_eq!(row.a, before.map_or(0.0, |b| b.a), "{xml}");
+            assert_eq!(
+                (row.theta, row.d),
+                (standard.rows[j].theta, standard.rows[j].d)
+            );
+        }
+        for table in [&standard, &modified] {
+            let file = urdf::mechanism_file(&chain, table, "random.urdf");
+            let mech = common::load_str(&file);
+            assert_eq!(mech.convention(), table.convention);
+            let v = verify_urdf(&chain, table, &mech, 10, 3, 1 << 22).unwrap();
+            assert!(v.passed(), "arm {k}, {:?}: {v:?}\n{file}", table.convention);
+        }
+    }
 }

@@ -3,15 +3,17 @@
 
 use super::{Error, LoadFailure, UrdfFailure};
 use crate::derive::DEFAULT_MAX_TERMS;
-use crate::mechanism::Mechanism;
+use crate::mechanism::{Convention, Mechanism};
 use crate::urdf::{self, Chain, DhTable};
 use crate::verify::{UrdfVerification, render_urdf, render_urdf_json, verify_urdf};
 
-/// Where the chain runs in the URDF's tree (the root and its one tip by default).
+/// Where the chain runs in the URDF's tree (the root and its one tip by default), and the
+/// table's convention (standard by default).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ImportOptions {
     pub base: Option<String>,
     pub tip: Option<String>,
+    pub convention: Convention,
 }
 
 /// The configurations the import's check tries, seeded by [`IMPORT_SEED`].
@@ -46,7 +48,7 @@ fn with_import<T>(
     let chain = robot
         .chain(options.base.as_deref(), options.tip.as_deref())
         .map_err(fail)?;
-    let table = urdf::dh_table(&chain);
+    let table = urdf::dh_table_in(&chain, options.convention);
     let finite =
         table
             .rows
@@ -149,12 +151,13 @@ pub fn verify_import(
             render_urdf_json(&imported.mech, &v)
         } else {
             let heading = format!(
-                "{}: URDF {}, the chain from link {} to link {}, {} moving joints, as imported (standard DH)",
+                "{}: URDF {}, the chain from link {} to link {}, {} moving joints, as imported ({} DH)",
                 crate::escape::visible(&imported.chain.robot.name),
                 crate::escape::visible(shown),
                 crate::escape::visible(imported.chain.base),
                 crate::escape::visible(imported.chain.tip),
-                imported.mech.len()
+                imported.mech.len(),
+                imported.table.convention.name()
             );
             render_urdf(&heading, &v)
         };

@@ -13,10 +13,11 @@ pub const MAX_LINKS: usize = 100_000;
 pub const MAX_NAME_LEN: usize = 200;
 
 /// Which Denavit-Hartenberg convention the rows follow.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Convention {
     /// The paper's (distal) DH: A_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i)
+    #[default]
     Standard,
     /// Craig's DH: row i holds α_{i−1}, a_{i−1}, θ_i, d_i; A_i = Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i) Tz(d_i)
     Modified,

@@ -3,6 +3,7 @@
 //! transforms before frame 0 (base) and after frame n (tool) that the table does not hold.
 
 use super::{Chain, JointType};
+use crate::mechanism::Convention;
 use crate::numeric::geometry::{
     M3, V3, add, cross, dot, identity, norm, origin_of, rigid_inverse, rotate, rotation, scale,
     sub, unit,
@@ -38,6 +39,8 @@ pub struct DhRow {
 /// the chain's tip link in DH frame n, so that the tip's frame is base · T_{0,n}(q) · tool.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DhTable {
+    /// The rows' convention (standard: A_i = Rz Tz Tx Rx; modified: Rx Tx Rz Tz).
+    pub convention: Convention,
     pub rows: Vec<DhRow>,
     pub base: Mat4,
     pub tool: Mat4,
@@ -120,6 +123,7 @@ pub(super) fn shortest_within(x: f64, tolerance: f64) -> f64 {
 /// the row's value):
 /// - frame 0's origin is the foot of the base origin on joint 1's axis, its x the base's x
 ///   (or y, when x is along the axis) made perpendicular to z_0;
+/// - x_i's direction (a normal's sign) makes θ_i at q = 0 fall in (−90°, 90°];
 /// - skew axes: x_i along their common normal, O_i its foot on axis i + 1;
 /// - parallel axes: the normal through O_{i−1} (d_i = 0);
 /// - intersecting axes: x_i = z_{i−1} × z_i at the intersection (a_i = 0);
@@ -129,6 +133,14 @@ pub(super) fn shortest_within(x: f64, tolerance: f64) -> f64 {
 /// Fixed joints only move the axes; what stands before frame 0 and after frame n is `base`
 /// and `tool`.
 pub fn dh_table(chain: &Chain<'_>) -> DhTable {
+    dh_table_in(chain, Convention::Standard)
+}
+
+/// The chain's table in `convention`. The modified table is the standard one read with α
+/// and a one row later (Tx and Rx commute): row i holds α_{i−1}, a_{i−1}, θ_i, d_i, with
+/// α_0 = a_0 = 0, the standard row n's Tx(a_n) Rx(α_n) goes into the tool, and each link's
+/// frame is DH frame i on joint i's axis, where its inertial data are written.
+pub fn dh_table_in(chain: &Chain<'_>, convention: Convention) -> DhTable {
     // Each moving joint's axis line, and the tip's frame, at q = 0.
     let mut at = identity();
     let mut axes: Vec<(V3, V3, &super::Joint)> = Vec::new();
@@ -199,6 +211,18 @@ pub fn dh_table(chain: &Chain<'_>) -> DhTable {
             let foot = add(o, scale(dot(sub(t, o), z), z));
             (x, z, foot, foot)
         };
+        // x_i's direction is free (a normal's sign, or ±z_{i−1} × z_i): it is the one that
+        // makes θ_i at q = 0 fall in (−90°, 90°], the zero offsets makers' and textbooks'
+        // tables print (a_i and α_i take the signs that follow).
+        let next_x = {
+            let turn = angle_about(x, next_x, z);
+            let quarter = std::f64::consts::FRAC_PI_2;
+            if turn > quarter + ANGLE_SNAP || turn <= -quarter + ANGLE_SNAP {
+                scale(-1.0, next_x)
+            } else {
+                next_x
+            }
+        };
         let (_, _, joint) = axes[i];
         let (theta, alpha) = (angle_about(x, next_x, z), angle_about(z, next_z, next_x));
         let (snapped_theta, snapped_alpha) = (snap_angle(theta), snap_angle(alpha));
@@ -224,14 +248,80 @@ pub fn dh_table(chain: &Chain<'_>) -> DhTable {
         (o, x, z) = (next_o, next_x, next_z);
     }
     let last = frame(x, z, o);
-    let (inertials, carried, off_chain) = inertials(chain, &base, &rows);
+    let (inertials, carried, off_chain) = inertials(chain, &base, &rows, convention);
+    let mut tool = mul(&rigid_inverse(&last), &tip);
+    if convention == Convention::Modified {
+        if let Some(row) = rows.last() {
+            tool = mul(&normal_transform(row), &tool);
+        }
+        rows = shifted(rows);
+    }
     DhTable {
+        convention,
         rows,
         base,
-        tool: mul(&rigid_inverse(&last), &tip),
+        tool,
         inertials,
         carried,
         off_chain,
+    }
+}
+
+/// The standard rows read as modified ones: α and a (and what was snapped of them, with the
+/// next axis made parallel) one row later.
+fn shifted(rows: Vec<DhRow>) -> Vec<DhRow> {
+    let moves = |key: &str| key != "theta";
+    let mut before: Option<DhRow> = None;
+    rows.into_iter()
+        .map(|row| {
+            let (a, alpha, mut snapped) = match &before {
+                Some(b) => (
+                    b.a,
+                    b.alpha,
+                    b.snapped
+                        .iter()
+                        .filter(|(k, _)| moves(k))
+                        .cloned()
+                        .collect(),
+                ),
+                None => (0.0, 0.0, Vec::new()),
+            };
+            snapped.extend(row.snapped.iter().filter(|(k, _)| !moves(k)).cloned());
+            let out = DhRow {
+                a,
+                alpha,
+                snapped,
+                ..row.clone()
+            };
+            before = Some(row);
+            out
+        })
+        .collect()
+}
+
+/// Tx(a) Rx(α) of a standard row: from DH frame i − 1 turned by θ_i, d_i to DH frame i.
+fn normal_transform(row: &DhRow) -> Mat4 {
+    let (sa, ca) = quarter_sin_cos(row.alpha);
+    [
+        [1.0, 0.0, 0.0, row.a],
+        [0.0, ca, -sa, 0.0],
+        [0.0, sa, ca, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// sin and cos, exactly 0 and ±1 at a quarter turn (a snapped angle is one exactly).
+fn quarter_sin_cos(x: f64) -> (f64, f64) {
+    let k = x / std::f64::consts::FRAC_PI_2;
+    if k == k.round() && k.abs() <= 8.0 {
+        match (k as i64).rem_euclid(4) {
+            0 => (0.0, 1.0),
+            1 => (1.0, 0.0),
+            2 => (0.0, -1.0),
+            _ => (-1.0, 0.0),
+        }
+    } else {
+        x.sin_cos()
     }
 }
 
@@ -253,6 +343,7 @@ fn inertials(
     chain: &Chain<'_>,
     base: &Mat4,
     rows: &[DhRow],
+    convention: Convention,
 ) -> (Vec<Option<LinkInertial>>, Vec<Vec<String>>, Vec<String>) {
     let robot = chain.robot;
     // Every link's frame at q = 0 in the chain base's frame, below the base.
@@ -303,7 +394,13 @@ fn inertials(
     let mut out = Vec::with_capacity(rows.len());
     for (row, group) in rows.iter().zip(&carried) {
         dh_frame = mul(&dh_frame, &dh_transform(row));
-        let to_dh = rigid_inverse(&dh_frame);
+        // A modified table's link frame is on its own joint's axis: the standard frame
+        // before Tx(a_i) Rx(α_i).
+        let link_frame = match convention {
+            Convention::Standard => dh_frame,
+            Convention::Modified => mul(&dh_frame, &rigid_inverse(&normal_transform(row))),
+        };
+        let to_dh = rigid_inverse(&link_frame);
         // Each carried inertial as (m, c, I about c) in the DH frame.
         let parts: Vec<(f64, V3, M3)> = group
             .iter()

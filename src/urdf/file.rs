@@ -70,11 +70,12 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
         })
         .collect();
     let mut out = format!(
-        "# dhomega import of the URDF {} ({}), the chain from link {} to link {}, standard DH.\n",
+        "# dhomega import of the URDF {} ({}), the chain from link {} to link {}, {} DH.\n",
         shown(source),
         shown(&robot.name),
         shown(chain.base),
-        shown(chain.tip)
+        shown(chain.tip),
+        table.convention.name()
     );
     out += &format!(
         "# DH frame 0 in the frame of link {}: {}.\n",
@@ -104,6 +105,9 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
         .collect();
     if !name.is_empty() {
         out += &format!("\nname = {}\n", escape::toml_string(&name));
+    }
+    if table.convention == crate::mechanism::Convention::Modified {
+        out += "convention = \"modified\"\n";
     }
     out += "angle_unit = \"radian\"\n";
     out += &format!("gravity = [{}, {}, {}]\n", g0[0], g0[1], g0[2]);

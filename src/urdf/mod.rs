@@ -8,6 +8,7 @@ mod file;
 
 pub use dh::{
     ANGLE_SNAP, DhRow, DhTable, LENGTH_DIGITS_TOLERANCE, LENGTH_SNAP, LinkInertial, dh_table,
+    dh_table_in,
 };
 pub use export::{ExportError, metres, urdf as export};
 pub use file::{WORLD_GRAVITY, mechanism_file};

@@ -186,18 +186,7 @@ pub fn python_package(module: &str, package: &str, check: &str) -> bool {
 /// Whether python3 can import `module` for the check `check`; missing, it says so as
 /// [`consumer`] does (and fails under DHOMEGA_REQUIRE_CONSUMERS=1).
 pub fn python_module(module: &str, check: &str) -> bool {
-    let found = std::process::Command::new("python3")
-        .args(["-c", &format!("import {module}")])
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
-    present(
-        found,
-        check,
-        &format!("python3 cannot import {module}"),
-        &format!("python3 -m pip install {module}"),
-    )
+    python_package(module, module, check)
 }
 
 /// A consumer that is `found`, or the loud skip (or, under DHOMEGA_REQUIRE_CONSUMERS=1, the
