@@ -284,6 +284,16 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
         if link.joint == JointKind::Prismatic || !link.theta.value.is_zero() {
             let _ = writeln!(out, "theta = {}", value_text(&link.theta.text));
         }
+        if let Some(limits) = &link.limits {
+            // The joint's range belongs to its variable, the same in either convention.
+            let [lower, upper] = &limits.text;
+            let _ = writeln!(
+                out,
+                "limits = [{}, {}]",
+                value_text(lower),
+                value_text(upper)
+            );
+        }
         if let Some(mass) = &link.mass {
             // A mass belongs to the body, whatever frame describes it.
             let _ = writeln!(out, "mass = {}", value_text(&mass.text));

@@ -160,3 +160,32 @@ fn a_converted_name_fits_the_limit_and_a_round_trip_restores_it() {
     }
     assert_eq!(name_of(&toml), "PUMA 560 (Corke)");
 }
+
+/// A joint's `limits` belong to its variable: `convert` writes them on the same row, as the
+/// file wrote them, both ways.
+#[test]
+fn limits_stay_on_their_joint_in_either_convention() {
+    let text = "[[link]]\nalpha = 90\na = 1\nlimits = [-170, \"120deg\"]\n\
+                [[link]]\njoint = \"prismatic\"\ntheta = 0\nalpha = 0\nlimits = [0.1, 0.5]\n\
+                [[link]]\nalpha = 0\n";
+    let mech = mechanism::load(text.as_bytes()).unwrap();
+    let there = dhomega::command::convert(&mech, Convention::Modified, 1 << 20).unwrap();
+    let modified = mechanism::load(there.toml.as_bytes()).unwrap();
+    let back = dhomega::command::convert(&modified, Convention::Standard, 1 << 20).unwrap();
+    let back = mechanism::load(back.toml.as_bytes()).unwrap();
+    for m in [&modified, &back] {
+        for j in 1..=3 {
+            assert_eq!(
+                m.link(j).limits,
+                mech.link(j).limits,
+                "row {j}:\n{}",
+                there.toml
+            );
+        }
+    }
+    assert!(
+        there.toml.contains("limits = [-170, \"120deg\"]"),
+        "{}",
+        there.toml
+    );
+}

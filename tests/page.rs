@@ -401,3 +401,30 @@ fn the_page_shows_the_configuration_its_address_asks_for_whatever_the_names() {
         );
     }
 }
+
+/// A joint's `limits` are its slider's range (a revolute joint's in the file's angle unit),
+/// starting at 0 where the range holds it and at its nearer end where it does not.
+#[test]
+fn the_sliders_span_the_joints_limits() {
+    let mech = common::load_str(
+        "[[link]]\nalpha = 0\na = 1\nlimits = [-170, \"120deg\"]\n\
+         [[link]]\nalpha = 0\na = 1\nlimits = [\"pi/4\", \"pi/2\"]\n\
+         [[link]]\njoint = \"prismatic\"\ntheta = 0\nalpha = 0\nlimits = [0.1, 0.5]\n\
+         [[link]]\nalpha = 0\n",
+    );
+    let html = dhomega::command::page(&mech, None, dhomega::render::page::MAX_PAGE_BYTES).unwrap();
+    let slider = |i: usize| {
+        let id = format!("id=\"q{i}\"");
+        let at = html.find(&id).unwrap();
+        let tag = &html[html[..at].rfind('<').unwrap()..at + html[at..].find('>').unwrap()];
+        ["min", "max", "value"].map(|a| {
+            let key = format!("{a}=\"");
+            let from = tag.find(&key).unwrap() + key.len();
+            tag[from..from + tag[from..].find('"').unwrap()].to_owned()
+        })
+    };
+    assert_eq!(slider(1), ["-170.0", "120.0", "0"]);
+    assert_eq!(slider(2), ["45.0", "90.0", "45"]);
+    assert_eq!(slider(3), ["0.1", "0.5", "0.1"]);
+    assert_eq!(slider(4), ["-180.0", "180.0", "0"]);
+}

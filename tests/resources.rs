@@ -130,6 +130,19 @@ fn arm(n: usize) -> Option<String> {
     Some(text)
 }
 
+/// [`arm`] with gravity and each link's mass, centre of mass and inertia.
+fn massive_arm(n: usize) -> Option<String> {
+    let mut text = String::from("name = \"arm\"\ngravity = [0, 0, -9.81]\n");
+    for i in 0..n {
+        let twist = [-90, 90, 37, 0][i % 4];
+        text += &format!(
+            "[[link]]\nalpha = {twist}\na = 0.25\nd = 0.5\nmass = 1.5\ncom = [0.1, 0, 0.02]\n\
+             inertia = {{ ixx = 1, iyy = 0.8, izz = 0.6, about = \"com\" }}\n"
+        );
+    }
+    Some(text)
+}
+
 /// A URDF chain of `n` revolute joints, each child with an inertial, the axes skew.
 fn urdf_chain(n: usize) -> Option<String> {
     let mut xml = String::from("<robot name=\"long\"><link name=\"l0\"/>\n");
@@ -248,6 +261,7 @@ fn every_command_is_refused_at_its_bound_within_the_memory_ceiling() {
             case("page at its largest", "page - --links ..3", spatial(200), 0),
             case("page past its largest", "page -", spatial(201), 2),
             case("import past 1000 joints", "import -", urdf_chain(1001), 2),
+            case("export past 1000 joints", "export -", arm(1001), 2),
             case(
                 "verify --urdf past its budget",
                 "verify --urdf - -k 100000",
@@ -325,6 +339,7 @@ fn the_largest_accepted_inputs_stay_within_the_memory_ceiling() {
             case("positions of 20 links", "derive - --position", arm(20), 0),
             case("velocities of 20 links", "derive - --velocity", arm(20), 0),
             case("import of 1000 joints", "import -", urdf_chain(1000), 0),
+            case("export of 1000 joints", "export -", massive_arm(1000), 0),
             case(
                 "eval of 30 000 links",
                 &format!("eval - --theta {many} --rate {many}"),

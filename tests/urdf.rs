@@ -1148,6 +1148,13 @@ fn random_export_file(rng: &mut Rng, links: usize) -> String {
         if rng.below(4) == 0 {
             text += "joint = \"prismatic\"\n";
         }
+        if rng.below(2) == 0 {
+            text += &format!(
+                "limits = [{:e}, {:e}]\n",
+                rng.uniform(-3.0, -0.1),
+                rng.uniform(0.1, 3.0)
+            );
+        }
         text += &format!("theta = {}\nalpha = {}\n", angle(rng), angle(rng));
         text += &format!(
             "a = {:e}\nd = {:e}\n",
@@ -1237,6 +1244,27 @@ fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
         let toml = import("x.urdf", xml.as_bytes(), &options)
             .unwrap_or_else(|e| panic!("{name}: {e}\n{xml}"));
         let back = common::load_str(&toml);
+        // Limits come back (a prismatic joint's in metres).
+        for j in 1..=n {
+            let unit = match mech.link(j).joint {
+                dhomega::mechanism::JointKind::Prismatic => urdf::metres(mech.length_unit()),
+                dhomega::mechanism::JointKind::Revolute => 1.0,
+            };
+            let range = |m: &dhomega::mechanism::Mechanism, u: f64| {
+                m.link(j)
+                    .limits
+                    .as_ref()
+                    .map(|l| [l.lower * u, l.upper * u])
+            };
+            let (x, y) = (range(&mech, unit), range(&back, 1.0));
+            assert_eq!(x.is_some(), y.is_some(), "{name}: row {j}'s limits\n{toml}");
+            if let (Some(x), Some(y)) = (x, y) {
+                assert!(
+                    (x[0] - y[0]).abs() < 1e-12 && (x[1] - y[1]).abs() < 1e-12,
+                    "{name}: row {j}"
+                );
+            }
+        }
         // Tables the import's rules reproduce (zero offsets, x_i's direction from them) come
         // back row for row.
         if ["puma560", "ur5", "franka-panda"].contains(&name.as_str()) {

@@ -292,6 +292,12 @@ impl Error {
             } => format!(
                 "error: {self}\n  = help: give it a number in the file (or in a copy of it for the export)\n"
             ),
+            Error::Export {
+                error: crate::urdf::ExportError::TooLong { .. },
+                ..
+            } => format!(
+                "error: {self}\n  = help: the check grows as the square of the joints; export a shorter chain\n"
+            ),
             Error::TooMuchOutput { help, .. } => format!("error: {self}\n  = help: {help}\n"),
             Error::UnknownName(name) => {
                 let names: Vec<&str> = crate::library::SHIPPED.iter().map(|s| s.name).collect();

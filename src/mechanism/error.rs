@@ -114,6 +114,10 @@ pub enum LoadErrorKind {
         key: &'static str,
         place: Place,
     },
+    /// `limits = [lower, upper]` with lower not below upper.
+    LimitsOrder {
+        place: Place,
+    },
     /// An inertia tensor in a file with masses that does not say which point it is about.
     AboutMissing {
         place: Place,
@@ -217,6 +221,9 @@ impl LoadError {
                 "a number such as 0.35 or 1e-3 (kept exact), or a symbol name such as \"m_2\" (\"-name\" for its negative)".into(),
             ),
             NotPositive { .. } => Some("a mass is a number of zero or more, or a symbol".into()),
+            LimitsOrder { .. } => Some(
+                "write [lower, upper], lower first; a joint without limits needs no `limits`".into(),
+            ),
             AboutMissing { .. } => Some(
                 "add about = \"com\" (the centre of mass, as URDF and Robotics Toolbox give it) or about = \"origin\" (the link frame's origin)".into(),
             ),
@@ -463,6 +470,10 @@ impl fmt::Display for LoadError {
                 "`{key}` {place} must be a finite decimal number or a symbol name"
             ),
             NotPositive { key, place } => write!(f, "`{key}` {place} cannot be negative"),
+            LimitsOrder { place } => write!(
+                f,
+                "`limits` {place} is no range: the lower limit must be below the upper"
+            ),
             AboutMissing { place } => write!(
                 f,
                 "the inertia tensor {place} does not say which point it is about, and the file gives masses"

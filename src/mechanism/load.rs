@@ -12,8 +12,8 @@ use crate::algebra::{Rational, greek_name};
 use super::angle::{AngleErrorKind, classify_degrees, classify_radians, parse_angle};
 use super::error::{LoadError, LoadErrorKind, Place, suggest};
 use super::model::{
-    About, AngleUnit, AngleValue, Convention, Inertia, InertiaValue, JointKind, Length, Link,
-    MAX_LINKS, Mechanism, NameError, Slot, Written,
+    About, AngleUnit, AngleValue, Convention, Inertia, InertiaValue, JointKind, Length, Limits,
+    Link, MAX_LINKS, Mechanism, NameError, Slot, Written,
 };
 
 const TOP_KEYS: &[&str] = &[
@@ -35,7 +35,7 @@ const TOP_KEYS: &[&str] = &[
     "gravity",
 ];
 const LINK_KEYS: &[&str] = &[
-    "joint", "alpha", "a", "l", "d", "lambda", "theta", "inertia", "mass", "com",
+    "joint", "alpha", "a", "l", "d", "lambda", "theta", "inertia", "mass", "com", "limits",
 ];
 const INERTIA_KEYS: &[&str] = &["ixx", "iyy", "izz", "ixy", "ixz", "iyz", "about"];
 const INERTIA_PATHS: [&str; 6] = [
@@ -109,6 +109,7 @@ struct RawRow<'a, 'i> {
     inertia: Option<&'a Value<'i>>,
     mass: Option<&'a Value<'i>>,
     com: Option<&'a Value<'i>>,
+    limits: Option<&'a Value<'i>>,
 }
 
 impl<'a, 'i> RawRow<'a, 'i> {
@@ -137,6 +138,7 @@ impl<'a, 'i> RawRow<'a, 'i> {
             "inertia" => self.inertia = Some(value),
             "mass" => self.mass = Some(value),
             "com" => self.com = Some(value),
+            "limits" => self.limits = Some(value),
             "a" | "l" => match self.a {
                 Some((first, _)) => return Err(twice(first)),
                 None => self.a = Some((key, value)),
@@ -579,6 +581,63 @@ impl<'s> Loader<'s> {
         }
     }
 
+    /// `limits = [lower, upper]`: a revolute joint's angles (numbers in the file's unit, or
+    /// angle strings), a prismatic joint's lengths; numbers, not symbols, lower below upper.
+    fn limits(
+        &self,
+        joint: JointKind,
+        place: Place,
+        value: &Value<'_>,
+    ) -> Result<Limits, LoadError> {
+        let wrong = |found, span| {
+            LoadError::new(
+                LoadErrorKind::WrongType {
+                    key: "limits".into(),
+                    place,
+                    expected: "an array of two numbers, [lower, upper]",
+                    found,
+                },
+                span,
+            )
+        };
+        let items = match value.get_ref() {
+            DeValue::Array(items) if items.len() == 2 => items,
+            DeValue::Array(items) if items.len() < 2 => {
+                return Err(wrong("fewer than two entries", value.span()));
+            }
+            DeValue::Array(_) => return Err(wrong("more than two entries", value.span())),
+            other => return Err(wrong(type_name(other), value.span())),
+        };
+        let one = |item: &Value<'_>| -> Result<(f64, String), LoadError> {
+            let (number, text) = match joint {
+                JointKind::Revolute => {
+                    let w = self.angle("limits", place, item)?;
+                    (w.value.radians(), w.text)
+                }
+                JointKind::Prismatic => {
+                    let w = self.length("limits", place, Some(item))?;
+                    match w.value {
+                        Length::Number(x) => (Some(x), w.text),
+                        Length::Symbol(_) => (None, w.text),
+                    }
+                }
+            };
+            Ok((number.ok_or_else(|| wrong("a symbol", item.span()))?, text))
+        };
+        let ((lower, low_text), (upper, up_text)) = (one(&items[0])?, one(&items[1])?);
+        if lower >= upper {
+            return Err(LoadError::new(
+                LoadErrorKind::LimitsOrder { place },
+                value.span(),
+            ));
+        }
+        Ok(Limits {
+            lower,
+            upper,
+            text: [low_text, up_text],
+        })
+    }
+
     /// Converts one row; `whole` is the span to blame for a missing parameter.
     fn link(
         &self,
@@ -631,6 +690,10 @@ impl<'s> Loader<'s> {
             .com
             .map(|v| self.vector(COM_PATHS, place, v))
             .transpose()?;
+        let limits = row
+            .limits
+            .map(|v| self.limits(joint, place, v))
+            .transpose()?;
         Ok((
             Link {
                 joint,
@@ -641,6 +704,7 @@ impl<'s> Loader<'s> {
                 inertia,
                 mass,
                 com,
+                limits,
             },
             [alpha_value.span(), theta_span],
         ))

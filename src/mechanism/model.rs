@@ -79,6 +79,17 @@ pub struct Link {
     pub mass: Option<Written<InertiaValue>>,
     /// The link's centre of mass in its own frame, when the file gives it.
     pub com: Option<[Written<InertiaValue>; 3]>,
+    /// The range of the joint variable q_i (offset not included), when the file gives one.
+    pub limits: Option<Limits>,
+}
+
+/// A joint's range, lower below upper: radians for a revolute joint, the file's length unit
+/// for a prismatic one, and each as the file wrote it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Limits {
+    pub lower: f64,
+    pub upper: f64,
+    pub text: [String; 2],
 }
 
 /// One inertial parameter (an inertia component, a mass, a coordinate of a centre of mass,

@@ -172,17 +172,31 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
     };
     for (j, link) in mech.links().iter().enumerate() {
         let i = j + 1;
-        let (lo, hi) = match link.joint {
-            JointKind::Revolute => (-turn, turn),
-            JointKind::Prismatic => (-p.slide_range, p.slide_range),
+        // The file's limits where it gives them (a revolute joint's in its angle unit).
+        let (lo, hi) = match (link.joint, &link.limits) {
+            (JointKind::Revolute, Some(l)) => {
+                let unit = turn / std::f64::consts::PI;
+                (l.lower * unit, l.upper * unit)
+            }
+            (JointKind::Prismatic, Some(l)) => (l.lower, l.upper),
+            (JointKind::Revolute, None) => (-turn, turn),
+            (JointKind::Prismatic, None) => (-p.slide_range, p.slide_range),
         };
+        // A range is a control's, not a formula's: a degree's float noise (119.99999999999999
+        // for "120deg") rounded away.
+        let tidy = |x: f64| (x * 1e9).round() / 1e9;
+        let (lo, hi) = match link.limits {
+            Some(_) => (tidy(lo), tidy(hi)),
+            None => (lo, hi),
+        };
+        let start = 0.0f64.clamp(lo, hi);
         let letter = match link.joint {
             JointKind::Revolute => "q",
             JointKind::Prismatic => "d",
         };
         let _ = writeln!(
             out,
-            "<label>{letter}<sub>{i}</sub> <input type=\"range\" id=\"q{i}\" min=\"{lo:?}\" max=\"{hi:?}\" step=\"any\" value=\"0\"> <output id=\"q{i}-value\">0</output></label>"
+            "<label>{letter}<sub>{i}</sub> <input type=\"range\" id=\"q{i}\" min=\"{lo:?}\" max=\"{hi:?}\" step=\"any\" value=\"{start}\"> <output id=\"q{i}-value\">{start}</output></label>"
         );
     }
     out += "<p>Joint rates:</p>\n";

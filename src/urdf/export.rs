@@ -21,6 +21,8 @@ pub enum ExportError {
     },
     /// Row `row`'s tensor, about its centre of mass, belongs to no body (`why`).
     Inertia { row: usize, why: &'static str },
+    /// More joints than an export checks.
+    TooLong { joints: usize },
 }
 
 impl fmt::Display for ExportError {
@@ -41,6 +43,11 @@ impl fmt::Display for ExportError {
             ExportError::Inertia { row, why } => write!(
                 f,
                 "link {row}'s inertia about its centre of mass belongs to no body: {why}"
+            ),
+            ExportError::TooLong { joints } => write!(
+                f,
+                "the mechanism has {joints} joints, past the {} an export checks",
+                super::MAX_CHAIN_JOINTS
             ),
         }
     }
@@ -263,8 +270,9 @@ fn comment(text: &str) -> String {
 /// Standard rows: link i's frame is DH frame i − 1 moved by joint i (Rz(q_i) or Tz(q_i)), joint
 /// i + 1's origin is row i's constant part Rz(θ₀) Tz(d) Tx(a) Rx(α), and a fixed joint places
 /// DH frame n, the link `frame<n>`. Modified rows: link i's frame is DH frame i, and joint i's
-/// origin is Rx(α) Tx(a) Rz(θ₀) Tz(d). Revolute joints are `continuous` (a mechanism file
-/// gives no limits), prismatic ones have a zero range. Lengths are turned into metres.
+/// origin is Rx(α) Tx(a) Rz(θ₀) Tz(d). A joint's `limits` become its `<limit>`; without them a
+/// revolute joint is `continuous` and a prismatic one has a zero range. Lengths are turned
+/// into metres.
 pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
     let n = mech.len();
     let scale = metres(mech.length_unit());
@@ -318,7 +326,7 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
     };
     let _ = writeln!(
         out,
-        "     Lengths {unit}; revolute joints are continuous and prismatic ones have a zero range: the file gives no limits."
+        "     Lengths {unit}. A joint the file gives no limits is continuous (revolute) or has a zero range (prismatic); effort and velocity are 0, unknown to a mechanism file."
     );
     let _ = match gravity {
         Some([0.0, 0.0, -9.81]) => writeln!(
@@ -376,10 +384,11 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
             );
         }
         out += "</link>\n";
-        let kind = if row.revolute {
-            "continuous"
-        } else {
-            "prismatic"
+        let limits = &mech.link(j).limits;
+        let kind = match (row.revolute, limits) {
+            (true, None) => "continuous",
+            (true, Some(_)) => "revolute",
+            (false, _) => "prismatic",
         };
         let _ = write!(
             out,
@@ -389,8 +398,20 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
             out += &o.origin();
         }
         out += "<axis xyz=\"0 0 1\"/>";
-        if !row.revolute {
-            out += "<limit lower=\"0\" upper=\"0\" effort=\"0\" velocity=\"0\"/>";
+        let unit = if row.revolute { 1.0 } else { scale };
+        match limits {
+            Some(l) => {
+                let _ = write!(
+                    out,
+                    "<limit lower=\"{}\" upper=\"{}\" effort=\"0\" velocity=\"0\"/>",
+                    number(computed(l.lower * unit)),
+                    number(computed(l.upper * unit))
+                );
+            }
+            None if !row.revolute => {
+                out += "<limit lower=\"0\" upper=\"0\" effort=\"0\" velocity=\"0\"/>";
+            }
+            None => {}
         }
         out += "</joint>\n";
     }

@@ -111,11 +111,12 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
     }
     out += "angle_unit = \"radian\"\n";
     out += &format!("gravity = [{}, {}, {}]\n", g0[0], g0[1], g0[2]);
-    for (i, ((row, inertial), carried)) in table
+    for (i, (((row, inertial), carried), joint)) in table
         .rows
         .iter()
         .zip(&table.inertials)
         .zip(&table.carried)
+        .zip(chain.moving())
         .enumerate()
     {
         let links: Vec<String> = carried.iter().map(|l| shown(l)).collect();
@@ -143,6 +144,28 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
             number(row.a),
             angle(row.alpha)
         );
+        // The URDF's range of q (a continuous joint has none; a revolute one's is in radians,
+        // a prismatic one's in metres, as the file's numbers are).
+        if let Some(limit) = joint
+            .limit
+            .as_ref()
+            .filter(|_| joint.kind != super::JointType::Continuous)
+        {
+            let (lower, upper) = (limit.lower.value, limit.upper.value);
+            if lower < upper {
+                let text = |x: f64| match joint.kind {
+                    super::JointType::Prismatic => number(x),
+                    _ => angle(x),
+                };
+                out += &format!("limits = [{}, {}]\n", text(lower), text(upper));
+            } else {
+                out += &format!(
+                    "# the URDF's limit [{}, {}] is no range: left out\n",
+                    number(lower),
+                    number(upper)
+                );
+            }
+        }
         match inertial {
             Some(p) => {
                 out += &format!(

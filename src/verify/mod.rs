@@ -675,6 +675,6 @@ pub fn render_dynamics_json(mech: &Mechanism, v: &DynamicsVerification) -> Strin
 
 mod urdf;
 pub use urdf::{
-    URDF_TOLERANCE, UrdfCheck, UrdfQuantity, UrdfVerification, render_urdf, render_urdf_json,
-    verify_urdf,
+    Placement, URDF_TOLERANCE, UrdfCheck, UrdfQuantity, UrdfVerification, render_urdf,
+    render_urdf_json, verify_placed, verify_urdf,
 };

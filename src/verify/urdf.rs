@@ -10,6 +10,7 @@ use crate::algebra::Atom;
 use crate::derive::DeriveError;
 use crate::derive::rnea::{Compiled, Function, program};
 use crate::mechanism::Mechanism;
+use crate::numeric::geometry::V3;
 use crate::numeric::{self, Mat4, Point, Rng, mul};
 use crate::urdf::{Chain, DhTable, WORLD_GRAVITY};
 
@@ -128,6 +129,33 @@ fn numeric_work(n: usize) -> usize {
     3 * 200 * n + 64 * n
 }
 
+/// Where a table sits in its URDF: DH frame 0 in the URDF base link's frame, the tip link in
+/// DH frame n, the angles the table snapped to quarter turns (radians, added up), and gravity
+/// in the base link's axes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Placement {
+    pub base: Mat4,
+    pub tool: Mat4,
+    pub snapped: f64,
+    pub gravity: V3,
+}
+
+impl Placement {
+    /// An imported table's: its base and tool, what it snapped, and the URDF world's gravity.
+    pub fn of(table: &DhTable) -> Placement {
+        Placement {
+            base: table.base,
+            tool: table.tool,
+            snapped: table
+                .rows
+                .iter()
+                .flat_map(|r| r.snapped.iter().map(|(_, by)| by.abs()))
+                .sum(),
+            gravity: WORLD_GRAVITY,
+        }
+    }
+}
+
 /// Compares `mech` (the mechanism file written from `table`, read back) with the URDF chain
 /// it came from at `samples` random configurations from `seed`.
 pub fn verify_urdf(
@@ -138,10 +166,30 @@ pub fn verify_urdf(
     seed: u64,
     max_terms: usize,
 ) -> Result<UrdfVerification, DeriveError> {
+    verify_placed(chain, &Placement::of(table), mech, samples, seed, max_terms)
+}
+
+/// [`verify_urdf`] for a table placed by `placement` in the URDF (an exported one sits at its
+/// root, with the file's gravity).
+pub fn verify_placed(
+    chain: &Chain<'_>,
+    placement: &Placement,
+    mech: &Mechanism,
+    samples: usize,
+    seed: u64,
+    max_terms: usize,
+) -> Result<UrdfVerification, DeriveError> {
     let n = mech.len();
     let size = chain.size();
-    let mass: f64 = table.inertials.iter().flatten().map(|i| i.mass).sum();
-    let g = WORLD_GRAVITY;
+    let mass: f64 = mech
+        .links()
+        .iter()
+        .filter_map(|l| match l.mass.as_ref().map(|m| &m.value) {
+            Some(crate::mechanism::InertiaValue::Exact(r)) => Some(r.to_f64()),
+            _ => None,
+        })
+        .sum();
+    let g = placement.gravity;
     let g_norm = g.iter().map(|x| x * x).sum::<f64>().sqrt();
     let run = |f| program(mech, f, max_terms).map(|p| p.compile());
     let (t_prog, g_prog, c_prog) = (
@@ -173,14 +221,15 @@ pub fn verify_urdf(
             .last()
             .copied()
             .unwrap_or_else(numeric::geometry::identity);
+        // A file without gravity has g along −z₀: 9.81, as the placement's gravity says.
         let point = Point {
             q: q.clone(),
             rates: qd.clone(),
             accels: qdd.clone(),
-            ..Default::default()
+            symbols: std::iter::once(("g".to_owned(), 9.81)).collect(),
         };
         let frames = numeric::dynamics::frames(mech, &point);
-        let ours = mul(&mul(&table.base, &frames[n]), &table.tool);
+        let ours = mul(&mul(&placement.base, &frames[n]), &placement.tool);
         let (d, _) = worst(
             &ours.iter().flatten().copied().collect::<Vec<_>>(),
             &urdf_tip.iter().flatten().copied().collect::<Vec<_>>(),
@@ -199,10 +248,9 @@ pub fn verify_urdf(
         // only the accelerations' values change from one column to the next.
         let gravity = values(&g_prog, &point);
         let at_rest = Point {
-            q: q.clone(),
             rates: vec![0.0; n],
             accels: vec![0.0; n],
-            ..Default::default()
+            ..point.clone()
         };
         let mut atoms: Vec<f64> = t_prog
             .atoms()
@@ -238,11 +286,7 @@ pub fn verify_urdf(
         coriolis_scale,
         mass_scale * accel_scale + coriolis_scale + gravity_scale,
     ];
-    let snapped: f64 = table
-        .rows
-        .iter()
-        .flat_map(|r| r.snapped.iter().map(|(_, by)| by.abs()))
-        .sum();
+    let snapped = placement.snapped;
     let checks = UrdfQuantity::ALL
         .iter()
         .zip(found.iter().zip(scales))

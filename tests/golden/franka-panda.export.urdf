@@ -1,8 +1,8 @@
 <?xml version="1.0"?>
-<!-- Checked: read back, at 8 seeded random configurations, its last frame by the URDF's rule, and M and τ from its frames and inertias (composite rigid bodies, Newton–Euler), equal the table's (largest relative difference 3.0e-16). -->
+<!-- Checked: read back, at 8 seeded random configurations, its last frame by the URDF's rule, and M, G, C q̇ and τ from its frames and inertias (composite rigid bodies, Newton–Euler), equal the table's (largest relative difference 3.9e-15). -->
 <!-- dhomega export of franka-panda (Franka Emika Panda), modified DH, 7 joints: link i moves with joint i;
      link i is DH frame i.
-     Lengths in metres; revolute joints are continuous and prismatic ones have a zero range: the file gives no limits.
+     Lengths in metres. A joint the file gives no limits is continuous (revolute) or has a zero range (prismatic); effort and velocity are 0, unknown to a mechanism file.
      Gravity [0, 0, -9.81] in link0's frame, as the file gives it (what URDF tools assume). -->
 <robot name="Franka Emika Panda">
   <link name="link0"/>
