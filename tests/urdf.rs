@@ -1557,3 +1557,172 @@ fn the_modified_import_is_proven_as_the_standard_one() {
         }
     }
 }
+
+/// A decimal of at most 17 fractional digits as an exact integer count of 1e-17.
+fn e17(text: &str) -> i128 {
+    let (negative, digits) = match text.strip_prefix('-') {
+        Some(rest) => (true, rest),
+        None => (false, text),
+    };
+    let (whole, fraction) = digits.split_once('.').unwrap_or((digits, ""));
+    assert!(fraction.len() <= 17, "{text}");
+    let value: i128 = format!("{whole}{fraction:0<17}").parse().unwrap();
+    if negative { -value } else { value }
+}
+
+/// CAD precision comes through exactly: a chain whose rotations are quarter turns, with
+/// 17-digit origins (as CAD exports write them, past what a double holds), imports to the
+/// table it was written from, every length the decimal written, digit for digit; and a sum
+/// of two (the last link's d and a flange on its axis) is their exact sum.
+#[test]
+fn cad_precision_lengths_come_through_exactly() {
+    let mut rng = Rng(2836);
+    for k in 0..8 {
+        let links = 2 + k % 5;
+        let digits = |rng: &mut Rng| format!("{:.17}", rng.uniform(-0.5, 0.5));
+        let mut xml = String::from("<robot name=\"cad\"><link name=\"base\"/>\n");
+        let mut parent = "base".to_owned();
+        let mut rows = Vec::new();
+        for i in 1..=links {
+            // Twists of ±90° (no two axes parallel, so each row keeps its own d and a), and 0
+            // on the last row, whose z a flange then continues.
+            let alpha = match (i == links, rng.below(2)) {
+                (true, _) => "0",
+                (false, 0) => "1.5707963267948966",
+                (false, _) => "-1.5707963267948966",
+            };
+            let (a, d) = (digits(&mut rng), digits(&mut rng));
+            xml += &format!(
+                "<link name=\"moved{i}\"/><link name=\"end{i}\"/>\
+                 <joint name=\"q{i}\" type=\"revolute\"><parent link=\"{parent}\"/><child link=\"moved{i}\"/><axis xyz=\"0 0 1\"/></joint>\
+                 <joint name=\"f{i}\" type=\"fixed\"><parent link=\"moved{i}\"/><child link=\"end{i}\"/><origin xyz=\"{a} 0 {d}\" rpy=\"{alpha} 0 0\"/></joint>\n"
+            );
+            rows.push((a, d));
+            parent = format!("end{i}");
+        }
+        let flange = digits(&mut rng);
+        xml += &format!(
+            "<link name=\"flange\"/><joint name=\"f\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"flange\"/><origin xyz=\"0 0 {flange}\"/></joint>\n</robot>\n"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("cad.urdf");
+        std::fs::write(&path, &xml).unwrap();
+        let out = dhomega(&["import", path.to_str().unwrap()]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let file = String::from_utf8(out.stdout).unwrap();
+        let value = |key: &str, row: usize| -> i128 {
+            let block = file.split("[[link]]").nth(row).unwrap();
+            let line = block
+                .lines()
+                .find(|l| l.starts_with(&format!("{key} = ")))
+                .unwrap();
+            e17(&line[key.len() + 3..])
+        };
+        for (i, (a, d)) in rows.iter().enumerate() {
+            let row = i + 1;
+            let (want_a, want_d) = if row < links {
+                (e17(a), e17(d))
+            } else {
+                // Frame n: the flange's foot on the last axis, x_n = x_{n−1}.
+                (0, e17(d) + e17(&flange))
+            };
+            assert_eq!(
+                value("a", row),
+                want_a,
+                "arm {k} row {row} a\n{xml}\n{file}"
+            );
+            assert_eq!(
+                value("d", row),
+                want_d,
+                "arm {k} row {row} d\n{xml}\n{file}"
+            );
+        }
+    }
+}
+
+/// The exact path's rules are the floating-point table's: on random chains whose rotations
+/// are quarter turns (axes along frame axes, parallel, perpendicular, intersecting and
+/// coincident ones, fixed and prismatic joints, 17-digit and short origins), every table
+/// whose angles are quarter turns is exact, and the import's proof holds in both
+/// conventions.
+#[test]
+fn quarter_turn_chains_are_exact_and_proven() {
+    use dhomega::mechanism::Convention;
+    use dhomega::verify::verify_urdf;
+    let mut rng = Rng(2837);
+    let mut exact_rows = 0;
+    for k in 0..24 {
+        let mut xml = String::from("<robot name=\"q\"><link name=\"l0\"/>\n");
+        let moving = 1 + k % 6;
+        let (mut left, mut i) = (moving, 0);
+        while left > 0 {
+            i += 1;
+            let kind = match rng.below(5) {
+                0 => "fixed",
+                1 => "prismatic",
+                _ => "revolute",
+            };
+            if kind != "fixed" {
+                left -= 1;
+            }
+            let q = |rng: &mut Rng| {
+                [
+                    "0",
+                    "1.5707963267948966",
+                    "-1.5707963267948966",
+                    "3.141592653589793",
+                ][rng.below(4) as usize]
+            };
+            let x = |rng: &mut Rng| match rng.below(3) {
+                0 => "0".to_owned(),
+                1 => format!("{:.17}", rng.uniform(-0.5, 0.5)),
+                _ => format!("{:.3}", rng.uniform(-0.5, 0.5)),
+            };
+            let axis = ["1 0 0", "0 1 0", "0 0 1", "0 0 -1", "-1 0 0"][rng.below(5) as usize];
+            xml += &format!(
+                "<link name=\"l{i}\"/><joint name=\"j{i}\" type=\"{kind}\"><parent link=\"l{}\"/><child link=\"l{i}\"/>\
+                 <origin xyz=\"{} {} {}\" rpy=\"{} {} {}\"/><axis xyz=\"{axis}\"/></joint>\n",
+                i - 1,
+                x(&mut rng),
+                x(&mut rng),
+                x(&mut rng),
+                q(&mut rng),
+                q(&mut rng),
+                q(&mut rng),
+            );
+        }
+        xml += "</robot>\n";
+        let robot = urdf::parse(xml.as_bytes()).unwrap();
+        let chain = robot.chain(None, None).unwrap();
+        for convention in [Convention::Standard, Convention::Modified] {
+            let table = urdf::dh_table_in(&chain, convention);
+            // An offset across two axes between parallel joints makes a θ that is no quarter
+            // turn: that table is not exact, and says so by its doubles.
+            let quarter = |x: f64| (x / std::f64::consts::FRAC_PI_2).fract() == 0.0;
+            if table
+                .rows
+                .iter()
+                .all(|r| quarter(r.theta) && quarter(r.alpha))
+            {
+                assert!(
+                    table
+                        .rows
+                        .iter()
+                        .all(|r| r.exact_d.is_some() && r.exact_a.is_some()),
+                    "arm {k}: not exact\n{xml}"
+                );
+                exact_rows += table.rows.len();
+            }
+            let file = urdf::mechanism_file(&chain, &table, "q.urdf");
+            let mech = common::load_str(&file);
+            let v = verify_urdf(&chain, &table, &mech, 6, 5, 1 << 22).unwrap();
+            assert!(v.passed(), "arm {k} {convention:?}: {v:?}\n{xml}\n{file}");
+        }
+    }
+    assert!(exact_rows > 60, "{exact_rows}");
+}

@@ -3,6 +3,7 @@
 //! transforms before frame 0 (base) and after frame n (tool) that the table does not hold.
 
 use super::{Chain, JointType};
+use crate::algebra::Rational;
 use crate::mechanism::Convention;
 use crate::numeric::geometry::{
     M3, V3, add, cross, dot, identity, norm, origin_of, rigid_inverse, rotate, rotation, scale,
@@ -33,6 +34,10 @@ pub struct DhRow {
     /// What was snapped to a quarter turn (`"theta"`, `"alpha"`), or the next joint's axis
     /// made parallel to this one's, and by how many radians.
     pub snapped: Vec<(&'static str, f64)>,
+    /// d and a exactly, sums of the URDF's decimals, when every rotation of the chain is a
+    /// quarter turn (`super::exact`); `d` and `a` are then their doubles.
+    pub exact_d: Option<Rational>,
+    pub exact_a: Option<Rational>,
 }
 
 /// The table, and where it sits: `base` is DH frame 0 in the URDF base link's frame, `tool`
@@ -244,10 +249,33 @@ pub fn dh_table_in(chain: &Chain<'_>, convention: Convention) -> DhTable {
             a: snap_length(dot(sub(next_o, foot), next_x)),
             alpha: snapped_alpha,
             snapped,
+            exact_d: None,
+            exact_a: None,
         });
         (o, x, z) = (next_o, next_x, next_z);
     }
     let last = frame(x, z, o);
+    // The exact lengths, where the rows agree with them (the same quarter turns, lengths
+    // within 1e-9 of the chain's size): the doubles only locate the table.
+    if let Some(exact) = super::exact::exact_rows(chain) {
+        let size = chain.size();
+        let quarter = std::f64::consts::FRAC_PI_2;
+        let agree = exact.len() == rows.len()
+            && exact.iter().zip(&rows).all(|(e, r)| {
+                e.theta as f64 * quarter == r.theta
+                    && e.alpha as f64 * quarter == r.alpha
+                    && (e.d.to_f64() - r.d).abs() <= 1e-9 * size
+                    && (e.a.to_f64() - r.a).abs() <= 1e-9 * size
+            });
+        if agree {
+            for (row, e) in rows.iter_mut().zip(exact) {
+                row.d = e.d.to_f64();
+                row.a = e.a.to_f64();
+                row.exact_d = Some(e.d);
+                row.exact_a = Some(e.a);
+            }
+        }
+    }
     let (inertials, carried, off_chain) = inertials(chain, &base, &rows, convention);
     let mut tool = mul(&rigid_inverse(&last), &tip);
     if convention == Convention::Modified {
@@ -286,11 +314,16 @@ fn shifted(rows: Vec<DhRow>) -> Vec<DhRow> {
                 ),
                 None => (0.0, 0.0, Vec::new()),
             };
+            let exact_a = match &before {
+                Some(b) => b.exact_a.clone(),
+                None => row.exact_a.as_ref().map(|_| Rational::ZERO),
+            };
             snapped.extend(row.snapped.iter().filter(|(k, _)| !moves(k)).cloned());
             let out = DhRow {
                 a,
                 alpha,
                 snapped,
+                exact_a,
                 ..row.clone()
             };
             before = Some(row);

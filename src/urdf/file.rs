@@ -137,11 +137,18 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
         if row.prismatic {
             out += "joint = \"prismatic\"\n";
         }
+        // Exact where the chain's rotations are quarter turns: the sums of the URDF's decimals.
+        let length = |exact: &Option<crate::algebra::Rational>, x: f64| {
+            exact
+                .as_ref()
+                .and_then(|r| r.decimal_text())
+                .unwrap_or_else(|| number(x))
+        };
         out += &format!(
             "theta = {}\nd = {}\na = {}\nalpha = {}\n",
             angle(row.theta),
-            number(row.d),
-            number(row.a),
+            length(&row.exact_d, row.d),
+            length(&row.exact_a, row.a),
             angle(row.alpha)
         );
         // The URDF's range of q (a continuous joint has none; a revolute one's is in radians,

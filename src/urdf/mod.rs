@@ -3,6 +3,7 @@
 //! (`file`), and a mechanism written as a URDF (`export`).
 
 mod dh;
+mod exact;
 mod export;
 mod file;
 

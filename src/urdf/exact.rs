@@ -1,0 +1,230 @@
+//! The DH lengths of a chain whose rotations are all quarter turns, exactly. When every
+//! `<origin rpy>` is a quarter turn in each angle (within [`ANGLE_SNAP`]) and every moving
+//! axis lies along one of its frame's axes, every frame is a signed permutation and a
+//! translation, and each d_i and a_i is a sum of the URDF's own decimals. They are computed
+//! here in exact rationals from the numbers' text, by the same rules as the floating-point
+//! table, so a CAD value's 17 digits come through as written.
+
+use super::dh::{ANGLE_SNAP, LENGTH_SNAP};
+use super::{Chain, JointType, Number, Origin};
+use crate::algebra::Rational;
+use crate::mechanism::exact_decimal;
+
+/// A signed permutation matrix.
+type Turn = [[i64; 3]; 3];
+/// An exact point or vector.
+type Point = [Rational; 3];
+
+fn times(a: &Turn, b: &Turn) -> Turn {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+/// `k` quarter turns about axis `axis` (0: x, 1: y, 2: z).
+fn quarter(axis: usize, k: i64) -> Turn {
+    let (s, c) = match k.rem_euclid(4) {
+        0 => (0, 1),
+        1 => (1, 0),
+        2 => (0, -1),
+        _ => (-1, 0),
+    };
+    match axis {
+        0 => [[1, 0, 0], [0, c, -s], [0, s, c]],
+        1 => [[c, 0, s], [0, 1, 0], [-s, 0, c]],
+        _ => [[c, -s, 0], [s, c, 0], [0, 0, 1]],
+    }
+}
+
+/// The number of quarter turns `x` is, within [`ANGLE_SNAP`].
+fn quarters(x: f64) -> Option<i64> {
+    let k = (x / std::f64::consts::FRAC_PI_2).round();
+    ((x - k * std::f64::consts::FRAC_PI_2).abs() <= ANGLE_SNAP && k.abs() <= 1e6)
+        .then_some(k as i64)
+}
+
+fn exact(n: &Number) -> Option<Rational> {
+    exact_decimal(n.text.trim())
+}
+
+fn add(a: &Point, b: &Point) -> Option<Point> {
+    let [x, y, z] = [0, 1, 2].map(|k| a[k].checked_add(&b[k]).ok());
+    Some([x?, y?, z?])
+}
+
+fn sub(a: &Point, b: &Point) -> Option<Point> {
+    let [x, y, z] = [0, 1, 2].map(|k| a[k].checked_sub(&b[k]).ok());
+    Some([x?, y?, z?])
+}
+
+/// `t` turned by the permutation `r`.
+fn turn(r: &Turn, t: &Point) -> Option<Point> {
+    let row = |i: usize| -> Option<Rational> {
+        let mut sum = Rational::ZERO;
+        for (k, &e) in r[i].iter().enumerate() {
+            sum = match e {
+                0 => sum,
+                1 => sum.checked_add(&t[k]).ok()?,
+                _ => sum.checked_sub(&t[k]).ok()?,
+            };
+        }
+        Some(sum)
+    };
+    Some([row(0)?, row(1)?, row(2)?])
+}
+
+/// The component of `p` along the unit axis `u` (a signed basis vector).
+fn along(p: &Point, u: [i64; 3]) -> Option<Rational> {
+    let k = u.iter().position(|&e| e != 0)?;
+    Some(if u[k] > 0 {
+        p[k].clone()
+    } else {
+        Rational::ZERO.checked_sub(&p[k]).ok()?
+    })
+}
+
+/// `s · u` for a signed basis vector `u`.
+fn scaled(s: &Rational, u: [i64; 3]) -> Option<Point> {
+    let neg = Rational::ZERO.checked_sub(s).ok()?;
+    Some(std::array::from_fn(|k| match u[k] {
+        0 => Rational::ZERO,
+        1 => s.clone(),
+        _ => neg.clone(),
+    }))
+}
+
+fn cross(a: [i64; 3], b: [i64; 3]) -> [i64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn dot(a: [i64; 3], b: [i64; 3]) -> i64 {
+    (0..3).map(|k| a[k] * b[k]).sum()
+}
+
+fn tiny(x: &Rational) -> bool {
+    x.to_f64().abs() <= LENGTH_SNAP
+}
+
+/// A vector whose components are 0 but for one (within [`LENGTH_SNAP`]): that one's axis,
+/// signed; `None` when two are not (the direction is no frame axis).
+fn direction(v: &Point) -> Option<[i64; 3]> {
+    let big: Vec<usize> = (0..3).filter(|&k| !tiny(&v[k])).collect();
+    match big.as_slice() {
+        [k] => {
+            let mut u = [0; 3];
+            u[*k] = if v[*k].is_negative() { -1 } else { 1 };
+            Some(u)
+        }
+        _ => None,
+    }
+}
+
+/// The rotation of an `<origin>`, when its roll, pitch and yaw are quarter turns.
+fn origin_turn(o: &Origin) -> Option<Turn> {
+    let [r, p, y] = [0, 1, 2].map(|k| quarters(o.rpy[k].value));
+    Some(times(
+        &quarter(2, y?),
+        &times(&quarter(1, p?), &quarter(0, r?)),
+    ))
+}
+
+/// One row's exact d and a, with its θ and α in quarter turns.
+pub struct ExactRow {
+    pub d: Rational,
+    pub a: Rational,
+    pub theta: i64,
+    pub alpha: i64,
+}
+
+/// The signed angle about `axis` from `from` to `to`, all frame axes, in quarter turns.
+fn turn_about(from: [i64; 3], to: [i64; 3], axis: [i64; 3]) -> i64 {
+    match (dot(from, to), dot(cross(from, to), axis)) {
+        (1, _) => 0,
+        (-1, _) => 2,
+        (_, s) if s > 0 => 1,
+        _ => -1,
+    }
+}
+
+/// The chain's standard rows, exactly, by the floating-point table's rules (frame 0 at the
+/// foot of the base origin on axis 1, x along the base's x; normals; the direction of x_i
+/// that makes θ_i fall in (−90°, 90°]), or `None` when a rotation is not a quarter turn, an
+/// axis is not along a frame axis, or a number's text is not an exact decimal.
+pub fn exact_rows(chain: &Chain<'_>) -> Option<Vec<ExactRow>> {
+    let identity: Turn = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+    let zero = || [Rational::ZERO, Rational::ZERO, Rational::ZERO];
+    let (mut r, mut t) = (identity, zero());
+    let mut axes: Vec<(Point, [i64; 3])> = Vec::new();
+    for j in &chain.joints {
+        let xyz = [
+            exact(&j.origin.xyz[0])?,
+            exact(&j.origin.xyz[1])?,
+            exact(&j.origin.xyz[2])?,
+        ];
+        t = add(&t, &turn(&r, &xyz)?)?;
+        r = times(&r, &origin_turn(&j.origin)?);
+        if j.kind != JointType::Fixed {
+            let raw = j.axis.clone().map(|n| n.value);
+            let k = (0..3).find(|&k| raw[k] != 0.0)?;
+            if (0..3).any(|m| m != k && raw[m] != 0.0) {
+                return None;
+            }
+            let mut local = [0; 3];
+            local[k] = if raw[k] < 0.0 { -1 } else { 1 };
+            let u = std::array::from_fn(|i| (0..3).map(|c| r[i][c] * local[c]).sum());
+            axes.push((t.clone(), u));
+        }
+    }
+    let tip = t;
+    let (p0, z0) = axes.first()?.clone();
+    let mut o = sub(&p0, &scaled(&along(&p0, z0)?, z0)?)?;
+    let mut x = if z0[0] != 0 { [0, 1, 0] } else { [1, 0, 0] };
+    let mut z = z0;
+    let mut rows = Vec::with_capacity(axes.len());
+    for i in 0..axes.len() {
+        let (next_x, next_z, next_o, foot) = if let Some((p, u)) = axes.get(i + 1) {
+            let c = cross(z, *u);
+            if c == [0, 0, 0] {
+                // Parallel: the normal through O_{i−1}.
+                let w = sub(p, &o)?;
+                let w_perp = sub(&w, &scaled(&along(&w, z)?, z)?)?;
+                if w_perp.iter().all(tiny) {
+                    (x, *u, o.clone(), o.clone())
+                } else {
+                    (direction(&w_perp)?, *u, add(&o, &w_perp)?, o.clone())
+                }
+            } else {
+                // Perpendicular: the closest points o + s z and p + t u.
+                let s = along(&sub(p, &o)?, z)?;
+                let tt = along(&sub(&o, p)?, *u)?;
+                let p1 = add(&o, &scaled(&s, z)?)?;
+                let p2 = add(p, &scaled(&tt, *u)?)?;
+                let normal = sub(&p2, &p1)?;
+                if normal.iter().all(tiny) {
+                    (c, *u, p1.clone(), p1)
+                } else {
+                    (direction(&normal)?, *u, p2, p1)
+                }
+            }
+        } else {
+            let foot = add(&o, &scaled(&along(&sub(&tip, &o)?, z)?, z)?)?;
+            (x, z, foot.clone(), foot)
+        };
+        // x_i's direction, as the floating-point table chooses it.
+        let next_x = match turn_about(x, next_x, z) {
+            2 | -1 => next_x.map(|e| -e),
+            _ => next_x,
+        };
+        let snap = |v: Rational| if tiny(&v) { Rational::ZERO } else { v };
+        rows.push(ExactRow {
+            d: snap(along(&sub(&foot, &o)?, z)?),
+            a: snap(along(&sub(&next_o, &foot)?, next_x)?),
+            theta: turn_about(x, next_x, z),
+            alpha: turn_about(z, next_z, next_x),
+        });
+        (o, x, z) = (next_o, next_x, next_z);
+    }
+    Some(rows)
+}
