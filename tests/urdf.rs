@@ -1726,3 +1726,40 @@ fn quarter_turn_chains_are_exact_and_proven() {
     }
     assert!(exact_rows > 60, "{exact_rows}");
 }
+
+/// Limits through export and import: a quarter turn stays one (`"-90deg"`), a prismatic
+/// joint's range in millimetres comes back in metres.
+#[test]
+fn limits_survive_export_and_import() {
+    let dir = tempfile::tempdir().unwrap();
+    let toml = dir.path().join("limits.toml");
+    std::fs::write(
+        &toml,
+        "length_unit = \"mm\"\n[[link]]\nalpha = 0\na = 100\nlimits = [-90, \"90deg\"]\n\
+         [[link]]\nalpha = 90\nd = 50\njoint = \"prismatic\"\ntheta = 0\nlimits = [0, 300]\n",
+    )
+    .unwrap();
+    let urdf_path = dir.path().join("limits.urdf");
+    let out = dhomega(&[
+        "export",
+        toml.to_str().unwrap(),
+        "-o",
+        urdf_path.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let xml = std::fs::read_to_string(&urdf_path).unwrap();
+    assert!(
+        xml.contains("<limit lower=\"-1.5707963267948966\" upper=\"1.5707963267948966\""),
+        "{xml}"
+    );
+    assert!(xml.contains("<limit lower=\"0\" upper=\"0.3\""), "{xml}");
+    let out = dhomega(&["import", urdf_path.to_str().unwrap()]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("limits = [\"-90deg\", \"90deg\"]"), "{text}");
+    assert!(text.contains("limits = [0, 0.3]"), "{text}");
+}

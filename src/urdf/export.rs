@@ -398,14 +398,19 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
             out += &o.origin();
         }
         out += "<axis xyz=\"0 0 1\"/>";
-        let unit = if row.revolute { 1.0 } else { scale };
+        // A revolute joint's limits are the file's radians as they are (a quarter turn stays
+        // one); a prismatic joint's are turned into metres, the product's noise rounded off.
+        let limit = |x: f64| match (row.revolute, scale == 1.0) {
+            (true, _) | (false, true) => number(x),
+            (false, false) => number(computed(x * scale)),
+        };
         match limits {
             Some(l) => {
                 let _ = write!(
                     out,
                     "<limit lower=\"{}\" upper=\"{}\" effort=\"0\" velocity=\"0\"/>",
-                    number(computed(l.lower * unit)),
-                    number(computed(l.upper * unit))
+                    limit(l.lower),
+                    limit(l.upper)
                 );
             }
             None if !row.revolute => {
