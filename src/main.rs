@@ -662,11 +662,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             output,
         } => {
             let mech = command::load_mechanism(&file)?;
-            let shown = if file == "-" {
-                "<stdin>"
-            } else {
-                file.as_str()
-            };
+            let shown = command::shown(&file);
             let ExportFormatArg::Urdf = format;
             let text = command::export(&mech, shown, command::ExportFormat::Urdf)?;
             output::emit_text(output.as_deref(), Some(&file), &text)?;
@@ -679,11 +675,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             output,
         } => {
             let source = command::read_input(&file)?;
-            let shown = if file == "-" {
-                "<stdin>"
-            } else {
-                file.as_str()
-            };
+            let shown = command::shown(&file);
             let options = command::ImportOptions {
                 base,
                 tip,
@@ -824,11 +816,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             let json = matches!(format, OpsFormat::Json);
             let (text, passed) = if urdf {
                 let source = command::read_input(&file)?;
-                let shown = if file == "-" {
-                    "<stdin>"
-                } else {
-                    file.as_str()
-                };
+                let shown = command::shown(&file);
                 command::verify_import(
                     shown,
                     &source,

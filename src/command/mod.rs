@@ -73,7 +73,7 @@ pub fn read_input(path: &str) -> Result<Vec<u8>, Error> {
     }
     if bytes.len() as u64 > MAX_INPUT_BYTES {
         return Err(Error::TooLarge {
-            path: if path == "-" { "<stdin>" } else { path }.to_owned(),
+            path: shown(path).to_owned(),
         });
     }
     Ok(bytes)
@@ -105,8 +105,12 @@ pub fn load_mechanism(path: &str) -> Result<Mechanism, Error> {
         }
     }
     let bytes = read_input(path)?;
-    let shown = if path == "-" { "<stdin>" } else { path };
-    load_shown(shown.to_owned(), bytes)
+    load_shown(shown(path).to_owned(), bytes)
+}
+
+/// How messages name an input: its path, or `<stdin>` for `-`.
+pub fn shown(path: &str) -> &str {
+    if path == "-" { "<stdin>" } else { path }
 }
 
 /// Parses `--links`: `3`, `2..3`, `2..=3`, `2..`, `..3` (inclusive, 1-based).

@@ -344,9 +344,9 @@ fn normal_transform(row: &DhRow) -> Mat4 {
 }
 
 /// sin and cos, exactly 0 and ±1 at a quarter turn (a snapped angle is one exactly).
-fn quarter_sin_cos(x: f64) -> (f64, f64) {
+pub(super) fn quarter_sin_cos(x: f64) -> (f64, f64) {
     let k = x / std::f64::consts::FRAC_PI_2;
-    if k == k.round() && k.abs() <= 8.0 {
+    if k == k.round() && k.abs() <= 1e9 {
         match (k as i64).rem_euclid(4) {
             0 => (0.0, 1.0),
             1 => (1.0, 0.0),

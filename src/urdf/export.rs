@@ -8,6 +8,7 @@ use crate::escape;
 use crate::mechanism::{
     About, AngleValue, Convention, InertiaValue, JointKind, Length, Mechanism, Written,
 };
+use crate::numeric::geometry::{M3, mat_vec};
 
 /// Why a mechanism has no URDF.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -66,18 +67,9 @@ pub fn metres(unit: Option<&str>) -> f64 {
     }
 }
 
-/// sin and cos of an angle, exact for quarter turns.
+/// sin and cos of an angle, exact for quarter turns (the DH table's own rule).
 fn sin_cos(angle: &AngleValue) -> Option<(f64, f64)> {
-    match angle {
-        AngleValue::QuarterTurns(k) => Some(match k.rem_euclid(4) {
-            0 => (0.0, 1.0),
-            1 => (1.0, 0.0),
-            2 => (0.0, -1.0),
-            _ => (-1.0, 0.0),
-        }),
-        AngleValue::Numeric(x) => Some(x.sin_cos()),
-        AngleValue::Symbol(_) => None,
-    }
+    angle.radians().map(super::dh::quarter_sin_cos)
 }
 
 /// A number as a URDF writes it: the shortest decimal that reads back as the same double, and
@@ -101,14 +93,8 @@ struct Row {
     d: f64,
 }
 
-type M3 = [[f64; 3]; 3];
-
 fn mul3(a: &M3, b: &M3) -> M3 {
     std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
-}
-
-fn apply(r: &M3, v: [f64; 3]) -> [f64; 3] {
-    std::array::from_fn(|i| (0..3).map(|k| r[i][k] * v[k]).sum())
 }
 
 fn rot_x((s, c): (f64, f64)) -> M3 {
@@ -372,7 +358,7 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
         let _ = write!(out, "  <link name=\"link{j}\">");
         if let Some((mass, com, tensor)) = inertial {
             let (at, axes) = frame;
-            let moved = apply(&axes, *com);
+            let moved = mat_vec(&axes, *com);
             let xyz: [f64; 3] = std::array::from_fn(|k| computed(at.xyz[k] + moved[k]));
             let [xx, yy, zz, xy, xz, yz] = tensor.map(number);
             let _ = write!(
