@@ -1763,3 +1763,28 @@ fn limits_survive_export_and_import() {
     assert!(text.contains("limits = [\"-90deg\", \"90deg\"]"), "{text}");
     assert!(text.contains("limits = [0, 0.3]"), "{text}");
 }
+
+/// Past a double's digits through export: a file's 21-digit length and a centre of mass
+/// moved by a quarter turn are written to their last digit, and the import reads the length
+/// back as written.
+#[test]
+fn export_writes_a_files_decimals_to_their_last_digit() {
+    let mech = common::load_str(
+        "[[link]]\nalpha = 90\na = 0.19721534296244503\nd = 0.123456789012345678901\nmass = 1.5\n\
+         com = [0.10000000000000000001, 0, 0]\ninertia = { ixx = 1, iyy = 1, izz = 1, about = \"com\" }\n\
+         [[link]]\nalpha = 0\na = 0.1\n",
+    );
+    let xml =
+        dhomega::command::export(&mech, "x.toml", dhomega::command::ExportFormat::Urdf).unwrap();
+    assert!(
+        xml.contains("<origin xyz=\"0.19721534296244503 0 0.123456789012345678901\""),
+        "{xml}"
+    );
+    // a + x̄ along x, and d along z: the centre in link 1's URDF frame.
+    assert!(
+        xml.contains("<origin xyz=\"0.29721534296244503001 0 0.123456789012345678901\""),
+        "{xml}"
+    );
+    let toml = dhomega::command::import("x.urdf", xml.as_bytes(), &Default::default()).unwrap();
+    assert!(toml.contains("\nd = 0.123456789012345678901\n"), "{toml}");
+}

@@ -4,11 +4,13 @@
 
 use std::fmt::{self, Write};
 
+use crate::algebra::Rational;
 use crate::escape;
+use crate::mechanism::exact_decimal;
 use crate::mechanism::{
     About, AngleValue, Convention, InertiaValue, JointKind, Length, Mechanism, Written,
 };
-use crate::numeric::geometry::{M3, mat_vec};
+use crate::numeric::geometry::M3;
 
 /// Why a mechanism has no URDF.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -84,13 +86,57 @@ fn computed(x: f64) -> f64 {
     super::dh::shortest_within(x, 1e-15 * x.abs())
 }
 
+/// A number the export writes: its double, and its exact value where the file's decimals
+/// give one (a length or an inertial value, or a signed sum of them), written to its last digit.
+#[derive(Clone, Debug)]
+struct Num {
+    f: f64,
+    exact: Option<Rational>,
+}
+
+impl Num {
+    fn float(f: f64) -> Num {
+        Num { f, exact: None }
+    }
+
+    fn of(r: Rational) -> Num {
+        Num {
+            f: r.to_f64(),
+            exact: Some(r),
+        }
+    }
+
+    /// Its text: the exact decimal, else the double (a sum's float noise rounded off).
+    fn text(&self) -> String {
+        match self.exact.as_ref().and_then(Rational::decimal_text) {
+            Some(t) => t,
+            None => number(computed(self.f)),
+        }
+    }
+}
+
+/// Σ k·x: exact when every k is 0 or ±1 (a quarter turn's entries) and every x is.
+fn combine(terms: &[(f64, &Num)]) -> Num {
+    let f = terms.iter().map(|(k, x)| k * x.f).sum::<f64>() + 0.0;
+    let exact = terms.iter().try_fold(Rational::ZERO, |sum, (k, x)| {
+        let x = x.exact.as_ref()?;
+        match *k {
+            0.0 => Some(sum),
+            1.0 => sum.checked_add(x).ok(),
+            -1.0 => sum.checked_sub(x).ok(),
+            _ => None,
+        }
+    });
+    Num { f, exact }
+}
+
 /// One row's numbers.
 struct Row {
     revolute: bool,
     theta: AngleValue,
     alpha: AngleValue,
-    a: f64,
-    d: f64,
+    a: Num,
+    d: Num,
 }
 
 fn mul3(a: &M3, b: &M3) -> M3 {
@@ -117,15 +163,15 @@ fn rpy(r: &M3) -> [f64; 3] {
 }
 
 /// A placement: a translation, then a rotation, as `<origin>` writes it.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 struct Placement {
-    xyz: [f64; 3],
+    xyz: [Num; 3],
     rpy: [f64; 3],
 }
 
 impl Placement {
     fn origin(&self) -> String {
-        let [x, y, z] = self.xyz.map(number);
+        let [x, y, z] = self.xyz.clone().map(|n| n.text());
         let [r, p, w] = self.rpy.map(number);
         format!("<origin xyz=\"{x} {y} {z}\" rpy=\"{r} {p} {w}\"/>")
     }
@@ -139,7 +185,11 @@ fn standard_constant(row: &Row) -> Option<(Placement, M3)> {
     let rotation = mul3(&rot_z((st, ct)), &rot_x(sa_ca));
     Some((
         Placement {
-            xyz: [row.a * ct + 0.0, row.a * st + 0.0, row.d],
+            xyz: [
+                combine(&[(ct, &row.a)]),
+                combine(&[(st, &row.a)]),
+                row.d.clone(),
+            ],
             rpy: [row.alpha.radians()?, 0.0, row.theta.radians()?],
         },
         rotation,
@@ -153,16 +203,24 @@ fn modified_constant(row: &Row) -> Option<(Placement, M3)> {
     let rotation = mul3(&rot_x((sa, ca)), &rot_z(st_ct));
     Some((
         Placement {
-            xyz: [row.a, -sa * row.d + 0.0, ca * row.d],
+            xyz: [
+                row.a.clone(),
+                combine(&[(-sa, &row.d)]),
+                combine(&[(ca, &row.d)]),
+            ],
             rpy: rpy(&rotation),
         },
         rotation,
     ))
 }
 
-fn value(v: &Written<InertiaValue>, row: usize, key: &'static str) -> Result<f64, ExportError> {
+fn value(
+    v: &Written<InertiaValue>,
+    row: usize,
+    key: &'static str,
+) -> Result<Rational, ExportError> {
     match &v.value {
-        InertiaValue::Exact(r) => Ok(r.to_f64()),
+        InertiaValue::Exact(r) => Ok(r.clone()),
         InertiaValue::Symbol(name) | InertiaValue::Negated(name) => Err(ExportError::Symbol {
             row,
             key,
@@ -173,7 +231,16 @@ fn value(v: &Written<InertiaValue>, row: usize, key: &'static str) -> Result<f64
 
 /// A link's inertial data in its DH frame, in SI units: mass, centre of mass, and the tensor
 /// about the centre of mass (ixx, iyy, izz, ixy, ixz, iyz).
-type Inertial = (f64, [f64; 3], [f64; 6]);
+type Inertial = (Num, [Num; 3], [Num; 6]);
+
+/// A file value in SI units: exact in a file in metres (`scale` 1), else its double scaled.
+fn si(r: Rational, scale: f64, power: i32) -> Num {
+    if scale == 1.0 {
+        Num::of(r)
+    } else {
+        Num::float(r.to_f64() * scale.powi(power))
+    }
+}
 
 /// A link's [`Inertial`]; none without a mass, or with a mass of 0 and no tensor.
 fn inertial(mech: &Mechanism, row: usize, scale: f64) -> Result<Option<Inertial>, ExportError> {
@@ -181,36 +248,61 @@ fn inertial(mech: &Mechanism, row: usize, scale: f64) -> Result<Option<Inertial>
     let Some(mass) = &link.mass else {
         return Ok(None);
     };
-    let mass = value(mass, row, "mass")?;
-    let com = match &link.com {
+    let mass = si(value(mass, row, "mass")?, 1.0, 0);
+    let com: [Num; 3] = match &link.com {
         Some(c) => [
-            value(&c[0], row, "com")? * scale,
-            value(&c[1], row, "com")? * scale,
-            value(&c[2], row, "com")? * scale,
+            si(value(&c[0], row, "com")?, scale, 1),
+            si(value(&c[1], row, "com")?, scale, 1),
+            si(value(&c[2], row, "com")?, scale, 1),
         ],
-        None => [0.0; 3],
+        None => std::array::from_fn(|_| Num::of(Rational::ZERO)),
     };
-    let mut tensor = [0.0; 6];
+    let mut tensor: [Num; 6] = std::array::from_fn(|_| Num::of(Rational::ZERO));
     if let Some(inertia) = &link.inertia {
         for (k, entry) in inertia.entries.iter().enumerate() {
-            tensor[k] = value(entry, row, "inertia")? * scale * scale;
+            tensor[k] = si(value(entry, row, "inertia")?, scale, 2);
         }
         if inertia.about == About::Origin {
-            // About the centre of mass: I_c = I_O − m (cᵀc E − c cᵀ).
-            let [x, y, z] = com;
-            let cc = x * x + y * y + z * z;
-            let shift = [cc - x * x, cc - y * y, cc - z * z, -x * y, -x * z, -y * z];
-            for (t, s) in tensor.iter_mut().zip(shift) {
-                *t -= mass * s;
+            // About the centre of mass: I_c = I_O − m (cᵀc E − c cᵀ), exactly where the
+            // values are.
+            let pairs = [(1, 2), (0, 2), (0, 1), (0, 1), (0, 2), (1, 2)];
+            for (k, &(i, j)) in pairs.iter().enumerate() {
+                // Diagonal k: m (c_i² + c_j²) for the other two axes; product (i, j): −m c_i c_j.
+                let shift = |a: &Num, b: &Num, square: bool| -> Num {
+                    let f = if square {
+                        a.f * a.f + b.f * b.f
+                    } else {
+                        -a.f * b.f
+                    };
+                    let exact = (|| {
+                        let (a, b) = (a.exact.as_ref()?, b.exact.as_ref()?);
+                        if square {
+                            a.checked_mul(a)
+                                .ok()?
+                                .checked_add(b.checked_mul(b).ok()?)
+                                .ok()
+                        } else {
+                            Rational::ZERO.checked_sub(a.checked_mul(b).ok()?).ok()
+                        }
+                    })();
+                    Num { f, exact }
+                };
+                let s = shift(&com[i], &com[j], k < 3);
+                let m_s = Num {
+                    f: mass.f * s.f,
+                    exact: (|| mass.exact.as_ref()?.checked_mul(s.exact.as_ref()?).ok())(),
+                };
+                tensor[k] = combine(&[(1.0, &tensor[k]), (-1.0, &m_s)]);
             }
         }
     }
-    if let Some(why) = super::impossible(&tensor) {
+    let floats: [f64; 6] = std::array::from_fn(|k| tensor[k].f);
+    if let Some(why) = super::impossible(&floats) {
         return Err(ExportError::Inertia { row, why });
     }
     // A URDF link without mass has no <inertial>; a massless inertia (a rotor's share, as
     // Robotics Toolbox's PUMA 560 link 1 gives) keeps its tensor.
-    if mass < 0.0 || (mass == 0.0 && tensor.iter().all(|t| *t == 0.0)) {
+    if mass.f < 0.0 || (mass.f == 0.0 && floats.iter().all(|t| *t == 0.0)) {
         return Ok(None);
     }
     Ok(Some((mass, com, tensor)))
@@ -231,9 +323,19 @@ fn angle(
     }
 }
 
-fn length(v: &Written<Length>, row: usize, key: &'static str) -> Result<f64, ExportError> {
+/// A length in metres: exact from the file's decimal in a file in metres.
+fn length(
+    v: &Written<Length>,
+    row: usize,
+    key: &'static str,
+    scale: f64,
+) -> Result<Num, ExportError> {
     match &v.value {
-        Length::Number(x) => Ok(*x),
+        Length::Number(x) if scale == 1.0 => Ok(match exact_decimal(&v.text) {
+            Some(r) => Num::of(r),
+            None => Num::float(*x),
+        }),
+        Length::Number(x) => Ok(Num::float(x * scale)),
         Length::Symbol(name) => Err(ExportError::Symbol {
             row,
             key,
@@ -269,8 +371,8 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
                 revolute: link.joint == JointKind::Revolute,
                 theta: angle(&link.theta, j, "theta")?,
                 alpha: angle(&link.alpha, j, "alpha")?,
-                a: length(&link.a, j, "a")? * scale,
-                d: length(&link.d, j, "d")? * scale,
+                a: length(&link.a, j, "a", scale)?,
+                d: length(&link.d, j, "d", scale)?,
             })
         })
         .collect::<Result<_, ExportError>>()?;
@@ -279,9 +381,9 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
         .collect::<Result<_, _>>()?;
     let gravity: Option<[f64; 3]> = match mech.gravity() {
         Some(g) => Some([
-            value(&g[0], 0, "gravity")?,
-            value(&g[1], 0, "gravity")?,
-            value(&g[2], 0, "gravity")?,
+            value(&g[0], 0, "gravity")?.to_f64(),
+            value(&g[1], 0, "gravity")?.to_f64(),
+            value(&g[2], 0, "gravity")?.to_f64(),
         ]),
         None => None,
     };
@@ -343,12 +445,12 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
         // is this row's constant part on from it. Modified: joint j's origin is this row's
         // constant part, and the link's frame is its DH frame.
         let (joint_origin, frame) = match mech.convention() {
-            Convention::Standard => (previous.replace(placement), (placement, rotation)),
+            Convention::Standard => (previous.replace(placement.clone()), (placement, rotation)),
             Convention::Modified => (
                 Some(placement),
                 (
                     Placement {
-                        xyz: [0.0; 3],
+                        xyz: std::array::from_fn(|_| Num::of(Rational::ZERO)),
                         rpy: [0.0; 3],
                     },
                     IDENTITY,
@@ -357,16 +459,24 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
         };
         let _ = write!(out, "  <link name=\"link{j}\">");
         if let Some((mass, com, tensor)) = inertial {
+            // The centre in the URDF link's frame: the DH frame's origin there plus the
+            // centre turned into its axes (exact where the turn is a quarter turn).
             let (at, axes) = frame;
-            let moved = mat_vec(&axes, *com);
-            let xyz: [f64; 3] = std::array::from_fn(|k| computed(at.xyz[k] + moved[k]));
-            let [xx, yy, zz, xy, xz, yz] = tensor.map(number);
+            let xyz: [Num; 3] = std::array::from_fn(|r| {
+                combine(&[
+                    (1.0, &at.xyz[r]),
+                    (axes[r][0], &com[0]),
+                    (axes[r][1], &com[1]),
+                    (axes[r][2], &com[2]),
+                ])
+            });
+            let [xx, yy, zz, xy, xz, yz] = tensor.clone().map(|t| t.text());
             let _ = write!(
                 out,
                 "\n    <inertial>{}<mass value=\"{}\"/>\
                  <inertia ixx=\"{xx}\" iyy=\"{yy}\" izz=\"{zz}\" ixy=\"{xy}\" ixz=\"{xz}\" iyz=\"{yz}\"/></inertial>\n  ",
                 Placement { xyz, rpy: at.rpy }.origin(),
-                number(*mass)
+                mass.text()
             );
         }
         out += "</link>\n";
