@@ -14,7 +14,8 @@ use crate::derive::{self, DeriveError, Mat3};
 use crate::escape;
 use crate::mechanism::InertiaValue;
 use crate::mechanism::{
-    AngleUnit, AngleValue, Convention, JointKind, Length, Link, MAX_NAME_LEN, Mechanism, Written,
+    AngleUnit, AngleValue, Convention, Fixed, JointKind, Length, Link, MAX_NAME_LEN, Mechanism,
+    Written,
 };
 
 /// The fixed rotation that the other convention could not hold, if any.
@@ -117,8 +118,168 @@ fn describe(angle: &Written<AngleValue>, unit: AngleUnit) -> String {
 /// twist's rename, if any.
 type Row<'a> = (&'a Link, Written<Length>, (String, Option<Renamed>));
 
-/// Rewrites `mech` in convention `to`; `to` equal to the file's convention is a copy.
-pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
+/// Why a table has no exact file in the other convention.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ConvertError {
+    /// The placement that cannot take the transform falling off the table's end.
+    pub which: Fixed,
+    /// What that transform is (`alpha_0 = 30deg`), and why it cannot.
+    pub why: String,
+}
+
+impl std::fmt::Display for ConvertError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the file's [{}] cannot take the fixed transform the other convention moves into it: {}",
+            self.which.key(),
+            self.why
+        )
+    }
+}
+
+impl std::error::Error for ConvertError {}
+
+/// One entry of a folded placement's translation: an exact number or a lone symbol.
+#[derive(Clone, Debug, PartialEq)]
+enum Term {
+    Number(Rational),
+    Symbol(String),
+}
+
+impl Term {
+    fn of(length: &Written<Length>) -> Option<Term> {
+        match &length.value {
+            Length::Number(x) if *x == 0.0 => Some(Term::Number(Rational::ZERO)),
+            Length::Number(_) => crate::mechanism::exact_decimal(&length.text).map(Term::Number),
+            Length::Symbol(name) => Some(Term::Symbol(name.clone())),
+        }
+    }
+
+    fn is_zero(&self) -> bool {
+        matches!(self, Term::Number(r) if r.is_zero())
+    }
+
+    /// k·self for k in {0, ±1}: `None` for a negated symbol, which a length cannot be.
+    fn times(&self, k: i64) -> Option<Term> {
+        match (self, k) {
+            (_, 0) => Some(Term::Number(Rational::ZERO)),
+            (t, 1) => Some(t.clone()),
+            (Term::Number(r), _) => Rational::ZERO.checked_sub(r.clone()).ok().map(Term::Number),
+            (Term::Symbol(_), _) => None,
+        }
+    }
+
+    fn plus(&self, other: &Term) -> Option<Term> {
+        match (self, other) {
+            (Term::Number(a), Term::Number(b)) => a.checked_add(b.clone()).ok().map(Term::Number),
+            (t, z) | (z, t) if z.is_zero() => Some(t.clone()),
+            _ => None,
+        }
+    }
+
+    fn text(&self) -> Option<String> {
+        match self {
+            Term::Number(r) => r.decimal_text(),
+            Term::Symbol(name) => Some(escape::toml_string(name)),
+        }
+    }
+}
+
+/// A fixed placement being folded: a signed permutation and a translation.
+#[derive(Clone, Debug, PartialEq)]
+struct Fold {
+    rotation: [[i64; 3]; 3],
+    xyz: [Term; 3],
+}
+
+impl Fold {
+    fn identity() -> Fold {
+        Fold {
+            rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+            xyz: std::array::from_fn(|_| Term::Number(Rational::ZERO)),
+        }
+    }
+
+    fn of(t: &crate::mechanism::Transform) -> Option<Fold> {
+        let [x, y, z] = t.xyz();
+        Some(Fold {
+            rotation: t.rotation().map(|row| row.map(i64::from)),
+            xyz: [Term::of(x)?, Term::of(y)?, Term::of(z)?],
+        })
+    }
+
+    /// Rx(α) with the shift a along x (Rx(α) Tx(a) and Tx(a) Rx(α) are the same transform).
+    fn twist(alpha: &Written<AngleValue>, a: &Written<Length>) -> Option<Fold> {
+        let AngleValue::QuarterTurns(k) = alpha.value else {
+            return None;
+        };
+        let (s, c) = match k.rem_euclid(4) {
+            0 => (0, 1),
+            1 => (1, 0),
+            2 => (0, -1),
+            _ => (-1, 0),
+        };
+        Some(Fold {
+            rotation: [[1, 0, 0], [0, c, -s], [0, s, c]],
+            xyz: [
+                Term::of(a)?,
+                Term::Number(Rational::ZERO),
+                Term::Number(Rational::ZERO),
+            ],
+        })
+    }
+
+    /// self · other.
+    fn then(&self, other: &Fold) -> Option<Fold> {
+        let (r, t) = (&self.rotation, &self.xyz);
+        let rotation = std::array::from_fn(|i| {
+            std::array::from_fn(|j| (0..3).map(|k| r[i][k] * other.rotation[k][j]).sum())
+        });
+        let mut xyz = t.clone();
+        for (i, entry) in xyz.iter_mut().enumerate() {
+            for (k, o) in other.xyz.iter().enumerate() {
+                *entry = entry.plus(&o.times(r[i][k])?)?;
+            }
+        }
+        Some(Fold { rotation, xyz })
+    }
+
+    /// The file's `[key]` table, or nothing for the identity.
+    fn toml(&self, key: &str) -> Option<String> {
+        if *self == Fold::identity() {
+            return Some(String::new());
+        }
+        let rpy = crate::mechanism::quarter_rpy_of(self.rotation.map(|row| row.map(|e| e as i8)))?;
+        let [x, y, z] = [
+            self.xyz[0].text()?,
+            self.xyz[1].text()?,
+            self.xyz[2].text()?,
+        ];
+        Some(format!(
+            "\n[{key}]\nxyz = [{x}, {y}, {z}]\nrpy = [\"{}deg\", \"{}deg\", \"{}deg\"]\n",
+            rpy[0] * 90,
+            rpy[1] * 90,
+            rpy[2] * 90
+        ))
+    }
+}
+
+/// A placement as the file gave it, rewritten (a copy).
+fn copied(mech: &Mechanism, which: Fixed) -> Option<String> {
+    mech.placement(which).map(|t| {
+        Fold::of(t)
+            .and_then(|f| f.toml(which.key()))
+            .unwrap_or_default()
+    })
+}
+
+/// Rewrites `mech` in convention `to`; `to` equal to the file's convention is a copy. The
+/// fixed transform that falls off an end (the standard table's last Tx(a_n) Rx(α_n), the
+/// modified table's first Rx(α_0) Tx(a_0)) goes into `[tool]` or `[base]` when its twist is a
+/// quarter turn; otherwise a comment says what it was, and a file that already has that
+/// placement is refused.
+pub fn convert(mech: &Mechanism, to: Convention) -> Result<Converted, ConvertError> {
     let n = mech.len();
     let links = mech.links();
     let unit = mech.angle_unit();
@@ -126,6 +287,9 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
         value: Length::Number(0.0),
         text: "0".to_owned(),
     };
+    // `[base]` and `[tool]` as the output writes them: copies unless a transform is folded in.
+    let mut base = copied(mech, Fixed::Base);
+    let mut tool = copied(mech, Fixed::Tool);
     // Row i of the output takes joint, θ, d from row i and α, a from `source(i)`.
     let (rows, note, base_twist): (Vec<Row<'_>>, String, Option<Written<AngleValue>>) = match (
         mech.convention(),
@@ -154,6 +318,32 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
             let last = &links[n - 1];
             let note = if last.alpha.value.is_zero() && is_zero_length(&last.a) {
                 String::new()
+            } else if let Some(f) = Fold::twist(&last.alpha, &last.a) {
+                let old = mech.tool().map_or(Some(Fold::identity()), Fold::of);
+                let folded = old
+                    .and_then(|t| f.then(&t))
+                    .and_then(|t| t.toml("tool"))
+                    .ok_or_else(|| ConvertError {
+                        which: Fixed::Tool,
+                        why: format!(
+                            "Tx(a_{n}) Rx(alpha_{n}) with a_{n} = {} would make a length of it a sum or a negated symbol",
+                            last.a.text
+                        ),
+                    })?;
+                tool = Some(folded);
+                format!(
+                    "# The standard table's last row also held a_{n} = {} and alpha_{n} = {}: a fixed\n# tool transform Tx(a_{n}) Rx(alpha_{n}) after frame {n}, which [tool] now holds.\n",
+                    last.a.text,
+                    describe(&last.alpha, unit)
+                )
+            } else if mech.tool().is_some() {
+                return Err(ConvertError {
+                    which: Fixed::Tool,
+                    why: format!(
+                        "Tx(a_{n}) Rx(alpha_{n}) with alpha_{n} = {}, not a quarter turn, which a [tool] cannot hold",
+                        describe(&last.alpha, unit)
+                    ),
+                });
             } else {
                 format!(
                     "# The standard table's last row also held a_{n} = {} and alpha_{n} = {}: a fixed\n# tool transform Tx(a_{n}) Rx(alpha_{n}) after frame {n}. It moves no link, so no\n# angular velocity changes; add it to your tool frame.\n",
@@ -180,20 +370,55 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
                 .collect();
             let first = &links[0];
             let needs_base = !(first.alpha.value.is_zero() && is_zero_length(&first.a));
-            let note = if needs_base {
-                format!(
-                    "# The modified table's first row also held alpha_0 = {} and a_0 = {}: a fixed base\n# transform Rx(alpha_0) Tx(a_0) before joint 1. This file's base frame is the frame after\n# it: turn its base-frame vectors by Rx(alpha_0) to get the original's.\n",
+            let folded = if needs_base {
+                Fold::twist(&first.alpha, &first.a)
+            } else {
+                None
+            };
+            if let Some(f) = folded {
+                let old = mech.base().map_or(Some(Fold::identity()), Fold::of);
+                let b = old
+                    .and_then(|b| b.then(&f))
+                    .and_then(|b| b.toml("base"))
+                    .ok_or_else(|| ConvertError {
+                        which: Fixed::Base,
+                        why: format!(
+                            "Rx(alpha_0) Tx(a_0) with a_0 = {} would make a length of it a sum or a negated symbol",
+                            first.a.text
+                        ),
+                    })?;
+                base = Some(b);
+                let note = format!(
+                    "# The modified table's first row also held alpha_0 = {} and a_0 = {}: a fixed base\n# transform Rx(alpha_0) Tx(a_0) before joint 1, which [base] now holds.\n",
                     describe(&first.alpha, unit),
                     first.a.text
-                )
+                );
+                (rows, note, None)
             } else {
-                String::new()
-            };
-            (
-                rows,
-                note,
-                (!first.alpha.value.is_zero()).then(|| first.alpha.clone()),
-            )
+                if needs_base && mech.base().is_some() {
+                    return Err(ConvertError {
+                        which: Fixed::Base,
+                        why: format!(
+                            "Rx(alpha_0) Tx(a_0) with alpha_0 = {}, not a quarter turn, which a [base] cannot hold",
+                            describe(&first.alpha, unit)
+                        ),
+                    });
+                }
+                let note = if needs_base {
+                    format!(
+                        "# The modified table's first row also held alpha_0 = {} and a_0 = {}: a fixed base\n# transform Rx(alpha_0) Tx(a_0) before joint 1. This file's base frame is the frame after\n# it: turn its base-frame vectors by Rx(alpha_0) to get the original's.\n",
+                        describe(&first.alpha, unit),
+                        first.a.text
+                    )
+                } else {
+                    String::new()
+                };
+                (
+                    rows,
+                    note,
+                    (!first.alpha.value.is_zero()).then(|| first.alpha.clone()),
+                )
+            }
         }
         _ => unreachable!("two conventions"),
     };
@@ -227,7 +452,7 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
     }
     let _ = writeln!(out, "convention = \"{}\"", to.name());
     if let Some(g) = mech.gravity() {
-        if note_is_base(&note) {
+        if base_twist.is_none() {
             // The base frame is shared: gravity is the same vector.
             let _ = writeln!(
                 out,
@@ -261,6 +486,9 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
     );
     if let Some(u) = mech.length_unit() {
         let _ = writeln!(out, "length_unit = \"{u}\"");
+    }
+    for table in base.iter().chain(&tool) {
+        out += table;
     }
     for (idx, (link, a, (alpha, rename))) in rows.iter().enumerate() {
         out += "\n[[link]]\n";
@@ -348,11 +576,11 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Converted {
             (None, _) => {}
         }
     }
-    Converted {
+    Ok(Converted {
         toml: out,
         base_twist,
         renamed,
-    }
+    })
 }
 
 const COM_LEFT_OUT: &str = "# com left out: it is in this link's frame of the original convention, which\n# this convention turns by Rx(alpha) and moves by a, and the result is not exact\n# numbers (a symbolic or non-right twist, or a symbolic a); transform it before adding it here.\n";
@@ -375,11 +603,6 @@ fn converted_name(name: &str, from: Convention, to: Convention) -> String {
         return name.to_owned();
     }
     suffixed
-}
-
-/// `true` when the conversion's note names no base transform (the base frames coincide).
-fn note_is_base(note: &str) -> bool {
-    !note.contains("fixed base")
 }
 
 static ZERO_TWIST: std::sync::LazyLock<Written<AngleValue>> =

@@ -3,8 +3,13 @@
 
 mod common;
 
-use dhomega::convert::{convert, same_base_omegas};
+use dhomega::convert::{Converted, same_base_omegas};
 use dhomega::mechanism::{self, Convention};
+
+/// The conversion, which every table of these tests has.
+fn convert(mech: &mechanism::Mechanism, to: Convention) -> Converted {
+    dhomega::convert::convert(mech, to).unwrap_or_else(|e| panic!("{e}"))
+}
 
 fn other(c: Convention) -> Convention {
     match c {

@@ -78,9 +78,24 @@ fn table_tip(chain: &urdf::Chain<'_>, table: &urdf::DhTable, q: &[f64]) -> (nume
         rates: vec![0.0; q.len()],
         ..Default::default()
     };
-    let dh = numeric::dynamics::frames(&mech, &point);
-    let tip = numeric::mul(&numeric::mul(&table.base, &dh[q.len()]), &table.tool);
+    let tip = placed_tip(table, &mech, &point);
     (tip, toml)
+}
+
+/// The tip's frame by the mechanism file of `table`: its own `[base]`, T_0n and `[tool]`, with
+/// what the file cannot hold of the table's base and tool around them.
+fn placed_tip(
+    table: &urdf::DhTable,
+    mech: &dhomega::mechanism::Mechanism,
+    point: &Point,
+) -> numeric::Mat4 {
+    let outside = dhomega::verify::Placement::of(table);
+    let dh = numeric::dynamics::frames(mech, point);
+    let tool = numeric::fixed_transform(mech, dhomega::mechanism::Fixed::Tool, point);
+    numeric::mul(
+        &numeric::mul(&outside.base, &dh[mech.len()]),
+        &numeric::mul(&tool, &outside.tool),
+    )
 }
 
 #[test]
@@ -1325,13 +1340,7 @@ fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
                 ..point.clone()
             };
             let ours = numeric::dynamics::frames(&mech, &point)[n];
-            let theirs = numeric::mul(
-                &numeric::mul(
-                    &table.base,
-                    &numeric::dynamics::frames(&back, &back_point)[n],
-                ),
-                &table.tool,
-            );
+            let theirs = placed_tip(&table, &back, &back_point);
             for r in 0..3 {
                 for c in 0..4 {
                     let unit = if c == 3 { scale } else { 1.0 };
@@ -1409,6 +1418,87 @@ fn export_writes_the_shipped_arms_as_urdf_and_refuses_symbols() {
     );
 }
 
+/// urdfdom, the parser RViz, robot_state_publisher and MoveIt load a robot description with,
+/// reads every URDF `export` writes: each shipped mechanism of numbers, one with a `[base]` and
+/// a `[tool]`, and random arms. `check_urdf` prints the tree, which must be the chain of links
+/// from the root to the last frame.
+#[test]
+fn urdfdoms_check_urdf_reads_every_exported_urdf_as_one_chain() {
+    use dhomega::command::{ExportFormat, export};
+    let dir = tempfile::tempdir().unwrap();
+    let probe = dir.path().join("probe.urdf");
+    std::fs::write(&probe, "<robot name=\"p\"><link name=\"a\"/></robot>\n").unwrap();
+    let found = std::process::Command::new("check_urdf")
+        .arg(&probe)
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !common::present(
+        found,
+        "exported URDFs read by urdfdom (RViz's parser)",
+        "`check_urdf` is not on the PATH",
+        "install liburdfdom-tools",
+    ) {
+        return;
+    }
+    let mut files: Vec<(String, String)> = dhomega::library::SHIPPED
+        .iter()
+        .map(|m| (m.name.to_owned(), m.text.to_owned()))
+        .filter(|(_, text)| {
+            let mech = common::load_str(text);
+            export(&mech, "x", ExportFormat::Urdf).is_ok()
+        })
+        .collect();
+    assert!(files.len() >= 6, "{}", files.len());
+    files.push((
+        "puma560-placed".to_owned(),
+        format!(
+            "{}\n[base]\nxyz = [0, 0, 0.672]\nrpy = [0, 0, \"90deg\"]\n\n[tool]\nxyz = [0, 0, 0.1]\n",
+            dhomega::library::find("puma560").unwrap().text
+        ),
+    ));
+    let mut rng = Rng(2835);
+    for k in 0..6 {
+        files.push((format!("random{k}"), random_export_file(&mut rng, 1 + k)));
+    }
+    for (name, text) in &files {
+        let mech = common::load_str(text);
+        let xml = export(&mech, name, ExportFormat::Urdf).unwrap();
+        let path = dir.path().join(format!("{name}.urdf"));
+        std::fs::write(&path, &xml).unwrap();
+        let out = std::process::Command::new("check_urdf")
+            .arg(&path)
+            .output()
+            .unwrap();
+        let said = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{name}: {said}{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let root = if mech.base().is_some() {
+            "base"
+        } else {
+            "link0"
+        };
+        assert!(
+            said.contains(&format!("root Link: {root} has 1 child(ren)")),
+            "{name}: {said}"
+        );
+        // One child per link down the chain: link0 … link n, the last frame, the tool.
+        let n = mech.len();
+        let last = match (mech.tool(), mech.convention()) {
+            (Some(_), _) => "tool".to_owned(),
+            (None, dhomega::mechanism::Convention::Standard) => format!("frame{n}"),
+            (None, dhomega::mechanism::Convention::Modified) => format!("link{n}"),
+        };
+        assert!(
+            said.contains(&format!("child(1):  {last}\n")),
+            "{name}: {said}"
+        );
+        assert!(!said.contains("child(2)"), "{name}: {said}");
+    }
+}
+
 /// The exported URDFs in their real consumer: Pinocchio loads each (shipped arms with
 /// inertial data and random ones, standard and modified, prismatic joints), and its
 /// composite-rigid-body M, Newton–Euler τ and gravity, with the file's gravity, equal the
@@ -1430,6 +1520,14 @@ fn pinocchio_reads_the_exported_urdfs_with_dhomegas_dynamics() {
             )
         })
         .collect();
+    // The PUMA laid on its side and lifted, with a tool: the base turns gravity in frame 0.
+    files.push((
+        "puma560-placed".to_owned(),
+        format!(
+            "{}\n[base]\nxyz = [0.1, -0.2, 0.672]\nrpy = [\"90deg\", 0, \"-90deg\"]\n\n[tool]\nxyz = [0, 0.05, 0.1]\nrpy = [0, \"180deg\", 0]\n",
+            dhomega::library::find("puma560").unwrap().text
+        ),
+    ));
     let mut rng = Rng(2834);
     for k in 0..8 {
         files.push((
@@ -1507,7 +1605,7 @@ print("pinocchio", pin.__version__, "cases", len(json.load(open(sys.argv[1]))), 
         String::from_utf8_lossy(&out.stderr)
     );
     let said = String::from_utf8_lossy(&out.stdout);
-    assert!(said.contains("cases 11"), "{said}");
+    assert!(said.contains("cases 12"), "{said}");
 }
 
 /// `import --convention modified`: on random URDFs (arbitrary axes and origins, prismatic

@@ -10,7 +10,7 @@ use crate::mechanism::{self, Convention, Mechanism};
 /// The check derives both files' base-frame ω, whose products grow with the chain; it stops
 /// with an error past `max_terms` terms, before memory runs out.
 pub fn convert(mech: &Mechanism, to: Convention, max_terms: usize) -> Result<Converted, Error> {
-    let converted = crate::convert::convert(mech, to);
+    let converted = crate::convert::convert(mech, to).map_err(Error::Convert)?;
     let reloaded = mechanism::load(converted.toml.as_bytes()).map_err(|error| {
         Error::Load(Box::new(LoadFailure {
             path: "the converted table".to_owned(),

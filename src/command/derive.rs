@@ -496,7 +496,14 @@ pub fn derive_output<'m>(
                     .iter()
                     .filter(|p| links.contains(&p.link))
                     .collect();
-                let sheet = position_sheet(mech, &shown, options.style);
+                // The tool frame, when the file has a `[tool]` and the last link is shown.
+                let tool = match placements.last() {
+                    Some(last) if links.contains(&mech.len()) => {
+                        derive::kinematics::tool_placement(mech, last).map_err(Error::Derive)?
+                    }
+                    _ => None,
+                };
+                let sheet = position_sheet(mech, &shown, tool.as_ref(), options.style);
                 fits(sheet.polys())?;
                 (
                     Body::Text(render::sheet::render(options.format, &sheet)),
@@ -636,11 +643,12 @@ use render::sheet::{Item, Name, Section, Shape, Sheet};
 fn position_sheet<'a>(
     mech: &'a Mechanism,
     shown: &[&'a derive::kinematics::Placement],
+    tool: Option<&'a (derive::Mat3, Vec3)>,
     style: Style,
 ) -> Sheet<'a> {
     let modified = mech.convention() == crate::mechanism::Convention::Modified;
     let item = |name, shape| Item { name, shape };
-    Sheet {
+    let mut sheet = Sheet {
         mechanism: mech,
         quantity: "position",
         what: "positions: A_i = [B_i t_i; 0 1] link by link, R0_i of T_0,i, the origins p_i and the centres of mass p̄_i in the base frame",
@@ -694,7 +702,20 @@ fn position_sheet<'a>(
             },
         ],
         style,
+    };
+    if let Some((rotation, origin)) = tool {
+        sheet.sections.push(Section {
+            key: "tool",
+            heading: "the tool frame ([tool] in frame n) in the base frame",
+            heading_latex: "The tool frame (\\texttt{[tool]} in frame $n$) in the base frame",
+            heading_ascii: "the tool frame ([tool] in frame n) in the base frame",
+            items: vec![
+                item(Name::ToolRotation, Shape::Matrix(rotation)),
+                item(Name::ToolOrigin, Shape::Vector(origin)),
+            ],
+        });
     }
+    sheet
 }
 
 fn velocity_sheet<'a>(

@@ -41,6 +41,8 @@ pub enum Error {
     Draw(crate::draw::DrawError),
     /// Options that do not go together.
     Conflict(Conflict),
+    /// `convert` has no exact file for the table in the other convention.
+    Convert(crate::convert::ConvertError),
     /// An argument of `chain` out of its range.
     Chain(&'static str),
     /// Neither a file nor a shipped mechanism's name.
@@ -265,6 +267,7 @@ impl Error {
             | Error::Eval(_)
             | Error::Draw(_)
             | Error::Conflict(_)
+            | Error::Convert(_)
             | Error::Chain(_)
             | Error::Threads(_)
             | Error::Output { .. }
@@ -299,6 +302,9 @@ impl Error {
                 "error: {self}\n  = help: the check grows as the square of the joints; export a shorter chain\n"
             ),
             Error::TooMuchOutput { help, .. } => format!("error: {self}\n  = help: {help}\n"),
+            Error::Convert(_) => format!(
+                "error: {self}\n  = help: convert a copy without that [base] or [tool]: the converted file names in a comment the fixed transform to compose it with\n"
+            ),
             Error::UnknownName(name) => {
                 let names: Vec<&str> = crate::library::SHIPPED.iter().map(|s| s.name).collect();
                 let close = names
@@ -339,6 +345,7 @@ impl fmt::Display for Error {
             Error::Draw(e) => e.fmt(f),
             Error::Page(e) => write!(f, "cannot write the page: {e} (please report this)"),
             Error::Conflict(c) => c.fmt(f),
+            Error::Convert(e) => e.fmt(f),
             Error::Chain(why) => write!(f, "chain: {why}"),
             Error::Threads(value) => write!(
                 f,

@@ -35,12 +35,18 @@ pub fn export(mech: &Mechanism, shown: &str, format: ExportFormat) -> Result<Str
     let text = urdf::export(mech, shown).map_err(refuse)?;
     let robot = urdf::parse(text.as_bytes())
         .map_err(|_| Error::Internal("export: the URDF written does not read back"))?;
-    let tip = match mech.convention() {
-        Convention::Standard => format!("frame{n}"),
-        Convention::Modified => format!("link{n}"),
+    let tip = match (mech.tool(), mech.convention()) {
+        (Some(_), _) => "tool".to_owned(),
+        (None, Convention::Standard) => format!("frame{n}"),
+        (None, Convention::Modified) => format!("link{n}"),
+    };
+    let root = if mech.base().is_some() {
+        "base"
+    } else {
+        "link0"
     };
     let chain = robot
-        .chain(Some("link0"), Some(&tip))
+        .chain(Some(root), Some(&tip))
         .map_err(|_| Error::Internal("export: the URDF written has no chain to its last frame"))?;
     let scale = urdf::metres(mech.length_unit());
     let (worst, weighed) = if scale == 1.0 {
@@ -125,7 +131,8 @@ fn tip_error(mech: &Mechanism, chain: &urdf::Chain<'_>, scale: f64) -> Result<f6
             q,
             ..Default::default()
         };
-        let ours = numeric::dynamics::frames(mech, &point)[n];
+        let tool = numeric::fixed_transform(mech, crate::mechanism::Fixed::Tool, &point);
+        let ours = numeric::mul(&numeric::dynamics::frames(mech, &point)[n], &tool);
         for r in 0..3 {
             for c in 0..4 {
                 let unit = if c == 3 { scale } else { 1.0 };

@@ -12,7 +12,7 @@ use super::{Budget, DeriveError, Mat3, Vec3, jacobian, mat_vec, rotation_block, 
 use std::collections::BTreeMap;
 
 use crate::algebra::{AlgebraError, Atom, Poly, Rational};
-use crate::mechanism::{Convention, JointKind, Mechanism, Slot};
+use crate::mechanism::{Convention, Fixed, JointKind, Mechanism, Slot};
 use crate::par;
 
 /// The equations of motion of a whole mechanism, every entry in normal form
@@ -70,7 +70,7 @@ fn quadratic(a: &Vec3, i: &Mat3, b: &Vec3) -> Result<Poly, AlgebraError> {
 }
 
 /// The potential energy V = −Σ_i g_i · (m_i P_i + h_i), with gravity g_i and the origin P_i
-/// (as seen from the base origin) carried into frame i by the same row-times-block step as ω:
+/// (as seen from the base frame's origin, `[base]` included) carried into frame i by the same row-times-block step as ω:
 /// g_iᵀ = g_{i−1}ᵀ B_i; standard P_iᵀ = P_{i−1}ᵀ B_i + r_iᵀ, modified P_iᵀ = (P_{i−1} + p_i)ᵀ R_i.
 pub(crate) fn potential_energy(
     mech: &Mechanism,
@@ -78,7 +78,11 @@ pub(crate) fn potential_energy(
     budget: &mut Budget,
 ) -> Result<Poly, DeriveError> {
     let mut g = gravity(mech)?;
-    let mut origin: Vec3 = Default::default();
+    // Frame 0's origin as seen from the base origin, in frame 0's axes: R_bᵀ t_b.
+    let mut origin: Vec3 = row_times(
+        &super::inertial::fixed_translation(mech, Fixed::Base)?,
+        &super::inertial::fixed_rotation(mech, Fixed::Base),
+    )?;
     let mut v = Poly::zero();
     for (n, p) in params.iter().enumerate() {
         let row = n + 1;

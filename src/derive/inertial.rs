@@ -3,7 +3,7 @@
 
 use super::{DeriveError, Mat3, Vec3};
 use crate::algebra::{Atom, Axis, InertiaComponent, Poly, Rational};
-use crate::mechanism::{About, InertiaValue, JointKind, Length, Mechanism, Written};
+use crate::mechanism::{About, Fixed, InertiaValue, JointKind, Length, Mechanism, Written};
 
 /// A parameter of the file as a polynomial: a number, a symbol, or a negated symbol.
 pub fn value_poly(mech: &Mechanism, value: &InertiaValue) -> Result<Poly, DeriveError> {
@@ -234,9 +234,11 @@ pub fn inertial(mech: &Mechanism, row: usize) -> Result<Inertial, DeriveError> {
     })
 }
 
-/// Gravity in the base frame: the file's vector, else [0, 0, −g].
+/// Gravity in DH frame 0: the file's vector, else [0, 0, −g], given in the base frame's
+/// axes and turned into frame 0 by `[base]`'s rotation, g₀ = R_bᵀ g (exact: R_b is a signed
+/// permutation).
 pub fn gravity(mech: &Mechanism) -> Result<Vec3, DeriveError> {
-    Ok(match mech.gravity() {
+    let g = match mech.gravity() {
         Some(g) => [
             value_poly(mech, &g[0].value)?,
             value_poly(mech, &g[1].value)?,
@@ -247,5 +249,34 @@ pub fn gravity(mech: &Mechanism) -> Result<Vec3, DeriveError> {
             Poly::zero(),
             Poly::atom(Atom::Gravity)?.neg()?,
         ],
-    })
+    };
+    let r = fixed_rotation(mech, Fixed::Base);
+    Ok(super::row_times(&g, &r)?)
+}
+
+/// The rotation of `[base]` (frame 0 in the base frame) or `[tool]` (the tool frame in
+/// frame n) as a matrix of the constants 0 and ±1: the identity when the file gives none.
+pub fn fixed_rotation(mech: &Mechanism, which: Fixed) -> Mat3 {
+    let r = mech
+        .placement(which)
+        .map_or([[1, 0, 0], [0, 1, 0], [0, 0, 1]], |t| t.rotation());
+    r.map(|row| row.map(|e| Poly::constant(Rational::int(e as i64))))
+}
+
+/// The translation of `[base]` (frame 0's origin in the base frame) or `[tool]` (the tool
+/// frame's origin in frame n), exactly: zero when the file gives none.
+pub fn fixed_translation(mech: &Mechanism, which: Fixed) -> Result<Vec3, DeriveError> {
+    let Some(t) = mech.placement(which) else {
+        return Ok(Default::default());
+    };
+    let key = match which {
+        Fixed::Base => "base.xyz",
+        Fixed::Tool => "tool.xyz",
+    };
+    let xyz = t.xyz();
+    Ok([
+        length_poly(mech, &xyz[0], 0, key)?,
+        length_poly(mech, &xyz[1], 0, key)?,
+        length_poly(mech, &xyz[2], 0, key)?,
+    ])
 }

@@ -11,7 +11,7 @@
 use super::inertial::{a_poly, d_poly, inertial, joint_rate};
 use super::{Budget, DeriveError, Mat3, Vec3, rotation_block, row_times};
 use crate::algebra::{AlgebraError, Poly};
-use crate::mechanism::{Convention, JointKind, Mechanism, Slot};
+use crate::mechanism::{Convention, Fixed, JointKind, Mechanism, Slot};
 
 /// a × b.
 pub fn cross(a: &Vec3, b: &Vec3) -> Result<Vec3, AlgebraError> {
@@ -181,7 +181,8 @@ pub struct Placement {
 }
 
 /// A_i and T_{0,i} of links 1..=`upto`, p_i and r_ci, within `max_terms` terms in all:
-/// R_{0,i} = R_{0,i−1} B_i and p_i = p_{i−1} + R_{0,i−1} (O_i in frame i − 1).
+/// R_{0,i} = R_{0,i−1} B_i and p_i = p_{i−1} + R_{0,i−1} (O_i in frame i − 1), from R_{0,0}
+/// and p_0 of `[base]` (the identity and 0 without one): the base frame is the file's.
 pub fn placements(
     mech: &Mechanism,
     upto: usize,
@@ -190,14 +191,14 @@ pub fn placements(
     let upto = upto.min(mech.len());
     let mut budget = Budget::new(max_terms);
     let mut out: Vec<Placement> = Vec::with_capacity(upto);
-    let identity = super::identity();
-    let zero: Vec3 = Default::default();
+    let base_r = super::inertial::fixed_rotation(mech, Fixed::Base);
+    let base_p = super::inertial::fixed_translation(mech, Fixed::Base)?;
     for row in 1..=upto {
         let rotation = rotation_block(mech, row)?;
         let translation = translation(mech, row)?;
         let (prev_r, prev_p) = match out.last() {
             Some(p) => (&p.base_rotation, &p.origin),
-            None => (&identity, &zero),
+            None => (&base_r, &base_p),
         };
         let prev_terms: usize = prev_r.iter().flatten().map(Poly::len).sum();
         budget.charge(
@@ -242,6 +243,34 @@ pub fn placements(
         });
     }
     Ok(out)
+}
+
+/// The tool frame of `[tool]` in the base frame, from the last link's placement: its rotation
+/// R_{0,n} R_t and its origin p_n + R_{0,n} t_t. `None` without a `[tool]`.
+pub fn tool_placement(
+    mech: &Mechanism,
+    last: &Placement,
+) -> Result<Option<(Mat3, Vec3)>, DeriveError> {
+    if mech.tool().is_none() {
+        return Ok(None);
+    }
+    let r = super::inertial::fixed_rotation(mech, Fixed::Tool);
+    let t = super::inertial::fixed_translation(mech, Fixed::Tool)?;
+    let normal = |v: Vec3| -> Result<Vec3, AlgebraError> {
+        Ok([
+            v[0].normal_form()?,
+            v[1].normal_form()?,
+            v[2].normal_form()?,
+        ])
+    };
+    let rotation = super::mat_mul(&last.base_rotation, &r)?;
+    let rotation = [
+        normal(rotation[0].clone())?,
+        normal(rotation[1].clone())?,
+        normal(rotation[2].clone())?,
+    ];
+    let origin = normal(add(&last.origin, &mat_vec(&last.base_rotation, &t)?)?)?;
+    Ok(Some((rotation, origin)))
 }
 
 /// v_i = R_{0,i} v_ii and v̄_i = R_{0,i} v̄_ii in the base frame, for each motion.

@@ -179,13 +179,27 @@ fn terms<'p>(polys: impl IntoIterator<Item = &'p Poly>) -> usize {
 /// The products T_{1,k} are expanded in full (a planar chain's entries are cos and sin of
 /// angle sums, 2^(k−1) terms each), so before each product the terms it could hold, with
 /// those already held, are checked against `max_terms`.
+///
+/// The base frame is the file's: `[base]`'s rotation R_b turns frame 0 in it, and T_{1,0} is
+/// R_b (the identity without a `[base]`).
 pub fn omegas_base(
     mech: &Mechanism,
     upto: usize,
     max_terms: usize,
 ) -> Result<Vec<Vec3>, DeriveError> {
+    let start = super::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Base);
+    omegas_from(mech, upto, max_terms, start)
+}
+
+/// Dependence (6) from T_{1,0} = `start`.
+fn omegas_from(
+    mech: &Mechanism,
+    upto: usize,
+    max_terms: usize,
+    start: Mat3,
+) -> Result<Vec<Vec3>, DeriveError> {
     let mut out: Vec<Vec3> = Vec::with_capacity(upto);
-    let mut t = identity();
+    let mut t = start;
     let mut omega: Vec3 = Default::default();
     let mut held = 0usize;
     for k in 1..=upto {
@@ -248,7 +262,8 @@ fn inverse_block(block: &Mat3, link: usize) -> Result<Mat3, DeriveError> {
 /// adjugate over determinant. Inverting the whole product instead squares the size of its
 /// entries and is out of reach beyond a few symbolic links.
 pub fn omegas_classic(mech: &Mechanism, upto: usize) -> Result<Vec<Vec3>, DeriveError> {
-    let base = omegas_base(mech, upto, usize::MAX)?;
+    // ω_i in frame 0, the paper's base frame (a file's `[base]` does not enter ω_ii).
+    let base = omegas_from(mech, upto, usize::MAX, identity())?;
     let inverses = (1..=base.len())
         .map(|row| inverse_block(&rotation_block(mech, row)?, row))
         .collect::<Result<Vec<_>, _>>()?;

@@ -89,8 +89,12 @@ pub struct Placed {
 /// Every frame 0..=n of `mech` at `point`, by the per-link recursion.
 pub fn frames(mech: &Mechanism, point: &Point) -> Result<Vec<Placed>, DeriveError> {
     let value = |p: &crate::algebra::Poly| p.eval(|atom| point.atom(mech, atom));
-    let mut r = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-    let mut origin = [0.0; 3];
+    // Frame 0 where the file's `[base]` puts it in the base frame (else the identity).
+    let base_r = derive::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Base);
+    let base_o = derive::inertial::fixed_translation(mech, crate::mechanism::Fixed::Base)?;
+    let mut r: [[f64; 3]; 3] =
+        std::array::from_fn(|i| std::array::from_fn(|j| value(&base_r[i][j])));
+    let mut origin: [f64; 3] = std::array::from_fn(|k| value(&base_o[k]));
     let mut out = Vec::with_capacity(mech.len() + 1);
     let placed = |r: &[[f64; 3]; 3], origin| Placed {
         origin,

@@ -13,6 +13,8 @@ pub enum Place {
     Link(usize),
     /// Row n (1-based) of the top-level parameter arrays.
     Row(usize),
+    /// The `[base]` or `[tool]` table.
+    Fixed(super::model::Fixed),
 }
 
 impl fmt::Display for Place {
@@ -21,6 +23,7 @@ impl fmt::Display for Place {
             Place::Top => f.write_str("at the top level"),
             Place::Link(n) => write!(f, "in [[link]] {n}"),
             Place::Row(n) => write!(f, "in row {n}"),
+            Place::Fixed(which) => write!(f, "in [{}]", which.key()),
         }
     }
 }
@@ -117,6 +120,11 @@ pub enum LoadErrorKind {
     /// `limits = [lower, upper]` with lower not below upper.
     LimitsOrder {
         place: Place,
+    },
+    /// A `[base]` or `[tool]` angle that is not a quarter turn.
+    NotQuarterTurn {
+        place: Place,
+        text: String,
     },
     /// An inertia tensor in a file with masses that does not say which point it is about.
     AboutMissing {
@@ -221,6 +229,9 @@ impl LoadError {
                 "a number such as 0.35 or 1e-3 (kept exact), or a symbol name such as \"m_2\" (\"-name\" for its negative)".into(),
             ),
             NotPositive { .. } => Some("a mass is a number of zero or more, or a symbol".into()),
+            NotQuarterTurn { .. } => Some(
+                "write 0, 90deg, -90deg or 180deg (with angle_unit = \"radian\", 1.5707963267948966 is 90°); a base or tool turned by any other angle is not supported yet".into(),
+            ),
             LimitsOrder { .. } => Some(
                 "write [lower, upper], lower first; a joint without limits needs no `limits`".into(),
             ),
@@ -470,6 +481,10 @@ impl fmt::Display for LoadError {
                 "`{key}` {place} must be a finite decimal number or a symbol name"
             ),
             NotPositive { key, place } => write!(f, "`{key}` {place} cannot be negative"),
+            NotQuarterTurn { place, text } => write!(
+                f,
+                "`rpy` {place} holds {text}, which is not a quarter turn: a base or tool rotation is kept exact, in quarter turns"
+            ),
             LimitsOrder { place } => write!(
                 f,
                 "`limits` {place} is no range: the lower limit must be below the upper"

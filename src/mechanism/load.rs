@@ -12,8 +12,8 @@ use crate::algebra::{Rational, greek_name};
 use super::angle::{AngleErrorKind, classify_degrees, classify_radians, parse_angle};
 use super::error::{LoadError, LoadErrorKind, Place, suggest};
 use super::model::{
-    About, AngleUnit, AngleValue, Convention, Inertia, InertiaValue, JointKind, Length, Limits,
-    Link, MAX_LINKS, Mechanism, NameError, Slot, Written,
+    About, AngleUnit, AngleValue, Convention, Fixed, Inertia, InertiaValue, JointKind, Length,
+    Limits, Link, MAX_LINKS, Mechanism, NameError, Slot, Transform, Written,
 };
 
 const TOP_KEYS: &[&str] = &[
@@ -33,7 +33,10 @@ const TOP_KEYS: &[&str] = &[
     "mass",
     "com",
     "gravity",
+    "base",
+    "tool",
 ];
+const FIXED_KEYS: &[&str] = &["xyz", "rpy"];
 const LINK_KEYS: &[&str] = &[
     "joint", "alpha", "a", "l", "d", "lambda", "theta", "inertia", "mass", "com", "limits",
 ];
@@ -581,6 +584,84 @@ impl<'s> Loader<'s> {
         }
     }
 
+    /// `[base]` or `[tool]`: `xyz` (three lengths, 0 by default) and `rpy` (three quarter
+    /// turns, 0 by default).
+    fn transform(&self, which: Fixed, value: &Value<'_>) -> Result<Transform, LoadError> {
+        let place = Place::Fixed(which);
+        let DeValue::Table(table) = value.get_ref() else {
+            return Err(LoadError::new(
+                LoadErrorKind::WrongType {
+                    key: which.key().into(),
+                    place: Place::Top,
+                    expected: "a table with xyz = [x, y, z] and rpy = [roll, pitch, yaw]",
+                    found: type_name(value.get_ref()),
+                },
+                value.span(),
+            ));
+        };
+        let zero_length = || Written {
+            value: Length::Number(0.0),
+            text: "0".to_owned(),
+        };
+        let zero_angle = || Written {
+            value: 0,
+            text: "0".to_owned(),
+        };
+        let mut xyz = [zero_length(), zero_length(), zero_length()];
+        let mut rpy = [zero_angle(), zero_angle(), zero_angle()];
+        for (key, item) in entries_of(table) {
+            let Some(k) = FIXED_KEYS.iter().find(|k| **k == key.get_ref().as_ref()) else {
+                return Err(unknown_key(key, place, FIXED_KEYS));
+            };
+            let expected = match *k {
+                "xyz" => "an array of three lengths, [x, y, z]",
+                _ => "an array of three angles, [roll, pitch, yaw]",
+            };
+            let items = match item.get_ref() {
+                DeValue::Array(items) if items.len() == 3 => items,
+                other => {
+                    return Err(LoadError::new(
+                        LoadErrorKind::WrongType {
+                            key: (*k).into(),
+                            place,
+                            expected,
+                            found: match other {
+                                DeValue::Array(items) if items.len() < 3 => {
+                                    "fewer than three entries"
+                                }
+                                DeValue::Array(_) => "more than three entries",
+                                other => type_name(other),
+                            },
+                        },
+                        item.span(),
+                    ));
+                }
+            };
+            for (n, entry) in items.iter().enumerate() {
+                if *k == "xyz" {
+                    xyz[n] = self.length("xyz", place, Some(entry))?;
+                } else {
+                    let angle = self.angle("rpy", place, entry)?;
+                    let AngleValue::QuarterTurns(turns) = angle.value else {
+                        let text = match angle.value {
+                            AngleValue::Symbol(name) => format!("the symbol `{name}`"),
+                            _ => angle.text,
+                        };
+                        return Err(LoadError::new(
+                            LoadErrorKind::NotQuarterTurn { place, text },
+                            entry.span(),
+                        ));
+                    };
+                    rpy[n] = Written {
+                        value: turns,
+                        text: angle.text,
+                    };
+                }
+            }
+        }
+        Ok(Transform::new(xyz, rpy))
+    }
+
     /// `limits = [lower, upper]`: a revolute joint's angles (numbers in the file's unit, or
     /// angle strings), a prismatic joint's lengths; numbers, not symbols, lower below upper.
     fn limits(
@@ -873,6 +954,7 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
     let mut length_unit = None;
     let mut link_tables = None;
     let mut gravity = None;
+    let mut fixed: Vec<(Fixed, &Value<'_>)> = Vec::new();
     let mut arrays: Vec<(&'static str, Range<usize>, &Value<'_>)> = Vec::new();
     for (key, value) in entries_of(root) {
         let Some(k) = canonical_key(key.get_ref()).filter(|k| TOP_KEYS.contains(k)) else {
@@ -928,6 +1010,8 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
             }
             "link" => link_tables = Some((key.span(), value)),
             "gravity" => gravity = Some(value),
+            "base" => fixed.push((Fixed::Base, value)),
+            "tool" => fixed.push((Fixed::Tool, value)),
             _ => arrays.push((k, key.span(), value)),
         }
     }
@@ -1074,6 +1158,14 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
     let gravity = gravity
         .map(|v| loader.vector(GRAVITY_PATHS, Place::Top, v))
         .transpose()?;
+    let (mut base, mut tool) = (None, None);
+    for (which, value) in fixed {
+        let t = loader.transform(which, value)?;
+        match which {
+            Fixed::Base => base = Some(t),
+            Fixed::Tool => tool = Some(t),
+        }
+    }
     check_inertial(&loader, &links, gravity.is_some())?;
     let mech = Mechanism::new(name, convention, unit, links).map_err(|(row, slot, err)| {
         let span = match slot {
@@ -1086,7 +1178,10 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
         };
         LoadError::new(kind, span)
     })?;
-    Ok(mech.with_gravity(gravity).with_length_unit(length_unit))
+    Ok(mech
+        .with_gravity(gravity)
+        .with_length_unit(length_unit)
+        .with_placements(base, tool))
 }
 
 /// The checks that need the whole file: every inertia tensor of a file with masses or

@@ -14,6 +14,6 @@ pub use error::{LoadError, LoadErrorKind, Place};
 pub(crate) use load::exact_decimal;
 pub use load::load;
 pub use model::{
-    About, Convention, Inertia, InertiaValue, JointKind, Length, Limits, Link, MAX_LINKS,
-    MAX_NAME_LEN, Mechanism, NameError, Slot, Written,
+    About, Convention, Fixed, Inertia, InertiaValue, JointKind, Length, Limits, Link, MAX_LINKS,
+    MAX_NAME_LEN, Mechanism, NameError, Slot, Transform, Written, quarter_rpy_of,
 };

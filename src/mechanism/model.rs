@@ -141,6 +141,111 @@ pub struct Inertia {
     pub about: About,
 }
 
+/// Which fixed placement a [`Transform`] is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fixed {
+    /// `[base]`: DH frame 0 in the base frame (a URDF's root link).
+    Base,
+    /// `[tool]`: the tool frame (a URDF's tip link) in the last DH frame.
+    Tool,
+}
+
+impl Fixed {
+    /// The table's name in the file.
+    pub fn key(self) -> &'static str {
+        match self {
+            Fixed::Base => "base",
+            Fixed::Tool => "tool",
+        }
+    }
+}
+
+/// A fixed placement as URDF's `<origin xyz rpy>` gives it: translation by `xyz` (lengths in
+/// the table's unit, numbers or symbols), then the rotation Rz(yaw) Ry(pitch) Rx(roll) of
+/// `rpy`. Every angle is a quarter turn, so the rotation is a signed permutation, exact.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Transform {
+    xyz: [Written<Length>; 3],
+    rpy: [Written<i64>; 3],
+    rotation: [[i8; 3]; 3],
+}
+
+impl Transform {
+    /// The placement of `xyz` and of `rpy` in quarter turns (roll, pitch, yaw).
+    pub fn new(xyz: [Written<Length>; 3], rpy: [Written<i64>; 3]) -> Transform {
+        let rotation = quarter_rpy(rpy[0].value, rpy[1].value, rpy[2].value);
+        Transform { xyz, rpy, rotation }
+    }
+
+    /// The translation, as the file wrote it.
+    pub fn xyz(&self) -> &[Written<Length>; 3] {
+        &self.xyz
+    }
+
+    /// Roll, pitch and yaw in quarter turns, as the file wrote them.
+    pub fn rpy(&self) -> &[Written<i64>; 3] {
+        &self.rpy
+    }
+
+    /// The rotation matrix, row by row: entries 0 and ±1, one non-zero per row and column.
+    pub fn rotation(&self) -> [[i8; 3]; 3] {
+        self.rotation
+    }
+
+    /// `true` when the rotation is the identity and every length is the number 0.
+    pub fn is_identity(&self) -> bool {
+        self.rotation == [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+            && self
+                .xyz
+                .iter()
+                .all(|w| matches!(w.value, Length::Number(x) if x == 0.0))
+    }
+}
+
+/// The roll, pitch and yaw in quarter turns that give `rotation` (a signed permutation), the
+/// fewest and smallest first: `None` for a matrix that is no rotation.
+pub fn quarter_rpy_of(rotation: [[i8; 3]; 3]) -> Option<[i64; 3]> {
+    let mut turns: Vec<[i64; 3]> = Vec::with_capacity(64);
+    for r in [0, 1, -1, 2] {
+        for p in [0, 1, -1, 2] {
+            for y in [0, 1, -1, 2] {
+                turns.push([r, p, y]);
+            }
+        }
+    }
+    turns.sort_by_key(|k| {
+        (
+            k.iter().filter(|x| **x != 0).count(),
+            k.iter().map(|x| x.abs()).sum::<i64>(),
+        )
+    });
+    turns
+        .into_iter()
+        .find(|k| quarter_rpy(k[0], k[1], k[2]) == rotation)
+}
+
+/// Rz(k_y·90°) Ry(k_p·90°) Rx(k_r·90°), exactly.
+fn quarter_rpy(roll: i64, pitch: i64, yaw: i64) -> [[i8; 3]; 3] {
+    let sc = |k: i64| -> (i8, i8) {
+        match k.rem_euclid(4) {
+            0 => (0, 1),
+            1 => (1, 0),
+            2 => (0, -1),
+            _ => (-1, 0),
+        }
+    };
+    let (sr, cr) = sc(roll);
+    let (sp, cp) = sc(pitch);
+    let (sy, cy) = sc(yaw);
+    let rz = [[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]];
+    let ry = [[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]];
+    let rx = [[1, 0, 0], [0, cr, -sr], [0, sr, cr]];
+    let mul = |a: [[i8; 3]; 3], b: [[i8; 3]; 3]| -> [[i8; 3]; 3] {
+        std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+    };
+    mul(mul(rz, ry), rx)
+}
+
 /// A validated mechanism. Built only by the loader (or [`Mechanism::new`]),
 /// so every name it holds is legal and unambiguous.
 #[derive(Clone, Debug, PartialEq)]
@@ -153,6 +258,10 @@ pub struct Mechanism {
     gravity: Option<[Written<InertiaValue>; 3]>,
     /// The unit of the table's lengths, when the file names one (`length_unit = "m"`).
     length_unit: Option<&'static str>,
+    /// `[base]`, when the file gives one (else frame 0 is the base frame).
+    base: Option<Transform>,
+    /// `[tool]`, when the file gives one (else the tool frame is frame n).
+    tool: Option<Transform>,
     symbols: Symbols,
     /// How many of `symbols` appear inside sin/cos (they come first).
     angle_symbols: usize,
@@ -294,6 +403,8 @@ impl Mechanism {
             links,
             gravity: None,
             length_unit: None,
+            base: None,
+            tool: None,
             symbols,
             angle_symbols,
         };
@@ -316,6 +427,42 @@ impl Mechanism {
         }
         self.gravity = gravity;
         self
+    }
+
+    /// Sets the base and tool placements, interning the symbols of their lengths.
+    pub(crate) fn with_placements(
+        mut self,
+        base: Option<Transform>,
+        tool: Option<Transform>,
+    ) -> Mechanism {
+        for t in base.iter().chain(&tool) {
+            for w in &t.xyz {
+                if let Length::Symbol(name) = &w.value {
+                    self.symbols.intern(name);
+                }
+            }
+        }
+        self.base = base;
+        self.tool = tool;
+        self
+    }
+
+    /// `[base]`: where frame 0 sits in the base frame, when the file says.
+    pub fn base(&self) -> Option<&Transform> {
+        self.base.as_ref()
+    }
+
+    /// `[tool]`: where the tool frame sits in the last DH frame, when the file says.
+    pub fn tool(&self) -> Option<&Transform> {
+        self.tool.as_ref()
+    }
+
+    /// The placement `which`, when the file gives it.
+    pub fn placement(&self, which: Fixed) -> Option<&Transform> {
+        match which {
+            Fixed::Base => self.base(),
+            Fixed::Tool => self.tool(),
+        }
     }
 
     /// Sets the unit of the table's lengths.
@@ -368,6 +515,13 @@ impl Mechanism {
         for c in self.gravity.iter().flatten() {
             if let Some(name) = c.value.symbol() {
                 push(name);
+            }
+        }
+        for t in self.base.iter().chain(&self.tool) {
+            for w in &t.xyz {
+                if let Length::Symbol(s) = &w.value {
+                    push(s);
+                }
             }
         }
         names

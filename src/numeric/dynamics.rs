@@ -12,8 +12,7 @@ use crate::algebra::{Axis, InertiaComponent};
 use crate::mechanism::{About, InertiaValue, JointKind, Mechanism};
 
 use super::geometry::{
-    M3, V3, add, apply_point, cross, dot, identity, mat_vec, origin_of, rotate, rotation, scale,
-    sub,
+    M3, V3, add, apply_point, cross, dot, mat_vec, origin_of, rotate, rotation, scale, sub,
 };
 
 /// One link's mass, centre of mass (own frame) and inertia about the centre of mass (own
@@ -56,7 +55,7 @@ pub fn parameters(mech: &Mechanism, j: usize, p: &Point) -> (f64, V3, M3) {
     (m, c, t)
 }
 
-/// Gravity in the base frame at a point.
+/// Gravity in the base frame at a point, as the file gives it (`[base]`'s axes).
 pub fn gravity(mech: &Mechanism, p: &Point) -> V3 {
     match mech.gravity() {
         Some(g) => std::array::from_fn(|k| match &g[k].value {
@@ -68,12 +67,17 @@ pub fn gravity(mech: &Mechanism, p: &Point) -> V3 {
     }
 }
 
-/// T_{0,i} for i = 0..=n (T_{0,0} the identity), by products of the full A_i.
+/// T_{0,i} for i = 0..=n in the base frame (T_{0,0} = `[base]`, the identity without one), by
+/// products of the full A_i.
 pub fn frames(mech: &Mechanism, p: &Point) -> Vec<Mat4> {
-    let mut out = vec![identity()];
+    let mut out = vec![super::fixed_transform(
+        mech,
+        crate::mechanism::Fixed::Base,
+        p,
+    )];
     for row in 1..=mech.len() {
         let next = mul(
-            out.last().expect("starts with the identity"),
+            out.last().expect("starts with the base"),
             &transform(mech, row, p),
         );
         out.push(next);

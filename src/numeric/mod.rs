@@ -7,7 +7,7 @@ pub mod urdf;
 use std::collections::BTreeMap;
 
 use crate::algebra::{Angle, Atom, Trig};
-use crate::mechanism::{AngleValue, Convention, JointKind, Length, Mechanism};
+use crate::mechanism::{AngleValue, Convention, Fixed, JointKind, Length, Mechanism};
 
 pub type Mat4 = [[f64; 4]; 4];
 
@@ -156,6 +156,34 @@ pub fn transform(mech: &Mechanism, row: usize, p: &Point) -> Mat4 {
     }
 }
 
+fn rot_y(t: f64) -> Mat4 {
+    let (s, c) = t.sin_cos();
+    [
+        [c, 0.0, s, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [-s, 0.0, c, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+/// `[base]` (frame 0 in the base frame) or `[tool]` (the tool frame in frame n) as URDF
+/// reads an origin, Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll), in floating point from the angles'
+/// radians: the identity when the file gives none.
+pub fn fixed_transform(mech: &Mechanism, which: Fixed, p: &Point) -> Mat4 {
+    let Some(t) = mech.placement(which) else {
+        return identity();
+    };
+    let [x, y, z] = t.xyz().each_ref().map(|w| p.length(&w.value));
+    let [roll, pitch, yaw] = t
+        .rpy()
+        .each_ref()
+        .map(|w| w.value as f64 * std::f64::consts::FRAC_PI_2);
+    mul(
+        &mul(&trans(x, y, z), &rot_z(yaw)),
+        &mul(&rot_y(pitch), &rot_x(roll)),
+    )
+}
+
 /// The inverse by Gauss-Jordan elimination with partial pivoting: a general
 /// inverse, deliberately not the transpose that the paper's (11) allows.
 pub fn inverse(m: &Mat4) -> Mat4 {
@@ -211,7 +239,8 @@ pub fn omegas_classic(mech: &Mechanism, p: &Point) -> Vec<[f64; 3]> {
 
 /// Both ω_ii and ω_i of every link by dependences (1) and (2).
 pub fn classic(mech: &Mechanism, p: &Point) -> Vec<Omega> {
-    let mut t = identity();
+    let base = fixed_transform(mech, Fixed::Base, p);
+    let mut t = base;
     let mut omega_base = [0.0; 4];
     let mut out = Vec::with_capacity(mech.len());
     for row in 1..=mech.len() {
@@ -229,6 +258,7 @@ pub fn classic(mech: &Mechanism, p: &Point) -> Vec<Omega> {
         for k in 0..3 {
             omega_base[k] += added[k];
         }
+        // ω_ii from the base-frame ω_i through T_{b,i} = T_b T_{0,i}, inverted as a whole.
         let local = apply(&inverse(&t), omega_base);
         out.push(Omega {
             local: [local[0], local[1], local[2]],
@@ -276,7 +306,8 @@ pub fn angle_symbol_names(mech: &Mechanism) -> Vec<String> {
     names
 }
 
-/// Every symbol name a mechanism uses (angles and lengths), in first-use order.
+/// Every symbol name a mechanism uses (angles and lengths, `[base]` and `[tool]`'s too), in
+/// first-use order.
 pub fn symbol_names(mech: &Mechanism) -> Vec<String> {
     let mut names: Vec<String> = Vec::new();
     let mut push = |s: &String| {
@@ -292,6 +323,13 @@ pub fn symbol_names(mech: &Mechanism) -> Vec<String> {
         }
         for len in [&link.a.value, &link.d.value] {
             if let Length::Symbol(s) = len {
+                push(s);
+            }
+        }
+    }
+    for t in mech.base().into_iter().chain(mech.tool()) {
+        for w in t.xyz() {
+            if let Length::Symbol(s) = &w.value {
                 push(s);
             }
         }

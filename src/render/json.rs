@@ -34,6 +34,31 @@ struct MechanismInfo<'a> {
     /// The unit of the table's lengths, when the file names one.
     #[serde(skip_serializing_if = "Option::is_none")]
     length_unit: Option<&'static str>,
+    /// `[base]`, when the file gives one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    base: Option<PlacementInfo<'a>>,
+    /// `[tool]`, when the file gives one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tool: Option<PlacementInfo<'a>>,
+}
+
+/// A fixed placement: its translation as the file wrote it (numbers' decimals, symbols'
+/// names) and its roll, pitch and yaw in degrees (multiples of 90).
+#[derive(Serialize)]
+struct PlacementInfo<'a> {
+    xyz: [&'a str; 3],
+    rpy_degrees: [i64; 3],
+}
+
+impl<'a> PlacementInfo<'a> {
+    fn of(t: &'a crate::mechanism::Transform) -> PlacementInfo<'a> {
+        let [x, y, z] = t.xyz();
+        let [r, p, w] = t.rpy();
+        PlacementInfo {
+            xyz: [&x.text, &y.text, &z.text],
+            rpy_degrees: [r.value * 90, p.value * 90, w.value * 90],
+        }
+    }
 }
 
 impl<'a> MechanismInfo<'a> {
@@ -43,6 +68,8 @@ impl<'a> MechanismInfo<'a> {
             convention: mech.convention().name(),
             links: mech.len(),
             length_unit: mech.length_unit(),
+            base: mech.base().map(PlacementInfo::of),
+            tool: mech.tool().map(PlacementInfo::of),
         }
     }
 }

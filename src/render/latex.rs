@@ -174,6 +174,45 @@ pub(super) fn fitting_matrix(label: &str, cells: &[Vec<String>]) -> Option<Strin
 /// What the DH table's $q_i$ is and how it meets the formulas' $\theta_j$ (LaTeX text with math).
 pub(super) const TABLE_NOTE: &str = "In the table, $q_i$ is joint $i$'s variable: the angle $\\theta_i$ of a revolute joint (with the offset shown), the length $d_i$ of a prismatic one. In the formulas, $s_j = \\sin\\theta_j$ and $c_j = \\cos\\theta_j$ of the whole angle $\\theta_j$ of the table's $\\theta$ column.";
 
+/// A sentence on the file's `[base]` and `[tool]` for under the DH table (LaTeX text with
+/// `$…$` math, as [`TABLE_NOTE`]), or `None` when it has neither.
+pub(super) fn placement_note(mech: &Mechanism) -> Option<String> {
+    use crate::mechanism::Fixed;
+    let n = mech.len();
+    let parts: Vec<String> = [Fixed::Base, Fixed::Tool]
+        .into_iter()
+        .filter_map(|which| {
+            let t = mech.placement(which)?;
+            let xyz: Vec<String> = t
+                .xyz()
+                .iter()
+                .map(|l| length_cell(l, mech.symbols()))
+                .collect();
+            let rpy: Vec<String> = t
+                .rpy()
+                .iter()
+                .map(|k| format!("{}^\\circ", k.value * 90))
+                .collect();
+            let place = format!(
+                "at $({})$ turned by roll, pitch, yaw $({})$",
+                xyz.join(", "),
+                rpy.join(", ")
+            );
+            Some(match which {
+                Fixed::Base => format!("frame $0$ sits in the base frame {place}"),
+                Fixed::Tool => format!("the tool frame sits in frame ${n}$ {place}"),
+            })
+        })
+        .collect();
+    if parts.is_empty() {
+        return None;
+    }
+    Some(format!(
+        "Fixed placements (URDF's origin: the translation, then $R_z(\\text{{yaw}})\\,R_y(\\text{{pitch}})\\,R_x(\\text{{roll}})$): {}.",
+        parts.join("; ")
+    ))
+}
+
 /// `label &= …` for one expression, broken over lines by measured width ([`broken`]).
 pub fn broken_terms(
     label: &str,
@@ -343,6 +382,9 @@ fn write_document(
     }
     out.write_str("\\end{tabular}\n\\end{center}\n\n")?;
     writeln!(out, "\\noindent {TABLE_NOTE}\n")?;
+    if let Some(note) = placement_note(mech) {
+        writeln!(out, "\\noindent {note}\n")?;
+    }
     if document == Document::StandaloneWithFigure {
         write_figure(out, mech)?;
     }
@@ -557,6 +599,9 @@ pub(super) fn write_markdown_table(out: &mut impl Write, mech: &Mechanism) -> fm
         )?;
     }
     writeln!(out, "\n{TABLE_NOTE}")?;
+    if let Some(note) = placement_note(mech) {
+        writeln!(out, "\n{note}")?;
+    }
     Ok(())
 }
 

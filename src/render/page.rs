@@ -153,6 +153,9 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
     }
     out += "</table>\n";
     let _ = writeln!(out, "<p>{}</p>", legend_line(super::latex::TABLE_NOTE)?);
+    if let Some(note) = super::latex::placement_note(mech) {
+        let _ = writeln!(out, "<p>{}</p>", legend_line(&note)?);
+    }
 
     // The live part: drawing, controls, numbers.
     out += "<h2>The mechanism at a configuration</h2>\n<div id=\"live\">\n";

@@ -27,6 +27,10 @@ pub enum Name {
     Origin(usize),
     /// p̄_i = r_ci, the centre of mass in the base frame.
     ComPosition(usize),
+    /// The rotation of the tool frame (`[tool]`) in the base frame.
+    ToolRotation,
+    /// The origin of the tool frame in the base frame.
+    ToolOrigin,
     /// v_ii (link frame) or v_i (base frame): the velocity of the origin O_i.
     Velocity(usize, super::Frame),
     /// v̄_ii or v̄_i: the velocity of the centre of mass.
@@ -181,6 +185,15 @@ impl Preset {
             Name::BaseRotation(i) => base("R", i),
             Name::Origin(i) => format!("p{}", sub(i)),
             Name::ComPosition(i) => format!("{}{}", bar("p"), sub(i)),
+            Name::ToolRotation => match syntax {
+                Syntax::Unicode => format!("R{}_tool", superscript(0)),
+                Syntax::Ascii => "R0_tool".to_owned(),
+                Syntax::Latex => "{}^{0}R_{\\mathrm{tool}}".to_owned(),
+            },
+            Name::ToolOrigin => match syntax {
+                Syntax::Latex => "p_{\\mathrm{tool}}".to_owned(),
+                _ => "p_tool".to_owned(),
+            },
             Name::Velocity(i, Frame::Link) => format!("v{}", pair(i, i)),
             Name::Velocity(i, Frame::Base) => base("v", i),
             Name::ComVelocity(i, Frame::Link) => format!("{}{}", bar("v"), pair(i, i)),

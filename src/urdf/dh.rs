@@ -103,7 +103,7 @@ fn remainder(x: f64) -> f64 {
     x - tau * (x / tau).round()
 }
 
-fn snap_length(x: f64) -> f64 {
+pub(super) fn snap_length(x: f64) -> f64 {
     if x.abs() <= LENGTH_SNAP {
         return 0.0;
     }

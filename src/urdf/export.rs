@@ -8,7 +8,7 @@ use crate::algebra::Rational;
 use crate::escape;
 use crate::mechanism::exact_decimal;
 use crate::mechanism::{
-    About, AngleValue, Convention, InertiaValue, JointKind, Length, Mechanism, Written,
+    About, AngleValue, Convention, Fixed, InertiaValue, JointKind, Length, Mechanism, Written,
 };
 use crate::numeric::geometry::M3;
 
@@ -376,6 +376,30 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
             })
         })
         .collect::<Result<_, ExportError>>()?;
+    // `[base]` and `[tool]` as fixed joints: from the root link `base` to link0, and from DH
+    // frame n to the link `tool`.
+    let fixed = |which: Fixed| -> Result<Option<Placement>, ExportError> {
+        let Some(t) = mech.placement(which) else {
+            return Ok(None);
+        };
+        let key = match which {
+            Fixed::Base => "base.xyz",
+            Fixed::Tool => "tool.xyz",
+        };
+        let [x, y, z] = t.xyz();
+        Ok(Some(Placement {
+            xyz: [
+                length(x, 0, key, scale)?,
+                length(y, 0, key, scale)?,
+                length(z, 0, key, scale)?,
+            ],
+            rpy: t
+                .rpy()
+                .each_ref()
+                .map(|w| w.value as f64 * std::f64::consts::FRAC_PI_2),
+        }))
+    };
+    let (base, tool) = (fixed(Fixed::Base)?, fixed(Fixed::Tool)?);
     let inertials: Vec<_> = (1..=n)
         .map(|j| inertial(mech, j, scale))
         .collect::<Result<_, _>>()?;
@@ -416,25 +440,46 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
         out,
         "     Lengths {unit}. A joint the file gives no limits is continuous (revolute) or has a zero range (prismatic); effort and velocity are 0, unknown to a mechanism file."
     );
+    if base.is_some() || tool.is_some() {
+        let _ = writeln!(
+            out,
+            "     {}",
+            match (&base, &tool) {
+                (Some(_), Some(_)) =>
+                    "The file's [base] places link0 in the root link base, and its [tool] the link tool.",
+                (Some(_), None) => "The file's [base] places link0 in the root link base.",
+                _ => "The file's [tool] places the link tool.",
+            }
+        );
+    }
+    let root = if base.is_some() { "base" } else { "link0" };
     let _ = match gravity {
         Some([0.0, 0.0, -9.81]) => writeln!(
             out,
-            "     Gravity [0, 0, -9.81] in link0's frame, as the file gives it (what URDF tools assume). -->"
+            "     Gravity [0, 0, -9.81] in {root}'s frame, as the file gives it (what URDF tools assume). -->"
         ),
         Some(g) => writeln!(
             out,
-            "     The file's gravity, [{}, {}, {}] in DH frame 0, is not in the URDF (tools assume [0, 0, -9.81] in link0's frame). -->",
+            "     The file's gravity, [{}, {}, {}] in {root}'s frame, is not in the URDF (tools assume [0, 0, -9.81]). -->",
             number(g[0]),
             number(g[1]),
             number(g[2])
         ),
         None => writeln!(
             out,
-            "     The file gives no gravity (g along -z0, symbolic); tools assume [0, 0, -9.81] in link0's frame. -->"
+            "     The file gives no gravity (g along -z of {root}, symbolic); tools assume [0, 0, -9.81] in {root}'s frame. -->"
         ),
     };
     let _ = writeln!(out, "<robot name=\"{}\">", escape::xml(name));
-    out += "  <link name=\"link0\"/>\n";
+    if let Some(b) = &base {
+        let _ = writeln!(
+            out,
+            "  <link name=\"base\"/>\n  <link name=\"link0\"/>\n  <joint name=\"base_fixed\" type=\"fixed\"><parent link=\"base\"/><child link=\"link0\"/>{}</joint>",
+            b.origin()
+        );
+    } else {
+        out += "  <link name=\"link0\"/>\n";
+    }
     const IDENTITY: M3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     let mut previous: Option<Placement> = None;
     for (i, (row, inertial)) in rows.iter().zip(&inertials).enumerate() {
@@ -521,6 +566,17 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
             out,
             "  <link name=\"frame{n}\"/>\n  <joint name=\"frame{n}_fixed\" type=\"fixed\"><parent link=\"link{n}\"/><child link=\"frame{n}\"/>{}</joint>",
             last.origin()
+        );
+    }
+    if let Some(t) = &tool {
+        let parent = match mech.convention() {
+            Convention::Standard => format!("frame{n}"),
+            Convention::Modified => format!("link{n}"),
+        };
+        let _ = writeln!(
+            out,
+            "  <link name=\"tool\"/>\n  <joint name=\"tool_fixed\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"tool\"/>{}</joint>",
+            t.origin()
         );
     }
     out += "</robot>\n";

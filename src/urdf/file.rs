@@ -25,6 +25,74 @@ fn angle(x: f64) -> String {
     }
 }
 
+/// A fixed transform that a mechanism file can hold as `[base]` or `[tool]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QuarterPlacement {
+    /// Roll, pitch and yaw in quarter turns: the fewest and smallest that give the rotation.
+    pub rpy: [i64; 3],
+    /// The translation, float noise off.
+    pub xyz: [f64; 3],
+    /// The largest distance of a rotation entry from the 0 or ±1 it was taken for (about the
+    /// angle snapped, in radians).
+    pub snapped: f64,
+}
+
+impl QuarterPlacement {
+    fn is_identity(&self) -> bool {
+        self.rpy == [0, 0, 0] && self.xyz == [0.0, 0.0, 0.0]
+    }
+}
+
+/// `t` as a [`QuarterPlacement`]: `None` when its rotation is not a signed permutation to
+/// within the angles' snapping tolerance ([`super::dh::ANGLE_SNAP`]).
+pub fn quarter_placement(t: &Mat4) -> Option<QuarterPlacement> {
+    let mut target = [[0i8; 3]; 3];
+    let mut snapped = 0.0f64;
+    for (r, row) in target.iter_mut().enumerate() {
+        for (c, e) in row.iter_mut().enumerate() {
+            let x = t[r][c];
+            *e = [0i8, 1, -1]
+                .into_iter()
+                .find(|k| (x - *k as f64).abs() <= super::dh::ANGLE_SNAP)?;
+            snapped = snapped.max((x - *e as f64).abs());
+        }
+    }
+    let rpy = crate::mechanism::quarter_rpy_of(target)?;
+    Some(QuarterPlacement {
+        rpy,
+        xyz: [0, 1, 2].map(|r| super::dh::snap_length(t[r][3])),
+        snapped,
+    })
+}
+
+/// The file's `[base]` or `[tool]` of `t`: `None` when `t` is not a [`QuarterPlacement`] or
+/// is the identity (which the file says by leaving the table out).
+pub fn written_placement(t: &Mat4) -> Option<QuarterPlacement> {
+    quarter_placement(t).filter(|p| !p.is_identity())
+}
+
+/// `[base]` or `[tool]` as TOML.
+fn placement_table(key: &str, p: &QuarterPlacement) -> String {
+    let quarter = |k: i64| format!("\"{}deg\"", k * 90);
+    let mut out = format!("[{key}]\n");
+    if p.snapped > 1e-15 {
+        out += &format!(
+            "# rotation snapped to quarter turns, by {:.1e} rad\n",
+            p.snapped
+        );
+    }
+    out += &format!(
+        "xyz = [{}, {}, {}]\nrpy = [{}, {}, {}]\n",
+        number(p.xyz[0]),
+        number(p.xyz[1]),
+        number(p.xyz[2]),
+        quarter(p.rpy[0]),
+        quarter(p.rpy[1]),
+        quarter(p.rpy[2])
+    );
+    out
+}
+
 /// `name` for a `#` comment: on one line, every invisible character spelled out.
 fn shown(name: &str) -> String {
     escape::visible(name).into_owned()
@@ -61,11 +129,17 @@ fn transform(t: &Mat4) -> String {
 /// The mechanism file of `table`, from the URDF shown as `source`.
 pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> String {
     let robot = chain.robot;
+    let base = quarter_placement(&table.base);
+    let tool = quarter_placement(&table.tool);
     let b = &table.base;
-    // Gravity in frame 0: Bᵀ g.
+    // Gravity in the base link's axes where the file holds the base; else turned into frame 0:
+    // Bᵀ g.
     let g0: Vec<String> = (0..3)
         .map(|c| {
-            let x: f64 = (0..3).map(|r| b[r][c] * WORLD_GRAVITY[r]).sum();
+            let x: f64 = match base {
+                Some(_) => WORLD_GRAVITY[c],
+                None => (0..3).map(|r| b[r][c] * WORLD_GRAVITY[r]).sum(),
+            };
             number(if x.abs() <= 1e-12 { 0.0 } else { x })
         })
         .collect();
@@ -77,19 +151,35 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
         shown(chain.tip),
         table.convention.name()
     );
-    out += &format!(
-        "# DH frame 0 in the frame of link {}: {}.\n",
-        shown(chain.base),
-        transform(&table.base)
-    );
-    out += &format!(
-        "# Link {} in DH frame {}: {}.\n",
-        shown(chain.tip),
-        table.rows.len(),
-        transform(&table.tool)
-    );
-    out += "# Positions and base-frame quantities are in DH frame 0; gravity is the URDF world's\n";
-    out += "# [0, 0, -9.81] turned into it. Twists and offsets within 1e-6 rad of a quarter turn\n";
+    let n = table.rows.len();
+    let (base_link, tip_link) = (shown(chain.base), shown(chain.tip));
+    out += &match base {
+        Some(p) if p.is_identity() => format!("# DH frame 0 is the frame of link {base_link}"),
+        Some(_) => format!("# [base] is DH frame 0 in the frame of link {base_link}"),
+        None => format!(
+            "# DH frame 0 in the frame of link {base_link} (not quarter turns, so no [base]): {}",
+            transform(&table.base)
+        ),
+    };
+    out += &match tool {
+        Some(p) if p.is_identity() => format!("; link {tip_link} is DH frame {n}.\n"),
+        Some(_) => format!("; [tool] is link {tip_link} in DH frame {n}.\n"),
+        None => format!(
+            ".\n# Link {tip_link} in DH frame {n} (not quarter turns, so no [tool]): {}.\n",
+            transform(&table.tool)
+        ),
+    };
+    match base {
+        Some(_) => {
+            out += &format!(
+                "# Positions, base-frame quantities and gravity (the URDF world's [0, 0, -9.81]) are in\n# the frame of link {base_link}. Twists and offsets within 1e-6 rad of a quarter turn\n"
+            );
+        }
+        None => {
+            out += "# Positions and base-frame quantities are in DH frame 0; gravity is the URDF world's\n";
+            out += "# [0, 0, -9.81] turned into it. Twists and offsets within 1e-6 rad of a quarter turn\n";
+        }
+    }
     out += "# are that quarter turn; each link's inertial data is that of the URDF links it\n";
     out += "# carries, merged, in its DH frame.\n";
     for part in &table.off_chain {
@@ -111,6 +201,12 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
     }
     out += "angle_unit = \"radian\"\n";
     out += &format!("gravity = [{}, {}, {}]\n", g0[0], g0[1], g0[2]);
+    for (key, t) in [("base", &table.base), ("tool", &table.tool)] {
+        if let Some(p) = written_placement(t) {
+            out += "\n";
+            out += &placement_table(key, &p);
+        }
+    }
     for (i, (((row, inertial), carried), joint)) in table
         .rows
         .iter()

@@ -12,7 +12,7 @@ pub use dh::{
     dh_table_in,
 };
 pub use export::{ExportError, metres, urdf as export};
-pub use file::{WORLD_GRAVITY, mechanism_file};
+pub use file::{QuarterPlacement, WORLD_GRAVITY, mechanism_file, quarter_placement};
 
 use std::collections::{HashMap, HashSet};
 use std::fmt;

@@ -123,11 +123,12 @@ pub fn verify(mech: &Mechanism, options: VerifyOptions) -> Result<Verification, 
     let blocks = (1..=n)
         .map(|row| derive::rotation_block(mech, row))
         .collect::<Result<Vec<_>, _>>()?;
+    let base_rotation = derive::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Base);
     for i in 0..n {
-        // T_{1,i} ω_ii = B_1 (B_2 (⋯ (B_i ω_ii))), reduced after each block so that
-        // sin² + cos² never piles up.
+        // R_b T_{1,i} ω_ii = R_b (B_1 (B_2 (⋯ (B_i ω_ii)))), reduced after each block so that
+        // sin² + cos² never piles up (R_b of the file's `[base]`, else the identity).
         let mut turned = by20[i].clone();
-        for block in blocks[..=i].iter().rev() {
+        for block in std::iter::once(&base_rotation).chain(&blocks[..=i]).rev() {
             turned = normal(&[derive::mat_vec(block, &turned)?])?.remove(0);
         }
         let mut mismatch = None;

@@ -129,9 +129,10 @@ fn numeric_work(n: usize) -> usize {
     3 * 200 * n + 64 * n
 }
 
-/// Where a table sits in its URDF: DH frame 0 in the URDF base link's frame, the tip link in
-/// DH frame n, the angles the table snapped to quarter turns (radians, added up), and gravity
-/// in the base link's axes.
+/// Where a table sits in its URDF beyond what its file holds: the base link's frame to the
+/// file's base frame (DH frame 0 without a `[base]`), the file's tool frame (DH frame n without
+/// a `[tool]`) to the tip link, the angles the table snapped to quarter turns (radians, added
+/// up), and gravity in the base link's axes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Placement {
     pub base: Mat4,
@@ -141,16 +142,25 @@ pub struct Placement {
 }
 
 impl Placement {
-    /// An imported table's: its base and tool, what it snapped, and the URDF world's gravity.
+    /// An imported table's: its base and tool where the file cannot hold them as `[base]` and
+    /// `[tool]` (see [`crate::urdf::quarter_placement`]), what it snapped, and the URDF world's
+    /// gravity.
     pub fn of(table: &DhTable) -> Placement {
+        let outside = |t: &Mat4| match crate::urdf::quarter_placement(t) {
+            Some(_) => numeric::geometry::identity(),
+            None => *t,
+        };
+        let held = |t: &Mat4| crate::urdf::quarter_placement(t).map_or(0.0, |p| p.snapped);
         Placement {
-            base: table.base,
-            tool: table.tool,
+            base: outside(&table.base),
+            tool: outside(&table.tool),
             snapped: table
                 .rows
                 .iter()
                 .flat_map(|r| r.snapped.iter().map(|(_, by)| by.abs()))
-                .sum(),
+                .sum::<f64>()
+                + held(&table.base)
+                + held(&table.tool),
             gravity: WORLD_GRAVITY,
         }
     }
@@ -216,7 +226,7 @@ pub fn verify_placed(
         let q: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
         let qd: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
         let qdd: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
-        // The tip by the URDF's rule, and by base · T_0,n · tool.
+        // The tip by the URDF's rule, and by base · T_0,n · tool (the file's and the rest).
         let urdf_tip: Mat4 = numeric::urdf::frames(chain, &q)
             .last()
             .copied()
@@ -229,7 +239,11 @@ pub fn verify_placed(
             symbols: std::iter::once(("g".to_owned(), 9.81)).collect(),
         };
         let frames = numeric::dynamics::frames(mech, &point);
-        let ours = mul(&mul(&placement.base, &frames[n]), &placement.tool);
+        let tool = numeric::fixed_transform(mech, crate::mechanism::Fixed::Tool, &point);
+        let ours = mul(
+            &mul(&placement.base, &frames[n]),
+            &mul(&tool, &placement.tool),
+        );
         let (d, _) = worst(
             &ours.iter().flatten().copied().collect::<Vec<_>>(),
             &urdf_tip.iter().flatten().copied().collect::<Vec<_>>(),

@@ -191,7 +191,7 @@ pub fn python_module(module: &str, check: &str) -> bool {
 
 /// A consumer that is `found`, or the loud skip (or, under DHOMEGA_REQUIRE_CONSUMERS=1, the
 /// failure) that says `why` and how to `install` it.
-fn present(found: bool, check: &str, why: &str, install: &str) -> bool {
+pub fn present(found: bool, check: &str, why: &str, install: &str) -> bool {
     use std::io::Write;
     if found {
         return true;

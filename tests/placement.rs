@@ -1,0 +1,359 @@
+//! `[base]` and `[tool]`: fixed placements of frame 0 in the base frame and of the tool frame
+//! in frame n, as URDF's `<origin xyz rpy>` (Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll)). Positions,
+//! base-frame ω and velocities, and the equations of motion (gravity given in the base frame)
+//! against the floating-point reference's full 4×4 transforms, which start from the same
+//! placement computed from the angles' sines and cosines.
+
+mod common;
+
+use dhomega::algebra::Poly;
+use dhomega::derive::{self, kinematics};
+use dhomega::mechanism::{Convention, Fixed, Mechanism};
+use dhomega::numeric::{self, Mat4, Point, Rng, mul, random_dynamics_point};
+
+fn eval(mech: &Mechanism, p: &Poly, point: &Point) -> f64 {
+    p.eval(|atom| point.atom(mech, atom))
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
+}
+
+/// `[base]` and `[tool]` tables for a random file: quarter-turn angles (in degrees or as
+/// radians of the file's unit-free strings) and lengths that are numbers or symbols.
+fn random_placements(rng: &mut Rng) -> String {
+    let mut text = String::new();
+    for (key, symbol) in [("base", "bz"), ("tool", "tx")] {
+        if rng.below(4) == 0 {
+            continue;
+        }
+        let length = |rng: &mut Rng, k: usize| match rng.below(5) {
+            0 if k == if key == "base" { 2 } else { 0 } => format!("\"{symbol}\""),
+            _ => format!("{}", (rng.below(9) as f64 - 4.0) / 4.0),
+        };
+        let quarter = |rng: &mut Rng| {
+            ["0", "\"90deg\"", "\"-90deg\"", "\"180deg\"", "\"pi/2\""][rng.below(5) as usize]
+        };
+        text += &format!(
+            "\n[{key}]\nxyz = [{}, {}, {}]\nrpy = [{}, {}, {}]\n",
+            length(rng, 0),
+            length(rng, 1),
+            length(rng, 2),
+            quarter(rng),
+            quarter(rng),
+            quarter(rng)
+        );
+    }
+    text
+}
+
+/// Random arms with inertial data and random placements, both conventions.
+fn placed_mechanisms() -> Vec<(String, Mechanism)> {
+    let mut rng = Rng(2030);
+    let mut out = Vec::new();
+    for k in 0..24 {
+        let mut text = common::random_numeric_dynamic_file(&mut rng, 1 + k % 4);
+        text += &random_placements(&mut rng);
+        out.push((text.clone(), common::load_str(&text)));
+    }
+    out
+}
+
+fn reference_tip(mech: &Mechanism, point: &Point) -> Mat4 {
+    let frames = numeric::dynamics::frames(mech, point);
+    mul(
+        &frames[mech.len()],
+        &numeric::fixed_transform(mech, Fixed::Tool, point),
+    )
+}
+
+#[test]
+fn positions_and_the_tool_frame_are_the_base_times_the_4x4_products_times_the_tool() {
+    let mut rng = Rng(7);
+    for (text, mech) in placed_mechanisms() {
+        let n = mech.len();
+        let placements = kinematics::placements(&mech, n, usize::MAX).unwrap();
+        let tool = kinematics::tool_placement(&mech, placements.last().unwrap()).unwrap();
+        assert_eq!(tool.is_some(), mech.tool().is_some(), "{text}");
+        for _ in 0..4 {
+            let point = random_dynamics_point(&mech, &mut rng);
+            let frames = numeric::dynamics::frames(&mech, &point);
+            let coms = numeric::dynamics::centres_of_mass(&mech, &point);
+            for (i, p) in placements.iter().enumerate() {
+                let t = &frames[i + 1];
+                for r in 0..3 {
+                    let origin = eval(&mech, &p.origin[r], &point);
+                    assert!(
+                        close(origin, t[r][3]),
+                        "{text}\np{}[{r}] = {origin}, reference {}",
+                        i + 1,
+                        t[r][3]
+                    );
+                    let com = eval(&mech, &p.com[r], &point);
+                    assert!(close(com, coms[i][r]), "{text}\np̄{}[{r}]", i + 1);
+                    for (c, entry) in p.base_rotation[r].iter().enumerate() {
+                        let e = eval(&mech, entry, &point);
+                        assert!(close(e, t[r][c]), "{text}\nR0_{}[{r}][{c}]", i + 1);
+                    }
+                }
+            }
+            if let Some((rotation, origin)) = &tool {
+                let tip = reference_tip(&mech, &point);
+                for r in 0..3 {
+                    assert!(
+                        close(eval(&mech, &origin[r], &point), tip[r][3]),
+                        "{text}\np_tool[{r}]"
+                    );
+                    for c in 0..3 {
+                        assert!(
+                            close(eval(&mech, &rotation[r][c], &point), tip[r][c]),
+                            "{text}\nR_tool[{r}][{c}]"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn base_frame_omega_and_velocities_are_the_reference_jacobians_in_the_base_frame() {
+    let mut rng = Rng(8);
+    for (text, mech) in placed_mechanisms() {
+        let n = mech.len();
+        let omegas = derive::omegas_base(&mech, n, usize::MAX).unwrap();
+        let motions = kinematics::velocities(&mech, n, usize::MAX).unwrap();
+        let based = kinematics::base_velocities(&mech, &motions, usize::MAX).unwrap();
+        // ω_ii in link frames does not depend on the placements: the file without them.
+        let bare = common::load_str(
+            text.split("\n[base]")
+                .next()
+                .unwrap()
+                .split("\n[tool]")
+                .next()
+                .unwrap(),
+        );
+        assert_eq!(
+            derive::omegas(&mech, n, usize::MAX).unwrap(),
+            derive::omegas(&bare, n, usize::MAX).unwrap(),
+            "{text}"
+        );
+        for _ in 0..4 {
+            let point = random_dynamics_point(&mech, &mut rng);
+            let classic = numeric::classic(&mech, &point);
+            let reference = numeric::dynamics::link_velocities(&mech, &point);
+            for i in 0..n {
+                for c in 0..3 {
+                    let w = eval(&mech, &omegas[i][c], &point);
+                    assert!(
+                        close(w, classic[i].base[c]),
+                        "{text}\nω{}[{c}] = {w}, (1)+(2) {}",
+                        i + 1,
+                        classic[i].base[c]
+                    );
+                    assert!(close(w, reference[i].omega[c]), "{text}\nω{}[{c}]", i + 1);
+                    let (_, v, vc) = &based[i];
+                    assert!(
+                        close(eval(&mech, &v[c], &point), reference[i].origin[c]),
+                        "{text}\nv{}[{c}]",
+                        i + 1
+                    );
+                    assert!(
+                        close(eval(&mech, &vc[c], &point), reference[i].com[c]),
+                        "{text}\nv̄{}[{c}]",
+                        i + 1
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn gravity_in_the_base_frame_gives_the_reference_equations_of_motion() {
+    // M, C, G, τ, T and V by Lagrange against the reference's Kane equations and differences,
+    // every quantity in the base frame with the file's gravity as given.
+    let mut rng = Rng(9);
+    for (text, mech) in placed_mechanisms() {
+        let n = mech.len();
+        let d = derive::dynamics::lagrange(&mech, usize::MAX).unwrap();
+        for _ in 0..3 {
+            let point = random_dynamics_point(&mech, &mut rng);
+            let r = numeric::dynamics::kane(&mech, &point);
+            for j in 0..n {
+                assert!(
+                    close(eval(&mech, &d.gravity[j], &point), r.gravity[j]),
+                    "{text}\nG{}",
+                    j + 1
+                );
+                assert!(
+                    close(eval(&mech, &d.torque[j], &point), r.torque[j]),
+                    "{text}\nτ{}",
+                    j + 1
+                );
+            }
+            assert!(
+                close(eval(&mech, &d.potential, &point), r.potential),
+                "{text}\nV"
+            );
+            assert!(
+                close(eval(&mech, &d.kinetic, &point), r.kinetic),
+                "{text}\nT"
+            );
+        }
+        // The nested Newton–Euler programs (codegen --dynamics) agree in normal form.
+        let v = dhomega::verify::verify_dynamics(&mech, dhomega::verify::VerifyOptions::default());
+        assert!(v.map(|v| v.passed()).unwrap_or(false), "{text}");
+    }
+}
+
+#[test]
+fn a_joint_laid_horizontal_by_the_base_feels_gravity_as_m_g_l_cos_q() {
+    // A vertical joint feels no gravity; turned by roll 90° its axis is horizontal (−y of
+    // the base frame) and the link swings in the vertical x-z plane: V = m g l s₁, G₁ = m g l c₁.
+    let upright = "[[link]]\nalpha = 0\na = \"l\"\nmass = \"m\"\ncom = [0, 0, 0]\ninertia = { ixx = 0, iyy = 0, izz = 0, about = \"com\" }\n";
+    let laid = format!("{upright}\n[base]\nrpy = [\"90deg\", 0, 0]\n");
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("laid.toml");
+    std::fs::write(&file, &laid).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_dhomega"))
+        .args(["derive", "--dynamics", "--format", "ascii"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(out.status.success(), "{stdout}");
+    assert!(
+        stdout.lines().any(|l| l == "V = g*sin(theta1)*l*m"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.lines().any(|l| l == "G1 = g*cos(theta1)*l*m"),
+        "{stdout}"
+    );
+    let mech = common::load_str(upright);
+    let d = derive::dynamics::lagrange(&mech, usize::MAX).unwrap();
+    assert!(d.gravity[0].is_zero());
+}
+
+#[test]
+fn convert_moves_the_transform_off_the_tables_end_into_the_tool_or_the_base() {
+    // Standard → modified leaves the last Tx(a_n) Rx(α_n) to [tool]; modified → standard the
+    // first Rx(α_0) Tx(a_0) to [base]. Either way the converted file is the same mechanism in
+    // the same base frame: the tool frame's placement and τ agree at random configurations.
+    let mut rng = Rng(2031);
+    let mut folded = 0;
+    for (text, mech) in placed_mechanisms() {
+        let to = match mech.convention() {
+            Convention::Standard => Convention::Modified,
+            Convention::Modified => Convention::Standard,
+        };
+        // A placement's length can be a number or a symbol, not a sum: a symbolic one that
+        // the transform would add to is refused, which the other test pins.
+        let (other, kept) = match dhomega::convert::convert(&mech, to) {
+            // A tensor about the frame origin is left out (with a comment) by design.
+            Ok(c) => (common::load_str(&c.toml), !c.toml.contains("left out")),
+            Err(e) if text.contains("\"tx\"") || text.contains("\"bz\"") => {
+                assert!(
+                    e.to_string().contains("a sum or a negated symbol"),
+                    "{text}\n{e}"
+                );
+                continue;
+            }
+            Err(e) => panic!("{text}\n{e}"),
+        };
+        let back = match dhomega::convert::convert(&other, mech.convention()) {
+            Ok(c) => common::load_str(&c.toml),
+            Err(e) if text.contains("\"tx\"") || text.contains("\"bz\"") => {
+                assert!(
+                    e.to_string().contains("a sum or a negated symbol"),
+                    "{text}\n{e}"
+                );
+                continue;
+            }
+            Err(e) => panic!("{text}\n{e}"),
+        };
+        folded += usize::from(other.base() != mech.base() || other.tool() != mech.tool());
+        for _ in 0..3 {
+            let point = random_dynamics_point(&mech, &mut rng);
+            let tip = reference_tip(&mech, &point);
+            for m in [&other, &back] {
+                let theirs = reference_tip(m, &point);
+                for r in 0..3 {
+                    for c in 0..4 {
+                        assert!(close(tip[r][c], theirs[r][c]), "{text}\ntip[{r}][{c}]");
+                    }
+                }
+                if !kept {
+                    continue;
+                }
+                let (a, b) = (
+                    numeric::dynamics::kane(&mech, &point),
+                    numeric::dynamics::kane(m, &point),
+                );
+                for j in 0..mech.len() {
+                    assert!(close(a.torque[j], b.torque[j]), "{text}\nτ{}", j + 1);
+                }
+            }
+        }
+    }
+    assert!(
+        folded >= 8,
+        "only {folded} conversions moved a transform into a placement"
+    );
+}
+
+#[test]
+fn convert_refuses_a_twist_that_is_no_quarter_turn_where_the_file_has_that_placement() {
+    let text = "convention = \"modified\"\n\n[[link]]\nalpha = 30\na = 0.1\n\n[[link]]\nalpha = 0\n\n[base]\nxyz = [0, 0, 0.5]\n";
+    let mech = common::load_str(text);
+    let error = dhomega::convert::convert(&mech, Convention::Standard).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "the file's [base] cannot take the fixed transform the other convention moves into it: Rx(alpha_0) Tx(a_0) with alpha_0 = 30 deg, not a quarter turn, which a [base] cannot hold"
+    );
+    // The command: nothing on standard output, the error and a way out, exit 2.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("arm.toml"), text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_dhomega"))
+        .args(["convert", "arm.toml", "--to", "standard"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        format!(
+            "error: {error}\n  = help: convert a copy without that [base] or [tool]: the converted file names in a comment the fixed transform to compose it with\n"
+        )
+    );
+    // Without a [base], the base frame moves with the transform, as a comment says.
+    let bare = common::load_str(text.split("\n[base]").next().unwrap());
+    let converted = dhomega::convert::convert(&bare, Convention::Standard).unwrap();
+    assert!(
+        converted
+            .toml
+            .contains("turn its base-frame vectors by Rx(alpha_0)"),
+        "{}",
+        converted.toml
+    );
+    assert!(!converted.toml.contains("[base]"), "{}", converted.toml);
+}
+
+#[test]
+fn readmes_mechanism_file_example_loads_with_its_base_and_tool() {
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    let section = readme.split("## Mechanism files").nth(1).unwrap();
+    let block = section
+        .split("```toml\n")
+        .nth(1)
+        .and_then(|b| b.split("```").next())
+        .unwrap();
+    let mech = common::load_str(block);
+    let base = mech.base().expect("the example has a [base]");
+    assert_eq!(base.rotation(), [[0, -1, 0], [1, 0, 0], [0, 0, 1]]);
+    let tool = mech.tool().expect("the example has a [tool]");
+    assert_eq!(tool.rotation(), [[1, 0, 0], [0, -1, 0], [0, 0, -1]]);
+    assert_eq!(tool.xyz()[2].text, "0.1");
+}
