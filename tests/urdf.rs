@@ -1499,18 +1499,13 @@ fn urdfdoms_check_urdf_reads_every_exported_urdf_as_one_chain() {
     }
 }
 
-/// The exported URDFs in their real consumer: Pinocchio loads each (shipped arms with
-/// inertial data and random ones, standard and modified, prismatic joints), and its
-/// composite-rigid-body M, Newton–Euler τ and gravity, with the file's gravity, equal the
-/// numbers of dhomega's own nested programs (those `codegen --dynamics` writes).
-#[test]
-fn pinocchio_reads_the_exported_urdfs_with_dhomegas_dynamics() {
+/// The URDFs `export` writes of three shipped arms, the PUMA placed by a `[base]` and a
+/// `[tool]`, and eight random arms, in `dir`, each with a random state and dhomega's numbers
+/// there (its nested programs' τ, M and G, and the tip's frame by the 4×4 reference), as
+/// JSON cases for an outside consumer.
+fn exported_cases(dir: &std::path::Path) -> std::path::PathBuf {
     use dhomega::command::{ExportFormat, export};
     use dhomega::derive::rnea::{Function, program};
-    if !common::python_package("pinocchio", "pin", "exported URDFs read by Pinocchio") {
-        return;
-    }
-    let dir = tempfile::tempdir().unwrap();
     let mut files: Vec<(String, String)> = ["puma560", "franka-panda", "stanford-arm"]
         .iter()
         .map(|n| {
@@ -1539,7 +1534,7 @@ fn pinocchio_reads_the_exported_urdfs_with_dhomegas_dynamics() {
     for (name, text) in &files {
         let mech = common::load_str(text);
         let xml = export(&mech, name, ExportFormat::Urdf).unwrap();
-        let path = dir.path().join(format!("{name}.urdf"));
+        let path = dir.join(format!("{name}.urdf"));
         std::fs::write(&path, &xml).unwrap();
         let n = mech.len();
         let draw =
@@ -1556,17 +1551,44 @@ fn pinocchio_reads_the_exported_urdfs_with_dhomegas_dynamics() {
                 .eval(|a| point.atom(&mech, a))
         };
         let g = numeric::dynamics::gravity(&mech, &point);
+        let tip = numeric::mul(
+            &numeric::dynamics::frames(&mech, &point)[n],
+            &numeric::fixed_transform(&mech, dhomega::mechanism::Fixed::Tool, &point),
+        );
+        let tip_link = match (mech.tool(), mech.convention()) {
+            (Some(_), _) => "tool".to_owned(),
+            (None, dhomega::mechanism::Convention::Standard) => format!("frame{n}"),
+            (None, dhomega::mechanism::Convention::Modified) => format!("link{n}"),
+        };
         cases.push(serde_json::json!({
             "name": name,
             "urdf": path.to_str().unwrap(),
+            "placed": mech.base().is_some(),
+            "massive": mech.has_inertial_data(),
+            "tip_link": tip_link,
+            "tip": tip,
             "q": point.q, "v": point.rates, "a": point.accels, "g": g,
             "tau": run(Function::InverseDynamics),
             "mass": run(Function::MassMatrix),
             "gravity": run(Function::Gravity),
         }));
     }
-    let cases_path = dir.path().join("cases.json");
+    let cases_path = dir.join("cases.json");
     std::fs::write(&cases_path, serde_json::to_string(&cases).unwrap()).unwrap();
+    cases_path
+}
+
+/// The exported URDFs in their real consumer: Pinocchio loads each (shipped arms with
+/// inertial data and random ones, standard and modified, prismatic joints), and its
+/// composite-rigid-body M, Newton–Euler τ and gravity, with the file's gravity, equal the
+/// numbers of dhomega's own nested programs (those `codegen --dynamics` writes).
+#[test]
+fn pinocchio_reads_the_exported_urdfs_with_dhomegas_dynamics() {
+    if !common::python_package("pinocchio", "pin", "exported URDFs read by Pinocchio") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let cases_path = exported_cases(dir.path());
     let script = r#"
 import json, sys
 import numpy as np
@@ -1606,6 +1628,61 @@ print("pinocchio", pin.__version__, "cases", len(json.load(open(sys.argv[1]))), 
     );
     let said = String::from_utf8_lossy(&out.stdout);
     assert!(said.contains("cases 12"), "{said}");
+}
+
+/// Robotics Toolbox for Python reads the URDFs `export` writes (`Robot.URDF`): its forward
+/// kinematics of the last link equals the table's tip frame (base · T_0n · tool), and its
+/// Newton–Euler `rne`, with the file's gravity, equals dhomega's τ. The toolbox's `rne` takes
+/// gravity in the frame of its first moving link's parent and does not turn it by a URDF's
+/// fixed root joint, so τ is compared on the arms without a `[base]` (Pinocchio, above, checks
+/// the placed one), and it refuses an arm without masses (the Stanford arm's file has none).
+#[test]
+fn robotics_toolbox_reads_the_exported_urdfs_with_dhomegas_kinematics_and_dynamics() {
+    if !common::python_package(
+        "roboticstoolbox",
+        "roboticstoolbox-python",
+        "exported URDFs read by Robotics Toolbox",
+    ) {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let cases_path = exported_cases(dir.path());
+    let script = r#"
+import json, sys, warnings
+import numpy as np
+import roboticstoolbox as rtb
+warnings.simplefilter("ignore")
+worst, compared = 0.0, 0
+cases = json.load(open(sys.argv[1]))
+for case in cases:
+    robot = rtb.Robot.URDF(case["urdf"])
+    q, v, a = (np.array(case[k]) for k in ("q", "v", "a"))
+    assert robot.n == len(q), (case["name"], robot.n)
+    pairs = [("tip", robot.fkine(q, end=case["tip_link"]).A.reshape(-1), np.array(case["tip"]).reshape(-1))]
+    if case["massive"] and not case["placed"]:
+        pairs.append(("tau", robot.rne(q, v, a, gravity=case["g"]), np.array(case["tau"])))
+        compared += 1
+    for key, ours, theirs in pairs:
+        scale = 1.0 + np.max(np.abs(theirs))
+        error = float(np.max(np.abs(ours - theirs)) / scale)
+        if not error <= 1e-9:
+            print("MISMATCH", case["name"], key, list(ours), list(theirs))
+            sys.exit(1)
+        worst = max(worst, error)
+print("roboticstoolbox", rtb.__version__, "cases", len(cases), "tau", compared, "worst", worst)
+"#;
+    let out = std::process::Command::new("python3")
+        .args(["-c", script, cases_path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(said.contains("cases 12 tau 10"), "{said}");
 }
 
 /// `import --convention modified`: on random URDFs (arbitrary axes and origins, prismatic
@@ -1823,6 +1900,145 @@ fn quarter_turn_chains_are_exact_and_proven() {
         }
     }
     assert!(exact_rows > 60, "{exact_rows}");
+}
+
+/// A "{:.17}" decimal (17 places, which an i128 holds with a one-digit integer part) exactly.
+fn decimal17(text: &str) -> dhomega::algebra::Rational {
+    let places = text.split_once('.').map_or(0, |(_, f)| f.len());
+    assert_eq!(places, 17, "{text}");
+    let digits: i128 = text.replace('.', "").parse().unwrap();
+    dhomega::algebra::Rational::from_i128(digits, 10i128.pow(17)).unwrap()
+}
+
+/// CAD precision in the inertial data: on random chains whose rotations (origins and
+/// inertial frames) are quarter turns, with 17-digit masses, centres and tensors and links
+/// fixed to moving ones, every DH link's inertial data is exact. A link that carries one
+/// `<inertial>` has its mass as written and each tensor entry one of the URDF's, signed,
+/// digit for digit; a merged one its masses' exact sum. The import's proof (tip, M, G, C q̇,
+/// τ) holds in both conventions.
+#[test]
+fn cad_precision_inertials_come_through_exactly_and_merged_exactly() {
+    use dhomega::mechanism::Convention;
+    use dhomega::verify::verify_urdf;
+    let mut rng = Rng(2838);
+    let (mut single, mut merged) = (0, 0);
+    for k in 0..16 {
+        let digits = |rng: &mut Rng, lo: f64, hi: f64| format!("{:.17}", rng.uniform(lo, hi));
+        let q = |rng: &mut Rng| {
+            [
+                "0",
+                "1.5707963267948966",
+                "-1.5707963267948966",
+                "3.141592653589793",
+            ][rng.below(4) as usize]
+        };
+        let mut xml = String::from("<robot name=\"cad\"><link name=\"l0\"/>\n");
+        // Per moving joint: the URDF texts of its links' masses, and of their tensors.
+        let mut carried: Vec<(Vec<String>, Vec<String>)> = Vec::new();
+        let moving = 1 + k % 5;
+        let mut parent = "l0".to_owned();
+        for i in 1..=moving {
+            let axis = ["1 0 0", "0 1 0", "0 0 1", "0 0 -1"][rng.below(4) as usize];
+            let xyz = |rng: &mut Rng| {
+                format!(
+                    "{} {} {}",
+                    digits(rng, -0.5, 0.5),
+                    digits(rng, -0.5, 0.5),
+                    digits(rng, -0.5, 0.5)
+                )
+            };
+            let rpy = |rng: &mut Rng| format!("{} {} {}", q(rng), q(rng), q(rng));
+            let inertial = |rng: &mut Rng, texts: &mut (Vec<String>, Vec<String>)| {
+                let m = digits(rng, 0.5, 3.0);
+                // A principal tensor with a product of inertia well inside its bounds.
+                let (a, b, c) = (
+                    digits(rng, 1.0, 2.0),
+                    digits(rng, 1.0, 2.0),
+                    digits(rng, 1.0, 2.0),
+                );
+                let p = digits(rng, -0.1, 0.1);
+                texts.0.push(m.clone());
+                texts.1.extend([a.clone(), b.clone(), c.clone(), p.clone()]);
+                format!(
+                    "<inertial><origin xyz=\"{}\" rpy=\"{}\"/><mass value=\"{m}\"/><inertia ixx=\"{a}\" iyy=\"{b}\" izz=\"{c}\" ixy=\"{p}\" ixz=\"0\" iyz=\"0\"/></inertial>",
+                    xyz(rng),
+                    rpy(rng)
+                )
+            };
+            let mut texts = (Vec::new(), Vec::new());
+            let body = inertial(&mut rng, &mut texts);
+            xml += &format!(
+                "<link name=\"m{i}\">{body}</link><joint name=\"q{i}\" type=\"revolute\"><parent link=\"{parent}\"/><child link=\"m{i}\"/>\
+                 <origin xyz=\"{}\" rpy=\"{}\"/><axis xyz=\"{axis}\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n",
+                xyz(&mut rng),
+                rpy(&mut rng)
+            );
+            parent = format!("m{i}");
+            if rng.below(2) == 0 {
+                let body = inertial(&mut rng, &mut texts);
+                xml += &format!(
+                    "<link name=\"f{i}\">{body}</link><joint name=\"g{i}\" type=\"fixed\"><parent link=\"m{i}\"/><child link=\"f{i}\"/><origin xyz=\"{}\" rpy=\"{}\"/></joint>\n",
+                    xyz(&mut rng),
+                    rpy(&mut rng)
+                );
+                parent = format!("f{i}");
+            }
+            carried.push(texts);
+        }
+        xml += "</robot>\n";
+        let robot = urdf::parse(xml.as_bytes()).unwrap();
+        let chain = robot.chain(None, None).unwrap();
+        for convention in [Convention::Standard, Convention::Modified] {
+            let table = urdf::dh_table_in(&chain, convention);
+            let file = urdf::mechanism_file(&chain, &table, "cad.urdf");
+            let mech = common::load_str(&file);
+            let v = verify_urdf(&chain, &table, &mech, 6, 5, 1 << 22).unwrap();
+            assert!(v.passed(), "arm {k} {convention:?}: {v:?}\n{xml}\n{file}");
+            // An offset across parallel axes makes a θ that is no quarter turn: that table,
+            // and its inertial data, are in doubles.
+            let quarter = |x: f64| (x / std::f64::consts::FRAC_PI_2).fract() == 0.0;
+            if !table
+                .rows
+                .iter()
+                .all(|r| quarter(r.theta) && quarter(r.alpha))
+            {
+                continue;
+            }
+            for (j, (inertial, (masses, tensor))) in
+                table.inertials.iter().zip(&carried).enumerate()
+            {
+                let exact = inertial
+                    .as_ref()
+                    .and_then(|i| i.exact.as_ref())
+                    .unwrap_or_else(|| panic!("arm {k} link {}: not exact\n{xml}\n{file}", j + 1));
+                let sum = masses
+                    .iter()
+                    .map(|t| decimal17(t))
+                    .fold(dhomega::algebra::Rational::ZERO, |a, b| {
+                        a.checked_add(&b).unwrap()
+                    });
+                assert_eq!(exact.mass, sum, "arm {k} link {}", j + 1);
+                if masses.len() == 1 {
+                    single += 1;
+                    for e in &exact.inertia {
+                        let bare = e.abs().unwrap();
+                        assert!(
+                            bare.is_zero()
+                                || tensor.iter().any(|t| decimal17(t).abs().unwrap() == bare),
+                            "arm {k} link {}: {e} is none of {tensor:?}\n{file}",
+                            j + 1
+                        );
+                    }
+                } else {
+                    merged += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        single >= 10 && merged >= 10,
+        "{single} single, {merged} merged"
+    );
 }
 
 /// Limits through export and import: a quarter turn stays one (`"-90deg"`), a prismatic

@@ -108,6 +108,12 @@ pub enum LoadErrorKind {
         key: &'static str,
         place: Place,
     },
+    /// A string with a `/` that is no fraction of two decimals (or divides by zero).
+    BadFraction {
+        key: &'static str,
+        place: Place,
+        text: String,
+    },
     ReservedName {
         name: String,
         owner: String,
@@ -227,6 +233,9 @@ impl LoadError {
             ),
             BadInertia { .. } => Some(
                 "a number such as 0.35 or 1e-3 (kept exact), or a symbol name such as \"m_2\" (\"-name\" for its negative)".into(),
+            ),
+            BadFraction { .. } => Some(
+                "write a fraction as \"p/q\" with decimal numbers, such as \"1/3\" or \"0.25/3.7\"".into(),
             ),
             NotPositive { .. } => Some("a mass is a number of zero or more, or a symbol".into()),
             NotQuarterTurn { .. } => Some(
@@ -475,6 +484,11 @@ impl fmt::Display for LoadError {
                 f,
                 "`{key}` {place}: {}",
                 super::angle::number_like(name).unwrap_or_default()
+            ),
+            BadFraction { key, place, text } => write!(
+                f,
+                "`{key}` {place} is \"{}\", which is no fraction of two decimal numbers with a denominator other than 0",
+                text.escape_debug()
             ),
             BadInertia { key, place } => write!(
                 f,

@@ -507,6 +507,30 @@ impl<'s> Loader<'s> {
                     text: x.as_str().to_owned(),
                 }
             }
+            // An exact fraction of two decimals, "p/q": what a merged centre of mass Σ m c / Σ m
+            // or its tensor can need (`import` writes them), and as exact as a decimal.
+            DeValue::String(s) if s.contains('/') => {
+                let (p, q) = s.split_once('/').unwrap_or((s, ""));
+                let (p, q) = (exact_decimal(p.trim()), exact_decimal(q.trim()));
+                let value = match (p, q) {
+                    (Some(p), Some(q)) if !q.is_zero() => p.checked_div(&q).ok(),
+                    _ => None,
+                }
+                .ok_or_else(|| {
+                    LoadError::new(
+                        LoadErrorKind::BadFraction {
+                            key,
+                            place,
+                            text: s.to_string(),
+                        },
+                        v.span(),
+                    )
+                })?;
+                Written {
+                    value: InertiaValue::Exact(value),
+                    text: s.to_string(),
+                }
+            }
             DeValue::String(s) => {
                 let (negated, name) = match s.strip_prefix('-') {
                     Some(rest) if sign == Sign::Any => (true, rest.trim_start()),

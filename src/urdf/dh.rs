@@ -66,6 +66,9 @@ pub struct LinkInertial {
     pub com: [f64; 3],
     /// ixx, iyy, izz, ixy, ixz, iyz.
     pub inertia: [f64; 6],
+    /// The same, exactly from the URDF's decimals, where every rotation on the way is a
+    /// quarter turn (and the doubles agree with it).
+    pub exact: Option<super::exact::ExactInertial>,
 }
 
 /// The frame with axes x, z (y = z × x) and origin o.
@@ -257,6 +260,7 @@ pub fn dh_table_in(chain: &Chain<'_>, convention: Convention) -> DhTable {
     let last = frame(x, z, o);
     // The exact lengths, where the rows agree with them (the same quarter turns, lengths
     // within 1e-9 of the chain's size): the doubles only locate the table.
+    let mut exact_rows = None;
     if let Some(exact) = super::exact::exact_rows(chain) {
         let size = chain.size();
         let quarter = std::f64::consts::FRAC_PI_2;
@@ -268,15 +272,45 @@ pub fn dh_table_in(chain: &Chain<'_>, convention: Convention) -> DhTable {
                     && (e.a.to_f64() - r.a).abs() <= 1e-9 * size
             });
         if agree {
-            for (row, e) in rows.iter_mut().zip(exact) {
+            for (row, e) in rows.iter_mut().zip(&exact) {
                 row.d = e.d.to_f64();
                 row.a = e.a.to_f64();
-                row.exact_d = Some(e.d);
-                row.exact_a = Some(e.a);
+                row.exact_d = Some(e.d.clone());
+                row.exact_a = Some(e.a.clone());
+            }
+            exact_rows = Some(exact);
+        }
+    }
+    let (mut inertials, carried, off_chain) = inertials(chain, &base, &rows, convention);
+    // The exact inertial data where the frames are exact, and the doubles agree with it
+    // (to 1e-9 of the chain's size for a centre, of the largest moment for a tensor).
+    if let Some(exact) = exact_rows
+        .as_ref()
+        .and_then(|e| super::exact::exact_inertials(chain, e, &carried, convention))
+    {
+        let size = chain.size();
+        for (float, e) in inertials.iter_mut().zip(exact) {
+            let (Some(f), Some(e)) = (float.as_mut(), e) else {
+                continue;
+            };
+            let scale = f.inertia[..3].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let near = |x: &Rational, y: f64, s: f64| {
+                (x.to_f64() - y).abs() <= 1e-9 * s.max(y.abs()).max(1e-300)
+            };
+            let agree = near(&e.mass, f.mass, f.mass)
+                && e.com.iter().zip(&f.com).all(|(x, y)| near(x, *y, size))
+                && e.inertia
+                    .iter()
+                    .zip(&f.inertia)
+                    .all(|(x, y)| near(x, *y, scale));
+            if agree {
+                f.mass = e.mass.to_f64();
+                f.com = e.com.clone().map(|x| x.to_f64());
+                f.inertia = e.inertia.clone().map(|x| x.to_f64());
+                f.exact = Some(e);
             }
         }
     }
-    let (inertials, carried, off_chain) = inertials(chain, &base, &rows, convention);
     let mut tool = mul(&rigid_inverse(&last), &tip);
     if convention == Convention::Modified {
         if let Some(row) = rows.last() {
@@ -500,6 +534,7 @@ fn inertials(
                 inertia[1][2],
             ]
             .map(|x| clean(x, scale)),
+            exact: None,
         }));
     }
     (out, carried, off_chain)

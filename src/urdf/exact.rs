@@ -130,12 +130,23 @@ fn origin_turn(o: &Origin) -> Option<Turn> {
     ))
 }
 
-/// One row's exact d and a, with its θ and α in quarter turns.
+/// One row's exact d and a, with its θ and α in quarter turns, and the frames its link's
+/// inertial data is given in.
 pub struct ExactRow {
     pub d: Rational,
     pub a: Rational,
     pub theta: i64,
     pub alpha: i64,
+    /// Standard DH frame i in the chain base's frame: its axes (columns) and origin.
+    standard: (Turn, Point),
+    /// The modified (Craig) link frame i: on joint i's axis, x along x_i, at the foot.
+    modified: (Turn, Point),
+}
+
+/// The frame of axes x and z (and y = z × x) as a matrix of columns.
+fn axes_of(x: [i64; 3], z: [i64; 3]) -> Turn {
+    let y = cross(z, x);
+    std::array::from_fn(|r| [x[r], y[r], z[r]])
 }
 
 /// The signed angle about `axis` from `from` to `to`, all frame axes, in quarter turns.
@@ -223,8 +234,172 @@ pub fn exact_rows(chain: &Chain<'_>) -> Option<Vec<ExactRow>> {
             a: snap(along(&sub(&next_o, &foot)?, next_x)?),
             theta: turn_about(x, next_x, z),
             alpha: turn_about(z, next_z, next_x),
+            standard: (axes_of(next_x, next_z), next_o.clone()),
+            modified: (axes_of(next_x, z), foot.clone()),
         });
         (o, x, z) = (next_o, next_x, next_z);
     }
     Some(rows)
+}
+
+/// A DH link's inertial data, exactly: mass, centre of mass in its frame, and the tensor
+/// about the centre of mass in its axes (ixx, iyy, izz, ixy, ixz, iyz).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExactInertial {
+    pub mass: Rational,
+    pub com: [Rational; 3],
+    pub inertia: [Rational; 6],
+}
+
+fn transpose(r: &Turn) -> Turn {
+    std::array::from_fn(|i| std::array::from_fn(|j| r[j][i]))
+}
+
+/// R I Rᵀ for a signed permutation R: each entry one of I's, signed.
+fn rotate_tensor(r: &Turn, t: &[[Rational; 3]; 3]) -> Option<[[Rational; 3]; 3]> {
+    let mut out: [[Rational; 3]; 3] = Default::default();
+    for (a, row) in out.iter_mut().enumerate() {
+        for (b, e) in row.iter_mut().enumerate() {
+            let mut sum = Rational::ZERO;
+            for k in 0..3 {
+                for l in 0..3 {
+                    let w = r[a][k] * r[b][l];
+                    if w != 0 {
+                        sum = sum
+                            .checked_add(&t[k][l].checked_mul(Rational::int(w)).ok()?)
+                            .ok()?;
+                    }
+                }
+            }
+            *e = sum;
+        }
+    }
+    Some(out)
+}
+
+fn exact_origin(o: &Origin) -> Option<(Turn, Point)> {
+    Some((
+        origin_turn(o)?,
+        [exact(&o.xyz[0])?, exact(&o.xyz[1])?, exact(&o.xyz[2])?],
+    ))
+}
+
+/// Each DH link's inertial data from the URDF links it `carries`, exactly: every link's frame
+/// at q = 0 from the chain base by its joints' origins (quarter turns, decimals), each
+/// `<inertial>` turned and moved into the DH link frame (standard frame i, or the modified
+/// link frame on joint i's axis), and the parts merged by the parallel-axis theorem. `None`
+/// when some origin on the way is not a quarter turn or a number not an exact decimal.
+pub fn exact_inertials(
+    chain: &Chain<'_>,
+    rows: &[ExactRow],
+    carried: &[Vec<String>],
+    convention: crate::mechanism::Convention,
+) -> Option<Vec<Option<ExactInertial>>> {
+    let robot = chain.robot;
+    let identity: Turn = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+    let zero = || [Rational::ZERO, Rational::ZERO, Rational::ZERO];
+    // Every link's frame below the chain's base, in its frame; BTreeMap for a lookup that
+    // no output depends on the order of.
+    let mut frames: std::collections::BTreeMap<String, (Turn, Point)> =
+        std::collections::BTreeMap::new();
+    let mut order: Vec<String> = vec![chain.base.to_owned()];
+    frames.insert(chain.base.to_owned(), (identity, zero()));
+    let mut k = 0;
+    while k < order.len() {
+        let name = order[k].clone();
+        let (r, t) = frames.get(&name)?.clone();
+        for j in robot.child_joints(&name) {
+            if carried.iter().flatten().any(|c| *c == j.child)
+                || chain.joints.iter().any(|c| c.child == j.child)
+            {
+                let (jr, jt) = exact_origin(&j.origin)?;
+                frames.insert(j.child.clone(), (times(&r, &jr), add(&t, &turn(&r, &jt)?)?));
+                order.push(j.child.clone());
+            }
+        }
+        k += 1;
+    }
+    let mut out = Vec::with_capacity(rows.len());
+    for (row, group) in rows.iter().zip(carried) {
+        let (dr, dt) = match convention {
+            crate::mechanism::Convention::Standard => &row.standard,
+            crate::mechanism::Convention::Modified => &row.modified,
+        };
+        let back = transpose(dr);
+        let mut parts: Vec<(Rational, Point, [[Rational; 3]; 3])> = Vec::new();
+        for name in group {
+            let Some(inertial) = robot.link(name).and_then(|l| l.inertial.as_ref()) else {
+                continue;
+            };
+            let (lr, lt) = frames.get(name)?;
+            let (ir, it) = exact_origin(&inertial.origin)?;
+            let mass = exact(&inertial.mass)?;
+            let centre = sub(&add(lt, &turn(lr, &it)?)?, dt)?;
+            let c = turn(&back, &centre)?;
+            let [xx, yy, zz, xy, xz, yz] = [0, 1, 2, 3, 4, 5].map(|k| exact(&inertial.inertia[k]));
+            let tensor = [
+                [xx.clone()?, xy.clone()?, xz.clone()?],
+                [xy?, yy.clone()?, yz.clone()?],
+                [xz?, yz?, zz?],
+            ];
+            let to_dh = times(&back, &times(lr, &ir));
+            parts.push((mass, c, rotate_tensor(&to_dh, &tensor)?));
+        }
+        if parts.is_empty() {
+            out.push(None);
+            continue;
+        }
+        let mut mass = Rational::ZERO;
+        let mut moment = zero();
+        for (m, c, _) in &parts {
+            mass = mass.checked_add(m).ok()?;
+            for k in 0..3 {
+                moment[k] = moment[k].checked_add(&m.checked_mul(&c[k]).ok()?).ok()?;
+            }
+        }
+        // A massless inertia (a rotor's share) has its tensor alone: no centre to move to.
+        let com: Point = if mass.is_zero() {
+            zero()
+        } else {
+            let [x, y, z] = [0, 1, 2].map(|k| moment[k].checked_div(&mass).ok());
+            [x?, y?, z?]
+        };
+        let mut inertia: [[Rational; 3]; 3] = Default::default();
+        for (m, c, i) in &parts {
+            let d = sub(c, &com)?;
+            let mut dd = Rational::ZERO;
+            for x in &d {
+                dd = dd.checked_add(&x.checked_mul(x).ok()?).ok()?;
+            }
+            for a in 0..3 {
+                for b in 0..3 {
+                    let shift = if a == b {
+                        dd.checked_sub(&d[a].checked_mul(&d[b]).ok()?).ok()?
+                    } else {
+                        Rational::ZERO
+                            .checked_sub(&d[a].checked_mul(&d[b]).ok()?)
+                            .ok()?
+                    };
+                    inertia[a][b] = inertia[a][b]
+                        .checked_add(&i[a][b])
+                        .ok()?
+                        .checked_add(&m.checked_mul(&shift).ok()?)
+                        .ok()?;
+                }
+            }
+        }
+        out.push(Some(ExactInertial {
+            mass,
+            com,
+            inertia: [
+                inertia[0][0].clone(),
+                inertia[1][1].clone(),
+                inertia[2][2].clone(),
+                inertia[0][1].clone(),
+                inertia[0][2].clone(),
+                inertia[1][2].clone(),
+            ],
+        }));
+    }
+    Some(out)
 }

@@ -15,6 +15,12 @@ fn number(x: f64) -> String {
     format!("{}", x + 0.0)
 }
 
+/// An exact value as the file writes it: its decimal, or the string "p/q" of a fraction no
+/// decimal writes (which the loader reads back exactly).
+fn exact_number(r: &crate::algebra::Rational) -> String {
+    r.decimal_text().unwrap_or_else(|| format!("\"{r}\""))
+}
+
 /// An angle: a multiple of 90° as degrees (exact in every output), otherwise radians.
 fn angle(x: f64) -> String {
     let k = x / std::f64::consts::FRAC_PI_2;
@@ -271,14 +277,21 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
         }
         match inertial {
             Some(p) => {
+                // Exact where the frames are (a decimal, or "p/q" where a merged centre of
+                // mass Σ m c / Σ m is no decimal); else the doubles, their noise off.
+                let (mass, com, inertia) = match &p.exact {
+                    Some(e) => (
+                        exact_number(&e.mass),
+                        e.com.clone().map(|x| exact_number(&x)),
+                        e.inertia.clone().map(|x| exact_number(&x)),
+                    ),
+                    None => (number(p.mass), p.com.map(number), p.inertia.map(number)),
+                };
                 out += &format!(
                     "mass = {}\ncom = [{}, {}, {}]\n",
-                    number(p.mass),
-                    number(p.com[0]),
-                    number(p.com[1]),
-                    number(p.com[2])
+                    mass, com[0], com[1], com[2]
                 );
-                let [xx, yy, zz, xy, xz, yz] = p.inertia.map(number);
+                let [xx, yy, zz, xy, xz, yz] = inertia;
                 out += &format!(
                     "inertia = {{ ixx = {xx}, iyy = {yy}, izz = {zz}, ixy = {xy}, ixz = {xz}, iyz = {yz}, about = \"com\" }}\n"
                 );
