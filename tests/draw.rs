@@ -27,16 +27,20 @@ fn screen(view: View) -> [[f64; 3]; 2] {
 
 const VIEWS: [View; 4] = [View::Isometric, View::Front, View::Side, View::Top];
 
-/// T₀,ᵢ for i = 0..=n by products of the full 4×4 transforms.
+/// T₀,ᵢ for i = 0..=n by products of the full 4×4 transforms, from the file's `[base]`, and
+/// the tool frame of its `[tool]` last.
 fn reference(mech: &Mechanism, point: &Point) -> Vec<Mat4> {
-    let mut t = [[0.0; 4]; 4];
-    for (k, row) in t.iter_mut().enumerate() {
-        row[k] = 1.0;
-    }
+    let mut t = numeric::fixed_transform(mech, dhomega::mechanism::Fixed::Base, point);
     let mut out = vec![t];
     for row in 1..=mech.len() {
         t = numeric::mul(&t, &numeric::transform(mech, row, point));
         out.push(t);
+    }
+    if mech.tool().is_some() {
+        out.push(numeric::mul(
+            &t,
+            &numeric::fixed_transform(mech, dhomega::mechanism::Fixed::Tool, point),
+        ));
     }
     out
 }
@@ -120,9 +124,15 @@ fn column(t: &Mat4, c: usize) -> [f64; 3] {
 }
 
 /// Checks every origin and every axis arrow of `svg` against the reference frames.
-fn check_svg(svg: &str, frames: &[Mat4], view: View, what: &str) {
+fn check_svg(svg: &str, frames: &[Mat4], tool: bool, view: View, what: &str) {
     let length = axis_length(frames);
-    for (i, t) in frames.iter().enumerate() {
+    for (k, t) in frames.iter().enumerate() {
+        // The tool frame is named t.
+        let i = if tool && k + 1 == frames.len() {
+            "t".to_owned()
+        } else {
+            k.to_string()
+        };
         let o = column(t, 3);
         let expected = svg_pixel(svg, view, o);
         let open = format!("<circle id=\"O{i}\"");
@@ -174,7 +184,11 @@ fn cases() -> Vec<(String, Mechanism, Point)> {
         }
     }
     for k in 0..40 {
-        let text = common::random_file(&mut rng);
+        let mut text = common::random_file(&mut rng);
+        // A third of them placed by a `[base]` and a `[tool]`.
+        if k % 3 == 0 {
+            text += &common::random_placements(&mut rng);
+        }
         let mech = common::load_str(&text);
         let point = common::random_point(&mech, &mut rng);
         out.push((format!("random #{k}:\n{text}"), mech, point));
@@ -189,7 +203,13 @@ fn svg_frames_are_the_4x4_transforms_projected_in_every_view() {
         for view in VIEWS {
             let svg = draw(&mech, &options(&mech, &point, view, DrawFormat::Svg))
                 .unwrap_or_else(|e| panic!("{what}: {e}"));
-            check_svg(&svg, &frames, view, &format!("{what} ({view:?})"));
+            check_svg(
+                &svg,
+                &frames,
+                mech.tool().is_some(),
+                view,
+                &format!("{what} ({view:?})"),
+            );
         }
     }
 }

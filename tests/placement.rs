@@ -19,41 +19,13 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
 }
 
-/// `[base]` and `[tool]` tables for a random file: quarter-turn angles (in degrees or as
-/// radians of the file's unit-free strings) and lengths that are numbers or symbols.
-fn random_placements(rng: &mut Rng) -> String {
-    let mut text = String::new();
-    for (key, symbol) in [("base", "bz"), ("tool", "tx")] {
-        if rng.below(4) == 0 {
-            continue;
-        }
-        let length = |rng: &mut Rng, k: usize| match rng.below(5) {
-            0 if k == if key == "base" { 2 } else { 0 } => format!("\"{symbol}\""),
-            _ => format!("{}", (rng.below(9) as f64 - 4.0) / 4.0),
-        };
-        let quarter = |rng: &mut Rng| {
-            ["0", "\"90deg\"", "\"-90deg\"", "\"180deg\"", "\"pi/2\""][rng.below(5) as usize]
-        };
-        text += &format!(
-            "\n[{key}]\nxyz = [{}, {}, {}]\nrpy = [{}, {}, {}]\n",
-            length(rng, 0),
-            length(rng, 1),
-            length(rng, 2),
-            quarter(rng),
-            quarter(rng),
-            quarter(rng)
-        );
-    }
-    text
-}
-
 /// Random arms with inertial data and random placements, both conventions.
 fn placed_mechanisms() -> Vec<(String, Mechanism)> {
     let mut rng = Rng(2030);
     let mut out = Vec::new();
     for k in 0..24 {
         let mut text = common::random_numeric_dynamic_file(&mut rng, 1 + k % 4);
-        text += &random_placements(&mut rng);
+        text += &common::random_placements(&mut rng);
         out.push((text.clone(), common::load_str(&text)));
     }
     out

@@ -16,7 +16,8 @@ pub struct Frames {
 }
 
 /// The `frames` function of `mech`: it returns n + 1 arrays `[R row by row (9), O (3)]`,
-/// frame 0 first.
+/// frame 0 first (in the base frame of the file's `[base]`), and the tool frame of its
+/// `[tool]` last, if it has one.
 pub fn frames_javascript(mech: &Mechanism) -> Result<Frames, DeriveError> {
     let mut b = Builder::new(mech);
     // A prismatic joint's displacement d_j = q_j + the file's offset: a local, not a parameter.
@@ -42,6 +43,18 @@ pub fn frames_javascript(mech: &Mechanism) -> Result<Frames, DeriveError> {
     let base_o = inertial::fixed_translation(mech, Fixed::Base)?;
     let base_r: [Expr; 9] = std::array::from_fn(|k| b.poly(&base_r[k / 3][k % 3]));
     let base_o: [Expr; 3] = std::array::from_fn(|k| b.poly(&base_o[k]));
+    // The tool frame after frame n, when the file has a `[tool]`.
+    let tool: Option<([Expr; 9], [Expr; 3])> = match mech.tool() {
+        Some(_) => {
+            let r = inertial::fixed_rotation(mech, Fixed::Tool);
+            let t = inertial::fixed_translation(mech, Fixed::Tool)?;
+            Some((
+                std::array::from_fn(|k| b.poly(&r[k / 3][k % 3])),
+                std::array::from_fn(|k| b.poly(&t[k])),
+            ))
+        }
+        None => None,
+    };
     let idents = Idents::of(&b.params, &b.trig, &[], &[]);
     let sx = Syntax {
         lang: Lang::JavaScript,
@@ -129,6 +142,25 @@ pub fn frames_javascript(mech: &Mechanism) -> Result<Frames, DeriveError> {
         }
         out += "        ];\n";
         let _ = writeln!(out, "        R = mul(R, [{}]);", entries.join(", "));
+        out += "        F.push(R.concat(o));\n    }\n";
+    }
+    if let Some((r, t)) = &tool {
+        let r: Vec<String> = r.iter().map(|e| sx.expr(e)).collect();
+        let t: Vec<String> = t.iter().map(|e| sx.expr(e)).collect();
+        out += "    // the tool frame of [tool]\n";
+        let _ = writeln!(out, "    {{\n        const t = [{}];", t.join(", "));
+        out += "        o = [\n";
+        for i in 0..3 {
+            let _ = writeln!(
+                out,
+                "            o[{i}] + R[{}]*t[0] + R[{}]*t[1] + R[{}]*t[2],",
+                3 * i,
+                3 * i + 1,
+                3 * i + 2
+            );
+        }
+        out += "        ];\n";
+        let _ = writeln!(out, "        R = mul(R, [{}]);", r.join(", "));
         out += "        F.push(R.concat(o));\n    }\n";
     }
     out += "    return F;\n}\n";

@@ -182,6 +182,14 @@ pub(super) fn file_symbols(mech: &Mechanism, dynamics: bool) -> Vec<(String, Sym
             }
         }
     }
+    // The lengths of `[base]` and `[tool]`, which place the frames a figure draws.
+    for t in mech.base().into_iter().chain(mech.tool()) {
+        for w in t.xyz() {
+            if let Length::Symbol(s) = &w.value {
+                push(s);
+            }
+        }
+    }
     if dynamics {
         for name in mech.quantity_symbol_names() {
             push(&name);

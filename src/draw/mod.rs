@@ -86,7 +86,8 @@ pub struct Placed {
     pub axes: [[f64; 3]; 3],
 }
 
-/// Every frame 0..=n of `mech` at `point`, by the per-link recursion.
+/// Every frame 0..=n of `mech` at `point`, by the per-link recursion, and the tool frame of
+/// its `[tool]` last, if it has one.
 pub fn frames(mech: &Mechanism, point: &Point) -> Result<Vec<Placed>, DeriveError> {
     let value = |p: &crate::algebra::Poly| p.eval(|atom| point.atom(mech, atom));
     // Frame 0 where the file's `[base]` puts it in the base frame (else the identity).
@@ -111,6 +112,20 @@ pub fn frames(mech: &Mechanism, point: &Point) -> Result<Vec<Placed>, DeriveErro
         }
         r = std::array::from_fn(|i| {
             std::array::from_fn(|j| (0..3).map(|k| r[i][k] * b[k][j]).sum())
+        });
+        out.push(placed(&r, origin));
+    }
+    // The tool frame of `[tool]`, after frame n: R_n R_t, O_n + R_n t_t.
+    if mech.tool().is_some() {
+        let tr = derive::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Tool);
+        let tt = derive::inertial::fixed_translation(mech, crate::mechanism::Fixed::Tool)?;
+        let tr: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| value(&tr[i][j])));
+        let tt: [f64; 3] = std::array::from_fn(|k| value(&tt[k]));
+        for (k, o) in origin.iter_mut().enumerate() {
+            *o += dot(r[k], tt);
+        }
+        r = std::array::from_fn(|i| {
+            std::array::from_fn(|j| (0..3).map(|k| r[i][k] * tr[k][j]).sum())
         });
         out.push(placed(&r, origin));
     }
@@ -156,8 +171,10 @@ pub struct Layout {
     pub name: Option<String>,
     pub convention: Convention,
     pub view: View,
-    /// Frame origins O₀ … Oₙ on the screen.
+    /// Frame origins O₀ … Oₙ on the screen, and the tool frame's last when `tool`.
     pub origins: Vec<[f64; 2]>,
+    /// Whether the last frame is the tool frame of the file's `[tool]` (labelled t).
+    pub tool: bool,
     pub arrows: Vec<Arrow>,
     pub labels: Vec<Label>,
     pub joints: Vec<JointMark>,
@@ -317,6 +334,7 @@ pub fn layout(scene: &Scene<'_>) -> Result<Layout, DrawError> {
         name: mech.name().map(str::to_owned),
         convention: mech.convention(),
         view,
+        tool: mech.tool().is_some(),
         origins,
         arrows,
         labels,
@@ -336,6 +354,15 @@ impl Layout {
     pub fn extent(&self) -> f64 {
         let [x0, y0, x1, y1] = self.bounds;
         (x1 - x0).max(y1 - y0).max(f64::MIN_POSITIVE)
+    }
+
+    /// A frame's name in labels and ids: its number, or `t` for the tool frame.
+    pub fn frame_name(&self, frame: usize) -> String {
+        if self.tool && frame + 1 == self.origins.len() {
+            "t".to_owned()
+        } else {
+            frame.to_string()
+        }
     }
 
     /// What z_i is the axis of, for a legend.

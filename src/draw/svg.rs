@@ -95,7 +95,7 @@ pub fn svg(layout: &Layout) -> String {
             out,
             "<line id=\"{}{}\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" marker-end=\"url(#arrow-{})\"/>",
             AXIS_NAMES[arrow.axis],
-            arrow.frame,
+            layout.frame_name(arrow.frame),
             c(a[0]),
             c(a[1]),
             c(b[0]),
@@ -140,7 +140,10 @@ pub fn svg(layout: &Layout) -> String {
                 "<tspan fill=\"{}\">{}{}</tspan>",
                 COLORS[axis],
                 AXIS_NAMES[axis],
-                subscript(frame as u32)
+                match layout.frame_name(frame).as_str() {
+                    "t" => "ₜ".to_owned(),
+                    _ => subscript(frame as u32),
+                }
             );
         }
         out += "</text>\n";
@@ -168,7 +171,8 @@ pub fn svg(layout: &Layout) -> String {
         let p = px(*o);
         let _ = writeln!(
             out,
-            "<circle id=\"O{i}\" cx=\"{}\" cy=\"{}\" r=\"3\"/>",
+            "<circle id=\"O{}\" cx=\"{}\" cy=\"{}\" r=\"3\"/>",
+            layout.frame_name(i),
             c(p[0]),
             c(p[1])
         );
@@ -215,14 +219,15 @@ fn legend(out: &mut String, layout: &Layout, top: f64) {
     let x = MARGIN / 2.0;
     let _ = writeln!(
         out,
-        "<circle cx=\"{}\" cy=\"{}\" r=\"3\" fill=\"#000000\"/><text x=\"{}\" y=\"{}\" dominant-baseline=\"central\">origin Oᵢ of frame i</text>",
+        "<circle cx=\"{}\" cy=\"{}\" r=\"3\" fill=\"#000000\"/><text x=\"{}\" y=\"{}\" dominant-baseline=\"central\">origin Oᵢ of frame i{}</text>",
         c(x + 4.0),
         c(y),
         c(x + 14.0),
-        c(y)
+        c(y),
+        if layout.tool { ", t: the tool" } else { "" }
     );
     // Only the kinds of joint the mechanism has, each with its mark.
-    let mut at = x + 174.0;
+    let mut at = x + if layout.tool { 264.0 } else { 174.0 };
     if layout.joints.iter().any(|m| m.kind == JointKind::Revolute) {
         let _ = writeln!(
             out,

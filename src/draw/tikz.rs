@@ -77,7 +77,7 @@ pub fn tikz(layout: &Layout) -> String {
             arrow.frame,
             at(arrow.to),
             AXIS_NAMES[arrow.axis],
-            arrow.frame
+            layout.frame_name(arrow.frame)
         );
     }
     for mark in &layout.joints {
@@ -107,8 +107,10 @@ pub fn tikz(layout: &Layout) -> String {
             .iter()
             .map(|&(axis, frame)| {
                 format!(
-                    "\\textcolor{{{}}}{{$\\mathit{{{}}}_{{{frame}}}$}}",
-                    COLORS[axis], AXIS_NAMES[axis]
+                    "\\textcolor{{{}}}{{$\\mathit{{{}}}_{{{}}}$}}",
+                    COLORS[axis],
+                    AXIS_NAMES[axis],
+                    layout.frame_name(frame)
                 )
             })
             .collect();

@@ -74,6 +74,9 @@
       up[0] * p[0] + up[1] * p[1] + up[2] * p[2],
     ];
     const origins = F.map((f) => [f[9], f[10], f[11]]);
+    // A frame's name: its number, or t for the tool frame (the last, with a [tool]).
+    const name = (i) => (C.drawing.tool && i === F.length - 1 ? "t" : String(i));
+    const label = (i) => (name(i) === "t" ? "ₜ" : sub(i));
     const L = C.drawing.axisLength;
     const tips = [];
     F.forEach((f, i) => {
@@ -101,9 +104,9 @@
     }
     for (const t of tips) {
       const [a, b] = [px(origins[t.i]), px(t.at)];
-      svg.appendChild(element("line", { id: NAMES[t.axis] + t.i, x1: a[0], y1: a[1], x2: b[0], y2: b[1], stroke: COLORS[t.axis], "stroke-width": 1.8 }));
-      const label = px(origins[t.i].map((o, k) => o + 1.15 * (t.at[k] - o)));
-      svg.appendChild(element("text", { x: label[0], y: label[1], fill: COLORS[t.axis], "font-size": 12, "text-anchor": "middle", "dominant-baseline": "central" }, NAMES[t.axis] + sub(t.i)));
+      svg.appendChild(element("line", { id: NAMES[t.axis] + name(t.i), x1: a[0], y1: a[1], x2: b[0], y2: b[1], stroke: COLORS[t.axis], "stroke-width": 1.8 }));
+      const at = px(origins[t.i].map((o, k) => o + 1.15 * (t.at[k] - o)));
+      svg.appendChild(element("text", { x: at[0], y: at[1], fill: COLORS[t.axis], "font-size": 12, "text-anchor": "middle", "dominant-baseline": "central" }, NAMES[t.axis] + label(t.i)));
     }
     C.joints.forEach((joint, j) => {
       const at = px(origins[C.convention === "standard" ? j : j + 1]);
@@ -115,7 +118,7 @@
     });
     origins.forEach((o, i) => {
       const [x, y] = px(o);
-      svg.appendChild(element("circle", { id: "O" + i, cx: x, cy: y, r: 3, fill: "#000000", "data-base": o.join(",") }));
+      svg.appendChild(element("circle", { id: "O" + name(i), cx: x, cy: y, r: 3, fill: "#000000", "data-base": o.join(",") }));
     });
   }
 

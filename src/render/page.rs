@@ -385,6 +385,8 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
             "axes": [0, 2],
             "axisLength": p.axis_length,
             "reach": p.reach,
+            // The last frame of frames() is the tool frame of the file's [tool], named t.
+            "tool": mech.tool().is_some(),
         },
     });
     let _ = writeln!(

@@ -488,3 +488,31 @@ fn full_precision_file(rng: &mut Rng, links: u64, twists: Twists) -> String {
     }
     text
 }
+
+/// `[base]` and `[tool]` tables for a random file: quarter-turn angles (in degrees or as
+/// radians of the file's unit-free strings) and lengths that are numbers or symbols.
+pub fn random_placements(rng: &mut Rng) -> String {
+    let mut text = String::new();
+    for (key, symbol) in [("base", "bz"), ("tool", "tx")] {
+        if rng.below(4) == 0 {
+            continue;
+        }
+        let length = |rng: &mut Rng, k: usize| match rng.below(5) {
+            0 if k == if key == "base" { 2 } else { 0 } => format!("\"{symbol}\""),
+            _ => format!("{}", (rng.below(9) as f64 - 4.0) / 4.0),
+        };
+        let quarter = |rng: &mut Rng| {
+            ["0", "\"90deg\"", "\"-90deg\"", "\"180deg\"", "\"pi/2\""][rng.below(5) as usize]
+        };
+        text += &format!(
+            "\n[{key}]\nxyz = [{}, {}, {}]\nrpy = [{}, {}, {}]\n",
+            length(rng, 0),
+            length(rng, 1),
+            length(rng, 2),
+            quarter(rng),
+            quarter(rng),
+            quarter(rng)
+        );
+    }
+    text
+}
