@@ -211,17 +211,8 @@ impl Fold {
 
     /// Rx(α) with the shift a along x (Rx(α) Tx(a) and Tx(a) Rx(α) are the same transform).
     fn twist(alpha: &Written<AngleValue>, a: &Written<Length>) -> Option<Fold> {
-        let AngleValue::QuarterTurns(k) = alpha.value else {
-            return None;
-        };
-        let (s, c) = match k.rem_euclid(4) {
-            0 => (0, 1),
-            1 => (1, 0),
-            2 => (0, -1),
-            _ => (-1, 0),
-        };
         Some(Fold {
-            rotation: [[1, 0, 0], [0, c, -s], [0, s, c]],
+            rotation: quarter_rx(alpha)?,
             xyz: [
                 Term::of(a)?,
                 Term::Number(Rational::ZERO),
@@ -263,6 +254,20 @@ impl Fold {
             rpy[2] * 90
         ))
     }
+}
+
+/// Rx(α) for a twist of quarter turns, entries 0 and ±1; `None` for any other twist.
+fn quarter_rx(alpha: &Written<AngleValue>) -> Option<[[i64; 3]; 3]> {
+    let AngleValue::QuarterTurns(k) = alpha.value else {
+        return None;
+    };
+    let (s, c) = match k.rem_euclid(4) {
+        0 => (0, 1),
+        1 => (1, 0),
+        2 => (0, -1),
+        _ => (-1, 0),
+    };
+    Some([[1, 0, 0], [0, c, -s], [0, s, c]])
 }
 
 /// A placement as the file gave it, rewritten (a copy).
@@ -646,22 +651,14 @@ impl Step {
         a: &Written<Length>,
         direction: Direction,
     ) -> Option<Step> {
-        let AngleValue::QuarterTurns(k) = alpha.value else {
-            return None;
-        };
-        let (s, c) = match k.rem_euclid(4) {
-            0 => (0, 1),
-            1 => (1, 0),
-            2 => (0, -1),
-            _ => (-1, 0),
-        };
+        let rotation = quarter_rx(alpha)?;
         let shift = match &a.value {
             Length::Number(x) if *x == 0.0 => Rational::ZERO,
             Length::Number(_) => crate::mechanism::exact_decimal(&a.text)?,
             Length::Symbol(_) => return None,
         };
         Some(Step {
-            rotation: [[1, 0, 0], [0, c, -s], [0, s, c]],
+            rotation,
             shift,
             direction,
         })

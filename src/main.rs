@@ -661,10 +661,10 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             format,
             output,
         } => {
-            let mech = command::load_mechanism(&file)?;
+            let (mech, source) = command::load_mechanism_and_source(&file)?;
             let shown = command::shown(&file);
             let ExportFormatArg::Urdf = format;
-            let text = command::export(&mech, shown, command::ExportFormat::Urdf)?;
+            let text = command::export_from(&mech, shown, &source, command::ExportFormat::Urdf)?;
             output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
         Command::Import {

@@ -221,29 +221,25 @@ fn convert_moves_the_transform_off_the_tables_end_into_the_tool_or_the_base() {
             Convention::Modified => Convention::Standard,
         };
         // A placement's length can be a number or a symbol, not a sum: a symbolic one that
-        // the transform would add to is refused, which the other test pins.
-        let (other, kept) = match dhomega::convert::convert(&mech, to) {
-            // A tensor about the frame origin is left out (with a comment) by design.
-            Ok(c) => (common::load_str(&c.toml), !c.toml.contains("left out")),
-            Err(e) if text.contains("\"tx\"") || text.contains("\"bz\"") => {
+        // the transform would add to is refused, which the other test pins. A tensor about the
+        // frame origin is left out (with a comment) by design.
+        let symbolic = text.contains("\"tx\"") || text.contains("\"bz\"");
+        let convert = |m: &Mechanism, to| match dhomega::convert::convert(m, to) {
+            Ok(c) => Some((common::load_str(&c.toml), !c.toml.contains("left out"))),
+            Err(e) if symbolic => {
                 assert!(
                     e.to_string().contains("a sum or a negated symbol"),
                     "{text}\n{e}"
                 );
-                continue;
+                None
             }
             Err(e) => panic!("{text}\n{e}"),
         };
-        let back = match dhomega::convert::convert(&other, mech.convention()) {
-            Ok(c) => common::load_str(&c.toml),
-            Err(e) if text.contains("\"tx\"") || text.contains("\"bz\"") => {
-                assert!(
-                    e.to_string().contains("a sum or a negated symbol"),
-                    "{text}\n{e}"
-                );
-                continue;
-            }
-            Err(e) => panic!("{text}\n{e}"),
+        let Some((other, kept)) = convert(&mech, to) else {
+            continue;
+        };
+        let Some((back, _)) = convert(&other, mech.convention()) else {
+            continue;
         };
         folded += usize::from(other.base() != mech.base() || other.tool() != mech.tool());
         for _ in 0..3 {

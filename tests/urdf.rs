@@ -1414,7 +1414,25 @@ fn export_writes_the_shipped_arms_as_urdf_and_refuses_symbols() {
     assert!(out.stdout.is_empty());
     assert_eq!(
         String::from_utf8_lossy(&out.stderr),
-        "error: planar-3r: link 1's a is the symbol `L1`, and a URDF holds numbers only\n  = help: give it a number in the file (or in a copy of it for the export)\n"
+        "error: link 1's a is the symbol `L1`, and a URDF holds numbers only\n --> planar-3r:8:10\n  |\n8 | a     = [\"L1\", \"L2\", \"L3\"]\n  |          ^^^^\n  = help: give it a number in the file (or in a copy of it for the export)\n"
+    );
+    // A symbol in a [base] is located as well.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sym.toml");
+    std::fs::write(
+        &path,
+        "[[link]]\nalpha = 0\na = 0.5\n\n[base]\nxyz = [0, \"h\", 0]\n",
+    )
+    .unwrap();
+    let out = dhomega(&["export", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        format!(
+            "error: the file's [base] xyz is the symbol `h`, and a URDF holds numbers only\n --> {}:6:11\n  |\n6 | xyz = [0, \"h\", 0]\n  |           ^^^\n  = help: give it a number in the file (or in a copy of it for the export)\n",
+            path.display()
+        )
     );
 }
 
@@ -1449,13 +1467,7 @@ fn urdfdoms_check_urdf_reads_every_exported_urdf_as_one_chain() {
         })
         .collect();
     assert!(files.len() >= 6, "{}", files.len());
-    files.push((
-        "puma560-placed".to_owned(),
-        format!(
-            "{}\n[base]\nxyz = [0, 0, 0.672]\nrpy = [0, 0, \"90deg\"]\n\n[tool]\nxyz = [0, 0, 0.1]\n",
-            dhomega::library::find("puma560").unwrap().text
-        ),
-    ));
+    files.push(placed_puma());
     let mut rng = Rng(2835);
     for k in 0..6 {
         files.push((format!("random{k}"), random_export_file(&mut rng, 1 + k)));
@@ -1499,6 +1511,33 @@ fn urdfdoms_check_urdf_reads_every_exported_urdf_as_one_chain() {
     }
 }
 
+/// The PUMA 560 laid on its side and lifted by a `[base]`, with a `[tool]`: the base turns
+/// gravity in frame 0.
+fn placed_puma() -> (String, String) {
+    (
+        "puma560-placed".to_owned(),
+        format!(
+            "{}\n[base]\nxyz = [0.1, -0.2, 0.672]\nrpy = [\"90deg\", 0, \"-90deg\"]\n\n[tool]\nxyz = [0, 0.05, 0.1]\nrpy = [0, \"180deg\", 0]\n",
+            dhomega::library::find("puma560").unwrap().text
+        ),
+    )
+}
+
+/// Runs a consumer's Python `script` on the cases file; what it prints, once it succeeded.
+fn run_python(script: &str, cases: &std::path::Path) -> String {
+    let out = std::process::Command::new("python3")
+        .args(["-c", script, cases.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 /// The URDFs `export` writes of three shipped arms, the PUMA placed by a `[base]` and a
 /// `[tool]`, and eight random arms, in `dir`, each with a random state and dhomega's numbers
 /// there (its nested programs' τ, M and G, and the tip's frame by the 4×4 reference), as
@@ -1515,14 +1554,7 @@ fn exported_cases(dir: &std::path::Path) -> std::path::PathBuf {
             )
         })
         .collect();
-    // The PUMA laid on its side and lifted, with a tool: the base turns gravity in frame 0.
-    files.push((
-        "puma560-placed".to_owned(),
-        format!(
-            "{}\n[base]\nxyz = [0.1, -0.2, 0.672]\nrpy = [\"90deg\", 0, \"-90deg\"]\n\n[tool]\nxyz = [0, 0.05, 0.1]\nrpy = [0, \"180deg\", 0]\n",
-            dhomega::library::find("puma560").unwrap().text
-        ),
-    ));
+    files.push(placed_puma());
     let mut rng = Rng(2834);
     for k in 0..8 {
         files.push((
@@ -1616,17 +1648,7 @@ for case in json.load(open(sys.argv[1])):
         worst = max(worst, error)
 print("pinocchio", pin.__version__, "cases", len(json.load(open(sys.argv[1]))), "worst", worst)
 "#;
-    let out = std::process::Command::new("python3")
-        .args(["-c", script, cases_path.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let said = String::from_utf8_lossy(&out.stdout);
+    let said = run_python(script, &cases_path);
     assert!(said.contains("cases 12"), "{said}");
 }
 
@@ -1671,17 +1693,7 @@ for case in cases:
         worst = max(worst, error)
 print("roboticstoolbox", rtb.__version__, "cases", len(cases), "tau", compared, "worst", worst)
 "#;
-    let out = std::process::Command::new("python3")
-        .args(["-c", script, cases_path.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let said = String::from_utf8_lossy(&out.stdout);
+    let said = run_python(script, &cases_path);
     assert!(said.contains("cases 12 tau 10"), "{said}");
 }
 

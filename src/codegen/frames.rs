@@ -125,31 +125,13 @@ pub fn frames_javascript(mech: &Mechanism) -> Result<Frames, DeriveError> {
             .join(", ")
     );
     out += "    const F = [R.concat(o)];\n";
-    for (k, (entries, t)) in links.iter().enumerate() {
-        let entries: Vec<String> = entries.iter().map(|e| sx.expr(e)).collect();
-        let t: Vec<String> = t.iter().map(|e| sx.expr(e)).collect();
-        let _ = writeln!(out, "    // link {}", k + 1);
-        let _ = writeln!(out, "    {{\n        const t = [{}];", t.join(", "));
-        out += "        o = [\n";
-        for i in 0..3 {
-            let _ = writeln!(
-                out,
-                "            o[{i}] + R[{}]*t[0] + R[{}]*t[1] + R[{}]*t[2],",
-                3 * i,
-                3 * i + 1,
-                3 * i + 2
-            );
-        }
-        out += "        ];\n";
-        let _ = writeln!(out, "        R = mul(R, [{}]);", entries.join(", "));
-        out += "        F.push(R.concat(o));\n    }\n";
-    }
-    if let Some((r, t)) = &tool {
+    // One step R ← R r, o ← o + R t, pushed as the next frame.
+    let step = |out: &mut String, comment: &str, r: &[Expr; 9], t: &[Expr; 3]| {
         let r: Vec<String> = r.iter().map(|e| sx.expr(e)).collect();
         let t: Vec<String> = t.iter().map(|e| sx.expr(e)).collect();
-        out += "    // the tool frame of [tool]\n";
+        let _ = writeln!(out, "    // {comment}");
         let _ = writeln!(out, "    {{\n        const t = [{}];", t.join(", "));
-        out += "        o = [\n";
+        *out += "        o = [\n";
         for i in 0..3 {
             let _ = writeln!(
                 out,
@@ -159,9 +141,15 @@ pub fn frames_javascript(mech: &Mechanism) -> Result<Frames, DeriveError> {
                 3 * i + 2
             );
         }
-        out += "        ];\n";
+        *out += "        ];\n";
         let _ = writeln!(out, "        R = mul(R, [{}]);", r.join(", "));
-        out += "        F.push(R.concat(o));\n    }\n";
+        *out += "        F.push(R.concat(o));\n    }\n";
+    };
+    for (k, (entries, t)) in links.iter().enumerate() {
+        step(&mut out, &format!("link {}", k + 1), entries, t);
+    }
+    if let Some((r, t)) = &tool {
+        step(&mut out, "the tool frame of [tool]", r, t);
     }
     out += "    return F;\n}\n";
     out += &js_exports(&["frames"]);

@@ -16,6 +16,8 @@ pub enum Error {
     Export {
         path: String,
         error: crate::urdf::ExportError,
+        /// Where the file writes the value refused, and the file's text, when known.
+        at: Option<Box<(std::ops::Range<usize>, Vec<u8>)>>,
     },
     /// Reading the input failed.
     Read {
@@ -290,11 +292,22 @@ impl Error {
             Error::Urdf(f) => f.error.render(&f.path, &f.source),
             Error::Budget { error, help } => format!("error: {error}\n  = help: {help}\n"),
             Error::Export {
-                error: crate::urdf::ExportError::Symbol { .. },
-                ..
-            } => format!(
-                "error: {self}\n  = help: give it a number in the file (or in a copy of it for the export)\n"
-            ),
+                path,
+                error: error @ crate::urdf::ExportError::Symbol { .. },
+                at,
+            } => {
+                let help = "give it a number in the file (or in a copy of it for the export)";
+                match at.as_deref() {
+                    Some((span, source)) => crate::mechanism::render_diagnostic(
+                        &error.to_string(),
+                        Some(help.to_owned()),
+                        Some(span.clone()),
+                        path,
+                        source,
+                    ),
+                    None => format!("error: {self}\n  = help: {help}\n"),
+                }
+            }
             Error::Export {
                 error: crate::urdf::ExportError::TooLong { .. },
                 ..
@@ -336,7 +349,7 @@ impl fmt::Display for Error {
         match self {
             Error::Load(failure) => write!(f, "{}: {}", failure.path, failure.error),
             Error::Urdf(failure) => write!(f, "{}: {}", failure.path, failure.error),
-            Error::Export { path, error } => write!(f, "{path}: {error}"),
+            Error::Export { path, error, .. } => write!(f, "{path}: {error}"),
             Error::Read { path, error } => write!(f, "cannot read {path}: {}", lower(error)),
             Error::Write { path, error } => write!(f, "cannot write {path}: {}", lower(error)),
             Error::Links(e) => e.fmt(f),

@@ -18,6 +18,31 @@ pub enum ExportFormat {
     Urdf,
 }
 
+/// [`export`] of a mechanism read from `source`: a refused symbol is located in it.
+pub fn export_from(
+    mech: &Mechanism,
+    shown: &str,
+    source: &[u8],
+    format: ExportFormat,
+) -> Result<String, Error> {
+    export(mech, shown, format).map_err(|e| match e {
+        Error::Export {
+            path,
+            error: error @ ExportError::Symbol { .. },
+            at: None,
+        } => {
+            let ExportError::Symbol { name, .. } = &error else {
+                unreachable!("matched above");
+            };
+            let at = mech
+                .symbol_span(name)
+                .map(|span| Box::new((span, source.to_vec())));
+            Error::Export { path, error, at }
+        }
+        other => other,
+    })
+}
+
 /// Runs `export`: the URDF of `mech` (read from the file shown as `shown`), after checking at
 /// [`EXPORT_CHECKS`] seeded configurations that the URDF read back gives the table's last
 /// frame and, in a file in metres, its M, G, C q̇ and τ (`verify --urdf`'s check, the URDF's
@@ -27,6 +52,7 @@ pub fn export(mech: &Mechanism, shown: &str, format: ExportFormat) -> Result<Str
     let refuse = |error| Error::Export {
         path: shown.to_owned(),
         error,
+        at: None,
     };
     let n = mech.len();
     if n > urdf::MAX_CHAIN_JOINTS {

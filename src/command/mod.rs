@@ -35,7 +35,7 @@ pub use derive::{
 pub use draw::{DrawFormat, DrawOptions, draw};
 pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure, UrdfFailure};
 pub use eval::{EvalFormat, EvalOptions, eval};
-pub use export::{EXPORT_CHECKS, ExportFormat, export};
+pub use export::{EXPORT_CHECKS, ExportFormat, export, export_from};
 pub use import::{IMPORT_CHECKS, IMPORT_SEED, ImportOptions, import, verify_import};
 pub use mechanisms::{list_mechanisms, show};
 pub use ops::{MAX_OPS_LINKS, ops, ops_dynamics};
@@ -93,19 +93,25 @@ fn load_shown(shown: String, bytes: Vec<u8>) -> Result<Mechanism, Error> {
 /// Reads and validates a mechanism file (`-` for standard input), or a shipped mechanism
 /// by name (`puma560`); a path that exists always wins over a name.
 pub fn load_mechanism(path: &str) -> Result<Mechanism, Error> {
+    load_mechanism_and_source(path).map(|(mech, _)| mech)
+}
+
+/// [`load_mechanism`], and the text it was read from (for errors found after loading).
+pub fn load_mechanism_and_source(path: &str) -> Result<(Mechanism, Vec<u8>), Error> {
     if path != "-" && !Path::new(path).exists() {
         if let Some(shipped) = crate::library::find(path) {
-            return load_shown(
-                format!("{path} (shipped)"),
-                shipped.text.as_bytes().to_vec(),
-            );
+            let bytes = shipped.text.as_bytes().to_vec();
+            return Ok((
+                load_shown(format!("{path} (shipped)"), bytes.clone())?,
+                bytes,
+            ));
         }
         if !path.contains(['/', '.']) {
             return Err(Error::UnknownName(path.to_owned()));
         }
     }
     let bytes = read_input(path)?;
-    load_shown(shown(path).to_owned(), bytes)
+    Ok((load_shown(shown(path).to_owned(), bytes.clone())?, bytes))
 }
 
 /// How messages name an input: its path, or `<stdin>` for `-`.

@@ -1202,10 +1202,23 @@ pub fn load(bytes: &[u8]) -> Result<Mechanism, LoadError> {
         };
         LoadError::new(kind, span)
     })?;
+    // Where each symbol is first written, for errors found after loading (`export`): the
+    // angles' slots and every quantity, in file order.
+    let mut written: Vec<(String, Range<usize>)> = Vec::new();
+    for (link, slot) in mech.links().iter().zip(&spans) {
+        for (value, span) in [(&link.alpha.value, &slot[0]), (&link.theta.value, &slot[1])] {
+            if let AngleValue::Symbol(name) = value {
+                written.push((name.clone(), span.clone()));
+            }
+        }
+    }
+    written.extend(loader.quantities.borrow().iter().cloned());
+    written.sort_by_key(|(_, span)| span.start);
     Ok(mech
         .with_gravity(gravity)
         .with_length_unit(length_unit)
-        .with_placements(base, tool))
+        .with_placements(base, tool)
+        .with_symbol_spans(written))
 }
 
 /// The checks that need the whole file: every inertia tensor of a file with masses or

@@ -246,6 +246,17 @@ fn quarter_rpy(roll: i64, pitch: i64, yaw: i64) -> [[i8; 3]; 3] {
     mul(mul(rz, ry), rx)
 }
 
+/// Where a file wrote its symbols: provenance for error messages, not part of what the
+/// mechanism is, so two mechanisms equal as tables are `==` however their files were laid out.
+#[derive(Clone, Debug, Default)]
+struct Provenance(Vec<(String, std::ops::Range<usize>)>);
+
+impl PartialEq for Provenance {
+    fn eq(&self, _: &Provenance) -> bool {
+        true
+    }
+}
+
 /// A validated mechanism. Built only by the loader (or [`Mechanism::new`]),
 /// so every name it holds is legal and unambiguous.
 #[derive(Clone, Debug, PartialEq)]
@@ -262,6 +273,8 @@ pub struct Mechanism {
     base: Option<Transform>,
     /// `[tool]`, when the file gives one (else the tool frame is frame n).
     tool: Option<Transform>,
+    /// Where each symbol is first written in the file (byte ranges), when it came from one.
+    symbol_spans: Provenance,
     symbols: Symbols,
     /// How many of `symbols` appear inside sin/cos (they come first).
     angle_symbols: usize,
@@ -405,6 +418,7 @@ impl Mechanism {
             length_unit: None,
             base: None,
             tool: None,
+            symbol_spans: Provenance::default(),
             symbols,
             angle_symbols,
         };
@@ -445,6 +459,28 @@ impl Mechanism {
         self.base = base;
         self.tool = tool;
         self
+    }
+
+    /// Records where the file writes each symbol first (the loader's spans).
+    pub(crate) fn with_symbol_spans(
+        mut self,
+        spans: Vec<(String, std::ops::Range<usize>)>,
+    ) -> Mechanism {
+        for (name, span) in spans {
+            if !self.symbol_spans.0.iter().any(|(n, _)| *n == name) {
+                self.symbol_spans.0.push((name, span));
+            }
+        }
+        self
+    }
+
+    /// Where the file first writes the symbol `name` (a byte range of its text), if it does.
+    pub fn symbol_span(&self, name: &str) -> Option<std::ops::Range<usize>> {
+        self.symbol_spans
+            .0
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, s)| s.clone())
     }
 
     /// `[base]`: where frame 0 sits in the base frame, when the file says.

@@ -383,8 +383,8 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
             return Ok(None);
         };
         let key = match which {
-            Fixed::Base => "base.xyz",
-            Fixed::Tool => "tool.xyz",
+            Fixed::Base => "[base] xyz",
+            Fixed::Tool => "[tool] xyz",
         };
         let [x, y, z] = t.xyz();
         Ok(Some(Placement {
