@@ -6,7 +6,7 @@ use crate::derive::DEFAULT_MAX_TERMS;
 use crate::mechanism::{Convention, JointKind, Length, Mechanism};
 use crate::numeric::{self, Point, Rng, geometry::identity};
 use crate::urdf::{self, ExportError};
-use crate::verify::{Placement, UrdfQuantity, verify_placed};
+use crate::verify::{Placement, UrdfQuantity, tip_difference, urdf_tip, verify_placed};
 
 /// The configurations the export's check tries.
 pub const EXPORT_CHECKS: usize = 8;
@@ -139,6 +139,13 @@ fn tip_error(mech: &Mechanism, chain: &urdf::Chain<'_>, scale: f64) -> Result<f6
                 })
             })
             .sum::<f64>();
+    // The URDF is the table's whole chain: nothing stands outside the file's placements.
+    let outside = Placement {
+        base: identity(),
+        tool: identity(),
+        snapped: 0.0,
+        gravity: [0.0; 3],
+    };
     let mut rng = Rng(EXPORT_SEED);
     let mut worst = 0.0f64;
     for _ in 0..EXPORT_CHECKS {
@@ -150,26 +157,12 @@ fn tip_error(mech: &Mechanism, chain: &urdf::Chain<'_>, scale: f64) -> Result<f6
                 JointKind::Revolute => q[k],
             })
             .collect();
-        let theirs = *numeric::urdf::frames(chain, &urdf_q)
-            .last()
-            .ok_or(Error::Internal("export: a chain without joints"))?;
         let point = Point {
             q,
             ..Default::default()
         };
-        let tool = numeric::fixed_transform(mech, crate::mechanism::Fixed::Tool, &point);
-        let ours = numeric::mul(&numeric::dynamics::frames(mech, &point)[n], &tool);
-        for r in 0..3 {
-            for c in 0..4 {
-                let unit = if c == 3 { scale } else { 1.0 };
-                let d = (ours[r][c] * unit - theirs[r][c]).abs() / size;
-                worst = if d.is_nan() {
-                    f64::INFINITY
-                } else {
-                    worst.max(d)
-                };
-            }
-        }
+        let tip = urdf_tip(chain, &urdf_q);
+        worst = worst.max(tip_difference(&tip, mech, &outside, &point, scale) / size);
     }
     if worst > 1e-9 {
         return Err(Error::Internal(

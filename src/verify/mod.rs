@@ -677,5 +677,5 @@ pub fn render_dynamics_json(mech: &Mechanism, v: &DynamicsVerification) -> Strin
 mod urdf;
 pub use urdf::{
     Placement, URDF_TOLERANCE, UrdfCheck, UrdfQuantity, UrdfVerification, render_urdf,
-    render_urdf_json, verify_placed, verify_urdf,
+    render_urdf_json, tip_difference, urdf_tip, verify_placed, verify_urdf,
 };

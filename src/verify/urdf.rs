@@ -166,6 +166,39 @@ impl Placement {
     }
 }
 
+/// The chain's tip frame at `q` (its joints' variables, prismatic ones in metres) by the
+/// URDF's own rule.
+pub fn urdf_tip(chain: &Chain<'_>, q: &[f64]) -> Mat4 {
+    numeric::urdf::frames(chain, q)
+        .last()
+        .copied()
+        .unwrap_or_else(numeric::geometry::identity)
+}
+
+/// The largest entry of |placement.base · T_0,n · tool · placement.tool − `tip`|, the table's
+/// frames at `point` with their lengths turned into metres by `metres` (1 for a file in
+/// metres); a difference that is not finite is infinite.
+pub fn tip_difference(
+    tip: &Mat4,
+    mech: &Mechanism,
+    placement: &Placement,
+    point: &Point,
+    metres: f64,
+) -> f64 {
+    let frames = numeric::dynamics::frames(mech, point);
+    let tool = numeric::fixed_transform(mech, crate::mechanism::Fixed::Tool, point);
+    let mut ours = mul(&frames[mech.len()], &tool);
+    for row in ours.iter_mut().take(3) {
+        row[3] *= metres;
+    }
+    let ours = mul(&mul(&placement.base, &ours), &placement.tool);
+    worst(
+        &ours.iter().flatten().copied().collect::<Vec<_>>(),
+        &tip.iter().flatten().copied().collect::<Vec<_>>(),
+    )
+    .0
+}
+
 /// Compares `mech` (the mechanism file written from `table`, read back) with the URDF chain
 /// it came from at `samples` random configurations from `seed`.
 pub fn verify_urdf(
@@ -227,10 +260,7 @@ pub fn verify_placed(
         let qd: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
         let qdd: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
         // The tip by the URDF's rule, and by base · T_0,n · tool (the file's and the rest).
-        let urdf_tip: Mat4 = numeric::urdf::frames(chain, &q)
-            .last()
-            .copied()
-            .unwrap_or_else(numeric::geometry::identity);
+        let urdf_tip = urdf_tip(chain, &q);
         // A file without gravity has g along −z₀: 9.81, as the placement's gravity says.
         let point = Point {
             q: q.clone(),
@@ -238,16 +268,7 @@ pub fn verify_placed(
             accels: qdd.clone(),
             symbols: std::iter::once(("g".to_owned(), 9.81)).collect(),
         };
-        let frames = numeric::dynamics::frames(mech, &point);
-        let tool = numeric::fixed_transform(mech, crate::mechanism::Fixed::Tool, &point);
-        let ours = mul(
-            &mul(&placement.base, &frames[n]),
-            &mul(&tool, &placement.tool),
-        );
-        let (d, _) = worst(
-            &ours.iter().flatten().copied().collect::<Vec<_>>(),
-            &urdf_tip.iter().flatten().copied().collect::<Vec<_>>(),
-        );
+        let d = tip_difference(&urdf_tip, mech, placement, &point, 1.0);
         note(0, (d / size, 0));
         let reference = numeric::urdf::dynamics(chain, &q, &qd, &qdd, g);
         let values = |p: &Compiled, point: &Point| -> Vec<f64> {
