@@ -325,3 +325,55 @@ fn readmes_mechanism_file_example_loads_with_its_base_and_tool() {
     assert_eq!(tool.rotation(), [[1, 0, 0], [0, -1, 0], [0, 0, -1]]);
     assert_eq!(tool.xyz()[2].text, "0.1");
 }
+
+#[test]
+fn the_tool_frames_velocity_is_the_rate_of_its_reference_position() {
+    // v_tool in the base frame is d/dt of the tool origin's position by the 4×4 reference
+    // (central differences along q̇), and in the tool frame it is that turned by R_tipᵀ.
+    let mut rng = Rng(10);
+    let mut checked = 0;
+    for (text, mech) in placed_mechanisms() {
+        if mech.tool().is_none() {
+            continue;
+        }
+        let n = mech.len();
+        let motions = kinematics::velocities(&mech, n, usize::MAX).unwrap();
+        let placements = kinematics::placements(&mech, n, usize::MAX).unwrap();
+        let last = motions.last().unwrap();
+        let base = kinematics::tool_velocity(&mech, last, Some(&placements[n - 1].base_rotation))
+            .unwrap()
+            .unwrap();
+        let own = kinematics::tool_velocity(&mech, last, None)
+            .unwrap()
+            .unwrap();
+        for _ in 0..3 {
+            let point = random_dynamics_point(&mech, &mut rng);
+            let h = 1e-6;
+            let at = |s: f64| {
+                let mut p = point.clone();
+                for (q, r) in p.q.iter_mut().zip(&point.rates) {
+                    *q += s * r;
+                }
+                reference_tip(&mech, &p)
+            };
+            let (plus, minus, tip) = (at(h), at(-h), reference_tip(&mech, &point));
+            let rate: [f64; 3] = std::array::from_fn(|r| (plus[r][3] - minus[r][3]) / (2.0 * h));
+            for r in 0..3 {
+                let got = eval(&mech, &base[r], &point);
+                assert!(
+                    (got - rate[r]).abs() <= 1e-6 * (1.0 + rate[r].abs()),
+                    "{text}\nv0_tool[{r}] = {got}, d/dt {}",
+                    rate[r]
+                );
+                let turned: f64 = (0..3).map(|k| tip[k][r] * rate[k]).sum();
+                let got = eval(&mech, &own[r], &point);
+                assert!(
+                    (got - turned).abs() <= 1e-6 * (1.0 + turned.abs()),
+                    "{text}\nv_tool[{r}] = {got}, {turned}"
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 30, "{checked}");
+}

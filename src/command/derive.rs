@@ -537,7 +537,50 @@ pub fn derive_output<'m>(
                     .into_iter()
                     .filter(|(i, _, _)| links.contains(i))
                     .collect();
-                let sheet = velocity_sheet(mech, &shown, options.frame, options.style);
+                // The tool frame's origin, when the file has a `[tool]` and the last link is
+                // shown.
+                let tool = match motions.last() {
+                    Some(last) if links.contains(&mech.len()) => {
+                        let placements = match options.frame {
+                            Frame::Link => None,
+                            Frame::Base => Some(
+                                derive::kinematics::placements(mech, upto, options.max_terms)
+                                    .map_err(budget(
+                                        "raise --max-terms, or print fewer links (--links)",
+                                    ))?,
+                            ),
+                        };
+                        let rotation = placements
+                            .as_ref()
+                            .and_then(|p| p.last())
+                            .map(|p| &p.base_rotation);
+                        derive::kinematics::tool_velocity(mech, last, rotation)
+                            .map_err(Error::Derive)?
+                    }
+                    _ => None,
+                };
+                let mut sheet = velocity_sheet(mech, &shown, options.frame, options.style);
+                if let Some(v) = &tool {
+                    sheet.sections.push(Section {
+                        key: "tool",
+                        heading: match options.frame {
+                            Frame::Link => "the velocity of the tool frame's origin ([tool]), in the tool frame",
+                            Frame::Base => "the velocity of the tool frame's origin ([tool]), in the base frame",
+                        },
+                        heading_latex: match options.frame {
+                            Frame::Link => "The velocity of the tool frame's origin (\\texttt{[tool]}), in the tool frame",
+                            Frame::Base => "The velocity of the tool frame's origin (\\texttt{[tool]}), in the base frame",
+                        },
+                        heading_ascii: match options.frame {
+                            Frame::Link => "the velocity of the tool frame's origin ([tool]), in the tool frame",
+                            Frame::Base => "the velocity of the tool frame's origin ([tool]), in the base frame",
+                        },
+                        items: vec![Item {
+                            name: Name::ToolVelocity(options.frame),
+                            shape: Shape::Vector(v),
+                        }],
+                    });
+                }
                 fits(sheet.polys())?;
                 (
                     Body::Text(render::sheet::render(options.format, &sheet)),

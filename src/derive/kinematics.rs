@@ -273,6 +273,30 @@ pub fn tool_placement(
     Ok(Some((rotation, origin)))
 }
 
+/// The velocity of the tool frame's origin (`[tool]`'s t_t in frame n), from the last link's
+/// motion: in the tool frame's own axes R_tᵀ (v_nn + ω_nn × t_t), or with `base_rotation`
+/// (R_{0,n}) in the base frame, R_{0,n} (v_nn + ω_nn × t_t). `None` without a `[tool]`.
+pub fn tool_velocity(
+    mech: &Mechanism,
+    last: &LinkMotion,
+    base_rotation: Option<&Mat3>,
+) -> Result<Option<Vec3>, DeriveError> {
+    if mech.tool().is_none() {
+        return Ok(None);
+    }
+    let t = super::inertial::fixed_translation(mech, Fixed::Tool)?;
+    let in_n = add(&last.velocity, &cross(&last.omega, &t)?)?;
+    let v = match base_rotation {
+        Some(r) => mat_vec(r, &in_n)?,
+        None => row_times(&in_n, &super::inertial::fixed_rotation(mech, Fixed::Tool))?,
+    };
+    Ok(Some([
+        v[0].normal_form()?,
+        v[1].normal_form()?,
+        v[2].normal_form()?,
+    ]))
+}
+
 /// v_i = R_{0,i} v_ii and v̄_i = R_{0,i} v̄_ii in the base frame, for each motion.
 pub fn base_velocities(
     mech: &Mechanism,

@@ -31,6 +31,8 @@ pub enum Name {
     ToolRotation,
     /// The origin of the tool frame in the base frame.
     ToolOrigin,
+    /// The velocity of the tool frame's origin, in the tool frame or the base frame.
+    ToolVelocity(super::Frame),
     /// v_ii (link frame) or v_i (base frame): the velocity of the origin O_i.
     Velocity(usize, super::Frame),
     /// v̄_ii or v̄_i: the velocity of the centre of mass.
@@ -193,6 +195,15 @@ impl Preset {
             Name::ToolOrigin => match syntax {
                 Syntax::Latex => "p_{\\mathrm{tool}}".to_owned(),
                 _ => "p_tool".to_owned(),
+            },
+            Name::ToolVelocity(Frame::Link) => match syntax {
+                Syntax::Latex => "v_{\\mathrm{tool}}".to_owned(),
+                _ => "v_tool".to_owned(),
+            },
+            Name::ToolVelocity(Frame::Base) => match syntax {
+                Syntax::Unicode => format!("v{}_tool", superscript(0)),
+                Syntax::Ascii => "v0_tool".to_owned(),
+                Syntax::Latex => "{}^{0}v_{\\mathrm{tool}}".to_owned(),
             },
             Name::Velocity(i, Frame::Link) => format!("v{}", pair(i, i)),
             Name::Velocity(i, Frame::Base) => base("v", i),
