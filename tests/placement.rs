@@ -377,3 +377,44 @@ fn the_tool_frames_velocity_is_the_rate_of_its_reference_position() {
     }
     assert!(checked >= 30, "{checked}");
 }
+
+#[test]
+fn eval_dynamics_needs_no_value_for_a_placements_own_symbol() {
+    // The joint laid horizontal by roll 90° and lifted by a symbolic h: G₁ = m g r cos q with
+    // r = l + 0.5 = 1.5, M₁₁ = izz + m r² = 4.6; neither reads h or the tool's w.
+    let text = "[[link]]\nalpha = 0\na = \"l\"\nmass = 2\ncom = [0.5, 0, 0]\ninertia = { ixx = 0, iyy = 0, izz = 0.1, about = \"com\" }\n\n[base]\nxyz = [0, 0, \"h\"]\nrpy = [\"90deg\", 0, 0]\n\n[tool]\nxyz = [\"w\", 0, 0]\n";
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("arm.toml"), text).unwrap();
+    let run = |extra: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_dhomega"))
+            .args([
+                "eval",
+                "arm.toml",
+                "--dynamics",
+                "--theta",
+                "30",
+                "--rate",
+                "1",
+                "--accel",
+                "0",
+            ])
+            .args(["--set", "l=1", "--set", "g=9.81"])
+            .args(extra)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let stdout = run(&[]);
+    assert_eq!(
+        stdout,
+        "τ = [25.487127633376]\nG = [25.487127633376]\nC q̇ = [0]\nM = [4.6]\n"
+    );
+    // Setting them is accepted and changes nothing.
+    assert_eq!(run(&["--set", "h=3", "--set", "w=0.2"]), stdout);
+}

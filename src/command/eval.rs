@@ -223,10 +223,37 @@ pub fn eval(mech: &Mechanism, options: &EvalOptions) -> Result<String, Error> {
         ..Default::default()
     };
     apply_sets(mech, &mut point, &options.set, &symbols)?;
-    if let Some((missing, _)) = symbols
-        .iter()
-        .find(|(n, k)| (dynamics || *k == SymbolKind::Angle) && !point.symbols.contains_key(n))
-    {
+    // A length of `[base]` or `[tool]` alone places frames: no number `eval` prints reads it.
+    let placement_only = |name: &str| {
+        let in_placement = mech.base().into_iter().chain(mech.tool()).any(|t| {
+            t.xyz()
+                .iter()
+                .any(|w| matches!(&w.value, Length::Symbol(s) if s == name))
+        });
+        let elsewhere = mech.links().iter().any(|l| {
+            [&l.a.value, &l.d.value]
+                .iter()
+                .any(|v| matches!(v, Length::Symbol(s) if s == name))
+                || l.mass
+                    .iter()
+                    .chain(l.com.iter().flatten())
+                    .any(|w| w.value.symbol() == Some(name))
+                || l.inertia
+                    .iter()
+                    .flat_map(|i| &i.entries)
+                    .any(|w| w.value.symbol() == Some(name))
+        }) || mech
+            .gravity()
+            .into_iter()
+            .flatten()
+            .any(|w| w.value.symbol() == Some(name));
+        in_placement && !elsewhere
+    };
+    if let Some((missing, _)) = symbols.iter().find(|(n, k)| {
+        (dynamics || *k == SymbolKind::Angle)
+            && !point.symbols.contains_key(n)
+            && !placement_only(n)
+    }) {
         let generated = crate::numeric::generated_parameter_names(mech);
         return Err(Error::Eval(if generated.contains(missing) {
             EvalError::MissingParameter(missing.clone())
