@@ -1914,6 +1914,40 @@ fn quarter_turn_chains_are_exact_and_proven() {
     assert!(exact_rows > 60, "{exact_rows}");
 }
 
+/// CAD precision in the placements: a 17-digit offset of joint 1 and a 17-digit flange
+/// across the last axis come through as `[base]` and `[tool]` translations digit for digit,
+/// in both conventions, and the import's proof holds.
+#[test]
+fn cad_precision_base_and_tool_translations_come_through_exactly() {
+    let xml = "<robot name=\"cad2\"><link name=\"base\"/><link name=\"l1\"/><link name=\"l2\"/><link name=\"flange\"/>\n\
+        <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"l1\"/><origin xyz=\"0.12345678901234567 0.29876543210987654 0.4\"/><axis xyz=\"0 0 1\"/></joint>\n\
+        <joint name=\"j2\" type=\"revolute\"><parent link=\"l1\"/><child link=\"l2\"/><origin xyz=\"0.3 0 0.19721534296244503\" rpy=\"1.5707963267948966 0 0\"/><axis xyz=\"0 0 1\"/></joint>\n\
+        <joint name=\"f\" type=\"fixed\"><parent link=\"l2\"/><child link=\"flange\"/><origin xyz=\"0.11111111111111117 0 0.05\" rpy=\"0 0 1.5707963267948966\"/></joint>\n</robot>\n";
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cad2.urdf");
+    std::fs::write(&path, xml).unwrap();
+    for convention in ["standard", "modified"] {
+        let out = dhomega(&["import", path.to_str().unwrap(), "--convention", convention]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let file = String::from_utf8(out.stdout).unwrap();
+        assert!(
+            file.contains("[base]\nxyz = [0.12345678901234567, 0.29876543210987654, 0]\n"),
+            "{convention}\n{file}"
+        );
+        assert!(
+            file.contains(
+                "[tool]\nxyz = [0.11111111111111117, 0, 0]\nrpy = [\"0deg\", \"0deg\", \"90deg\"]\n"
+            ),
+            "{convention}\n{file}"
+        );
+    }
+}
+
 /// A "{:.17}" decimal (17 places, which an i128 holds with a one-digit integer part) exactly.
 fn decimal17(text: &str) -> dhomega::algebra::Rational {
     let places = text.split_once('.').map_or(0, |(_, f)| f.len());

@@ -49,6 +49,10 @@ pub struct DhTable {
     pub rows: Vec<DhRow>,
     pub base: Mat4,
     pub tool: Mat4,
+    /// `base`'s and `tool`'s translations exactly from the URDF's digits, where the table is
+    /// exact (every rotation a quarter turn).
+    pub exact_base: Option<[Rational; 3]>,
+    pub exact_tool: Option<[Rational; 3]>,
     /// Each DH link's inertial data in its own frame (`None` when none of its URDF links has
     /// any): the URDF links it carries merged by the parallel-axis theorem.
     pub inertials: Vec<Option<LinkInertial>>,
@@ -264,15 +268,15 @@ pub fn dh_table_in(chain: &Chain<'_>, convention: Convention) -> DhTable {
     if let Some(exact) = super::exact::exact_rows(chain) {
         let size = chain.size();
         let quarter = std::f64::consts::FRAC_PI_2;
-        let agree = exact.len() == rows.len()
-            && exact.iter().zip(&rows).all(|(e, r)| {
+        let agree = exact.rows.len() == rows.len()
+            && exact.rows.iter().zip(&rows).all(|(e, r)| {
                 e.theta as f64 * quarter == r.theta
                     && e.alpha as f64 * quarter == r.alpha
                     && (e.d.to_f64() - r.d).abs() <= 1e-9 * size
                     && (e.a.to_f64() - r.a).abs() <= 1e-9 * size
             });
         if agree {
-            for (row, e) in rows.iter_mut().zip(&exact) {
+            for (row, e) in rows.iter_mut().zip(&exact.rows) {
                 row.d = e.d.to_f64();
                 row.a = e.a.to_f64();
                 row.exact_d = Some(e.d.clone());
@@ -286,7 +290,7 @@ pub fn dh_table_in(chain: &Chain<'_>, convention: Convention) -> DhTable {
     // (to 1e-9 of the chain's size for a centre, of the largest moment for a tensor).
     if let Some(exact) = exact_rows
         .as_ref()
-        .and_then(|e| super::exact::exact_inertials(chain, e, &carried, convention))
+        .and_then(|e| super::exact::exact_inertials(chain, &e.rows, &carried, convention))
     {
         let size = chain.size();
         for (float, e) in inertials.iter_mut().zip(exact) {
@@ -318,11 +322,29 @@ pub fn dh_table_in(chain: &Chain<'_>, convention: Convention) -> DhTable {
         }
         rows = shifted(rows);
     }
+    // The base and tool translations exactly, where the table is and the doubles agree.
+    let size = chain.size();
+    let agrees = |e: &[Rational; 3], t: &Mat4| {
+        (0..3).all(|r| (e[r].to_f64() - t[r][3]).abs() <= 1e-9 * size)
+    };
+    let exact_base = exact_rows
+        .as_ref()
+        .map(|e| e.base.clone())
+        .filter(|e| agrees(e, &base));
+    let exact_tool = exact_rows
+        .as_ref()
+        .and_then(|e| match convention {
+            Convention::Standard => Some(e.tool.clone()),
+            Convention::Modified => e.modified_tool(),
+        })
+        .filter(|e| agrees(e, &tool));
     DhTable {
         convention,
         rows,
         base,
         tool,
+        exact_base,
+        exact_tool,
         inertials,
         carried,
         off_chain,

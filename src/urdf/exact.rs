@@ -163,7 +163,7 @@ fn turn_about(from: [i64; 3], to: [i64; 3], axis: [i64; 3]) -> i64 {
 /// foot of the base origin on axis 1, x along the base's x; normals; the direction of x_i
 /// that makes θ_i fall in (−90°, 90°]), or `None` when a rotation is not a quarter turn, an
 /// axis is not along a frame axis, or a number's text is not an exact decimal.
-pub fn exact_rows(chain: &Chain<'_>) -> Option<Vec<ExactRow>> {
+pub fn exact_rows(chain: &Chain<'_>) -> Option<ExactChain> {
     let identity: Turn = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
     let zero = || [Rational::ZERO, Rational::ZERO, Rational::ZERO];
     let (mut r, mut t) = (identity, zero());
@@ -191,6 +191,7 @@ pub fn exact_rows(chain: &Chain<'_>) -> Option<Vec<ExactRow>> {
     let tip = t;
     let (p0, z0) = axes.first()?.clone();
     let mut o = sub(&p0, &scaled(&along(&p0, z0)?, z0)?)?;
+    let base = o.clone();
     let mut x = if z0[0] != 0 { [0, 1, 0] } else { [1, 0, 0] };
     let mut z = z0;
     let mut rows = Vec::with_capacity(axes.len());
@@ -239,7 +240,27 @@ pub fn exact_rows(chain: &Chain<'_>) -> Option<Vec<ExactRow>> {
         });
         (o, x, z) = (next_o, next_x, next_z);
     }
-    Some(rows)
+    // The tip's origin in frame n: R_nᵀ (tip − O_n).
+    let tool = turn(&transpose(&axes_of(x, z)), &sub(&tip, &o)?)?;
+    Some(ExactChain { rows, base, tool })
+}
+
+/// The exact table, and the translations of its base and tool transforms: frame 0's origin
+/// in the chain base's frame, and the tip's origin in standard frame n.
+pub struct ExactChain {
+    pub rows: Vec<ExactRow>,
+    pub base: Point,
+    pub tool: Point,
+}
+
+impl ExactChain {
+    /// The tip's origin in the modified table's last frame, which the standard last row's
+    /// Tx(a_n) Rx(α_n) separates from standard frame n: [a_n, 0, 0] + Rx(α_n) t.
+    pub fn modified_tool(&self) -> Option<Point> {
+        let last = self.rows.last()?;
+        let shifted = turn(&quarter(0, last.alpha), &self.tool)?;
+        add(&[last.a.clone(), Rational::ZERO, Rational::ZERO], &shifted)
+    }
 }
 
 /// A DH link's inertial data, exactly: mass, centre of mass in its frame, and the tensor

@@ -78,7 +78,11 @@ pub fn written_placement(t: &Mat4) -> Option<QuarterPlacement> {
 }
 
 /// `[base]` or `[tool]` as TOML.
-fn placement_table(key: &str, p: &QuarterPlacement) -> String {
+fn placement_table(
+    key: &str,
+    p: &QuarterPlacement,
+    exact: Option<&[crate::algebra::Rational; 3]>,
+) -> String {
     let quarter = |k: i64| format!("\"{}deg\"", k * 90);
     let mut out = format!("[{key}]\n");
     if p.snapped > 1e-15 {
@@ -87,11 +91,16 @@ fn placement_table(key: &str, p: &QuarterPlacement) -> String {
             p.snapped
         );
     }
+    // The URDF's digits where the table is exact (a length snapped to 0 stays 0).
+    let length = |k: usize| match exact {
+        Some(e) if p.xyz[k] != 0.0 => exact_number(&e[k]),
+        _ => number(p.xyz[k]),
+    };
     out += &format!(
         "xyz = [{}, {}, {}]\nrpy = [{}, {}, {}]\n",
-        number(p.xyz[0]),
-        number(p.xyz[1]),
-        number(p.xyz[2]),
+        length(0),
+        length(1),
+        length(2),
         quarter(p.rpy[0]),
         quarter(p.rpy[1]),
         quarter(p.rpy[2])
@@ -207,10 +216,13 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
     }
     out += "angle_unit = \"radian\"\n";
     out += &format!("gravity = [{}, {}, {}]\n", g0[0], g0[1], g0[2]);
-    for (key, t) in [("base", &table.base), ("tool", &table.tool)] {
+    for (key, t, exact) in [
+        ("base", &table.base, &table.exact_base),
+        ("tool", &table.tool, &table.exact_tool),
+    ] {
         if let Some(p) = written_placement(t) {
             out += "\n";
-            out += &placement_table(key, &p);
+            out += &placement_table(key, &p, exact.as_ref());
         }
     }
     for (i, (((row, inertial), carried), joint)) in table
