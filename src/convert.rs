@@ -270,6 +270,32 @@ fn quarter_rx(alpha: &Written<AngleValue>) -> Option<[[i64; 3]; 3]> {
     Some([[1, 0, 0], [0, c, -s], [0, s, c]])
 }
 
+/// The file's `[base]` or `[tool]` with the fixed transform `f` folded in (B f for the base,
+/// f T for the tool), as TOML; refused where a length would become a sum or a negated
+/// symbol (`what` names the transform).
+fn fold_into(
+    mech: &Mechanism,
+    which: Fixed,
+    f: &Fold,
+    what: impl Fn() -> String,
+) -> Result<String, ConvertError> {
+    let old = mech
+        .placement(which)
+        .map_or(Some(Fold::identity()), Fold::of);
+    old.and_then(|p| match which {
+        Fixed::Base => p.then(f),
+        Fixed::Tool => f.then(&p),
+    })
+    .and_then(|p| p.toml(which.key()))
+    .ok_or_else(|| ConvertError {
+        which,
+        why: format!(
+            "{} would make a length of it a sum or a negated symbol",
+            what()
+        ),
+    })
+}
+
 /// A placement as the file gave it, rewritten (a copy).
 fn copied(mech: &Mechanism, which: Fixed) -> Option<String> {
     mech.placement(which).map(|t| {
@@ -324,17 +350,9 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Result<Converted, ConvertErr
             let note = if last.alpha.value.is_zero() && is_zero_length(&last.a) {
                 String::new()
             } else if let Some(f) = Fold::twist(&last.alpha, &last.a) {
-                let old = mech.tool().map_or(Some(Fold::identity()), Fold::of);
-                let folded = old
-                    .and_then(|t| f.then(&t))
-                    .and_then(|t| t.toml("tool"))
-                    .ok_or_else(|| ConvertError {
-                        which: Fixed::Tool,
-                        why: format!(
-                            "Tx(a_{n}) Rx(alpha_{n}) with a_{n} = {} would make a length of it a sum or a negated symbol",
-                            last.a.text
-                        ),
-                    })?;
+                let folded = fold_into(mech, Fixed::Tool, &f, || {
+                    format!("Tx(a_{n}) Rx(alpha_{n}) with a_{n} = {}", last.a.text)
+                })?;
                 tool = Some(folded);
                 format!(
                     "# The standard table's last row also held a_{n} = {} and alpha_{n} = {}: a fixed\n# tool transform Tx(a_{n}) Rx(alpha_{n}) after frame {n}, which [tool] now holds.\n",
@@ -381,17 +399,9 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Result<Converted, ConvertErr
                 None
             };
             if let Some(f) = folded {
-                let old = mech.base().map_or(Some(Fold::identity()), Fold::of);
-                let b = old
-                    .and_then(|b| b.then(&f))
-                    .and_then(|b| b.toml("base"))
-                    .ok_or_else(|| ConvertError {
-                        which: Fixed::Base,
-                        why: format!(
-                            "Rx(alpha_0) Tx(a_0) with a_0 = {} would make a length of it a sum or a negated symbol",
-                            first.a.text
-                        ),
-                    })?;
+                let b = fold_into(mech, Fixed::Base, &f, || {
+                    format!("Rx(alpha_0) Tx(a_0) with a_0 = {}", first.a.text)
+                })?;
                 base = Some(b);
                 let note = format!(
                     "# The modified table's first row also held alpha_0 = {} and a_0 = {}: a fixed base\n# transform Rx(alpha_0) Tx(a_0) before joint 1, which [base] now holds.\n",

@@ -513,13 +513,20 @@ pub fn derive_output<'m>(
             Quantity::Velocity => {
                 let motions = derive::kinematics::velocities(mech, upto, options.max_terms)
                     .map_err(budget("raise --max-terms, or print fewer links (--links)"))?;
-                let based = match options.frame {
+                // The base frame's placements, derived once for the links and the tool.
+                let base_help = "raise --max-terms: base-frame vectors are products of whole blocks; the link frames (the default) grow far slower";
+                let placements = match options.frame {
                     Frame::Link => None,
                     Frame::Base => Some(
-                        derive::kinematics::base_velocities(mech, &motions, options.max_terms)
-                            .map_err(budget(
-                                "raise --max-terms: base-frame vectors are products of whole blocks; the link frames (the default) grow far slower",
-                            ))?,
+                        derive::kinematics::placements(mech, upto, options.max_terms)
+                            .map_err(budget(base_help))?,
+                    ),
+                };
+                let based = match &placements {
+                    None => None,
+                    Some(p) => Some(
+                        derive::kinematics::base_velocities_in(&motions, p, options.max_terms)
+                            .map_err(budget(base_help))?,
                     ),
                 };
                 let vectors: Vec<(usize, &Vec3, &Vec3)> = match &based {
@@ -541,15 +548,6 @@ pub fn derive_output<'m>(
                 // shown.
                 let tool = match motions.last() {
                     Some(last) if links.contains(&mech.len()) => {
-                        let placements = match options.frame {
-                            Frame::Link => None,
-                            Frame::Base => Some(
-                                derive::kinematics::placements(mech, upto, options.max_terms)
-                                    .map_err(budget(
-                                        "raise --max-terms, or print fewer links (--links)",
-                                    ))?,
-                            ),
-                        };
                         let rotation = placements
                             .as_ref()
                             .and_then(|p| p.last())

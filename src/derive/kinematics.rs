@@ -303,11 +303,20 @@ pub fn base_velocities(
     motions: &[LinkMotion],
     max_terms: usize,
 ) -> Result<Vec<(usize, Vec3, Vec3)>, DeriveError> {
+    let placements = placements(mech, motions.len(), max_terms)?;
+    base_velocities_in(motions, &placements, max_terms)
+}
+
+/// [`base_velocities`] with the links' placements already derived (one per motion).
+pub fn base_velocities_in(
+    motions: &[LinkMotion],
+    placements: &[Placement],
+    max_terms: usize,
+) -> Result<Vec<(usize, Vec3, Vec3)>, DeriveError> {
     let upto = motions.len();
-    let placements = placements(mech, upto, max_terms)?;
     let mut budget = Budget::new(max_terms);
     let mut out = Vec::with_capacity(upto);
-    for (m, p) in motions.iter().zip(&placements) {
+    for (m, p) in motions.iter().zip(placements) {
         let r_terms: usize = p.base_rotation.iter().flatten().map(Poly::len).sum();
         budget.charge(
             m.link,
