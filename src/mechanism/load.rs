@@ -1314,6 +1314,9 @@ fn generated_meaning(name: &str, links: &[Link], gravity_given: bool) -> Option<
         "pi" => return Some("the constant π".into()),
         "T" => return Some("the kinetic energy T".into()),
         "V" => return Some("the potential energy V".into()),
+        "p_tool" | "R0_tool" | "v_tool" | "v0_tool" => {
+            return Some("a label of the tool frame's position or velocity".into());
+        }
         _ => {}
     }
     let split = name.find(|c: char| !c.is_ascii_alphabetic())?;
