@@ -201,10 +201,11 @@ impl Fold {
         }
     }
 
+    /// `None` for a rotation that is not of quarter turns, or a length a sum cannot take.
     fn of(t: &crate::mechanism::Transform) -> Option<Fold> {
         let [x, y, z] = t.xyz();
         Some(Fold {
-            rotation: t.rotation().map(|row| row.map(i64::from)),
+            rotation: t.quarter_rotation()?.map(|row| row.map(i64::from)),
             xyz: [Term::of(x)?, Term::of(y)?, Term::of(z)?],
         })
     }
@@ -279,6 +280,38 @@ fn fold_into(
     f: &Fold,
     what: impl Fn() -> String,
 ) -> Result<String, ConvertError> {
+    if let Some(t) = mech.placement(which)
+        && t.quarter_rotation().is_none()
+    {
+        // A rotation kept as its angles composes only with a translation after it: the
+        // tool's Tx(a) T.
+        return match which {
+            _ if *f == Fold::identity() => {
+                Ok(verbatim(t, which, t.xyz().each_ref().map(length_text)))
+            }
+            Fixed::Tool if f.rotation == Fold::identity().rotation => {
+                let moved: Option<Vec<String>> = (0..3)
+                    .map(|i| Term::of(&t.xyz()[i])?.plus(&f.xyz[i])?.text())
+                    .collect();
+                moved
+                    .map(|xyz| verbatim(t, which, [xyz[0].clone(), xyz[1].clone(), xyz[2].clone()]))
+                    .ok_or_else(|| ConvertError {
+                        which,
+                        why: format!(
+                            "{} would make a length of it a sum or a negated symbol",
+                            what()
+                        ),
+                    })
+            }
+            _ => Err(ConvertError {
+                which,
+                why: format!(
+                    "{} would have to compose with a rotation of other than quarter turns, which is kept as its angles",
+                    what()
+                ),
+            }),
+        };
+    }
     let old = mech
         .placement(which)
         .map_or(Some(Fold::identity()), Fold::of);
@@ -296,13 +329,24 @@ fn fold_into(
     })
 }
 
-/// A placement as the file gave it, rewritten (a copy).
+/// A placement as the file gave it, rewritten (a copy); one turned by other than quarter
+/// turns keeps the file's words.
 fn copied(mech: &Mechanism, which: Fixed) -> Option<String> {
     mech.placement(which).map(|t| {
         Fold::of(t)
             .and_then(|f| f.toml(which.key()))
-            .unwrap_or_default()
+            .unwrap_or_else(|| verbatim(t, which, t.xyz().each_ref().map(length_text)))
     })
+}
+
+/// `[which]` with the translation `xyz` (TOML values) and `t`'s angles as the file wrote them.
+fn verbatim(t: &crate::mechanism::Transform, which: Fixed, xyz: [String; 3]) -> String {
+    let [x, y, z] = xyz;
+    let [r, p, w] = t.rpy().each_ref().map(|a| value_text(&a.text));
+    format!(
+        "\n[{}]\nxyz = [{x}, {y}, {z}]\nrpy = [{r}, {p}, {w}]\n",
+        which.key()
+    )
 }
 
 /// Rewrites `mech` in convention `to`; `to` equal to the file's convention is a copy. The

@@ -65,6 +65,14 @@ fn cases() -> Vec<Case> {
             "gravity = [\"G\", \"tau\", 0]\n[[link]]\nalpha = 90\na = \"M\"\nmass = \"coriolis\"\ncom = [\"C\", 0, 0.1]\ninertia = { ixx = 1, iyy = \"qdd\", izz = 2, about = \"com\" }\n[[link]]\njoint = \"prismatic\"\ntheta = 0\nd = \"inverse_dynamics\"\nalpha = -90\na = \"par\"\nmass = \"parameters\"\ncom = [\"mass_matrix\", 0, 0]\ninertia = { ixx = 1, iyy = 1, izz = 1, about = \"com\" }\n",
         ),
     ));
+    // The PUMA on a base tilted by 30° and turned by 100°: gravity in frame 0 holds the
+    // sines and cosines of angles that are no quarter turns, which the code writes as numbers.
+    mechs.push((
+        "puma560_tilted".to_owned(),
+        common::load_str(&format!(
+            "{puma}\n[base]\nxyz = [0, 0, 0.5]\nrpy = [\"30deg\", 0, \"100deg\"]\n"
+        )),
+    ));
     let mut rng = Rng(1313);
     for k in 0..6 {
         let text = common::random_dynamic_file(&mut rng, 2 + k % 3);

@@ -28,6 +28,16 @@ fn placed_mechanisms() -> Vec<(String, Mechanism)> {
         text += &common::random_placements(&mut rng);
         out.push((text.clone(), common::load_str(&text)));
     }
+    // Some placements are turned by quarter turns only (exact signed permutations), others by
+    // other angles too (atoms of their own).
+    let turned = out
+        .iter()
+        .filter(|(_, m)| m.constants().iter().any(|(name, _)| name.contains('_')))
+        .count();
+    assert!(
+        (6..=18).contains(&turned),
+        "{turned} of 24 turned by other angles"
+    );
     out
 }
 
@@ -224,8 +234,18 @@ fn convert_moves_the_transform_off_the_tables_end_into_the_tool_or_the_base() {
         // the transform would add to is refused, which the other test pins. A tensor about the
         // frame origin is left out (with a comment) by design.
         let symbolic = text.contains("\"tx\"") || text.contains("\"bz\"");
+        // A placement turned by other than quarter turns keeps its angles, and takes only a
+        // translation after it.
+        let placements = &text[text
+            .find("\n[base]")
+            .or(text.find("\n[tool]"))
+            .unwrap_or(text.len())..];
+        let turned = ["30deg", "-0.7rad", "3*pi/4"]
+            .iter()
+            .any(|a| placements.contains(a));
         let convert = |m: &Mechanism, to| match dhomega::convert::convert(m, to) {
             Ok(c) => Some((common::load_str(&c.toml), !c.toml.contains("left out"))),
+            Err(e) if turned && e.to_string().contains("other than quarter turns") => None,
             Err(e) if symbolic => {
                 assert!(
                     e.to_string().contains("a sum or a negated symbol"),
@@ -320,9 +340,15 @@ fn readmes_mechanism_file_example_loads_with_its_base_and_tool() {
         .unwrap();
     let mech = common::load_str(block);
     let base = mech.base().expect("the example has a [base]");
-    assert_eq!(base.rotation(), [[0, -1, 0], [1, 0, 0], [0, 0, 1]]);
+    assert_eq!(
+        base.quarter_rotation(),
+        Some([[0, -1, 0], [1, 0, 0], [0, 0, 1]])
+    );
     let tool = mech.tool().expect("the example has a [tool]");
-    assert_eq!(tool.rotation(), [[1, 0, 0], [0, -1, 0], [0, 0, -1]]);
+    assert_eq!(
+        tool.quarter_rotation(),
+        Some([[1, 0, 0], [0, -1, 0], [0, 0, -1]])
+    );
     assert_eq!(tool.xyz()[2].text, "0.1");
 }
 
@@ -417,4 +443,90 @@ fn eval_dynamics_needs_no_value_for_a_placements_own_symbol() {
     );
     // Setting them is accepted and changes nothing.
     assert_eq!(run(&["--set", "h=3", "--set", "w=0.2"]), stdout);
+}
+
+/// A base pitched by 30° and a tool turned by −45°: their angles print by their names in
+/// every syntax (text and ASCII `cos(base_pitch)`, LaTeX `\cos(\mathrm{base\_pitch})`), the
+/// legend and the LaTeX placement note state their values, and JSON lists them as constants;
+/// a convert keeps them as written.
+#[test]
+fn a_placement_turned_by_other_than_quarter_turns_prints_its_angles_by_name() {
+    let text = "angle_unit = \"degree\"\n[[link]]\na = 0.5\nalpha = 0\n\n[base]\nxyz = [0, 0, 0.4]\nrpy = [0, \"30deg\", 0]\n\n[tool]\nxyz = [0.1, 0, 0]\nrpy = [0, 0, -45]\n";
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("arm.toml"), text).unwrap();
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_dhomega"))
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        assert!(out.stderr.is_empty(), "{args:?}");
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let unicode = run(&["derive", "arm.toml", "--position"]);
+    assert!(
+        unicode.contains("p₁ = [1/2 c₁ cos(base_pitch), 1/2 s₁, 2/5 − 1/2 c₁ sin(base_pitch)]"),
+        "{unicode}"
+    );
+    assert!(
+        unicode.contains("      sin(base_pitch), cos(base_pitch): base_pitch = 30°, the pitch of [base]\n      sin(tool_yaw), cos(tool_yaw): tool_yaw = −45°, the yaw of [tool]\n"),
+        "{unicode}"
+    );
+    let ascii = run(&["derive", "arm.toml", "--position", "--format", "ascii"]);
+    assert!(
+        ascii.contains("p1 = [1/2*cos(theta1)*cos(base_pitch), 1/2*sin(theta1), 2/5 - 1/2*cos(theta1)*sin(base_pitch)]"),
+        "{ascii}"
+    );
+    let latex = run(&[
+        "derive",
+        "arm.toml",
+        "--position",
+        "--format",
+        "latex",
+        "--standalone",
+    ]);
+    assert!(
+        latex.contains(
+            "(p_{1})_{z} &= \\frac{2}{5} - \\frac{1}{2} c_{1} \\sin(\\mathrm{base\\_pitch})"
+        ),
+        "{latex}"
+    );
+    assert!(
+        latex.contains("turned by roll, pitch, yaw $(0^\\circ, 30^{\\circ}, 0^\\circ)$"),
+        "{latex}"
+    );
+    assert!(
+        latex.contains("\\item $\\sin(\\mathrm{base\\_pitch})$, $\\cos(\\mathrm{base\\_pitch})$: $\\mathrm{base\\_pitch} = 30^{\\circ}$, the pitch of [base]\n"),
+        "{latex}"
+    );
+    let json: serde_json::Value = serde_json::from_str(&run(&[
+        "derive",
+        "arm.toml",
+        "--position",
+        "--format",
+        "json",
+    ]))
+    .unwrap();
+    assert_eq!(
+        json["mechanism"]["base"]["rpy_degrees"],
+        serde_json::json!([0, 30.0, 0])
+    );
+    assert_eq!(
+        json["constants"]["base_pitch"],
+        serde_json::json!(30f64.to_radians())
+    );
+    assert_eq!(
+        json["constants"]["tool_yaw"],
+        serde_json::json!((-45f64).to_radians())
+    );
+    let converted = run(&["convert", "arm.toml", "--to", "modified"]);
+    assert!(
+        converted.contains("\n[tool]\nxyz = [0.6, 0, 0]\nrpy = [0, 0, -45]\n"),
+        "{converted}"
+    );
+    assert!(
+        converted.contains("\n[base]\nxyz = [0, 0, 0.4]\nrpy = [0, \"30deg\", 0]\n"),
+        "{converted}"
+    );
 }

@@ -78,24 +78,15 @@ fn table_tip(chain: &urdf::Chain<'_>, table: &urdf::DhTable, q: &[f64]) -> (nume
         rates: vec![0.0; q.len()],
         ..Default::default()
     };
-    let tip = placed_tip(table, &mech, &point);
+    let tip = placed_tip(&mech, &point);
     (tip, toml)
 }
 
-/// The tip's frame by the mechanism file of `table`: its own `[base]`, T_0n and `[tool]`, with
-/// what the file cannot hold of the table's base and tool around them.
-fn placed_tip(
-    table: &urdf::DhTable,
-    mech: &dhomega::mechanism::Mechanism,
-    point: &Point,
-) -> numeric::Mat4 {
-    let outside = dhomega::verify::Placement::of(table);
+/// The tip's frame by an imported mechanism file: its own `[base]`, T_0n and `[tool]`.
+fn placed_tip(mech: &dhomega::mechanism::Mechanism, point: &Point) -> numeric::Mat4 {
     let dh = numeric::dynamics::frames(mech, point);
     let tool = numeric::fixed_transform(mech, dhomega::mechanism::Fixed::Tool, point);
-    numeric::mul(
-        &numeric::mul(&outside.base, &dh[mech.len()]),
-        &numeric::mul(&tool, &outside.tool),
-    )
+    numeric::mul(&dh[mech.len()], &tool)
 }
 
 #[test]
@@ -1303,8 +1294,6 @@ fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
                 }
             }
         }
-        let robot = urdf::parse(xml.as_bytes()).unwrap();
-        let table = urdf::dh_table_in(&robot.chain(None, Some(&tip)).unwrap(), mech.convention());
         let scale = urdf::metres(mech.length_unit());
         let g = [("g".to_owned(), 9.81)]
             .into_iter()
@@ -1340,7 +1329,7 @@ fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
                 ..point.clone()
             };
             let ours = numeric::dynamics::frames(&mech, &point)[n];
-            let theirs = placed_tip(&table, &back, &back_point);
+            let theirs = placed_tip(&back, &back_point);
             for r in 0..3 {
                 for c in 0..4 {
                     let unit = if c == 3 { scale } else { 1.0 };
@@ -1511,13 +1500,14 @@ fn urdfdoms_check_urdf_reads_every_exported_urdf_as_one_chain() {
     }
 }
 
-/// The PUMA 560 laid on its side and lifted by a `[base]`, with a `[tool]`: the base turns
-/// gravity in frame 0.
+/// The PUMA 560 laid on its side, turned by 60° and lifted by a `[base]`, with a `[tool]`
+/// turned by 15° more than a half turn: the base turns gravity in frame 0, and the angles that
+/// are no quarter turns are atoms of their own.
 fn placed_puma() -> (String, String) {
     (
         "puma560-placed".to_owned(),
         format!(
-            "{}\n[base]\nxyz = [0.1, -0.2, 0.672]\nrpy = [\"90deg\", 0, \"-90deg\"]\n\n[tool]\nxyz = [0, 0.05, 0.1]\nrpy = [0, \"180deg\", 0]\n",
+            "{}\n[base]\nxyz = [0.1, -0.2, 0.672]\nrpy = [\"90deg\", 0, \"-60deg\"]\n\n[tool]\nxyz = [0, 0.05, 0.1]\nrpy = [0, \"180deg\", \"15deg\"]\n",
             dhomega::library::find("puma560").unwrap().text
         ),
     )
@@ -2147,4 +2137,61 @@ fn export_writes_a_files_decimals_to_their_last_digit() {
     );
     let toml = dhomega::command::import("x.urdf", xml.as_bytes(), &Default::default()).unwrap();
     assert!(toml.contains("\nd = 0.123456789012345678901\n"), "{toml}");
+}
+
+/// Franka's hand sits on the flange turned by −45° about z (`panda_hand_joint`, rpy
+/// "0 0 -0.785398163397"): the import writes that yaw as the URDF wrote it in the file's
+/// `[tool]`, an angle of its own (`tool_yaw`), and the tool frame that `derive --position`
+/// prints, evaluated, is the hand's frame by the URDF's rule.
+#[test]
+fn a_franka_hand_turned_by_45_degrees_is_a_tool_with_the_urdfs_yaw() {
+    let arm = std::fs::read_to_string(common::root().join("tests/urdf/panda_arm.urdf")).unwrap();
+    let hand = "  <link name=\"panda_hand\"><inertial><origin rpy=\"0 0 0\" xyz=\"0 0 0.03\"/>\
+        <mass value=\"0.73\"/><inertia ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.0025\" iyz=\"0\" izz=\"0.0017\"/>\
+        </inertial></link>\n  <joint name=\"panda_hand_joint\" type=\"fixed\"><parent link=\"panda_link8\"/>\
+        <child link=\"panda_hand\"/><origin rpy=\"0 0 -0.785398163397\" xyz=\"0 0 0\"/></joint>\n</robot>";
+    let xml = arm.replace("</robot>", hand);
+    let options = dhomega::command::ImportOptions {
+        tip: Some("panda_hand".to_owned()),
+        ..Default::default()
+    };
+    let toml = dhomega::command::import("panda_hand.urdf", xml.as_bytes(), &options).unwrap();
+    assert!(
+        toml.contains("\n[tool]\nxyz = [0, 0, 0]\nrpy = [\"0deg\", \"0deg\", -0.785398163397]\n"),
+        "{toml}"
+    );
+    let mech = common::load_str(&toml);
+    #[allow(clippy::approx_constant)] // the URDF's own digits, not π/4
+    let yaw = -0.785398163397;
+    assert_eq!(mech.constants(), [("tool_yaw".to_owned(), yaw)]);
+    let n = mech.len();
+    let placements = dhomega::derive::kinematics::placements(&mech, n, usize::MAX).unwrap();
+    let (rotation, origin) =
+        dhomega::derive::kinematics::tool_placement(&mech, placements.last().unwrap())
+            .unwrap()
+            .unwrap();
+    let printed = format!("{:?}", rotation[0][0]);
+    assert!(printed.contains("tool_yaw"), "{printed}");
+    let robot = urdf::parse(xml.as_bytes()).unwrap();
+    let chain = robot.chain(None, Some("panda_hand")).unwrap();
+    let mut rng = Rng(45);
+    for _ in 0..4 {
+        let q: Vec<f64> = (0..n).map(|_| rng.uniform(-2.5, 2.5)).collect();
+        let tip = *numeric::urdf::frames(&chain, &q).last().unwrap();
+        let point = Point {
+            q,
+            rates: vec![0.0; n],
+            ..Default::default()
+        };
+        for r in 0..3 {
+            let at = |p: &dhomega::algebra::Poly| p.eval(|a| point.atom(&mech, a));
+            assert!((at(&origin[r]) - tip[r][3]).abs() < 1e-12, "p_tool[{r}]");
+            for c in 0..3 {
+                assert!(
+                    (at(&rotation[r][c]) - tip[r][c]).abs() < 1e-12,
+                    "R0_tool[{r}][{c}]"
+                );
+            }
+        }
+    }
 }

@@ -11,7 +11,8 @@
 //!                     12..=14 first moment MX..MZ, 16..=21 inertia about the origin XX..ZZ;
 //!                     gravity g is slot 11 of link 0), 2 row angle, 3 user symbol
 //! bits 10..29  index  joint / row / symbol number
-//! bit  9       class  kind 0: 0 Θ̇_j, 1 Θ̈_j; row angles: 0 θ_j, 1 α_j;
+//! bit  9       class  kind 0: 0 Θ̇_j, 1 Θ̈_j; row angles: 0 θ_j, 1 α_j (and, at the
+//!                     top indices, the placements' roll, pitch and yaw);
 //!                     user symbols: 0 inside sin/cos, 1 the symbol itself
 //! bit  8       fn     0 sin, 1 cos
 //! bits 0..7    pow    1..=255
@@ -31,9 +32,27 @@ pub enum Angle {
     Theta(u32),
     /// α_j, the twist written in row j of the table.
     Alpha(u32),
+    /// A roll, pitch or yaw of `[base]` or `[tool]` that is no quarter turn, by its index in
+    /// [`PLACEMENT_ANGLES`].
+    Placement(u32),
     /// A user's symbol, by its number in the mechanism's symbol table.
     Symbol(u32),
 }
+
+/// The placement angles' names (ASCII, JSON and code), by [`Angle::Placement`] index:
+/// `[base]`'s roll, pitch and yaw, then `[tool]`'s.
+pub const PLACEMENT_ANGLES: [&str; 6] = [
+    "base_roll",
+    "base_pitch",
+    "base_yaw",
+    "tool_roll",
+    "tool_pitch",
+    "tool_yaw",
+];
+
+/// The packed row index of the first placement angle: past every row a table can have, so
+/// the placements print after the rows' angles.
+const PLACEMENT_INDEX: u32 = MAX_INDEX - 7;
 
 /// The six independent entries of a symmetric inertia tensor, in file order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -183,7 +202,11 @@ impl Atom {
                 };
                 match angle {
                     Angle::Theta(j) => (2, j, 0, func),
+                    // Twist indices stop short of the placements' (no table is that long).
+                    Angle::Alpha(j) if j >= PLACEMENT_INDEX => return None,
                     Angle::Alpha(j) => (2, j, 1, func),
+                    Angle::Placement(k) if k as usize >= PLACEMENT_ANGLES.len() => return None,
+                    Angle::Placement(k) => (2, PLACEMENT_INDEX + k, 1, func),
                     Angle::Symbol(k) => (3, k, 0, func),
                 }
             }
@@ -222,6 +245,9 @@ impl Atom {
                 }
             }
             (2, 0) => Atom::Trig(func, Angle::Theta(index)),
+            (2, _) if index >= PLACEMENT_INDEX => {
+                Atom::Trig(func, Angle::Placement(index - PLACEMENT_INDEX))
+            }
             (2, _) => Atom::Trig(func, Angle::Alpha(index)),
             (_, 0) => Atom::Trig(func, Angle::Symbol(index)),
             _ => Atom::Symbol(index),

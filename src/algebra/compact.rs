@@ -93,6 +93,8 @@ fn factor_key<'a>(f: &FactorView<'a>) -> FactorKey<'a> {
             match angle {
                 Angle::Theta(j) => (1, *j, 0, func, SumKey::One(*j)),
                 Angle::Alpha(j) => (1, *j, 1, func, NONE),
+                // After every row's angles, as packed.
+                Angle::Placement(k) => (1, u32::MAX, *k, func, NONE),
                 Angle::Symbol(k) => (2, *k, 0, func, NONE),
             }
         }

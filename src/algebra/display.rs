@@ -100,6 +100,14 @@ pub(crate) fn subscript_digits(digits: &str) -> String {
         .collect()
 }
 
+/// The name of placement angle `k` (`base_roll`, …, `tool_yaw`).
+pub fn placement_name(k: u32) -> &'static str {
+    super::atom::PLACEMENT_ANGLES
+        .get(k as usize)
+        .copied()
+        .unwrap_or("placement")
+}
+
 /// `beta` → `β`, `alpha2` → `α₂`, `phi_1` → `φ₁`; `None` for other names.
 pub fn greek_name(name: &str) -> Option<String> {
     let letters_end = name
@@ -377,6 +385,11 @@ pub fn write_factor(
                     symbols.twist_index(j)
                 )
             }
+            // A placement angle prints as a non-Greek symbol does, by its name (`sin(tool_yaw)`).
+            (Angle::Placement(k), Syntax::Latex) => {
+                write!(out, "\\{}({})", long(t), latex_name(placement_name(k)))
+            }
+            (Angle::Placement(k), _) => write!(out, "{}({})", long(t), placement_name(k)),
             (Angle::Symbol(k), syntax) => {
                 let name = symbols.name(k).unwrap_or("?");
                 match (greek_name(name), syntax) {

@@ -18,12 +18,12 @@ mod rational;
 use std::collections::BTreeMap;
 use std::fmt;
 
-pub use atom::{Angle, Atom, Axis, InertiaComponent, MAX_INDEX, MAX_POW, Trig};
+pub use atom::{Angle, Atom, Axis, InertiaComponent, MAX_INDEX, MAX_POW, PLACEMENT_ANGLES, Trig};
 pub use compact::{Combo, Compact, CompactTerm, MAX_COMPACT_TERMS, expand_trig};
 pub use display::{
     Display, FactorView, MINUS, TermSpans, ascii_name, columns, decimal, greek_name,
-    greek_name_of_char, latex_name, subscript, superscript, write_atom, write_factor, write_poly,
-    write_poly_spans, write_terms, write_terms_spans,
+    greek_name_of_char, latex_name, placement_name, subscript, superscript, write_atom,
+    write_factor, write_poly, write_poly_spans, write_terms, write_terms_spans,
 };
 pub use parse::{ParseError, parse_poly};
 pub use poly::{Poly, SinCos, Term, Terms};
@@ -450,13 +450,15 @@ mod tests {
             let mut factors = Vec::new();
             for _ in 0..rng.below(5) {
                 let j = rng.below(12) as u32 + 1;
-                let atom = match rng.below(7) {
+                let atom = match rng.below(9) {
                     0 => Atom::Rate(j),
                     1 => Atom::Accel(j),
                     2 => Atom::sin(Angle::Theta(j)),
                     3 => Atom::cos(Angle::Theta(j)),
                     4 => Atom::sin(Angle::Alpha(j)),
                     5 => Atom::cos(Angle::Alpha(j)),
+                    6 => Atom::sin(Angle::Placement(j % 6)),
+                    7 => Atom::cos(Angle::Placement(j % 6)),
                     _ if symbols.is_empty() => Atom::Rate(j),
                     _ => Atom::sin(Angle::Symbol(rng.below(symbols.len() as u64) as u32)),
                 };
@@ -502,6 +504,7 @@ mod tests {
                 let x = match atom {
                     Atom::Trig(_, Angle::Theta(j)) => 0.7 * f64::from(j),
                     Atom::Trig(_, Angle::Alpha(j)) => -0.4 * f64::from(j),
+                    Atom::Trig(_, Angle::Placement(k)) => 0.25 + f64::from(k),
                     Atom::Trig(_, Angle::Symbol(k)) => 1.1 + f64::from(k),
                     _ => 0.0,
                 };

@@ -141,6 +141,12 @@ impl<'s> Grammar<'s> {
                     return Ok((rest, Atom::Trig(t, angle(j))));
                 }
             }
+            if let Some(k) = super::atom::PLACEMENT_ANGLES
+                .iter()
+                .position(|p| *p == name)
+            {
+                return Ok((rest, Atom::Trig(t, Angle::Placement(k as u32))));
+            }
             return match self.symbols.index(name) {
                 Some(k) => Ok((rest, Atom::Trig(t, Angle::Symbol(k)))),
                 None => Err(nom::Err::Error(nom::error::Error::new(

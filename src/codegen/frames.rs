@@ -39,14 +39,14 @@ pub fn frames_javascript(mech: &Mechanism) -> Result<Frames, DeriveError> {
         links.push((entries, t));
     }
     // Frame 0 in the base frame: `[base]`, else the identity.
-    let base_r = inertial::fixed_rotation(mech, Fixed::Base);
+    let base_r = inertial::fixed_rotation(mech, Fixed::Base)?;
     let base_o = inertial::fixed_translation(mech, Fixed::Base)?;
     let base_r: [Expr; 9] = std::array::from_fn(|k| b.poly(&base_r[k / 3][k % 3]));
     let base_o: [Expr; 3] = std::array::from_fn(|k| b.poly(&base_o[k]));
     // The tool frame after frame n, when the file has a `[tool]`.
     let tool: Option<([Expr; 9], [Expr; 3])> = match mech.tool() {
         Some(_) => {
-            let r = inertial::fixed_rotation(mech, Fixed::Tool);
+            let r = inertial::fixed_rotation(mech, Fixed::Tool)?;
             let t = inertial::fixed_translation(mech, Fixed::Tool)?;
             Some((
                 std::array::from_fn(|k| b.poly(&r[k / 3][k % 3])),

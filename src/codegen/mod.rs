@@ -376,6 +376,17 @@ impl<'m> Builder<'m> {
                 }
                 v => (value(v), None, format!("a{j}")),
             },
+            // A placement's angle is a number (the loader refuses symbols there).
+            Angle::Placement(k) => (
+                Some(
+                    self.mech
+                        .placement_angle(k)
+                        .and_then(|a| a.value.radians())
+                        .unwrap_or(0.0),
+                ),
+                None,
+                String::new(),
+            ),
             Angle::Symbol(k) => {
                 let name = self.mech.symbols().name(k).unwrap_or("x").to_owned();
                 (

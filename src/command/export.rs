@@ -4,7 +4,7 @@
 use super::Error;
 use crate::derive::DEFAULT_MAX_TERMS;
 use crate::mechanism::{Convention, JointKind, Length, Mechanism};
-use crate::numeric::{self, Point, Rng, geometry::identity};
+use crate::numeric::{self, Point, Rng};
 use crate::urdf::{self, ExportError};
 use crate::verify::{Placement, UrdfQuantity, tip_difference, urdf_tip, verify_placed};
 
@@ -82,8 +82,6 @@ pub fn export(mech: &Mechanism, shown: &str, format: ExportFormat) -> Result<Str
             ..Default::default()
         };
         let placement = Placement {
-            base: identity(),
-            tool: identity(),
             snapped: 0.0,
             gravity: numeric::dynamics::gravity(mech, &point),
         };
@@ -139,13 +137,6 @@ fn tip_error(mech: &Mechanism, chain: &urdf::Chain<'_>, scale: f64) -> Result<f6
                 })
             })
             .sum::<f64>();
-    // The URDF is the table's whole chain: nothing stands outside the file's placements.
-    let outside = Placement {
-        base: identity(),
-        tool: identity(),
-        snapped: 0.0,
-        gravity: [0.0; 3],
-    };
     let mut rng = Rng(EXPORT_SEED);
     let mut worst = 0.0f64;
     for _ in 0..EXPORT_CHECKS {
@@ -162,7 +153,7 @@ fn tip_error(mech: &Mechanism, chain: &urdf::Chain<'_>, scale: f64) -> Result<f6
             ..Default::default()
         };
         let tip = urdf_tip(chain, &urdf_q);
-        worst = worst.max(tip_difference(&tip, mech, &outside, &point, scale) / size);
+        worst = worst.max(tip_difference(&tip, mech, &point, scale) / size);
     }
     if worst > 1e-9 {
         return Err(Error::Internal(

@@ -81,7 +81,7 @@ pub(crate) fn potential_energy(
     // Frame 0's origin as seen from the base origin, in frame 0's axes: R_bᵀ t_b.
     let mut origin: Vec3 = row_times(
         &super::inertial::fixed_translation(mech, Fixed::Base)?,
-        &super::inertial::fixed_rotation(mech, Fixed::Base),
+        &super::inertial::fixed_rotation(mech, Fixed::Base)?,
     )?;
     let mut v = Poly::zero();
     for (n, p) in params.iter().enumerate() {

@@ -250,17 +250,46 @@ pub fn gravity(mech: &Mechanism) -> Result<Vec3, DeriveError> {
             Poly::atom(Atom::Gravity)?.neg()?,
         ],
     };
-    let r = fixed_rotation(mech, Fixed::Base);
+    let r = fixed_rotation(mech, Fixed::Base)?;
     Ok(super::row_times(&g, &r)?)
 }
 
 /// The rotation of `[base]` (frame 0 in the base frame) or `[tool]` (the tool frame in
-/// frame n) as a matrix of the constants 0 and ±1: the identity when the file gives none.
-pub fn fixed_rotation(mech: &Mechanism, which: Fixed) -> Mat3 {
-    let r = mech
-        .placement(which)
-        .map_or([[1, 0, 0], [0, 1, 0], [0, 0, 1]], |t| t.rotation());
-    r.map(|row| row.map(|e| Poly::constant(Rational::int(e as i64))))
+/// frame n), Rz(yaw) Ry(pitch) Rx(roll): entries 0 and ±1 for quarter turns, polynomials in
+/// the placement angles' sines and cosines otherwise; the identity when the file gives none.
+pub fn fixed_rotation(mech: &Mechanism, which: Fixed) -> Result<Mat3, DeriveError> {
+    let one = || Poly::constant(Rational::ONE);
+    let [roll, pitch, yaw] = [0, 1, 2].map(|n| mech.placement_sin_cos(which, n));
+    let (roll, pitch, yaw) = (roll?, pitch?, yaw?);
+    let rz = [
+        [yaw.cos.clone(), yaw.sin.neg()?, Poly::zero()],
+        [yaw.sin.clone(), yaw.cos.clone(), Poly::zero()],
+        [Poly::zero(), Poly::zero(), one()],
+    ];
+    let ry = [
+        [pitch.cos.clone(), Poly::zero(), pitch.sin.clone()],
+        [Poly::zero(), one(), Poly::zero()],
+        [pitch.sin.neg()?, Poly::zero(), pitch.cos.clone()],
+    ];
+    let rx = [
+        [one(), Poly::zero(), Poly::zero()],
+        [Poly::zero(), roll.cos.clone(), roll.sin.neg()?],
+        [Poly::zero(), roll.sin.clone(), roll.cos.clone()],
+    ];
+    let product = |a: &Mat3, b: &Mat3| -> Result<Mat3, DeriveError> {
+        let mut out: Mat3 = Default::default();
+        for (i, row) in out.iter_mut().enumerate() {
+            for (j, entry) in row.iter_mut().enumerate() {
+                for k in 0..3 {
+                    if !a[i][k].is_zero() && !b[k][j].is_zero() {
+                        *entry = entry.add(&a[i][k].mul(&b[k][j])?)?;
+                    }
+                }
+            }
+        }
+        Ok(out)
+    };
+    product(&product(&rz, &ry)?, &rx)
 }
 
 /// The translation of `[base]` (frame 0's origin in the base frame) or `[tool]` (the tool

@@ -191,7 +191,7 @@ pub fn placements(
     let upto = upto.min(mech.len());
     let mut budget = Budget::new(max_terms);
     let mut out: Vec<Placement> = Vec::with_capacity(upto);
-    let base_r = super::inertial::fixed_rotation(mech, Fixed::Base);
+    let base_r = super::inertial::fixed_rotation(mech, Fixed::Base)?;
     let base_p = super::inertial::fixed_translation(mech, Fixed::Base)?;
     for row in 1..=upto {
         let rotation = rotation_block(mech, row)?;
@@ -254,7 +254,7 @@ pub fn tool_placement(
     if mech.tool().is_none() {
         return Ok(None);
     }
-    let r = super::inertial::fixed_rotation(mech, Fixed::Tool);
+    let r = super::inertial::fixed_rotation(mech, Fixed::Tool)?;
     let t = super::inertial::fixed_translation(mech, Fixed::Tool)?;
     let normal = |v: Vec3| -> Result<Vec3, AlgebraError> {
         Ok([
@@ -288,7 +288,7 @@ pub fn tool_velocity(
     let in_n = add(&last.velocity, &cross(&last.omega, &t)?)?;
     let v = match base_rotation {
         Some(r) => mat_vec(r, &in_n)?,
-        None => row_times(&in_n, &super::inertial::fixed_rotation(mech, Fixed::Tool))?,
+        None => row_times(&in_n, &super::inertial::fixed_rotation(mech, Fixed::Tool)?)?,
     };
     Ok(Some([
         v[0].normal_form()?,

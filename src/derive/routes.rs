@@ -187,7 +187,7 @@ pub fn omegas_base(
     upto: usize,
     max_terms: usize,
 ) -> Result<Vec<Vec3>, DeriveError> {
-    let start = super::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Base);
+    let start = super::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Base)?;
     omegas_from(mech, upto, max_terms, start)
 }
 

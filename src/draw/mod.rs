@@ -91,7 +91,7 @@ pub struct Placed {
 pub fn frames(mech: &Mechanism, point: &Point) -> Result<Vec<Placed>, DeriveError> {
     let value = |p: &crate::algebra::Poly| p.eval(|atom| point.atom(mech, atom));
     // Frame 0 where the file's `[base]` puts it in the base frame (else the identity).
-    let base_r = derive::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Base);
+    let base_r = derive::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Base)?;
     let base_o = derive::inertial::fixed_translation(mech, crate::mechanism::Fixed::Base)?;
     let mut r: [[f64; 3]; 3] =
         std::array::from_fn(|i| std::array::from_fn(|j| value(&base_r[i][j])));
@@ -117,7 +117,7 @@ pub fn frames(mech: &Mechanism, point: &Point) -> Result<Vec<Placed>, DeriveErro
     }
     // The tool frame of `[tool]`, after frame n: R_n R_t, O_n + R_n t_t.
     if mech.tool().is_some() {
-        let tr = derive::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Tool);
+        let tr = derive::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Tool)?;
         let tt = derive::inertial::fixed_translation(mech, crate::mechanism::Fixed::Tool)?;
         let tr: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| value(&tr[i][j])));
         let tt: [f64; 3] = std::array::from_fn(|k| value(&tt[k]));

@@ -127,10 +127,10 @@ pub enum LoadErrorKind {
     LimitsOrder {
         place: Place,
     },
-    /// A `[base]` or `[tool]` angle that is not a quarter turn.
-    NotQuarterTurn {
+    /// A symbol as a `[base]` or `[tool]` angle.
+    PlacementSymbol {
         place: Place,
-        text: String,
+        name: String,
     },
     /// An inertia tensor in a file with masses that does not say which point it is about.
     AboutMissing {
@@ -238,8 +238,8 @@ impl LoadError {
                 "write a fraction as \"p/q\" with decimal numbers, such as \"1/3\" or \"0.25/3.7\"".into(),
             ),
             NotPositive { .. } => Some("a mass is a number of zero or more, or a symbol".into()),
-            NotQuarterTurn { .. } => Some(
-                "write 0, 90deg, -90deg or 180deg (with angle_unit = \"radian\", 1.5707963267948966 is 90°); a base or tool turned by any other angle is not supported yet".into(),
+            PlacementSymbol { .. } => Some(
+                "write the angle as a number, such as \"-45deg\" or 0.7853981633974483".into(),
             ),
             LimitsOrder { .. } => Some(
                 "write [lower, upper], lower first; a joint without limits needs no `limits`".into(),
@@ -495,9 +495,9 @@ impl fmt::Display for LoadError {
                 "`{key}` {place} must be a finite decimal number or a symbol name"
             ),
             NotPositive { key, place } => write!(f, "`{key}` {place} cannot be negative"),
-            NotQuarterTurn { place, text } => write!(
+            PlacementSymbol { place, name } => write!(
                 f,
-                "`rpy` {place} holds {text}, which is not a quarter turn: a base or tool rotation is kept exact, in quarter turns"
+                "`rpy` {place} holds the symbol `{name}`: a base or tool is turned by numbers"
             ),
             LimitsOrder { place } => write!(
                 f,

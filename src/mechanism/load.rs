@@ -628,7 +628,7 @@ impl<'s> Loader<'s> {
             text: "0".to_owned(),
         };
         let zero_angle = || Written {
-            value: 0,
+            value: AngleValue::QuarterTurns(0),
             text: "0".to_owned(),
         };
         let mut xyz = [zero_length(), zero_length(), zero_length()];
@@ -666,24 +666,20 @@ impl<'s> Loader<'s> {
                     xyz[n] = self.length("xyz", place, Some(entry))?;
                 } else {
                     let angle = self.angle("rpy", place, entry)?;
-                    let AngleValue::QuarterTurns(turns) = angle.value else {
-                        let text = match angle.value {
-                            AngleValue::Symbol(name) => format!("the symbol `{name}`"),
-                            _ => angle.text,
-                        };
+                    if let AngleValue::Symbol(name) = &angle.value {
                         return Err(LoadError::new(
-                            LoadErrorKind::NotQuarterTurn { place, text },
+                            LoadErrorKind::PlacementSymbol {
+                                place,
+                                name: name.clone(),
+                            },
                             entry.span(),
                         ));
-                    };
-                    rpy[n] = Written {
-                        value: turns,
-                        text: angle.text,
-                    };
+                    }
+                    rpy[n] = angle;
                 }
             }
         }
-        Ok(Transform::new(xyz, rpy))
+        Ok(Transform::new(xyz, rpy).expect("no symbol stands in rpy"))
     }
 
     /// `limits = [lower, upper]`: a revolute joint's angles (numbers in the file's unit, or
@@ -1318,6 +1314,9 @@ fn generated_meaning(name: &str, links: &[Link], gravity_given: bool) -> Option<
             return Some("a label of the tool frame's position or velocity".into());
         }
         _ => {}
+    }
+    if let Some(owner) = super::model::placement_angle_owner(name) {
+        return Some(owner);
     }
     let split = name.find(|c: char| !c.is_ascii_alphabetic())?;
     let (head, index) = name.split_at(split);

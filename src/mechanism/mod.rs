@@ -15,5 +15,6 @@ pub(crate) use load::exact_decimal;
 pub use load::load;
 pub use model::{
     About, Convention, Fixed, Inertia, InertiaValue, JointKind, Length, Limits, Link, MAX_LINKS,
-    MAX_NAME_LEN, Mechanism, NameError, Slot, Transform, Written, quarter_rpy_of,
+    MAX_NAME_LEN, Mechanism, NameError, Slot, Transform, Written, placement_angle_owner,
+    placement_index, quarter_rpy_of,
 };

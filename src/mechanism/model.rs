@@ -162,19 +162,21 @@ impl Fixed {
 
 /// A fixed placement as URDF's `<origin xyz rpy>` gives it: translation by `xyz` (lengths in
 /// the table's unit, numbers or symbols), then the rotation Rz(yaw) Ry(pitch) Rx(roll) of
-/// `rpy`. Every angle is a quarter turn, so the rotation is a signed permutation, exact.
+/// `rpy`. A quarter turn's sine and cosine are exact; any other angle is an atom
+/// ([`Angle::Placement`]) whose value the outputs report, as a numeric twist's is.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Transform {
     xyz: [Written<Length>; 3],
-    rpy: [Written<i64>; 3],
-    rotation: [[i8; 3]; 3],
+    rpy: [Written<AngleValue>; 3],
 }
 
 impl Transform {
-    /// The placement of `xyz` and of `rpy` in quarter turns (roll, pitch, yaw).
-    pub fn new(xyz: [Written<Length>; 3], rpy: [Written<i64>; 3]) -> Transform {
-        let rotation = quarter_rpy(rpy[0].value, rpy[1].value, rpy[2].value);
-        Transform { xyz, rpy, rotation }
+    /// The placement of `xyz` and `rpy` (roll, pitch, yaw); `None` when an angle is a symbol.
+    pub fn new(xyz: [Written<Length>; 3], rpy: [Written<AngleValue>; 3]) -> Option<Transform> {
+        if rpy.iter().any(|a| matches!(a.value, AngleValue::Symbol(_))) {
+            return None;
+        }
+        Some(Transform { xyz, rpy })
     }
 
     /// The translation, as the file wrote it.
@@ -182,24 +184,62 @@ impl Transform {
         &self.xyz
     }
 
-    /// Roll, pitch and yaw in quarter turns, as the file wrote them.
-    pub fn rpy(&self) -> &[Written<i64>; 3] {
+    /// Roll, pitch and yaw, as the file wrote them: quarter turns or other numbers, never
+    /// symbols.
+    pub fn rpy(&self) -> &[Written<AngleValue>; 3] {
         &self.rpy
     }
 
-    /// The rotation matrix, row by row: entries 0 and ±1, one non-zero per row and column.
-    pub fn rotation(&self) -> [[i8; 3]; 3] {
-        self.rotation
+    /// Roll, pitch and yaw in radians.
+    pub fn rpy_radians(&self) -> [f64; 3] {
+        self.rpy
+            .each_ref()
+            .map(|a| a.value.radians().unwrap_or(0.0))
+    }
+
+    /// The rotation matrix row by row when every angle is a quarter turn (entries 0 and ±1,
+    /// one non-zero per row and column); `None` otherwise.
+    pub fn quarter_rotation(&self) -> Option<[[i8; 3]; 3]> {
+        let turns = |a: &Written<AngleValue>| match a.value {
+            AngleValue::QuarterTurns(k) => Some(k),
+            _ => None,
+        };
+        Some(quarter_rpy(
+            turns(&self.rpy[0])?,
+            turns(&self.rpy[1])?,
+            turns(&self.rpy[2])?,
+        ))
     }
 
     /// `true` when the rotation is the identity and every length is the number 0.
     pub fn is_identity(&self) -> bool {
-        self.rotation == [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+        self.quarter_rotation() == Some([[1, 0, 0], [0, 1, 0], [0, 0, 1]])
             && self
                 .xyz
                 .iter()
                 .all(|w| matches!(w.value, Length::Number(x) if x == 0.0))
     }
+}
+
+/// What `name` is when it is a placement angle's (`tool_yaw`: "the yaw of [tool]").
+pub fn placement_angle_owner(name: &str) -> Option<String> {
+    let k = crate::algebra::PLACEMENT_ANGLES
+        .iter()
+        .position(|p| *p == name)?;
+    let which = if k < 3 { "base" } else { "tool" };
+    Some(format!(
+        "the {} of [{which}]",
+        ["roll", "pitch", "yaw"][k % 3]
+    ))
+}
+
+/// The [`Angle::Placement`] index of `which`'s roll (`n` = 0), pitch (1) or yaw (2).
+pub fn placement_index(which: Fixed, n: usize) -> u32 {
+    let first = match which {
+        Fixed::Base => 0,
+        Fixed::Tool => 3,
+    };
+    first + n as u32
 }
 
 /// The roll, pitch and yaw in quarter turns that give `rotation` (a signed permutation), the
@@ -342,6 +382,16 @@ impl Mechanism {
                 let AngleValue::Symbol(name) = value else {
                     continue;
                 };
+                if let Some(owner) = placement_angle_owner(name) {
+                    return Err((
+                        row,
+                        slot,
+                        NameError::Reserved {
+                            name: name.clone(),
+                            owner,
+                        },
+                    ));
+                }
                 if let Some((class, j)) = generated_name(name) {
                     // Craig's `alpha1` in row 2 cannot also be row 1's own `alpha1`.
                     let taken = row >= 2
@@ -662,6 +712,27 @@ impl Mechanism {
         }
     }
 
+    /// sin and cos of `[base]`'s or `[tool]`'s roll (`n` = 0), pitch (1) or yaw (2): exact for
+    /// a quarter turn (and for a placement the file does not give), else the atoms of
+    /// [`Angle::Placement`].
+    pub fn placement_sin_cos(&self, which: Fixed, n: usize) -> Result<SinCos, AlgebraError> {
+        match self.placement(which).map(|t| &t.rpy()[n].value) {
+            None => Ok(SinCos::quarter_turns(0)),
+            Some(AngleValue::QuarterTurns(k)) => Ok(SinCos::quarter_turns(*k)),
+            Some(_) => SinCos::of(Angle::Placement(placement_index(which, n))),
+        }
+    }
+
+    /// The placement angle an [`Angle::Placement`] stands for, if the file gives it.
+    pub fn placement_angle(&self, k: u32) -> Option<&Written<AngleValue>> {
+        let which = match k / 3 {
+            0 => Fixed::Base,
+            1 => Fixed::Tool,
+            _ => return None,
+        };
+        self.placement(which).map(|t| &t.rpy()[(k % 3) as usize])
+    }
+
     /// The joints that have a rate Θ̇_j (the revolute ones).
     pub fn rate(&self, row: usize) -> Option<Atom> {
         (self.link(row).joint == JointKind::Revolute).then_some(Atom::Rate(row as u32))
@@ -681,6 +752,15 @@ impl Mechanism {
                 out.push((format!("alpha{row}"), r));
             }
         }
+        for (k, name) in crate::algebra::PLACEMENT_ANGLES.iter().enumerate() {
+            if let Some(Written {
+                value: AngleValue::Numeric(r),
+                ..
+            }) = self.placement_angle(k as u32)
+            {
+                out.push(((*name).to_owned(), *r));
+            }
+        }
         out
     }
 
@@ -695,6 +775,7 @@ impl Mechanism {
         match angle {
             Angle::Theta(j) => format!("theta{j}"),
             Angle::Alpha(j) => format!("alpha{j}"),
+            Angle::Placement(k) => crate::algebra::placement_name(k).to_owned(),
             Angle::Symbol(k) => self.symbols.name(k).unwrap_or("?").to_owned(),
         }
     }

@@ -90,6 +90,12 @@ impl Point {
             Atom::Trig(t, Angle::Alpha(j)) => {
                 trig(t, self.angle(&mech.link(j as usize).alpha.value))
             }
+            Atom::Trig(t, Angle::Placement(k)) => trig(
+                t,
+                mech.placement_angle(k)
+                    .and_then(|a| a.value.radians())
+                    .unwrap_or(0.0),
+            ),
             Atom::Trig(t, Angle::Symbol(k)) => {
                 trig(t, self.symbol(mech.symbols().name(k).unwrap_or("")))
             }
@@ -174,10 +180,7 @@ pub fn fixed_transform(mech: &Mechanism, which: Fixed, p: &Point) -> Mat4 {
         return identity();
     };
     let [x, y, z] = t.xyz().each_ref().map(|w| p.length(&w.value));
-    let [roll, pitch, yaw] = t
-        .rpy()
-        .each_ref()
-        .map(|w| w.value as f64 * std::f64::consts::FRAC_PI_2);
+    let [roll, pitch, yaw] = t.rpy_radians();
     mul(
         &mul(&trans(x, y, z), &rot_z(yaw)),
         &mul(&rot_y(pitch), &rot_x(roll)),

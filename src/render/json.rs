@@ -5,7 +5,7 @@ use serde::ser::{SerializeMap, SerializeSeq, SerializeStruct};
 
 use super::{Report, Shown};
 use crate::algebra::{Angle, Atom, FactorView, Notation, Poly, Trig};
-use crate::mechanism::Mechanism;
+use crate::mechanism::{AngleValue, Mechanism};
 
 /// The `dhomega` field: bumped only on an incompatible schema change.
 pub const SCHEMA_VERSION: &str = "1";
@@ -43,20 +43,34 @@ struct MechanismInfo<'a> {
 }
 
 /// A fixed placement: its translation as the file wrote it (numbers' decimals, symbols'
-/// names) and its roll, pitch and yaw in degrees (multiples of 90).
+/// names) and its roll, pitch and yaw in degrees (an integer for a quarter turn, exact).
 #[derive(Serialize)]
 struct PlacementInfo<'a> {
     xyz: [&'a str; 3],
-    rpy_degrees: [i64; 3],
+    rpy_degrees: [Degrees; 3],
+}
+
+/// An angle in degrees: a multiple of 90 exactly, or another number.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum Degrees {
+    Quarter(i64),
+    Other(f64),
 }
 
 impl<'a> PlacementInfo<'a> {
     fn of(t: &'a crate::mechanism::Transform) -> PlacementInfo<'a> {
         let [x, y, z] = t.xyz();
-        let [r, p, w] = t.rpy();
+        let degrees = |a: &crate::mechanism::Written<AngleValue>| match a.value {
+            AngleValue::QuarterTurns(k) => Degrees::Quarter(k * 90),
+            // To a billionth of a degree: the file's "30deg" is 30, not 29.999999999999996.
+            _ => {
+                Degrees::Other((a.value.radians().unwrap_or(0.0).to_degrees() * 1e9).round() / 1e9)
+            }
+        };
         PlacementInfo {
             xyz: [&x.text, &y.text, &z.text],
-            rpy_degrees: [r.value * 90, p.value * 90, w.value * 90],
+            rpy_degrees: t.rpy().each_ref().map(degrees),
         }
     }
 }

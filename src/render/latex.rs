@@ -6,7 +6,7 @@ use std::fmt::{self, Write};
 use super::preset::written_angle;
 use super::{Document, Report, Shown};
 use crate::algebra::{Notation, Poly, Symbols};
-use crate::mechanism::{Convention, JointKind, Length, Mechanism, Written};
+use crate::mechanism::{AngleValue, Convention, JointKind, Length, Mechanism, Written};
 
 /// How wide a broken line's terms may be, in [`width`]'s units (about one glyph each): with
 /// the label and `&=`, a line of an 11-point article with 2 cm margins (`--standalone`).
@@ -191,7 +191,10 @@ pub(super) fn placement_note(mech: &Mechanism) -> Option<String> {
             let rpy: Vec<String> = t
                 .rpy()
                 .iter()
-                .map(|k| format!("{}^\\circ", k.value * 90))
+                .map(|a| match a.value {
+                    AngleValue::QuarterTurns(k) => format!("{}^\\circ", k * 90),
+                    _ => written_angle(a, mech.angle_unit(), Notation::Latex),
+                })
                 .collect();
             let place = format!(
                 "at $({})$ turned by roll, pitch, yaw $({})$",

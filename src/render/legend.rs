@@ -108,6 +108,23 @@ pub fn legend_for(mech: &Mechanism, notation: Notation, motion: Motion) -> Vec<S
             _ => {}
         }
     }
+    // A base or tool turned by other than quarter turns: its angles are atoms of their own.
+    for (k, name) in crate::algebra::PLACEMENT_ANGLES.iter().enumerate() {
+        let Some(angle) = mech.placement_angle(k as u32) else {
+            continue;
+        };
+        if !matches!(angle.value, AngleValue::Numeric(_)) {
+            continue;
+        }
+        let shown = p.symbol(name);
+        let owner = crate::mechanism::placement_angle_owner(name).unwrap_or_default();
+        lines.push(format!(
+            "{}, {}: {}, {owner}",
+            p.math(&p.trig_call(true, &shown)),
+            p.math(&p.trig_call(false, &shown)),
+            p.math(&format!("{shown} = {}", p.angle(angle, unit)))
+        ));
+    }
     for name in mech.angle_symbols() {
         let shown = p.symbol(name);
         lines.push(match (notation.syntax(), greek_name(name)) {

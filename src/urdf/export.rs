@@ -393,10 +393,7 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
                 length(y, 0, key, scale)?,
                 length(z, 0, key, scale)?,
             ],
-            rpy: t
-                .rpy()
-                .each_ref()
-                .map(|w| w.value as f64 * std::f64::consts::FRAC_PI_2),
+            rpy: t.rpy_radians(),
         }))
     };
     let (base, tool) = (fixed(Fixed::Base)?, fixed(Fixed::Tool)?);

@@ -31,27 +31,80 @@ fn angle(x: f64) -> String {
     }
 }
 
-/// A fixed transform that a mechanism file can hold as `[base]` or `[tool]`.
+/// A fixed transform as a mechanism file holds it in `[base]` or `[tool]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct QuarterPlacement {
-    /// Roll, pitch and yaw in quarter turns: the fewest and smallest that give the rotation.
-    pub rpy: [i64; 3],
+pub struct WrittenPlacement {
+    /// Roll, pitch and yaw.
+    pub rpy: [PlacementAngle; 3],
     /// The translation, float noise off.
     pub xyz: [f64; 3],
-    /// The largest distance of a rotation entry from the 0 or ±1 it was taken for (about the
-    /// angle snapped, in radians).
+    /// How far the rotation was moved to write it (radians, about): the largest distance of
+    /// a rotation entry from the 0 or ±1 it was taken for, or the angles snapped to quarter
+    /// turns, added up.
     pub snapped: f64,
 }
 
-impl QuarterPlacement {
+/// A roll, pitch or yaw as the file writes it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PlacementAngle {
+    /// A quarter-turn count: exact.
+    Quarter(i64),
+    /// Any other angle, in radians.
+    Radians(f64),
+}
+
+impl WrittenPlacement {
     fn is_identity(&self) -> bool {
-        self.rpy == [0, 0, 0] && self.xyz == [0.0, 0.0, 0.0]
+        self.rpy == [PlacementAngle::Quarter(0); 3] && self.xyz == [0.0, 0.0, 0.0]
+    }
+
+    /// `true` when every angle is a quarter turn (the rotation is exact).
+    pub fn is_quarter(&self) -> bool {
+        self.rpy
+            .iter()
+            .all(|a| matches!(a, PlacementAngle::Quarter(_)))
     }
 }
 
-/// `t` as a [`QuarterPlacement`]: `None` when its rotation is not a signed permutation to
-/// within the angles' snapping tolerance ([`super::dh::ANGLE_SNAP`]).
-pub fn quarter_placement(t: &Mat4) -> Option<QuarterPlacement> {
+/// `t` as a [`WrittenPlacement`]: quarter turns, the fewest and smallest, when its rotation
+/// is a signed permutation within the angles' snapping tolerance ([`super::dh::ANGLE_SNAP`]);
+/// otherwise URDF's roll, pitch and yaw of the rotation (R = Rz(yaw) Ry(pitch) Rx(roll), roll
+/// 0 where the pitch is ±90°), each within the tolerance of a quarter turn written as one.
+pub fn placement(t: &Mat4) -> WrittenPlacement {
+    let xyz = [0, 1, 2].map(|r| super::dh::snap_length(t[r][3]));
+    if let Some((rpy, snapped)) = quarter_rotation(t) {
+        return WrittenPlacement {
+            rpy: rpy.map(PlacementAngle::Quarter),
+            xyz,
+            snapped,
+        };
+    }
+    let pitch = (-t[2][0]).atan2(t[0][0].hypot(t[1][0]));
+    let (roll, yaw) = if t[0][0].hypot(t[1][0]) <= 1e-12 {
+        (0.0, (-t[0][1]).atan2(t[1][1]))
+    } else {
+        (t[2][1].atan2(t[2][2]), t[1][0].atan2(t[0][0]))
+    };
+    let mut snapped = 0.0;
+    let rpy = [roll, pitch, yaw].map(|x| {
+        let k = (x / std::f64::consts::FRAC_PI_2).round();
+        let by = (x - k * std::f64::consts::FRAC_PI_2).abs();
+        if by <= super::dh::ANGLE_SNAP {
+            snapped += by;
+            PlacementAngle::Quarter(k as i64)
+        } else {
+            // The shortest decimal within 1e-15 rad: a URDF's `-0.785398163397` stays so.
+            let short = super::dh::shortest_within(x, 1e-15);
+            snapped += (short - x).abs();
+            PlacementAngle::Radians(short)
+        }
+    });
+    WrittenPlacement { rpy, xyz, snapped }
+}
+
+/// The quarter turns of a rotation that is a signed permutation to within the snapping
+/// tolerance, and the largest distance of an entry from its 0 or ±1.
+fn quarter_rotation(t: &Mat4) -> Option<([i64; 3], f64)> {
     let mut target = [[0i8; 3]; 3];
     let mut snapped = 0.0f64;
     for (r, row) in target.iter_mut().enumerate() {
@@ -63,27 +116,25 @@ pub fn quarter_placement(t: &Mat4) -> Option<QuarterPlacement> {
             snapped = snapped.max((x - *e as f64).abs());
         }
     }
-    let rpy = crate::mechanism::quarter_rpy_of(target)?;
-    Some(QuarterPlacement {
-        rpy,
-        xyz: [0, 1, 2].map(|r| super::dh::snap_length(t[r][3])),
-        snapped,
-    })
+    Some((crate::mechanism::quarter_rpy_of(target)?, snapped))
 }
 
-/// The file's `[base]` or `[tool]` of `t`: `None` when `t` is not a [`QuarterPlacement`] or
-/// is the identity (which the file says by leaving the table out).
-pub fn written_placement(t: &Mat4) -> Option<QuarterPlacement> {
-    quarter_placement(t).filter(|p| !p.is_identity())
+/// The file's `[base]` or `[tool]` of `t`: `None` for the identity (which the file says by
+/// leaving the table out).
+pub fn written_placement(t: &Mat4) -> Option<WrittenPlacement> {
+    Some(placement(t)).filter(|p| !p.is_identity())
 }
 
 /// `[base]` or `[tool]` as TOML.
 fn placement_table(
     key: &str,
-    p: &QuarterPlacement,
+    p: &WrittenPlacement,
     exact: Option<&[crate::algebra::Rational; 3]>,
 ) -> String {
-    let quarter = |k: i64| format!("\"{}deg\"", k * 90);
+    let rpy = |a: PlacementAngle| match a {
+        PlacementAngle::Quarter(k) => format!("\"{}deg\"", k * 90),
+        PlacementAngle::Radians(x) => number(x),
+    };
     let mut out = format!("[{key}]\n");
     if p.snapped > 1e-15 {
         out += &format!(
@@ -101,9 +152,9 @@ fn placement_table(
         length(0),
         length(1),
         length(2),
-        quarter(p.rpy[0]),
-        quarter(p.rpy[1]),
-        quarter(p.rpy[2])
+        rpy(p.rpy[0]),
+        rpy(p.rpy[1]),
+        rpy(p.rpy[2])
     );
     out
 }
@@ -113,51 +164,13 @@ fn shown(name: &str) -> String {
     escape::visible(name).into_owned()
 }
 
-/// A transform for a comment, its float noise off: an entry within 1e-15 of 0 or ±1 is that,
-/// and every other the shortest decimal within 1e-15 of it.
-fn transform(t: &Mat4) -> String {
-    let entry = |x: f64| {
-        let near = [0.0, 1.0, -1.0]
-            .into_iter()
-            .find(|k| (x - k).abs() <= 1e-15);
-        number(near.unwrap_or_else(|| super::dh::shortest_within(x, 1e-15)))
-    };
-    let row = |r: usize| {
-        format!(
-            "[{}, {}, {}]",
-            entry(t[r][0]),
-            entry(t[r][1]),
-            entry(t[r][2])
-        )
-    };
-    format!(
-        "rotation [{}, {}, {}], origin [{}, {}, {}]",
-        row(0),
-        row(1),
-        row(2),
-        entry(t[0][3]),
-        entry(t[1][3]),
-        entry(t[2][3])
-    )
-}
-
 /// The mechanism file of `table`, from the URDF shown as `source`.
 pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> String {
     let robot = chain.robot;
-    let base = quarter_placement(&table.base);
-    let tool = quarter_placement(&table.tool);
-    let b = &table.base;
-    // Gravity in the base link's axes where the file holds the base; else turned into frame 0:
-    // Bᵀ g.
-    let g0: Vec<String> = (0..3)
-        .map(|c| {
-            let x: f64 = match base {
-                Some(_) => WORLD_GRAVITY[c],
-                None => (0..3).map(|r| b[r][c] * WORLD_GRAVITY[r]).sum(),
-            };
-            number(if x.abs() <= 1e-12 { 0.0 } else { x })
-        })
-        .collect();
+    let base = placement(&table.base);
+    let tool = placement(&table.tool);
+    // Gravity in the base link's axes, which the file's [base] turns into frame 0.
+    let g0: Vec<String> = WORLD_GRAVITY.iter().map(|x| number(*x)).collect();
     let mut out = format!(
         "# dhomega import of the URDF {} ({}), the chain from link {} to link {}, {} DH.\n",
         shown(source),
@@ -168,33 +181,19 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
     );
     let n = table.rows.len();
     let (base_link, tip_link) = (shown(chain.base), shown(chain.tip));
-    out += &match base {
-        Some(p) if p.is_identity() => format!("# DH frame 0 is the frame of link {base_link}"),
-        Some(_) => format!("# [base] is DH frame 0 in the frame of link {base_link}"),
-        None => format!(
-            "# DH frame 0 in the frame of link {base_link} (not quarter turns, so no [base]): {}",
-            transform(&table.base)
-        ),
+    out += &if base.is_identity() {
+        format!("# DH frame 0 is the frame of link {base_link}")
+    } else {
+        format!("# [base] is DH frame 0 in the frame of link {base_link}")
     };
-    out += &match tool {
-        Some(p) if p.is_identity() => format!("; link {tip_link} is DH frame {n}.\n"),
-        Some(_) => format!("; [tool] is link {tip_link} in DH frame {n}.\n"),
-        None => format!(
-            ".\n# Link {tip_link} in DH frame {n} (not quarter turns, so no [tool]): {}.\n",
-            transform(&table.tool)
-        ),
+    out += &if tool.is_identity() {
+        format!("; link {tip_link} is DH frame {n}.\n")
+    } else {
+        format!("; [tool] is link {tip_link} in DH frame {n}.\n")
     };
-    match base {
-        Some(_) => {
-            out += &format!(
-                "# Positions, base-frame quantities and gravity (the URDF world's [0, 0, -9.81]) are in\n# the frame of link {base_link}. Twists and offsets within 1e-6 rad of a quarter turn\n"
-            );
-        }
-        None => {
-            out += "# Positions and base-frame quantities are in DH frame 0; gravity is the URDF world's\n";
-            out += "# [0, 0, -9.81] turned into it. Twists and offsets within 1e-6 rad of a quarter turn\n";
-        }
-    }
+    out += &format!(
+        "# Positions, base-frame quantities and gravity (the URDF world's [0, 0, -9.81]) are in\n# the frame of link {base_link}. Twists and offsets within 1e-6 rad of a quarter turn\n"
+    );
     out += "# are that quarter turn; each link's inertial data is that of the URDF links it\n";
     out += "# carries, merged, in its DH frame.\n";
     for part in &table.off_chain {

@@ -12,7 +12,7 @@ pub use dh::{
     dh_table_in,
 };
 pub use export::{ExportError, metres, urdf as export};
-pub use file::{QuarterPlacement, WORLD_GRAVITY, mechanism_file, quarter_placement};
+pub use file::{PlacementAngle, WORLD_GRAVITY, WrittenPlacement, mechanism_file, placement};
 
 use std::collections::{HashMap, HashSet};
 use std::fmt;

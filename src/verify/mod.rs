@@ -123,7 +123,7 @@ pub fn verify(mech: &Mechanism, options: VerifyOptions) -> Result<Verification, 
     let blocks = (1..=n)
         .map(|row| derive::rotation_block(mech, row))
         .collect::<Result<Vec<_>, _>>()?;
-    let base_rotation = derive::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Base);
+    let base_rotation = derive::inertial::fixed_rotation(mech, crate::mechanism::Fixed::Base)?;
     for i in 0..n {
         // R_b T_{1,i} ω_ii = R_b (B_1 (B_2 (⋯ (B_i ω_ii)))), reduced after each block so that
         // sin² + cos² never piles up (R_b of the file's `[base]`, else the identity).

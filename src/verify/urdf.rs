@@ -129,31 +129,21 @@ fn numeric_work(n: usize) -> usize {
     3 * 200 * n + 64 * n
 }
 
-/// Where a table sits in its URDF beyond what its file holds: the base link's frame to the
-/// file's base frame (DH frame 0 without a `[base]`), the file's tool frame (DH frame n without
-/// a `[tool]`) to the tip link, the angles the table snapped to quarter turns (radians, added
-/// up), and gravity in the base link's axes.
+/// What an imported table's file moved from its URDF: the angles it snapped to quarter
+/// turns (radians, added up), and gravity in the base link's axes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Placement {
-    pub base: Mat4,
-    pub tool: Mat4,
     pub snapped: f64,
     pub gravity: V3,
 }
 
 impl Placement {
-    /// An imported table's: its base and tool where the file cannot hold them as `[base]` and
-    /// `[tool]` (see [`crate::urdf::quarter_placement`]), what it snapped, and the URDF world's
-    /// gravity.
+    /// An imported table's: the file holds its base and tool as `[base]` and `[tool]` (see
+    /// [`crate::urdf::placement`]), so nothing is left outside it but what it snapped; and
+    /// the URDF world's gravity.
     pub fn of(table: &DhTable) -> Placement {
-        let outside = |t: &Mat4| match crate::urdf::quarter_placement(t) {
-            Some(_) => numeric::geometry::identity(),
-            None => *t,
-        };
-        let held = |t: &Mat4| crate::urdf::quarter_placement(t).map_or(0.0, |p| p.snapped);
+        let held = |t: &Mat4| crate::urdf::placement(t).snapped;
         Placement {
-            base: outside(&table.base),
-            tool: outside(&table.tool),
             snapped: table
                 .rows
                 .iter()
@@ -175,23 +165,16 @@ pub fn urdf_tip(chain: &Chain<'_>, q: &[f64]) -> Mat4 {
         .unwrap_or_else(numeric::geometry::identity)
 }
 
-/// The largest entry of |placement.base · T_0,n · tool · placement.tool − `tip`|, the table's
+/// The largest entry of |T_0,n · tool − `tip`|, the table's
 /// frames at `point` with their lengths turned into metres by `metres` (1 for a file in
 /// metres); a difference that is not finite is infinite.
-pub fn tip_difference(
-    tip: &Mat4,
-    mech: &Mechanism,
-    placement: &Placement,
-    point: &Point,
-    metres: f64,
-) -> f64 {
+pub fn tip_difference(tip: &Mat4, mech: &Mechanism, point: &Point, metres: f64) -> f64 {
     let frames = numeric::dynamics::frames(mech, point);
     let tool = numeric::fixed_transform(mech, crate::mechanism::Fixed::Tool, point);
     let mut ours = mul(&frames[mech.len()], &tool);
     for row in ours.iter_mut().take(3) {
         row[3] *= metres;
     }
-    let ours = mul(&mul(&placement.base, &ours), &placement.tool);
     worst(
         &ours.iter().flatten().copied().collect::<Vec<_>>(),
         &tip.iter().flatten().copied().collect::<Vec<_>>(),
@@ -268,7 +251,7 @@ pub fn verify_placed(
             accels: qdd.clone(),
             symbols: std::iter::once(("g".to_owned(), 9.81)).collect(),
         };
-        let d = tip_difference(&urdf_tip, mech, placement, &point, 1.0);
+        let d = tip_difference(&urdf_tip, mech, &point, 1.0);
         note(0, (d / size, 0));
         let reference = numeric::urdf::dynamics(chain, &q, &qd, &qdd, g);
         let values = |p: &Compiled, point: &Point| -> Vec<f64> {

@@ -489,8 +489,9 @@ fn full_precision_file(rng: &mut Rng, links: u64, twists: Twists) -> String {
     text
 }
 
-/// `[base]` and `[tool]` tables for a random file: quarter-turn angles (in degrees or as
-/// radians of the file's unit-free strings) and lengths that are numbers or symbols.
+/// `[base]` and `[tool]` tables for a random file: angles that are quarter turns (in degrees
+/// or as radians of the file's unit-free strings) or not (atoms of their own), and lengths
+/// that are numbers or symbols.
 pub fn random_placements(rng: &mut Rng) -> String {
     let mut text = String::new();
     for (key, symbol) in [("base", "bz"), ("tool", "tx")] {
@@ -501,8 +502,11 @@ pub fn random_placements(rng: &mut Rng) -> String {
             0 if k == if key == "base" { 2 } else { 0 } => format!("\"{symbol}\""),
             _ => format!("{}", (rng.below(9) as f64 - 4.0) / 4.0),
         };
-        let quarter = |rng: &mut Rng| {
-            ["0", "\"90deg\"", "\"-90deg\"", "\"180deg\"", "\"pi/2\""][rng.below(5) as usize]
+        let quarter = |rng: &mut Rng| match rng.below(20) {
+            17 => "\"30deg\"",
+            18 => "\"-0.7rad\"",
+            19 => "\"3*pi/4\"",
+            k => ["0", "\"90deg\"", "\"-90deg\"", "\"180deg\"", "\"pi/2\""][k as usize % 5],
         };
         text += &format!(
             "\n[{key}]\nxyz = [{}, {}, {}]\nrpy = [{}, {}, {}]\n",
