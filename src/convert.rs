@@ -257,6 +257,25 @@ impl Fold {
     }
 }
 
+/// `coulomb = Fs` or `coulomb = [positive, negative]`, as the file wrote it.
+fn write_coulomb(out: &mut String, coulomb: Option<&crate::mechanism::Coulomb>) {
+    use std::fmt::Write;
+    match coulomb {
+        Some(crate::mechanism::Coulomb::Symmetric(fs)) => {
+            let _ = writeln!(out, "coulomb = {}", value_text(&fs.text));
+        }
+        Some(crate::mechanism::Coulomb::Directed { positive, negative }) => {
+            let _ = writeln!(
+                out,
+                "coulomb = [{}, {}]",
+                value_text(&positive.text),
+                value_text(&negative.text)
+            );
+        }
+        None => {}
+    }
+}
+
 /// Rx(α) for a twist of quarter turns, entries 0 and ±1; `None` for any other twist.
 fn quarter_rx(alpha: &Written<AngleValue>) -> Option<[[i64; 3]; 3]> {
     let AngleValue::QuarterTurns(k) = alpha.value else {
@@ -585,6 +604,17 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Result<Converted, ConvertErr
             // A mass belongs to the body, whatever frame describes it.
             let _ = writeln!(out, "mass = {}", value_text(&mass.text));
         }
+        // A drive train belongs to the joint, as its variable does: the joint side's keys
+        // here, the motor side's table after the link's others.
+        let drive = link.drive.as_ref();
+        if let Some(d) = drive.filter(|d| d.motor.is_none()) {
+            for (key, w) in [("rotor_inertia", &d.rotor_inertia), ("viscous", &d.viscous)] {
+                if let Some(w) = w {
+                    let _ = writeln!(out, "{key} = {}", value_text(&w.text));
+                }
+            }
+            write_coulomb(&mut out, d.coulomb.as_ref());
+        }
         // The step between this body's frame in the two conventions, when it is exact: the
         // standard frame i is Craig's frame i moved by Tx(a_i) Rx(α_i), with the standard row's
         // a_i and α_i (the original row's going to modified, the new row's coming from it).
@@ -633,6 +663,19 @@ pub fn convert(mech: &Mechanism, to: Convention) -> Result<Converted, ConvertErr
             }
             (Some(_), _) => out += INERTIA_LEFT_OUT,
             (None, _) => {}
+        }
+        if let Some(m) = drive.and_then(|d| d.motor.as_ref()) {
+            out += "[link.motor]\n";
+            for (key, w) in [
+                ("inertia", m.inertia.as_ref()),
+                ("gear", Some(&m.gear)),
+                ("viscous", m.viscous.as_ref()),
+            ] {
+                if let Some(w) = w {
+                    let _ = writeln!(out, "{key} = {}", value_text(&w.text));
+                }
+            }
+            write_coulomb(&mut out, m.coulomb.as_ref());
         }
     }
     Ok(Converted {

@@ -57,6 +57,10 @@ enum Command {
         /// standard output is not a terminal]. ASCII, LaTeX, Markdown and JSON never wrap.
         #[arg(long, value_name = "N", value_parser = parse_width)]
         width: Option<u16>,
+        /// The rigid bodies' model alone: leave out the file's drive train (rotor_inertia,
+        /// viscous, coulomb, [link.motor]), as Pinocchio's rnea computes it.
+        #[arg(long)]
+        no_drive_train: bool,
         /// Write to FILE instead of standard output (atomically: nothing is left on error).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -118,6 +122,8 @@ enum Command {
         /// Print the equations of motion by Lagrange's equations: T, V, the mass matrix M, the
         /// Coriolis matrix C (Christoffel symbols), the gravity vector G and τ = M q̈ + C q̇ + G
         /// (masses, centres of mass and inertias from the file, symbolic where it gives none).
+        /// A joint's drive train (rotor_inertia, viscous, coulomb, or [link.motor]'s Robotics
+        /// Toolbox Jm, G, B, Tc) adds Ia to M's diagonal and F(q̇) = Fv q̇ + Fs sgn(q̇) to τ.
         #[arg(long)]
         dynamics: bool,
         /// Print the regressor Y(q, q̇, q̈) of τ = Y π: τ is linear in each link's ten
@@ -173,6 +179,10 @@ enum Command {
         /// Output format.
         #[arg(short, long, value_enum, default_value_t = OpsFormat::Text)]
         format: OpsFormat,
+        /// The rigid bodies' model alone: leave out the file's drive train (rotor_inertia,
+        /// viscous, coulomb, [link.motor]), as Pinocchio's rnea computes it.
+        #[arg(long)]
+        no_drive_train: bool,
         /// Write the report to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -194,6 +204,10 @@ enum Command {
         /// Links to return: 3, 2..3, 2.. or ..3 (inclusive, 1-based).
         #[arg(long, value_name = "RANGE")]
         links: Option<String>,
+        /// The rigid bodies' model alone: leave out the file's drive train (rotor_inertia,
+        /// viscous, coulomb, [link.motor]), as Pinocchio's rnea computes it.
+        #[arg(long)]
+        no_drive_train: bool,
         /// Write to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -207,7 +221,8 @@ enum Command {
         #[arg(long)]
         energy: bool,
         /// Generate the equations of motion instead of ω: inverse_dynamics(q, qd, qdd, …),
-        /// mass_matrix(q, …), gravity(q, …) and coriolis(q, qd, …), from the recursive
+        /// mass_matrix(q, …), gravity(q, …) and coriolis(q, qd, …) (and friction(qd, …) with a
+        /// drive train), from the recursive
         /// Newton–Euler algorithm as straight-line code (MATLAB: static methods of a
         /// classdef `dynamics`). With symbols in the file, parameters(…) computes once what
         /// is fixed for a robot, and the functions take its result par after their arrays.
@@ -271,6 +286,10 @@ enum Command {
         /// Output format.
         #[arg(short, long, value_enum, default_value_t = ExportFormatArg::Urdf)]
         format: ExportFormatArg,
+        /// The rigid bodies' model alone: leave out the file's drive train (rotor_inertia,
+        /// viscous, coulomb, [link.motor]), as Pinocchio's rnea computes it.
+        #[arg(long)]
+        no_drive_train: bool,
         /// Write to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -350,6 +369,10 @@ enum Command {
         /// Stop when the generated program exceeds this many products (with --dynamics).
         #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_TERMS, requires = "dynamics")]
         max_terms: usize,
+        /// The rigid bodies' model alone: leave out the file's drive train (rotor_inertia,
+        /// viscous, coulomb, [link.motor]), as Pinocchio's rnea computes it.
+        #[arg(long)]
+        no_drive_train: bool,
         /// Write to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -400,6 +423,10 @@ enum Command {
         /// Stop when the page would take more than this many bytes.
         #[arg(long, value_name = "N", default_value_t = dhomega::render::page::MAX_PAGE_BYTES)]
         max_bytes: u64,
+        /// The rigid bodies' model alone: leave out the file's drive train (rotor_inertia,
+        /// viscous, coulomb, [link.motor]), as Pinocchio's rnea computes it.
+        #[arg(long)]
+        no_drive_train: bool,
         /// Write to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -436,6 +463,10 @@ enum Command {
         /// Output format.
         #[arg(short, long, value_enum, default_value_t = EvalFormatArg::Text)]
         format: EvalFormatArg,
+        /// The rigid bodies' model alone: leave out the file's drive train (rotor_inertia,
+        /// viscous, coulomb, [link.motor]), as Pinocchio's rnea computes it.
+        #[arg(long)]
+        no_drive_train: bool,
         /// Write to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -523,10 +554,23 @@ enum NotationArg {
     Q,
 }
 
+/// The mechanism as loaded, or with `--no-drive-train` its rigid bodies alone.
+fn drive_train(
+    mech: dhomega::mechanism::Mechanism,
+    leave_out: bool,
+) -> dhomega::mechanism::Mechanism {
+    if leave_out {
+        mech.without_drive_train()
+    } else {
+        mech
+    }
+}
+
 fn run(cli: Cli) -> Result<ExitCode, Error> {
     match cli.command {
         Command::Derive {
             file,
+            no_drive_train,
             format,
             links,
             width,
@@ -604,7 +648,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 max_bytes,
             };
             options.check().map_err(Error::Conflict)?;
-            let mech = command::load_mechanism(&file)?;
+            let mech = drive_train(command::load_mechanism(&file)?, no_drive_train);
             let derived = command::derive_output(&mech, &options)?;
             if stats {
                 warn(&derived.stats().line());
@@ -613,6 +657,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
         }
         Command::Codegen {
             file,
+            no_drive_train,
             lang,
             form,
             links,
@@ -639,7 +684,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 max_bytes,
             };
             options.check().map_err(Error::Conflict)?;
-            let mech = command::load_mechanism(&file)?;
+            let mech = drive_train(command::load_mechanism(&file)?, no_drive_train);
             let text = command::codegen(&mech, &options)?;
             output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
@@ -658,10 +703,12 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
         }
         Command::Export {
             file,
+            no_drive_train,
             format,
             output,
         } => {
             let (mech, source) = command::load_mechanism_and_source(&file)?;
+            let mech = drive_train(mech, no_drive_train);
             let shown = command::shown(&file);
             let ExportFormatArg::Urdf = format;
             let text = command::export_from(&mech, shown, &source, command::ExportFormat::Urdf)?;
@@ -719,13 +766,18 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
         )?,
         Command::Ops {
             file,
+            no_drive_train,
             links,
             format,
             dynamics,
             max_terms,
             output,
         } => {
-            let mech = file.as_deref().map(command::load_mechanism).transpose()?;
+            let mech = file
+                .as_deref()
+                .map(command::load_mechanism)
+                .transpose()?
+                .map(|m| drive_train(m, no_drive_train));
             let json = matches!(format, OpsFormat::Json);
             let text = match (&mech, dynamics) {
                 (Some(m), true) => command::ops_dynamics(m, max_terms, json)?,
@@ -765,16 +817,18 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
         }
         Command::Page {
             file,
+            no_drive_train,
             links,
             max_bytes,
             output,
         } => {
-            let mech = command::load_mechanism(&file)?;
+            let mech = drive_train(command::load_mechanism(&file)?, no_drive_train);
             let text = command::page(&mech, links.as_deref(), max_bytes)?;
             output::emit_text(output.as_deref(), Some(&file), &text)?;
         }
         Command::Eval {
             file,
+            no_drive_train,
             theta,
             rate,
             set,
@@ -783,7 +837,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             format,
             output,
         } => {
-            let mech = command::load_mechanism(&file)?;
+            let mech = drive_train(command::load_mechanism(&file)?, no_drive_train);
             let text = command::eval(
                 &mech,
                 &EvalOptions {
@@ -802,6 +856,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
         }
         Command::Verify {
             file,
+            no_drive_train,
             samples,
             seed,
             max_terms,
@@ -830,7 +885,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                     json,
                 )?
             } else {
-                let mech = command::load_mechanism(&file)?;
+                let mech = drive_train(command::load_mechanism(&file)?, no_drive_train);
                 let options = VerifyOptions {
                     samples: samples as usize,
                     seed,

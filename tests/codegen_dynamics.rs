@@ -23,7 +23,8 @@ struct Case {
     params: Vec<f64>,
     /// Some(k): the functions take `par`, the k values `parameters(…)` returns.
     setup: Option<usize>,
-    /// τ, M (row by row), G, C (row by row), from the library's programs.
+    /// τ, M (row by row), G, C (row by row) and, with a drive train, F, from the library's
+    /// programs.
     expected: Vec<f64>,
 }
 
@@ -33,6 +34,10 @@ fn eval(mech: &Mechanism, p: &Programs, point: &Point) -> Vec<f64> {
     out.extend(p.mass_matrix.eval(value));
     out.extend(p.gravity.eval(value));
     out.extend(p.coriolis.eval(value));
+    // With a drive train, the friction function too.
+    if mech.has_drive_train() {
+        out.extend(p.friction.eval(value));
+    }
     out
 }
 
@@ -73,6 +78,19 @@ fn cases() -> Vec<Case> {
             "{puma}\n[base]\nxyz = [0, 0, 0.5]\nrpy = [\"30deg\", 0, \"100deg\"]\n"
         )),
     ));
+    // Drive trains (issue 29): rotor inertias, viscous and Coulomb friction, symbolic and
+    // numeric, motor side too; one joint at rest, where every language's sign is 0.
+    let mut drives = Rng(2929);
+    for k in 0..2 {
+        let arm = common::random_numeric_dynamic_file(&mut drives, 3 + k);
+        let text = common::with_random_drives(&mut drives, &arm, k == 0);
+        let mech = common::load_str(&text);
+        assert!(
+            mech.has_drive_train() && mech.link(2).drive.is_some(),
+            "{text}"
+        );
+        mechs.push((format!("drive_train{k}"), mech));
+    }
     let mut rng = Rng(1313);
     for k in 0..6 {
         let text = common::random_dynamic_file(&mut rng, 2 + k % 3);
@@ -87,7 +105,10 @@ fn cases() -> Vec<Case> {
     mechs
         .into_iter()
         .map(|(label, mech)| {
-            let point = random_dynamics_point(&mech, &mut rng);
+            let mut point = random_dynamics_point(&mech, &mut rng);
+            if label.starts_with("drive_train") {
+                point.rates[1] = 0.0;
+            }
             let p = programs(&mech, MAX_TERMS).unwrap();
             let signature =
                 codegen::dynamics_signature_of(&mech, &codegen::ALL_FUNCTIONS, MAX_TERMS).unwrap();
@@ -263,8 +284,16 @@ fn generated_dynamics_in_c_compile_without_warnings_and_return_the_librarys_numb
         let q = ["q".to_owned()];
         let qd = ["q".to_owned(), "qd".to_owned()];
         let all = ["q".to_owned(), "qd".to_owned(), "qdd".to_owned()];
+        let friction = if case.mech.has_drive_train() {
+            format!(
+                "    double F[{n}];\n    friction({});\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", F[i]);\n",
+                with(&["qd".to_owned()], &p, Some("F"))
+            )
+        } else {
+            String::new()
+        };
         let main = format!(
-            "{}\n#include <stdio.h>\nint main(void)\n{{\n    const double q[] = {};\n    const double qd[] = {};\n    const double qdd[] = {};\n    double tau[{n}], M[{nn}], G[{n}], C[{nn}];\n{setup}    inverse_dynamics({});\n    mass_matrix({});\n    gravity({});\n    coriolis({});\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", tau[i]);\n    for (int i = 0; i < {nn}; i++) printf(\"%.17g\\n\", M[i]);\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", G[i]);\n    for (int i = 0; i < {nn}; i++) printf(\"%.17g\\n\", C[i]);\n    return 0;\n}}\n",
+            "{}\n#include <stdio.h>\nint main(void)\n{{\n    const double q[] = {};\n    const double qd[] = {};\n    const double qdd[] = {};\n    double tau[{n}], M[{nn}], G[{n}], C[{nn}];\n{setup}    inverse_dynamics({});\n    mass_matrix({});\n    gravity({});\n    coriolis({});\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", tau[i]);\n    for (int i = 0; i < {nn}; i++) printf(\"%.17g\\n\", M[i]);\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", G[i]);\n    for (int i = 0; i < {nn}; i++) printf(\"%.17g\\n\", C[i]);\n{friction}    return 0;\n}}\n",
             source(&case, Lang::C),
             list(&case.point.q, "{", "}"),
             list(&case.point.rates, "{", "}"),
@@ -302,8 +331,13 @@ fn generated_dynamics_in_python_run_under_w_error_and_return_the_librarys_number
             qd[1].clone(),
             list(&case.point.accels, "[", "]"),
         ];
+        let friction = if case.mech.has_drive_train() {
+            format!(", m.friction({})", with(&qd[1..], &p, None))
+        } else {
+            String::new()
+        };
         let script = format!(
-            "import {module} as m\n{setup}def flat(x):\n    for v in x:\n        if isinstance(v, list):\n            yield from v\n        else:\n            yield v\nfor part in (m.inverse_dynamics({}), m.mass_matrix({}), m.gravity({}), m.coriolis({})):\n    for x in flat(part):\n        print(repr(x))\n",
+            "import {module} as m\n{setup}def flat(x):\n    for v in x:\n        if isinstance(v, list):\n            yield from v\n        else:\n            yield v\nfor part in (m.inverse_dynamics({}), m.mass_matrix({}), m.gravity({}), m.coriolis({}){friction}):\n    for x in flat(part):\n        print(repr(x))\n",
             with(&all, &p, None),
             with(&q, &p, None),
             with(&q, &p, None),
@@ -350,6 +384,12 @@ fn generated_dynamics_in_rust_compile_with_deny_warnings_and_return_the_librarys
             with(&q, &p, None),
             with(&qd, &p, None),
         );
+        if case.mech.has_drive_train() {
+            body += &format!(
+                "    for x in m{k}::friction({}) {{ println!(\"{{x:?}}\"); }}\n",
+                with(&qd[1..], &p, None)
+            );
+        }
     }
     main += &format!("fn main() {{\n{body}}}\n");
     let src = d.join("main.rs");
@@ -402,8 +442,16 @@ fn generated_dynamics_in_matlab_run_in_octave_and_return_the_librarys_numbers() 
             list(&case.point.accels, "[", "]"),
         ];
         // Matrices print row by row, as the other targets store them.
+        let friction = if case.mech.has_drive_train() {
+            format!(
+                " F = {class}.friction({}); printf('%.17g\\n', F(:));",
+                with(&qd[1..], &p, None)
+            )
+        } else {
+            String::new()
+        };
         script += &format!(
-            "disp('case'); {setup}t = {class}.inverse_dynamics({}); M = {class}.mass_matrix({}); G = {class}.gravity({}); C = {class}.coriolis({}); printf('%.17g\\n', t(:), M'(:), G(:), C'(:));\n",
+            "disp('case'); {setup}t = {class}.inverse_dynamics({}); M = {class}.mass_matrix({}); G = {class}.gravity({}); C = {class}.coriolis({}); printf('%.17g\\n', t(:), M'(:), G(:), C'(:));{friction}\n",
             with(&all, &p, None),
             with(&q, &p, None),
             with(&q, &p, None),
@@ -742,8 +790,13 @@ fn generated_dynamics_in_javascript_run_in_node_and_return_the_librarys_numbers(
             qd[1].clone(),
             list(&case.point.accels, "[", "]"),
         ];
+        let friction = if case.mech.has_drive_train() {
+            format!(", m.friction({})", with(&qd[1..], &p, None))
+        } else {
+            String::new()
+        };
         let script = format!(
-            "const m = require('./{file}');\n{setup}for (const part of [m.inverse_dynamics({}), m.mass_matrix({}), m.gravity({}), m.coriolis({})]) for (const x of part.flat()) console.log(String(x));\n",
+            "const m = require('./{file}');\n{setup}for (const part of [m.inverse_dynamics({}), m.mass_matrix({}), m.gravity({}), m.coriolis({}){friction}]) for (const x of part.flat()) console.log(String(x));\n",
             with(&all, &p, None),
             with(&q, &p, None),
             with(&q, &p, None),

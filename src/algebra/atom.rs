@@ -14,7 +14,7 @@
 //! bit  9       class  kind 0: 0 Θ̇_j, 1 Θ̈_j; row angles: 0 θ_j, 1 α_j (and, at the
 //!                     top indices, the placements' roll, pitch and yaw);
 //!                     user symbols: 0 inside sin/cos, 1 the symbol itself
-//! bit  8       fn     0 sin, 1 cos
+//! bit  8       fn     0 sin, 1 cos; kind 0 class 0: 1 sgn(Θ̇_j)
 //! bits 0..7    pow    1..=255
 //! ```
 
@@ -131,6 +131,9 @@ pub enum Atom {
     Rate(u32),
     /// Θ̈_j, the acceleration of joint j.
     Accel(u32),
+    /// sgn(Θ̇_j): 1, 0 or −1 as joint j's rate is above, at or below zero (Coulomb friction's
+    /// direction). Its square is 1 in motion and 0 at rest, so no power of it is reduced.
+    Sign(u32),
     /// A component of link j's inertia tensor, symbolic (about its own frame for `--energy`,
     /// about its centre of mass for the dynamics).
     Inertia(u32, InertiaComponent),
@@ -187,6 +190,7 @@ impl Atom {
         let (kind, index, class, func) = match self {
             Atom::Rate(j) => (0, j, 0, 0),
             Atom::Accel(j) => (0, j, 1, 0),
+            Atom::Sign(j) => (0, j, 0, 1),
             Atom::Inertia(j, c) => return parameter_key(j, c as u32),
             Atom::Mass(j) => return parameter_key(j, MASS_SLOT),
             Atom::Com(j, axis) => return parameter_key(j, COM_SLOT + axis as u32),
@@ -227,6 +231,7 @@ impl Atom {
             Trig::Cos
         };
         match (kind, class) {
+            (0, 0) if func == Trig::Cos => Atom::Sign(index),
             (0, 0) => Atom::Rate(index),
             (0, _) => Atom::Accel(index),
             (1, _) => {

@@ -77,6 +77,8 @@ fn factor_key<'a>(f: &FactorView<'a>) -> FactorKey<'a> {
     match f {
         FactorView::Atom(Atom::Rate(j)) => (0, *j, 0, 0, NONE),
         FactorView::Atom(Atom::Accel(j)) => (0, *j, 1, 0, NONE),
+        // sgn(Θ̇_j) after Θ̇_j and before Θ̈_j, as packed.
+        FactorView::Atom(Atom::Sign(j)) => (0, *j, 0, 1, NONE),
         // Parameters after the rates, in packed order (inertia by link, then component).
         FactorView::Atom(
             a @ (Atom::Inertia(..)

@@ -264,6 +264,17 @@ pub fn write_factor(
         Trig::Cos => "cos",
     };
     match (factor, notation.syntax()) {
+        // sgn(Θ̇_j): `sgn(Θ̇₁)`, ASCII `sign(dtheta1)` (SymPy's, Octave's and Maxima's sign,
+        // 0 at 0), LaTeX `\operatorname{sgn}(\dot{\Theta}_{1})`.
+        (FactorView::Atom(Atom::Sign(j)), syntax) => {
+            out.write_str(match syntax {
+                Syntax::Unicode => "sgn(",
+                Syntax::Ascii => "sign(",
+                Syntax::Latex => "\\operatorname{sgn}(",
+            })?;
+            write_factor(out, FactorView::Atom(Atom::Rate(j)), notation, symbols)?;
+            out.write_char(')')
+        }
         (FactorView::Sum(inner), _) => {
             out.write_char('(')?;
             write_terms(

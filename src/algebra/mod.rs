@@ -450,7 +450,7 @@ mod tests {
             let mut factors = Vec::new();
             for _ in 0..rng.below(5) {
                 let j = rng.below(12) as u32 + 1;
-                let atom = match rng.below(9) {
+                let atom = match rng.below(10) {
                     0 => Atom::Rate(j),
                     1 => Atom::Accel(j),
                     2 => Atom::sin(Angle::Theta(j)),
@@ -459,6 +459,7 @@ mod tests {
                     5 => Atom::cos(Angle::Alpha(j)),
                     6 => Atom::sin(Angle::Placement(j % 6)),
                     7 => Atom::cos(Angle::Placement(j % 6)),
+                    8 => Atom::Sign(j),
                     _ if symbols.is_empty() => Atom::Rate(j),
                     _ => Atom::sin(Angle::Symbol(rng.below(symbols.len() as u64) as u32)),
                 };

@@ -115,6 +115,17 @@ impl<'s> Grammar<'s> {
         {
             return Ok((rest, Atom::Rate(j)));
         }
+        // sgn(Θ̇₁), sign(dtheta1), sgn(ḋ₂), sign(dd2).
+        if let Ok((rest, (_, inner, _))) = (
+            alt((tag("sgn("), tag("sign("))),
+            |s| self.atom(s),
+            char(')'),
+        )
+            .parse(i)
+            && let Atom::Rate(j) = inner
+        {
+            return Ok((rest, Atom::Sign(j)));
+        }
         if let Ok((rest, (t, _, name, _))) = (
             alt((
                 map(tag("sin"), |_| Trig::Sin),

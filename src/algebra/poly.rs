@@ -800,7 +800,7 @@ impl Poly {
                 // d(x^p) = p x^(p−1) dx, times the other factors.
                 let (sign, replacement): (Rational, Vec<(Atom, u32)>) = match atom {
                     Atom::Rate(j) => (Rational::ONE, vec![(Atom::Accel(j), 1)]),
-                    Atom::Accel(_) => return Err(AlgebraError::NotDifferentiable),
+                    Atom::Accel(_) | Atom::Sign(_) => return Err(AlgebraError::NotDifferentiable),
                     Atom::Slide(j) => (Rational::ONE, vec![(Atom::Rate(j), 1)]),
                     Atom::Inertia(..)
                     | Atom::Mass(_)
@@ -988,6 +988,23 @@ impl Poly {
     /// ∂/∂x for the atom `x`.
     pub fn partial_atom(&self, x: Atom) -> Result<Poly, AlgebraError> {
         self.differentiate(|atom| (atom == x).then(Poly::one))
+    }
+
+    /// The coefficient of `x^pow`: the terms in which `x` stands to exactly that power, with
+    /// it taken out (`pow` 0: the terms without `x`).
+    pub fn coefficient_of(&self, x: Atom, pow: u32) -> Result<Poly, AlgebraError> {
+        let mut kept: Vec<(Rational, Vec<(Atom, u32)>)> = Vec::new();
+        for t in self.terms() {
+            let factors: Vec<(Atom, u32)> = t.factors().collect();
+            let power = factors.iter().find(|(a, _)| *a == x).map_or(0, |(_, p)| *p);
+            if power == pow {
+                kept.push((
+                    t.coef(),
+                    factors.into_iter().filter(|(a, _)| *a != x).collect(),
+                ));
+            }
+        }
+        Poly::from_terms(kept.iter().map(|(c, f)| (c.clone(), f.as_slice())))
     }
 
     /// `true` when `self` and `other` are the same trigonometric polynomial.

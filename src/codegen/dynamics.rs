@@ -1,4 +1,5 @@
-//! `codegen --dynamics`: inverse_dynamics, mass_matrix, gravity and coriolis, each the nested
+//! `codegen --dynamics`: inverse_dynamics, mass_matrix, gravity and coriolis (and friction
+//! with a drive train), each the nested
 //! Newton–Euler program of `derive::rnea` printed line by line in every language, and (with
 //! symbols) parameters(), the values fixed for a robot computed once.
 
@@ -55,6 +56,7 @@ impl Converter<'_> {
         match atom {
             Atom::Rate(j) => Ref::Rate(j),
             Atom::Accel(j) => Ref::Accel(j),
+            Atom::Sign(j) => Ref::Sign(j),
             Atom::Slide(j) => {
                 let j = j as usize;
                 let k = match self.slides.iter().position(|(joint, _)| *joint == j) {
@@ -406,7 +408,23 @@ fn spec(f: rnea::Function) -> Spec {
             &["q", "qd"],
             "cqd",
         ),
+        rnea::Function::Friction => (
+            "friction",
+            "F(qd) = Fv qd + Fs(qd), the drive train's friction (Coulomb's sign is 0 at rest)",
+            &["qd"],
+            "F",
+        ),
     }
+}
+
+/// The functions `codegen --dynamics` writes unless told which: [`ALL_FUNCTIONS`], and
+/// `friction` for a mechanism with a drive train.
+pub fn default_functions(mech: &Mechanism) -> Vec<rnea::Function> {
+    let mut out = ALL_FUNCTIONS.to_vec();
+    if mech.has_drive_train() {
+        out.push(rnea::Function::Friction);
+    }
+    out
 }
 
 /// The four functions `codegen --dynamics` writes unless told which.
@@ -493,7 +511,7 @@ pub fn dynamics_parameters(
     mech: &Mechanism,
     max_terms: usize,
 ) -> Result<Vec<Parameter>, DeriveError> {
-    dynamics_parameters_of(mech, &ALL_FUNCTIONS, max_terms)
+    dynamics_parameters_of(mech, &default_functions(mech), max_terms)
 }
 
 /// The file's parameters of [`generate_dynamics_of`]'s functions, in order.
@@ -689,7 +707,7 @@ pub fn generate_dynamics(
     lang: Lang,
     max_terms: usize,
 ) -> Result<String, DeriveError> {
-    generate_dynamics_of(mech, lang, &ALL_FUNCTIONS, max_terms)
+    generate_dynamics_of(mech, lang, &default_functions(mech), max_terms)
 }
 
 /// [`generate_dynamics`] for the functions `which` alone, in that order (a long chain's

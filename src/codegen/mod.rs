@@ -14,8 +14,9 @@ mod frames;
 mod names;
 
 pub use dynamics::{
-    ALL_FUNCTIONS, DynamicsSignature, dynamics_parameters, dynamics_parameters_of,
-    dynamics_signature_of, generate_dynamics, generate_dynamics_of, generate_dynamics_signed_of,
+    ALL_FUNCTIONS, DynamicsSignature, default_functions, dynamics_parameters,
+    dynamics_parameters_of, dynamics_signature_of, generate_dynamics, generate_dynamics_of,
+    generate_dynamics_signed_of,
 };
 pub use frames::{Frames, frames_javascript};
 
@@ -86,6 +87,9 @@ enum Ref {
     Rate(u32),
     /// q̈_j.
     Accel(u32),
+    /// sgn(q̇_j): 1, 0 or −1, written the same way in every language, `(qd > 0) - (qd < 0)`
+    /// (0 at rest and for NaN).
+    Sign(u32),
     /// The k-th prismatic displacement local (q_j plus the file's offset d).
     Slide(usize),
     /// Parameter k of the function.
@@ -456,8 +460,8 @@ impl<'m> Builder<'m> {
                         let name = crate::algebra::ascii_name(atom, self.mech.symbols());
                         Ref::Param(self.param(ParamKey::Generated(name)))
                     }
-                    Atom::Accel(_) => {
-                        unreachable!("angular velocities hold no joint accelerations")
+                    Atom::Accel(_) | Atom::Sign(_) => {
+                        unreachable!("angular velocities hold no joint accelerations or signs")
                     }
                     Atom::Trig(tr, angle) => match trigs.get(&(tr == Trig::Cos, angle)) {
                         Some(r) => *r,
@@ -688,6 +692,16 @@ impl Syntax<'_> {
     fn reference(&self, r: &Ref) -> String {
         match r {
             Ref::Rate(j) => self.qd(*j),
+            Ref::Sign(j) => {
+                let qd = self.qd(*j);
+                match self.lang {
+                    Lang::Rust => format!(
+                        "(f64::from(u8::from({qd} > 0.0)) - f64::from(u8::from({qd} < 0.0)))"
+                    ),
+                    Lang::C => format!("((double)({qd} > 0) - (double)({qd} < 0))"),
+                    _ => format!("(({qd} > 0) - ({qd} < 0))"),
+                }
+            }
             Ref::Accel(j) => match self.lang {
                 Lang::Matlab => format!("qdd({j})"),
                 _ => format!("qdd[{}]", j - 1),
@@ -707,7 +721,7 @@ impl Syntax<'_> {
             Ref::Trig(k) => Some(&self.idents.trig[*k]),
             Ref::Let(k) => Some(&self.idents.lets[*k]),
             Ref::Slide(k) => Some(&self.idents.slides[*k]),
-            Ref::Rate(_) | Ref::Accel(_) | Ref::Literal(_) => None,
+            Ref::Rate(_) | Ref::Sign(_) | Ref::Accel(_) | Ref::Literal(_) => None,
         }
     }
 

@@ -69,8 +69,9 @@ pub fn codegen(mech: &Mechanism, options: &CodegenOptions) -> Result<String, Err
     };
     match options.quantity {
         CodegenQuantity::Dynamics => {
+            let defaults = crate::codegen::default_functions(mech);
             let which = if options.functions.is_empty() {
-                &crate::codegen::ALL_FUNCTIONS[..]
+                &defaults[..]
             } else {
                 &options.functions[..]
             };

@@ -598,6 +598,11 @@ pub fn derive_output<'m>(
                 )
             }
             Quantity::Regressor => {
+                if mech.has_drive_train() {
+                    return Err(Error::DriveTrain {
+                        what: "derive --regressor",
+                    });
+                }
                 let r = derive::dynamics::regressor(mech, options.max_terms).map_err(budget(
                     "raise --max-terms: the regressor needs every link, whatever --links prints",
                 ))?;
@@ -610,6 +615,11 @@ pub fn derive_output<'m>(
                 )
             }
             Quantity::BaseParameters => {
+                if mech.has_drive_train() {
+                    return Err(Error::DriveTrain {
+                        what: "derive --base-parameters",
+                    });
+                }
                 let b = derive::dynamics::base_parameters(mech, options.max_terms).map_err(
                     budget("raise --max-terms: the base parameters need the whole regressor"),
                 )?;
@@ -676,6 +686,7 @@ fn dynamics_terms(d: &derive::dynamics::Dynamics) -> usize {
         + d.mass.iter().flatten().map(Poly::len).sum::<usize>()
         + d.coriolis.iter().flatten().map(Poly::len).sum::<usize>()
         + d.gravity.iter().map(Poly::len).sum::<usize>()
+        + d.friction.iter().map(Poly::len).sum::<usize>()
         + d.torque.iter().map(Poly::len).sum::<usize>()
 }
 
@@ -836,18 +847,39 @@ fn dynamics_sheet<'a>(
         name,
         shape: Shape::Scalar(p),
     };
-    Sheet {
+    // With a drive train: the rotor inertias on M's diagonal (and in T), F(q̇) beside G.
+    let drive = mech.has_drive_train();
+    let pick = |rigid: &'static str, driven: &'static str| if drive { driven } else { rigid };
+    let mut sheet = Sheet {
         mechanism: mech,
         quantity: "dynamics",
-        what: "equations of motion by Lagrange's equations, τ = M(q) q̈ + C(q, q̇) q̇ + G(q)",
-        what_ascii: "equations of motion by Lagrange's equations, tau = M(q)*ddtheta + C(q, dtheta)*dtheta + G(q)",
-        what_latex: "The equations of motion by Lagrange's equations, $\\tau = M(q)\\,\\ddot{q} + C(q, \\dot{q})\\,\\dot{q} + G(q)$",
+        what: pick(
+            "equations of motion by Lagrange's equations, τ = M(q) q̈ + C(q, q̇) q̇ + G(q)",
+            "equations of motion by Lagrange's equations, τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇), the drive train included",
+        ),
+        what_ascii: pick(
+            "equations of motion by Lagrange's equations, tau = M(q)*ddtheta + C(q, dtheta)*dtheta + G(q)",
+            "equations of motion by Lagrange's equations, tau = M(q)*ddtheta + C(q, dtheta)*dtheta + G(q) + F(dtheta), the drive train included",
+        ),
+        what_latex: pick(
+            "The equations of motion by Lagrange's equations, $\\tau = M(q)\\,\\ddot{q} + C(q, \\dot{q})\\,\\dot{q} + G(q)$",
+            "The equations of motion by Lagrange's equations, $\\tau = M(q)\\,\\ddot{q} + C(q, \\dot{q})\\,\\dot{q} + G(q) + F(\\dot{q})$, the drive train included",
+        ),
         sections: vec![
             Section {
                 key: "energy",
-                heading: "kinetic energy T = ½ Σ (m_i v̄_iiᵀ v̄_ii + ω_iiᵀ I_i ω_ii) = ½ q̇ᵀ M q̇, potential energy V = −Σ m_i gᵀ p̄_i",
-                heading_latex: "The kinetic energy $T = \\tfrac{1}{2} \\sum_i (m_i \\bar{v}_{i,i}^{T} \\bar{v}_{i,i} + \\omega_{i,i}^{T} I_i \\omega_{i,i}) = \\tfrac{1}{2} \\dot{q}^{T} M \\dot{q}$ and the potential energy $V = -\\sum_i m_i g^{T} \\bar{p}_i$",
-                heading_ascii: "kinetic energy T = 1/2 sum_i (m_i vc_i^T vc_i + omega_i^T I_i omega_i) = 1/2 dtheta^T M dtheta, potential energy V = -sum_i m_i g^T pc_i",
+                heading: pick(
+                    "kinetic energy T = ½ Σ (m_i v̄_iiᵀ v̄_ii + ω_iiᵀ I_i ω_ii) = ½ q̇ᵀ M q̇, potential energy V = −Σ m_i gᵀ p̄_i",
+                    "kinetic energy T = ½ Σ (m_i v̄_iiᵀ v̄_ii + ω_iiᵀ I_i ω_ii) + ½ Σ Ia_j q̇_j² = ½ q̇ᵀ M q̇ (the rotors' share with Ia_j), potential energy V = −Σ m_i gᵀ p̄_i",
+                ),
+                heading_latex: pick(
+                    "The kinetic energy $T = \\tfrac{1}{2} \\sum_i (m_i \\bar{v}_{i,i}^{T} \\bar{v}_{i,i} + \\omega_{i,i}^{T} I_i \\omega_{i,i}) = \\tfrac{1}{2} \\dot{q}^{T} M \\dot{q}$ and the potential energy $V = -\\sum_i m_i g^{T} \\bar{p}_i$",
+                    "The kinetic energy $T = \\tfrac{1}{2} \\sum_i (m_i \\bar{v}_{i,i}^{T} \\bar{v}_{i,i} + \\omega_{i,i}^{T} I_i \\omega_{i,i}) + \\tfrac{1}{2} \\sum_j I_{a,j} \\dot{q}_j^{2} = \\tfrac{1}{2} \\dot{q}^{T} M \\dot{q}$ (the rotors' share with $I_{a,j}$) and the potential energy $V = -\\sum_i m_i g^{T} \\bar{p}_i$",
+                ),
+                heading_ascii: pick(
+                    "kinetic energy T = 1/2 sum_i (m_i vc_i^T vc_i + omega_i^T I_i omega_i) = 1/2 dtheta^T M dtheta, potential energy V = -sum_i m_i g^T pc_i",
+                    "kinetic energy T = 1/2 sum_i (m_i vc_i^T vc_i + omega_i^T I_i omega_i) + 1/2 sum_j Ia_j dtheta_j^2 = 1/2 dtheta^T M dtheta (the rotors' share with Ia_j), potential energy V = -sum_i m_i g^T pc_i",
+                ),
                 items: vec![
                     scalar(Name::Kinetic, &d.kinetic),
                     scalar(Name::Potential, &d.potential),
@@ -855,9 +887,18 @@ fn dynamics_sheet<'a>(
             },
             Section {
                 key: "mass_matrix",
-                heading: "the mass matrix M(q), symmetric: entries j ≤ k",
-                heading_latex: "The mass matrix $M(q)$, symmetric: the entries $j \\le k$",
-                heading_ascii: "the mass matrix M(q), symmetric: entries j <= k",
+                heading: pick(
+                    "the mass matrix M(q), symmetric: entries j ≤ k",
+                    "the mass matrix M(q), symmetric: entries j ≤ k, the rotor inertias Ia_j on its diagonal",
+                ),
+                heading_latex: pick(
+                    "The mass matrix $M(q)$, symmetric: the entries $j \\le k$",
+                    "The mass matrix $M(q)$, symmetric: the entries $j \\le k$, the rotor inertias $I_{a,j}$ on its diagonal",
+                ),
+                heading_ascii: pick(
+                    "the mass matrix M(q), symmetric: entries j <= k",
+                    "the mass matrix M(q), symmetric: entries j <= k, the rotor inertias Ia_j on its diagonal",
+                ),
                 items: rows
                     .iter()
                     .flat_map(|&j| (j..=n).map(move |k| (j, k)))
@@ -889,9 +930,18 @@ fn dynamics_sheet<'a>(
             },
             Section {
                 key: "torque",
-                heading: "the joint forces and torques τ = M q̈ + C q̇ + G",
-                heading_latex: "The joint forces and torques $\\tau = M \\ddot{q} + C \\dot{q} + G$",
-                heading_ascii: "the joint forces and torques tau = M*ddtheta + C*dtheta + G",
+                heading: pick(
+                    "the joint forces and torques τ = M q̈ + C q̇ + G",
+                    "the joint forces and torques τ = M q̈ + C q̇ + G + F",
+                ),
+                heading_latex: pick(
+                    "The joint forces and torques $\\tau = M \\ddot{q} + C \\dot{q} + G$",
+                    "The joint forces and torques $\\tau = M \\ddot{q} + C \\dot{q} + G + F$",
+                ),
+                heading_ascii: pick(
+                    "the joint forces and torques tau = M*ddtheta + C*dtheta + G",
+                    "the joint forces and torques tau = M*ddtheta + C*dtheta + G + F",
+                ),
                 items: rows
                     .iter()
                     .map(|&j| scalar(Name::Torque(j), &d.torque[j - 1]))
@@ -899,7 +949,24 @@ fn dynamics_sheet<'a>(
             },
         ],
         style,
+    };
+    if drive {
+        sheet.sections.insert(
+            4,
+            Section {
+                key: "friction",
+                heading: "the drive train's friction F(q̇) = Fv q̇ + Fs(q̇), viscous and Coulomb",
+                heading_latex: "The drive train's friction $F(\\dot{q}) = F_v \\dot{q} + F_s(\\dot{q})$, viscous and Coulomb",
+                heading_ascii: "the drive train's friction F(dtheta) = Fv*dtheta + Fs(dtheta), viscous and Coulomb",
+                items: rows
+                    .iter()
+                    .filter(|&&j| !d.friction[j - 1].is_zero())
+                    .map(|&j| scalar(Name::Friction(j), &d.friction[j - 1]))
+                    .collect(),
+            },
+        );
     }
+    sheet
 }
 
 fn regressor_sheet<'a>(

@@ -46,6 +46,9 @@ struct DynamicsJson<'a> {
     gravity: &'a [f64],
     /// C(q, q̇) q̇.
     coriolis_qd: &'a [f64],
+    /// F(q̇), the drive train's friction, when the file gives a drive train.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    friction: Option<&'a [f64]>,
     /// M(q), row by row.
     mass_matrix: Vec<&'a [f64]>,
 }
@@ -348,7 +351,7 @@ pub(super) fn apply_sets(
     Ok(())
 }
 
-/// τ, G, C q̇ and M at `point`, from the nested Newton–Euler programs (no closed form is
+/// τ, G, C q̇, F (with a drive train) and M at `point`, from the nested Newton–Euler programs (no closed form is
 /// formed, so a long chain takes time linear in its links for τ, G and C q̇).
 fn eval_dynamics(
     mech: &Mechanism,
@@ -375,8 +378,20 @@ fn eval_dynamics(
         run(Function::VelocityTerms)?,
         run(Function::MassMatrix)?,
     );
+    // With a drive train: F(q̇) beside G (τ and M hold the rest).
+    let friction = if mech.has_drive_train() {
+        run(Function::Friction)?
+    } else {
+        Vec::new()
+    };
     // The first entry that overflowed, named by its quantity and place, in the order printed.
-    for (quantity, xs) in [("τ", &tau), ("G", &gravity), ("C q̇", &cq), ("M", &mass)] {
+    for (quantity, xs) in [
+        ("τ", &tau),
+        ("G", &gravity),
+        ("C q̇", &cq),
+        ("F", &friction),
+        ("M", &mass),
+    ] {
         if let Some(k) = xs.iter().position(|x| !x.is_finite()) {
             let entry = if quantity == "M" {
                 format!("({}, {})", k / n + 1, k % n + 1)
@@ -396,6 +411,7 @@ fn eval_dynamics(
             tau: &tau,
             gravity: &gravity,
             coriolis_qd: &cq,
+            friction: mech.has_drive_train().then_some(&friction[..]),
             mass_matrix: mass.chunks(n).collect(),
         }));
     }
@@ -405,6 +421,9 @@ fn eval_dynamics(
         out += &format!("tau = [{}]\n", list(&tau)?);
         out += &format!("G = [{}]\n", list(&gravity)?);
         out += &format!("Cqd = [{}]\n", list(&cq)?);
+        if mech.has_drive_train() {
+            out += &format!("F = [{}]\n", list(&friction)?);
+        }
         let rows = mass
             .chunks(n)
             .map(|row| Ok(format!("[{}]", list(row)?)))
@@ -415,6 +434,9 @@ fn eval_dynamics(
     out += &format!("τ = [{}]\n", list(&tau)?);
     out += &format!("G = [{}]\n", list(&gravity)?);
     out += &format!("C q̇ = [{}]\n", list(&cq)?);
+    if mech.has_drive_train() {
+        out += &format!("F = [{}]\n", list(&friction)?);
+    }
     for (j, row) in mass.chunks(n).enumerate() {
         let label = if j == 0 { "M = [" } else { "     " };
         let end = if j + 1 == n { "]" } else { ";" };

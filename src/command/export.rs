@@ -49,6 +49,11 @@ pub fn export_from(
 /// composite rigid bodies and Newton–Euler against the table's nested programs).
 pub fn export(mech: &Mechanism, shown: &str, format: ExportFormat) -> Result<String, Error> {
     let ExportFormat::Urdf = format;
+    if mech.has_drive_train() {
+        return Err(Error::DriveTrain {
+            what: "export --format urdf",
+        });
+    }
     let refuse = |error| Error::Export {
         path: shown.to_owned(),
         error,

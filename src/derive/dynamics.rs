@@ -29,7 +29,9 @@ pub struct Dynamics {
     pub coriolis: Vec<Vec<Poly>>,
     /// G(q) = ∂V/∂q.
     pub gravity: Vec<Poly>,
-    /// τ = M q̈ + C q̇ + G.
+    /// F(q̇) = Fv q̇ + Fs(q̇), the drive train's friction (zero without one).
+    pub friction: Vec<Poly>,
+    /// τ = M q̈ + C q̇ + G + F.
     pub torque: Vec<Poly>,
 }
 
@@ -203,12 +205,13 @@ pub(crate) fn mass_matrix(
     Ok(m)
 }
 
-/// The whole model by Lagrange's equations, within `max_terms` terms.
+/// The whole model by Lagrange's equations, within `max_terms` terms, the drive train
+/// included (see [`super::drive`]).
 pub fn lagrange(mech: &Mechanism, max_terms: usize) -> Result<Dynamics, DeriveError> {
     let params: Vec<Barycentric> = (1..=mech.len())
         .map(|row| inertial(mech, row).map(|p| p.barycentric()))
         .collect::<Result<_, _>>()?;
-    lagrange_with(mech, &params, max_terms)
+    super::drive::with_drive_train(mech, lagrange_with(mech, &params, max_terms)?)
 }
 
 /// The regressor Y(q, q̇, q̈) of τ = Y π, with π the barycentric parameters of every link in
@@ -497,7 +500,7 @@ pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParamet
     })
 }
 
-/// [`lagrange`] with the given barycentric parameters.
+/// [`lagrange`] of the rigid bodies alone, with the given barycentric parameters.
 pub fn lagrange_with(
     mech: &Mechanism,
     params: &[Barycentric],
@@ -632,12 +635,13 @@ pub fn lagrange_with(
         mass,
         coriolis,
         gravity,
+        friction: vec![Poly::zero(); n],
         torque,
     })
 }
 
-/// T = ½ Σ_i (m_i v_ciᵀ v_ci + ω_iiᵀ I_ci ω_ii), straight from the velocities: the
-/// cross-check of ½ q̇ᵀ M q̇.
+/// T = ½ Σ_i (m_i v_ciᵀ v_ci + ω_iiᵀ I_ci ω_ii) + ½ Σ_j Ia_j q̇_j², straight from the
+/// velocities and the rotors' rates: the cross-check of ½ q̇ᵀ M q̇.
 pub fn kinetic_energy(mech: &Mechanism, max_terms: usize) -> Result<Poly, DeriveError> {
     let motions = velocities(mech, mech.len(), max_terms)?;
     let mut total = Poly::zero();
@@ -646,12 +650,18 @@ pub fn kinetic_energy(mech: &Mechanism, max_terms: usize) -> Result<Poly, Derive
         total = total.add(&p.mass.mul(&dot(&m.com_velocity, &m.com_velocity)?)?)?;
         total = total.add(&quadratic(&m.omega, &p.about_com, &m.omega)?)?;
     }
+    for j in 1..=mech.len() {
+        if let Some(ia) = super::drive::rotor_inertia(mech, j)? {
+            let rate = joint_rate(j)?;
+            total = total.add(&ia.mul(&rate.mul(&rate)?)?)?;
+        }
+    }
     let half = Rational::new(1, 2).map_err(AlgebraError::from)?;
     Ok(total.scale(half)?.normal_form()?)
 }
 
 /// τ by the recursive Newton–Euler algorithm, every quantity in its link's frame, expanded
-/// into polynomials (gravity enters as the base's acceleration −g).
+/// into polynomials (gravity enters as the base's acceleration −g), the drive train added.
 pub fn newton_euler(mech: &Mechanism, max_terms: usize) -> Result<Vec<Poly>, DeriveError> {
     let n = mech.len();
     let standard = mech.convention() == Convention::Standard;
@@ -789,7 +799,12 @@ pub fn newton_euler(mech: &Mechanism, max_terms: usize) -> Result<Vec<Poly>, Der
             JointKind::Revolute => dot(&nm, &axis)?,
             JointKind::Prismatic => dot(&f, &axis)?,
         };
-        torque[i] = along.normal_form()?;
+        // The drive train, joint by joint: Ia q̈ + F(q̇).
+        let mut drive = super::drive::friction(mech, i + 1)?;
+        if let Some(ia) = super::drive::rotor_inertia(mech, i + 1)? {
+            drive = drive.add(&ia.mul(&Poly::atom(Atom::Accel(i as u32 + 1))?)?)?;
+        }
+        torque[i] = along.normal_form()?.add(&drive)?;
     }
     Ok(torque)
 }

@@ -1,5 +1,6 @@
 //! The recursions: every link's ω_ii from the previous one, by the paper's dependence (20) (or Craig's form).
 
+pub mod drive;
 pub mod dynamics;
 pub mod inertial;
 pub mod kinematics;

@@ -148,17 +148,19 @@ pub struct Program {
     shape: (usize, usize),
 }
 
-/// The four functions `codegen --dynamics` writes.
+/// The functions `codegen --dynamics` writes.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Programs {
-    /// τ(q, q̇, q̈).
+    /// τ(q, q̇, q̈), the drive train included.
     pub inverse_dynamics: Program,
-    /// M(q), row-major.
+    /// M(q), row-major, the rotor inertias on its diagonal.
     pub mass_matrix: Program,
     /// G(q).
     pub gravity: Program,
     /// C(q, q̇) from the Christoffel symbols, row-major.
     pub coriolis: Program,
+    /// F(q̇), the drive train's friction (zeros without one).
+    pub friction: Program,
 }
 
 /// Multiplications and additions (subtractions count as additions; ±1 and 0 are free).
@@ -1646,6 +1648,8 @@ pub enum Function {
     Coriolis,
     /// C(q, q̇) q̇, one run: what a simulation needs without the matrix.
     VelocityTerms,
+    /// F(q̇), the drive train's friction: Fv q̇ + Fs(q̇).
+    Friction,
 }
 
 impl Function {
@@ -1657,6 +1661,7 @@ impl Function {
             Function::Gravity => "gravity",
             Function::Coriolis => "coriolis",
             Function::VelocityTerms => "velocity_terms",
+            Function::Friction => "friction",
         }
     }
 }
@@ -1712,7 +1717,7 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
     // What changes from call to call: the joints' variables, rates and accelerations (a
     // revolute joint's angle through its sine and cosine, a prismatic one's length d).
     let per_call = |a: Atom| match a {
-        Atom::Rate(_) | Atom::Accel(_) | Atom::Slide(_) => true,
+        Atom::Rate(_) | Atom::Accel(_) | Atom::Slide(_) | Atom::Sign(_) => true,
         Atom::Trig(_, Angle::Theta(j)) => mech.link(j as usize).joint == JointKind::Revolute,
         _ => false,
     };
@@ -1730,8 +1735,29 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
     };
     match f {
         Function::InverseDynamics => {
-            let tau = run(&rates, &accels, true, 1, &mut b)?;
+            let mut tau = run(&rates, &accels, true, 1, &mut b)?;
+            // The drive train, joint by joint: τ_j + Ia_j q̈_j + F_j(q̇_j).
+            for j in 1..=n {
+                b.link = j;
+                let mut items = drive_friction(mech, &mut b, j)?;
+                if let Some(ia) = drive_rotor(mech, &mut b, j)? {
+                    items.push(times(ia, accels[j - 1].clone()));
+                }
+                if !items.is_empty() {
+                    items.push(item(tau[j - 1].clone()));
+                    tau[j - 1] = b.sum(Quantity::Output, None, &items)?;
+                }
+            }
             Ok(finish(b, tau, (n, 1), &per_call))
+        }
+        Function::Friction => {
+            let mut friction = Vec::with_capacity(n);
+            for j in 1..=n {
+                b.link = j;
+                let items = drive_friction(mech, &mut b, j)?;
+                friction.push(b.sum(Quantity::Output, None, &items)?);
+            }
+            Ok(finish(b, friction, (n, 1), &per_call))
         }
         Function::Gravity => {
             let g = run(&zeros, &zeros, true, 1, &mut b)?;
@@ -1749,6 +1775,14 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
                     let i = j + k;
                     mass[i * n + j] = v.clone();
                     mass[j * n + i] = v;
+                }
+            }
+            // The rotor inertias on the diagonal.
+            for j in 1..=n {
+                if let Some(ia) = drive_rotor(mech, &mut b, j)? {
+                    b.link = j;
+                    let d = (j - 1) * (n + 1);
+                    mass[d] = b.sum(Quantity::Output, None, &[item(mass[d].clone()), item(ia)])?;
                 }
             }
             Ok(finish(b, mass, (n, n), &per_call))
@@ -1803,12 +1837,44 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
     }
 }
 
-/// The four programs `codegen --dynamics` writes, within `max_terms` products each.
+/// The programs `codegen --dynamics` writes, within `max_terms` products each.
 pub fn programs(mech: &Mechanism, max_terms: usize) -> Result<Programs, DeriveError> {
     Ok(Programs {
         inverse_dynamics: program(mech, Function::InverseDynamics, max_terms)?,
         mass_matrix: program(mech, Function::MassMatrix, max_terms)?,
         gravity: program(mech, Function::Gravity, max_terms)?,
         coriolis: program(mech, Function::Coriolis, max_terms)?,
+        friction: program(mech, Function::Friction, max_terms)?,
     })
+}
+
+/// Joint j's rotor inertia Ia_j as a value of the program, if it has one.
+fn drive_rotor(mech: &Mechanism, b: &mut Builder, j: usize) -> Result<Option<Val>, DeriveError> {
+    super::drive::rotor_inertia(mech, j)?
+        .map(|ia| b.poly(&ia))
+        .transpose()
+}
+
+/// The items of joint j's friction F_j(q̇_j), in the closed form's polynomial: Fv q̇, and
+/// Coulomb's terms in sgn(q̇) and sgn(q̇)² (see [`super::drive`]); none without friction.
+fn drive_friction(mech: &Mechanism, b: &mut Builder, j: usize) -> Result<Vec<Item>, DeriveError> {
+    let f = super::drive::friction(mech, j)?;
+    let rate = Atom::Rate(j as u32);
+    let sign = Atom::Sign(j as u32);
+    // F is Σ c·x with x one of q̇, sgn, sgn² and c a polynomial in the file's parameters:
+    // each c a value (fixed for a robot) times its variable.
+    let mut items = Vec::new();
+    for (var, pow) in [(rate, 1), (sign, 1), (sign, 2)] {
+        let coef = f.coefficient_of(var, pow)?;
+        if coef.is_zero() {
+            continue;
+        }
+        let c = b.poly(&coef)?;
+        let x = match pow {
+            1 => atom(var),
+            _ => b.sum(Quantity::Temp, None, &[times(atom(var), atom(var))])?,
+        };
+        items.push(times(c, x));
+    }
+    Ok(items)
 }

@@ -127,6 +127,27 @@ pub enum LoadErrorKind {
     LimitsOrder {
         place: Place,
     },
+    /// A joint's drive train given on the joint side and as `[link.motor]` too.
+    DriveTwice {
+        place: Place,
+    },
+    /// A symbol among `[link.motor]`'s values.
+    MotorSymbol {
+        key: &'static str,
+        place: Place,
+        name: String,
+    },
+    /// `[link.motor]` with a gear ratio of 0.
+    ZeroGear {
+        place: Place,
+    },
+    /// A directed Coulomb friction whose value does not oppose its motion.
+    CoulombSign {
+        key: &'static str,
+        place: Place,
+        /// `true` for the value while q̇ > 0.
+        positive: bool,
+    },
     /// A symbol as a `[base]` or `[tool]` angle.
     PlacementSymbol {
         place: Place,
@@ -237,7 +258,22 @@ impl LoadError {
             BadFraction { .. } => Some(
                 "write a fraction as \"p/q\" with decimal numbers, such as \"1/3\" or \"0.25/3.7\"".into(),
             ),
-            NotPositive { .. } => Some("a mass is a number of zero or more, or a symbol".into()),
+            NotPositive { key, .. } if *key == "mass" => {
+                Some("a mass is a number of zero or more, or a symbol".into())
+            }
+            NotPositive { .. } => Some("write a number of zero or more, or a symbol".into()),
+            DriveTwice { .. } => Some(
+                "give the joint-side values (rotor_inertia, viscous, coulomb) or the motor-side ones ([link.motor]: inertia, gear, viscous, coulomb), not both".into(),
+            ),
+            MotorSymbol { .. } => Some(
+                "motor-side values are numbers, as Robotics Toolbox gives them; give a symbolic one on the joint side (rotor_inertia, viscous, coulomb)".into(),
+            ),
+            ZeroGear { .. } => Some(
+                "write the ratio of the motor's rate to the joint's, such as 62.6111 (negative for a motor turning the other way)".into(),
+            ),
+            CoulombSign { .. } => Some(
+                "write [positive, negative] as Robotics Toolbox's Tc: the friction while the rate is above 0 (0 or more), then while it is below 0 (0 or less)".into(),
+            ),
             PlacementSymbol { .. } => Some(
                 "write the angle as a number, such as \"-45deg\" or 0.7853981633974483".into(),
             ),
@@ -495,6 +531,25 @@ impl fmt::Display for LoadError {
                 "`{key}` {place} must be a finite decimal number or a symbol name"
             ),
             NotPositive { key, place } => write!(f, "`{key}` {place} cannot be negative"),
+            DriveTwice { place } => write!(
+                f,
+                "the drive train {place} is given twice: on the joint side and as [link.motor]"
+            ),
+            MotorSymbol { key, place, name } => write!(
+                f,
+                "`{key}` {place} is the symbol `{name}`: [link.motor] takes numbers"
+            ),
+            ZeroGear { place } => write!(f, "`motor.gear` {place} is 0, which no gear ratio is"),
+            CoulombSign {
+                key,
+                place,
+                positive,
+            } => write!(
+                f,
+                "`{key}` {place} does not oppose the motion: the friction while the rate is {} must be {}",
+                if *positive { "above 0" } else { "below 0" },
+                if *positive { "0 or more" } else { "0 or less" }
+            ),
             PlacementSymbol { place, name } => write!(
                 f,
                 "`rpy` {place} holds the symbol `{name}`: a base or tool is turned by numbers"

@@ -12,8 +12,9 @@ use crate::algebra::{Rational, greek_name};
 use super::angle::{AngleErrorKind, classify_degrees, classify_radians, parse_angle};
 use super::error::{LoadError, LoadErrorKind, Place, suggest};
 use super::model::{
-    About, AngleUnit, AngleValue, Convention, Fixed, Inertia, InertiaValue, JointKind, Length,
-    Limits, Link, MAX_LINKS, Mechanism, NameError, Slot, Transform, Written,
+    About, AngleUnit, AngleValue, Convention, Coulomb, DriveTrain, Fixed, Inertia, InertiaValue,
+    JointKind, Length, Limits, Link, MAX_LINKS, Mechanism, Motor, NameError, Slot, Transform,
+    Written,
 };
 
 const TOP_KEYS: &[&str] = &[
@@ -38,8 +39,23 @@ const TOP_KEYS: &[&str] = &[
 ];
 const FIXED_KEYS: &[&str] = &["xyz", "rpy"];
 const LINK_KEYS: &[&str] = &[
-    "joint", "alpha", "a", "l", "d", "lambda", "theta", "inertia", "mass", "com", "limits",
+    "joint",
+    "alpha",
+    "a",
+    "l",
+    "d",
+    "lambda",
+    "theta",
+    "inertia",
+    "mass",
+    "com",
+    "limits",
+    "rotor_inertia",
+    "viscous",
+    "coulomb",
+    "motor",
 ];
+const MOTOR_KEYS: &[&str] = &["inertia", "gear", "viscous", "coulomb"];
 const INERTIA_KEYS: &[&str] = &["ixx", "iyy", "izz", "ixy", "ixz", "iyz", "about"];
 const INERTIA_PATHS: [&str; 6] = [
     "inertia.ixx",
@@ -113,6 +129,11 @@ struct RawRow<'a, 'i> {
     mass: Option<&'a Value<'i>>,
     com: Option<&'a Value<'i>>,
     limits: Option<&'a Value<'i>>,
+    rotor_inertia: Option<&'a Value<'i>>,
+    viscous: Option<&'a Value<'i>>,
+    coulomb: Option<&'a Value<'i>>,
+    /// `[link.motor]`, and the span of its key.
+    motor: Option<(&'a Value<'i>, Range<usize>)>,
 }
 
 impl<'a, 'i> RawRow<'a, 'i> {
@@ -142,6 +163,10 @@ impl<'a, 'i> RawRow<'a, 'i> {
             "mass" => self.mass = Some(value),
             "com" => self.com = Some(value),
             "limits" => self.limits = Some(value),
+            "rotor_inertia" => self.rotor_inertia = Some(value),
+            "viscous" => self.viscous = Some(value),
+            "coulomb" => self.coulomb = Some(value),
+            "motor" => self.motor = Some((value, key_span)),
             "a" | "l" => match self.a {
                 Some((first, _)) => return Err(twice(first)),
                 None => self.a = Some((key, value)),
@@ -682,6 +707,206 @@ impl<'s> Loader<'s> {
         Ok(Transform::new(xyz, rpy).expect("no symbol stands in rpy"))
     }
 
+    /// A joint's drive train: the joint side's `rotor_inertia`, `viscous` and `coulomb`, or
+    /// `[link.motor]` converted exactly (Ia = G² Jm, Fv = G² B, Fs = |G| Tc); not both.
+    fn drive(&self, row: &RawRow<'_, '_>, place: Place) -> Result<Option<DriveTrain>, LoadError> {
+        let joint_side =
+            row.rotor_inertia.is_some() || row.viscous.is_some() || row.coulomb.is_some();
+        if let Some((motor, key_span)) = &row.motor {
+            if joint_side {
+                return Err(LoadError::new(
+                    LoadErrorKind::DriveTwice { place },
+                    key_span.clone(),
+                ));
+            }
+            return self.motor(place, motor).map(Some);
+        }
+        if !joint_side {
+            return Ok(None);
+        }
+        let one = |key, v: Option<&Value<'_>>| {
+            v.map(|v| self.quantity(key, place, v, Sign::Positive))
+                .transpose()
+        };
+        Ok(Some(DriveTrain {
+            rotor_inertia: one("rotor_inertia", row.rotor_inertia)?,
+            viscous: one("viscous", row.viscous)?,
+            coulomb: row
+                .coulomb
+                .map(|v| self.coulomb("coulomb", place, v, false))
+                .transpose()?,
+            motor: None,
+        }))
+    }
+
+    /// `coulomb`: Fs (0 or more), or `[positive, negative]`, the friction while the rate is
+    /// above 0 (0 or more) and below 0 (0 or less); numbers only on the motor side.
+    fn coulomb(
+        &self,
+        key: &'static str,
+        place: Place,
+        v: &Value<'_>,
+        numbers: bool,
+    ) -> Result<Coulomb, LoadError> {
+        let checked = |w: Written<InertiaValue>, span: Range<usize>| match &w.value {
+            InertiaValue::Exact(_) => Ok(w),
+            _ if !numbers => Ok(w),
+            other => Err(LoadError::new(
+                LoadErrorKind::MotorSymbol {
+                    key,
+                    place,
+                    name: other.symbol().unwrap_or("").to_owned(),
+                },
+                span,
+            )),
+        };
+        let DeValue::Array(items) = v.get_ref() else {
+            let w = self.quantity(key, place, v, Sign::Positive)?;
+            return Ok(Coulomb::Symmetric(checked(w, v.span())?));
+        };
+        if items.len() != 2 {
+            return Err(LoadError::new(
+                LoadErrorKind::WrongType {
+                    key: key.into(),
+                    place,
+                    expected: "a number, a symbol, or [positive, negative]",
+                    found: if items.len() < 2 {
+                        "fewer than two entries"
+                    } else {
+                        "more than two entries"
+                    },
+                },
+                v.span(),
+            ));
+        }
+        let positive = checked(
+            self.quantity(key, place, &items[0], Sign::Any)?,
+            items[0].span(),
+        )?;
+        let negative = checked(
+            self.quantity(key, place, &items[1], Sign::Any)?,
+            items[1].span(),
+        )?;
+        for (w, item, is_positive) in [(&positive, &items[0], true), (&negative, &items[1], false)]
+        {
+            let wrong = match &w.value {
+                InertiaValue::Exact(r) => {
+                    if is_positive {
+                        r.is_negative()
+                    } else {
+                        !r.is_negative() && !r.is_zero()
+                    }
+                }
+                InertiaValue::Symbol(_) | InertiaValue::Negated(_) => false,
+            };
+            if wrong {
+                return Err(LoadError::new(
+                    LoadErrorKind::CoulombSign {
+                        key,
+                        place,
+                        positive: is_positive,
+                    },
+                    item.span(),
+                ));
+            }
+        }
+        Ok(Coulomb::Directed { positive, negative })
+    }
+
+    /// `[link.motor]`: Robotics Toolbox's Jm, G, B and Tc (motor side, numbers), converted
+    /// to the joint side exactly.
+    fn motor(&self, place: Place, value: &Value<'_>) -> Result<DriveTrain, LoadError> {
+        let DeValue::Table(table) = value.get_ref() else {
+            return Err(LoadError::new(
+                LoadErrorKind::WrongType {
+                    key: "motor".into(),
+                    place,
+                    expected: "a table ([link.motor] with inertia, gear, viscous, coulomb)",
+                    found: type_name(value.get_ref()),
+                },
+                value.span(),
+            ));
+        };
+        let number = |key: &'static str, v: &Value<'_>, sign: Sign| {
+            let w = self.quantity(key, place, v, sign)?;
+            match &w.value {
+                InertiaValue::Exact(_) => Ok(w),
+                other => Err(LoadError::new(
+                    LoadErrorKind::MotorSymbol {
+                        key,
+                        place,
+                        name: other.symbol().unwrap_or("").to_owned(),
+                    },
+                    v.span(),
+                )),
+            }
+        };
+        let (mut inertia, mut gear, mut viscous, mut coulomb) = (None, None, None, None);
+        for (key, v) in entries_of(table) {
+            match key.get_ref().as_ref() {
+                "inertia" => inertia = Some(number("motor.inertia", v, Sign::Positive)?),
+                "gear" => {
+                    let g = number("motor.gear", v, Sign::Any)?;
+                    if matches!(&g.value, InertiaValue::Exact(r) if r.is_zero()) {
+                        return Err(LoadError::new(LoadErrorKind::ZeroGear { place }, v.span()));
+                    }
+                    gear = Some(g);
+                }
+                "viscous" => viscous = Some(number("motor.viscous", v, Sign::Positive)?),
+                "coulomb" => coulomb = Some(self.coulomb("motor.coulomb", place, v, true)?),
+                _ => return Err(unknown_key(key, place, MOTOR_KEYS)),
+            }
+        }
+        let gear = gear.unwrap_or(Written {
+            value: InertiaValue::Exact(Rational::ONE),
+            text: "1".into(),
+        });
+        let exact = |w: &Written<InertiaValue>| match &w.value {
+            InertiaValue::Exact(r) => r.clone(),
+            _ => Rational::ZERO,
+        };
+        let overflow = |_| {
+            LoadError::new(
+                LoadErrorKind::BadInertia {
+                    key: "motor",
+                    place,
+                },
+                value.span(),
+            )
+        };
+        let g = exact(&gear);
+        let g2 = g.checked_mul(&g).map_err(overflow)?;
+        let abs_g = g.abs().map_err(overflow)?;
+        let joint = |r: Rational| Written {
+            text: r.decimal_text().unwrap_or_else(|| format!("{r}")),
+            value: InertiaValue::Exact(r),
+        };
+        let scaled = |w: &Written<InertiaValue>,
+                      by: &Rational|
+         -> Result<Written<InertiaValue>, LoadError> {
+            Ok(joint(exact(w).checked_mul(by).map_err(overflow)?))
+        };
+        let coulomb_joint = match &coulomb {
+            None => None,
+            Some(Coulomb::Symmetric(t)) => Some(Coulomb::Symmetric(scaled(t, &abs_g)?)),
+            Some(Coulomb::Directed { positive, negative }) => Some(Coulomb::Directed {
+                positive: scaled(positive, &abs_g)?,
+                negative: scaled(negative, &abs_g)?,
+            }),
+        };
+        Ok(DriveTrain {
+            rotor_inertia: inertia.as_ref().map(|j| scaled(j, &g2)).transpose()?,
+            viscous: viscous.as_ref().map(|b| scaled(b, &g2)).transpose()?,
+            coulomb: coulomb_joint,
+            motor: Some(Motor {
+                inertia,
+                gear,
+                viscous,
+                coulomb,
+            }),
+        })
+    }
+
     /// `limits = [lower, upper]`: a revolute joint's angles (numbers in the file's unit, or
     /// angle strings), a prismatic joint's lengths; numbers, not symbols, lower below upper.
     fn limits(
@@ -795,6 +1020,7 @@ impl<'s> Loader<'s> {
             .limits
             .map(|v| self.limits(joint, place, v))
             .transpose()?;
+        let drive = self.drive(row, place)?;
         Ok((
             Link {
                 joint,
@@ -806,6 +1032,7 @@ impl<'s> Loader<'s> {
                 mass,
                 com,
                 limits,
+                drive,
             },
             [alpha_value.span(), theta_span],
         ))
@@ -1327,7 +1554,7 @@ fn generated_meaning(name: &str, links: &[Link], gravity_given: bool) -> Option<
     // printed (`m_1` is not m₁), so only its plain spelling is dhomega's.
     let loose = matches!(
         head,
-        "theta" | "alpha" | "tau" | "omega" | "epsilon" | "beta" | "G" | "M" | "C"
+        "theta" | "alpha" | "tau" | "omega" | "epsilon" | "beta" | "G" | "M" | "C" | "F"
     );
     let (first, second) = if loose {
         let index = index.strip_prefix('_').unwrap_or(index);
@@ -1367,6 +1594,7 @@ fn generated_meaning(name: &str, links: &[Link], gravity_given: bool) -> Option<
         "alpha" => format!("the twist of row {j}"),
         "tau" => format!("the force or torque of joint {j}"),
         "G" => format!("the gravity term of joint {j}"),
+        "F" => format!("the friction of joint {j}'s drive train"),
         "M" => "an entry of the mass matrix M (or a grouped mass)".into(),
         "omega" => format!("link {last}'s angular velocity"),
         "epsilon" => format!("link {last}'s angular acceleration"),

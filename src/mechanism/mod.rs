@@ -14,7 +14,7 @@ pub use error::{LoadError, LoadErrorKind, Place};
 pub(crate) use load::exact_decimal;
 pub use load::load;
 pub use model::{
-    About, Convention, Fixed, Inertia, InertiaValue, JointKind, Length, Limits, Link, MAX_LINKS,
-    MAX_NAME_LEN, Mechanism, NameError, Slot, Transform, Written, placement_angle_owner,
-    placement_index, quarter_rpy_of,
+    About, Convention, Coulomb, DriveTrain, Fixed, Inertia, InertiaValue, JointKind, Length,
+    Limits, Link, MAX_LINKS, MAX_NAME_LEN, Mechanism, Motor, NameError, Slot, Transform, Written,
+    placement_angle_owner, placement_index, quarter_rpy_of,
 };

@@ -81,6 +81,63 @@ pub struct Link {
     pub com: Option<[Written<InertiaValue>; 3]>,
     /// The range of the joint variable q_i (offset not included), when the file gives one.
     pub limits: Option<Limits>,
+    /// The joint's drive train (rotor inertia, friction), when the file gives one.
+    pub drive: Option<DriveTrain>,
+}
+
+/// A joint's drive train on the joint side, in Khalil's names: the rotor inertia Ia (added to
+/// M's diagonal), viscous friction Fv (Fv q̇) and Coulomb friction Fs; at least one is given.
+/// `τ = M q̈ + C q̇ + G + Ia q̈ + Fv q̇ + Fs(q̇)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DriveTrain {
+    pub rotor_inertia: Option<Written<InertiaValue>>,
+    pub viscous: Option<Written<InertiaValue>>,
+    pub coulomb: Option<Coulomb>,
+    /// The motor-side values the joint-side ones were converted from, if the file gave
+    /// `[link.motor]`.
+    pub motor: Option<Motor>,
+}
+
+/// Coulomb friction: Fs sgn(q̇), or a value for each direction (0 at rest either way).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Coulomb {
+    Symmetric(Written<InertiaValue>),
+    /// The friction torque while q̇ > 0 and while q̇ < 0 (usually negative), as Robotics
+    /// Toolbox's `Tc = [Tc+, Tc-]` gives them.
+    Directed {
+        positive: Written<InertiaValue>,
+        negative: Written<InertiaValue>,
+    },
+}
+
+/// `[link.motor]` as the file wrote it, in Robotics Toolbox's names and signs: the motor's
+/// inertia Jm, the gear ratio G (joint rate = motor rate / G), viscous friction B and Coulomb
+/// friction Tc = [Tc+, Tc-], all on the motor side. The joint side is Ia = G² Jm,
+/// Fv = G² B, Fs = |G| Tc.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motor {
+    pub inertia: Option<Written<InertiaValue>>,
+    pub gear: Written<InertiaValue>,
+    pub viscous: Option<Written<InertiaValue>>,
+    pub coulomb: Option<Coulomb>,
+}
+
+impl DriveTrain {
+    /// Every value it holds, joint side.
+    pub fn values(&self) -> Vec<&Written<InertiaValue>> {
+        let mut out: Vec<&Written<InertiaValue>> = Vec::new();
+        out.extend(&self.rotor_inertia);
+        out.extend(&self.viscous);
+        match &self.coulomb {
+            Some(Coulomb::Symmetric(f)) => out.push(f),
+            Some(Coulomb::Directed { positive, negative }) => {
+                out.push(positive);
+                out.push(negative);
+            }
+            None => {}
+        }
+        out
+    }
 }
 
 /// A joint's range, lower below upper: radians for a revolute joint, the file's length unit
@@ -597,6 +654,11 @@ impl Mechanism {
                     push(name);
                 }
             }
+            for v in link.drive.iter().flat_map(|d| d.values()) {
+                if let Some(name) = v.value.symbol() {
+                    push(name);
+                }
+            }
         }
         for c in self.gravity.iter().flatten() {
             if let Some(name) = c.value.symbol() {
@@ -625,6 +687,21 @@ impl Mechanism {
             .iter()
             .find_map(|l| l.inertia.as_ref().map(|i| i.about))
             .unwrap_or(About::CentreOfMass)
+    }
+
+    /// `true` when some joint has a drive train.
+    pub fn has_drive_train(&self) -> bool {
+        self.links.iter().any(|l| l.drive.is_some())
+    }
+
+    /// The rigid-body model alone: the same mechanism with every drive train left out
+    /// (`--no-drive-train`).
+    pub fn without_drive_train(&self) -> Mechanism {
+        let mut out = self.clone();
+        for link in &mut out.links {
+            link.drive = None;
+        }
+        out
     }
 
     /// `true` when some link gives a mass or a centre of mass.

@@ -205,22 +205,80 @@ pub fn inverse_dynamics(mech: &Mechanism, p: &Point) -> Reference {
         mass: m,
         coriolis,
         gravity,
+        friction: vec![0.0; n],
         torque,
         kinetic,
         potential: potential(mech, p),
     }
+    .with_drive_train(mech, p)
 }
 
 /// The reference's numbers at one point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reference {
+    /// M(q), the rotor inertias on its diagonal.
     pub mass: Vec<Vec<f64>>,
     /// C(q, q̇) q̇.
     pub coriolis: Vec<f64>,
     pub gravity: Vec<f64>,
+    /// The drive train's friction F(q̇).
+    pub friction: Vec<f64>,
     pub torque: Vec<f64>,
     pub kinetic: f64,
     pub potential: f64,
+}
+
+/// Every joint's rotor inertia Ia_j (0 without one) and friction F_j(q̇) at `p`, as
+/// Robotics Toolbox computes a joint's: Fv q̇ plus the Coulomb value of the rate's direction
+/// (Fs⁺ while q̇ > 0, Fs⁻ while q̇ < 0, ±Fs when symmetric) and nothing at rest.
+pub fn drive_train(mech: &Mechanism, p: &Point) -> (Vec<f64>, Vec<f64>) {
+    use crate::mechanism::Coulomb;
+    let value = |v: &InertiaValue| match v {
+        InertiaValue::Exact(r) => r.to_f64(),
+        InertiaValue::Symbol(name) => p.symbol(name),
+        InertiaValue::Negated(name) => -p.symbol(name),
+    };
+    let n = mech.len();
+    let mut rotor = vec![0.0; n];
+    let mut friction = vec![0.0; n];
+    for j in 0..n {
+        let Some(d) = &mech.link(j + 1).drive else {
+            continue;
+        };
+        let qd = p.rates[j];
+        rotor[j] = d.rotor_inertia.as_ref().map_or(0.0, |ia| value(&ia.value));
+        let viscous = d.viscous.as_ref().map_or(0.0, |fv| value(&fv.value));
+        let (up, down) = match &d.coulomb {
+            None => (0.0, 0.0),
+            Some(Coulomb::Symmetric(fs)) => (value(&fs.value), -value(&fs.value)),
+            Some(Coulomb::Directed { positive, negative }) => {
+                (value(&positive.value), value(&negative.value))
+            }
+        };
+        friction[j] = viscous * qd;
+        if qd > 0.0 {
+            friction[j] += up;
+        } else if qd < 0.0 {
+            friction[j] += down;
+        }
+    }
+    (rotor, friction)
+}
+
+impl Reference {
+    /// The rigid bodies' numbers with the drive train added: Ia on M's diagonal, in T and in
+    /// τ (Ia q̈), and F in τ.
+    fn with_drive_train(mut self, mech: &Mechanism, p: &Point) -> Reference {
+        let (rotor, friction) = drive_train(mech, p);
+        for j in 0..mech.len() {
+            let accel = p.accels.get(j).copied().unwrap_or(0.0);
+            self.mass[j][j] += rotor[j];
+            self.kinetic += 0.5 * rotor[j] * p.rates[j] * p.rates[j];
+            self.torque[j] += rotor[j] * accel + friction[j];
+        }
+        self.friction = friction;
+        self
+    }
 }
 
 /// The velocities of one link in the base frame, from the joint axes of the 4×4 frames: ω_i,
@@ -378,9 +436,11 @@ pub fn kane(mech: &Mechanism, p: &Point) -> Reference {
     Reference {
         coriolis: torque(qd, &zero, [0.0; 3]),
         gravity: torque(&zero, &zero, g),
+        friction: vec![0.0; n],
         torque: torque(qd, &accels, g),
         mass: m,
         kinetic,
         potential: potential(mech, p),
     }
+    .with_drive_train(mech, p)
 }

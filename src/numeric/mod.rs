@@ -77,6 +77,7 @@ impl Point {
         match atom {
             Atom::Rate(j) => self.rates[j as usize - 1],
             Atom::Accel(j) => self.accels.get(j as usize - 1).copied().unwrap_or(0.0),
+            Atom::Sign(j) => sign(self.rates[j as usize - 1]),
             Atom::Inertia(j, c) => self.inertia(mech, j as usize)[c as usize],
             Atom::Mass(j) => self.symbol(&format!("m{j}")),
             Atom::Com(j, axis) => self.symbol(&format!("{}c{j}", axis.name())),
@@ -100,6 +101,17 @@ impl Point {
                 trig(t, self.symbol(mech.symbols().name(k).unwrap_or("")))
             }
         }
+    }
+}
+
+/// sgn(x): 1, 0 or −1 as x is above, at or below zero (0 for NaN).
+pub fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
     }
 }
 

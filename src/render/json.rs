@@ -184,7 +184,9 @@ fn arg_name(factor: &FactorView<'_>, mech: &Mechanism) -> String {
             }
             out
         }
-        FactorView::Atom(Atom::Rate(_) | Atom::Accel(_)) | FactorView::Sum(_) => String::new(),
+        FactorView::Atom(Atom::Rate(_) | Atom::Accel(_) | Atom::Sign(_)) | FactorView::Sum(_) => {
+            String::new()
+        }
         // A parameter or a user symbol: its ASCII name, as generated code calls it.
         FactorView::Atom(a) => crate::algebra::ascii_name(*a, mech.symbols()),
     }
@@ -208,6 +210,11 @@ fn factor_json(factor: FactorView<'_>, pow: u32, mech: &Mechanism) -> FactorJson
             joint: j,
             pow,
         },
+        FactorView::Atom(Atom::Sign(j)) => FactorJson::Rate {
+            func: "sign",
+            joint: j,
+            pow,
+        },
         FactorView::Atom(Atom::Trig(t, _)) | FactorView::ThetaSum(t, _) => FactorJson::Trig {
             func: match t {
                 Trig::Sin => "sin",
@@ -226,7 +233,7 @@ fn factor_json(factor: FactorView<'_>, pow: u32, mech: &Mechanism) -> FactorJson
                 Atom::Slide(_) => "slide",
                 Atom::Gravity => "gravity",
                 Atom::Symbol(_) => "symbol",
-                Atom::Rate(_) | Atom::Accel(_) | Atom::Trig(..) => {
+                Atom::Rate(_) | Atom::Accel(_) | Atom::Sign(_) | Atom::Trig(..) => {
                     unreachable!("rates and sines are matched above")
                 }
             },

@@ -47,6 +47,8 @@ pub enum Name {
     Coriolis(usize, usize),
     /// G_j.
     Gravity(usize),
+    /// F_j, the drive train's friction.
+    Friction(usize),
     /// τ_j.
     Torque(usize),
     /// Y_{j,c} = ∂τ_j/∂π_c for the c-th (0..10) barycentric parameter of `link`, in
@@ -217,6 +219,7 @@ impl Preset {
             Name::Mass(j, k) => format!("M{}", pair(j, k)),
             Name::Coriolis(j, k) => format!("C{}", pair(j, k)),
             Name::Gravity(j) => format!("G{}", sub(j)),
+            Name::Friction(j) => format!("F{}", sub(j)),
             Name::Torque(j) => match syntax {
                 Syntax::Unicode => format!("τ{}", sub(j)),
                 Syntax::Ascii => format!("tau{j}"),
@@ -503,6 +506,119 @@ fn sheet_legend(sheet: &Sheet<'_>, notation: Notation) -> Vec<String> {
             mech,
             notation,
             sheet.quantity == "dynamics",
+        ));
+        if sheet.quantity == "dynamics" {
+            lines.extend(drive_legend(mech, notation));
+        }
+    }
+    lines
+}
+
+/// What each joint's drive train is (its values, and the motor side they came from), and
+/// what sgn means: nothing for a mechanism without one.
+fn drive_legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
+    use crate::mechanism::{Coulomb, InertiaValue, Written};
+    let p = Preset::new(notation);
+    let syntax = notation.syntax();
+    let value = |w: &Written<InertiaValue>| -> String {
+        crate::derive::inertial::value_poly(mech, &w.value)
+            .map(|v| v.display(notation, mech.symbols()).to_string())
+            .unwrap_or_else(|_| w.text.clone())
+    };
+    // Ia₂, Fv₂, Fs₂, Fs₂⁺ (direction "+" or "-" for a directed Coulomb friction).
+    let label = |name: &str, j: usize, direction: &str| -> String {
+        match syntax {
+            Syntax::Unicode => format!(
+                "{name}{}{}",
+                subscript(j as u32),
+                direction.replace('+', "⁺").replace('-', "⁻")
+            ),
+            Syntax::Ascii => format!("{name}{j}{direction}"),
+            Syntax::Latex => {
+                format!("{}_{{{}, {j}}}^{{{direction}}}", &name[..1], &name[1..]).replace("^{}", "")
+            }
+        }
+    };
+    let named = |name: &str, j: usize, direction: &str, v: String| -> String {
+        p.math(&format!("{} = {v}", label(name, j, direction)))
+    };
+    let mut lines = Vec::new();
+    let mut coulomb = false;
+    for j in 1..=mech.len() {
+        let Some(d) = &mech.link(j).drive else {
+            continue;
+        };
+        let mut parts = Vec::new();
+        if let Some(ia) = &d.rotor_inertia {
+            parts.push(format!(
+                "rotor inertia {} (in {})",
+                named("Ia", j, "", value(ia)),
+                p.math(&p.name(Name::Mass(j, j)))
+            ));
+        }
+        if let Some(fv) = &d.viscous {
+            parts.push(format!(
+                "viscous friction {}",
+                named("Fv", j, "", value(fv))
+            ));
+        }
+        match &d.coulomb {
+            None => {}
+            Some(Coulomb::Symmetric(fs)) => {
+                coulomb = true;
+                parts.push(format!(
+                    "Coulomb friction {}",
+                    named("Fs", j, "", value(fs))
+                ));
+            }
+            Some(Coulomb::Directed { positive, negative }) => {
+                coulomb = true;
+                parts.push(format!(
+                    "Coulomb friction {} while the rate is above 0 and {} while it is below",
+                    named("Fs", j, "+", value(positive)),
+                    named("Fs", j, "-", value(negative))
+                ));
+            }
+        }
+        if parts.is_empty() {
+            continue;
+        }
+        let mut line = format!("joint {j}'s drive train: {}", parts.join(", "));
+        if let Some(m) = &d.motor {
+            let mut given = vec![format!("G = {}", value(&m.gear))];
+            if let Some(jm) = &m.inertia {
+                given.push(format!("Jm = {}", value(jm)));
+            }
+            if let Some(b) = &m.viscous {
+                given.push(format!("B = {}", value(b)));
+            }
+            match &m.coulomb {
+                Some(Coulomb::Symmetric(tc)) => given.push(format!("Tc = {}", value(tc))),
+                Some(Coulomb::Directed { positive, negative }) => {
+                    given.push(format!("Tc = [{}, {}]", value(positive), value(negative)))
+                }
+                None => {}
+            }
+            line += &format!(
+                ", from the motor side ([link.motor], Robotics Toolbox's Jm, G, B, Tc): Ia = G² Jm, Fv = G² B, Fs = |G| Tc with {}",
+                given.join(", ")
+            );
+        }
+        lines.push(line);
+    }
+    if coulomb {
+        let (sgn, rate) = match syntax {
+            Syntax::Unicode => ("sgn(Θ̇ⱼ)".to_owned(), "Θ̇ⱼ".to_owned()),
+            Syntax::Ascii => ("sign(dthetaj)".to_owned(), "dthetaj".to_owned()),
+            Syntax::Latex => (
+                "\\operatorname{sgn}(\\dot{\\Theta}_j)".to_owned(),
+                "\\dot{\\Theta}_j".to_owned(),
+            ),
+        };
+        lines.push(format!(
+            "{}: 1, 0 or −1 as {} is above, at or below 0, so Coulomb friction is 0 at rest (Fs sgn); a friction of each direction enters as ½ (Fs⁺ − Fs⁻) sgn + ½ (Fs⁺ + Fs⁻) sgn², sgn² being 1 in motion and 0 at rest",
+            p.math(&sgn),
+            p.math(&rate)
         ));
     }
     lines

@@ -443,12 +443,15 @@ pub fn verify_dynamics(
     let gravity = programs.gravity.expand()?;
     let mass = programs.mass_matrix.expand()?;
     let coriolis = programs.coriolis.expand()?;
+    let friction = programs.friction.expand()?;
     let mut joints: Vec<JointCheck> = (0..n)
         .map(|j| -> Result<JointCheck, DeriveError> {
             // Lagrange's entries are in normal form already.
             let same =
                 |p: &Poly, q: &Poly| -> Result<bool, DeriveError> { Ok(p.normal_form()? == *q) };
-            let mut nested = same(&tau[j], &d.torque[j])? && same(&gravity[j], &d.gravity[j])?;
+            let mut nested = same(&tau[j], &d.torque[j])?
+                && same(&gravity[j], &d.gravity[j])?
+                && same(&friction[j], &d.friction[j])?;
             for k in 0..n {
                 nested = nested
                     && same(&mass[j * n + k], &d.mass[j][k])?
@@ -467,8 +470,13 @@ pub fn verify_dynamics(
         })
         .collect::<Result<_, _>>()?;
     let mut rng = Rng(options.seed);
-    for _ in 0..options.samples {
-        let point = numeric::random_dynamics_point(mech, &mut rng);
+    for sample in 0..options.samples {
+        let mut point = numeric::random_dynamics_point(mech, &mut rng);
+        // With a drive train, every fifth configuration has a joint at rest, where Coulomb
+        // friction is 0.
+        if mech.has_drive_train() && sample % 5 == 4 {
+            point.rates[sample % n] = 0.0;
+        }
         let r = numeric::dynamics::kane(mech, &point);
         let value = |p: &Poly| p.eval(|atom| point.atom(mech, atom));
         let scale = 1.0
@@ -482,6 +490,7 @@ pub fn verify_dynamics(
             let mut worst = [
                 (value(&d.torque[j]), r.torque[j]),
                 (value(&d.gravity[j]), r.gravity[j]),
+                (value(&d.friction[j]), r.friction[j]),
                 (cq, r.coriolis[j]),
             ]
             .iter()
@@ -511,11 +520,19 @@ pub fn render_dynamics(mech: &Mechanism, v: &DynamicsVerification) -> String {
         mech.convention().name(),
         mech.len()
     );
-    out += "symbolic: τ by Lagrange's equations against the Newton–Euler recursion, τ, M, C, G against the nested programs that codegen --dynamics writes, Ṁ − 2C skew-symmetric, T = ½ q̇ᵀ M q̇ against ½ Σ (m v̄ᵀ v̄ + ωᵀ I ω), in normal form\n";
-    out += &format!(
-        "numeric:  {} random configurations (seed {}) against M, C q̇, G and τ by Kane's equations on the full 4×4 transforms, tolerance {:e}\n\n",
-        o.samples, o.seed, o.tolerance
-    );
+    if mech.has_drive_train() {
+        out += "symbolic: τ by Lagrange's equations against the Newton–Euler recursion, τ, M, C, G, F against the nested programs that codegen --dynamics writes, Ṁ − 2C skew-symmetric, T = ½ q̇ᵀ M q̇ against ½ Σ (m v̄ᵀ v̄ + ωᵀ I ω) + ½ Σ Ia q̇², in normal form\n";
+        out += &format!(
+            "numeric:  {} random configurations (seed {}, every fifth with a joint at rest) against M, C q̇, G, F and τ by Kane's equations on the full 4×4 transforms and the drive train's friction by its direction, tolerance {:e}\n\n",
+            o.samples, o.seed, o.tolerance
+        );
+    } else {
+        out += "symbolic: τ by Lagrange's equations against the Newton–Euler recursion, τ, M, C, G against the nested programs that codegen --dynamics writes, Ṁ − 2C skew-symmetric, T = ½ q̇ᵀ M q̇ against ½ Σ (m v̄ᵀ v̄ + ωᵀ I ω), in normal form\n";
+        out += &format!(
+            "numeric:  {} random configurations (seed {}) against M, C q̇, G and τ by Kane's equations on the full 4×4 transforms, tolerance {:e}\n\n",
+            o.samples, o.seed, o.tolerance
+        );
+    }
     out += &format!(
         "energy: T {}\n",
         if v.energy {

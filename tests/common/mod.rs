@@ -520,3 +520,65 @@ pub fn random_placements(rng: &mut Rng) -> String {
     }
     text
 }
+
+/// A random drive train for one joint, as lines of its `[[link]]` table: nothing, joint-side
+/// values (numbers or, with `symbols`, the symbols `iaK`, `fvK`, `fsK`), or Robotics Toolbox's
+/// motor side as an inline `motor` table; Coulomb friction symmetric or one per direction.
+pub fn random_drive(rng: &mut Rng, k: usize, symbols: bool) -> String {
+    let number = |rng: &mut Rng| format!("{}", rng.below(8) as f64 / 4.0);
+    let value = |rng: &mut Rng, name: &str| {
+        if symbols && rng.below(3) == 0 {
+            format!("\"{name}{k}\"")
+        } else {
+            number(rng)
+        }
+    };
+    match rng.below(4) {
+        0 => String::new(),
+        1 | 2 => {
+            let mut out = String::new();
+            if rng.below(3) > 0 {
+                out += &format!("rotor_inertia = {}\n", value(rng, "ia"));
+            }
+            if rng.below(3) > 0 {
+                out += &format!("viscous = {}\n", value(rng, "fv"));
+            }
+            match rng.below(3) {
+                0 => out += &format!("coulomb = {}\n", value(rng, "fs")),
+                1 => {
+                    out += &format!(
+                        "coulomb = [{}, -{}]\n",
+                        number(rng),
+                        rng.below(8) as f64 / 4.0
+                    )
+                }
+                _ => {}
+            }
+            if out.is_empty() {
+                out += "viscous = 0.5\n";
+            }
+            out
+        }
+        _ => format!(
+            "motor = {{ inertia = {}e-4, gear = {}, viscous = {}e-3, coulomb = [{}, -{}] }}\n",
+            1 + rng.below(9),
+            [-62.6111, 107.815, 53.7063, 76.0364][rng.below(4) as usize],
+            1 + rng.below(9),
+            rng.below(5) as f64 / 10.0,
+            rng.below(5) as f64 / 10.0
+        ),
+    }
+}
+
+/// `text` (a mechanism file of `[[link]]` tables) with a random drive train in each link.
+pub fn with_random_drives(rng: &mut Rng, text: &str, symbols: bool) -> String {
+    let mut out = String::new();
+    for (k, part) in text.split("[[link]]\n").enumerate() {
+        if k > 0 {
+            out += "[[link]]\n";
+            out += &random_drive(rng, k, symbols);
+        }
+        out += part;
+    }
+    out
+}
