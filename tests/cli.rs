@@ -1051,7 +1051,7 @@ fn base_parameters_are_refused_for_a_symbolic_twist_with_its_name() {
     );
     let out = dhomega(&["derive", "puma560", "--base-parameters", "--frame", "base"]);
     assert_eq!(out.status.code(), Some(2));
-    let out = dhomega(&["derive", "puma560", "--base-parameters"]);
+    let out = dhomega(&["derive", "puma560", "--base-parameters", "--no-drive-train"]);
     assert_eq!(out.status.code(), Some(0));
     assert!(
         text(&out.stdout).contains("\nβ₃₆ = MY₆\n"),

@@ -481,28 +481,54 @@ fn generated_dynamics_in_matlab_run_in_octave_and_return_the_librarys_numbers() 
     std::fs::remove_dir_all(&d).unwrap();
 }
 
-/// The header says what each function returns, what it costs, and which parameters it takes.
+/// The header says what each function returns, what it costs, and which parameters it takes:
+/// the PUMA with its drive train (a `friction` function, the rotor inertias in M) and without.
 #[test]
 fn the_dynamics_header_names_every_function_its_cost_and_the_parameters() {
     let path = common::root().join("mechanisms/puma560.toml");
-    let mech = common::load_path(&path);
-    let code = codegen::generate_dynamics(&mech, Lang::C, MAX_TERMS).unwrap();
-    let p = programs(&mech, MAX_TERMS).unwrap();
-    let cost = p.inverse_dynamics.cost(mech.len());
-    assert!(
-        code.contains(&format!(
-            "inverse_dynamics: tau = M(q) qdd + C(q, qd) qd + G(q), the generalized forces; {} multiplications, {} additions.",
-            cost.mul, cost.add
-        )),
-        "{code}"
-    );
-    for f in [
-        "void inverse_dynamics(",
-        "void mass_matrix(",
-        "void gravity(",
-        "void coriolis(",
+    let driven = common::load_path(&path);
+    let rigid = driven.without_drive_train();
+    for (mech, tau, functions) in [
+        (
+            &rigid,
+            "inverse_dynamics: tau = M(q) qdd + C(q, qd) qd + G(q), the generalized forces;",
+            &[
+                "void inverse_dynamics(",
+                "void mass_matrix(",
+                "void gravity(",
+                "void coriolis(",
+            ][..],
+        ),
+        (
+            &driven,
+            "inverse_dynamics: tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd), the generalized forces, the drive train included;",
+            &[
+                "void inverse_dynamics(",
+                "void mass_matrix(",
+                "void gravity(",
+                "void coriolis(",
+                "void friction(",
+            ][..],
+        ),
     ] {
-        assert!(code.contains(f), "{f} missing");
+        let code = codegen::generate_dynamics(mech, Lang::C, MAX_TERMS).unwrap();
+        let p = programs(mech, MAX_TERMS).unwrap();
+        let cost = p.inverse_dynamics.cost(mech.len());
+        assert!(
+            code.contains(&format!(
+                "{tau} {} multiplications, {} additions.",
+                cost.mul, cost.add
+            )),
+            "{code}"
+        );
+        for f in functions {
+            assert!(code.contains(f), "{f} missing");
+        }
+        assert_eq!(
+            code.contains("friction: F(qd) = Fv qd + Fs(qd), the drive train's friction"),
+            mech.has_drive_train(),
+            "{code}"
+        );
     }
     let symbolic = common::load_str("[[link]]\nalpha = 90\n[[link]]\nalpha = 0\na = 1\n");
     // Symbolic inertial parameters: `parameters` computes the grouped ones once, and the

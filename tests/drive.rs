@@ -233,7 +233,7 @@ fn derive_dynamics_prints_f_beside_g_and_the_drive_train_in_the_legend() {
         "{rigid}"
     );
     assert!(!rigid.contains("sgn") && !rigid.contains("F₁"), "{rigid}");
-    // eval --dynamics adds F, and the regressor refuses until it has the columns.
+    // eval --dynamics adds F; the regressor has the drive train's columns.
     let (code, eval, _) = run(&[
         "eval",
         "arm.toml",
@@ -252,11 +252,60 @@ fn derive_dynamics_prints_f_beside_g_and_the_drive_train_in_the_legend() {
     assert_eq!(code, Some(0));
     assert!(eval.contains("F = [−0.45]\n"), "{eval}");
     let (code, out, err) = run(&["derive", "arm.toml", "--regressor"]);
-    assert_eq!((code, out.as_str()), (Some(2), ""));
-    assert_eq!(
-        err,
-        "error: derive --regressor does not include the drive train yet, and the file gives one (rotor_inertia, viscous, coulomb or [link.motor])\n  = help: pass --no-drive-train for the rigid bodies' model alone\n"
-    );
+    assert_eq!((code, err.as_str()), (Some(0), ""));
+    for line in [
+        "∂τ₁/∂Ia₁ = Θ̈₁\n",
+        "∂τ₁/∂Fv₁ = Θ̇₁\n",
+        "∂τ₁/∂Fs₁⁺ = 1/2 sgn(Θ̇₁) + 1/2 sgn(Θ̇₁)²\n",
+        "∂τ₁/∂Fs₁⁻ = −1/2 sgn(Θ̇₁) + 1/2 sgn(Θ̇₁)²\n",
+    ] {
+        assert!(out.contains(line), "{line}\n---\n{out}");
+    }
+    // One link about a vertical axis: Ia₁ enters τ as ZZ₁ does, and joins it.
+    let (code, out, _) = run(&["derive", "arm.toml", "--base-parameters"]);
+    assert_eq!(code, Some(0));
+    assert!(out.contains("+ ZZ₁ + Ia₁"), "{out}");
+}
+
+/// τ = Y π with the drive trains' columns: π the file's barycentric parameters and drive
+/// values (a direction's Coulomb friction of a symmetric one 0), on random driven arms.
+#[test]
+fn the_regressor_with_drive_columns_times_the_files_parameters_is_tau() {
+    use dhomega::algebra::{Atom, Poly};
+    use dhomega::derive::inertial::{inertial, value_poly};
+    for (text, mech) in driven_mechanisms() {
+        let n = mech.len();
+        let r = dynamics::regressor(&mech, usize::MAX).unwrap();
+        let mut pi: Vec<Poly> = (1..=n)
+            .flat_map(|j| inertial(&mech, j).unwrap().barycentric().values())
+            .collect();
+        for &c in &r.columns[10 * n..] {
+            let Atom::Drive(j, p) = c else {
+                panic!("{c:?} after the links' columns")
+            };
+            use dhomega::algebra::DriveParameter as D;
+            use dhomega::mechanism::Coulomb;
+            let d = mech.link(j as usize).drive.as_ref().unwrap();
+            let w = match (p, &d.coulomb) {
+                (D::RotorInertia, _) => d.rotor_inertia.as_ref(),
+                (D::Viscous, _) => d.viscous.as_ref(),
+                (D::Coulomb, Some(Coulomb::Symmetric(fs))) => Some(fs),
+                (D::CoulombPositive, Some(Coulomb::Directed { positive, .. })) => Some(positive),
+                (D::CoulombNegative, Some(Coulomb::Directed { negative, .. })) => Some(negative),
+                _ => None,
+            };
+            pi.push(w.map_or(Poly::zero(), |w| value_poly(&mech, &w.value).unwrap()));
+        }
+        assert_eq!(pi.len(), r.columns.len(), "{text}");
+        let tau = dynamics::lagrange(&mech, usize::MAX).unwrap().torque;
+        for (k, row) in r.y.iter().enumerate() {
+            let mut sum = Poly::zero();
+            for (y, p) in row.iter().zip(&pi) {
+                sum = sum.add(&y.mul(p).unwrap()).unwrap();
+            }
+            assert!(sum.trig_eq(&tau[k]).unwrap(), "{text}\n(Y π)[{k}] ≠ τ[{k}]");
+        }
+    }
 }
 
 #[test]
@@ -286,4 +335,89 @@ fn convert_carries_each_joints_drive_train_to_its_row() {
         }
     }
     assert!(checked >= 6, "only {checked} conversions");
+}
+
+/// Issue 29's target: the shipped PUMA 560 carries Robotics Toolbox's drive train (Jm, G, B,
+/// Tc per joint, copied as the toolbox gives them), and its nested programs' τ and M equal
+/// the toolbox's own `rne` and `inertia` with every motor and friction term on, at random
+/// configurations with joints at rest and moving either way.
+#[test]
+fn the_puma_560s_tau_and_m_equal_robotics_toolboxs_rne_with_its_motors_and_friction() {
+    if !common::python_package(
+        "roboticstoolbox",
+        "roboticstoolbox-python",
+        "the PUMA 560's drive train against Robotics Toolbox's rne",
+    ) {
+        return;
+    }
+    let mech = common::load_str(dhomega::library::find("puma560").unwrap().text);
+    assert!((1..=6).all(|j| mech.link(j).drive.is_some()));
+    let programs = rnea::programs(&mech, usize::MAX).unwrap();
+    let mut rng = Rng(560);
+    let mut cases = Vec::new();
+    for k in 0..12 {
+        let q: Vec<f64> = (0..6).map(|_| rng.uniform(-3.0, 3.0)).collect();
+        let mut qd: Vec<f64> = (0..6).map(|_| rng.uniform(-2.0, 2.0)).collect();
+        // Some joints at rest (Coulomb friction 0 there in both).
+        for j in (k % 3..6).step_by(3) {
+            qd[j] = 0.0;
+        }
+        let qdd: Vec<f64> = (0..6).map(|_| rng.uniform(-2.0, 2.0)).collect();
+        let point = Point {
+            q: q.clone(),
+            rates: qd.clone(),
+            accels: qdd.clone(),
+            ..Default::default()
+        };
+        let value = |a| point.atom(&mech, a);
+        cases.push(serde_json::json!({
+            "q": q, "qd": qd, "qdd": qdd,
+            "tau": programs.inverse_dynamics.eval(value),
+            "mass": programs.mass_matrix.eval(value),
+            "friction": programs.friction.eval(value),
+        }));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cases.json");
+    std::fs::write(&path, serde_json::to_string(&cases).unwrap()).unwrap();
+    let script = r#"
+import json, sys
+import numpy as np
+import roboticstoolbox as rtb
+robot = rtb.models.DH.Puma560()
+worst = [0.0, 0.0, 0.0]
+for c in json.load(open(sys.argv[1])):
+    q, qd, qdd = (np.array(c[k]) for k in ("q", "qd", "qdd"))
+    tau = robot.rne(q, qd, qdd)
+    m = robot.inertia(q).flatten()
+    f = np.array([-link.friction(v) for link, v in zip(robot.links, qd)])
+    for k, (ours, theirs) in enumerate([(c["tau"], tau), (c["mass"], m), (c["friction"], f)]):
+        scale = 1.0 + np.max(np.abs(theirs))
+        worst[k] = max(worst[k], np.max(np.abs(np.array(ours) - theirs)) / scale)
+print(" ".join(repr(float(w)) for w in worst))
+"#;
+    let out = std::process::Command::new("python3")
+        .args(["-c", script, path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let worst: Vec<f64> = String::from_utf8_lossy(&out.stdout)
+        .split_whitespace()
+        .map(|w| w.parse().unwrap())
+        .collect();
+    assert_eq!(worst.len(), 3);
+    eprintln!(
+        "PUMA 560 against Robotics Toolbox's rne: τ {:.1e}, M {:.1e}, F {:.1e} (relative)",
+        worst[0], worst[1], worst[2]
+    );
+    for (what, w) in ["τ", "M", "F"].iter().zip(&worst) {
+        assert!(
+            *w < 1e-12,
+            "{what}: relative difference {w} from Robotics Toolbox"
+        );
+    }
 }

@@ -160,7 +160,7 @@ fn every_programs_lines_fixed_for_a_robot_come_first_and_are_all_of_them() {
     let mut with_setup = 0;
     for (name, mech) in mechanisms() {
         let per_call = |a: Atom| match a {
-            Atom::Rate(_) | Atom::Accel(_) | Atom::Slide(_) => true,
+            Atom::Rate(_) | Atom::Accel(_) | Atom::Slide(_) | Atom::Sign(_) => true,
             Atom::Trig(_, Angle::Theta(j)) => mech.link(j as usize).joint == JointKind::Revolute,
             _ => false,
         };
@@ -349,8 +349,11 @@ fn the_json_of_positions_velocities_and_dynamics_reads_back_exactly() {
     use dhomega::render::{Format, Frame};
     // Numeric inertial data, a prismatic joint, symbolic lengths and parameters; the symbolic
     // 6-axis models' documents are large, and read back through the same code.
+    // The rigid bodies (the regressor has no drive-train columns yet; tests/drive.rs reads
+    // the drive train's JSON).
     for name in ["puma560", "stanford-arm", "planar-3r"] {
-        let mech = common::load_path(&common::root().join(format!("mechanisms/{name}.toml")));
+        let mech = common::load_path(&common::root().join(format!("mechanisms/{name}.toml")))
+            .without_drive_train();
         let n = mech.len();
         let d = lagrange(&mech, MAX_TERMS).unwrap();
         let motions = dhomega::derive::kinematics::velocities(&mech, n, MAX_TERMS).unwrap();
@@ -474,7 +477,7 @@ fn verify_dynamics_passes_on_the_puma_560_and_says_what_it_checked() {
         "{text}"
     );
     assert!(
-        text.contains("numeric:  20 random configurations (seed 2001)"),
+        text.contains("numeric:  20 random configurations (seed 2001"),
         "{text}"
     );
     for j in 1..=6 {
@@ -585,7 +588,9 @@ fn converting_a_mechanism_with_inertial_data_keeps_its_equations_of_motion() {
 fn the_regressor_times_the_barycentric_parameters_is_tau() {
     use dhomega::derive::dynamics::regressor;
     use dhomega::derive::inertial::inertial;
+    // The rigid bodies: the regressor has no drive-train columns yet.
     for (name, mech) in mechanisms() {
+        let mech = mech.without_drive_train();
         let n = mech.len();
         let r = regressor(&mech, MAX_TERMS).unwrap();
         assert_eq!(r.columns.len(), 10 * n);
@@ -644,7 +649,9 @@ fn eval_dynamics_prints_tau_g_and_m_at_a_configuration() {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.starts_with("τ = [0, 37.48366665, 0.24892875, 0, 0, 0]\nG = [0, 37.48366665, 0.24892875, 0, 0, 0]\nC q̇ = [0, 0, 0, 0, 0, 0]\nM = [3.177096135625, "), "{text}");
+    // M₁₁ holds the rotor's G² Jm = 0.784029968642: Robotics Toolbox's p560.inertia(qz) is
+    // 3.9611261 there. F is 0 at rest.
+    assert!(text.starts_with("τ = [0, 37.48366665, 0.24892875, 0, 0, 0]\nG = [0, 37.48366665, 0.24892875, 0, 0, 0]\nC q̇ = [0, 0, 0, 0, 0, 0]\nF = [0, 0, 0, 0, 0, 0]\nM = [3.961126104267, "), "{text}");
     // The values agree with the library's closed form at another point.
     let mech = common::load_path(&common::root().join("mechanisms/puma560.toml"));
     let out = run(&[
@@ -744,6 +751,38 @@ fn a_one_link_mechanism_is_one_link_in_every_header() {
     }
 }
 
+/// One revolute joint has no Coriolis term: its section says `C₁₁ = 0` instead of a
+/// heading over nothing, in every format (a heading with no entry under it reads as lost
+/// output).
+#[test]
+fn a_coriolis_matrix_that_is_zero_prints_its_first_entry_as_zero() {
+    let dir = std::env::temp_dir().join(format!("dhomega-zero-c-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("one.toml");
+    std::fs::write(
+        &file,
+        "name = \"one\"\n[[link]]\nalpha = 0\na = 1\nmass = 2\ncom = [-0.5, 0, 0]\n\
+         inertia = { ixx = 0, iyy = 0, izz = 1, about = \"com\" }\n",
+    )
+    .unwrap();
+    let path = file.to_str().unwrap();
+    for (format, line) in [
+        ("text", "C₁₁ = 0"),
+        ("ascii", "C1_1 = 0"),
+        ("latex", "C_{1,1} &= 0"),
+    ] {
+        let out = run(&["derive", path, "--dynamics", "--format", format]);
+        assert_eq!(out.status.code(), Some(0), "{format}");
+        let text = String::from_utf8(out.stdout).unwrap();
+        let at = text.find("Coriolis").expect("a Coriolis section");
+        let gravity = text[at..].find("ravity").unwrap() + at;
+        assert!(
+            text[at..gravity].contains(line),
+            "{format}: no `{line}` under the Coriolis heading:\n{text}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
 /// The general algorithm that `ops --dynamics` counts as the baseline computes τ: on every
 /// modified-convention mechanism (its frames are the ones Craig's equations use), fed the
 /// 4×4 reference's rotations and steps, it returns the reference's τ.
@@ -790,16 +829,24 @@ fn the_counted_dense_newton_euler_baseline_computes_the_reference_tau() {
 }
 
 /// The numeric rank of Y: Gaussian elimination with partial pivoting on Y stacked at
-/// `points` random configurations (rates and accelerations too), relative tolerance 1e-9.
+/// `points` random configurations (rates and accelerations too, a quarter of the rates 0),
+/// relative tolerance 1e-9.
 fn numeric_rank(mech: &Mechanism, y: &[Vec<Poly>], points: usize, rng: &mut Rng) -> usize {
     let cols = y[0].len();
     let mut rows: Vec<Vec<f64>> = Vec::new();
     // One value per symbol (a length, gravity) for all the points: the rank is that of one
     // mechanism's regressor, over its configurations.
     let symbols = random_dynamics_point(mech, rng).symbols;
-    for _ in 0..points {
+    for k in 0..points {
         let mut point = random_dynamics_point(mech, rng);
         point.symbols = symbols.clone();
+        // Some joints at rest: there sgn² is 0, which tells a Coulomb friction of each
+        // direction from a constant (a prismatic joint's gravity) that motion alone does not.
+        for (j, rate) in point.rates.iter_mut().enumerate() {
+            if (j + k) % 4 == 0 {
+                *rate = 0.0;
+            }
+        }
         for row in y {
             rows.push(row.iter().map(|p| eval(mech, p, &point)).collect());
         }
@@ -842,9 +889,17 @@ fn base_parameters_regroup_tau_exactly_and_are_as_many_as_the_regressors_rank() 
     let mut cases: Vec<(String, Mechanism, Option<usize>)> = vec![
         ("planar 3R".to_owned(), common::load_str(planar), Some(7)),
         (
+            "puma560, rigid bodies".to_owned(),
+            common::load_path(&common::root().join("mechanisms/puma560.toml"))
+                .without_drive_train(),
+            Some(36),
+        ),
+        // With Robotics Toolbox's drive train: Ia, Fv, Fs⁺, Fs⁻ of every joint, two rotor
+        // inertias regrouped into their links' parameters (Ia₁ into YY₁'s β).
+        (
             "puma560".to_owned(),
             common::load_path(&common::root().join("mechanisms/puma560.toml")),
-            Some(36),
+            Some(58),
         ),
         (
             "stanford-arm".to_owned(),
@@ -873,6 +928,18 @@ fn base_parameters_regroup_tau_exactly_and_are_as_many_as_the_regressors_rank() 
             None,
         ));
     }
+    // Drive trains on random arms (symbolic drive values stay out: the base parameters take
+    // numbers).
+    let mut drives = Rng(7729);
+    for k in 0..8 {
+        let arm = common::random_numeric_dynamic_file(&mut drives, 2 + k % 3);
+        let text = common::with_random_drives(&mut drives, &arm, false);
+        cases.push((
+            format!("driven {k}:\n{text}"),
+            common::load_str(&text),
+            None,
+        ));
+    }
     let mut checked = 0;
     let mut symbolic = 0;
     for (name, mech, count) in cases {
@@ -896,7 +963,14 @@ fn base_parameters_regroup_tau_exactly_and_are_as_many_as_the_regressors_rank() 
         let atoms: Vec<Barycentric> = (1..=n as u32)
             .map(|j| Barycentric::atoms(j).unwrap())
             .collect();
-        let tau = lagrange_with(&mech, &atoms, MAX_TERMS).unwrap().torque;
+        let mut tau = lagrange_with(&mech, &atoms, MAX_TERMS).unwrap().torque;
+        // The drive trains' terms, their parameters atoms too.
+        for (j, t) in tau.iter_mut().enumerate() {
+            let columns = dhomega::derive::drive::parameter_columns(&mech, j + 1);
+            *t = t
+                .add(&dhomega::derive::drive::as_atoms(j + 1, &columns).unwrap())
+                .unwrap();
+        }
         for (k, t) in tau.iter().enumerate() {
             let mut sum = Poly::zero();
             for (y, beta) in b.y[k].iter().zip(&b.parameters) {
@@ -920,12 +994,12 @@ fn base_parameters_regroup_tau_exactly_and_are_as_many_as_the_regressors_rank() 
         }
         let full = regressor(&mech, MAX_TERMS).unwrap();
         assert_eq!(
-            numeric_rank(&mech, &full.y, 8, &mut rng),
+            numeric_rank(&mech, &full.y, 16, &mut rng),
             b.columns.len(),
             "{name}: the numeric rank of Y"
         );
         assert_eq!(
-            numeric_rank(&mech, &b.y, 8, &mut rng),
+            numeric_rank(&mech, &b.y, 16, &mut rng),
             b.columns.len(),
             "{name}: Y_b has dependent columns"
         );
@@ -951,7 +1025,8 @@ fn grouped_parameters_give_lagranges_tau_and_are_as_many_as_the_base_parameters(
     let mut cases: Vec<(String, Mechanism, bool)> = vec![
         (
             "puma560".to_owned(),
-            common::load_path(&common::root().join("mechanisms/puma560.toml")),
+            common::load_path(&common::root().join("mechanisms/puma560.toml"))
+                .without_drive_train(),
             true,
         ),
         (
@@ -1062,7 +1137,7 @@ fn without_inertial_data(name: &str) -> Mechanism {
                 .any(|k| l.starts_with(k))
         })
         .collect();
-    common::load_str(&kept.join("\n"))
+    common::load_str(&kept.join("\n")).without_drive_train()
 }
 
 /// Issue 13's bound on the generated code: `inverse_dynamics` (the nested Newton–Euler
@@ -1077,6 +1152,7 @@ fn generated_inverse_dynamics_takes_at_most_half_the_dense_algorithms_operations
                 without_inertial_data(name)
             } else {
                 common::load_path(&common::root().join("mechanisms").join(name))
+                    .without_drive_train()
             };
             let counts = dhomega::ops::dynamics_counts(&mech, MAX_TERMS).unwrap();
             let total = |c: &[dhomega::ops::Count]| {

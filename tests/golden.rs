@@ -249,13 +249,14 @@ fn base_parameters_match_their_golden(stem: &str, heading: &str, count: usize, q
     );
 }
 
-/// The PUMA 560's 36 base parameters with Robotics Toolbox's numbers; README quotes β₁.
+/// The PUMA 560's 58 base parameters with Robotics Toolbox's numbers, its drive train
+/// included (the rigid bodies' 36 and 22 of the drive trains'); README quotes β₁.
 #[test]
 fn the_puma_560s_base_parameters_match_their_golden() {
     base_parameters_match_their_golden(
         "puma560",
         "the base parameters, each regrouping the parameters that enter tau only with it",
-        36,
+        58,
         "β₁ = ",
     );
 }

@@ -1227,7 +1227,8 @@ fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
     }
     let mut exported = 0;
     for (name, text) in &files {
-        let mech = common::load_str(text);
+        // A URDF holds the rigid bodies: the drive train stays behind (its heading says so).
+        let mech = common::load_str(text).without_drive_train();
         let xml = match export(&mech, name, ExportFormat::Urdf) {
             Ok(xml) => xml,
             Err(e) => {
@@ -1554,7 +1555,8 @@ fn exported_cases(dir: &std::path::Path) -> std::path::PathBuf {
     }
     let mut cases = Vec::new();
     for (name, text) in &files {
-        let mech = common::load_str(text);
+        // The rigid bodies, which is what a URDF holds and its readers compute.
+        let mech = common::load_str(text).without_drive_train();
         let xml = export(&mech, name, ExportFormat::Urdf).unwrap();
         let path = dir.join(format!("{name}.urdf"));
         std::fs::write(&path, &xml).unwrap();

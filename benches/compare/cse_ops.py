@@ -45,7 +45,7 @@ def factor(f, cache):
 
 
 def tau_of(path):
-    out = subprocess.run([BIN, "derive", path, "--dynamics", "--format", "json", "--no-compact"],
+    out = subprocess.run([BIN, "derive", path, "--dynamics", "--no-drive-train", "--format", "json", "--no-compact"],
                          capture_output=True, text=True, check=True)
     doc = json.loads(out.stdout)
     section = next(s for s in doc["sections"] if s["key"] == "torque")

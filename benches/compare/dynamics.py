@@ -293,7 +293,8 @@ def run(tool, numeric, arm):
 
 def reference(binary):
     """dhomega's tau for the PUMA 560 at the check point."""
-    args = [binary, "eval", "puma560", "--dynamics", "--format", "json"]
+    # The rigid bodies, as the other tools derive them (the shipped file's drive train aside).
+    args = [binary, "eval", "puma560", "--dynamics", "--no-drive-train", "--format", "json"]
     args += ["--theta", ",".join(map(str, Q)), "--rate", ",".join(map(str, QD)), "--accel", ",".join(map(str, QDD))]
     return json.loads(subprocess.run(args, capture_output=True, text=True, check=True).stdout)["tau"]
 
@@ -328,7 +329,7 @@ def dhomega(binary, numeric, repeats, arm="puma", extra=()):
         # The whole process, its output written to /dev/null: reading it through a pipe
         # would time this script's decoding of a few megabytes too.
         start = time.perf_counter()
-        out = subprocess.run([binary, "derive", path, "--dynamics", "--stats", *extra],
+        out = subprocess.run([binary, "derive", path, "--dynamics", "--no-drive-train", "--stats", *extra],
                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, check=True)
         whole.append(time.perf_counter() - start)
         line = out.stderr.strip()

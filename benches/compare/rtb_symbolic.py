@@ -3,8 +3,8 @@
 (symbolic joint variables, the toolbox's own numeric masses and inertias) and `rne` with SymPy
 symbols for q, qd, qdd, then every entry of tau expanded, as dhomega's closed form is.
 
-Compare with `dhomega derive puma560 --dynamics` (the same model with motor inertia and
-friction left out; the toolbox's rne includes its motor inertia Jm G^2 on the diagonal).
+Compare with `dhomega derive puma560 --dynamics` (the same model, its drive train included:
+the toolbox's rne adds its motor inertia Jm G^2 on the diagonal, and its friction when numeric).
 
 Usage: python rtb_symbolic.py   (pip install roboticstoolbox-python sympy)
 """

@@ -8,7 +8,8 @@
 //! ```text
 //! bits 30..31  kind   0 joint rate or acceleration, 1 link parameter (index 32·link +
 //!                     slot: 0..=5 inertia, 6 mass, 7..=9 centre of mass, 10 slide d_j,
-//!                     12..=14 first moment MX..MZ, 16..=21 inertia about the origin XX..ZZ;
+//!                     12..=14 first moment MX..MZ, 16..=21 inertia about the origin XX..ZZ,
+//!                     22..=26 the drive train's Ia, Fv, Fs, Fs⁺, Fs⁻;
 //!                     gravity g is slot 11 of link 0), 2 row angle, 3 user symbol
 //! bits 10..29  index  joint / row / symbol number
 //! bit  9       class  kind 0: 0 Θ̇_j, 1 Θ̈_j; row angles: 0 θ_j, 1 α_j (and, at the
@@ -91,6 +92,43 @@ impl InertiaComponent {
     }
 }
 
+/// A joint's drive-train parameter as a column of the regressor (Khalil's Ia, Fv, Fs, and
+/// for a Coulomb friction of each direction Fs⁺ and Fs⁻).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum DriveParameter {
+    RotorInertia = 0,
+    Viscous = 1,
+    Coulomb = 2,
+    CoulombPositive = 3,
+    CoulombNegative = 4,
+}
+
+impl DriveParameter {
+    pub const ALL: [DriveParameter; 5] = [
+        DriveParameter::RotorInertia,
+        DriveParameter::Viscous,
+        DriveParameter::Coulomb,
+        DriveParameter::CoulombPositive,
+        DriveParameter::CoulombNegative,
+    ];
+
+    /// Its ASCII name before the joint's number: `Ia`, `Fv`, `Fs`, `Fsp`, `Fsn`.
+    pub fn ascii(self) -> &'static str {
+        ["Ia", "Fv", "Fs", "Fsp", "Fsn"][self as usize]
+    }
+
+    /// JSON's name of the factor.
+    pub fn json(self) -> &'static str {
+        [
+            "rotor_inertia",
+            "viscous",
+            "coulomb",
+            "coulomb_positive",
+            "coulomb_negative",
+        ][self as usize]
+    }
+}
+
 /// A coordinate axis of a link frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Axis {
@@ -115,6 +153,7 @@ const SLIDE_SLOT: u32 = 10;
 const GRAVITY_SLOT: u32 = 11;
 const FIRST_MOMENT_SLOT: u32 = 12;
 const ORIGIN_INERTIA_SLOT: u32 = 16;
+const DRIVE_SLOT: u32 = 22;
 /// Link parameters per link in the packed index.
 const SLOTS: u32 = 32;
 
@@ -151,6 +190,8 @@ pub enum Atom {
     /// A component of link j's inertia about its frame origin (Khalil's XX_j, XY_j, …): a
     /// barycentric parameter of the regressor.
     OriginInertia(u32, InertiaComponent),
+    /// A parameter of joint j's drive train (Ia_j, Fv_j, Fs_j, …): a column of the regressor.
+    Drive(u32, DriveParameter),
     /// A user's symbol as a quantity of its own (a length, a mass, a component of gravity).
     Symbol(u32),
     /// sin or cos of an angle.
@@ -198,6 +239,7 @@ impl Atom {
             Atom::Gravity => return parameter_key(0, GRAVITY_SLOT),
             Atom::FirstMoment(j, axis) => return parameter_key(j, FIRST_MOMENT_SLOT + axis as u32),
             Atom::OriginInertia(j, c) => return parameter_key(j, ORIGIN_INERTIA_SLOT + c as u32),
+            Atom::Drive(j, p) => return parameter_key(j, DRIVE_SLOT + p as u32),
             Atom::Symbol(k) => (3, k, 1, 0),
             Atom::Trig(t, angle) => {
                 let func = match t {
@@ -246,6 +288,7 @@ impl Atom {
                         j,
                         InertiaComponent::ALL[(slot - ORIGIN_INERTIA_SLOT) as usize],
                     ),
+                    22..=26 => Atom::Drive(j, DriveParameter::ALL[(slot - DRIVE_SLOT) as usize]),
                     _ => Atom::Gravity,
                 }
             }

@@ -87,7 +87,8 @@ fn factor_key<'a>(f: &FactorView<'a>) -> FactorKey<'a> {
             | Atom::Slide(_)
             | Atom::Gravity
             | Atom::FirstMoment(..)
-            | Atom::OriginInertia(..)),
+            | Atom::OriginInertia(..)
+            | Atom::Drive(..)),
         ) => (0, u32::MAX, a.key().unwrap_or(u32::MAX), 0, NONE),
         FactorView::Atom(Atom::Symbol(k)) => (2, *k, 1, 0, NONE),
         FactorView::Atom(Atom::Trig(t, angle)) => {

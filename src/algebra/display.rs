@@ -325,6 +325,32 @@ pub fn write_factor(
                 Syntax::Latex => write!(out, "\\mathit{{{name}}}_{{{j}}}"),
             }
         }
+        // Ia₂, Fv₂, Fs₂, Fs₂⁺, Fs₂⁻ (ASCII Ia2, Fv2, Fs2, Fsp2, Fsn2; LaTeX I_{a,2}, …).
+        (FactorView::Atom(Atom::Drive(j, p)), syntax) => {
+            use super::atom::DriveParameter as D;
+            let (head, tail, sign) = match p {
+                D::RotorInertia => ("I", "a", ""),
+                D::Viscous => ("F", "v", ""),
+                D::Coulomb => ("F", "s", ""),
+                D::CoulombPositive => ("F", "s", "+"),
+                D::CoulombNegative => ("F", "s", "-"),
+            };
+            match syntax {
+                Syntax::Unicode => write!(
+                    out,
+                    "{head}{tail}{}{}",
+                    subscript(j),
+                    match sign {
+                        "+" => "⁺",
+                        "-" => "⁻",
+                        _ => "",
+                    }
+                ),
+                Syntax::Ascii => write!(out, "{}{j}", p.ascii()),
+                Syntax::Latex if sign.is_empty() => write!(out, "{head}_{{{tail},{j}}}"),
+                Syntax::Latex => write!(out, "{head}_{{{tail},{j}}}^{{{sign}}}"),
+            }
+        }
         (FactorView::Atom(Atom::OriginInertia(j, c)), syntax) => {
             let name = c.axes().to_uppercase();
             match syntax {

@@ -18,7 +18,9 @@ mod rational;
 use std::collections::BTreeMap;
 use std::fmt;
 
-pub use atom::{Angle, Atom, Axis, InertiaComponent, MAX_INDEX, MAX_POW, PLACEMENT_ANGLES, Trig};
+pub use atom::{
+    Angle, Atom, Axis, DriveParameter, InertiaComponent, MAX_INDEX, MAX_POW, PLACEMENT_ANGLES, Trig,
+};
 pub use compact::{Combo, Compact, CompactTerm, MAX_COMPACT_TERMS, expand_trig};
 pub use display::{
     Display, FactorView, MINUS, TermSpans, ascii_name, columns, decimal, greek_name,

@@ -808,6 +808,7 @@ impl Poly {
                     | Atom::Gravity
                     | Atom::FirstMoment(..)
                     | Atom::OriginInertia(..)
+                    | Atom::Drive(..)
                     | Atom::Symbol(_) => continue,
                     Atom::Trig(trig, angle) => match rate_of(angle) {
                         None => continue,

@@ -386,8 +386,20 @@ fn setup(
 }
 
 /// What each generated function is: its name, what it returns, its arrays, its result.
-fn spec(f: rnea::Function) -> Spec {
+fn spec(f: rnea::Function, drive: bool) -> Spec {
     match f {
+        rnea::Function::InverseDynamics if drive => (
+            "inverse_dynamics",
+            "tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd), the generalized forces, the drive train included",
+            &["q", "qd", "qdd"],
+            "tau",
+        ),
+        rnea::Function::MassMatrix if drive => (
+            "mass_matrix",
+            "M(q), the mass matrix, the rotor inertias on its diagonal",
+            &["q"],
+            "M",
+        ),
         rnea::Function::InverseDynamics => (
             "inverse_dynamics",
             "tau = M(q) qdd + C(q, qd) qd + G(q), the generalized forces",
@@ -453,7 +465,7 @@ fn generated(
     let mut functions = Vec::with_capacity(which.len());
     let mut first = 0;
     for (program, &f) in programs.iter().zip(which) {
-        let f = conv.function(program, spec(f), first, n);
+        let f = conv.function(program, spec(f, mech.has_drive_train()), first, n);
         conv.b.check_doubles(f.name)?;
         first += f.lets.len();
         functions.push(f);

@@ -456,7 +456,8 @@ impl<'m> Builder<'m> {
                     | Atom::Slide(_)
                     | Atom::Gravity
                     | Atom::FirstMoment(..)
-                    | Atom::OriginInertia(..) => {
+                    | Atom::OriginInertia(..)
+                    | Atom::Drive(..) => {
                         let name = crate::algebra::ascii_name(atom, self.mech.symbols());
                         Ref::Param(self.param(ParamKey::Generated(name)))
                     }

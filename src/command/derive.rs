@@ -598,11 +598,6 @@ pub fn derive_output<'m>(
                 )
             }
             Quantity::Regressor => {
-                if mech.has_drive_train() {
-                    return Err(Error::DriveTrain {
-                        what: "derive --regressor",
-                    });
-                }
                 let r = derive::dynamics::regressor(mech, options.max_terms).map_err(budget(
                     "raise --max-terms: the regressor needs every link, whatever --links prints",
                 ))?;
@@ -615,11 +610,6 @@ pub fn derive_output<'m>(
                 )
             }
             Quantity::BaseParameters => {
-                if mech.has_drive_train() {
-                    return Err(Error::DriveTrain {
-                        what: "derive --base-parameters",
-                    });
-                }
                 let b = derive::dynamics::base_parameters(mech, options.max_terms).map_err(
                     budget("raise --max-terms: the base parameters need the whole regressor"),
                 )?;
@@ -911,12 +901,22 @@ fn dynamics_sheet<'a>(
                 heading: "the Coriolis matrix C(q, q̇), C_kj = Σ_i Γ_kji q̇_i with Γ_kji = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k)",
                 heading_latex: "The Coriolis matrix $C(q, \\dot{q})$, $C_{k,j} = \\sum_i \\Gamma_{kji} \\dot{q}_i$ with $\\Gamma_{kji} = \\tfrac{1}{2} (\\partial M_{k,j}/\\partial q_i + \\partial M_{k,i}/\\partial q_j - \\partial M_{i,j}/\\partial q_k)$",
                 heading_ascii: "the Coriolis matrix C(q, dtheta), C_kj = sum_i Gamma_kji dtheta_i with Gamma_kji = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)",
-                items: rows
-                    .iter()
-                    .flat_map(|&j| (1..=n).map(move |k| (j, k)))
-                    .filter(|&(j, k)| !d.coriolis[j - 1][k - 1].is_zero())
-                    .map(|(j, k)| scalar(Name::Coriolis(j, k), &d.coriolis[j - 1][k - 1]))
-                    .collect(),
+                // The non-zero entries; when there are none (one revolute joint), the first
+                // entry as `C₁₁ = 0` rather than a heading over nothing.
+                items: {
+                    let mut entries: Vec<(usize, usize)> = rows
+                        .iter()
+                        .flat_map(|&j| (1..=n).map(move |k| (j, k)))
+                        .filter(|&(j, k)| !d.coriolis[j - 1][k - 1].is_zero())
+                        .collect();
+                    if entries.is_empty() {
+                        entries.extend(rows.iter().take(1).map(|&j| (j, 1)));
+                    }
+                    entries
+                        .into_iter()
+                        .map(|(j, k)| scalar(Name::Coriolis(j, k), &d.coriolis[j - 1][k - 1]))
+                        .collect()
+                },
             },
             Section {
                 key: "gravity",
@@ -975,21 +975,37 @@ fn regressor_sheet<'a>(
     links: &RangeInclusive<usize>,
     style: Style,
 ) -> Sheet<'a> {
+    let drive = mech.has_drive_train();
     Sheet {
         mechanism: mech,
         quantity: "regressor",
-        what: "the regressor Y(q, q̇, q̈) of τ = Y π, π the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m of every link",
-        what_ascii: "the regressor Y(q, dtheta, ddtheta) of tau = Y*pi, pi the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m of every link",
-        what_latex: "The regressor $Y(q, \\dot{q}, \\ddot{q})$ of $\\tau = Y \\pi$, $\\pi$ the barycentric parameters $\\mathit{XX}$, $\\mathit{XY}$, $\\mathit{XZ}$, $\\mathit{YY}$, $\\mathit{YZ}$, $\\mathit{ZZ}$, $\\mathit{MX}$, $\\mathit{MY}$, $\\mathit{MZ}$, $m$ of every link",
+        what: if drive {
+            "the regressor Y(q, q̇, q̈) of τ = Y π, π the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m of every link and the drive trains' Ia, Fv, Fs of every driven joint"
+        } else {
+            "the regressor Y(q, q̇, q̈) of τ = Y π, π the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m of every link"
+        },
+        what_ascii: if drive {
+            "the regressor Y(q, dtheta, ddtheta) of tau = Y*pi, pi the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m of every link and the drive trains' Ia, Fv, Fs of every driven joint"
+        } else {
+            "the regressor Y(q, dtheta, ddtheta) of tau = Y*pi, pi the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m of every link"
+        },
+        what_latex: if drive {
+            "The regressor $Y(q, \\dot{q}, \\ddot{q})$ of $\\tau = Y \\pi$, $\\pi$ the barycentric parameters $\\mathit{XX}$, $\\mathit{XY}$, $\\mathit{XZ}$, $\\mathit{YY}$, $\\mathit{YZ}$, $\\mathit{ZZ}$, $\\mathit{MX}$, $\\mathit{MY}$, $\\mathit{MZ}$, $m$ of every link and the drive trains' $I_a$, $F_v$, $F_s$ of every driven joint"
+        } else {
+            "The regressor $Y(q, \\dot{q}, \\ddot{q})$ of $\\tau = Y \\pi$, $\\pi$ the barycentric parameters $\\mathit{XX}$, $\\mathit{XY}$, $\\mathit{XZ}$, $\\mathit{YY}$, $\\mathit{YZ}$, $\\mathit{ZZ}$, $\\mathit{MX}$, $\\mathit{MY}$, $\\mathit{MZ}$, $m$ of every link"
+        },
         sections: vec![Section {
             key: "regressor",
             heading: "the non-zero entries Y_jc = ∂τ_j/∂π_c",
             heading_latex: "The non-zero entries $Y_{j,c} = \\partial\\tau_j/\\partial\\pi_c$",
             heading_ascii: "the non-zero entries Y_jc = dtau_j/dpi_c",
-            items: nonzero_entries(&r.y, links, |joint, c| Name::Regressor {
-                joint,
-                link: c / 10 + 1,
-                parameter: c % 10,
+            items: nonzero_entries(&r.y, links, |joint, c| match r.columns[c] {
+                column @ crate::algebra::Atom::Drive(..) => Name::RegressorDrive { joint, column },
+                _ => Name::Regressor {
+                    joint,
+                    link: c / 10 + 1,
+                    parameter: c % 10,
+                },
             }),
         }],
         style,
@@ -1023,12 +1039,23 @@ fn base_sheet<'a>(
     links: &RangeInclusive<usize>,
     style: Style,
 ) -> Sheet<'a> {
+    let drive = mech.has_drive_train();
+    let pick = |rigid: &'static str, driven: &'static str| if drive { driven } else { rigid };
     Sheet {
         mechanism: mech,
         quantity: "base_parameters",
-        what: "the base parameters β, the fewest combinations of the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m that τ depends on, and the base regressor of τ = Y_b β",
-        what_ascii: "the base parameters beta, the fewest combinations of the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m that tau depends on, and the base regressor of tau = Y_b*beta",
-        what_latex: "The base parameters $\\beta$, the fewest combinations of the barycentric parameters that $\\tau$ depends on, and the base regressor of $\\tau = Y_b \\beta$",
+        what: pick(
+            "the base parameters β, the fewest combinations of the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m that τ depends on, and the base regressor of τ = Y_b β",
+            "the base parameters β, the fewest combinations of the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m and the drive trains' Ia, Fv, Fs that τ depends on, and the base regressor of τ = Y_b β",
+        ),
+        what_ascii: pick(
+            "the base parameters beta, the fewest combinations of the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m that tau depends on, and the base regressor of tau = Y_b*beta",
+            "the base parameters beta, the fewest combinations of the barycentric parameters XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, m and the drive trains' Ia, Fv, Fs that tau depends on, and the base regressor of tau = Y_b*beta",
+        ),
+        what_latex: pick(
+            "The base parameters $\\beta$, the fewest combinations of the barycentric parameters that $\\tau$ depends on, and the base regressor of $\\tau = Y_b \\beta$",
+            "The base parameters $\\beta$, the fewest combinations of the barycentric parameters and the drive trains' $I_a$, $F_v$, $F_s$ that $\\tau$ depends on, and the base regressor of $\\tau = Y_b \\beta$",
+        ),
         sections: vec![
             // With symbolic lengths the elimination holds for lengths in general position.
             Section {

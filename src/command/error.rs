@@ -70,10 +70,6 @@ pub enum Error {
     Page(crate::render::page::PageError),
     /// `DHOMEGA_THREADS` is not a number of threads.
     Threads(String),
-    /// A command that does not take the drive train into account yet, on a file with one.
-    DriveTrain {
-        what: &'static str,
-    },
 }
 
 /// Two options of `derive` or `codegen` that do not go together, named as the user typed them.
@@ -276,7 +272,6 @@ impl Error {
             | Error::Convert(_)
             | Error::Chain(_)
             | Error::Threads(_)
-            | Error::DriveTrain { .. }
             | Error::Output { .. }
             | Error::TooLarge { .. } => 2,
             Error::Read { .. }
@@ -320,9 +315,6 @@ impl Error {
                 "error: {self}\n  = help: the check grows as the square of the joints; export a shorter chain\n"
             ),
             Error::TooMuchOutput { help, .. } => format!("error: {self}\n  = help: {help}\n"),
-            Error::DriveTrain { .. } => format!(
-                "error: {self}\n  = help: pass --no-drive-train for the rigid bodies' model alone\n"
-            ),
             Error::Convert(_) => format!(
                 "error: {self}\n  = help: convert a copy without that [base] or [tool]: the converted file names in a comment the fixed transform to compose it with\n"
             ),
@@ -394,10 +386,6 @@ impl fmt::Display for Error {
             Error::Output { path, why } if path.is_empty() => f.write_str(why),
             Error::Output { path, why } => write!(f, "cannot write {path}: {why}"),
             Error::Internal(why) => write!(f, "{why} (please report this)"),
-            Error::DriveTrain { what } => write!(
-                f,
-                "{what} does not include the drive train yet, and the file gives one (rotor_inertia, viscous, coulomb or [link.motor])"
-            ),
         }
     }
 }

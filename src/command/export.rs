@@ -49,11 +49,6 @@ pub fn export_from(
 /// composite rigid bodies and Newton–Euler against the table's nested programs).
 pub fn export(mech: &Mechanism, shown: &str, format: ExportFormat) -> Result<String, Error> {
     let ExportFormat::Urdf = format;
-    if mech.has_drive_train() {
-        return Err(Error::DriveTrain {
-            what: "export --format urdf",
-        });
-    }
     let refuse = |error| Error::Export {
         path: shown.to_owned(),
         error,
@@ -64,6 +59,10 @@ pub fn export(mech: &Mechanism, shown: &str, format: ExportFormat) -> Result<Str
         return Err(refuse(ExportError::TooLong { joints: n }));
     }
     let text = urdf::export(mech, shown).map_err(refuse)?;
+    // A URDF holds the rigid bodies (its heading says the drive train is not there): the
+    // check reads it back against them.
+    let rigid = mech.without_drive_train();
+    let mech = &rigid;
     let robot = urdf::parse(text.as_bytes())
         .map_err(|_| Error::Internal("export: the URDF written does not read back"))?;
     let tip = match (mech.tool(), mech.convention()) {

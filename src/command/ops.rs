@@ -50,13 +50,19 @@ pub fn ops(mech: Option<&Mechanism>, links: Option<&str>, json: bool) -> Result<
     })
 }
 
-/// Runs `ops FILE --dynamics`: the cost of the generated equations of motion.
+/// Runs `ops FILE --dynamics`: the cost of the generated equations of motion, of the rigid
+/// bodies (the recursion both columns compare; a drive train's few products per joint are
+/// the same in either, and the text says they are left out).
 pub fn ops_dynamics(mech: &Mechanism, max_terms: usize, json: bool) -> Result<String, Error> {
-    let counts =
-        crate::ops::dynamics_counts(mech, max_terms).map_err(super::budget("raise --max-terms"))?;
+    let rigid = mech.without_drive_train();
+    let counts = crate::ops::dynamics_counts(&rigid, max_terms)
+        .map_err(super::budget("raise --max-terms"))?;
     let name = mech.name().unwrap_or("the mechanism");
     Ok(if json {
         render::dynamics_ops_json(name, &counts)
+    } else if mech.has_drive_train() {
+        render::dynamics_ops_text(name, &counts)
+            + "The file's drive train (Ia q̈ + F(q̇), a few products per joint, the same beside either form) is left out of these counts.\n"
     } else {
         render::dynamics_ops_text(name, &counts)
     })

@@ -54,6 +54,52 @@ pub fn friction(mech: &Mechanism, j: usize) -> Result<Poly, DeriveError> {
     Ok(f)
 }
 
+/// Joint j's drive-train columns of the regressor, for a joint with a drive train: Ia_j,
+/// Fv_j, and Fs_j, or Fs⁺_j and Fs⁻_j for a Coulomb friction of each direction; whatever the
+/// file gives of them (identification estimates them all).
+pub fn parameter_columns(mech: &Mechanism, j: usize) -> Vec<Atom> {
+    use crate::algebra::DriveParameter as D;
+    let Some(drive) = &mech.link(j).drive else {
+        return Vec::new();
+    };
+    let j = j as u32;
+    let mut out = vec![Atom::Drive(j, D::RotorInertia), Atom::Drive(j, D::Viscous)];
+    match drive.coulomb {
+        Some(Coulomb::Directed { .. }) => {
+            out.push(Atom::Drive(j, D::CoulombPositive));
+            out.push(Atom::Drive(j, D::CoulombNegative));
+        }
+        _ => out.push(Atom::Drive(j, D::Coulomb)),
+    }
+    out
+}
+
+/// Joint j's τ_j terms of the drive train with the parameters of `columns` as atoms:
+/// Ia q̈ + Fv q̇ + Fs sgn, or ½ (Fs⁺ − Fs⁻) sgn + ½ (Fs⁺ + Fs⁻) sgn² for the directed pair.
+pub fn as_atoms(j: usize, columns: &[Atom]) -> Result<Poly, DeriveError> {
+    use crate::algebra::DriveParameter as D;
+    let j32 = j as u32;
+    let rate = Poly::atom(Atom::Rate(j32))?;
+    let accel = Poly::atom(Atom::Accel(j32))?;
+    let sign = Poly::atom(Atom::Sign(j32))?;
+    let square = sign.mul(&sign)?;
+    let half = Rational::new(1, 2).map_err(AlgebraError::from)?;
+    let mut out = Poly::zero();
+    for &c in columns {
+        let Atom::Drive(_, p) = c else { continue };
+        let x = Poly::atom(c)?;
+        let times = match p {
+            D::RotorInertia => accel.clone(),
+            D::Viscous => rate.clone(),
+            D::Coulomb => sign.clone(),
+            D::CoulombPositive => sign.add(&square)?.scale(half.clone())?,
+            D::CoulombNegative => square.sub(&sign)?.scale(half.clone())?,
+        };
+        out = out.add(&x.mul(&times)?)?;
+    }
+    Ok(out)
+}
+
 /// The rigid bodies' equations of motion with the drive train added: Ia_j on M_jj (and so
 /// ½ Ia_j q̇_j² in T and Ia_j q̈_j in τ_j), F_j(q̇) in τ_j and as `friction`. C and G are
 /// unchanged; a mechanism without a drive train comes back as it was.

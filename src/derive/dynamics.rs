@@ -223,14 +223,20 @@ pub struct Regressor {
 }
 
 /// τ derived with every barycentric parameter an atom, then split by parameter: τ is linear
-/// in them, so each term holds exactly one.
+/// in them, so each term holds exactly one. A joint with a drive train adds its columns after
+/// the links' (see [`super::drive::parameter_columns`]).
 pub fn regressor(mech: &Mechanism, max_terms: usize) -> Result<Regressor, DeriveError> {
     let n = mech.len();
     let params: Vec<Barycentric> = (1..=n as u32)
         .map(Barycentric::atoms)
         .collect::<Result<_, _>>()?;
-    let tau = lagrange_with(mech, &params, max_terms)?.torque;
-    let columns: Vec<Atom> = (1..=n as u32).flat_map(Barycentric::columns).collect();
+    let mut tau = lagrange_with(mech, &params, max_terms)?.torque;
+    let mut columns: Vec<Atom> = (1..=n as u32).flat_map(Barycentric::columns).collect();
+    for j in 1..=n {
+        let drive = super::drive::parameter_columns(mech, j);
+        tau[j - 1] = tau[j - 1].add(&super::drive::as_atoms(j, &drive)?)?;
+        columns.extend(drive);
+    }
     let column_of = |atom: Atom| columns.iter().position(|c| *c == atom);
     let mut y = Vec::with_capacity(n);
     for t in &tau {
@@ -280,12 +286,14 @@ pub struct BaseParameters {
 /// The order in which columns are offered to the elimination: first each link's XX, XY,
 /// XZ, YZ, ZZ, MX, MY, then its YY, MZ and m, link by link. A later column that depends on
 /// earlier ones is regrouped into them, as Khalil and Gautier regroup YY_j into XX_j and
-/// MZ_j, m_j into link j and the link before.
-fn base_order(n: usize) -> Vec<usize> {
+/// MZ_j, m_j into link j and the link before. The drive trains' columns come last, so that a
+/// rotor inertia that enters τ only as a link's ZZ does (Ia₁ beside ZZ₁) is regrouped into it.
+fn base_order(n: usize, columns: usize) -> Vec<usize> {
     let first = [0usize, 1, 2, 4, 5, 6, 7];
     let second = [3usize, 8, 9];
     let mut order: Vec<usize> = (0..n).flat_map(|j| first.map(|c| 10 * j + c)).collect();
     order.extend((0..n).flat_map(|j| second.map(|c| 10 * j + c)));
+    order.extend(10 * n..columns);
     order
 }
 
@@ -385,7 +393,11 @@ pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParamet
         for p in row {
             for atom in p.atoms() {
                 let free = match atom {
-                    Atom::Rate(_) | Atom::Accel(_) | Atom::Slide(_) | Atom::Gravity => true,
+                    Atom::Rate(_)
+                    | Atom::Accel(_)
+                    | Atom::Slide(_)
+                    | Atom::Sign(_)
+                    | Atom::Gravity => true,
                     Atom::Trig(_, crate::algebra::Angle::Theta(j)) => {
                         mech.link(j as usize).joint == JointKind::Revolute
                     }
@@ -413,7 +425,7 @@ pub fn base_parameters(mech: &Mechanism, max_terms: usize) -> Result<BaseParamet
     // For each regrouped column d: col_d = Σ_b coef · col_b over kept columns b.
     let mut regrouped: Vec<(usize, Combination)> = Vec::new();
     let mut absent: Vec<usize> = Vec::new();
-    for c in base_order(n) {
+    for c in base_order(n, r.columns.len()) {
         let mut v = sparse(&r.y, c, &length)?;
         if v.is_empty() {
             absent.push(c);

@@ -58,6 +58,33 @@ impl Point {
         })
     }
 
+    /// Joint j's drive-train parameter `p`, the file's value (symbols valued from `symbols`;
+    /// 0 where the file gives none, or for a direction's Coulomb friction of a symmetric one).
+    pub fn drive(&self, mech: &Mechanism, j: usize, p: crate::algebra::DriveParameter) -> f64 {
+        use crate::algebra::DriveParameter as D;
+        use crate::mechanism::{Coulomb, InertiaValue};
+        let value = |v: &InertiaValue| match v {
+            InertiaValue::Exact(r) => r.to_f64(),
+            InertiaValue::Symbol(name) => self.symbol(name),
+            InertiaValue::Negated(name) => -self.symbol(name),
+        };
+        let Some(d) = &mech.link(j).drive else {
+            return 0.0;
+        };
+        match (p, &d.coulomb) {
+            (D::RotorInertia, _) => d.rotor_inertia.as_ref().map_or(0.0, |w| value(&w.value)),
+            (D::Viscous, _) => d.viscous.as_ref().map_or(0.0, |w| value(&w.value)),
+            (D::Coulomb, Some(Coulomb::Symmetric(fs))) => value(&fs.value),
+            (D::CoulombPositive, Some(Coulomb::Directed { positive, .. })) => {
+                value(&positive.value)
+            }
+            (D::CoulombNegative, Some(Coulomb::Directed { negative, .. })) => {
+                value(&negative.value)
+            }
+            _ => 0.0,
+        }
+    }
+
     /// The whole joint angle θ_j (offset included; fixed for a prismatic joint).
     pub fn theta(&self, mech: &Mechanism, row: usize) -> f64 {
         let link = mech.link(row);
@@ -86,6 +113,9 @@ impl Point {
             Atom::FirstMoment(..) | Atom::OriginInertia(..) => {
                 self.symbol(&crate::algebra::ascii_name(atom, mech.symbols()))
             }
+            // A drive-train parameter as a regressor's column: the file's value (0 where it
+            // gives none).
+            Atom::Drive(j, p) => self.drive(mech, j as usize, p),
             Atom::Symbol(k) => self.symbol(mech.symbols().name(k).unwrap_or("")),
             Atom::Trig(t, Angle::Theta(j)) => trig(t, self.theta(mech, j as usize)),
             Atom::Trig(t, Angle::Alpha(j)) => {

@@ -233,6 +233,7 @@ fn factor_json(factor: FactorView<'_>, pow: u32, mech: &Mechanism) -> FactorJson
                 Atom::Slide(_) => "slide",
                 Atom::Gravity => "gravity",
                 Atom::Symbol(_) => "symbol",
+                Atom::Drive(_, p) => p.json(),
                 Atom::Rate(_) | Atom::Accel(_) | Atom::Sign(_) | Atom::Trig(..) => {
                     unreachable!("rates and sines are matched above")
                 }

@@ -58,6 +58,11 @@ pub enum Name {
         link: usize,
         parameter: usize,
     },
+    /// Y_{j,c} = ∂τ_j/∂π_c for a drive train's parameter π_c (Ia₂, Fv₂, Fs₂⁺, …).
+    RegressorDrive {
+        joint: usize,
+        column: crate::algebra::Atom,
+    },
     /// β_k, the k-th base parameter.
     Base(usize),
     /// ∂τ_j/∂β_k, an entry of the base regressor.
@@ -237,6 +242,24 @@ impl Preset {
                     format!("\\partial\\tau{}/\\partial\\beta{}", sub(joint), sub(base))
                 }
             },
+            Name::RegressorDrive { joint, column } => {
+                let mut p = String::new();
+                let _ = crate::algebra::write_factor(
+                    &mut p,
+                    crate::algebra::FactorView::Atom(column),
+                    match syntax {
+                        Syntax::Unicode => Notation::Unicode,
+                        Syntax::Ascii => Notation::Ascii,
+                        Syntax::Latex => Notation::Latex,
+                    },
+                    &crate::algebra::Symbols::default(),
+                );
+                match syntax {
+                    Syntax::Unicode => format!("∂τ{}/∂{p}", sub(joint)),
+                    Syntax::Ascii => format!("dtau{joint}_d{p}"),
+                    Syntax::Latex => format!("\\partial\\tau{}/\\partial {p}", sub(joint)),
+                }
+            }
             Name::Regressor {
                 joint,
                 link,
@@ -501,6 +524,14 @@ fn sheet_legend(sheet: &Sheet<'_>, notation: Notation) -> Vec<String> {
     if matches!(sheet.quantity, "regressor" | "base_parameters") {
         lines.push(Preset::new(notation).acceleration_definition());
         lines.push(regressor_legend(notation));
+        if mech.has_drive_train() {
+            lines.push(match notation.syntax() {
+                Syntax::Ascii => "Iaj, Fvj, Fsj (Fspj, Fsnj while the rate is above and below 0): joint j's rotor inertia, viscous and Coulomb friction, columns of the joints with a drive train".to_owned(),
+                Syntax::Unicode => "Iaⱼ, Fvⱼ, Fsⱼ (Fsⱼ⁺, Fsⱼ⁻ while the rate is above and below 0): joint j's rotor inertia, viscous and Coulomb friction, columns of the joints with a drive train".to_owned(),
+                Syntax::Latex => "$I_{a,j}$, $F_{v,j}$, $F_{s,j}$ ($F_{s,j}^{+}$, $F_{s,j}^{-}$ while the rate is above and below 0): joint j's rotor inertia, viscous and Coulomb friction, columns of the joints with a drive train".to_owned(),
+            });
+            lines.extend(drive_legend(mech, notation));
+        }
     } else {
         lines.extend(parameter_legend(
             mech,
@@ -583,24 +614,51 @@ fn drive_legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
         if parts.is_empty() {
             continue;
         }
-        let mut line = format!("joint {j}'s drive train: {}", parts.join(", "));
+        // LaTeX breaks these long lines of unbreakable numbers loosely rather than overfull.
+        let sloppy = if syntax == Syntax::Latex {
+            "\\sloppy "
+        } else {
+            ""
+        };
+        let mut line = format!("{sloppy}joint {j}'s drive train: {}", parts.join(", "));
         if let Some(m) = &d.motor {
-            let mut given = vec![format!("G = {}", value(&m.gear))];
-            if let Some(jm) = &m.inertia {
-                given.push(format!("Jm = {}", value(jm)));
+            // The motor side's names: Jm, Tc (LaTeX J_m, T_c).
+            let (jm, tc, rule) = match syntax {
+                Syntax::Unicode => ("Jm", "Tc", "Ia = G² Jm, Fv = G² B, Fs = |G| Tc".to_owned()),
+                Syntax::Ascii => (
+                    "Jm",
+                    "Tc",
+                    "Ia = G^2*Jm, Fv = G^2*B, Fs = |G|*Tc".to_owned(),
+                ),
+                Syntax::Latex => (
+                    "J_{m}",
+                    "T_{c}",
+                    format!(
+                        "{}, {}, {}",
+                        p.math("I_{a} = G^{2} J_{m}"),
+                        p.math("F_{v} = G^{2} B"),
+                        p.math("F_{s} = |G| T_{c}")
+                    ),
+                ),
+            };
+            let mut given = vec![p.math(&format!("G = {}", value(&m.gear)))];
+            if let Some(inertia) = &m.inertia {
+                given.push(p.math(&format!("{jm} = {}", value(inertia))));
             }
             if let Some(b) = &m.viscous {
-                given.push(format!("B = {}", value(b)));
+                given.push(p.math(&format!("B = {}", value(b))));
             }
             match &m.coulomb {
-                Some(Coulomb::Symmetric(tc)) => given.push(format!("Tc = {}", value(tc))),
-                Some(Coulomb::Directed { positive, negative }) => {
-                    given.push(format!("Tc = [{}, {}]", value(positive), value(negative)))
-                }
+                Some(Coulomb::Symmetric(t)) => given.push(p.math(&format!("{tc} = {}", value(t)))),
+                Some(Coulomb::Directed { positive, negative }) => given.push(p.math(&format!(
+                    "{tc} = [{}, {}]",
+                    value(positive),
+                    value(negative)
+                ))),
                 None => {}
             }
             line += &format!(
-                ", from the motor side ([link.motor], Robotics Toolbox's Jm, G, B, Tc): Ia = G² Jm, Fv = G² B, Fs = |G| Tc with {}",
+                ", from the motor side ([link.motor], Robotics Toolbox's Jm, G, B, Tc): {rule} with {}",
                 given.join(", ")
             );
         }
@@ -615,8 +673,28 @@ fn drive_legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
                 "\\dot{\\Theta}_j".to_owned(),
             ),
         };
+        let (values, rest, directed, square) = match syntax {
+            Syntax::Unicode => (
+                "1, 0 or −1".to_owned(),
+                "Fs sgn".to_owned(),
+                "½ (Fs⁺ − Fs⁻) sgn + ½ (Fs⁺ + Fs⁻) sgn²".to_owned(),
+                "sgn²".to_owned(),
+            ),
+            Syntax::Ascii => (
+                "1, 0 or -1".to_owned(),
+                "Fs*sign".to_owned(),
+                "1/2*(Fs+ - Fs-)*sign + 1/2*(Fs+ + Fs-)*sign^2".to_owned(),
+                "sign^2".to_owned(),
+            ),
+            Syntax::Latex => (
+                p.math("1, 0, -1"),
+                p.math("F_{s} \\operatorname{sgn}"),
+                p.math("\\tfrac{1}{2} (F_{s}^{+} - F_{s}^{-}) \\operatorname{sgn} + \\tfrac{1}{2} (F_{s}^{+} + F_{s}^{-}) \\operatorname{sgn}^{2}"),
+                p.math("\\operatorname{sgn}^{2}"),
+            ),
+        };
         lines.push(format!(
-            "{}: 1, 0 or −1 as {} is above, at or below 0, so Coulomb friction is 0 at rest (Fs sgn); a friction of each direction enters as ½ (Fs⁺ − Fs⁻) sgn + ½ (Fs⁺ + Fs⁻) sgn², sgn² being 1 in motion and 0 at rest",
+            "{}: {values} as {} is above, at or below 0, so Coulomb friction is 0 at rest ({rest}); a friction of each direction enters as {directed}, {square} being 1 in motion and 0 at rest",
             p.math(&sgn),
             p.math(&rate)
         ));

@@ -449,6 +449,18 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
             }
         );
     }
+    let driven: Vec<String> = (1..=n)
+        .filter(|&j| mech.link(j).drive.is_some())
+        .map(|j| j.to_string())
+        .collect();
+    if !driven.is_empty() {
+        let _ = writeln!(
+            out,
+            "     The drive train of joint{} {} (rotor inertia, viscous and Coulomb friction) is not in the URDF, which has no rotor inertia: its links are the rigid bodies alone (what derive prints with the flag no-drive-train).",
+            if driven.len() == 1 { "" } else { "s" },
+            driven.join(", ")
+        );
+    }
     let root = if base.is_some() { "base" } else { "link0" };
     let _ = match gravity {
         Some([0.0, 0.0, -9.81]) => writeln!(

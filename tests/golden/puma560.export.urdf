@@ -3,6 +3,7 @@
 <!-- dhomega export of puma560 (PUMA 560 (Corke)), standard DH, 6 joints: link i moves with joint i;
      link0 is DH frame 0, link i is DH frame i - 1 turned (or slid) by joint i, and frame6 is DH frame 6.
      Lengths in metres. A joint the file gives no limits is continuous (revolute) or has a zero range (prismatic); effort and velocity are 0, unknown to a mechanism file.
+     The drive train of joints 1, 2, 3, 4, 5, 6 (rotor inertia, viscous and Coulomb friction) is not in the URDF, which has no rotor inertia: its links are the rigid bodies alone (what derive prints with the flag no-drive-train).
      Gravity [0, 0, -9.81] in link0's frame, as the file gives it (what URDF tools assume). -->
 <robot name="PUMA 560 (Corke)">
   <link name="link0"/>
