@@ -37,6 +37,23 @@ struct Cli {
     command: Command,
 }
 
+/// `derive --help`'s last section: the drive train's keys, units and conventions.
+const DRIVE_TRAIN_HELP: &str = "\
+The drive train (optional, per [[link]]; --dynamics, --regressor, --base-parameters):
+  joint side, Khalil's (OpenSYMORO's) Ia, Fv, Fs, each a number or a symbol:
+    rotor_inertia = 0.3          Ia, kg m² (the file's units): on M's diagonal
+    viscous = \"fv1\"              Fv, N m s/rad (N s/m for a prismatic joint): Fv q̇
+    coulomb = [0.5, -0.25]       Fs sgn(q̇), or [Fs+ while q̇ > 0, Fs- while q̇ < 0]
+  or motor side, numbers exactly as Robotics Toolbox's Link gives them (the PUMA 560's joint 1):
+    [link.motor]
+    inertia = 200e-6             Jm, kg m², the motor's rotor
+    gear = -62.6111              G, the motor's rate over the joint's (default 1)
+    viscous = 1.48e-3            B, N m s/rad, motor side
+    coulomb = [0.395, -0.435]    Tc = [Tc+, Tc-], N m, motor side (or one number)
+  converted exactly: Ia = G² Jm, Fv = G² B, Fs = |G| Tc. τ = M q̈ + C q̇ + G + F(q̇), with
+  F = Fv q̇ + Fs(q̇) and sgn(0) = 0: Coulomb friction is 0 at rest. --no-drive-train leaves
+  the drive train out (the rigid bodies alone, as Pinocchio's rnea computes them).";
+
 #[derive(Subcommand)]
 enum Command {
     /// Derive ω_ii of every link of a mechanism file (or ε, Jacobians, positions, velocities,
@@ -44,6 +61,7 @@ enum Command {
     ///
     /// Example: dhomega derive mechanisms/stepniewski-2001-fig1.toml
     #[command(group(ArgGroup::new("quantity").args(["acceleration", "jacobian", "energy", "position", "velocity", "dynamics", "regressor", "base_parameters"])))]
+    #[command(after_long_help = DRIVE_TRAIN_HELP)]
     Derive {
         /// The mechanism file (TOML), a shipped mechanism's name (see `dhomega mechanisms`), or - for standard input.
         file: String,
@@ -128,7 +146,7 @@ enum Command {
         dynamics: bool,
         /// Print the regressor Y(q, q̇, q̈) of τ = Y π: τ is linear in each link's ten
         /// barycentric parameters π (inertia about the frame origin XX…ZZ, first moment MX, MY,
-        /// MZ, mass m), whatever the file gives for them.
+        /// MZ, mass m), whatever the file gives for them, and in each driven joint's Ia, Fv, Fs.
         #[arg(long)]
         regressor: bool,
         /// Print the base parameters: the fewest combinations β of the barycentric parameters

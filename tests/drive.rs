@@ -421,3 +421,63 @@ print(" ".join(repr(float(w)) for w in worst))
         );
     }
 }
+
+/// `derive --help` documents the keys with examples that are real: its motor-side block is
+/// the shipped PUMA 560's joint 1 (so a reader can find it), and both blocks, taken out of
+/// the help as written, load and give that joint its drive train.
+#[test]
+fn derive_help_documents_the_drive_train_keys_with_the_pumas_joint_1() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_dhomega"))
+        .args(["derive", "--help"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let help = String::from_utf8(out.stdout).unwrap();
+    let at = help
+        .find("The drive train (optional, per [[link]]")
+        .expect("a drive train section in derive --help");
+    // Each example line is `    key = value    what it means`.
+    let example = |key: &str| -> String {
+        let line = help[at..]
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{key} = ")))
+            .unwrap_or_else(|| panic!("no `{key} =` in:\n{}", &help[at..]));
+        let value = line.trim_start();
+        let end = value.find("  ").unwrap_or(value.len());
+        value[..end].to_owned()
+    };
+    let joint_side = ["rotor_inertia", "viscous", "coulomb"].map(&example);
+    let motor_block = help[at..].split("[link.motor]").nth(1).unwrap();
+    let motor: Vec<String> = ["inertia", "gear", "viscous", "coulomb"]
+        .iter()
+        .map(|key| {
+            let line = motor_block
+                .lines()
+                .find(|l| l.trim_start().starts_with(&format!("{key} = ")))
+                .unwrap();
+            let value = line.trim_start();
+            value[..value.find("  ").unwrap()].to_owned()
+        })
+        .collect();
+    let puma = std::fs::read_to_string(common::root().join("mechanisms/puma560.toml")).unwrap();
+    let first_motor = puma.split("\n[link.motor]\n").nth(1).unwrap();
+    for line in &motor {
+        assert!(
+            first_motor.lines().take(5).any(|l| l.trim() == line),
+            "`{line}` is not the PUMA's joint 1"
+        );
+    }
+    let file = format!(
+        "[[link]]\nalpha = 0\n{}\n[[link]]\nalpha = 0\n[link.motor]\n{}\n",
+        joint_side.join("\n"),
+        motor.join("\n")
+    );
+    let mech = common::load_str(&file);
+    assert!(mech.link(1).drive.is_some() && mech.link(2).drive.is_some());
+    let d = mech.link(2).drive.as_ref().unwrap();
+    assert_eq!(
+        d.rotor_inertia.as_ref().unwrap().text,
+        "0.784029968642",
+        "Ia = G² Jm"
+    );
+}
