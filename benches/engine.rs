@@ -59,21 +59,25 @@ fn render_n20(bencher: divan::Bencher<'_, '_>, format: Format) {
 }
 
 /// The shipped Panda and PUMA 560, and the same with every inertial value at full double
-/// precision (benches/workloads/): the equations of motion with coefficients past 128 bits.
+/// precision (benches/workloads/): the equations of motion with coefficients past 128 bits;
+/// the PUMA with its drive train and without (`--no-drive-train`, issue 29's 5 %).
 #[divan::bench(
-    args = ["franka-panda", "franka-panda-full-precision", "puma560", "puma560-full-precision"],
+    args = ["franka-panda", "franka-panda-full-precision", "puma560", "puma560-no-drive-train", "puma560-full-precision"],
     sample_count = 10
 )]
 fn dynamics(bencher: divan::Bencher<'_, '_>, name: &str) {
     let text = match name {
         "franka-panda" => include_str!("../mechanisms/franka-panda.toml"),
-        "puma560" => include_str!("../mechanisms/puma560.toml"),
+        "puma560" | "puma560-no-drive-train" => include_str!("../mechanisms/puma560.toml"),
         "franka-panda-full-precision" => {
             include_str!("workloads/franka-panda-full-precision.toml")
         }
         _ => include_str!("workloads/puma560-full-precision.toml"),
     };
-    let mech = mechanism::load(text.as_bytes()).expect("a workload file is valid");
+    let mut mech = mechanism::load(text.as_bytes()).expect("a workload file is valid");
+    if name == "puma560-no-drive-train" {
+        mech = mech.without_drive_train();
+    }
     bencher.bench(|| {
         derive::dynamics::lagrange(&mech, derive::DEFAULT_MAX_TERMS)
             .unwrap()

@@ -106,19 +106,26 @@ pub fn as_atoms(j: usize, columns: &[Atom]) -> Result<Poly, DeriveError> {
 pub fn with_drive_train(mech: &Mechanism, mut d: Dynamics) -> Result<Dynamics, DeriveError> {
     let n = mech.len();
     let half = Rational::new(1, 2).map_err(AlgebraError::from)?;
+    // The small terms are summed first and each large polynomial (T, τ_j) merged once.
+    let mut rotors_kinetic = Poly::zero();
     for j in 1..=n {
+        let f = friction(mech, j)?;
+        let mut extra = f.clone();
         if let Some(ia) = rotor_inertia(mech, j)? {
             let rate = Poly::atom(Atom::Rate(j as u32))?;
             let accel = Poly::atom(Atom::Accel(j as u32))?;
             d.mass[j - 1][j - 1] = d.mass[j - 1][j - 1].add(&ia)?;
-            d.kinetic = d
-                .kinetic
-                .add(&ia.mul(&rate.mul(&rate)?)?.scale(half.clone())?)?;
-            d.torque[j - 1] = d.torque[j - 1].add(&ia.mul(&accel)?)?;
+            rotors_kinetic =
+                rotors_kinetic.add(&ia.mul(&rate.mul(&rate)?)?.scale(half.clone())?)?;
+            extra = extra.add(&ia.mul(&accel)?)?;
         }
-        let f = friction(mech, j)?;
-        d.torque[j - 1] = d.torque[j - 1].add(&f)?;
+        if !extra.is_zero() {
+            d.torque[j - 1] = d.torque[j - 1].add(&extra)?;
+        }
         d.friction[j - 1] = f;
+    }
+    if !rotors_kinetic.is_zero() {
+        d.kinetic = d.kinetic.add(&rotors_kinetic)?;
     }
     Ok(d)
 }

@@ -1713,7 +1713,6 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
             .collect()
     };
     let mut b = builder(max_terms);
-    let m = model(mech, &mut b)?;
     // What changes from call to call: the joints' variables, rates and accelerations (a
     // revolute joint's angle through its sine and cosine, a prismatic one's length d).
     let per_call = |a: Atom| match a {
@@ -1721,6 +1720,13 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
         Atom::Trig(_, Angle::Theta(j)) => mech.link(j as usize).joint == JointKind::Revolute,
         _ => false,
     };
+    // Friction is the drive train's alone: no links' model (whose grouped parameters are
+    // most of a small arm's build).
+    if let Function::Friction = f {
+        let friction = friction_outputs(mech, &mut b)?;
+        return Ok(finish(b, friction, (n, 1), &per_call));
+    }
+    let m = model(mech, &mut b)?;
     let run = |qd: &[Val], qdd: &[Val], gravity: bool, lowest: usize, b: &mut Builder| {
         recursion(
             b,
@@ -1751,12 +1757,7 @@ fn build(mech: &Mechanism, f: Function, max_terms: usize) -> Result<Program, Der
             Ok(finish(b, tau, (n, 1), &per_call))
         }
         Function::Friction => {
-            let mut friction = Vec::with_capacity(n);
-            for j in 1..=n {
-                b.link = j;
-                let items = drive_friction(mech, &mut b, j)?;
-                friction.push(b.sum(Quantity::Output, None, &items)?);
-            }
+            let friction = friction_outputs(mech, &mut b)?;
             Ok(finish(b, friction, (n, 1), &per_call))
         }
         Function::Gravity => {
@@ -1846,6 +1847,17 @@ pub fn programs(mech: &Mechanism, max_terms: usize) -> Result<Programs, DeriveEr
         coriolis: program(mech, Function::Coriolis, max_terms)?,
         friction: program(mech, Function::Friction, max_terms)?,
     })
+}
+
+/// F(q̇), joint by joint: the friction program's outputs.
+fn friction_outputs(mech: &Mechanism, b: &mut Builder) -> Result<Vec<Val>, DeriveError> {
+    (1..=mech.len())
+        .map(|j| {
+            b.link = j;
+            let items = drive_friction(mech, b, j)?;
+            b.sum(Quantity::Output, None, &items)
+        })
+        .collect()
 }
 
 /// Joint j's rotor inertia Ia_j as a value of the program, if it has one.
