@@ -153,6 +153,13 @@ fn the_page_in_chromium_shows_the_librarys_numbers_and_renders_every_formula() {
             "[[link]]\nalpha = 90\nmass = \"m_a\"\ncom = [0, \"y_a\", 0]\ninertia = { ixx = \"Ja\", iyy = 1, izz = 2, about = \"com\" }\n[[link]]\nalpha = 0\na = 0.5\nmass = \"m_b\"\ncom = [\"x_b\", 0, 0]\ninertia = { ixx = 1, iyy = \"Jb\", izz = 2, ixy = \"Kb\", about = \"com\" }\n",
         ),
     ));
+    // A drive train with a symbolic viscous coefficient: friction() takes `par` too.
+    mechs.push((
+        "symbolic-drive-train".to_owned(),
+        common::load_str(
+            "gravity = [0, 0, \"-g\"]\n[[link]]\nalpha = 90\nmass = 2\ncom = [0, 0.1, 0]\ninertia = { ixx = 0.1, iyy = 0.1, izz = 0.1, about = \"com\" }\nviscous = \"fv1\"\ncoulomb = [0.5, -0.25]\nrotor_inertia = 0.3\n[[link]]\nalpha = 0\na = 0.5\nmass = 1\ncom = [-0.25, 0, 0]\ninertia = { ixx = 0.01, iyy = 0.02, izz = 0.02, about = \"com\" }\n[link.motor]\ninertia = 1e-4\ngear = -50\ncoulomb = 0.2\n",
+        ),
+    ));
     for (stem, mech) in mechs {
         assert!(
             stem != "symbolic-inertia"
@@ -173,8 +180,8 @@ fn the_page_in_chromium_shows_the_librarys_numbers_and_renders_every_formula() {
         }
     }
     assert!(
-        dynamics >= 3,
-        "the PUMA 560, the Panda and the symbolic case carry inertial data"
+        dynamics >= 4,
+        "the PUMA 560, the Panda and the symbolic cases carry inertial data"
     );
 }
 
@@ -292,7 +299,17 @@ fn check_page(
     }
     // The dynamics panel: the generated Newton–Euler code against the library's programs.
     if mech.has_inertial_data() {
-        for (f, id) in [(Function::InverseDynamics, "tau"), (Function::Gravity, "G")] {
+        // A drive train: τ and M include it, and F(q̇) has its column.
+        assert_eq!(
+            dom.contains("id=\"F1\""),
+            mech.has_drive_train(),
+            "{stem}: the friction column"
+        );
+        let mut functions = vec![(Function::InverseDynamics, "tau"), (Function::Gravity, "G")];
+        if mech.has_drive_train() {
+            functions.push((Function::Friction, "F"));
+        }
+        for (f, id) in functions {
             let expected = rnea::program(&mech, f, DEFAULT_MAX_TERMS)
                 .unwrap()
                 .eval(|atom| point.atom(&mech, atom));

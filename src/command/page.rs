@@ -84,6 +84,10 @@ pub fn page(mech: &Mechanism, links: Option<&str>, max_bytes: u64) -> Result<Str
     if mass {
         which.push(derive::rnea::Function::MassMatrix);
     }
+    let friction = mech.has_drive_train();
+    if friction {
+        which.push(derive::rnea::Function::Friction);
+    }
     let dynamics = if mech.has_inertial_data() {
         let (js, signature) =
             codegen::generate_dynamics_signed_of(mech, Lang::JavaScript, &which, DEFAULT_MAX_TERMS)
@@ -134,6 +138,7 @@ pub fn page(mech: &Mechanism, links: Option<&str>, max_bytes: u64) -> Result<Str
                 params: params.clone(),
                 setup: *setup,
                 mass,
+                friction,
                 gravity: gravity.as_deref(),
             }),
     })

@@ -153,6 +153,9 @@
       const G = gravity(q, ...args);
       tau.forEach((x, j) => show("tau" + (j + 1), x));
       G.forEach((x, j) => show("G" + (j + 1), x));
+      if (C.dynamicsFriction) {
+        friction(qd, ...args).forEach((x, j) => show("F" + (j + 1), x));
+      }
       if (C.dynamicsMass) {
         mass_matrix(q, ...args).forEach((row, i) =>
           row.forEach((x, j) => show("M" + (i + 1) + "_" + (j + 1), x)));

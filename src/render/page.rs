@@ -56,6 +56,9 @@ pub struct PageDynamics<'a> {
     pub setup: bool,
     /// The code has `mass_matrix(q, …)` too, and the page shows M(q) as a table.
     pub mass: bool,
+    /// The mechanism has a drive train: the code has `friction(qd, …)`, the τ table a
+    /// column F_j, and τ and M include the drive train.
+    pub friction: bool,
     /// G(q) = ∂V/∂q, one polynomial per joint; `None` when its closed form passes the budget
     /// (the numbers are shown all the same).
     pub gravity: Option<&'a [Poly]>,
@@ -233,12 +236,21 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
         );
     }
     out += "</table>\n";
-    if p.dynamics.is_some() {
-        out += "<table id=\"dynamics\">\n<caption>τ = M(q) q̈ + C(q, q̇) q̇ + G(q) at this configuration</caption>\n<tr><th>joint j</th><th>q̈<sub>j</sub></th><th>τ<sub>j</sub></th><th>G<sub>j</sub></th></tr>\n";
+    if let Some(d) = &p.dynamics {
+        if d.friction {
+            out += "<table id=\"dynamics\">\n<caption>τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇) at this configuration, the drive train included (rotor inertias in M, friction F)</caption>\n<tr><th>joint j</th><th>q̈<sub>j</sub></th><th>τ<sub>j</sub></th><th>G<sub>j</sub></th><th>F<sub>j</sub></th></tr>\n";
+        } else {
+            out += "<table id=\"dynamics\">\n<caption>τ = M(q) q̈ + C(q, q̇) q̇ + G(q) at this configuration</caption>\n<tr><th>joint j</th><th>q̈<sub>j</sub></th><th>τ<sub>j</sub></th><th>G<sub>j</sub></th></tr>\n";
+        }
         for j in 1..=n {
+            let friction = if d.friction {
+                format!("<td id=\"F{j}\"></td>")
+            } else {
+                String::new()
+            };
             let _ = writeln!(
                 out,
-                "<tr><th>{j}</th><td><input type=\"number\" id=\"qdd{j}\" step=\"any\" value=\"0\"></td><td id=\"tau{j}\"></td><td id=\"G{j}\"></td></tr>"
+                "<tr><th>{j}</th><td><input type=\"number\" id=\"qdd{j}\" step=\"any\" value=\"0\"></td><td id=\"tau{j}\"></td><td id=\"G{j}\"></td>{friction}</tr>"
             );
         }
         out += "</table>\n";
@@ -378,6 +390,7 @@ pub fn page(p: &Page<'_>) -> Result<String, PageError> {
         "dynamicsParams": p.dynamics.as_ref().map(|d| d.params.clone()),
         "dynamicsSetup": p.dynamics.as_ref().is_some_and(|d| d.setup),
         "dynamicsMass": p.dynamics.as_ref().is_some_and(|d| d.mass),
+        "dynamicsFriction": p.dynamics.as_ref().is_some_and(|d| d.friction),
         "framesParams": p.frames_params,
         "drawing": {
             "size": 520,
