@@ -213,6 +213,27 @@ fn derive_dynamics_prints_f_beside_g_and_the_drive_train_in_the_legend() {
     // LaTeX: \operatorname{sgn}.
     let (_, latex, _) = run(&["derive", "arm.toml", "--dynamics", "--format", "latex"]);
     assert!(latex.contains("F_{1} &= \\dot{\\Theta}_{1} \\mathrm{fv} + \\frac{3}{8} \\operatorname{sgn}(\\dot{\\Theta}_{1}) + \\frac{1}{8} \\operatorname{sgn}(\\dot{\\Theta}_{1})^{2}"), "{latex}");
+    // Markdown: the legend's drive train line in its math, with no LaTeX paragraph command
+    // (the standalone LaTeX document's legend is \sloppy as a whole).
+    let (_, markdown, _) = run(&["derive", "arm.toml", "--dynamics", "--format", "markdown"]);
+    assert!(
+        markdown.contains("- joint 1's drive train: rotor inertia $I_{a, 1} = 0.3$ (in $M_{1,1}$)"),
+        "{markdown}"
+    );
+    assert!(!markdown.contains("\\sloppy"), "{markdown}");
+    let (_, standalone, _) = run(&[
+        "derive",
+        "arm.toml",
+        "--dynamics",
+        "--format",
+        "latex",
+        "--standalone",
+    ]);
+    assert!(
+        standalone.contains("\\begin{itemize}\\sloppy\n")
+            && standalone.contains("\\item joint 1's drive train: rotor inertia $I_{a, 1} = 0.3$"),
+        "{standalone}"
+    );
     // JSON: the friction section, sign factors.
     let (_, json, _) = run(&["derive", "arm.toml", "--dynamics", "--format", "json"]);
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();

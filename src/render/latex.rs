@@ -392,7 +392,9 @@ fn write_document(
         write_figure(out, mech)?;
     }
     out.write_str(body)?;
-    out.write_str("\n\\noindent where\n\\begin{itemize}\n")?;
+    // \sloppy: a legend line of long unbreakable numbers (a drive train's values) breaks
+    // loosely rather than overfull; it ends with the list.
+    out.write_str("\n\\noindent where\n\\begin{itemize}\\sloppy\n")?;
     for line in legend {
         writeln!(out, "\\item {line}")?;
     }

@@ -614,13 +614,7 @@ fn drive_legend(mech: &Mechanism, notation: Notation) -> Vec<String> {
         if parts.is_empty() {
             continue;
         }
-        // LaTeX breaks these long lines of unbreakable numbers loosely rather than overfull.
-        let sloppy = if syntax == Syntax::Latex {
-            "\\sloppy "
-        } else {
-            ""
-        };
-        let mut line = format!("{sloppy}joint {j}'s drive train: {}", parts.join(", "));
+        let mut line = format!("joint {j}'s drive train: {}", parts.join(", "));
         if let Some(m) = &d.motor {
             // The motor side's names: Jm, Tc (LaTeX J_m, T_c).
             let (jm, tc, rule) = match syntax {
