@@ -224,6 +224,9 @@ fn every_unsupported_or_malformed_urdf_is_a_located_error_with_a_way_out() {
         ("axis of two", joint("revolute", "<axis xyz=\"0 1\"/>"), "error: `xyz` holds 2 numbers, where a URDF writes 3\n --> robot.urdf:5:47"),
         ("axis not a number", joint("revolute", "<axis xyz=\"0 0 one\"/>"), "error: `xyz` holds \"one\", not a finite number"),
         ("origin nan", joint("revolute", "<origin xyz=\"0 0 nan\"/>"), "error: `xyz` holds \"nan\", not a finite number"),
+        ("negative damping", joint("revolute", "<dynamics damping=\"-0.5\"/>"), "error: joint `j` has the damping -0.5, below 0: friction resists the motion\n --> robot.urdf:5:55"),
+        ("negative friction's help", joint("revolute", "<dynamics friction=\"-1\"/>"), "= help: <dynamics damping friction> are the joint's viscous coefficient and Coulomb friction, 0 or more"),
+        ("damping not a number", joint("revolute", "<dynamics damping=\"lots\"/>"), "error: `damping` holds \"lots\", not a finite number"),
         ("no parent", "<robot name=\"r\"><link name=\"a\"/><joint name=\"j\" type=\"fixed\"><child link=\"a\"/></joint></robot>".into(), "error: <joint> needs a <parent> element"),
         ("no type", "<robot name=\"r\"><joint name=\"j\"/></robot>".into(), "error: <joint> needs the attribute `type`"),
         ("unknown link", joint("revolute", "").replace("<link name=\"b\"/>\n", ""), "error: joint `j` names the link `b`, which the file does not have"),
@@ -785,6 +788,71 @@ fn dhomega(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// A joint's `<dynamics damping friction>` becomes its row's `viscous` and `coulomb`: the UR5
+/// with friction on every joint (its zeros made 0.5 and 1.25, 0.25 on joint 3) imports with
+/// them, passes the import's proof (which adds them to the URDF side's τ), and `verify
+/// --dynamics` and `eval` take them; the shipped description's zeros give no friction.
+#[test]
+fn a_urdfs_joint_damping_and_friction_become_the_rows_viscous_and_coulomb_friction() {
+    let source = std::fs::read_to_string(common::root().join("tests/urdf/ur5.urdf")).unwrap();
+    assert!(source.contains("<dynamics damping=\"0.0\" friction=\"0.0\"/>"));
+    let plain = dhomega(&["import", "tests/urdf/ur5.urdf", "--tip", "tool0"]);
+    assert_eq!(plain.status.code(), Some(0));
+    let plain = String::from_utf8(plain.stdout).unwrap();
+    assert!(
+        !plain.contains("viscous") && !plain.contains("coulomb"),
+        "{plain}"
+    );
+    let mut k = 0;
+    let with_friction = source
+        .split("<dynamics damping=\"0.0\" friction=\"0.0\"/>")
+        .map(|s| s.to_owned())
+        .reduce(|a, b| {
+            k += 1;
+            let friction = if k == 3 { "0.25" } else { "1.25" };
+            format!("{a}<dynamics damping=\"0.5\" friction=\"{friction}\"/>{b}")
+        })
+        .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let urdf_path = dir.path().join("ur5-friction.urdf");
+    std::fs::write(&urdf_path, &with_friction).unwrap();
+    let out = dhomega(&["import", urdf_path.to_str().unwrap(), "--tip", "tool0"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(
+        text.matches("# the URDF's <dynamics damping friction>: viscous and Coulomb friction\nviscous = 0.5\ncoulomb = 1.25\n").count(),
+        5,
+        "{text}"
+    );
+    assert!(text.contains("viscous = 0.5\ncoulomb = 0.25\n"), "{text}");
+    let mech = common::load_str(&text);
+    let f3 = dhomega::derive::drive::friction(&mech, 3).unwrap();
+    assert_eq!(
+        f3.display(dhomega::algebra::Notation::Unicode, mech.symbols())
+            .to_string(),
+        "1/2 Θ̇₃ + 1/4 sgn(Θ̇₃)",
+        "joint 3's F = Fv q̇ + Fs sgn(q̇)"
+    );
+    let toml_path = dir.path().join("ur5-friction.toml");
+    std::fs::write(&toml_path, &text).unwrap();
+    let verified = dhomega(&["verify", toml_path.to_str().unwrap(), "--dynamics"]);
+    assert_eq!(verified.status.code(), Some(0));
+    let proof = dhomega(&[
+        "verify",
+        "--urdf",
+        urdf_path.to_str().unwrap(),
+        "--tip",
+        "tool0",
+    ]);
+    assert_eq!(proof.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&proof.stdout).contains("τ:   ok"));
+}
+
 /// `dhomega import`: the UR5's description gives its golden mechanism file, which every
 /// command reads; the heading says what was checked and where frame 0 and the tip are.
 #[test]
@@ -1220,16 +1288,24 @@ fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
         .collect();
     let mut rng = Rng(2833);
     for k in 0..12 {
-        files.push((
-            format!("random {k}"),
-            random_export_file(&mut rng, 1 + k % 7),
-        ));
+        let file = random_export_file(&mut rng, 1 + k % 7);
+        // Half of them with drive trains: a URDF keeps a viscous and a one-valued Coulomb
+        // friction (<dynamics damping friction>) and leaves the rest out.
+        let file = if k % 2 == 0 {
+            common::with_random_drives(&mut rng, &file, false)
+        } else {
+            file
+        };
+        files.push((format!("random {k}"), file));
     }
     let mut exported = 0;
+    let mut frictions = 0;
     for (name, text) in &files {
-        // A URDF holds the rigid bodies: the drive train stays behind (its heading says so).
-        let mech = common::load_str(text).without_drive_train();
-        let xml = match export(&mech, name, ExportFormat::Urdf) {
+        let driven = common::load_str(text);
+        let held = urdf::held_by_urdf(&driven);
+        // The rigid bodies, compared below; the friction the URDF holds, compared apart.
+        let mech = driven.without_drive_train();
+        let xml = match export(&driven, name, ExportFormat::Urdf) {
             Ok(xml) => xml,
             Err(e) => {
                 // Only a symbol stops an export of a shipped mechanism.
@@ -1250,7 +1326,24 @@ fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
         };
         let toml = import("x.urdf", xml.as_bytes(), &options)
             .unwrap_or_else(|e| panic!("{name}: {e}\n{xml}"));
-        let back = common::load_str(&toml);
+        let back_driven = common::load_str(&toml);
+        // Each joint's viscous and one-valued Coulomb friction come back, exactly.
+        for j in 1..=n {
+            let (x, y) = (
+                dhomega::derive::drive::friction(&held, j).unwrap(),
+                dhomega::derive::drive::friction(&back_driven, j).unwrap(),
+            );
+            assert_eq!(x, y, "{name}: joint {j}'s friction\n{text}\n{xml}\n{toml}");
+            assert!(
+                back_driven
+                    .link(j)
+                    .drive
+                    .as_ref()
+                    .is_none_or(|d| d.rotor_inertia.is_none())
+            );
+            frictions += usize::from(!x.is_zero());
+        }
+        let back = back_driven.without_drive_train();
         // Limits come back (a prismatic joint's in metres).
         for j in 1..=n {
             let unit = match mech.link(j).joint {
@@ -1380,6 +1473,10 @@ fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
         }
     }
     assert!(exported >= 15, "{exported} exported");
+    assert!(
+        frictions >= 5,
+        "only {frictions} joints with friction came back"
+    );
 }
 
 /// `dhomega export`: the shipped PUMA 560 (standard, a massless inertia on link 1) and Panda
@@ -1548,16 +1645,40 @@ fn exported_cases(dir: &std::path::Path) -> std::path::PathBuf {
     files.push(placed_puma());
     let mut rng = Rng(2834);
     for k in 0..8 {
-        files.push((
-            format!("random{k}"),
-            random_export_file(&mut rng, 2 + k % 6),
-        ));
+        let file = random_export_file(&mut rng, 2 + k % 6);
+        let file = if k % 2 == 0 {
+            common::with_random_drives(&mut rng, &file, false)
+        } else {
+            file
+        };
+        files.push((format!("random{k}"), file));
     }
     let mut cases = Vec::new();
     for (name, text) in &files {
-        // The rigid bodies, which is what a URDF holds and its readers compute.
-        let mech = common::load_str(text).without_drive_train();
-        let xml = export(&mech, name, ExportFormat::Urdf).unwrap();
+        // The file as it is, drive train and all: the URDF holds the rigid bodies, which its
+        // readers' dynamics compute, and each joint's <dynamics damping friction>.
+        let driven = common::load_str(text);
+        let xml = export(&driven, name, ExportFormat::Urdf).unwrap();
+        let held = urdf::held_by_urdf(&driven);
+        let mech = driven.without_drive_train();
+        // Fv and Fs of each joint from F(q̇) at q̇ = 1 and 2 (F = Fv q̇ + Fs sgn q̇).
+        let (damping, friction): (Vec<f64>, Vec<f64>) = (1..=mech.len())
+            .map(|j| {
+                let f = dhomega::derive::drive::friction(&held, j).unwrap();
+                let at = |rate: f64| {
+                    let mut rates = vec![0.0; mech.len()];
+                    rates[j - 1] = rate;
+                    let point = Point {
+                        q: vec![0.0; mech.len()],
+                        rates,
+                        ..Default::default()
+                    };
+                    f.eval(|a| point.atom(&held, a))
+                };
+                let fv = at(2.0) - at(1.0);
+                (fv, at(1.0) - fv)
+            })
+            .unzip();
         let path = dir.join(format!("{name}.urdf"));
         std::fs::write(&path, &xml).unwrap();
         let n = mech.len();
@@ -1595,6 +1716,12 @@ fn exported_cases(dir: &std::path::Path) -> std::path::PathBuf {
             "tau": run(Function::InverseDynamics),
             "mass": run(Function::MassMatrix),
             "gravity": run(Function::Gravity),
+            "damping": damping,
+            "friction": friction,
+            // τ with the friction the URDF holds, which Robotics Toolbox's rne adds.
+            "tau_with_friction": program(&held, Function::InverseDynamics, 1 << 22)
+                .unwrap()
+                .eval(|a| point.atom(&held, a)),
         }));
     }
     let cases_path = dir.join("cases.json");
@@ -1618,6 +1745,7 @@ import json, sys
 import numpy as np
 import pinocchio as pin
 worst = 0.0
+frictions = 0
 for case in json.load(open(sys.argv[1])):
     model = pin.buildModelFromUrdf(case["urdf"])
     data = model.createData()
@@ -1630,7 +1758,10 @@ for case in json.load(open(sys.argv[1])):
     mass = pin.crba(model, data, q)
     mass = np.triu(mass) + np.triu(mass, 1).T
     gravity = pin.computeGeneralizedGravity(model, data, q)
-    for key, ours in (("tau", tau), ("mass", mass.reshape(-1)), ("gravity", gravity)):
+    checked = (("tau", tau), ("mass", mass.reshape(-1)), ("gravity", gravity),
+               ("damping", model.damping), ("friction", model.friction))
+    frictions += int(np.count_nonzero(model.friction) + np.count_nonzero(model.damping))
+    for key, ours in checked:
         theirs = np.array(case[key])
         scale = 1.0 + np.max(np.abs(theirs))
         error = float(np.max(np.abs(ours - theirs)) / scale)
@@ -1638,10 +1769,19 @@ for case in json.load(open(sys.argv[1])):
             print("MISMATCH", case["name"], key, list(ours), list(theirs))
             sys.exit(1)
         worst = max(worst, error)
-print("pinocchio", pin.__version__, "cases", len(json.load(open(sys.argv[1]))), "worst", worst)
+print("pinocchio", pin.__version__, "cases", len(json.load(open(sys.argv[1]))), "worst", worst, "frictions", frictions)
 "#;
-    let said = run_python(script, &cases_path);
+    let said = run_python(script, &cases_path.clone());
     assert!(said.contains("cases 12"), "{said}");
+    let frictions: usize = said
+        .split("frictions ")
+        .nth(1)
+        .and_then(|t| t.trim().parse().ok())
+        .unwrap_or(0);
+    assert!(
+        frictions >= 10,
+        "Pinocchio read only {frictions} damping and friction values: {said}"
+    );
 }
 
 /// Robotics Toolbox for Python reads the URDFs `export` writes (`Robot.URDF`): its forward
@@ -1674,7 +1814,12 @@ for case in cases:
     assert robot.n == len(q), (case["name"], robot.n)
     pairs = [("tip", robot.fkine(q, end=case["tip_link"]).A.reshape(-1), np.array(case["tip"]).reshape(-1))]
     if case["massive"] and not case["placed"]:
-        pairs.append(("tau", robot.rne(q, v, a, gravity=case["g"]), np.array(case["tau"])))
+        # The toolbox 1.5 reads a URDF's <dynamics friction> as its viscous B and leaves
+        # damping out (the URDF's friction is Coulomb's): B and Tc set here as URDF means
+        # them, its rne adds B q̇ + Tc sgn(q̇) to the bodies' τ.
+        for link, damping, friction in zip([l for l in robot.links if l.isjoint], case["damping"], case["friction"]):
+            link.B, link.Tc = damping, [friction, -friction]
+        pairs.append(("tau", robot.rne(q, v, a, gravity=case["g"]), np.array(case["tau_with_friction"])))
         compared += 1
     for key, ours, theirs in pairs:
         scale = 1.0 + np.max(np.abs(theirs))

@@ -59,10 +59,10 @@ pub fn export(mech: &Mechanism, shown: &str, format: ExportFormat) -> Result<Str
         return Err(refuse(ExportError::TooLong { joints: n }));
     }
     let text = urdf::export(mech, shown).map_err(refuse)?;
-    // A URDF holds the rigid bodies (its heading says the drive train is not there): the
-    // check reads it back against them.
-    let rigid = mech.without_drive_train();
-    let mech = &rigid;
+    // A URDF holds the rigid bodies and each joint's viscous and one-valued Coulomb friction
+    // (its heading names what it leaves out): the check reads it back against those.
+    let held = urdf::held_by_urdf(mech);
+    let mech = &held;
     let robot = urdf::parse(text.as_bytes())
         .map_err(|_| Error::Internal("export: the URDF written does not read back"))?;
     let tip = match (mech.tool(), mech.convention()) {

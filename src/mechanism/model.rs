@@ -704,6 +704,16 @@ impl Mechanism {
         out
     }
 
+    /// The same mechanism with each joint's drive train replaced by `keep`'s part of it (none
+    /// where it returns `None`): what a URDF can hold of it, for instance.
+    pub fn with_drive_trains(&self, keep: impl Fn(&DriveTrain) -> Option<DriveTrain>) -> Mechanism {
+        let mut out = self.clone();
+        for link in &mut out.links {
+            link.drive = link.drive.as_ref().and_then(&keep);
+        }
+        out
+    }
+
     /// `true` when some link gives a mass or a centre of mass.
     pub fn has_inertial_data(&self) -> bool {
         self.links

@@ -250,10 +250,24 @@ pub fn dynamics(chain: &Chain<'_>, q: &[f64], qd: &[f64], qdd: &[f64], g: V3) ->
         }
     }
     let zero = vec![0.0; n];
+    // τ pays each joint's <dynamics>: damping q̇ + friction sgn(q̇), sgn(0) = 0, in the
+    // URDF's own joint variable.
+    let mut torque = newton_euler(&axes, &inertias, qd, qdd, g);
+    for ((t, joint), &rate) in torque.iter_mut().zip(chain.moving()).zip(qd) {
+        let value = |n: &Option<crate::urdf::Number>| n.as_ref().map_or(0.0, |n| n.value);
+        let sign = if rate > 0.0 {
+            1.0
+        } else if rate < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        *t += value(&joint.friction.damping) * rate + value(&joint.friction.friction) * sign;
+    }
     Dynamics {
         mass,
         gravity: newton_euler(&axes, &inertias, &zero, &zero, g),
         velocity_terms: newton_euler(&axes, &inertias, qd, &zero, [0.0; 3]),
-        torque: newton_euler(&axes, &inertias, qd, qdd, g),
+        torque,
     }
 }

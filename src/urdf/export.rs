@@ -353,6 +353,109 @@ fn comment(text: &str) -> String {
     out
 }
 
+/// What a URDF holds of joint j's drive train: `<dynamics damping friction>` for a numeric
+/// viscous coefficient and a numeric Coulomb friction with one value for both directions,
+/// in SI units; and the names of the parts it cannot hold.
+struct JointDynamics {
+    element: Option<String>,
+    left_out: Vec<&'static str>,
+}
+
+fn joint_dynamics(mech: &Mechanism, j: usize, revolute: bool, scale: f64) -> JointDynamics {
+    use crate::mechanism::{Coulomb, InertiaValue, Written};
+    let mut out = JointDynamics {
+        element: None,
+        left_out: Vec::new(),
+    };
+    let Some(d) = &mech.link(j).drive else {
+        return out;
+    };
+    let exact = |w: &Written<InertiaValue>| match &w.value {
+        InertiaValue::Exact(r) => Some(r.clone()),
+        _ => None,
+    };
+    // A torque is kg m² s⁻², a force kg m s⁻²: their coefficients scale as the length does.
+    let (viscous_power, coulomb_power) = if revolute { (2, 2) } else { (0, 1) };
+    if d.rotor_inertia.is_some() {
+        out.left_out.push("rotor inertia");
+    }
+    let damping = match &d.viscous {
+        None => None,
+        Some(w) => match exact(w) {
+            Some(r) => Some(si(r, scale, viscous_power)),
+            None => {
+                out.left_out.push("symbolic viscous friction");
+                None
+            }
+        },
+    };
+    let friction = match &d.coulomb {
+        None => None,
+        Some(Coulomb::Symmetric(w)) => match exact(w) {
+            Some(r) => Some(si(r, scale, coulomb_power)),
+            None => {
+                out.left_out.push("symbolic Coulomb friction");
+                None
+            }
+        },
+        // One value for both directions when they are opposite.
+        Some(Coulomb::Directed { positive, negative }) => {
+            match (exact(positive), exact(negative)) {
+                (Some(p), Some(m)) if p.checked_add(&m).is_ok_and(|s| s == Rational::ZERO) => {
+                    Some(si(p, scale, coulomb_power))
+                }
+                _ => {
+                    out.left_out
+                        .push("Coulomb friction of a different value each way");
+                    None
+                }
+            }
+        }
+    };
+    let attribute = |key: &str, v: &Option<Num>| {
+        v.as_ref()
+            .filter(|v| v.f != 0.0)
+            .map(|v| format!(" {key}=\"{}\"", v.text()))
+            .unwrap_or_default()
+    };
+    let attributes = attribute("damping", &damping) + &attribute("friction", &friction);
+    if !attributes.is_empty() {
+        out.element = Some(format!("<dynamics{attributes}/>"));
+    }
+    out
+}
+
+/// `mech` with what its URDF holds of each drive train (a numeric viscous coefficient and a
+/// numeric Coulomb friction of one value both ways), the rest left out: the model the
+/// exported URDF is checked against.
+pub fn held_by_urdf(mech: &Mechanism) -> Mechanism {
+    use crate::mechanism::{Coulomb, DriveTrain, InertiaValue, Written};
+    let numeric = |w: &Written<InertiaValue>| matches!(w.value, InertiaValue::Exact(_));
+    mech.with_drive_trains(|d| {
+        let viscous = d.viscous.clone().filter(numeric);
+        let coulomb = match &d.coulomb {
+            Some(Coulomb::Symmetric(w)) if numeric(w) => d.coulomb.clone(),
+            Some(Coulomb::Directed { positive, negative }) => {
+                match (&positive.value, &negative.value) {
+                    (InertiaValue::Exact(p), InertiaValue::Exact(m))
+                        if p.checked_add(m).is_ok_and(|s| s == Rational::ZERO) =>
+                    {
+                        d.coulomb.clone()
+                    }
+                    _ => None,
+                }
+            }
+            _ => None,
+        };
+        (viscous.is_some() || coulomb.is_some()).then_some(DriveTrain {
+            rotor_inertia: None,
+            viscous,
+            coulomb,
+            motor: None,
+        })
+    })
+}
+
 /// The URDF of `mech`, read from the file shown as `source`.
 ///
 /// Standard rows: link i's frame is DH frame i − 1 moved by joint i (Rz(q_i) or Tz(q_i)), joint
@@ -449,16 +552,40 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
             }
         );
     }
-    let driven: Vec<String> = (1..=n)
-        .filter(|&j| mech.link(j).drive.is_some())
-        .map(|j| j.to_string())
+    let frictions: Vec<JointDynamics> = (1..=n)
+        .map(|j| joint_dynamics(mech, j, rows[j - 1].revolute, scale))
         .collect();
-    if !driven.is_empty() {
+    if frictions.iter().any(|f| f.element.is_some()) {
         let _ = writeln!(
             out,
-            "     The drive train of joint{} {} (rotor inertia, viscous and Coulomb friction) is not in the URDF, which has no rotor inertia: its links are the rigid bodies alone (what derive prints with the flag no-drive-train).",
-            if driven.len() == 1 { "" } else { "s" },
-            driven.join(", ")
+            "     A joint's viscous and one-valued Coulomb friction are its <dynamics damping friction>."
+        );
+    }
+    // Each part left out, with the joints it is left out of.
+    let mut left: Vec<(&str, Vec<String>)> = Vec::new();
+    for (k, f) in frictions.iter().enumerate() {
+        for part in &f.left_out {
+            match left.iter_mut().find(|(p, _)| p == part) {
+                Some((_, joints)) => joints.push((k + 1).to_string()),
+                None => left.push((part, vec![(k + 1).to_string()])),
+            }
+        }
+    }
+    if !left.is_empty() {
+        let parts: Vec<String> = left
+            .iter()
+            .map(|(part, joints)| {
+                format!(
+                    "the {part} (joint{} {})",
+                    if joints.len() == 1 { "" } else { "s" },
+                    joints.join(", ")
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "     Left out, as a URDF holds no rotor inertia, one Coulomb friction per joint and numbers only: {}.",
+            parts.join(", ")
         );
     }
     let root = if base.is_some() { "base" } else { "link0" };
@@ -567,6 +694,9 @@ pub fn urdf(mech: &Mechanism, source: &str) -> Result<String, ExportError> {
                 out += "<limit lower=\"0\" upper=\"0\" effort=\"0\" velocity=\"0\"/>";
             }
             None => {}
+        }
+        if let Some(element) = &frictions[i].element {
+            out += element;
         }
         out += "</joint>\n";
     }

@@ -286,6 +286,18 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
                 );
             }
         }
+        // <dynamics damping friction>: the joint's viscous and Coulomb friction (the same
+        // whichever way the DH row's z points along the URDF's axis).
+        let f = &joint.friction;
+        if f.damping.is_some() || f.friction.is_some() {
+            out += "# the URDF's <dynamics damping friction>: viscous and Coulomb friction\n";
+        }
+        if let Some(damping) = &f.damping {
+            out += &format!("viscous = {}\n", number(damping.value));
+        }
+        if let Some(friction) = &f.friction {
+            out += &format!("coulomb = {}\n", number(friction.value));
+        }
         match inertial {
             Some(p) => {
                 // Exact where the frames are (a decimal, or "p/q" where a merged centre of

@@ -11,7 +11,7 @@ pub use dh::{
     ANGLE_SNAP, DhRow, DhTable, LENGTH_DIGITS_TOLERANCE, LENGTH_SNAP, LinkInertial, dh_table,
     dh_table_in,
 };
-pub use export::{ExportError, metres, urdf as export};
+pub use export::{ExportError, held_by_urdf, metres, urdf as export};
 pub use file::{PlacementAngle, WORLD_GRAVITY, WrittenPlacement, mechanism_file, placement};
 
 use std::collections::{HashMap, HashSet};
@@ -106,6 +106,15 @@ pub struct Limit {
     pub upper: Number,
 }
 
+/// `<dynamics damping friction>`: the joint's viscous friction coefficient (N m s/rad, or
+/// N s/m for a prismatic joint) and its Coulomb (static) friction (N m or N), each 0 or
+/// more; the import writes them as the row's `viscous` and `coulomb`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointFriction {
+    pub damping: Option<Number>,
+    pub friction: Option<Number>,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
     pub name: String,
@@ -117,6 +126,8 @@ pub struct Joint {
     /// The axis in the joint's (the child link's) frame, of length 1 after normalising.
     pub axis: [Number; 3],
     pub limit: Option<Limit>,
+    /// `<dynamics>`, its values above 0 (a 0 is no friction).
+    pub friction: JointFriction,
     /// The `<joint>` element in the file.
     pub span: Range<usize>,
 }
@@ -192,6 +203,11 @@ pub enum UrdfErrorKind {
     },
     ZeroAxis {
         joint: String,
+    },
+    NegativeFriction {
+        joint: String,
+        attribute: &'static str,
+        text: String,
     },
     NonPositiveMass {
         link: String,
@@ -303,6 +319,14 @@ impl fmt::Display for UrdfError {
                 "joint `{joint}` mimics another: every joint of a DH table moves on its own"
             ),
             ZeroAxis { joint } => write!(f, "joint `{joint}` has an axis of length 0"),
+            NegativeFriction {
+                joint,
+                attribute,
+                text,
+            } => write!(
+                f,
+                "joint `{joint}` has the {attribute} {text}, below 0: friction resists the motion"
+            ),
             NonPositiveMass { link, text } => {
                 write!(
                     f,
@@ -382,6 +406,9 @@ impl UrdfError {
                 Some("a joint's type is revolute, continuous, prismatic or fixed".into())
             }
             NonPositiveMass { .. } => Some("a link without mass has no <inertial> element".into()),
+            NegativeFriction { .. } => Some(
+                "<dynamics damping friction> are the joint's viscous coefficient and Coulomb friction, 0 or more".into(),
+            ),
             ImpossibleInertia { .. } => Some(
                 "the inertia is about the centre of mass, in the axes of <inertial>'s <origin>"
                     .into(),
@@ -865,6 +892,34 @@ fn joint(node: &roxmltree::Node<'_, '_>) -> Result<Joint, UrdfError> {
         }
         _ => None,
     };
+    let mut friction = JointFriction {
+        damping: None,
+        friction: None,
+    };
+    if let Some(d) = child(node, "dynamics") {
+        for (attribute, slot) in [
+            ("damping", &mut friction.damping),
+            ("friction", &mut friction.friction),
+        ] {
+            let Some(text) = d.attribute(attribute) else {
+                continue;
+            };
+            let value = number(&d, attribute, text)?;
+            if value.value < 0.0 {
+                return Err(UrdfError::new(
+                    NegativeFriction {
+                        joint: name,
+                        attribute,
+                        text: value.text,
+                    },
+                    value_span(&d, attribute),
+                ));
+            }
+            if value.value > 0.0 {
+                *slot = Some(value);
+            }
+        }
+    }
     Ok(Joint {
         name,
         kind,
@@ -873,6 +928,7 @@ fn joint(node: &roxmltree::Node<'_, '_>) -> Result<Joint, UrdfError> {
         origin: origin(node)?,
         axis,
         limit,
+        friction,
         span: node.range(),
     })
 }
