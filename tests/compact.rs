@@ -346,3 +346,52 @@ fn gathered_sums_expand_to_the_same_omega_in_normal_form() {
         "Θ̇₁ s₂₃ c₄ − (Θ̇₂ + Θ̇₃) s₄"
     );
 }
+
+/// An angle sum under a shared factor that holds a square: −k s₂ c₂ s₃ + k c₂² c₃ = k c₂ c₂₃
+/// (what the PUMA 560's M₁₁ holds), with its parameters and rates alongside.
+#[test]
+fn an_angle_sum_under_a_shared_square_folds() {
+    assert_eq!(compact_text("−Θ̇₁ s₂ c₂ s₃ + Θ̇₁ c₂² c₃"), "Θ̇₁ c₂ c₂₃");
+    assert_eq!(compact_text("2 s₂ c₂² c₃ + 2 c₂³ s₃"), "2 s₂₃ c₂²");
+    // Another factor besides the pair: no fold.
+    assert_eq!(
+        compact_text("−Θ̇₁ s₂ c₂ s₃ + Θ̇₂ c₂² c₃"),
+        "−Θ̇₁ s₂ c₂ s₃ + Θ̇₂ c₂² c₃"
+    );
+    for text in ["−Θ̇₁ s₂ c₂ s₃ + Θ̇₁ c₂² c₃", "2 s₂ c₂² c₃ + 2 c₂³ s₃"]
+    {
+        let p: Poly = text.parse().unwrap();
+        let c = Compact::new(&p).unwrap();
+        assert!(c.expand().unwrap().trig_eq(&p).unwrap(), "{text}");
+    }
+}
+
+/// Issue 30, item 1 (a first part): a sum too long to fold whole is folded in parts, the terms
+/// that share their parameters and rates together. Craig's PUMA 560 with symbolic inertias
+/// prints M₁₁ with `Ixx₃ s₂₃²` where it printed its four expanded terms, and every entry of
+/// its first row of M and of G expands back to the derived polynomial.
+#[test]
+fn a_long_symbolic_sum_folds_in_parts_and_expands_back() {
+    let mech = common::load_path(&common::root().join("mechanisms/puma560-craig.toml"));
+    let d = derive::dynamics::lagrange(&mech, DEFAULT_MAX_TERMS).unwrap();
+    let m11 = &d.mass[0][0];
+    assert!(
+        m11.len() > dhomega::algebra::MAX_COMPACT_TERMS,
+        "{}",
+        m11.len()
+    );
+    let shown = dhomega::render::Shown::of(m11, true);
+    assert!(
+        shown.len() < m11.len() / 2,
+        "{} of {}",
+        shown.len(),
+        m11.len()
+    );
+    let text = shown.text(Notation::Unicode, mech.symbols());
+    assert!(text.contains(" Ixx₃ s₂₃² "), "{text}");
+    assert!(!text.contains("Ixx₃ s₂² s₃²"), "{text}");
+    for p in d.mass[0].iter().chain(&d.gravity) {
+        let c = Compact::new(p).unwrap();
+        assert!(c.expand().unwrap().trig_eq(p).unwrap());
+    }
+}

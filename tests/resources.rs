@@ -379,6 +379,8 @@ fn memory_that_runs_out_after_a_raised_limit_is_a_clean_error() {
             "--dynamics",
             "--format",
             "json",
+            // Expanded: folded, its JSON would fit in the limit.
+            "--no-compact",
             "--max-bytes",
             "100000000000",
         ]);

@@ -31,7 +31,8 @@ pub struct Compact {
     terms: Vec<CompactTerm>,
 }
 
-/// Above this many terms a component is printed expanded: folding is quadratic in the terms.
+/// Above this many terms a sum is folded in parts (and a part that long left expanded):
+/// folding is quadratic in the terms.
 pub const MAX_COMPACT_TERMS: usize = 400;
 
 /// Trig factors in the order a term keeps them: by first joint, then as written.
@@ -246,6 +247,101 @@ fn fold(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTerm>, Algebra
     Ok(Some(CompactTerm {
         coef,
         rest: a.rest.clone(),
+        trig,
+    }))
+}
+
+/// A term's sines and cosines as a multiset: each factor (a joint's from `rest` with its
+/// power, a sum's from `trig` counted) and how many times it occurs.
+fn trig_counts(t: &CompactTerm) -> Vec<((Trig, Combo), u32)> {
+    let mut out: Vec<((Trig, Combo), u32)> = Vec::with_capacity(t.trig.len() + 2);
+    let mut add = |key: (Trig, Combo), n: u32| match out.iter_mut().find(|(k, _)| *k == key) {
+        Some((_, c)) => *c += n,
+        None => out.push((key, n)),
+    };
+    for &(atom, pow) in &t.rest {
+        if let Atom::Trig(tr, Angle::Theta(j)) = atom {
+            add((tr, smallvec::smallvec![(j, 1)]), pow);
+        }
+    }
+    for f in &t.trig {
+        add(f.clone(), 1);
+    }
+    out
+}
+
+/// The angle-sum identities of [`fold`] under a shared factor that holds a square:
+/// `s₂ c₂ s₃` and `c₂² c₃` share c₂, and −k s₂ c₂ s₃ + k c₂² c₃ = k c₂ c₂₃. Each term's
+/// sines and cosines, less those both hold, must be two of one power over the same two
+/// angles; what they share stays as it is.
+fn fold_shared(a: &CompactTerm, b: &CompactTerm) -> Result<Option<CompactTerm>, AlgebraError> {
+    if !(a.coef == b.coef || a.coef.is_negation_of(&b.coef)) {
+        return Ok(None);
+    }
+    let others = |t: &CompactTerm| -> Vec<(Atom, u32)> {
+        t.rest
+            .iter()
+            .filter(|(atom, _)| !matches!(atom, Atom::Trig(_, Angle::Theta(_))))
+            .copied()
+            .collect()
+    };
+    let rest = others(a);
+    if rest != others(b) {
+        return Ok(None);
+    }
+    let (ca, cb) = (trig_counts(a), trig_counts(b));
+    let count = |c: &[((Trig, Combo), u32)], key: &(Trig, Combo)| {
+        c.iter().find(|(k, _)| k == key).map_or(0, |(_, n)| *n)
+    };
+    let shared: Vec<((Trig, Combo), u32)> = ca
+        .iter()
+        .filter_map(|(k, n)| {
+            let m = (*n).min(count(&cb, k));
+            (m > 0).then(|| (k.clone(), m))
+        })
+        .collect();
+    // Only a shared square is new here: without one, `fold` has seen the pair.
+    if !shared.iter().any(|(_, n)| *n > 1) && !ca.iter().chain(&cb).any(|(_, n)| *n > 1) {
+        return Ok(None);
+    }
+    let left = |c: &[((Trig, Combo), u32)]| -> Option<Vec<(Trig, Combo)>> {
+        let mut out = Vec::new();
+        for (k, n) in c {
+            match n - count(&shared, k) {
+                0 => {}
+                1 => out.push(k.clone()),
+                _ => return None,
+            }
+        }
+        (out.len() == 2).then_some(out)
+    };
+    let (Some(mut la), Some(mut lb)) = (left(&ca), left(&cb)) else {
+        return Ok(None);
+    };
+    sort_trig(&mut la);
+    sort_trig(&mut lb);
+    let pair = |coef: &Rational, trig: Vec<(Trig, Combo)>| CompactTerm {
+        coef: coef.clone(),
+        rest: Vec::new(),
+        trig,
+    };
+    let Some(folded) = fold(&pair(&a.coef, la), &pair(&b.coef, lb))? else {
+        return Ok(None);
+    };
+    // The shared factors back: a joint's square into `rest`, the rest into `trig`.
+    let mut rest = rest;
+    let mut trig = folded.trig;
+    for ((tr, combo), n) in shared {
+        match (combo.as_slice(), n) {
+            (&[(j, 1)], n) if n > 1 => rest.push((Atom::Trig(tr, Angle::Theta(j)), n)),
+            _ => trig.extend(std::iter::repeat_n((tr, combo), n as usize)),
+        }
+    }
+    rest.sort_by_key(|(atom, _)| *atom);
+    sort_trig(&mut trig);
+    Ok(Some(CompactTerm {
+        coef: folded.coef,
+        rest,
         trig,
     }))
 }
@@ -699,6 +795,11 @@ struct Shape {
     rest_len: usize,
     trig_len: usize,
     coef: Rational,
+    /// The hash of `rest` without its sines and cosines, the number of sine and cosine
+    /// factors in all, and whether one of them is squared: what [`fold_shared`] needs.
+    params: u64,
+    degree: u32,
+    squared: bool,
 }
 
 fn shape(t: &CompactTerm) -> Shape {
@@ -712,19 +813,37 @@ fn shape(t: &CompactTerm) -> Shape {
             mix(h ^ (u64::from(j) << 8) ^ u64::from(sign as u8))
         })
     });
+    let params = t
+        .rest
+        .iter()
+        .filter(|(atom, _)| !matches!(atom, Atom::Trig(_, Angle::Theta(_))))
+        .fold(0u64, |h, (atom, p)| {
+            let key = u64::from(atom.key().unwrap_or(u32::MAX));
+            mix(h ^ (key << 32) ^ u64::from(*p))
+        });
+    let squares: Vec<u32> = t
+        .rest
+        .iter()
+        .filter(|(atom, _)| matches!(atom, Atom::Trig(_, Angle::Theta(_))))
+        .map(|(_, p)| *p)
+        .collect();
     Shape {
         rest,
         trig,
         rest_len: t.rest.len(),
         trig_len: t.trig.len(),
         coef: t.coef.clone(),
+        params,
+        degree: squares.iter().sum::<u32>() + t.trig.len() as u32,
+        squared: squares.iter().any(|p| *p > 1) || has_square(t),
     }
 }
 
 /// False only for a pair that no fold takes: every fold needs equal `rest` and `trig` of
 /// equal length or two longer (angle sums; sums' complements, opposite coefficients), or
 /// equal `trig` and `rest` of equal length or one longer (sin² + cos², equal coefficients;
-/// complements, opposite ones).
+/// complements, opposite ones), or (an angle sum under a shared square) equal parameters
+/// and as many sines and cosines, one squared.
 #[inline(always)]
 fn may_fold(a: &Shape, b: &Shape) -> bool {
     let opposite = || a.coef.is_negation_of(&b.coef);
@@ -734,11 +853,102 @@ fn may_fold(a: &Shape, b: &Shape) -> bool {
         || a.trig == b.trig
             && (a.rest_len == b.rest_len && a.coef == b.coef
                 || a.rest_len.abs_diff(b.rest_len) == 1 && opposite())
+        || (a.squared || b.squared)
+            && a.params == b.params
+            && a.degree == b.degree
+            && (a.coef == b.coef || opposite())
+}
+
+/// Applies the folds to `terms` until none applies.
+fn fold_all(terms: &mut Vec<CompactTerm>) -> Result<(), AlgebraError> {
+    // Squares of angle sums first: their four terms are what the other folds would
+    // otherwise pair up.
+    while let Some((mut used, folded)) = find_identity(terms)? {
+        used.sort_unstable();
+        for k in used.iter().rev() {
+            terms.remove(*k);
+        }
+        terms.push(folded);
+    }
+    let merge = |a: &CompactTerm, b: &CompactTerm| -> Result<_, AlgebraError> {
+        Ok(match fold(a, b)? {
+            Some(m) => Some(m),
+            None => match fold_pythagoras(a, b) {
+                Some(m) => Some(m),
+                None => match fold_complement(a, b)? {
+                    Some(m) => Some(m),
+                    None => match fold_complement_sum(a, b)? {
+                        Some(m) => Some(m),
+                        None => fold_shared(a, b)?,
+                    },
+                },
+            },
+        })
+    };
+    // The first pair (i, j), i < j, in order that merges is merged, until none does.
+    // After a merge at (i, j) the term at i is new, and every other pair in the rows
+    // before it had failed already: those rows need checking against it alone. A row
+    // after it whose every pair has failed stays failed (a merge there only removes
+    // terms, and a term changed after it is checked against it at once): it is
+    // skipped. So each pass looks at the new term's row and the rows not yet
+    // checked, and the result is the same as rescanning from (0, 1).
+    //
+    // A pair that [`may_fold`] rules out is skipped without calling the folds.
+    let mut shapes: Vec<Shape> = terms.iter().map(shape).collect();
+    let mut failed = vec![false; terms.len()];
+    // A merged pair's second term is struck out, not removed, so that no merge moves
+    // the terms after it; the live ones, in order, are the list.
+    let mut live = vec![true; terms.len()];
+    let n = terms.len();
+    let mut fresh: Option<usize> = None;
+    'outer: loop {
+        if let Some(f) = fresh {
+            for i in 0..f {
+                if !live[i] || !may_fold(&shapes[i], &shapes[f]) {
+                    continue;
+                }
+                if let Some(m) = merge(&terms[i], &terms[f])? {
+                    live[f] = false;
+                    shapes[i] = shape(&m);
+                    terms[i] = m;
+                    failed[i] = false;
+                    fresh = Some(i);
+                    continue 'outer;
+                }
+            }
+        }
+        for i in fresh.unwrap_or(0)..n {
+            if !live[i] || failed[i] {
+                continue;
+            }
+            for j in i + 1..n {
+                if !live[j] || !may_fold(&shapes[i], &shapes[j]) {
+                    continue;
+                }
+                if let Some(m) = merge(&terms[i], &terms[j])? {
+                    live[j] = false;
+                    shapes[i] = shape(&m);
+                    terms[i] = m;
+                    fresh = Some(i);
+                    continue 'outer;
+                }
+            }
+            failed[i] = true;
+        }
+        break;
+    }
+    let mut k = 0;
+    terms.retain(|_| {
+        k += 1;
+        live[k - 1]
+    });
+    Ok(())
 }
 
 impl Compact {
-    /// The compact form of `poly`: exact folds only, applied until none applies.
-    /// Components with more than [`MAX_COMPACT_TERMS`] terms are left expanded.
+    /// The compact form of `poly`: exact folds only, applied until none applies. A component
+    /// with more than [`MAX_COMPACT_TERMS`] terms is folded in parts, the terms that share
+    /// their factors besides sines and cosines together; a part that long is left expanded.
     pub fn new(poly: &Poly) -> Result<Compact, AlgebraError> {
         let mut terms: Vec<CompactTerm> = Vec::with_capacity(poly.len());
         poly.try_for_each_run(|coef, run| -> Result<(), AlgebraError> {
@@ -760,84 +970,27 @@ impl Compact {
             Ok(())
         })?;
         if terms.len() <= MAX_COMPACT_TERMS {
-            // Squares of angle sums first: their four terms are what the other folds would
-            // otherwise pair up.
-            while let Some((mut used, folded)) = find_identity(&terms)? {
-                used.sort_unstable();
-                for k in used.iter().rev() {
-                    terms.remove(*k);
-                }
-                terms.push(folded);
+            fold_all(&mut terms)?;
+        } else {
+            // Every fold keeps a term's factors other than sines and cosines (its rates and
+            // its parameters: m₃, Ixx₂, a₂, g): the folds of a long sum are those of its parts
+            // that share them, each folded alone while it is short enough.
+            let mut parts: BTreeMap<Vec<(Atom, u32)>, Vec<CompactTerm>> = BTreeMap::new();
+            for t in terms.drain(..) {
+                let key: Vec<(Atom, u32)> = t
+                    .rest
+                    .iter()
+                    .filter(|(a, _)| !matches!(a, Atom::Trig(..)))
+                    .copied()
+                    .collect();
+                parts.entry(key).or_default().push(t);
             }
-            let merge = |a: &CompactTerm, b: &CompactTerm| -> Result<_, AlgebraError> {
-                Ok(match fold(a, b)? {
-                    Some(m) => Some(m),
-                    None => match fold_pythagoras(a, b) {
-                        Some(m) => Some(m),
-                        None => match fold_complement(a, b)? {
-                            Some(m) => Some(m),
-                            None => fold_complement_sum(a, b)?,
-                        },
-                    },
-                })
-            };
-            // The first pair (i, j), i < j, in order that merges is merged, until none does.
-            // After a merge at (i, j) the term at i is new, and every other pair in the rows
-            // before it had failed already: those rows need checking against it alone. A row
-            // after it whose every pair has failed stays failed (a merge there only removes
-            // terms, and a term changed after it is checked against it at once): it is
-            // skipped. So each pass looks at the new term's row and the rows not yet
-            // checked, and the result is the same as rescanning from (0, 1).
-            //
-            // A pair that [`may_fold`] rules out is skipped without calling the folds.
-            let mut shapes: Vec<Shape> = terms.iter().map(shape).collect();
-            let mut failed = vec![false; terms.len()];
-            // A merged pair's second term is struck out, not removed, so that no merge moves
-            // the terms after it; the live ones, in order, are the list.
-            let mut live = vec![true; terms.len()];
-            let n = terms.len();
-            let mut fresh: Option<usize> = None;
-            'outer: loop {
-                if let Some(f) = fresh {
-                    for i in 0..f {
-                        if !live[i] || !may_fold(&shapes[i], &shapes[f]) {
-                            continue;
-                        }
-                        if let Some(m) = merge(&terms[i], &terms[f])? {
-                            live[f] = false;
-                            shapes[i] = shape(&m);
-                            terms[i] = m;
-                            failed[i] = false;
-                            fresh = Some(i);
-                            continue 'outer;
-                        }
-                    }
+            for (_, mut part) in parts {
+                if part.len() <= MAX_COMPACT_TERMS {
+                    fold_all(&mut part)?;
                 }
-                for i in fresh.unwrap_or(0)..n {
-                    if !live[i] || failed[i] {
-                        continue;
-                    }
-                    for j in i + 1..n {
-                        if !live[j] || !may_fold(&shapes[i], &shapes[j]) {
-                            continue;
-                        }
-                        if let Some(m) = merge(&terms[i], &terms[j])? {
-                            live[j] = false;
-                            shapes[i] = shape(&m);
-                            terms[i] = m;
-                            fresh = Some(i);
-                            continue 'outer;
-                        }
-                    }
-                    failed[i] = true;
-                }
-                break;
+                terms.append(&mut part);
             }
-            let mut k = 0;
-            terms.retain(|_| {
-                k += 1;
-                live[k - 1]
-            });
         }
         // Each term's key is built once (it allocates), not once per comparison.
         let keys: Vec<_> = terms.iter().map(CompactTerm::key).collect();

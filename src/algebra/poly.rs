@@ -374,6 +374,17 @@ impl Poly {
             .sum()
     }
 
+    /// Whether some term holds a parameter: an atom that is no joint's rate, acceleration,
+    /// sign, slide, or sine or cosine (a mass, an inertia, a length symbol, g).
+    pub fn has_parameters(&self) -> bool {
+        self.factors.iter().any(|f| {
+            !matches!(
+                Atom::from_key(f.atom_key()),
+                Atom::Rate(_) | Atom::Accel(_) | Atom::Sign(_) | Atom::Slide(_) | Atom::Trig(..)
+            )
+        })
+    }
+
     /// Every distinct atom that occurs, in atom order.
     pub fn atoms(&self) -> Vec<Atom> {
         // Every factor of every run is stored once in some term's own factors.

@@ -229,9 +229,12 @@ pub(crate) fn cell_texts<R: AsRef<[Poly]>>(
 }
 
 impl<'a> Shown<'a> {
-    /// The compact form of `poly` when `compact` (and it is small enough to fold), else `poly`.
+    /// The compact form of `poly` when `compact`, else `poly`. A sum longer than
+    /// [`MAX_COMPACT_TERMS`] is folded (in parts) only when it holds parameters (masses,
+    /// inertias, lengths: the symbolic equations of motion a paper prints, where the parts
+    /// are short); a long sum of numbers and joint variables is printed as it is.
     pub fn of(poly: &'a Poly, compact: bool) -> Shown<'a> {
-        if compact && poly.len() <= MAX_COMPACT_TERMS {
+        if compact && (poly.len() <= MAX_COMPACT_TERMS || poly.has_parameters()) {
             match Compact::new(poly) {
                 Ok(c) => Shown::Compact(c),
                 Err(_) => Shown::Plain(poly),
