@@ -95,6 +95,7 @@ pub fn every_quantity(data: &[u8]) {
         links: Some(format!("{}..{last}", 1 + second / 8 % last)),
         max_terms: MAX_TERMS,
         max_bytes: MAX_BYTES,
+        parts: Default::default(),
         style: Style {
             folding: [Folding::Compact, Folding::Expanded][pick / 144 % 2],
             ..Style::default()

@@ -11,7 +11,9 @@ use dhomega::command::{
 use dhomega::derive::{DEFAULT_MAX_TERMS, Method};
 use dhomega::draw::{Axes, View};
 use dhomega::mechanism::Convention;
-use dhomega::render::{Collect, Document, Folding, Format, Frame, Letters, Style, Wrap};
+use dhomega::render::{
+    Collect, Document, Folding, Format, Frame, LabelPrefix, Letters, Style, Wrap,
+};
 use dhomega::verify::VerifyOptions;
 
 /// Exact closed-form kinematics and dynamics of serial mechanisms.
@@ -137,13 +139,24 @@ enum Command {
         /// in the link frames by the recursion of dependence (20), or with --frame base.
         #[arg(long)]
         velocity: bool,
-        /// Print the equations of motion by Lagrange's equations: T, V, the mass matrix M, the
+        /// Print the equations of motion by Lagrange's equations: the mass matrix M, the
         /// Coriolis matrix C (Christoffel symbols), the gravity vector G and τ = M q̈ + C q̇ + G
-        /// (masses, centres of mass and inertias from the file, symbolic where it gives none).
+        /// by reference to them; T, V and τ expanded with --parts (masses, centres of mass and
+        /// inertias from the file, symbolic where it gives none).
         /// A joint's drive train (rotor_inertia, viscous, coulomb, or [link.motor]'s Robotics
         /// Toolbox Jm, G, B, Tc) adds Ia to M's diagonal and F(q̇) = Fv q̇ + Fs sgn(q̇) to τ.
         #[arg(long)]
         dynamics: bool,
+        /// With --dynamics: the parts to print, from M, C, G, F, tau, T and V (or all), separated
+        /// by commas [default: M,C,G,F in text, LaTeX and Markdown, what a paper prints, with
+        /// τ = M q̈ + C q̇ + G + F by reference to them; all in ASCII and JSON]
+        #[arg(long, value_name = "LIST", value_parser = parse_parts)]
+        parts: Option<command::Parts>,
+        /// LaTeX labels start eq:PREFIX: (eq:puma560:M-2-3), so that two mechanisms' equations
+        /// can share a paper [default: the file's name without .toml, or a shipped
+        /// mechanism's name; none for standard input]
+        #[arg(long, value_name = "PREFIX", value_parser = parse_label_prefix)]
+        label_prefix: Option<LabelPrefix>,
         /// Print the regressor Y(q, q̇, q̈) of τ = Y π: τ is linear in each link's ten
         /// barycentric parameters π (inertia about the frame origin XX…ZZ, first moment MX, MY,
         /// MZ, mass m), whatever the file gives for them, and in each driven joint's Ia, Fv, Fs.
@@ -611,6 +624,8 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             position,
             velocity,
             dynamics,
+            parts,
+            label_prefix,
             regressor,
             base_parameters,
         } => {
@@ -662,8 +677,10 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                         Folding::Compact
                     },
                     wrap: Wrap::columns(width.unwrap_or_else(|| text_width(output.is_some()))),
+                    labels: label_prefix.or_else(|| default_label_prefix(&file)),
                 },
                 max_bytes,
+                parts: parts.unwrap_or_default(),
             };
             options.check().map_err(Error::Conflict)?;
             let mech = drive_train(command::load_mechanism(&file)?, no_drive_train);
@@ -992,6 +1009,26 @@ fn threads() -> Result<(), Error> {
         }
         _ => Err(Error::Threads(text.into_owned())),
     }
+}
+
+/// `--label-prefix`: letters, digits, `.`, `_` or `-`.
+fn parse_label_prefix(text: &str) -> Result<LabelPrefix, String> {
+    LabelPrefix::new(text).map_err(|e| e.to_string())
+}
+
+/// The labels' prefix without `--label-prefix`: the file's stem (`puma560` for
+/// `mechanisms/puma560.toml` or the shipped `puma560`); none for standard input.
+fn default_label_prefix(file: &str) -> Option<LabelPrefix> {
+    if file == "-" {
+        return None;
+    }
+    let stem = std::path::Path::new(file).file_stem()?.to_str()?;
+    LabelPrefix::from_stem(stem)
+}
+
+/// `--parts`: a comma-separated list of the equations of motion's parts.
+fn parse_parts(text: &str) -> Result<command::Parts, String> {
+    command::Parts::parse(text).map_err(|e| e.to_string())
 }
 
 /// `--width`: 0 (never wrap) or a width a formula line can use, 20 to 65535 columns.

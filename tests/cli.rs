@@ -657,6 +657,10 @@ fn a_closed_form_is_printed_as_the_library_renders_it_on_stdout_and_into_a_file(
                             },
                             // What the binary wraps at when stdout is not a terminal.
                             wrap: dhomega::render::Wrap::columns(100),
+                            // Its labels' prefix: the file's name.
+                            labels: dhomega::render::LabelPrefix::from_stem(
+                                path.file_stem().unwrap().to_str().unwrap(),
+                            ),
                             ..Style::default()
                         },
                         ..DeriveOptions::default()

@@ -192,8 +192,25 @@ fn derive_dynamics_prints_f_beside_g_and_the_drive_train_in_the_legend() {
             String::from_utf8(out.stderr).unwrap(),
         )
     };
-    let (code, out, err) = run(&["derive", "arm.toml", "--dynamics", "--width", "0"]);
+    let (code, out, err) = run(&[
+        "derive",
+        "arm.toml",
+        "--dynamics",
+        "--parts",
+        "all",
+        "--width",
+        "0",
+    ]);
     assert_eq!((code, err.as_str()), (Some(0), ""));
+    // By default what a paper prints: M, C, G and F, τ by reference to them.
+    let (_, paper, _) = run(&["derive", "arm.toml", "--dynamics", "--width", "0"]);
+    assert!(
+        paper.contains("\nthe joint forces and torques: τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇), with M, C, G and F above (--parts tau prints τ expanded)\n")
+            && paper.contains("F₁ = Θ̇₁ fv")
+            && !paper.contains("τ₁ =")
+            && !paper.contains("T = "),
+        "{paper}"
+    );
     for line in [
         "one driven link: equations of motion by Lagrange's equations, τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇), the drive train included (standard DH, 1 link)\n",
         "the mass matrix M(q), symmetric: entries j ≤ k, the rotor inertias Ia_j on its diagonal:\nM₁₁ = 0.465\n",

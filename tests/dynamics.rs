@@ -281,6 +281,11 @@ fn position_velocity_and_dynamics_documents_match_their_goldens() {
         ("puma560", &["--dynamics"], "dynamics.txt"),
         (
             "puma560",
+            &["--dynamics", "--parts", "all"],
+            "dynamics.all.txt",
+        ),
+        (
+            "puma560",
             &["--dynamics", "--format", "latex", "--links", "2"],
             "dynamics.tex",
         ),
@@ -1435,5 +1440,71 @@ fn kanes_equations_give_the_differences_c_g_and_tau_and_the_closed_forms_to_roun
                 }
             }
         }
+    }
+}
+
+/// Issue 30, item 2: `--parts` picks what `--dynamics` prints. By default text, LaTeX and
+/// Markdown print M, C, G (and F) with τ by reference to them, ASCII and JSON every part;
+/// `--parts G` prints G alone; an unknown part and `--parts` without `--dynamics` are refused.
+#[test]
+fn parts_pick_what_the_equations_of_motion_print() {
+    let text = |args: &[&str]| {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let paper = text(&["derive", "planar-3r", "--dynamics", "--width", "0"]);
+    for (part, shown) in [
+        ("\nM₁₁ = ", true),
+        ("\nC₁₁ = ", true),
+        ("\nG₁ = ", true),
+        ("\nτ₁ = ", false),
+        ("\nT = ", false),
+        ("\nV = ", false),
+        (
+            "\nthe joint forces and torques: τ = M(q) q̈ + C(q, q̇) q̇ + G(q), with M, C and G above (--parts tau prints τ expanded)\n",
+            true,
+        ),
+    ] {
+        assert_eq!(paper.contains(part), shown, "{part:?} in\n{paper}");
+    }
+    let all = text(&["derive", "planar-3r", "--dynamics", "--parts", "all"]);
+    assert!(all.contains("\nτ₁ = ") && all.contains("\nT = ") && !all.contains("--parts tau"));
+    let g = text(&["derive", "planar-3r", "--dynamics", "--parts", "G"]);
+    assert!(g.contains("\nG₁ = ") && !g.contains("\nM₁₁ = ") && !g.contains("--parts tau"));
+    let tau = text(&["derive", "planar-3r", "--dynamics", "--parts", "τ,M"]);
+    assert!(tau.contains("\nτ₁ = ") && tau.contains("\nM₁₁ = ") && !tau.contains("\nG₁ = "));
+    // Programs read every part.
+    let json = text(&["derive", "planar-3r", "--dynamics", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let keys: Vec<&str> = v["sections"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["key"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        keys,
+        ["energy", "mass_matrix", "coriolis", "gravity", "torque"]
+    );
+    let ascii = text(&["derive", "planar-3r", "--dynamics", "--format", "ascii"]);
+    assert!(ascii.contains("\ntau1 = "), "{ascii}");
+    // LaTeX: τ as one labelled equation.
+    let latex = text(&["derive", "planar-3r", "--dynamics", "--format", "latex"]);
+    assert!(latex.contains("\\begin{equation}\n\\tau = M(q)\\,\\ddot{q} + C(q, \\dot{q})\\,\\dot{q} + G(q) \\label{eq:planar-3r:tau}\n\\end{equation}\n"), "{latex}");
+    for (args, stderr) in [
+        (
+            &["derive", "planar-3r", "--dynamics", "--parts", "M,Q"][..],
+            "error: invalid value 'M,Q' for '--parts <LIST>': unknown part \"Q\": the parts are M, C, G, F, tau, T and V (or all), separated by commas\n\nFor more information, try '--help'.\n",
+        ),
+        (
+            &["derive", "planar-3r", "--energy", "--parts", "M"][..],
+            "error: --parts cannot be used with --energy: the parts are those of the equations of motion: add --dynamics\n",
+        ),
+    ] {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(out.stdout.is_empty());
+        assert_eq!(String::from_utf8_lossy(&out.stderr), stderr, "{args:?}");
     }
 }

@@ -396,6 +396,8 @@ fn the_pandas_whole_dynamics_compiles_in_bounded_aligns() {
         &DeriveOptions {
             quantity: Quantity::Dynamics,
             format: Format::Latex,
+            // Every part, τ expanded too: the largest document.
+            parts: command::Parts::all(),
             style: Style {
                 document: Document::Standalone,
                 ..Style::default()
@@ -423,4 +425,83 @@ fn the_pandas_whole_dynamics_compiles_in_bounded_aligns() {
     }
     let dir = tempfile::tempdir().unwrap();
     pdflatex(dir.path(), "panda-dynamics", &source);
+}
+
+/// Issue 30, item 4: fragments paste. Each fragment opens with a comment saying what its
+/// preamble needs, and its labels carry the mechanism's name (`eq:puma560:M-2-3`), so that the
+/// PUMA 560's ω and equations of motion and the planar 3R's, `\input` into one article that
+/// cites them, compile with no label defined twice and none undefined.
+#[test]
+fn two_mechanisms_fragments_share_one_article() {
+    if !common::consumer("pdflatex", "texlive-latex-base", "fragments in one article") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let fragment = |args: &[&str], name: &str| {
+        let out = Command::new(env!("CARGO_BIN_EXE_dhomega"))
+            .current_dir(common::root())
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(
+            text.starts_with("% dhomega ")
+                && text
+                    .lines()
+                    .next()
+                    .unwrap()
+                    .contains("\\usepackage{amsmath} and \\allowdisplaybreaks"),
+            "{text}"
+        );
+        std::fs::write(dir.path().join(format!("{name}.tex")), &text).unwrap();
+        text
+    };
+    let omega = fragment(&["derive", "puma560", "--format", "latex"], "puma-omega");
+    let puma = fragment(
+        &[
+            "derive",
+            "mechanisms/puma560.toml",
+            "--dynamics",
+            "--format",
+            "latex",
+        ],
+        "puma-dynamics",
+    );
+    let planar = fragment(
+        &["derive", "planar-3r", "--dynamics", "--format", "latex"],
+        "planar-dynamics",
+    );
+    assert!(omega.contains("\\label{eq:puma560:omega-3}"), "{omega}");
+    assert!(puma.contains("\\label{eq:puma560:M-1-1}") && puma.contains("\\label{eq:puma560:tau}"));
+    assert!(planar.contains("\\label{eq:planar-3r:M-1-1}"), "{planar}");
+    // A prefix of one's own; one that could break out of \label is refused.
+    let own = fragment(
+        &[
+            "derive",
+            "planar-3r",
+            "--format",
+            "latex",
+            "--label-prefix",
+            "arm.B_2",
+        ],
+        "own",
+    );
+    assert!(own.contains("\\label{eq:arm.B_2:omega-3}"), "{own}");
+    let refused = Command::new(env!("CARGO_BIN_EXE_dhomega"))
+        .args(["derive", "planar-3r", "--label-prefix", "a}b"])
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&refused.stderr)
+            .contains("a label prefix is 1 to 40 ASCII letters, digits, '.', '_' or '-'")
+    );
+    let article = "\\documentclass[11pt]{article}\n\\usepackage[margin=2cm]{geometry}\n\\usepackage{amsmath}\n\\allowdisplaybreaks\n\\begin{document}\nThe PUMA's (\\ref{eq:puma560:omega-3}), (\\ref{eq:puma560:M-1-1}) and (\\ref{eq:puma560:tau}); the planar arm's (\\ref{eq:planar-3r:M-1-1}) and (\\ref{eq:planar-3r:tau}).\n\\input{puma-omega}\n\\input{puma-dynamics}\n\\input{planar-dynamics}\n\\end{document}\n";
+    // Twice, so that the references resolve.
+    pdflatex(dir.path(), "article", article);
+    pdflatex(dir.path(), "article", article);
+    let log = std::fs::read_to_string(dir.path().join("article.log")).unwrap();
+    assert!(!log.contains("multiply defined"), "{log}");
+    assert!(!log.contains("undefined"), "{log}");
 }

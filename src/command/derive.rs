@@ -88,6 +88,115 @@ impl Form {
     }
 }
 
+/// One part of the equations of motion that `--dynamics` can print.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// The kinetic energy T.
+    Kinetic,
+    /// The potential energy V.
+    Potential,
+    /// The mass matrix M.
+    Mass,
+    /// The Coriolis matrix C.
+    Coriolis,
+    /// The gravity vector G.
+    Gravity,
+    /// The drive train's friction F (printed only where the file has one).
+    Friction,
+    /// τ, fully expanded.
+    Torque,
+}
+
+impl Part {
+    const ALL: [Part; 7] = [
+        Part::Kinetic,
+        Part::Potential,
+        Part::Mass,
+        Part::Coriolis,
+        Part::Gravity,
+        Part::Friction,
+        Part::Torque,
+    ];
+
+    /// Its name in `--parts`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Part::Kinetic => "T",
+            Part::Potential => "V",
+            Part::Mass => "M",
+            Part::Coriolis => "C",
+            Part::Gravity => "G",
+            Part::Friction => "F",
+            Part::Torque => "tau",
+        }
+    }
+}
+
+/// Which parts `--dynamics` prints: by default what a paper prints (M, C, G and F, with τ
+/// written by reference to them) in text, LaTeX and Markdown, and every part in ASCII and
+/// JSON, which programs read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Parts(Option<u8>);
+
+/// A `--parts` list that names no part.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownPart(pub String);
+
+impl std::fmt::Display for UnknownPart {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "unknown part {:?}: the parts are M, C, G, F, tau, T and V (or all), separated by commas",
+            self.0
+        )
+    }
+}
+
+impl std::error::Error for UnknownPart {}
+
+impl Parts {
+    /// The default of the format.
+    pub const DEFAULT: Parts = Parts(None);
+
+    /// Every part.
+    pub fn all() -> Parts {
+        Parts(Some(0x7f))
+    }
+
+    /// A `--parts` list: `M,C,G`, `tau`, `all`; order and repetition do not matter.
+    pub fn parse(text: &str) -> Result<Parts, UnknownPart> {
+        let mut bits = 0u8;
+        for word in text.split(',').map(str::trim) {
+            if word == "all" {
+                bits |= 0x7f;
+                continue;
+            }
+            let part = Part::ALL
+                .iter()
+                .position(|p| p.name() == word || (*p == Part::Torque && word == "τ"))
+                .ok_or_else(|| UnknownPart(word.to_owned()))?;
+            bits |= 1 << part;
+        }
+        Ok(Parts(Some(bits)))
+    }
+
+    /// Whether `part` is printed in `format`.
+    pub fn has(self, part: Part, format: Format) -> bool {
+        let bits = self.0.unwrap_or(match format {
+            Format::Ascii | Format::Json => 0x7f,
+            // M, C, G, F.
+            Format::Text | Format::Latex | Format::Markdown => 0b0111100,
+        });
+        let k = Part::ALL.iter().position(|p| *p == part).unwrap_or(0);
+        bits & (1 << k) != 0
+    }
+
+    /// Whether the list was given (`--parts`).
+    pub fn given(self) -> bool {
+        self.0.is_some()
+    }
+}
+
 /// Options of `dhomega derive`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct DeriveOptions {
@@ -102,6 +211,8 @@ pub struct DeriveOptions {
     /// The most bytes a closed form may print ([`render::estimated_bytes`], checked before
     /// anything is printed).
     pub max_bytes: u64,
+    /// The parts `--dynamics` prints.
+    pub parts: Parts,
 }
 
 /// The default of `--max-bytes`: 1 GiB.
@@ -119,6 +230,7 @@ impl Default for DeriveOptions {
             frame: Frame::Link,
             style: Style::default(),
             max_bytes: DEFAULT_MAX_BYTES,
+            parts: Parts::DEFAULT,
         }
     }
 }
@@ -205,6 +317,13 @@ impl DeriveOptions {
                     _ => {}
                 }
             }
+        }
+        if self.parts.given() && self.quantity != Quantity::Dynamics {
+            return conflict(
+                "--parts",
+                self.quantity.flag(),
+                "the parts are those of the equations of motion: add --dynamics",
+            );
         }
         let kinetic = matches!(
             self.quantity,
@@ -590,7 +709,14 @@ pub fn derive_output<'m>(
                     budget("raise --max-terms: the equations of motion need every link, whatever --links prints (a nested Newton–Euler form, linear in the links, is not there yet)"),
                 )?;
                 let size = dynamics_terms(&dynamics);
-                let sheet = dynamics_sheet(mech, &dynamics, &links, options.style);
+                let sheet = dynamics_sheet(
+                    mech,
+                    &dynamics,
+                    &links,
+                    options.style,
+                    options.parts,
+                    options.format,
+                );
                 fits(sheet.polys())?;
                 (
                     Body::Text(render::sheet::render(options.format, &sheet)),
@@ -680,7 +806,7 @@ fn dynamics_terms(d: &derive::dynamics::Dynamics) -> usize {
         + d.torque.iter().map(Poly::len).sum::<usize>()
 }
 
-use render::sheet::{Item, Name, Section, Shape, Sheet};
+use render::sheet::{Closing, Item, Name, Section, Shape, Sheet};
 
 fn position_sheet<'a>(
     mech: &'a Mechanism,
@@ -743,6 +869,7 @@ fn position_sheet<'a>(
                     .collect(),
             },
         ],
+        closing: None,
         style,
     };
     if let Some((rotation, origin)) = tool {
@@ -821,6 +948,7 @@ fn velocity_sheet<'a>(
                     .collect(),
             },
         ],
+        closing: None,
         style,
     }
 }
@@ -830,6 +958,8 @@ fn dynamics_sheet<'a>(
     d: &'a derive::dynamics::Dynamics,
     links: &RangeInclusive<usize>,
     style: Style,
+    parts: Parts,
+    format: Format,
 ) -> Sheet<'a> {
     let n = mech.len();
     let rows: Vec<usize> = links.clone().collect();
@@ -948,6 +1078,7 @@ fn dynamics_sheet<'a>(
                     .collect(),
             },
         ],
+        closing: None,
         style,
     };
     if drive {
@@ -965,6 +1096,42 @@ fn dynamics_sheet<'a>(
                     .collect(),
             },
         );
+    }
+    // The parts asked for (by default, what a paper prints: M, C, G and F, τ by reference).
+    let has = |part| parts.has(part, format);
+    for section in &mut sheet.sections {
+        match section.key {
+            "energy" => section.items.retain(|item| match item.name {
+                Name::Kinetic => has(Part::Kinetic),
+                _ => has(Part::Potential),
+            }),
+            "mass_matrix" if !has(Part::Mass) => section.items.clear(),
+            "coriolis" if !has(Part::Coriolis) => section.items.clear(),
+            "gravity" if !has(Part::Gravity) => section.items.clear(),
+            "friction" if !has(Part::Friction) => section.items.clear(),
+            "torque" if !has(Part::Torque) => section.items.clear(),
+            _ => {}
+        }
+    }
+    sheet.sections.retain(|s| !s.items.is_empty());
+    if !parts.given() && !has(Part::Torque) {
+        sheet.closing = Some(if drive {
+            Closing {
+                text: "the joint forces and torques: τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇), with M, C, G and F above (--parts tau prints τ expanded)",
+                ascii: "the joint forces and torques: tau = M(q)*ddtheta + C(q, dtheta)*dtheta + G(q) + F(dtheta), with M, C, G and F above (--parts tau prints tau expanded)",
+                latex_sentence: "The joint forces and torques, with $M$, $C$, $G$ and $F$ above:",
+                latex: "\\tau = M(q)\\,\\ddot{q} + C(q, \\dot{q})\\,\\dot{q} + G(q) + F(\\dot{q})",
+                label: "tau",
+            }
+        } else {
+            Closing {
+                text: "the joint forces and torques: τ = M(q) q̈ + C(q, q̇) q̇ + G(q), with M, C and G above (--parts tau prints τ expanded)",
+                ascii: "the joint forces and torques: tau = M(q)*ddtheta + C(q, dtheta)*dtheta + G(q), with M, C and G above (--parts tau prints tau expanded)",
+                latex_sentence: "The joint forces and torques, with $M$, $C$ and $G$ above:",
+                latex: "\\tau = M(q)\\,\\ddot{q} + C(q, \\dot{q})\\,\\dot{q} + G(q)",
+                label: "tau",
+            }
+        });
     }
     sheet
 }
@@ -1008,6 +1175,7 @@ fn regressor_sheet<'a>(
                 },
             }),
         }],
+        closing: None,
         style,
     }
 }
@@ -1096,6 +1264,7 @@ fn base_sheet<'a>(
                 }),
             },
         ],
+        closing: None,
         style,
     }
 }

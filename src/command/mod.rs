@@ -30,7 +30,8 @@ pub use chain::{chain, chain_toml};
 pub use codegen::{CodegenOptions, CodegenQuantity, codegen};
 pub use convert::convert;
 pub use derive::{
-    DEFAULT_MAX_BYTES, DeriveOptions, Form, Output, Quantity, Size, Stats, derive, derive_output,
+    DEFAULT_MAX_BYTES, DeriveOptions, Form, Output, Part, Parts, Quantity, Size, Stats,
+    UnknownPart, derive, derive_output,
 };
 pub use draw::{DrawFormat, DrawOptions, draw};
 pub use error::{Conflict, Error, EvalError, LinksError, LoadFailure, UrdfFailure};

@@ -416,6 +416,7 @@ pub(super) enum Numbering {
 pub(super) fn numbered(
     lines: &[String],
     used: &mut std::collections::BTreeSet<String>,
+    style: &super::Style,
 ) -> Vec<String> {
     let mut out: Vec<String> = Vec::with_capacity(lines.len());
     for (k, line) in lines.iter().enumerate() {
@@ -446,10 +447,10 @@ pub(super) fn numbered(
             }
         }
         let key = key.trim_end_matches('-').to_owned();
-        let mut label = format!("eq:{key}");
+        let mut label = style.label(&key);
         let mut n = 2;
         while !used.insert(label.clone()) {
-            label = format!("eq:{key}-{n}");
+            label = style.label(&format!("{key}-{n}"));
             n += 1;
         }
         out.push(format!("{line} \\label{{{label}}}"));
@@ -499,11 +500,15 @@ pub(super) fn align(
         Numbering::Off => format!("\\begin{{align*}}\n{lines}\n\\end{{align*}}\n"),
         Numbering::Equations => {
             let split: Vec<String> = lines.split(" \\\\\n").map(str::to_owned).collect();
-            align_blocks(&numbered(&split, &mut std::collections::BTreeSet::new()))
+            align_blocks(&numbered(
+                &split,
+                &mut std::collections::BTreeSet::new(),
+                &report.style,
+            ))
         }
     };
     if !report.style.standalone() {
-        return block;
+        return report.style.fragment_header() + &block;
     }
     let mech = report.mechanism;
     let intro = format!(

@@ -116,6 +116,97 @@ pub struct Style {
     pub wrap: Wrap,
     /// Whether text, LaTeX and Markdown gather sums that share all but a rate.
     pub collect: Collect,
+    /// What LaTeX labels start with after `eq:` (`eq:puma560:M-2-3`); none: `eq:M-2-3`.
+    pub labels: Option<LabelPrefix>,
+}
+
+/// A LaTeX label's prefix: 1 to [`LabelPrefix::MAX`] letters, digits, `.`, `_` or `-`, so
+/// that no label it starts can break out of `\label{…}` or collide across the colon.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub struct LabelPrefix {
+    bytes: [u8; LabelPrefix::MAX],
+    len: u8,
+}
+
+/// A `--label-prefix` that is not one.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BadLabelPrefix;
+
+impl fmt::Display for BadLabelPrefix {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "a label prefix is 1 to {} ASCII letters, digits, '.', '_' or '-'",
+            LabelPrefix::MAX
+        )
+    }
+}
+
+impl std::error::Error for BadLabelPrefix {}
+
+impl LabelPrefix {
+    pub const MAX: usize = 40;
+
+    fn allowed(c: u8) -> bool {
+        c.is_ascii_alphanumeric() || matches!(c, b'.' | b'_' | b'-')
+    }
+
+    /// The prefix `text`, if it is one.
+    pub fn new(text: &str) -> Result<LabelPrefix, BadLabelPrefix> {
+        if text.is_empty() || text.len() > Self::MAX || !text.bytes().all(Self::allowed) {
+            return Err(BadLabelPrefix);
+        }
+        let mut bytes = [0; Self::MAX];
+        bytes[..text.len()].copy_from_slice(text.as_bytes());
+        Ok(LabelPrefix {
+            bytes,
+            len: text.len() as u8,
+        })
+    }
+
+    /// A prefix made from a file's stem (`puma560` from `mechanisms/puma560.toml`): other
+    /// characters become `-`, and it is cut to [`LabelPrefix::MAX`]; none if nothing is left.
+    pub fn from_stem(stem: &str) -> Option<LabelPrefix> {
+        let cleaned: String = stem
+            .bytes()
+            .map(|c| if Self::allowed(c) { c as char } else { '-' })
+            .take(Self::MAX)
+            .collect();
+        let cleaned = cleaned.trim_matches('-');
+        LabelPrefix::new(cleaned).ok()
+    }
+
+    pub fn as_str(&self) -> &str {
+        std::str::from_utf8(&self.bytes[..usize::from(self.len)]).unwrap_or("")
+    }
+}
+
+impl fmt::Debug for LabelPrefix {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "LabelPrefix({:?})", self.as_str())
+    }
+}
+
+impl Style {
+    /// The LaTeX label of `key` (`M-2-3`): `eq:puma560:M-2-3` with a prefix, else `eq:M-2-3`.
+    pub fn label(&self, key: &str) -> String {
+        match &self.labels {
+            Some(p) => format!("eq:{}:{key}", p.as_str()),
+            None => format!("eq:{key}"),
+        }
+    }
+
+    /// The comment a LaTeX fragment opens with: what its preamble needs.
+    pub fn fragment_header(&self) -> String {
+        let labels = match &self.labels {
+            Some(p) => format!("eq:{}:", p.as_str()),
+            None => "eq:".to_owned(),
+        };
+        format!(
+            "% dhomega {}: paste into a document whose preamble has \\usepackage{{amsmath}} and \\allowdisplaybreaks (long equations break across pages); labels start {labels}\n",
+            env!("CARGO_PKG_VERSION")
+        )
+    }
 }
 
 /// The letters of the formulas.

@@ -143,7 +143,10 @@ pub fn equations(report: &Report<'_>, notation: Notation) -> String {
         let parts: Vec<&str> = group.split(" \\\\\n").collect();
         for (k, part) in parts.iter().enumerate() {
             if k + 1 == parts.len() {
-                lines.push(format!("{part} \\label{{eq:{stem}-{i}}}"));
+                lines.push(format!(
+                    "{part} \\label{{{}}}",
+                    report.style.label(&format!("{stem}-{i}"))
+                ));
             } else {
                 lines.push(format!("{part} \\nonumber"));
             }
@@ -164,7 +167,7 @@ pub fn latex(report: &Report<'_>, notation: Notation, document: Document) -> Str
             &body,
         )
     } else {
-        body
+        report.style.fragment_header() + &body
     }
 }
 

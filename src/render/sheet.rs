@@ -124,7 +124,21 @@ pub struct Sheet<'a> {
     /// The same in ASCII.
     pub what_ascii: &'static str,
     pub sections: Vec<Section<'a>>,
+    /// An equation after the sections that refers to them (τ = M q̈ + C q̇ + G when τ is not
+    /// printed expanded), in text, ASCII and LaTeX.
+    pub closing: Option<Closing>,
     pub style: Style,
+}
+
+/// A sentence with its equation, after a sheet's sections.
+#[derive(Clone, Copy, Debug)]
+pub struct Closing {
+    pub text: &'static str,
+    pub ascii: &'static str,
+    /// The sentence before the equation, and the equation (its LaTeX label's key `label`).
+    pub latex_sentence: &'static str,
+    pub latex: &'static str,
+    pub label: &'static str,
 }
 
 impl Item<'_> {
@@ -325,6 +339,14 @@ fn write_text(out: &mut String, sheet: &Sheet<'_>, notation: Notation) -> fmt::R
             out.push_str(&text?);
         }
     }
+    if let Some(c) = &sheet.closing {
+        let line = if ascii {
+            c.ascii.to_owned()
+        } else {
+            super::wrap::prose(c.text, wrap)
+        };
+        writeln!(out, "\n{line}")?;
+    }
     out.write_char('\n')?;
     write_legend(out, &sheet_legend(sheet, notation))
 }
@@ -472,9 +494,24 @@ fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> f
         } else {
             writeln!(body, "% {}", section.heading)?;
         }
-        body += &super::latex::align_blocks(&super::latex::numbered(&lines, &mut used));
+        body +=
+            &super::latex::align_blocks(&super::latex::numbered(&lines, &mut used, &sheet.style));
+    }
+    if let Some(c) = &sheet.closing {
+        if sheet.style.standalone() {
+            writeln!(body, "\\noindent {}", c.latex_sentence)?;
+        } else {
+            writeln!(body, "% {}", c.text)?;
+        }
+        writeln!(
+            body,
+            "\\begin{{equation}}\n{} \\label{{{}}}\n\\end{{equation}}",
+            c.latex,
+            sheet.style.label(c.label)
+        )?;
     }
     if !sheet.style.standalone() {
+        out.write_str(&sheet.style.fragment_header())?;
         return out.write_str(&body);
     }
     let mech = sheet.mechanism;
@@ -511,6 +548,14 @@ fn write_markdown(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -
             "## {}\n\n$$\n\\begin{{aligned}}\n{}\n\\end{{aligned}}\n$$\n",
             crate::escape::markdown(section.heading),
             lines.join(" \\\\\n")
+        )?;
+    }
+    if let Some(c) = &sheet.closing {
+        writeln!(
+            out,
+            "{}\n\n$$\n{}\n$$\n",
+            crate::escape::markdown(c.text),
+            c.latex
         )?;
     }
     out.write_str("where\n\n")?;
