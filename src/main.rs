@@ -32,7 +32,7 @@ use dhomega::verify::VerifyOptions;
     // Plain text, so that a usage error can be escaped for the terminal as a whole
     // (`clap_exit`), the user's own words included.
     styles = clap::builder::Styles::plain(),
-    after_help = "Environment:\n  DHOMEGA_THREADS=N  threads for a derivation and its printing, 1 to 16 (default: the cores\n                     this process may use); the output is the same bytes on any number"
+    after_help = "Environment:\n  DHOMEGA_THREADS=N  threads for a derivation and its printing, 1 to 16 (default: the cores\n                     this process may use); the output is the same bytes on any number of threads"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -356,10 +356,14 @@ enum Command {
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
     },
-    /// Print the manual page (roff), generated from this help.
+    /// Print the manual page (roff), generated from this help: dhomega(1), or a command's
+    /// own page, dhomega-COMMAND(1), which dhomega(1) names.
     ///
-    /// Example: dhomega man > dhomega.1 && man ./dhomega.1
+    /// Example: dhomega man > dhomega.1 && dhomega man derive > dhomega-derive.1 && man ./dhomega-derive.1
     Man {
+        /// A command whose page to print (derive, codegen, …) [default: dhomega(1)].
+        #[arg(value_name = "COMMAND", value_parser = parse_command_name)]
+        command: Option<String>,
         /// Write to FILE instead of standard output (atomically).
         #[arg(short, long, value_name = "FILE")]
         output: Option<String>,
@@ -779,9 +783,22 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             clap_complete::generate(shell, &mut Cli::command(), "dhomega", &mut out);
             output::emit_text(output.as_deref(), None, &String::from_utf8_lossy(&out))?
         }
-        Command::Man { output } => {
+        Command::Man { command, output } => {
             let mut out = Vec::new();
-            clap_mangen::Man::new(Cli::command())
+            let page = match &command {
+                None => Cli::command(),
+                // The names come from the same definitions (`command_names`).
+                Some(name) => Cli::command()
+                    .find_subcommand(name)
+                    .cloned()
+                    .ok_or(Error::Internal(
+                        "man: a command the parser accepted is missing",
+                    ))?
+                    .display_name(format!("dhomega-{name}"))
+                    .bin_name(format!("dhomega {name}"))
+                    .version(env!("CARGO_PKG_VERSION")),
+            };
+            clap_mangen::Man::new(page)
                 .render(&mut out)
                 .map_err(|error| Error::Write {
                     path: "standard output".into(),
@@ -1008,6 +1025,21 @@ fn threads() -> Result<(), Error> {
             Ok(())
         }
         _ => Err(Error::Threads(text.into_owned())),
+    }
+}
+
+/// A command `dhomega man COMMAND` prints a page of: one of dhomega's own.
+fn parse_command_name(text: &str) -> Result<String, String> {
+    let cli = Cli::command();
+    let names: Vec<&str> = cli
+        .get_subcommands()
+        .map(|c| c.get_name())
+        .filter(|n| *n != "help")
+        .collect();
+    if names.contains(&text) {
+        Ok(text.to_owned())
+    } else {
+        Err(format!("expected one of {}", names.join(", ")))
     }
 }
 

@@ -1103,6 +1103,34 @@ fn show_completions_man_and_json_listing_serve_an_installed_user() {
     let man = text(&dhomega(&["man"]).stdout);
     assert!(man.contains(".TH dhomega 1"), "{man}");
     assert!(man.contains("derive") && man.contains("codegen"), "{man}");
+    // Every page dhomega(1) names, dhomega-derive(1) and the rest, is one `dhomega man`
+    // prints.
+    let named: Vec<&str> = man
+        .lines()
+        .filter_map(|l| l.strip_prefix("dhomega\\-")?.strip_suffix("(1)"))
+        .filter(|name| *name != "help")
+        .collect();
+    assert!(named.len() >= 15, "{named:?}");
+    for name in named {
+        let page = text(&dhomega(&["man", name]).stdout);
+        assert!(
+            page.contains(&format!(".TH dhomega-{name} 1"))
+                && page.contains(&format!("\\fBdhomega {name}\\fR")),
+            "{name}: {page}"
+        );
+    }
+    let derive = text(&dhomega(&["man", "derive"]).stdout);
+    assert!(derive.contains("\\-\\-dynamics") && derive.contains("\\-\\-parts"));
+    let out = dhomega(&["man", "deriv"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    assert!(
+        text(&out.stderr).starts_with(
+            "error: invalid value 'deriv' for '[COMMAND]': expected one of derive, verify, codegen,"
+        ),
+        "{}",
+        text(&out.stderr)
+    );
 }
 
 #[test]
