@@ -157,6 +157,11 @@ enum Command {
         /// mechanism's name; none for standard input]
         #[arg(long, value_name = "PREFIX", value_parser = parse_label_prefix)]
         label_prefix: Option<LabelPrefix>,
+        /// Print every coefficient rounded to N significant digits, 1 to 17 (the first line and
+        /// the legend say so) [default: exact]; with --position, --velocity, --dynamics,
+        /// --regressor and --base-parameters, in every format but JSON
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=17))]
+        digits: Option<u32>,
         /// Print the regressor Y(q, q̇, q̈) of τ = Y π: τ is linear in each link's ten
         /// barycentric parameters π (inertia about the frame origin XX…ZZ, first moment MX, MY,
         /// MZ, mass m), whatever the file gives for them, and in each driven joint's Ia, Fv, Fs.
@@ -630,6 +635,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             dynamics,
             parts,
             label_prefix,
+            digits,
             regressor,
             base_parameters,
         } => {
@@ -682,6 +688,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                     },
                     wrap: Wrap::columns(width.unwrap_or_else(|| text_width(output.is_some()))),
                     labels: label_prefix.or_else(|| default_label_prefix(&file)),
+                    digits,
                 },
                 max_bytes,
                 parts: parts.unwrap_or_default(),

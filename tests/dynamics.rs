@@ -1508,3 +1508,100 @@ fn parts_pick_what_the_equations_of_motion_print() {
         assert_eq!(String::from_utf8_lossy(&out.stderr), stderr, "{args:?}");
     }
 }
+
+/// Issue 30, item 5: `--digits N` prints every coefficient rounded to N significant digits,
+/// and says so in the first line and the legend; the rounded equations read back (ASCII)
+/// within the rounding of the exact ones at random configurations; the default stays exact.
+#[test]
+fn digits_round_the_coefficients_and_say_so() {
+    let text = |args: &[&str]| {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let four = text(&[
+        "derive",
+        "puma560",
+        "--dynamics",
+        "--digits",
+        "4",
+        "--links",
+        "2",
+        "--width",
+        "0",
+    ]);
+    assert!(
+        four.starts_with("PUMA 560 (Corke): equations of motion by Lagrange's equations, τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇), the drive train included (standard DH, 6 links, coefficients rounded to 4 significant digits)\n"),
+        "{four}"
+    );
+    assert!(
+        four.contains("\nM₂₂ = 4.432 − 0.7698 s₃ − 0.002487 s₃ c₅ + 0.02191 c₃ − 0.002487 c₃ c₄ s₅ − 0.0001 s₄² − 0.0002022 s₄² s₅² − 0.0001169 c₄ s₅ + 0.002487 c₅\n"),
+        "{four}"
+    );
+    assert!(
+        four.contains(
+            "the equations' coefficients are rounded to 4 significant digits (--digits 4)"
+        )
+    );
+    let exact = text(&[
+        "derive",
+        "puma560",
+        "--dynamics",
+        "--links",
+        "2",
+        "--width",
+        "0",
+    ]);
+    assert!(exact.contains("\nM₂₂ = 4.4322210775 − 0.769752588 s₃") && !exact.contains("rounded"));
+    // ASCII at 6 digits: each entry within 1e-5 (relative to its terms) of the exact one.
+    let mech = common::load_path(&common::root().join("mechanisms/puma560.toml"));
+    let d = lagrange(&mech, dhomega::derive::DEFAULT_MAX_TERMS).unwrap();
+    let ascii = text(&[
+        "derive",
+        "puma560",
+        "--dynamics",
+        "--digits",
+        "6",
+        "--format",
+        "ascii",
+        "--no-compact",
+    ]);
+    let mut rng = Rng(0xd161);
+    let mut checked = 0;
+    for line in ascii.lines() {
+        let Some((name, value)) = line.split_once(" = ") else {
+            continue;
+        };
+        let Some(index) = name.strip_prefix("G") else {
+            continue;
+        };
+        let Ok(j) = index.parse::<usize>() else {
+            continue;
+        };
+        let rounded: Poly = value.parse().unwrap();
+        for (coef, _) in rounded.terms().map(|t| (t.coef(), ())) {
+            let digits = coef
+                .decimal_text()
+                .unwrap()
+                .trim_start_matches(['-', '0', '.'])
+                .replace('.', "")
+                .trim_end_matches('0')
+                .len();
+            assert!(digits <= 6, "{coef:?} in {line}");
+        }
+        for _ in 0..5 {
+            let point = common::random_point(&mech, &mut rng);
+            let (a, b) = (
+                eval(&mech, &rounded, &point),
+                eval(&mech, &d.gravity[j - 1], &point),
+            );
+            let scale: f64 = d.gravity[j - 1]
+                .terms()
+                .map(|t| t.coef().to_f64().abs())
+                .sum();
+            assert!((a - b).abs() <= 1e-5 * scale, "G{j}: {a} against {b}");
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 6, "{ascii}");
+}

@@ -374,6 +374,19 @@ impl Poly {
             .sum()
     }
 
+    /// Every coefficient rounded to `digits` significant digits ([`Rational::round_significant`]):
+    /// what `--digits` prints.
+    pub fn rounded(&self, digits: u32) -> Result<Poly, AlgebraError> {
+        let terms: Vec<(Rational, Vec<(Atom, u32)>)> = self
+            .terms()
+            .map(|t| {
+                let coef = t.coef().round_significant(digits)?;
+                Ok((coef, t.into_factors().collect()))
+            })
+            .collect::<Result<_, AlgebraError>>()?;
+        Poly::from_terms(terms.iter().map(|(c, f)| (c.clone(), f.as_slice())))
+    }
+
     /// Whether some term holds a parameter: an atom that is no joint's rate, acceleration,
     /// sign, slide, or sine or cosine (a mass, an inertia, a length symbol, g).
     pub fn has_parameters(&self) -> bool {

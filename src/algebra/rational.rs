@@ -355,6 +355,49 @@ impl Rational {
         }
     }
 
+    /// The value rounded to `digits` significant decimal digits (half away from zero), exactly:
+    /// 3.155182285625 to 4 digits is 3.155, −0.0000584641 to 3 is −0.0000585. Zero stays zero,
+    /// and `digits` 0 is taken as 1.
+    pub fn round_significant(&self, digits: u32) -> Result<Rational, Overflow> {
+        if self.is_zero() {
+            return Ok(self.clone());
+        }
+        let digits = i64::from(digits.max(1));
+        let (num, den) = self.to_bigint_parts();
+        let negative = num.is_negative();
+        let a = num.abs();
+        let ten = BigInt::from(10u32);
+        let pow10 = |k: i64| ten.pow(k.unsigned_abs() as u32);
+        // e with 10^e ≤ a/den < 10^(e+1), from the digit counts and one comparison.
+        let count = |x: &BigInt| x.to_string().len() as i64;
+        let mut e = count(&a) - count(&den);
+        let at_least = |e: i64| {
+            if e >= 0 {
+                a >= &den * pow10(e)
+            } else {
+                &a * pow10(e) >= den
+            }
+        };
+        if !at_least(e) {
+            e -= 1;
+        }
+        // a/den · 10^k, rounded to an integer of `digits` digits, over 10^k.
+        let k = digits - 1 - e;
+        let (top, bottom) = if k >= 0 {
+            (&a * pow10(k), den)
+        } else {
+            (a, den * pow10(k))
+        };
+        let (q, r) = top.div_rem(&bottom);
+        let q = if &r * 2 >= bottom { q + 1 } else { q };
+        let q = if negative { -q } else { q };
+        if k >= 0 {
+            Rational::from_bigint(q, pow10(k))
+        } else {
+            Rational::from_bigint(q * pow10(k), BigInt::one())
+        }
+    }
+
     /// The numerator and denominator as big integers.
     pub fn to_bigint_parts(&self) -> (BigInt, BigInt) {
         match self.big() {
@@ -868,6 +911,42 @@ impl fmt::Debug for Rational {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn rounding_to_significant_digits_is_exact_and_half_away_from_zero() {
+        use super::{BigInt, Rational};
+        let r = |n: i64, d: i64| Rational::new(n, d).unwrap();
+        let text = |x: Rational| x.decimal_text().unwrap_or_else(|| format!("{x:?}"));
+        for (x, digits, expected) in [
+            (r(3155182285625, 1000000000000), 4, "3.155"),
+            (r(-584641, 10000000000), 3, "-0.0000585"),
+            (r(995, 1000), 2, "1"),
+            (r(125, 100), 2, "1.3"),
+            (r(-125, 100), 2, "-1.3"),
+            (r(37234737900, 1000000000), 3, "37.2"),
+            (r(1, 3), 4, "0.3333"),
+            (r(2, 3), 1, "0.7"),
+            (r(123456, 1), 2, "120000"),
+            (r(1, 1), 6, "1"),
+            (r(0, 1), 3, "0"),
+        ] {
+            assert_eq!(
+                text(x.round_significant(digits).unwrap()),
+                expected,
+                "{x:?} to {digits}"
+            );
+        }
+        // Past 128 bits.
+        let big = Rational::from_bigint(
+            "123456789012345678901234567890123456789".parse().unwrap(),
+            BigInt::from(7u32),
+        )
+        .unwrap();
+        assert_eq!(
+            text(big.round_significant(3).unwrap()),
+            "17600000000000000000000000000000000000"
+        );
+    }
+
     #[test]
     fn binary_gcd_agrees_with_euclid_and_products_stay_in_lowest_terms() {
         fn euclid(mut a: u128, mut b: u128) -> u128 {

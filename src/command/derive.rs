@@ -318,6 +318,29 @@ impl DeriveOptions {
                 }
             }
         }
+        if self.style.digits.is_some() {
+            if !matches!(
+                self.quantity,
+                Quantity::Position
+                    | Quantity::Velocity
+                    | Quantity::Dynamics
+                    | Quantity::Regressor
+                    | Quantity::BaseParameters
+            ) {
+                return conflict(
+                    "--digits",
+                    self.quantity.flag(),
+                    "it rounds the numbers of --position, --velocity, --dynamics, --regressor and --base-parameters",
+                );
+            }
+            if self.format == Format::Json {
+                return conflict(
+                    "--digits",
+                    "--format json",
+                    "JSON holds the exact values a program reads",
+                );
+            }
+        }
         if self.parts.given() && self.quantity != Quantity::Dynamics {
             return conflict(
                 "--parts",
@@ -625,7 +648,7 @@ pub fn derive_output<'m>(
                 let sheet = position_sheet(mech, &shown, tool.as_ref(), options.style);
                 fits(sheet.polys())?;
                 (
-                    Body::Text(render::sheet::render(options.format, &sheet)),
+                    Body::Text(render_sheet(options.format, &sheet)?),
                     Size::Monomials(size),
                 )
             }
@@ -700,7 +723,7 @@ pub fn derive_output<'m>(
                 }
                 fits(sheet.polys())?;
                 (
-                    Body::Text(render::sheet::render(options.format, &sheet)),
+                    Body::Text(render_sheet(options.format, &sheet)?),
                     Size::Monomials(size),
                 )
             }
@@ -719,7 +742,7 @@ pub fn derive_output<'m>(
                 );
                 fits(sheet.polys())?;
                 (
-                    Body::Text(render::sheet::render(options.format, &sheet)),
+                    Body::Text(render_sheet(options.format, &sheet)?),
                     Size::Monomials(size),
                 )
             }
@@ -731,7 +754,7 @@ pub fn derive_output<'m>(
                 let sheet = regressor_sheet(mech, &r, &links, options.style);
                 fits(sheet.polys())?;
                 (
-                    Body::Text(render::sheet::render(options.format, &sheet)),
+                    Body::Text(render_sheet(options.format, &sheet)?),
                     Size::Monomials(size),
                 )
             }
@@ -743,7 +766,7 @@ pub fn derive_output<'m>(
                 let sheet = base_sheet(mech, &b, &links, options.style);
                 fits(sheet.polys())?;
                 (
-                    Body::Text(render::sheet::render(options.format, &sheet)),
+                    Body::Text(render_sheet(options.format, &sheet)?),
                     Size::Monomials(size),
                 )
             }
@@ -950,6 +973,22 @@ fn velocity_sheet<'a>(
         ],
         closing: None,
         style,
+    }
+}
+
+/// A sheet printed, its coefficients rounded first where the style asks (`--digits`).
+fn render_sheet(format: Format, sheet: &Sheet<'_>) -> Result<String, Error> {
+    match sheet.style.digits {
+        None => Ok(render::sheet::render(format, sheet)),
+        Some(digits) => {
+            let shapes = sheet
+                .rounded_shapes(digits)
+                .map_err(|e| Error::Derive(DeriveError::Algebra(e)))?;
+            Ok(render::sheet::render(
+                format,
+                &sheet.with_shapes(&shapes, digits),
+            ))
+        }
     }
 }
 

@@ -118,6 +118,8 @@ pub struct Style {
     pub collect: Collect,
     /// What LaTeX labels start with after `eq:` (`eq:puma560:M-2-3`); none: `eq:M-2-3`.
     pub labels: Option<LabelPrefix>,
+    /// The significant digits the coefficients were rounded to (`--digits`); none: exact.
+    pub digits: Option<u32>,
 }
 
 /// A LaTeX label's prefix: 1 to [`LabelPrefix::MAX`] letters, digits, `.`, `_` or `-`, so
@@ -202,8 +204,12 @@ impl Style {
             Some(p) => format!("eq:{}:", p.as_str()),
             None => "eq:".to_owned(),
         };
+        let rounded = match self.digits {
+            Some(n) => format!("; coefficients rounded to {n} significant digits"),
+            None => String::new(),
+        };
         format!(
-            "% dhomega {}: paste into a document whose preamble has \\usepackage{{amsmath}} and \\allowdisplaybreaks (long equations break across pages); labels start {labels}\n",
+            "% dhomega {}: paste into a document whose preamble has \\usepackage{{amsmath}} and \\allowdisplaybreaks (long equations break across pages); labels start {labels}{rounded}\n",
             env!("CARGO_PKG_VERSION")
         )
     }

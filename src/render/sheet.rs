@@ -141,6 +141,99 @@ pub struct Closing {
     pub label: &'static str,
 }
 
+/// An entry's polynomials, owned: a sheet's entries with their coefficients rounded
+/// (`--digits`), which the sheet printed then borrows.
+pub enum OwnedShape {
+    Scalar(Poly),
+    Vector(Box<Vec3>),
+    Matrix(Box<Mat3>),
+}
+
+impl<'a> Sheet<'a> {
+    /// Every entry with its coefficients rounded to `digits` significant digits, section by
+    /// section: the store of [`Sheet::with_shapes`].
+    pub fn rounded_shapes(
+        &self,
+        digits: u32,
+    ) -> Result<Vec<Vec<OwnedShape>>, crate::algebra::AlgebraError> {
+        let round = |p: &Poly| p.rounded(digits);
+        self.sections
+            .iter()
+            .map(|section| {
+                section
+                    .items
+                    .iter()
+                    .map(|item| {
+                        Ok(match item.shape {
+                            Shape::Scalar(p) => OwnedShape::Scalar(round(p)?),
+                            Shape::Vector(v) => OwnedShape::Vector(Box::new([
+                                round(&v[0])?,
+                                round(&v[1])?,
+                                round(&v[2])?,
+                            ])),
+                            Shape::Matrix(m) => {
+                                let row = |r: &[Poly; 3]| -> Result<[Poly; 3], crate::algebra::AlgebraError> {
+                                    Ok([round(&r[0])?, round(&r[1])?, round(&r[2])?])
+                                };
+                                OwnedShape::Matrix(Box::new([
+                                    row(&m[0])?,
+                                    row(&m[1])?,
+                                    row(&m[2])?,
+                                ]))
+                            }
+                        })
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The same sheet with its entries' polynomials taken from `shapes` (as
+    /// [`Sheet::rounded_shapes`] gives them, in order) and `digits` in its style, so that its
+    /// heading and legend say the values are rounded.
+    pub fn with_shapes<'b>(&self, shapes: &'b [Vec<OwnedShape>], digits: u32) -> Sheet<'b>
+    where
+        'a: 'b,
+    {
+        Sheet {
+            mechanism: self.mechanism,
+            quantity: self.quantity,
+            what: self.what,
+            what_latex: self.what_latex,
+            what_ascii: self.what_ascii,
+            sections: self
+                .sections
+                .iter()
+                .zip(shapes)
+                .map(|(section, owned)| Section {
+                    key: section.key,
+                    heading: section.heading,
+                    heading_latex: section.heading_latex,
+                    heading_ascii: section.heading_ascii,
+                    items: section
+                        .items
+                        .iter()
+                        .zip(owned)
+                        .map(|(item, shape)| Item {
+                            name: item.name,
+                            shape: match shape {
+                                OwnedShape::Scalar(p) => Shape::Scalar(p),
+                                OwnedShape::Vector(v) => Shape::Vector(v),
+                                OwnedShape::Matrix(m) => Shape::Matrix(m),
+                            },
+                        })
+                        .collect(),
+                })
+                .collect(),
+            closing: self.closing,
+            style: Style {
+                digits: Some(digits),
+                ..self.style
+            },
+        }
+    }
+}
+
 impl Item<'_> {
     /// The terms an entry prints, the work of printing it.
     fn cost(&self) -> usize {
@@ -306,11 +399,12 @@ fn write_text(out: &mut String, sheet: &Sheet<'_>, notation: Notation) -> fmt::R
     let wrap = sheet.style.wrap;
     writeln!(
         out,
-        "{}: {} ({} DH, {})",
+        "{}: {} ({} DH, {}{})",
         mech.name().unwrap_or("mechanism"),
         if ascii { sheet.what_ascii } else { sheet.what },
         mech.convention().name(),
-        super::links_phrase(mech.len())
+        super::links_phrase(mech.len()),
+        rounded_phrase(sheet)
     )?;
     // Every entry's lines at once, over the cores; written below in order.
     let texts = sheet.map_items(|item| {
@@ -516,11 +610,18 @@ fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> f
     }
     let mech = sheet.mechanism;
     let intro = format!(
-        "{}, {} Denavit--Hartenberg convention, {}, derived exactly by dhomega {}.",
+        "{}, {} Denavit--Hartenberg convention, {}, derived exactly by dhomega {}{}.",
         sheet.what_latex,
         mech.convention().name(),
         super::links_phrase(mech.len()),
-        env!("CARGO_PKG_VERSION")
+        env!("CARGO_PKG_VERSION"),
+        match sheet.style.digits {
+            Some(n) => format!(
+                " and printed with every coefficient rounded to {n} significant digit{}",
+                if n == 1 { "" } else { "s" }
+            ),
+            None => String::new(),
+        }
     );
     out.write_str(&whole_document(
         mech,
@@ -535,9 +636,10 @@ fn write_markdown(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -
     let mech = sheet.mechanism;
     writeln!(
         out,
-        "# {}: {}\n",
+        "# {}: {}{}\n",
         crate::escape::markdown(mech.name().unwrap_or("mechanism")),
-        crate::escape::markdown(sheet.what)
+        crate::escape::markdown(sheet.what),
+        rounded_phrase(sheet)
     )?;
     for (section, lines) in sheet.sections.iter().zip(latex_lines(sheet, notation)) {
         if lines.is_empty() {
@@ -562,10 +664,28 @@ fn write_markdown(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -
     write_markdown_legend(out, &sheet_legend(sheet, notation))
 }
 
+/// `, coefficients rounded to 4 significant digits` after the first line's counts, when
+/// `--digits` rounded them; nothing otherwise.
+fn rounded_phrase(sheet: &Sheet<'_>) -> String {
+    match sheet.style.digits {
+        Some(n) => format!(
+            ", coefficients rounded to {n} significant digit{}",
+            if n == 1 { "" } else { "s" }
+        ),
+        None => String::new(),
+    }
+}
+
 /// The legend: the ω legend's atoms and joints, then what the dynamics' atoms mean.
 fn sheet_legend(sheet: &Sheet<'_>, notation: Notation) -> Vec<String> {
     let mech = sheet.mechanism;
     let mut lines = legend_for(mech, notation, Motion::Whole);
+    if let Some(n) = sheet.style.digits {
+        lines.push(format!(
+            "the equations' coefficients are rounded to {n} significant digit{} (--digits {n}); without it they are exact, as this legend's values are",
+            if n == 1 { "" } else { "s" }
+        ));
+    }
     if matches!(sheet.quantity, "regressor" | "base_parameters") {
         lines.push(Preset::new(notation).acceleration_definition());
         lines.push(regressor_legend(notation));
