@@ -1268,6 +1268,22 @@ fn random_export_file(rng: &mut Rng, links: usize) -> String {
     text
 }
 
+/// `count` random arms of `least` to `least + spread − 1` links ([`random_export_file`]), half
+/// of them with drive trains: a URDF keeps a viscous and a one-valued Coulomb friction
+/// (`<dynamics damping friction>`) and leaves the rest out.
+fn random_export_files(rng: &mut Rng, count: usize, least: usize, spread: usize) -> Vec<String> {
+    (0..count)
+        .map(|k| {
+            let file = random_export_file(rng, least + k % spread);
+            if k % 2 == 0 {
+                common::with_random_drives(rng, &file, false)
+            } else {
+                file
+            }
+        })
+        .collect()
+}
+
 /// Every shipped mechanism of numbers and random arms, exported and imported back: the tip
 /// frame (the import's base · T_0,n · tool against the original's T_0,n, in metres), every
 /// link's |ω|, and M, C q̇, G and τ are the same at random states (G where the original's
@@ -1287,15 +1303,10 @@ fn export_then_import_keeps_the_kinematics_and_the_dynamics() {
         })
         .collect();
     let mut rng = Rng(2833);
-    for k in 0..12 {
-        let file = random_export_file(&mut rng, 1 + k % 7);
-        // Half of them with drive trains: a URDF keeps a viscous and a one-valued Coulomb
-        // friction (<dynamics damping friction>) and leaves the rest out.
-        let file = if k % 2 == 0 {
-            common::with_random_drives(&mut rng, &file, false)
-        } else {
-            file
-        };
+    for (k, file) in random_export_files(&mut rng, 12, 1, 7)
+        .into_iter()
+        .enumerate()
+    {
         files.push((format!("random {k}"), file));
     }
     let mut exported = 0;
@@ -1644,13 +1655,10 @@ fn exported_cases(dir: &std::path::Path) -> std::path::PathBuf {
         .collect();
     files.push(placed_puma());
     let mut rng = Rng(2834);
-    for k in 0..8 {
-        let file = random_export_file(&mut rng, 2 + k % 6);
-        let file = if k % 2 == 0 {
-            common::with_random_drives(&mut rng, &file, false)
-        } else {
-            file
-        };
+    for (k, file) in random_export_files(&mut rng, 8, 2, 6)
+        .into_iter()
+        .enumerate()
+    {
         files.push((format!("random{k}"), file));
     }
     let mut cases = Vec::new();

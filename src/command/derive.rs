@@ -318,15 +318,17 @@ impl DeriveOptions {
                 }
             }
         }
+        // The quantities of the link-frame kinetics, printed as sheets of named entries.
+        let kinetic = matches!(
+            self.quantity,
+            Quantity::Position
+                | Quantity::Velocity
+                | Quantity::Dynamics
+                | Quantity::Regressor
+                | Quantity::BaseParameters
+        );
         if self.style.digits.is_some() {
-            if !matches!(
-                self.quantity,
-                Quantity::Position
-                    | Quantity::Velocity
-                    | Quantity::Dynamics
-                    | Quantity::Regressor
-                    | Quantity::BaseParameters
-            ) {
+            if !kinetic {
                 return conflict(
                     "--digits",
                     self.quantity.flag(),
@@ -348,14 +350,6 @@ impl DeriveOptions {
                 "the parts are those of the equations of motion: add --dynamics",
             );
         }
-        let kinetic = matches!(
-            self.quantity,
-            Quantity::Position
-                | Quantity::Velocity
-                | Quantity::Dynamics
-                | Quantity::Regressor
-                | Quantity::BaseParameters
-        );
         if kinetic && self.method != Method::Dependence20 {
             return conflict(
                 method_flag(self.method),
