@@ -41,7 +41,8 @@ fn derive_prints_the_papers_section4_result() {
     assert_eq!(text(&out.stderr), "");
     assert_eq!(
         text(&out.stdout),
-        "Stepniewski (2001), Fig. 1: ω_ii of link i in its own frame (standard DH, 3 links, by dependence (20))
+        "Stepniewski (2001), Fig. 1: ω_ii of link i in its own frame (standard DH, 3 links, by dependence
+  (20))
 
 ω₁₁ = [0, −Θ̇₁, 0]
 ω₂₂ = [−Θ̇₁ s₂, Θ̇₂, Θ̇₁ c₂]
@@ -277,8 +278,9 @@ fn the_three_methods_print_the_same_formulas() {
         let body = |method: &str| {
             let out = dhomega(&["derive", p, "--method", method]);
             assert_eq!(out.status.code(), Some(0));
-            // Drop the header line, which names the method.
-            text(&out.stdout).split_once('\n').unwrap().1.to_owned()
+            // Drop the header paragraph (one line, or two where it wraps), which names the
+            // method.
+            text(&out.stdout).split_once("\n\n").unwrap().1.to_owned()
         };
         let by20 = body("20");
         assert_eq!(body("13"), by20, "{p}");
@@ -1913,4 +1915,37 @@ fn codegen_refuses_a_coefficient_past_the_doubles() {
         file.as_bytes(),
     );
     assert_eq!(out.status.code(), Some(0));
+}
+
+/// Issue 30, item 8: piped text wraps at 100 columns, the first line and the legend too: ω
+/// and the velocities of every shipped mechanism and the PUMA's and planar 3R's equations of
+/// motion, every line at most 100 columns (a combining dot takes none).
+#[test]
+fn every_text_line_fits_the_width_headings_and_legend_included() {
+    let width = |line: &str| {
+        line.chars()
+            .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+            .count()
+    };
+    let mut runs: Vec<Vec<String>> = Vec::new();
+    for path in common::shipped() {
+        let p = path.to_str().unwrap().to_owned();
+        runs.push(vec!["derive".into(), p.clone()]);
+        runs.push(vec!["derive".into(), p, "--velocity".into()]);
+    }
+    for name in ["puma560", "planar-3r"] {
+        runs.push(vec!["derive".into(), name.into(), "--dynamics".into()]);
+    }
+    for args in runs {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = dhomega(&args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        for line in text(&out.stdout).lines() {
+            assert!(
+                width(line) <= 100,
+                "{args:?}: {} columns:\n{line}",
+                width(line)
+            );
+        }
+    }
 }

@@ -43,15 +43,21 @@ pub fn render_into(report: &Report<'_>, notation: Notation, out: &mut impl Write
             "angular accelerations epsilon0_i = d(omega_i)/dt in the base frame"
         }
     };
-    writeln!(
-        out,
+    let wrap = report.style.wrap;
+    let title = format!(
         "{name}: {what} ({} DH, {links} {plural}, {})",
         mech.convention().name(),
         derivation(report, notation)
-    )?;
+    );
+    // The first line fits the width as every other does (ASCII never wraps).
+    let title = if ascii {
+        title
+    } else {
+        super::wrap::prose(&title, wrap)
+    };
+    writeln!(out, "{title}")?;
     out.write_char('\n')?;
     let symbols = mech.symbols();
-    let wrap = report.style.wrap;
     for (i, components) in report.printed() {
         if ascii || wrap == super::Wrap::Off {
             // Each component straight into the output: no string per component.
@@ -74,7 +80,8 @@ pub fn render_into(report: &Report<'_>, notation: Notation, out: &mut impl Write
         }
     }
     out.write_char('\n')?;
-    super::preset::write_legend(out, &report_legend(report, notation))
+    let wrap = if ascii { super::Wrap::Off } else { wrap };
+    super::preset::write_legend_wrapped(out, &report_legend(report, notation), wrap)
 }
 
 fn intro(report: &Report<'_>) -> String {

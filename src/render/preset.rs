@@ -383,9 +383,23 @@ impl Preset {
 /// Writes the legend of a text document: `where ` before the first line, six spaces before
 /// the others.
 pub fn write_legend(out: &mut impl std::fmt::Write, lines: &[String]) -> std::fmt::Result {
+    write_legend_wrapped(out, lines, super::Wrap::Off)
+}
+
+/// [`write_legend`] with each line broken to fit `wrap`, its continuation lines indented
+/// under its first word.
+pub fn write_legend_wrapped(
+    out: &mut impl std::fmt::Write,
+    lines: &[String],
+    wrap: super::Wrap,
+) -> std::fmt::Result {
     for (n, line) in lines.iter().enumerate() {
         let lead = if n == 0 { "where " } else { "      " };
-        writeln!(out, "{lead}{line}")?;
+        writeln!(
+            out,
+            "{}",
+            super::wrap::hanging(lead, line, wrap, "        ")
+        )?;
     }
     Ok(())
 }

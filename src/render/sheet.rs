@@ -7,7 +7,7 @@ use std::fmt::{self, Write};
 use super::latex::{broken_terms, escape, whole_document};
 
 use super::legend::{Motion, legend_for};
-use super::preset::{Preset, write_legend, write_markdown_legend};
+use super::preset::{Preset, write_markdown_legend};
 use super::{Format, Shown, Style};
 use crate::algebra::{Notation, Poly, Syntax, subscript, superscript};
 use crate::derive::{Mat3, Vec3};
@@ -397,15 +397,21 @@ fn write_text(out: &mut String, sheet: &Sheet<'_>, notation: Notation) -> fmt::R
     let mech = sheet.mechanism;
     let ascii = notation.syntax() == Syntax::Ascii;
     let wrap = sheet.style.wrap;
-    writeln!(
-        out,
+    let title = format!(
         "{}: {} ({} DH, {}{})",
         mech.name().unwrap_or("mechanism"),
         if ascii { sheet.what_ascii } else { sheet.what },
         mech.convention().name(),
         super::links_phrase(mech.len()),
         rounded_phrase(sheet)
-    )?;
+    );
+    // The first line fits the width as every other does (ASCII never wraps).
+    let title = if ascii {
+        title
+    } else {
+        super::wrap::prose(&title, wrap)
+    };
+    writeln!(out, "{title}")?;
     // Every entry's lines at once, over the cores; written below in order.
     let texts = sheet.map_items(|item| {
         // About what a term prints, line breaks included: no copy as the text grows.
@@ -442,7 +448,8 @@ fn write_text(out: &mut String, sheet: &Sheet<'_>, notation: Notation) -> fmt::R
         writeln!(out, "\n{line}")?;
     }
     out.write_char('\n')?;
-    write_legend(out, &sheet_legend(sheet, notation))
+    let wrap = if ascii { super::Wrap::Off } else { wrap };
+    super::preset::write_legend_wrapped(out, &sheet_legend(sheet, notation), wrap)
 }
 
 /// One entry's `label = expr` line (or lines, wrapped) of a text or ASCII sheet.

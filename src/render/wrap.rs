@@ -140,6 +140,31 @@ pub fn prose(text: &str, wrap: Wrap) -> String {
     out
 }
 
+/// `lead` then the words of `text`, broken at spaces so that each line fits `wrap`, every
+/// line after the first starting with `indent` (a legend line: `      ` then its words, its
+/// continuation lines under them).
+pub fn hanging(lead: &str, text: &str, wrap: Wrap, indent: &str) -> String {
+    let mut out = lead.to_owned();
+    let mut used = columns(lead);
+    let Some(width) = wrap.limit().filter(|w| used + columns(text) > *w) else {
+        out.push_str(text);
+        return out;
+    };
+    for (n, word) in text.split(' ').enumerate() {
+        if n > 0 && used + 1 + columns(word) > width {
+            out.push('\n');
+            out.push_str(indent);
+            used = columns(indent);
+        } else if n > 0 {
+            out.push(' ');
+            used += 1;
+        }
+        out.push_str(word);
+        used += columns(word);
+    }
+    out
+}
+
 /// Writes `start` and the terms of `text`, as many a line as fit in `width` (at least one),
 /// continuation lines beginning with `indent`; `end` closes the last line.
 fn fill(
