@@ -789,7 +789,8 @@ fn dhomega(args: &[&str]) -> std::process::Output {
 }
 
 /// A joint's `<dynamics damping friction>` becomes its row's `viscous` and `coulomb`: the UR5
-/// with friction on every joint (its zeros made 0.5 and 1.25, 0.25 on joint 3) imports with
+/// with friction on every joint (its zeros made 0.5 and 1.25, on joint 3 a friction of 21
+/// digits, written as the URDF writes it) imports with
 /// them, passes the import's proof (which adds them to the URDF side's τ), and `verify
 /// --dynamics` and `eval` take them; the shipped description's zeros give no friction.
 #[test]
@@ -809,7 +810,12 @@ fn a_urdfs_joint_damping_and_friction_become_the_rows_viscous_and_coulomb_fricti
         .map(|s| s.to_owned())
         .reduce(|a, b| {
             k += 1;
-            let friction = if k == 3 { "0.25" } else { "1.25" };
+            // Joint 3's friction has more digits than a double keeps.
+            let friction = if k == 3 {
+                "0.25000000000000000001"
+            } else {
+                "1.25"
+            };
             format!("{a}<dynamics damping=\"0.5\" friction=\"{friction}\"/>{b}")
         })
         .unwrap();
@@ -829,13 +835,16 @@ fn a_urdfs_joint_damping_and_friction_become_the_rows_viscous_and_coulomb_fricti
         5,
         "{text}"
     );
-    assert!(text.contains("viscous = 0.5\ncoulomb = 0.25\n"), "{text}");
+    assert!(
+        text.contains("viscous = 0.5\ncoulomb = 0.25000000000000000001\n"),
+        "{text}"
+    );
     let mech = common::load_str(&text);
     let f3 = dhomega::derive::drive::friction(&mech, 3).unwrap();
     assert_eq!(
         f3.display(dhomega::algebra::Notation::Unicode, mech.symbols())
             .to_string(),
-        "1/2 Θ̇₃ + 1/4 sgn(Θ̇₃)",
+        "1/2 Θ̇₃ + 0.25000000000000000001 sgn(Θ̇₃)",
         "joint 3's F = Fv q̇ + Fs sgn(q̇)"
     );
     let toml_path = dir.path().join("ur5-friction.toml");

@@ -41,7 +41,8 @@ fn quarters(x: f64) -> Option<i64> {
         .then_some(k as i64)
 }
 
-fn exact(n: &Number) -> Option<Rational> {
+/// A URDF number as the exact decimal its text writes, not the nearest double.
+pub(super) fn exact(n: &Number) -> Option<Rational> {
     exact_decimal(n.text.trim())
 }
 

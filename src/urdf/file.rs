@@ -292,11 +292,15 @@ pub fn mechanism_file(chain: &Chain<'_>, table: &DhTable, source: &str) -> Strin
         if f.damping.is_some() || f.friction.is_some() {
             out += "# the URDF's <dynamics damping friction>: viscous and Coulomb friction\n";
         }
+        // The URDF's digits as written, all of them (a double would keep only 17).
+        let written = |n: &super::Number| {
+            super::exact::exact(n).map_or_else(|| number(n.value), |r| exact_number(&r))
+        };
         if let Some(damping) = &f.damping {
-            out += &format!("viscous = {}\n", number(damping.value));
+            out += &format!("viscous = {}\n", written(damping));
         }
         if let Some(friction) = &f.friction {
-            out += &format!("coulomb = {}\n", number(friction.value));
+            out += &format!("coulomb = {}\n", written(friction));
         }
         match inertial {
             Some(p) => {
