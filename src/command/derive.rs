@@ -118,6 +118,11 @@ impl Part {
         Part::Torque,
     ];
 
+    /// Its bit in [`Parts`].
+    fn bit(self) -> u8 {
+        1 << self as u8
+    }
+
     /// Its name in `--parts`.
     pub fn name(self) -> &'static str {
         match self {
@@ -131,6 +136,9 @@ impl Part {
         }
     }
 }
+
+/// Every part's bit.
+const ALL_PARTS: u8 = (1 << Part::ALL.len()) - 1;
 
 /// Which parts `--dynamics` prints: by default what a paper prints (M, C, G and F, with τ
 /// written by reference to them) in text, LaTeX and Markdown, and every part in ASCII and
@@ -160,7 +168,7 @@ impl Parts {
 
     /// Every part.
     pub fn all() -> Parts {
-        Parts(Some(0x7f))
+        Parts(Some(ALL_PARTS))
     }
 
     /// A `--parts` list: `M,C,G`, `tau`, `all`; order and repetition do not matter.
@@ -168,14 +176,14 @@ impl Parts {
         let mut bits = 0u8;
         for word in text.split(',').map(str::trim) {
             if word == "all" {
-                bits |= 0x7f;
+                bits |= ALL_PARTS;
                 continue;
             }
             let part = Part::ALL
-                .iter()
-                .position(|p| p.name() == word || (*p == Part::Torque && word == "τ"))
+                .into_iter()
+                .find(|p| p.name() == word || (*p == Part::Torque && word == "τ"))
                 .ok_or_else(|| UnknownPart(word.to_owned()))?;
-            bits |= 1 << part;
+            bits |= part.bit();
         }
         Ok(Parts(Some(bits)))
     }
@@ -183,12 +191,12 @@ impl Parts {
     /// Whether `part` is printed in `format`.
     pub fn has(self, part: Part, format: Format) -> bool {
         let bits = self.0.unwrap_or(match format {
-            Format::Ascii | Format::Json => 0x7f,
-            // M, C, G, F.
-            Format::Text | Format::Latex | Format::Markdown => 0b0111100,
+            Format::Ascii | Format::Json => ALL_PARTS,
+            Format::Text | Format::Latex | Format::Markdown => {
+                Part::Mass.bit() | Part::Coriolis.bit() | Part::Gravity.bit() | Part::Friction.bit()
+            }
         });
-        let k = Part::ALL.iter().position(|p| *p == part).unwrap_or(0);
-        bits & (1 << k) != 0
+        bits & part.bit() != 0
     }
 
     /// Whether the list was given (`--parts`).

@@ -121,23 +121,7 @@ pub fn write_scalar_spans(
 /// Running text (a heading) wrapped between words at `wrap`, continuation lines indented by
 /// two spaces (no newline at the end).
 pub fn prose(text: &str, wrap: Wrap) -> String {
-    let Some(width) = wrap.limit().filter(|w| columns(text) > *w) else {
-        return text.to_owned();
-    };
-    let mut out = String::new();
-    let mut used = 0;
-    for word in text.split(' ') {
-        if used > 0 && used + 1 + columns(word) > width {
-            out.push_str("\n  ");
-            used = 2;
-        } else if used > 0 {
-            out.push(' ');
-            used += 1;
-        }
-        out.push_str(word);
-        used += columns(word);
-    }
-    out
+    hanging("", text, wrap, "  ")
 }
 
 /// `lead` then the words of `text`, broken at spaces so that each line fits `wrap`, every
