@@ -232,7 +232,8 @@ impl Symbols {
     fn indexes(&self, base: &str, digits: &str) -> bool {
         const GENERATED: &[&str] = &[
             "s", "c", "S", "C", "m", "q", "g", "dd", "ddd", "dtheta", "ddtheta", "Ixx", "Iyy",
-            "Izz", "Ixy", "Ixz", "Iyz", "MX", "MY", "MZ", "XX", "YY", "ZZ", "XY", "XZ", "YZ",
+            "Izz", "Ixy", "Ixz", "Iyz", "MX", "MY", "MZ", "XX", "YY", "ZZ", "XY", "XZ", "YZ", "Ia",
+            "Fv", "Fs", "Fsp", "Fsn",
         ];
         if GENERATED.contains(&base) {
             return false;

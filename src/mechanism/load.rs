@@ -1595,6 +1595,9 @@ fn generated_meaning(name: &str, links: &[Link], gravity_given: bool) -> Option<
         "tau" => format!("the force or torque of joint {j}"),
         "G" => format!("the gravity term of joint {j}"),
         "F" => format!("the friction of joint {j}'s drive train"),
+        "Ia" | "Fv" | "Fs" | "Fsp" | "Fsn" => {
+            format!("a drive-train parameter of joint {j} (a regressor column)")
+        }
         "M" => "an entry of the mass matrix M (or a grouped mass)".into(),
         "omega" => format!("link {last}'s angular velocity"),
         "epsilon" => format!("link {last}'s angular acceleration"),
