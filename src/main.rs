@@ -12,7 +12,7 @@ use dhomega::derive::{DEFAULT_MAX_TERMS, Method};
 use dhomega::draw::{Axes, View};
 use dhomega::mechanism::Convention;
 use dhomega::render::{
-    Collect, Document, Folding, Format, Frame, LabelPrefix, Letters, Style, Wrap,
+    Collect, Columns, Document, Ems, Folding, Format, Frame, LabelPrefix, Letters, Style, Wrap,
 };
 use dhomega::verify::VerifyOptions;
 
@@ -157,6 +157,16 @@ enum Command {
         /// mechanism's name; none for standard input]
         #[arg(long, value_name = "PREFIX", value_parser = parse_label_prefix)]
         label_prefix: Option<LabelPrefix>,
+        /// Break LaTeX and Markdown lines for a page of N columns, 1 or 2: a fragment's for
+        /// any one- or two-column article (32.5 or 22.9 em), a standalone document's for its
+        /// own page, which --columns 2 sets in two columns [default: 1]
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u8).range(1..=2), conflicts_with = "line_width")]
+        columns: Option<u8>,
+        /// Break LaTeX and Markdown lines at this width: the document's \columnwidth, such as
+        /// 252pt or 25.2em (pt, mm, cm and in at a 10 pt body font); a standalone document's
+        /// page takes it as its text width
+        #[arg(long, value_name = "WIDTH", value_parser = parse_line_width)]
+        line_width: Option<Ems>,
         /// Print every coefficient rounded to N significant digits, 1 to 17 (the first line and
         /// the legend say so) [default: exact]; with --position, --velocity, --dynamics,
         /// --regressor and --base-parameters, in every format but JSON
@@ -635,6 +645,8 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             dynamics,
             parts,
             label_prefix,
+            columns,
+            line_width,
             digits,
             regressor,
             base_parameters,
@@ -689,6 +701,11 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                     wrap: Wrap::columns(width.unwrap_or_else(|| text_width(output.is_some()))),
                     labels: label_prefix.or_else(|| default_label_prefix(&file)),
                     digits,
+                    columns: match (columns, line_width) {
+                        (_, Some(w)) => Columns::Width(w),
+                        (Some(2), None) => Columns::Two,
+                        _ => Columns::One,
+                    },
                 },
                 max_bytes,
                 parts: parts.unwrap_or_default(),
@@ -1048,6 +1065,11 @@ fn parse_command_name(text: &str) -> Result<String, String> {
     } else {
         Err(format!("expected one of {}", names.join(", ")))
     }
+}
+
+/// `--line-width`: a length with its unit.
+fn parse_line_width(text: &str) -> Result<Ems, String> {
+    Ems::parse(text).map_err(|e| e.to_string())
 }
 
 /// `--label-prefix`: letters, digits, `.`, `_` or `-`.

@@ -430,64 +430,91 @@ fn the_pandas_whole_dynamics_compiles_in_bounded_aligns() {
 /// Issue 30, item 4: fragments paste. Each fragment opens with a comment saying what its
 /// preamble needs, and its labels carry the mechanism's name (`eq:puma560:M-2-3`), so that the
 /// PUMA 560's ω and equations of motion and the planar 3R's, `\input` into one article that
-/// cites them, compile with no label defined twice and none undefined.
+/// cites them, compile with no label defined twice, none undefined and no line overfull: in
+/// one column at 11 pt with 2 cm margins and at 12 pt (the narrowest one-column `article`),
+/// and with `--columns 2` in a two-column `article` at 10 pt.
 #[test]
 fn two_mechanisms_fragments_share_one_article() {
     if !common::consumer("pdflatex", "texlive-latex-base", "fragments in one article") {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let fragment = |args: &[&str], name: &str| {
-        let out = Command::new(env!("CARGO_BIN_EXE_dhomega"))
-            .current_dir(common::root())
-            .args(args)
-            .output()
-            .unwrap();
-        assert_eq!(out.status.code(), Some(0), "{args:?}");
-        let text = String::from_utf8(out.stdout).unwrap();
-        assert!(
-            text.starts_with("% dhomega ")
-                && text
-                    .lines()
-                    .next()
-                    .unwrap()
-                    .contains("\\usepackage{amsmath} and \\allowdisplaybreaks"),
-            "{text}"
+    let layouts: [(&str, &[&str]); 3] = [
+        (
+            "\\documentclass[11pt]{article}\n\\usepackage[margin=2cm]{geometry}",
+            &[],
+        ),
+        ("\\documentclass[12pt]{article}", &[]),
+        (
+            "\\documentclass[10pt,twocolumn]{article}",
+            &["--columns", "2"],
+        ),
+    ];
+    for (class, columns) in layouts {
+        let dir = tempfile::tempdir().unwrap();
+        let fragment = |args: &[&str], name: &str| {
+            let out = Command::new(env!("CARGO_BIN_EXE_dhomega"))
+                .current_dir(common::root())
+                .args(args)
+                .args(columns)
+                .output()
+                .unwrap();
+            assert_eq!(out.status.code(), Some(0), "{args:?}");
+            let text = String::from_utf8(out.stdout).unwrap();
+            assert!(
+                text.starts_with("% dhomega ")
+                    && text
+                        .lines()
+                        .next()
+                        .unwrap()
+                        .contains("\\usepackage{amsmath} and \\allowdisplaybreaks"),
+                "{text}"
+            );
+            std::fs::write(dir.path().join(format!("{name}.tex")), &text).unwrap();
+            text
+        };
+        let omega = fragment(&["derive", "puma560", "--format", "latex"], "puma-omega");
+        let puma = fragment(
+            &[
+                "derive",
+                "mechanisms/puma560.toml",
+                "--dynamics",
+                "--format",
+                "latex",
+            ],
+            "puma-dynamics",
         );
-        std::fs::write(dir.path().join(format!("{name}.tex")), &text).unwrap();
-        text
-    };
-    let omega = fragment(&["derive", "puma560", "--format", "latex"], "puma-omega");
-    let puma = fragment(
-        &[
-            "derive",
-            "mechanisms/puma560.toml",
-            "--dynamics",
-            "--format",
-            "latex",
-        ],
-        "puma-dynamics",
-    );
-    let planar = fragment(
-        &["derive", "planar-3r", "--dynamics", "--format", "latex"],
-        "planar-dynamics",
-    );
-    assert!(omega.contains("\\label{eq:puma560:omega-3}"), "{omega}");
-    assert!(puma.contains("\\label{eq:puma560:M-1-1}") && puma.contains("\\label{eq:puma560:tau}"));
-    assert!(planar.contains("\\label{eq:planar-3r:M-1-1}"), "{planar}");
-    // A prefix of one's own; one that could break out of \label is refused.
-    let own = fragment(
-        &[
-            "derive",
-            "planar-3r",
-            "--format",
-            "latex",
-            "--label-prefix",
-            "arm.B_2",
-        ],
-        "own",
-    );
-    assert!(own.contains("\\label{eq:arm.B_2:omega-3}"), "{own}");
+        let planar = fragment(
+            &["derive", "planar-3r", "--dynamics", "--format", "latex"],
+            "planar-dynamics",
+        );
+        assert!(omega.contains("\\label{eq:puma560:omega-3}"), "{omega}");
+        assert!(
+            puma.contains("\\label{eq:puma560:M-1-1}") && puma.contains("\\label{eq:puma560:tau}")
+        );
+        assert!(planar.contains("\\label{eq:planar-3r:M-1-1}"), "{planar}");
+        // A prefix of one's own; one that could break out of \label is refused.
+        let own = fragment(
+            &[
+                "derive",
+                "planar-3r",
+                "--format",
+                "latex",
+                "--label-prefix",
+                "arm.B_2",
+            ],
+            "own",
+        );
+        assert!(own.contains("\\label{eq:arm.B_2:omega-3}"), "{own}");
+        let article = format!(
+            "{class}\n\\usepackage{{amsmath}}\n\\allowdisplaybreaks\n\\begin{{document}}\nThe PUMA's (\\ref{{eq:puma560:omega-3}}), (\\ref{{eq:puma560:M-1-1}}) and (\\ref{{eq:puma560:tau}}); the planar arm's (\\ref{{eq:planar-3r:M-1-1}}) and (\\ref{{eq:planar-3r:tau}}).\n\\input{{puma-omega}}\n\\input{{puma-dynamics}}\n\\input{{planar-dynamics}}\n\\end{{document}}\n"
+        );
+        // Twice, so that the references resolve.
+        pdflatex(dir.path(), "article", &article);
+        pdflatex(dir.path(), "article", &article);
+        let log = std::fs::read_to_string(dir.path().join("article.log")).unwrap();
+        assert!(!log.contains("multiply defined"), "{class}\n{log}");
+        assert!(!log.contains("undefined"), "{class}\n{log}");
+    }
     let refused = Command::new(env!("CARGO_BIN_EXE_dhomega"))
         .args(["derive", "planar-3r", "--label-prefix", "a}b"])
         .output()
@@ -497,11 +524,265 @@ fn two_mechanisms_fragments_share_one_article() {
         String::from_utf8_lossy(&refused.stderr)
             .contains("a label prefix is 1 to 40 ASCII letters, digits, '.', '_' or '-'")
     );
-    let article = "\\documentclass[11pt]{article}\n\\usepackage[margin=2cm]{geometry}\n\\usepackage{amsmath}\n\\allowdisplaybreaks\n\\begin{document}\nThe PUMA's (\\ref{eq:puma560:omega-3}), (\\ref{eq:puma560:M-1-1}) and (\\ref{eq:puma560:tau}); the planar arm's (\\ref{eq:planar-3r:M-1-1}) and (\\ref{eq:planar-3r:tau}).\n\\input{puma-omega}\n\\input{puma-dynamics}\n\\input{planar-dynamics}\n\\end{document}\n";
-    // Twice, so that the references resolve.
-    pdflatex(dir.path(), "article", article);
-    pdflatex(dir.path(), "article", article);
-    let log = std::fs::read_to_string(dir.path().join("article.log")).unwrap();
-    assert!(!log.contains("multiply defined"), "{log}");
-    assert!(!log.contains("undefined"), "{log}");
+}
+
+/// The align bodies of a LaTeX output: per `align`, its equations, each as its lines' label
+/// (the first line's left-hand side) and right-hand sides, without numbers and labels.
+fn align_equations(tex: &str) -> Vec<Vec<(String, Vec<String>)>> {
+    let mut blocks = Vec::new();
+    // An equation too long for one `align` goes on in the next.
+    let mut last = String::new();
+    for body in tex.split("\\begin{align}\n").skip(1) {
+        let body = body.split("\n\\end{align}").next().unwrap();
+        let mut equations: Vec<(String, Vec<String>)> = Vec::new();
+        for line in body.split(" \\\\\n") {
+            let line = line.replace(" \\nonumber", "");
+            let line = match line.find(" \\label{") {
+                Some(k) => line[..k].to_owned(),
+                None => line,
+            };
+            if let Some(rhs) = line.strip_prefix("&\\quad ") {
+                if equations.is_empty() {
+                    equations.push((last.clone(), Vec::new()));
+                }
+                equations
+                    .last_mut()
+                    .unwrap()
+                    .1
+                    .push(format!("{{}}\\quad {rhs}"));
+            } else {
+                let (label, rhs) = line.split_once(" &= ").unwrap();
+                last = label.to_owned();
+                equations.push((last.clone(), vec![format!("{{}}= {rhs}")]));
+            }
+        }
+        blocks.push(equations);
+    }
+    blocks
+}
+
+/// The first term of a continuation line with its sign (` - a b` of `{}\quad - a b + c`).
+fn first_term(rhs: &str) -> String {
+    let rest = rhs.strip_prefix("{}\\quad ").unwrap();
+    let (mut braces, mut parens) = (0i32, 0i32);
+    for (k, c) in rest.char_indices() {
+        match c {
+            '{' => braces += 1,
+            '}' => braces -= 1,
+            '(' => parens += 1,
+            ')' => parens -= 1,
+            _ => {}
+        }
+        if k > 1
+            && braces == 0
+            && parens == 0
+            && (rest[k..].starts_with(" + ") || rest[k..].starts_with(" - "))
+        {
+            return format!(" {}", &rest[..k]);
+        }
+    }
+    format!(" {rest}")
+}
+
+/// Issue 30, item 4: LaTeX lines use the width they have. pdflatex sets every line of the
+/// shipped arms' equations of motion, ω and velocities, each with its `align`'s label column,
+/// in the document each is meant for: a standalone page, a one-column `article` at 12 pt (the
+/// narrowest), and `--columns 2`'s two-column `article`. No line is wider than the line; each
+/// line but an equation's last fills at least 80 % of it, or the next term would not have
+/// fitted (the line with it takes over 90 %: the margin the breaker keeps for its ruler; with
+/// the equation's number beside it, before the last line).
+#[test]
+fn broken_lines_fill_the_width_pdflatex_gives_them() {
+    if !common::consumer("pdflatex", "texlive-latex-base", "line fill") {
+        return;
+    }
+    let layouts: [(&str, &[&str]); 3] = [
+        (
+            "\\documentclass[11pt]{article}\n\\usepackage[margin=2cm]{geometry}",
+            &["--standalone"],
+        ),
+        ("\\documentclass[12pt]{article}", &[]),
+        (
+            "\\documentclass[10pt,twocolumn]{article}",
+            &["--columns", "2"],
+        ),
+    ];
+    let outputs: [&[&str]; 6] = [
+        &["puma560", "--dynamics"],
+        &["stanford-arm", "--dynamics"],
+        &["three-link-symbolic", "--dynamics"],
+        &["scara", "--dynamics", "--parts", "all"],
+        &["franka-panda"],
+        &["franka-panda", "--velocity"],
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (class, layout) in layouts {
+        // What to measure: (block, label) widths and (block, line, with next) widths.
+        let mut probes = String::new();
+        let mut lines: Vec<(usize, usize, Option<usize>, bool, String)> = Vec::new();
+        let mut labels: Vec<usize> = Vec::new();
+        let mut n = 0usize;
+        let mut probe = |tex: &str, probes: &mut String| {
+            probes.push_str(&format!(
+                "\\sbox0{{$\\displaystyle {tex}$}}\\typeout{{W{n}=\\the\\wd0}}\n"
+            ));
+            n += 1;
+            n - 1
+        };
+        let mut block_of_label: Vec<usize> = Vec::new();
+        let mut block = 0;
+        for args in outputs {
+            let out = Command::new(env!("CARGO_BIN_EXE_dhomega"))
+                .current_dir(common::root())
+                .arg("derive")
+                .args(args)
+                .args(["--format", "latex"])
+                .args(layout)
+                .output()
+                .unwrap();
+            assert_eq!(out.status.code(), Some(0), "{args:?}");
+            let tex = String::from_utf8(out.stdout).unwrap();
+            for equations in align_equations(&tex) {
+                for (label, rhs) in &equations {
+                    labels.push(probe(label, &mut probes));
+                    block_of_label.push(block);
+                    for (k, line) in rhs.iter().enumerate() {
+                        let alone = probe(line, &mut probes);
+                        let next = rhs
+                            .get(k + 1)
+                            .map(|next| probe(&format!("{line}{}", first_term(next)), &mut probes));
+                        lines.push((block, alone, next, k + 2 == rhs.len(), line.clone()));
+                    }
+                }
+                block += 1;
+            }
+        }
+        let source = format!(
+            "{class}\n\\usepackage{{amsmath}}\n\\begin{{document}}\n\\typeout{{LW=\\the\\linewidth}}\\typeout{{EM=\\the\\fontdimen6\\font}}\n{probes}\\mbox{{}}\n\\end{{document}}\n"
+        );
+        pdflatex(dir.path(), "fill", &source);
+        let log = std::fs::read_to_string(dir.path().join("fill.log")).unwrap();
+        let points = |key: &str| -> f64 {
+            let at = log
+                .find(&format!("\n{key}="))
+                .unwrap_or_else(|| panic!("{key}"));
+            let rest = &log[at + key.len() + 2..];
+            rest[..rest.find("pt").unwrap()].parse().unwrap()
+        };
+        let width = points("LW");
+        let em = points("EM");
+        let mut column = vec![0.0f64; block];
+        for (k, &id) in labels.iter().enumerate() {
+            let b = block_of_label[k];
+            column[b] = column[b].max(points(&format!("W{id}")));
+        }
+        let (mut filled, mut broken) = (0.0, 0usize);
+        for (b, alone, next, before_last, tex) in &lines {
+            let (b, alone, next) = (*b, *alone, *next);
+            // The line before an equation's last gives its last term away where the
+            // equation's number has no room beside it: 3.3 em.
+            let tag = if *before_last { 3.3 * em } else { 0.0 };
+            let line = column[b] + points(&format!("W{alone}"));
+            assert!(
+                line <= width + 0.1,
+                "{class} {layout:?}: a line of {line} pt on {width} pt"
+            );
+            let Some(next) = next else { continue };
+            let with_next = column[b] + points(&format!("W{next}"));
+            assert!(
+                line >= 0.8 * width || with_next + tag > 0.9 * width,
+                "{class} {layout:?}: a line fills {:.0} % and {:.0} % with the next term: {tex}",
+                100.0 * line / width,
+                100.0 * with_next / width
+            );
+            filled += line / width;
+            broken += 1;
+        }
+        assert!(broken > 100, "{class}: {broken} broken lines");
+        println!(
+            "{class} {layout:?}: {broken} broken lines fill {:.1} % of {width} pt on average",
+            100.0 * filled / broken as f64
+        );
+    }
+}
+
+/// Issue 30, item 4: `--columns` and `--line-width` are checked where they are given: a
+/// width is a number with a unit (252pt at a 10 pt body font is 25.2em, byte for byte), one
+/// outside 10em to 120em or without a unit is refused, and either with a format that does
+/// not break LaTeX lines is a conflict; nothing reaches standard output.
+#[test]
+fn columns_and_line_width_are_checked_where_given() {
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_dhomega"))
+            .arg("derive")
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let em = run(&[
+        "puma560",
+        "--dynamics",
+        "--format",
+        "latex",
+        "--line-width",
+        "25.2em",
+    ]);
+    let pt = run(&[
+        "puma560",
+        "--dynamics",
+        "--format",
+        "latex",
+        "--line-width",
+        "252pt",
+    ]);
+    assert_eq!(em.status.code(), Some(0));
+    assert_eq!(em.stdout, pt.stdout);
+    let narrow = run(&[
+        "puma560",
+        "--dynamics",
+        "--format",
+        "latex",
+        "--columns",
+        "2",
+    ]);
+    assert!(narrow.stdout.len() > em.stdout.len() / 2);
+    assert_ne!(narrow.stdout, em.stdout);
+    let width_message = "a line width is a number with a unit, em, pt, mm, cm or in (pt, mm, cm and in at a 10 pt body font), from 10em to 120em, such as 25.2em or 252pt";
+    for bad in ["5em", "25", "25.2 furlongs", "0em", "200em", "nanem"] {
+        let out = run(&["puma560", "--format", "latex", "--line-width", bad]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        assert!(out.stdout.is_empty(), "{bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(width_message), "{bad}: {err}");
+    }
+    for (args, option) in [
+        (&["--columns", "2"][..], "--columns"),
+        (
+            &["--line-width", "30em", "--format", "json"][..],
+            "--line-width",
+        ),
+    ] {
+        let out = run(&[&["planar-3r"][..], args].concat());
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(out.stdout.is_empty());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(option)
+                && err.contains("it breaks LaTeX and Markdown lines; text wraps at --width"),
+            "{err}"
+        );
+    }
+    let both = run(&[
+        "planar-3r",
+        "--format",
+        "latex",
+        "--columns",
+        "2",
+        "--line-width",
+        "30em",
+    ]);
+    assert_eq!(both.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&both.stderr).contains("cannot be used with"));
+    let three = run(&["planar-3r", "--format", "latex", "--columns", "3"]);
+    assert_eq!(three.status.code(), Some(2));
 }

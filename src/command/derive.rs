@@ -8,7 +8,7 @@ use super::{Conflict, Error, NESTED_OR_MORE, budget, selected_links};
 use crate::algebra::Poly;
 use crate::derive::{self, DeriveError, Method, Vec3};
 use crate::mechanism::Mechanism;
-use crate::render::{self, Document, Format, Frame, Report, Style, Vector};
+use crate::render::{self, Columns, Document, Format, Frame, Report, Style, Vector};
 
 /// What `derive` derives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -271,6 +271,20 @@ impl DeriveOptions {
                 format_flag(self.format),
                 "a standalone document is LaTeX: add --format latex",
             );
+        }
+        if !matches!(self.format, Format::Latex | Format::Markdown) {
+            let option = match self.style.columns {
+                Columns::One => None,
+                Columns::Two => Some("--columns"),
+                Columns::Width(_) => Some("--line-width"),
+            };
+            if let Some(option) = option {
+                return conflict(
+                    option,
+                    format_flag(self.format),
+                    "it breaks LaTeX and Markdown lines; text wraps at --width",
+                );
+            }
         }
         if self.frame == Frame::Base && self.method != Method::Dependence20 {
             return conflict(

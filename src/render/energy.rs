@@ -149,7 +149,7 @@ pub fn write(
                         .collect()
                 })
                 .collect();
-            let matrix = super::latex::fitting_matrix("M", &cells);
+            let matrix = super::latex::fitting_matrix("M", &cells, report.style.ruler());
             if let Some(line) = &matrix {
                 lines.push(line.clone());
             }
@@ -159,6 +159,7 @@ pub fn write(
                     &Shown::of(entry, compact),
                     notation,
                     symbols,
+                    report.style.ruler(),
                 ));
             }
             let body = lines.join(" \\\\\n");

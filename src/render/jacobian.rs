@@ -82,7 +82,7 @@ pub fn write(
                 let j = latex.jacobian(*i, report.frame);
                 // The whole matrix where it fits the page, else its non-zero entries.
                 let cells = super::cell_texts(rows, compact, notation, symbols);
-                if let Some(line) = super::latex::fitting_matrix(&j, &cells) {
+                if let Some(line) = super::latex::fitting_matrix(&j, &cells, report.style.ruler()) {
                     lines.push(line);
                     continue;
                 }
@@ -95,6 +95,7 @@ pub fn write(
                                 &Shown::of(entry, compact),
                                 notation,
                                 symbols,
+                                report.style.ruler(),
                             ));
                         }
                     }

@@ -3,87 +3,11 @@
 
 use std::fmt::{self, Write};
 
+use super::measure;
 use super::preset::written_angle;
-use super::{Document, Report, Shown};
+use super::{Columns, Document, Report, Shown};
 use crate::algebra::{Notation, Poly, Symbols};
 use crate::mechanism::{AngleValue, Convention, JointKind, Length, Mechanism, Written};
-
-/// How wide a broken line's terms may be, in [`width`]'s units (about one glyph each): with
-/// the label and `&=`, a line of an 11-point article with 2 cm margins (`--standalone`).
-const LINE_WIDTH: f64 = 60.0;
-
-/// The printed width of LaTeX math, about one unit per glyph: letters, digits and symbols
-/// count 1, their subscripts and superscripts 0.7, accents and font commands nothing, spaces a
-/// little.
-pub(super) fn width(tex: &str) -> f64 {
-    // On the bytes, without allocating: a command's name is a slice, the brace depth a
-    // stack of scales; every other character counts once (on its first byte).
-    let bytes = tex.as_bytes();
-    let mut total = 0.0;
-    let mut depth: Vec<f64> = Vec::new();
-    let mut script = false;
-    let mut k = 0;
-    while k < bytes.len() {
-        let scale = depth.last().copied().unwrap_or(1.0);
-        let b = bytes[k];
-        k += 1;
-        match b {
-            b'\\' => {
-                let start = k;
-                while k < bytes.len() && bytes[k].is_ascii_alphabetic() {
-                    k += 1;
-                }
-                let name = &bytes[start..k];
-                if name.is_empty() {
-                    // A one-character command such as `\,`: skip that character.
-                    if k < bytes.len() {
-                        k += utf8_len(bytes[k]);
-                    }
-                    total += 0.3 * scale;
-                } else if !matches!(
-                    name,
-                    b"dot"
-                        | b"ddot"
-                        | b"bar"
-                        | b"mathit"
-                        | b"mathrm"
-                        | b"left"
-                        | b"right"
-                        | b"begin"
-                        | b"end"
-                ) {
-                    total += if name == b"quad" { 1.0 } else { scale };
-                }
-            }
-            b'_' | b'^' => script = true,
-            b'{' => {
-                depth.push(if script { scale * 0.7 } else { scale });
-                script = false;
-            }
-            b'}' => {
-                depth.pop();
-            }
-            b' ' => total += 0.3 * scale,
-            _ => {
-                // A character's continuation bytes are skipped with it.
-                k += utf8_len(b) - 1;
-                total += if script { scale * 0.7 } else { scale };
-                script = false;
-            }
-        }
-    }
-    total
-}
-
-/// The length of the UTF-8 sequence that `first` begins.
-fn utf8_len(first: u8) -> usize {
-    match first {
-        0xF0.. => 4,
-        0xE0.. => 3,
-        0xC0.. => 2,
-        _ => 1,
-    }
-}
 
 /// A link whose three components hold at most this many terms in all prints as one row vector.
 pub(super) const ROW_FORM_TERMS: usize = 6;
@@ -92,35 +16,99 @@ fn inline(poly: &Poly, notation: Notation, symbols: &Symbols) -> String {
     poly.display(notation, symbols).to_string()
 }
 
-/// Lines of an `aligned` body for one component: `label &= t1 + t2 + t3 \\ &\quad + t4`,
-/// broken where the next term would pass [`LINE_WIDTH`], and never with a lone term on the
-/// last line when the line before can give it one. `terms` are (negative, LaTeX of the
-/// magnitude).
-fn broken(label: &str, terms: &[(bool, &str)]) -> Vec<String> {
+/// How wide a LaTeX line may be, in ems of the body font, and how wide at least the label
+/// column of its `align` is (the widest left-hand side that shares it).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Ruler {
+    line: f64,
+    column: f64,
+}
+
+impl Ruler {
+    pub(crate) fn new(line: f64) -> Ruler {
+        Ruler { line, column: 0.0 }
+    }
+
+    /// The same line in an `align` that also holds the left-hand side `label`.
+    pub(crate) fn beside(self, label: &str) -> Ruler {
+        Ruler {
+            column: self.column.max(measure::width(label)),
+            ..self
+        }
+    }
+}
+
+/// What a line keeps free of its width: TeX's own rounding and the ruler's own error
+/// (it measures 0.5 % to 2.5 % wide), in ems.
+const MARGIN: f64 = 0.25;
+
+/// The room an equation's number takes on its last line: `(9999)` and amsmath's least gap.
+const TAG: f64 = 3.3;
+
+/// Lines of an `aligned` body for one component: `label &= t1 + t2 + t3 \\ &\quad + t4`, as
+/// many terms a line as fit `line` ems (measured by [`measure::width`], the label's column
+/// and the number on the last line taken off), and never with a lone term on the last line
+/// when the line before can give it one. `terms` are (negative, LaTeX of the magnitude).
+fn broken(label: &str, terms: &[(bool, &str)], ruler: Ruler) -> Vec<String> {
     if terms.is_empty() {
         return vec![format!("{label} &= 0")];
     }
-    // Each line's terms, by measured width (+ 1.5 for the sign between terms).
-    let mut runs: Vec<Vec<(bool, &str)>> = vec![Vec::new()];
+    // The label's column (a little wider, for its neighbours' labels in the same `align`),
+    // then `{}= ` on the first line and `{}\quad` on the others.
+    let column = measure::width(label).max(ruler.column) + 0.3;
+    let line = ruler.line;
+    let first = line - MARGIN - column - measure::width("{}={}");
+    let other = line - MARGIN - column - 1.0;
+    let sign = measure::sign();
+    let widths: Vec<f64> = terms.iter().map(|t| measure::width(t.1)).collect();
+    // A term's cost on a line: its sign (unary at the very start, else binary, also after
+    // `{}\quad`) and itself.
+    let cost = |k: usize| {
+        let s = match (k, terms[k].0) {
+            (0, true) => measure::width("-"),
+            (0, false) => 0.0,
+            _ => sign,
+        };
+        s + widths[k]
+    };
+    let mut runs: Vec<std::ops::Range<usize>> = std::iter::once(0..0).collect();
     let mut used = 0.0;
-    for &term in terms {
-        let w = width(term.1) + 1.5;
+    for k in 0..terms.len() {
+        let room = if runs.len() == 1 { first } else { other };
         let run = runs.last_mut().expect("one run at least");
-        if !run.is_empty() && used + w > LINE_WIDTH {
-            runs.push(vec![term]);
+        let w = cost(k);
+        if run.start < run.end && used + w > room {
+            runs.push(k..k + 1);
             used = w;
         } else {
-            run.push(term);
+            run.end = k + 1;
             used += w;
         }
     }
+    let width_of = |r: &std::ops::Range<usize>| r.clone().map(cost).sum::<f64>();
+    let room_of = |n: usize| if n == 0 { first } else { other };
+    // The last line holds the equation's number: where it has no room for it, its last
+    // term starts a line of its own (the line it leaves is full).
+    let k = runs.len() - 1;
+    if width_of(&runs[k]) > room_of(k) - TAG && runs[k].len() > 1 {
+        let end = runs[k].end;
+        runs[k].end -= 1;
+        runs.push(end - 1..end);
+    }
+    // A lone last term takes a companion from the line before, where both still fit and
+    // that line still fills four fifths of its room.
     let k = runs.len();
     if k >= 2 && runs[k - 1].len() == 1 && runs[k - 2].len() >= 3 {
-        let moved = runs[k - 2].pop().expect("three terms");
-        runs[k - 1].insert(0, moved);
+        let moved = (runs[k - 2].end - 1)..runs[k - 1].end;
+        let left = runs[k - 2].start..runs[k - 2].end - 1;
+        if width_of(&moved) <= room_of(k - 1) - TAG && width_of(&left) >= 0.8 * room_of(k - 2) {
+            runs[k - 2].end -= 1;
+            runs[k - 1] = moved;
+        }
     }
     let mut lines = Vec::with_capacity(runs.len());
-    for (n, chunk) in runs.iter().enumerate() {
+    for (n, run) in runs.iter().enumerate() {
+        let chunk = &terms[run.clone()];
         let lead = if n == 0 { label } else { "&\\quad " };
         let body: usize = chunk.iter().map(|t| t.1.len() + 3).sum();
         let mut line = String::with_capacity(lead.len() + 4 + body);
@@ -146,10 +134,11 @@ fn broken(label: &str, terms: &[(bool, &str)]) -> Vec<String> {
 
 pub(super) const AXES: [&str; 3] = ["x", "y", "z"];
 
-/// `label &= \begin{bmatrix} … \end{bmatrix}` when the matrix fits the line: every column as
-/// wide as its widest entry, all of them within [`LINE_WIDTH`] (and at most amsmath's 10
-/// columns); `None` when it does not, for the caller to list the entries instead.
-pub(super) fn fitting_matrix(label: &str, cells: &[Vec<String>]) -> Option<String> {
+/// `label &= \begin{bmatrix} … \end{bmatrix}` when the matrix fits a line of `line` ems
+/// with its number: every column as wide as its widest entry (measured as [`broken`] does),
+/// amsmath's column gaps (10 pt) and brackets between them, and at most its 10 columns;
+/// `None` when it does not, for the caller to list the entries instead.
+pub(super) fn fitting_matrix(label: &str, cells: &[Vec<String>], ruler: Ruler) -> Option<String> {
     let cols = cells.first()?.len();
     if cols == 0 || cols > 10 {
         return None;
@@ -157,11 +146,16 @@ pub(super) fn fitting_matrix(label: &str, cells: &[Vec<String>]) -> Option<Strin
     let mut widths = vec![0.0f64; cols];
     for row in cells {
         for (c, entry) in row.iter().enumerate() {
-            widths[c] = widths[c].max(width(entry));
+            widths[c] = widths[c].max(measure::width(entry));
         }
     }
-    let total = widths.iter().sum::<f64>() + 2.0 * cols as f64 + width(label);
-    if total > LINE_WIDTH + 8.0 {
+    // The gaps at 10 pt in a 10 pt body (an em each); each bracket, grown, half an em.
+    let total = widths.iter().sum::<f64>()
+        + (cols - 1) as f64
+        + 1.0
+        + measure::width(label).max(ruler.column)
+        + measure::width("{}={}");
+    if total > ruler.line - MARGIN - TAG {
         return None;
     }
     let rows: Vec<String> = cells.iter().map(|r| r.join(" & ")).collect();
@@ -222,9 +216,10 @@ pub fn broken_terms(
     shown: &Shown<'_>,
     notation: Notation,
     symbols: &Symbols,
+    ruler: Ruler,
 ) -> Vec<String> {
     if shown.is_empty() {
-        return broken(label, &[]);
+        return broken(label, &[], ruler);
     }
     // The whole sum through one printer (its caches serve every term), then cut at the
     // terms: the first is `-body` or `body`, each other `- body` or `+ body`.
@@ -239,7 +234,7 @@ pub fn broken_terms(
             (_, None) => (false, term.strip_prefix("+ ").unwrap_or(term)),
         })
         .collect();
-    broken(label, &terms)
+    broken(label, &terms, ruler)
 }
 
 /// Escapes text for LaTeX, keeping Latin letters and mapping Greek ones to math.
@@ -330,18 +325,37 @@ pub(super) fn title(mech: &Mechanism) -> String {
     mech.name().unwrap_or("mechanism").to_owned()
 }
 
-const PREAMBLE: &str = "\\documentclass[11pt]{article}\n\\usepackage[margin=2cm]{geometry}\n\\usepackage{amsmath}\n\\allowdisplaybreaks\n";
+/// The standalone page: an 11 point article with 2 cm margins, in two columns for
+/// `--columns 2`, with the text width asked for by `--line-width`.
+fn preamble(columns: Columns) -> String {
+    let (class, geometry) = match columns {
+        Columns::One => ("[11pt]", "margin=2cm".to_owned()),
+        Columns::Two => ("[11pt,twocolumn]", "margin=2cm".to_owned()),
+        Columns::Width(w) => {
+            // The width in points at the page's body font; the paper as wide as it needs.
+            let points = w.get() * Columns::STANDALONE_POINTS;
+            let paper = (points + 2.0 * 72.27 * 2.0 / 2.54).max(614.295);
+            (
+                "[11pt]",
+                format!("paperwidth={paper:.2}pt,textwidth={points:.2}pt,vmargin=2cm"),
+            )
+        }
+    };
+    format!(
+        "\\documentclass{class}{{article}}\n\\usepackage[{geometry}]{{geometry}}\n\\usepackage{{amsmath}}\n\\allowdisplaybreaks\n"
+    )
+}
 
 /// A complete LaTeX document around `body`: title, intro, the DH table, body, legend.
 pub(super) fn whole_document(
     mech: &Mechanism,
-    document: Document,
+    page: (Document, Columns),
     legend: Vec<String>,
     intro: &str,
     body: &str,
 ) -> String {
     let mut out = String::new();
-    write_document(&mut out, mech, document, &legend, intro, body)
+    write_document(&mut out, mech, page, &legend, intro, body)
         .expect("writing into a String does not fail");
     out
 }
@@ -350,12 +364,12 @@ pub(super) fn whole_document(
 fn write_document(
     out: &mut impl Write,
     mech: &Mechanism,
-    document: Document,
+    (document, columns): (Document, Columns),
     legend: &[String],
     intro: &str,
     body: &str,
 ) -> fmt::Result {
-    out.write_str(PREAMBLE)?;
+    out.write_str(&preamble(columns))?;
     if document == Document::StandaloneWithFigure {
         out.write_str("\\usepackage{tikz}\n")?;
     }
@@ -517,7 +531,13 @@ pub(super) fn align(
         super::links_phrase(mech.len()),
         env!("CARGO_PKG_VERSION")
     );
-    whole_document(mech, report.style.document, legend(), &intro, &block)
+    whole_document(
+        mech,
+        (report.style.document, report.style.columns),
+        legend(),
+        &intro,
+        &block,
+    )
 }
 
 pub(super) fn bmatrix(m: &[[Poly; 3]; 3], notation: Notation, symbols: &Symbols) -> String {
@@ -536,14 +556,22 @@ pub(super) fn bmatrix(m: &[[Poly; 3]; 3], notation: Notation, symbols: &Symbols)
     )
 }
 
-/// `label^T = [a b c]` when short, else one broken line group per component.
+/// `label^T = [a b c]` when short and it fits `line` ems, else one broken line group per
+/// component.
 pub(super) fn vector_lines(
     label: &str,
     v: &[Poly; 3],
     notation: Notation,
     symbols: &Symbols,
+    ruler: Ruler,
 ) -> Vec<String> {
-    shown_vector_lines(label, &v.each_ref().map(Shown::Plain), notation, symbols)
+    shown_vector_lines(
+        label,
+        &v.each_ref().map(Shown::Plain),
+        notation,
+        symbols,
+        ruler,
+    )
 }
 
 /// [`vector_lines`] of components as printed (expanded or compact).
@@ -552,13 +580,13 @@ pub(super) fn shown_vector_lines(
     v: &[Shown<'_>; 3],
     notation: Notation,
     symbols: &Symbols,
+    ruler: Ruler,
 ) -> Vec<String> {
     if v.iter().map(Shown::len).sum::<usize>() <= ROW_FORM_TERMS {
         let cells: Vec<String> = v.iter().map(|s| s.text(notation, symbols)).collect();
-        return vec![format!(
-            "{label}^{{T}} &= \\begin{{bmatrix}} {} \\end{{bmatrix}}",
-            cells.join(" & ")
-        )];
+        if let Some(row) = fitting_matrix(&format!("{label}^{{T}}"), &[cells], ruler) {
+            return vec![row];
+        }
     }
     let mut lines = Vec::new();
     for (c, s) in v.iter().enumerate() {
@@ -567,7 +595,7 @@ pub(super) fn shown_vector_lines(
         } else {
             format!("({label})_{{{}}}", AXES[c])
         };
-        lines.extend(broken_terms(&comp, s, notation, symbols));
+        lines.extend(broken_terms(&comp, s, notation, symbols, ruler));
     }
     lines
 }

@@ -6,6 +6,7 @@ mod json;
 mod latex;
 mod legend;
 pub mod mathml;
+pub mod measure;
 mod nested;
 mod omega;
 mod ops;
@@ -13,6 +14,7 @@ pub mod page;
 mod preset;
 pub mod sheet;
 mod steps;
+mod tex_metrics;
 mod wrap;
 
 use std::fmt;
@@ -120,6 +122,109 @@ pub struct Style {
     pub labels: Option<LabelPrefix>,
     /// The significant digits the coefficients were rounded to (`--digits`); none: exact.
     pub digits: Option<u32>,
+    /// How wide LaTeX lines may be (`--columns`, `--line-width`).
+    pub columns: Columns,
+}
+
+/// How wide a LaTeX line may be: a page's column, or a width of its own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Columns {
+    /// One column: the standalone page's, or a fragment's for any one-column article
+    /// ([`Columns::ONE_COLUMN`]).
+    #[default]
+    One,
+    /// Two columns: a two-column standalone page, or a fragment's for a two-column article
+    /// ([`Columns::TWO_COLUMN`]).
+    Two,
+    /// A line width of its own (`--line-width`); a standalone page takes it as its text width.
+    Width(Ems),
+}
+
+impl Columns {
+    /// A fragment's one-column line: `article`'s text width at 12 pt (390 pt), the narrowest
+    /// of its 10, 11 and 12 point classes in ems (34.5, 32.9 and 32.5).
+    pub const ONE_COLUMN: f64 = 32.5;
+    /// A fragment's two-column line: `article`'s two-column 10 point page (229.5 pt), narrower
+    /// than IEEEtran's (25.2 em) and acmart's (26.8 em).
+    pub const TWO_COLUMN: f64 = 22.9;
+    /// The standalone page's text width: 8.5 in less two 2 cm margins (500.484 pt) at 10.95 pt.
+    pub const STANDALONE: f64 = 45.7;
+    /// The standalone two-column page's column: (500.484 pt − 10 pt) / 2 at 10.95 pt.
+    pub const STANDALONE_TWO: f64 = 22.39;
+    /// The body font's size on the standalone page, in points.
+    pub const STANDALONE_POINTS: f64 = 10.95;
+
+    /// The line's width in ems of the body font, for `document`.
+    pub fn line(self, document: Document) -> f64 {
+        let standalone = document != Document::Equations;
+        match (self, standalone) {
+            (Columns::One, false) => Self::ONE_COLUMN,
+            (Columns::One, true) => Self::STANDALONE,
+            (Columns::Two, false) => Self::TWO_COLUMN,
+            (Columns::Two, true) => Self::STANDALONE_TWO,
+            (Columns::Width(w), _) => w.get(),
+        }
+    }
+}
+
+/// A LaTeX line width in ems of the body font, from 10 to [`Ems::MAX`], to a hundredth.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Ems(u16);
+
+/// A `--line-width` that is not one.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BadLineWidth;
+
+impl fmt::Display for BadLineWidth {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "a line width is a number with a unit, em, pt, mm, cm or in (pt, mm, cm and in at a 10 pt body font), from 10em to {}em, such as 25.2em or 252pt",
+            Ems::MAX
+        )
+    }
+}
+
+impl std::error::Error for BadLineWidth {}
+
+impl Ems {
+    pub const MAX: u16 = 120;
+
+    /// `text` as a width: `25.2em`, or `252pt`, `8.9cm`, `89mm`, `3.5in` at a 10 pt body font.
+    pub fn parse(text: &str) -> Result<Ems, BadLineWidth> {
+        let text = text.trim();
+        let split = text
+            .find(|c: char| c.is_ascii_alphabetic())
+            .ok_or(BadLineWidth)?;
+        let (number, unit) = text.split_at(split);
+        if number.is_empty() || !number.bytes().all(|b| b.is_ascii_digit() || b == b'.') {
+            return Err(BadLineWidth);
+        }
+        let value: f64 = number.parse().map_err(|_| BadLineWidth)?;
+        // TeX's points: 72.27 to the inch, 2.54 cm to the inch.
+        let points_per = match unit {
+            "em" => return Ems::new(value),
+            "pt" => 1.0,
+            "in" => 72.27,
+            "cm" => 72.27 / 2.54,
+            "mm" => 72.27 / 25.4,
+            _ => return Err(BadLineWidth),
+        };
+        Ems::new(value * points_per / 10.0)
+    }
+
+    pub fn new(ems: f64) -> Result<Ems, BadLineWidth> {
+        if ems.is_finite() && (10.0..=f64::from(Self::MAX)).contains(&ems) {
+            // Within 1000..=12000 hundredths, so the cast is exact.
+            Ok(Ems((ems * 100.0).round() as u16))
+        } else {
+            Err(BadLineWidth)
+        }
+    }
+
+    pub fn get(self) -> f64 {
+        f64::from(self.0) / 100.0
+    }
 }
 
 /// A LaTeX label's prefix: 1 to [`LabelPrefix::MAX`] letters, digits, `.`, `_` or `-`, so
@@ -190,6 +295,11 @@ impl fmt::Debug for LabelPrefix {
 }
 
 impl Style {
+    /// What LaTeX lines are broken by: the line's width, in ems of the body font.
+    pub(crate) fn ruler(&self) -> latex::Ruler {
+        latex::Ruler::new(self.columns.line(self.document))
+    }
+
     /// The LaTeX label of `key` (`M-2-3`): `eq:puma560:M-2-3` with a prefix, else `eq:M-2-3`.
     pub fn label(&self, key: &str) -> String {
         match &self.labels {

@@ -128,7 +128,13 @@ fn link_lines(
     let mut lines = Vec::new();
     for (c, p) in omega.iter().enumerate() {
         let comp_label = format!("({label})_{{{}}}", AXES[c]);
-        lines.extend(broken_terms(&comp_label, p, notation, symbols));
+        lines.extend(broken_terms(
+            &comp_label,
+            p,
+            notation,
+            symbols,
+            report.style.ruler(),
+        ));
     }
     lines.join(" \\\\\n")
 }
@@ -168,7 +174,7 @@ pub fn latex(report: &Report<'_>, notation: Notation, document: Document) -> Str
     if document.standalone() {
         whole_document(
             report.mechanism,
-            document,
+            (document, report.style.columns),
             report_legend(report, notation),
             &intro(report),
             &body,

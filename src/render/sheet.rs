@@ -541,6 +541,7 @@ fn item_latex_lines(sheet: &Sheet<'_>, item: &Item<'_>, notation: Notation) -> V
     let preset = Preset::new(Notation::Latex);
     let symbols = sheet.mechanism.symbols();
     let compact = sheet.style.compact();
+    let ruler = sheet.style.ruler();
     let mut lines = Vec::new();
     let label = preset.name(item.name);
     match item.shape {
@@ -549,6 +550,7 @@ fn item_latex_lines(sheet: &Sheet<'_>, item: &Item<'_>, notation: Notation) -> V
             &Shown::of(p, compact),
             notation,
             symbols,
+            ruler,
         )),
         Shape::Vector(v) => {
             for (c, p) in v.iter().enumerate() {
@@ -557,13 +559,14 @@ fn item_latex_lines(sheet: &Sheet<'_>, item: &Item<'_>, notation: Notation) -> V
                     &Shown::of(p, compact),
                     notation,
                     symbols,
+                    ruler,
                 ));
             }
         }
         Shape::Matrix(m) => {
             // The whole matrix where it fits the page, else its entries one by one.
             let cells = super::cell_texts(m, compact, notation, symbols);
-            if let Some(line) = super::latex::fitting_matrix(&label, &cells) {
+            if let Some(line) = super::latex::fitting_matrix(&label, &cells, ruler) {
                 lines.push(line);
                 return lines;
             }
@@ -574,6 +577,7 @@ fn item_latex_lines(sheet: &Sheet<'_>, item: &Item<'_>, notation: Notation) -> V
                         &Shown::of(p, compact),
                         notation,
                         symbols,
+                        ruler,
                     ));
                 }
             }
@@ -632,7 +636,7 @@ fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> f
     );
     out.write_str(&whole_document(
         mech,
-        sheet.style.document,
+        (sheet.style.document, sheet.style.columns),
         sheet_legend(sheet, notation),
         &intro,
         &body,

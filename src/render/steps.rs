@@ -317,8 +317,15 @@ pub fn latex(
                 prev.clone()
             };
             let short = |v: &[Poly; 3]| v.iter().map(Poly::len).sum::<usize>() <= ROW_FORM_TERMS;
+            // One `align*` holds them all: its label column is the widest of their labels.
+            let ruler = style
+                .ruler()
+                .beside(&format!("({row_label})_{{x}}"))
+                .beside(&format!("({this})_{{x}}"));
             let mut lines = vec![format!("{block}_{{{i}}} &= {b}")];
-            lines.extend(vector_lines(&row_label, &step.row, notation, symbols));
+            lines.extend(vector_lines(
+                &row_label, &step.row, notation, symbols, ruler,
+            ));
             let product = if standard {
                 format!("{row_label}^{{T}} {block}_{{{i}}}")
             } else {
@@ -331,14 +338,16 @@ pub fn latex(
                 lines.push(format!("{this}^{{T}} &= {product} = {result}"));
             } else {
                 lines.push(format!("{this}^{{T}} &= {product}"));
-                lines.extend(vector_lines(&this, &step.omega, notation, symbols));
+                lines.extend(vector_lines(&this, &step.omega, notation, symbols, ruler));
             }
             if let Some(f) = folded(&step.omega, style.folding, style.collect) {
                 let identities = f.identities(mech, notation);
                 if !identities.is_empty() {
                     lines.push(format!("&\\text{{with }} {}", identities.join(",\\quad ")));
                 }
-                lines.extend(shown_vector_lines(&this, &f.shown, notation, symbols));
+                lines.extend(shown_vector_lines(
+                    &this, &f.shown, notation, symbols, ruler,
+                ));
             }
             let twist = mech.symbols().twist_index(i as u32);
             if markdown {
@@ -387,7 +396,13 @@ pub fn latex(
         return out;
     }
     if document.standalone() {
-        whole_document(mech, document, legend(mech, notation), &intro, &body)
+        whole_document(
+            mech,
+            (document, style.columns),
+            legend(mech, notation),
+            &intro,
+            &body,
+        )
     } else {
         body
     }
