@@ -786,3 +786,42 @@ fn columns_and_line_width_are_checked_where_given() {
     let three = run(&["planar-3r", "--format", "latex", "--columns", "3"]);
     assert_eq!(three.status.code(), Some(2));
 }
+
+/// Issue 30, item 3: zero entries are listed, so that every label a paper cites exists: the
+/// PUMA 560's fragment labels every M_{j,k} (j ≤ k), every C_{j,k} and every F_j, and its
+/// zeros read `M_{4,5} &= 0` as in the text's `M₄₅ = 0`.
+#[test]
+fn every_entry_of_m_c_and_f_has_its_label_zeros_included() {
+    let run = |format: &str| {
+        let out = Command::new(env!("CARGO_BIN_EXE_dhomega"))
+            .args(["derive", "puma560", "--dynamics", "--format", format])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let tex = run("latex");
+    for j in 1..=6 {
+        for k in 1..=6 {
+            if j <= k {
+                assert!(
+                    tex.contains(&format!("\\label{{eq:puma560:M-{j}-{k}}}")),
+                    "M {j} {k}"
+                );
+            }
+            assert!(
+                tex.contains(&format!("\\label{{eq:puma560:C-{j}-{k}}}")),
+                "C {j} {k}"
+            );
+        }
+        assert!(
+            tex.contains(&format!("\\label{{eq:puma560:F-{j}}}")),
+            "F {j}"
+        );
+    }
+    assert!(
+        tex.contains("M_{4,5} &= 0 \\label{eq:puma560:M-4-5}"),
+        "{tex}"
+    );
+    assert!(run("text").contains("\nM₄₅ = 0\n"));
+}

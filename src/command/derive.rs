@@ -1077,7 +1077,6 @@ fn dynamics_sheet<'a>(
                 items: rows
                     .iter()
                     .flat_map(|&j| (j..=n).map(move |k| (j, k)))
-                    .filter(|&(j, k)| !d.mass[j - 1][k - 1].is_zero())
                     .map(|(j, k)| scalar(Name::Mass(j, k), &d.mass[j - 1][k - 1]))
                     .collect(),
             },
@@ -1086,22 +1085,12 @@ fn dynamics_sheet<'a>(
                 heading: "the Coriolis matrix C(q, q̇), C_kj = Σ_i Γ_kji q̇_i with Γ_kji = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k)",
                 heading_latex: "The Coriolis matrix $C(q, \\dot{q})$, $C_{k,j} = \\sum_i \\Gamma_{kji} \\dot{q}_i$ with $\\Gamma_{kji} = \\tfrac{1}{2} (\\partial M_{k,j}/\\partial q_i + \\partial M_{k,i}/\\partial q_j - \\partial M_{i,j}/\\partial q_k)$",
                 heading_ascii: "the Coriolis matrix C(q, dtheta), C_kj = sum_i Gamma_kji dtheta_i with Gamma_kji = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)",
-                // The non-zero entries; when there are none (one revolute joint), the first
-                // entry as `C₁₁ = 0` rather than a heading over nothing.
-                items: {
-                    let mut entries: Vec<(usize, usize)> = rows
-                        .iter()
-                        .flat_map(|&j| (1..=n).map(move |k| (j, k)))
-                        .filter(|&(j, k)| !d.coriolis[j - 1][k - 1].is_zero())
-                        .collect();
-                    if entries.is_empty() {
-                        entries.extend(rows.iter().take(1).map(|&j| (j, 1)));
-                    }
-                    entries
-                        .into_iter()
-                        .map(|(j, k)| scalar(Name::Coriolis(j, k), &d.coriolis[j - 1][k - 1]))
-                        .collect()
-                },
+                // Every entry, zeros too, so that every label a paper cites exists.
+                items: rows
+                    .iter()
+                    .flat_map(|&j| (1..=n).map(move |k| (j, k)))
+                    .map(|(j, k)| scalar(Name::Coriolis(j, k), &d.coriolis[j - 1][k - 1]))
+                    .collect(),
             },
             Section {
                 key: "gravity",
@@ -1146,7 +1135,6 @@ fn dynamics_sheet<'a>(
                 heading_ascii: "the drive train's friction F(dtheta) = Fv*dtheta + Fs(dtheta), viscous and Coulomb",
                 items: rows
                     .iter()
-                    .filter(|&&j| !d.friction[j - 1].is_zero())
                     .map(|&j| scalar(Name::Friction(j), &d.friction[j - 1]))
                     .collect(),
             },
