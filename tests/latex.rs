@@ -825,3 +825,37 @@ fn every_entry_of_m_c_and_f_has_its_label_zeros_included() {
     );
     assert!(run("text").contains("\nM₄₅ = 0\n"));
 }
+
+/// Issue 30, item 4: a standalone document set in two columns (`--columns 2`) has no line
+/// overfull where the line can be broken: short ω as row vectors only where the row fits the
+/// column (the spherical wrist's ω₃₃ does not), and the regressor's entries broken for the
+/// widest left-hand side of their `align` (∂τ₂/∂MY₃ beside ∂τ₂/∂m₃).
+#[test]
+fn two_column_standalone_documents_break_for_their_column() {
+    if !common::consumer("pdflatex", "texlive-latex-base", "two-column standalone") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for (name, args) in [
+        ("wrist", &["spherical-wrist"][..]),
+        (
+            "fig1-regressor",
+            &["stepniewski-2001-fig1", "--regressor"][..],
+        ),
+        ("puma-dynamics", &["puma560", "--dynamics"][..]),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_dhomega"))
+            .arg("derive")
+            .args(args)
+            .args(["--format", "latex", "--standalone", "--columns", "2"])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        let tex = String::from_utf8(out.stdout).unwrap();
+        assert!(
+            tex.starts_with("\\documentclass[11pt,twocolumn]{article}\n"),
+            "{tex}"
+        );
+        pdflatex(dir.path(), name, &tex);
+    }
+}

@@ -637,7 +637,7 @@ pub fn sheet(sheet: &super::sheet::Sheet<'_>) -> String {
         sections: sheet
             .sections
             .iter()
-            .zip(sheet.map_items(|item| {
+            .zip(sheet.map_items(|_, item| {
                 SheetEntry {
                     name: ascii.name(item.name),
                     value: match item.shape {

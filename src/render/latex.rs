@@ -134,7 +134,7 @@ fn broken(label: &str, terms: &[(bool, &str)], ruler: Ruler) -> Vec<String> {
 
 pub(super) const AXES: [&str; 3] = ["x", "y", "z"];
 
-/// `label &= \begin{bmatrix} … \end{bmatrix}` when the matrix fits a line of `line` ems
+/// `label &= \begin{bmatrix} … \end{bmatrix}` when the matrix fits the ruler's line
 /// with its number: every column as wide as its widest entry (measured as [`broken`] does),
 /// amsmath's column gaps (10 pt) and brackets between them, and at most its 10 columns;
 /// `None` when it does not, for the caller to list the entries instead.

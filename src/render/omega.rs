@@ -99,12 +99,17 @@ fn intro(report: &Report<'_>) -> String {
     )
 }
 
-/// Whether every shown link fits a row vector: one layout for the whole document.
-fn row_form(report: &Report<'_>) -> bool {
-    report
-        .printed()
-        .iter()
-        .all(|(_, omega)| omega.iter().map(Shown::len).sum::<usize>() <= ROW_FORM_TERMS)
+/// Whether every shown link is short and fits the line as a row vector: one layout for the
+/// whole document.
+fn row_form(report: &Report<'_>, notation: Notation) -> bool {
+    let symbols = report.mechanism.symbols();
+    report.printed().iter().all(|(i, omega)| {
+        omega.iter().map(Shown::len).sum::<usize>() <= ROW_FORM_TERMS && {
+            let cells: Vec<String> = omega.iter().map(|p| p.text(notation, symbols)).collect();
+            let label = format!("{}^{{T}}", report.label(*i, notation));
+            super::latex::fitting_matrix(&label, &[cells], report.style.ruler()).is_some()
+        }
+    })
 }
 
 /// The aligned lines of one link: a row vector when every link's is short (`rows`), else one
@@ -143,7 +148,7 @@ fn link_lines(
 /// paper (amsmath): one number per link, on its last line, with a label to `\eqref`
 /// (`eq:omega-3`, `eq:epsilon-3`; `eq:omega0-3` in the base frame).
 pub fn equations(report: &Report<'_>, notation: Notation) -> String {
-    let rows = row_form(report);
+    let rows = row_form(report, notation);
     let stem = match (report.vector, report.frame) {
         (Vector::AngularVelocity, Frame::Link) => "omega",
         (Vector::AngularVelocity, Frame::Base) => "omega0",
@@ -206,7 +211,7 @@ pub fn write_markdown(
     )?;
     write_markdown_table(out, mech)?;
     out.write_char('\n')?;
-    let rows = row_form(report);
+    let rows = row_form(report, notation);
     for (i, omega) in report.printed() {
         let inner = link_lines(report, i, &omega, notation, rows);
         writeln!(

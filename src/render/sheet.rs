@@ -4,7 +4,7 @@
 
 use std::fmt::{self, Write};
 
-use super::latex::{broken_terms, escape, whole_document};
+use super::latex::{Ruler, broken_terms, escape, whole_document};
 
 use super::legend::{Motion, legend_for};
 use super::preset::{Preset, write_markdown_legend};
@@ -242,14 +242,20 @@ impl Item<'_> {
 }
 
 impl<'a> Sheet<'a> {
-    /// `f` of every entry, the whole sheet's entries in one map over the cores (largest
-    /// first), grouped by section in order.
+    /// `f` of every entry (with its section's index), the whole sheet's entries in one map
+    /// over the cores (largest first), grouped by section in order.
     pub(super) fn map_items<'s, R: Send>(
         &'s self,
-        f: impl Fn(&'s Item<'a>) -> R + Sync,
+        f: impl Fn(usize, &'s Item<'a>) -> R + Sync,
     ) -> Vec<Vec<R>> {
-        let items: Vec<&'s Item<'a>> = self.sections.iter().flat_map(|s| &s.items).collect();
-        let mut done = par::map(&items, |item| item.cost(), |&item| f(item)).into_iter();
+        let items: Vec<(usize, &'s Item<'a>)> = self
+            .sections
+            .iter()
+            .enumerate()
+            .flat_map(|(k, s)| s.items.iter().map(move |item| (k, item)))
+            .collect();
+        let mut done =
+            par::map(&items, |(_, item)| item.cost(), |&(k, item)| f(k, item)).into_iter();
         self.sections
             .iter()
             .map(|s| done.by_ref().take(s.items.len()).collect())
@@ -413,7 +419,7 @@ fn write_text(out: &mut String, sheet: &Sheet<'_>, notation: Notation) -> fmt::R
     };
     writeln!(out, "{title}")?;
     // Every entry's lines at once, over the cores; written below in order.
-    let texts = sheet.map_items(|item| {
+    let texts = sheet.map_items(|_, item| {
         // About what a term prints, line breaks included: no copy as the text grows.
         let mut text = String::with_capacity(item.cost().saturating_mul(52).min(1 << 24));
         write_text_item(&mut text, sheet, item, notation).map(|()| text)
@@ -527,63 +533,77 @@ pub fn nested_list(cells: &[Vec<String>]) -> String {
     format!("[{}]", rows.join(", "))
 }
 
-/// The aligned LaTeX lines of every section, the entries printed over the cores.
+/// The aligned LaTeX lines of every section, the entries printed over the cores, each
+/// section's broken for its `align`'s label column: the widest of its left-hand sides.
 fn latex_lines(sheet: &Sheet<'_>, notation: Notation) -> Vec<Vec<String>> {
+    let rulers: Vec<Ruler> = sheet
+        .sections
+        .iter()
+        .map(|section| {
+            section
+                .items
+                .iter()
+                .flat_map(item_latex_labels)
+                .fold(sheet.style.ruler(), |ruler, label| ruler.beside(&label))
+        })
+        .collect();
     sheet
-        .map_items(|item| item_latex_lines(sheet, item, notation))
+        .map_items(|k, item| item_latex_lines(sheet, item, notation, rulers[k]))
         .into_iter()
         .map(|lines| lines.into_iter().flatten().collect())
         .collect()
 }
 
+/// The left-hand sides of an entry's equations: its name, or one per component or entry.
+fn item_latex_labels(item: &Item<'_>) -> Vec<String> {
+    let label = Preset::new(Notation::Latex).name(item.name);
+    match item.shape {
+        Shape::Scalar(_) => vec![label],
+        Shape::Vector(_) => AXES
+            .iter()
+            .map(|axis| format!("({label})_{{{axis}}}"))
+            .collect(),
+        Shape::Matrix(m) => (0..m.len())
+            .flat_map(|r| (0..m[r].len()).map(move |c| (r, c)))
+            .map(|(r, c)| format!("({label})_{{{}{}}}", r + 1, c + 1))
+            .collect(),
+    }
+}
+
 /// The aligned LaTeX lines of one entry.
-fn item_latex_lines(sheet: &Sheet<'_>, item: &Item<'_>, notation: Notation) -> Vec<String> {
-    let preset = Preset::new(Notation::Latex);
+fn item_latex_lines(
+    sheet: &Sheet<'_>,
+    item: &Item<'_>,
+    notation: Notation,
+    ruler: Ruler,
+) -> Vec<String> {
     let symbols = sheet.mechanism.symbols();
     let compact = sheet.style.compact();
-    let ruler = sheet.style.ruler();
-    let mut lines = Vec::new();
-    let label = preset.name(item.name);
+    let labels = item_latex_labels(item);
+    let broken = |label: &str, p: &Poly| {
+        broken_terms(label, &Shown::of(p, compact), notation, symbols, ruler)
+    };
     match item.shape {
-        Shape::Scalar(p) => lines.extend(broken_terms(
-            &label,
-            &Shown::of(p, compact),
-            notation,
-            symbols,
-            ruler,
-        )),
-        Shape::Vector(v) => {
-            for (c, p) in v.iter().enumerate() {
-                lines.extend(broken_terms(
-                    &format!("({label})_{{{}}}", AXES[c]),
-                    &Shown::of(p, compact),
-                    notation,
-                    symbols,
-                    ruler,
-                ));
-            }
-        }
+        Shape::Scalar(p) => broken(&labels[0], p),
+        Shape::Vector(v) => v
+            .iter()
+            .zip(&labels)
+            .flat_map(|(p, l)| broken(l, p))
+            .collect(),
         Shape::Matrix(m) => {
             // The whole matrix where it fits the page, else its entries one by one.
             let cells = super::cell_texts(m, compact, notation, symbols);
+            let label = Preset::new(Notation::Latex).name(item.name);
             if let Some(line) = super::latex::fitting_matrix(&label, &cells, ruler) {
-                lines.push(line);
-                return lines;
+                return vec![line];
             }
-            for (r, row) in m.iter().enumerate() {
-                for (c, p) in row.iter().enumerate() {
-                    lines.extend(broken_terms(
-                        &format!("({label})_{{{}{}}}", r + 1, c + 1),
-                        &Shown::of(p, compact),
-                        notation,
-                        symbols,
-                        ruler,
-                    ));
-                }
-            }
+            m.iter()
+                .flatten()
+                .zip(&labels)
+                .flat_map(|(p, l)| broken(l, p))
+                .collect()
         }
     }
-    lines
 }
 
 fn write_latex(out: &mut impl Write, sheet: &Sheet<'_>, notation: Notation) -> fmt::Result {
