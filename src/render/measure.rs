@@ -190,12 +190,36 @@ impl Reader<'_> {
         match self.peek() {
             Some(b'{') => {
                 self.at += 1;
+                if let Some(w) = self.plain_group(style) {
+                    return w;
+                }
                 let atoms = self.list(style, true);
                 spaced(&atoms, style)
             }
             Some(_) => self.atom(style).map_or(0.0, |a| a.total()),
             None => 0.0,
         }
+    }
+
+    /// The width of a group of letters and digits (`2`, `23`, `xx,3` in a script), consumed
+    /// with its closing brace, without building its list: the most common argument, where
+    /// no two atoms are spaced. `None`, consuming nothing, for any other group.
+    fn plain_group(&mut self, style: Style) -> Option<f64> {
+        let rest = &self.bytes[self.at..];
+        let end = rest.iter().position(|&b| b == b'}')?;
+        let script = style > TEXT;
+        let mut w = 0.0;
+        for &b in &rest[..end] {
+            w += match b {
+                b'a'..=b'z' | b'A'..=b'Z' => glyph(MI, style, b),
+                b'0'..=b'9' => glyph(RM, style, b),
+                // Punctuation is spaced only at full size.
+                b',' if script => glyph(MI, style, b),
+                _ => return None,
+            };
+        }
+        self.at += end + 1;
+        Some(w)
     }
 
     /// A group's raw characters (for font commands and names), consumed with its braces.
@@ -467,6 +491,8 @@ mod tests {
         // A subscript and a superscript share their width: the wider one counts.
         assert!(near(width("s_{2}^{2}"), s2));
         assert!(near(width("\\dot{\\Theta}_{1}"), width("\\Theta_{1}")));
+        // A plain group measures as its list does.
+        assert!(near(width("I_{xx,3}"), width("I_{x{}x{},{}3}")));
     }
 
     #[test]
